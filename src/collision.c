@@ -1,0 +1,179 @@
+/* Link-obstacle collisions: libccd's MPR on thin prisms, behind a
+ * bounding-circle broadphase.
+ *
+ * libccd works in 3-D, so every planar shape becomes a prism of the same
+ * half-height: two prisms overlap exactly when their sections do.  A zero
+ * height makes MPR miss real overlaps (BUILD-NOTES), hence PRISM_HALF_HEIGHT. */
+#include <math.h>
+#include <stdio.h>
+
+#include <ccd/ccd.h>
+
+#include "sm_internal.h"
+
+#define PRISM_HALF_HEIGHT 1.0
+
+static double cross(sm_vec2 a, sm_vec2 b) { return a.x * b.y - a.y * b.x; }
+static double dot(sm_vec2 a, sm_vec2 b) { return a.x * b.x + a.y * b.y; }
+static sm_vec2 sub(sm_vec2 a, sm_vec2 b)
+{
+    sm_vec2 d = {a.x - b.x, a.y - b.y};
+    return d;
+}
+
+/* Convex and simple means: no zero-length edge, every turn the same way (or
+ * straight on), and the turns adding up to one full revolution, which rules
+ * out star-shaped polygons whose turns all agree. */
+int sm_polygon_is_convex(const sm_vec2 *v, int n, char *why, size_t len)
+{
+    int sign = 0;
+    double turning = 0.0;
+    if (n < 3) {
+        snprintf(why, len, "a polygon needs at least 3 vertices, got %d", n);
+        return 0;
+    }
+    for (int i = 0; i < n; i++) {
+        sm_vec2 e1 = sub(v[(i + 1) % n], v[i]), e2 = sub(v[(i + 2) % n], v[(i + 1) % n]);
+        double c = cross(e1, e2), scale = sqrt(dot(e1, e1) * dot(e2, e2));
+        if (scale == 0.0) {
+            snprintf(why, len, "vertices %d and %d coincide", (i + 1) % n,
+                     dot(e1, e1) == 0.0 ? i : (i + 2) % n);
+            return 0;
+        }
+        if (fabs(c) <= 1e-12 * scale) {
+            if (dot(e1, e2) < 0.0) {
+                snprintf(why, len, "the polygon folds back at vertex %d", (i + 1) % n);
+                return 0;
+            }
+            continue;
+        }
+        if (sign == 0)
+            sign = c > 0 ? 1 : -1;
+        else if ((c > 0 ? 1 : -1) != sign) {
+            snprintf(why, len, "not convex at vertex %d", (i + 1) % n);
+            return 0;
+        }
+        turning += atan2(c, dot(e1, e2));
+    }
+    if (sign == 0 || fabs(fabs(turning) - SM_TWO_PI) > 1e-6) {
+        snprintf(why, len, "%s", sign == 0 ? "the vertices are collinear"
+                                           : "the polygon winds around more than once");
+        return 0;
+    }
+    return 1;
+}
+
+void sm_collider_init(sm_collider *c, const sm_obstacle *shape)
+{
+    c->shape = shape;
+    if (shape->kind == SM_OBSTACLE_CIRCLE) {
+        c->bound_center = shape->center;
+        c->bound_radius = shape->radius;
+        return;
+    }
+    sm_vec2 m = {0.0, 0.0};
+    for (int i = 0; i < shape->num_vertices; i++) {
+        m.x += shape->vertices[i].x;
+        m.y += shape->vertices[i].y;
+    }
+    m.x /= shape->num_vertices;
+    m.y /= shape->num_vertices;
+    double r2 = 0.0;
+    for (int i = 0; i < shape->num_vertices; i++) {
+        sm_vec2 d = sub(shape->vertices[i], m);
+        r2 = fmax(r2, dot(d, d));
+    }
+    c->bound_center = m;
+    c->bound_radius = sqrt(r2);
+}
+
+/* The support point of a prism is its section's support point in the
+ * direction's xy part, at the top or bottom face as dir.z says. */
+static void prism_point(sm_vec2 p, const ccd_vec3_t *dir, ccd_vec3_t *out)
+{
+    ccdVec3Set(out, p.x, p.y, ccdVec3Z(dir) >= 0.0 ? PRISM_HALF_HEIGHT : -PRISM_HALF_HEIGHT);
+}
+
+/* Adds radius times the unit xy part of dir: the support of a disc. */
+static sm_vec2 inflate(sm_vec2 p, double radius, const ccd_vec3_t *dir)
+{
+    double dx = ccdVec3X(dir), dy = ccdVec3Y(dir), n = sqrt(dx * dx + dy * dy);
+    if (n > 0.0) {
+        p.x += radius * dx / n;
+        p.y += radius * dy / n;
+    }
+    return p;
+}
+
+static void capsule_support(const void *obj, const ccd_vec3_t *dir, ccd_vec3_t *out)
+{
+    const sm_capsule *c = obj;
+    sm_vec2 d = {ccdVec3X(dir), ccdVec3Y(dir)};
+    sm_vec2 end = dot(c->a, d) >= dot(c->b, d) ? c->a : c->b;
+    prism_point(inflate(end, c->radius, dir), dir, out);
+}
+
+static void capsule_center(const void *obj, ccd_vec3_t *out)
+{
+    const sm_capsule *c = obj;
+    ccdVec3Set(out, 0.5 * (c->a.x + c->b.x), 0.5 * (c->a.y + c->b.y), 0.0);
+}
+
+static void obstacle_support(const void *obj, const ccd_vec3_t *dir, ccd_vec3_t *out)
+{
+    const sm_obstacle *o = ((const sm_collider *)obj)->shape;
+    if (o->kind == SM_OBSTACLE_CIRCLE) {
+        prism_point(inflate(o->center, o->radius, dir), dir, out);
+        return;
+    }
+    sm_vec2 d = {ccdVec3X(dir), ccdVec3Y(dir)};
+    int best = 0;
+    double best_dot = dot(o->vertices[0], d);
+    for (int i = 1; i < o->num_vertices; i++) {
+        double h = dot(o->vertices[i], d);
+        if (h > best_dot) {
+            best_dot = h;
+            best = i;
+        }
+    }
+    prism_point(o->vertices[best], dir, out);
+}
+
+static void obstacle_center(const void *obj, ccd_vec3_t *out)
+{
+    const sm_collider *c = obj;
+    ccdVec3Set(out, c->bound_center.x, c->bound_center.y, 0.0);
+}
+
+/* Squared distance from point c to segment a-b. */
+static double segment_point_dist2(sm_vec2 a, sm_vec2 b, sm_vec2 c)
+{
+    sm_vec2 ab = sub(b, a), ac = sub(c, a);
+    double len2 = dot(ab, ab), t = len2 > 0.0 ? dot(ac, ab) / len2 : 0.0;
+    t = t < 0.0 ? 0.0 : t > 1.0 ? 1.0 : t;
+    sm_vec2 d = {ac.x - t * ab.x, ac.y - t * ab.y};
+    return dot(d, d);
+}
+
+/* Broadphase in two steps against the obstacle's bounding circle: the
+ * link's own bounding circle (a few multiplications), then the exact
+ * segment-to-centre distance, which is tight for long thin links. */
+int sm_capsule_hits(const sm_capsule *link, const sm_collider *obstacle)
+{
+    sm_vec2 mid = {0.5 * (link->a.x + link->b.x), 0.5 * (link->a.y + link->b.y)};
+    sm_vec2 gap = sub(obstacle->bound_center, mid);
+    double reach = link->radius + obstacle->bound_radius;
+    double loose = reach + link->half_length;
+    if (dot(gap, gap) > loose * loose)
+        return 0;
+    if (segment_point_dist2(link->a, link->b, obstacle->bound_center) > reach * reach)
+        return 0;
+
+    ccd_t ccd;
+    CCD_INIT(&ccd);
+    ccd.support1 = capsule_support;
+    ccd.support2 = obstacle_support;
+    ccd.center1 = capsule_center;
+    ccd.center2 = obstacle_center;
+    return ccdMPRIntersect(link, obstacle, &ccd);
+}

@@ -1,0 +1,165 @@
+/* The paper's real-coded GA with hypermutation, over one gene (a6).
+ *
+ * Each generation keeps the best selection_rate share of the population,
+ * refills the rest with blend-crossover children of rank-weighted parents,
+ * then mutates mutation_rate of everyone but the best (so the best never
+ * gets worse).  A mutation is a step of random size on a log scale, from the
+ * whole range down to 2^-MAX_STEP_EXP of it, so the search can both jump
+ * and settle onto a feasibility boundary.  Hypermutation: after
+ * STALL_GENERATIONS without improvement the mutants are redrawn over the
+ * whole range instead, to find feasible intervals not yet seen. */
+#include <limits.h>
+#include <math.h>
+#include <stdlib.h>
+
+#include "sm_internal.h"
+
+#define MAX_STEP_EXP 30
+#define STALL_GENERATIONS 10
+
+int sm_cost_better(const sm_cost *a, const sm_cost *b)
+{
+    if (a->violations != b->violations)
+        return a->violations < b->violations;
+    return a->objective < b->objective;
+}
+
+typedef struct {
+    double x;
+    sm_cost cost;
+    int stale; /* changed since its cost was computed */
+} individual;
+
+static int uniform_index(sm_rng *rng, int n)
+{
+    int i = (int)(sm_rng_uniform(rng) * n);
+    return i < n ? i : n - 1;
+}
+
+/* Rank weighting: parent k of keep is chosen with weight keep - k. */
+static int pick_parent(sm_rng *rng, int keep)
+{
+    double total = 0.5 * keep * (keep + 1), u = sm_rng_uniform(rng) * total, acc = 0.0;
+    for (int k = 0; k < keep; k++) {
+        acc += keep - k;
+        if (u < acc)
+            return k;
+    }
+    return keep - 1;
+}
+
+/* Insertion sort: stable, so ties keep their order and runs repeat exactly. */
+static void sort_population(individual *pop, int n)
+{
+    for (int i = 1; i < n; i++) {
+        individual v = pop[i];
+        int j = i - 1;
+        while (j >= 0 && sm_cost_better(&v.cost, &pop[j].cost)) {
+            pop[j + 1] = pop[j];
+            j--;
+        }
+        pop[j + 1] = v;
+    }
+}
+
+/* The number of violations the keep-th best known individual has, or
+ * INT_MAX while fewer than keep are known. */
+static int survival_bound(const individual *pop, int n, int keep)
+{
+    int worst[n];
+    int count = 0;
+    for (int i = 0; i < n; i++) {
+        if (pop[i].stale)
+            continue;
+        int v = pop[i].cost.violations, j = count < keep ? count++ : keep;
+        while (j > 0 && worst[j - 1] > v) {
+            if (j < keep)
+                worst[j] = worst[j - 1];
+            j--;
+        }
+        if (j < keep)
+            worst[j] = v;
+    }
+    return count < keep ? INT_MAX : worst[keep - 1];
+}
+
+/* An individual with more violations than keep others already have cannot
+ * survive the next selection, and survivors are all the GA ever reads
+ * again, so its evaluation may stop at that count: the survivors, their
+ * order and so the whole run are what a full evaluation would give. */
+static long evaluate_stale(individual *pop, int n, int keep, sm_cost_fn cost, void *ctx)
+{
+    long count = 0;
+    for (int i = 0; i < n; i++)
+        if (pop[i].stale) {
+            cost(ctx, pop[i].x, survival_bound(pop, n, keep), &pop[i].cost);
+            pop[i].stale = 0;
+            count++;
+        }
+    return count;
+}
+
+static void crossover(individual *pop, int n, int keep, sm_rng *rng)
+{
+    for (int j = keep; j < n; j += 2) {
+        double ma = pop[pick_parent(rng, keep)].x, pa = pop[pick_parent(rng, keep)].x;
+        double beta = sm_rng_uniform(rng);
+        pop[j].x = ma - beta * (ma - pa);
+        pop[j].stale = 1;
+        if (j + 1 < n) {
+            pop[j + 1].x = pa + beta * (ma - pa);
+            pop[j + 1].stale = 1;
+        }
+    }
+}
+
+static void mutate(individual *pop, int n, const sm_ga_params *p, int hyper, sm_rng *rng)
+{
+    double span = p->a6_max - p->a6_min;
+    long count = lround(p->mutation_rate * (n - 1));
+    for (long m = 0; m < count; m++) {
+        individual *v = &pop[1 + uniform_index(rng, n - 1)];
+        if (hyper) {
+            v->x = p->a6_min + span * sm_rng_uniform(rng);
+        } else {
+            double step = ldexp(span, -uniform_index(rng, MAX_STEP_EXP + 1));
+            v->x = fmin(p->a6_max, fmax(p->a6_min, v->x + step * (2.0 * sm_rng_uniform(rng) - 1.0)));
+        }
+        v->stale = 1;
+    }
+}
+
+sm_status sm_ga_minimize(const sm_ga_params *p, sm_cost_fn cost, void *ctx, sm_ga_outcome *out)
+{
+    int n = p->population;
+    int keep = (int)lround(n * p->selection_rate);
+    keep = keep < 1 ? 1 : keep > n ? n : keep;
+    individual *pop = malloc(sizeof *pop * (size_t)n);
+    if (!pop)
+        return SM_INTERNAL;
+
+    sm_rng rng;
+    sm_rng_seed(&rng, p->seed);
+    for (int i = 0; i < n; i++) {
+        pop[i].x = p->a6_min + (p->a6_max - p->a6_min) * sm_rng_uniform(&rng);
+        pop[i].stale = 1;
+    }
+    out->evaluations = evaluate_stale(pop, n, keep, cost, ctx);
+    sort_population(pop, n);
+
+    int stall = 0;
+    for (int gen = 1; gen < p->generations; gen++) {
+        sm_cost before = pop[0].cost;
+        int hyper = stall >= STALL_GENERATIONS;
+        crossover(pop, n, keep, &rng);
+        if (n > 1)
+            mutate(pop, n, p, hyper, &rng);
+        out->evaluations += evaluate_stale(pop, n, keep, cost, ctx);
+        sort_population(pop, n);
+        stall = (hyper || sm_cost_better(&pop[0].cost, &before)) ? 0 : stall + 1;
+    }
+    out->best_x = pop[0].x;
+    out->best = pop[0].cost;
+    free(pop);
+    return SM_OK;
+}

@@ -1,0 +1,378 @@
+/* Request parsing and result writing over cJSON.  Strict: an unknown key or
+ * a value of the wrong type is an error naming the key, so a typo is never
+ * silently ignored. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cjson/cJSON.h>
+
+#include "sm_json.h"
+
+typedef struct {
+    char *msg;
+    size_t len;
+} errbuf;
+
+#define FAIL(e, ...) return snprintf((e)->msg, (e)->len, __VA_ARGS__), 0
+
+static int read_number(const cJSON *item, const char *path, double *out, errbuf *e)
+{
+    if (!cJSON_IsNumber(item))
+        FAIL(e, "%s: must be a number", path);
+    *out = item->valuedouble;
+    return 1;
+}
+
+static int read_int(const cJSON *item, const char *path, long long lo, long long hi,
+                    long long *out, errbuf *e)
+{
+    double v;
+    if (!read_number(item, path, &v, e))
+        return 0;
+    if (v != floor(v) || v < (double)lo || v > (double)hi)
+        FAIL(e, "%s: must be a whole number from %lld to %lld, got %g", path, lo, hi, v);
+    *out = (long long)v;
+    return 1;
+}
+
+static int read_numbers(const cJSON *item, const char *path, double *out, int n, errbuf *e)
+{
+    if (!cJSON_IsArray(item) || cJSON_GetArraySize(item) != n)
+        FAIL(e, "%s: must be an array of %d numbers", path, n);
+    char sub[96];
+    for (int i = 0; i < n; i++) {
+        snprintf(sub, sizeof sub, "%s[%d]", path, i);
+        if (!read_number(cJSON_GetArrayItem(item, i), sub, &out[i], e))
+            return 0;
+    }
+    return 1;
+}
+
+static int read_point(const cJSON *item, const char *path, sm_vec2 *p, errbuf *e)
+{
+    double xy[2];
+    if (!read_numbers(item, path, xy, 2, e))
+        return 0;
+    p->x = xy[0];
+    p->y = xy[1];
+    return 1;
+}
+
+static int read_points(const cJSON *item, const char *path, int max, sm_vec2 *pts, int *count,
+                       errbuf *e)
+{
+    int n = cJSON_GetArraySize(item);
+    if (!cJSON_IsArray(item))
+        FAIL(e, "%s: must be an array of [x, y] points", path);
+    if (n > max)
+        FAIL(e, "%s: at most %d points, got %d", path, max, n);
+    char sub[96];
+    for (int i = 0; i < n; i++) {
+        snprintf(sub, sizeof sub, "%s[%d]", path, i);
+        if (!read_point(cJSON_GetArrayItem(item, i), sub, &pts[i], e))
+            return 0;
+    }
+    *count = n;
+    return 1;
+}
+
+/* Every key of obj must be one of keys[]. */
+static int check_keys(const cJSON *obj, const char *path, const char *const *keys, errbuf *e)
+{
+    for (const cJSON *it = obj->child; it; it = it->next) {
+        int known = 0;
+        for (int k = 0; keys[k] && !known; k++)
+            known = strcmp(it->string, keys[k]) == 0;
+        if (!known)
+            FAIL(e, "%s%s%s: unknown key", path, *path ? "." : "", it->string);
+    }
+    return 1;
+}
+
+static const cJSON *need(const cJSON *obj, const char *key, const char *path, errbuf *e)
+{
+    const cJSON *item = cJSON_GetObjectItemCaseSensitive(obj, key);
+    if (!item)
+        snprintf(e->msg, e->len, "%s%s%s: missing", path, *path ? "." : "", key);
+    return item;
+}
+
+static int read_obstacle(const cJSON *item, int i, sm_obstacle *o, errbuf *e)
+{
+    static const char *const circle_keys[] = {"kind", "center", "radius", NULL};
+    static const char *const polygon_keys[] = {"kind", "vertices", NULL};
+    char path[64], sub[96];
+    snprintf(path, sizeof path, "obstacles[%d]", i);
+    if (!cJSON_IsObject(item))
+        FAIL(e, "%s: must be an object", path);
+    const cJSON *kind = need(item, "kind", path, e);
+    if (!kind)
+        return 0;
+    const char *k = cJSON_GetStringValue(kind);
+    memset(o, 0, sizeof *o);
+    if (k && strcmp(k, "circle") == 0) {
+        o->kind = SM_OBSTACLE_CIRCLE;
+        const cJSON *c = need(item, "center", path, e), *r = c ? need(item, "radius", path, e) : NULL;
+        snprintf(sub, sizeof sub, "%s.center", path);
+        if (!r || !check_keys(item, path, circle_keys, e) || !read_point(c, sub, &o->center, e))
+            return 0;
+        snprintf(sub, sizeof sub, "%s.radius", path);
+        return read_number(r, sub, &o->radius, e);
+    }
+    if (k && strcmp(k, "polygon") == 0) {
+        o->kind = SM_OBSTACLE_POLYGON;
+        const cJSON *v = need(item, "vertices", path, e);
+        snprintf(sub, sizeof sub, "%s.vertices", path);
+        return v && check_keys(item, path, polygon_keys, e) &&
+               read_points(v, sub, SM_MAX_VERTICES, o->vertices, &o->num_vertices, e);
+    }
+    FAIL(e, "%s.kind: must be \"circle\" or \"polygon\"", path);
+}
+
+static int read_obstacles(const cJSON *arr, sm_json_request *out, errbuf *e)
+{
+    int n = cJSON_GetArraySize(arr);
+    if (!cJSON_IsArray(arr))
+        FAIL(e, "obstacles: must be an array");
+    if (n > SM_MAX_OBSTACLES)
+        FAIL(e, "obstacles: at most %d, got %d", SM_MAX_OBSTACLES, n);
+    if (n == 0)
+        return 1;
+    out->obstacles = calloc((size_t)n, sizeof *out->obstacles);
+    if (!out->obstacles)
+        FAIL(e, "obstacles: out of memory");
+    for (int i = 0; i < n; i++)
+        if (!read_obstacle(cJSON_GetArrayItem(arr, i), i, &out->obstacles[i], e))
+            return 0;
+    out->req.obstacles = out->obstacles;
+    out->req.num_obstacles = n;
+    return 1;
+}
+
+static int read_ga(const cJSON *obj, sm_ga_params *ga, errbuf *e)
+{
+    static const char *const keys[] = {"population", "generations", "selection_rate",
+                                       "mutation_rate", "a6_min", "a6_max", "seed", NULL};
+    const cJSON *it;
+    long long v;
+    if (!cJSON_IsObject(obj))
+        FAIL(e, "ga: must be an object");
+    if (!check_keys(obj, "ga", keys, e))
+        return 0;
+    if ((it = cJSON_GetObjectItemCaseSensitive(obj, "population"))) {
+        if (!read_int(it, "ga.population", 0, 1 << 30, &v, e))
+            return 0;
+        ga->population = (int)v;
+    }
+    if ((it = cJSON_GetObjectItemCaseSensitive(obj, "generations"))) {
+        if (!read_int(it, "ga.generations", 0, 1 << 30, &v, e))
+            return 0;
+        ga->generations = (int)v;
+    }
+    if ((it = cJSON_GetObjectItemCaseSensitive(obj, "seed"))) {
+        /* Doubles hold integers exactly only up to 2^53. */
+        if (!read_int(it, "ga.seed", 0, 9007199254740992LL, &v, e))
+            return 0;
+        ga->seed = (uint64_t)v;
+    }
+    struct {
+        const char *key, *path;
+        double *dst;
+    } reals[] = {{"selection_rate", "ga.selection_rate", &ga->selection_rate},
+                 {"mutation_rate", "ga.mutation_rate", &ga->mutation_rate},
+                 {"a6_min", "ga.a6_min", &ga->a6_min},
+                 {"a6_max", "ga.a6_max", &ga->a6_max}};
+    for (size_t k = 0; k < sizeof reals / sizeof reals[0]; k++)
+        if ((it = cJSON_GetObjectItemCaseSensitive(obj, reals[k].key)) &&
+            !read_number(it, reals[k].path, reals[k].dst, e))
+            return 0;
+    return 1;
+}
+
+static int read_joint_limits(const cJSON *obj, sm_request *req, errbuf *e)
+{
+    static const char *const keys[] = {"min", "max", NULL};
+    const cJSON *lo, *hi;
+    if (!cJSON_IsObject(obj))
+        FAIL(e, "joint_limits: must be an object {min, max}");
+    if (!check_keys(obj, "joint_limits", keys, e) || !(lo = need(obj, "min", "joint_limits", e)) ||
+        !(hi = need(obj, "max", "joint_limits", e)))
+        return 0;
+    req->has_joint_limits = 1;
+    return read_numbers(lo, "joint_limits.min", req->joint_min, 3, e) &&
+           read_numbers(hi, "joint_limits.max", req->joint_max, 3, e);
+}
+
+static int read_solver(const cJSON *item, sm_request *req, errbuf *e)
+{
+    const char *s = cJSON_GetStringValue(item);
+    if (s && strcmp(s, "ga") == 0) {
+        req->solver = SM_SOLVER_GA;
+        return 1;
+    }
+    FAIL(e, "solver: must be \"ga\"");
+}
+
+static int read_root(const cJSON *root, sm_json_request *out, errbuf *e)
+{
+    static const char *const keys[] = {"name", "links", "control_points", "q_initial", "q_final",
+                                       "num_samples", "duration", "link_radius", "clearance",
+                                       "pose_tolerance", "obstacles", "joint_limits", "solver", "ga",
+                                       NULL};
+    sm_request *req = &out->req;
+    const cJSON *it;
+    long long v;
+    if (!cJSON_IsObject(root))
+        FAIL(e, "request: must be a JSON object");
+    if (!check_keys(root, "", keys, e))
+        return 0;
+    if ((it = cJSON_GetObjectItemCaseSensitive(root, "name"))) {
+        if (!cJSON_IsString(it))
+            FAIL(e, "name: must be a string");
+        snprintf(out->name, sizeof out->name, "%s", it->valuestring);
+    }
+    if (!(it = need(root, "control_points", "", e)) ||
+        !read_points(it, "control_points", SM_MAX_CONTROL_POINTS, req->control_points,
+                     &req->num_control_points, e))
+        return 0;
+    if (!(it = need(root, "q_initial", "", e)) || !read_numbers(it, "q_initial", req->q_initial, 3, e))
+        return 0;
+    if (!(it = need(root, "q_final", "", e)) || !read_numbers(it, "q_final", req->q_final, 3, e))
+        return 0;
+    if ((it = cJSON_GetObjectItemCaseSensitive(root, "links")) &&
+        !read_numbers(it, "links", req->link_length, 3, e))
+        return 0;
+    if ((it = cJSON_GetObjectItemCaseSensitive(root, "num_samples"))) {
+        if (!read_int(it, "num_samples", 0, 1 << 30, &v, e))
+            return 0;
+        req->num_samples = (int)v;
+    }
+    struct {
+        const char *key;
+        double *dst;
+    } reals[] = {{"duration", &req->duration},
+                 {"link_radius", &req->link_radius},
+                 {"clearance", &req->clearance},
+                 {"pose_tolerance", &req->pose_tolerance}};
+    for (size_t k = 0; k < sizeof reals / sizeof reals[0]; k++)
+        if ((it = cJSON_GetObjectItemCaseSensitive(root, reals[k].key)) &&
+            !read_number(it, reals[k].key, reals[k].dst, e))
+            return 0;
+    if ((it = cJSON_GetObjectItemCaseSensitive(root, "obstacles")) && !read_obstacles(it, out, e))
+        return 0;
+    if ((it = cJSON_GetObjectItemCaseSensitive(root, "joint_limits")) &&
+        !read_joint_limits(it, req, e))
+        return 0;
+    if ((it = cJSON_GetObjectItemCaseSensitive(root, "solver")) && !read_solver(it, req, e))
+        return 0;
+    if ((it = cJSON_GetObjectItemCaseSensitive(root, "ga")) && !read_ga(it, &req->ga, e))
+        return 0;
+    return 1;
+}
+
+static void syntax_error(const char *text, errbuf *e)
+{
+    const char *at = cJSON_GetErrorPtr();
+    int line = 1, col = 1;
+    for (const char *c = text; at && c < at && *c; c++, col++)
+        if (*c == '\n') {
+            line++;
+            col = 0;
+        }
+    snprintf(e->msg, e->len, "request: not valid JSON near line %d, column %d", line, col);
+}
+
+sm_status sm_json_read_request(const char *text, sm_json_request *out, char *msg, size_t len)
+{
+    errbuf e = {msg, len};
+    memset(out, 0, sizeof *out);
+    sm_request_init(&out->req);
+    cJSON *root = cJSON_Parse(text);
+    if (!root) {
+        syntax_error(text, &e);
+        return SM_INVALID;
+    }
+    int ok = read_root(root, out, &e);
+    cJSON_Delete(root);
+    if (!ok) {
+        sm_json_request_free(out);
+        return SM_INVALID;
+    }
+    return SM_OK;
+}
+
+void sm_json_request_free(sm_json_request *r)
+{
+    free(r->obstacles);
+    r->obstacles = NULL;
+    r->req.obstacles = NULL;
+    r->req.num_obstacles = 0;
+}
+
+/* ---- writing ---- */
+
+static cJSON *number(double v) { return isfinite(v) ? cJSON_CreateNumber(v) : cJSON_CreateNull(); }
+
+static cJSON *vector3(const double v[3])
+{
+    cJSON *a = cJSON_CreateArray();
+    for (int j = 0; j < 3; j++)
+        cJSON_AddItemToArray(a, number(v[j]));
+    return a;
+}
+
+static cJSON *sample_json(const sm_sample *s)
+{
+    cJSON *o = cJSON_CreateObject();
+    cJSON_AddItemToObject(o, "t", number(s->t));
+    cJSON_AddItemToObject(o, "r", number(s->r));
+    cJSON_AddItemToObject(o, "x", number(s->x));
+    cJSON_AddItemToObject(o, "y", number(s->y));
+    cJSON_AddItemToObject(o, "theta_g", number(s->theta_g));
+    cJSON_AddItemToObject(o, "q", vector3(s->q));
+    cJSON_AddItemToObject(o, "qd", vector3(s->qd));
+    cJSON_AddItemToObject(o, "qdd", vector3(s->qdd));
+    cJSON_AddItemToObject(o, "position_error", number(s->position_error));
+    cJSON_AddNumberToObject(o, "flags", s->flags);
+    return o;
+}
+
+static const char *goal_name(sm_goal_match g)
+{
+    return g == SM_GOAL_REACHED ? "reached" : g == SM_GOAL_WRAPPED ? "wrapped" : "other_branch";
+}
+
+char *sm_json_write_result(const sm_result *res, const char *name, int compact)
+{
+    cJSON *o = cJSON_CreateObject();
+    char names[64];
+    if (!o)
+        return NULL;
+    if (name && *name)
+        cJSON_AddStringToObject(o, "name", name);
+    cJSON_AddStringToObject(o, "status", sm_status_name(res->status));
+    cJSON_AddStringToObject(o, "message", res->message);
+    if (res->num_samples > 0) {
+        sm_flag_names(res->flags, names, sizeof names);
+        cJSON_AddNumberToObject(o, "flags", res->flags);
+        cJSON_AddStringToObject(o, "flag_names", names);
+        cJSON_AddNumberToObject(o, "violations", res->violations);
+        cJSON_AddItemToObject(o, "a6", number(res->a6));
+        cJSON_AddItemToObject(o, "objective", number(res->objective));
+        cJSON_AddItemToObject(o, "theta_g_initial", number(res->theta_g_initial));
+        cJSON_AddItemToObject(o, "theta_g_final", number(res->theta_g_final));
+        cJSON_AddItemToObject(o, "q_initial", vector3(res->q_initial));
+        cJSON_AddItemToObject(o, "q_final", vector3(res->q_final));
+        cJSON_AddStringToObject(o, "goal", goal_name(res->goal));
+        cJSON_AddNumberToObject(o, "evaluations", (double)res->evaluations);
+        cJSON_AddNumberToObject(o, "solve_seconds", res->solve_seconds);
+        cJSON *samples = cJSON_AddArrayToObject(o, "samples");
+        for (int i = 0; i < res->num_samples; i++)
+            cJSON_AddItemToArray(samples, sample_json(&res->samples[i]));
+    }
+    char *text = compact ? cJSON_PrintUnformatted(o) : cJSON_Print(o);
+    cJSON_Delete(o);
+    return text;
+}

@@ -1,0 +1,157 @@
+/* selfmotion-plan: plan one JSON request and print the result as JSON.
+ * Exit code: 0 ok, 1 infeasible, 2 invalid input, 3 internal error. */
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "sm_json.h"
+
+static const char usage[] =
+    "usage: selfmotion-plan [--solver ga] [--seed N] [--samples N] [--compact] CASE.json\n"
+    "       CASE.json may be - for standard input\n";
+
+typedef struct {
+    const char *path, *solver, *seed, *samples;
+    int compact;
+} options;
+
+static char *read_all(FILE *f)
+{
+    size_t cap = 1 << 16, used = 0;
+    char *buf = malloc(cap);
+    while (buf) {
+        used += fread(buf + used, 1, cap - used - 1, f);
+        if (used < cap - 1)
+            break;
+        char *bigger = realloc(buf, cap *= 2);
+        if (!bigger)
+            free(buf);
+        buf = bigger;
+    }
+    if (buf)
+        buf[used] = '\0';
+    if (buf && ferror(f)) {
+        free(buf);
+        return NULL;
+    }
+    return buf;
+}
+
+/* Prints a result that has no trajectory (invalid or internal) and returns
+ * the exit code. */
+static int fail(sm_status status, const char *name, const char *message)
+{
+    sm_result res;
+    memset(&res, 0, sizeof res);
+    res.status = status;
+    snprintf(res.message, sizeof res.message, "%s", message);
+    char *text = sm_json_write_result(&res, name, 0);
+    if (text)
+        puts(text);
+    free(text);
+    fprintf(stderr, "selfmotion-plan: %s\n", message);
+    return status < 0 ? -status : status;
+}
+
+static int parse_args(int argc, char **argv, options *opt)
+{
+    memset(opt, 0, sizeof *opt);
+    for (int i = 1; i < argc; i++) {
+        const char **dst = NULL;
+        if (strcmp(argv[i], "--solver") == 0)
+            dst = &opt->solver;
+        else if (strcmp(argv[i], "--seed") == 0)
+            dst = &opt->seed;
+        else if (strcmp(argv[i], "--samples") == 0)
+            dst = &opt->samples;
+        else if (strcmp(argv[i], "--compact") == 0)
+            opt->compact = 1;
+        else if (argv[i][0] == '-' && argv[i][1] != '\0')
+            return 0;
+        else if (opt->path)
+            return 0;
+        else
+            opt->path = argv[i];
+        if (dst) {
+            if (++i == argc)
+                return 0;
+            *dst = argv[i];
+        }
+    }
+    return opt->path != NULL;
+}
+
+/* Command-line overrides, checked as strictly as the file's keys. */
+static int apply_overrides(const options *opt, sm_request *req, char *msg, size_t len)
+{
+    char *end;
+    if (opt->solver && strcmp(opt->solver, "ga") != 0)
+        return snprintf(msg, len, "--solver: must be ga, got '%s'", opt->solver), 0;
+    if (opt->seed) {
+        errno = 0;
+        unsigned long long v = strtoull(opt->seed, &end, 10);
+        if (errno || *end || opt->seed[0] == '-' || end == opt->seed)
+            return snprintf(msg, len, "--seed: must be a whole number >= 0, got '%s'", opt->seed), 0;
+        req->ga.seed = v;
+    }
+    if (opt->samples) {
+        errno = 0;
+        long v = strtol(opt->samples, &end, 10);
+        if (errno || *end || end == opt->samples || v < 2 || v > SM_MAX_SAMPLES)
+            return snprintf(msg, len, "--samples: must be 2 to %d, got '%s'", SM_MAX_SAMPLES,
+                            opt->samples), 0;
+        req->num_samples = (int)v;
+    }
+    return 1;
+}
+
+int main(int argc, char **argv)
+{
+    options opt;
+    char msg[SM_MESSAGE_LEN];
+    if (!parse_args(argc, argv, &opt)) {
+        fputs(usage, stderr);
+        return 2;
+    }
+    FILE *f = strcmp(opt.path, "-") == 0 ? stdin : fopen(opt.path, "rb");
+    if (!f) {
+        snprintf(msg, sizeof msg, "%s: %s", opt.path, strerror(errno));
+        return fail(SM_INVALID, NULL, msg);
+    }
+    char *text = read_all(f);
+    if (f != stdin)
+        fclose(f);
+    if (!text)
+        return fail(SM_INTERNAL, NULL, "cannot read the request");
+
+    sm_json_request in;
+    sm_status st = sm_json_read_request(text, &in, msg, sizeof msg);
+    free(text);
+    if (st != SM_OK)
+        return fail(st, NULL, msg);
+    if (!apply_overrides(&opt, &in.req, msg, sizeof msg)) {
+        sm_json_request_free(&in);
+        return fail(SM_INVALID, in.name, msg);
+    }
+
+    sm_planner *planner = sm_planner_create();
+    sm_result res;
+    if (!planner) {
+        sm_json_request_free(&in);
+        return fail(SM_INTERNAL, in.name, "out of memory");
+    }
+    st = sm_planner_solve(planner, &in.req, &res);
+    char *out = sm_json_write_result(&res, in.name, opt.compact);
+    if (out)
+        puts(out);
+    else
+        st = SM_INTERNAL;
+    if (st < 0 || !out)
+        fprintf(stderr, "selfmotion-plan: %s\n", out ? res.message : "out of memory");
+    free(out);
+    sm_result_free(&res);
+    sm_planner_destroy(planner);
+    sm_json_request_free(&in);
+    return st < 0 ? -st : st;
+}

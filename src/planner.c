@@ -1,0 +1,222 @@
+/* The planner: turns a request into a problem, runs the solver, and writes
+ * the chosen a6's trajectory into the result. */
+#include <limits.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "sm_internal.h"
+
+struct sm_planner {
+    sm_problem prob;
+    int sample_capacity, obstacle_capacity;
+};
+
+sm_planner *sm_planner_create(void) { return calloc(1, sizeof(sm_planner)); }
+
+void sm_planner_destroy(sm_planner *pl)
+{
+    if (!pl)
+        return;
+    free(pl->prob.r);
+    free(pl->prob.p);
+    free(pl->prob.dp);
+    free(pl->prob.ddp);
+    free(pl->prob.obstacles);
+    free(pl);
+}
+
+static int reserve(sm_planner *pl, int samples, int obstacles)
+{
+    sm_problem *pb = &pl->prob;
+    if (samples > pl->sample_capacity) {
+        double *r = realloc(pb->r, sizeof *r * (size_t)samples);
+        if (r)
+            pb->r = r;
+        sm_vec2 *p = realloc(pb->p, sizeof *p * (size_t)samples);
+        if (p)
+            pb->p = p;
+        sm_vec2 *dp = realloc(pb->dp, sizeof *dp * (size_t)samples);
+        if (dp)
+            pb->dp = dp;
+        sm_vec2 *ddp = realloc(pb->ddp, sizeof *ddp * (size_t)samples);
+        if (ddp)
+            pb->ddp = ddp;
+        if (!r || !p || !dp || !ddp)
+            return 0;
+        pl->sample_capacity = samples;
+    }
+    if (obstacles > pl->obstacle_capacity) {
+        sm_collider *c = realloc(pb->obstacles, sizeof *c * (size_t)obstacles);
+        if (!c)
+            return 0;
+        pb->obstacles = c;
+        pl->obstacle_capacity = obstacles;
+    }
+    return 1;
+}
+
+/* Everything that does not depend on a6: the path is sampled once. */
+static sm_status setup(sm_planner *pl, const sm_request *req, sm_result *res)
+{
+    memset(res, 0, sizeof *res);
+    res->status = sm_request_validate(req, res->message, sizeof res->message);
+    if (res->status != SM_OK)
+        return res->status;
+    if (!reserve(pl, req->num_samples, req->num_obstacles)) {
+        snprintf(res->message, sizeof res->message, "out of memory");
+        return res->status = SM_INTERNAL;
+    }
+    sm_problem *pb = &pl->prob;
+    pb->arm.l1 = req->link_length[0];
+    pb->arm.l2 = req->link_length[1];
+    pb->arm.l3 = req->link_length[2];
+    pb->sigma = sin(req->q_initial[1]) < 0.0 ? -1 : 1;
+    pb->theta_i = req->q_initial[0] + req->q_initial[1] + req->q_initial[2];
+    pb->theta_f = req->q_final[0] + req->q_final[1] + req->q_final[2];
+    pb->duration = req->duration;
+    memcpy(pb->q_initial, req->q_initial, sizeof pb->q_initial);
+    pb->capsule_radius = req->link_radius + req->clearance;
+    pb->has_joint_limits = req->has_joint_limits;
+    memcpy(pb->joint_min, req->joint_min, sizeof pb->joint_min);
+    memcpy(pb->joint_max, req->joint_max, sizeof pb->joint_max);
+    pb->num_samples = req->num_samples;
+    for (int i = 0; i < req->num_samples; i++) {
+        pb->r[i] = (double)i / (req->num_samples - 1);
+        sm_bezier_eval(req->control_points, req->num_control_points, pb->r[i], &pb->p[i],
+                       &pb->dp[i], &pb->ddp[i]);
+    }
+    pb->num_obstacles = req->num_obstacles;
+    for (int j = 0; j < req->num_obstacles; j++)
+        sm_collider_init(&pb->obstacles[j], &req->obstacles[j]);
+    return SM_OK;
+}
+
+static void a6_cost(void *ctx, double a6, int give_up_after, sm_cost *cost)
+{
+    const sm_problem *pb = ctx;
+    sm_theta_poly poly = sm_theta_g_coeffs(a6, pb->theta_i, pb->theta_f);
+    cost->violations = sm_trajectory_evaluate(pb, a6, NULL, give_up_after, NULL);
+    cost->objective = sm_theta_g_arc_length(&poly);
+}
+
+/* The plan ends where the IK puts it; say how that compares with q_final. */
+static sm_goal_match goal_match(const sm_problem *pb, const double q_end[3], const double q_final[3],
+                                int turns[3])
+{
+    for (int j = 0; j < 3; j++)
+        turns[j] = (int)nearbyint((q_end[j] - q_final[j]) / SM_TWO_PI);
+    if ((sin(q_final[1]) < 0.0 ? -1 : 1) != pb->sigma)
+        return SM_GOAL_OTHER_BRANCH;
+    return (turns[0] || turns[1] || turns[2]) ? SM_GOAL_WRAPPED : SM_GOAL_REACHED;
+}
+
+static void describe_flags(const sm_result *res, char *buf, size_t len)
+{
+    int first = -1, last = -1;
+    char names[64];
+    for (int i = 0; i < res->num_samples; i++)
+        if (res->samples[i].flags) {
+            if (first < 0)
+                first = i;
+            last = i;
+        }
+    sm_flag_names(res->flags, names, sizeof names);
+    snprintf(buf, len, "%d of %d samples flagged %s, between r = %.4g and r = %.4g",
+             res->violations, res->num_samples, names, res->samples[first].r,
+             res->samples[last].r);
+}
+
+static void summarise(const sm_problem *pb, const sm_request *req, int searched, sm_result *res)
+{
+    int turns[3];
+    char detail[256];
+    res->goal = goal_match(pb, res->q_final, req->q_final, turns);
+    if (res->violations) {
+        describe_flags(res, detail, sizeof detail);
+        res->status = SM_INFEASIBLE;
+        if (searched)
+            snprintf(res->message, sizeof res->message,
+                     "no feasible a6 found in [%g, %g]; best a6 = %.9g: %s", req->ga.a6_min,
+                     req->ga.a6_max, res->a6, detail);
+        else
+            snprintf(res->message, sizeof res->message, "a6 = %.9g is infeasible: %s", res->a6,
+                     detail);
+    } else if (res->goal == SM_GOAL_OTHER_BRANCH) {
+        res->status = SM_INFEASIBLE;
+        snprintf(res->message, sizeof res->message,
+                 "q_final: on the other elbow branch (sign of sin q2) from q_initial; the path keeps "
+                 "the start's branch and ends at q = (%.6g, %.6g, %.6g)",
+                 res->q_final[0], res->q_final[1], res->q_final[2]);
+    } else if (res->goal == SM_GOAL_WRAPPED) {
+        res->status = SM_OK;
+        snprintf(res->message, sizeof res->message,
+                 "q_final: reached as the same pose with other angle labels: q_final + 2pi * (%d, %d, %d)",
+                 turns[0], turns[1], turns[2]);
+    } else {
+        res->status = SM_OK;
+        snprintf(res->message, sizeof res->message, "ok");
+    }
+}
+
+static sm_status finish(sm_planner *pl, const sm_request *req, double a6, int searched,
+                        sm_result *res)
+{
+    const sm_problem *pb = &pl->prob;
+    res->samples = calloc((size_t)pb->num_samples, sizeof *res->samples);
+    if (!res->samples) {
+        snprintf(res->message, sizeof res->message, "out of memory");
+        return res->status = SM_INTERNAL;
+    }
+    res->num_samples = pb->num_samples;
+    res->a6 = a6;
+    res->violations = sm_trajectory_evaluate(pb, a6, res->samples, INT_MAX, &res->flags);
+    sm_theta_poly poly = sm_theta_g_coeffs(a6, pb->theta_i, pb->theta_f);
+    res->objective = sm_theta_g_arc_length(&poly);
+    res->theta_g_initial = pb->theta_i;
+    res->theta_g_final = pb->theta_f;
+    memcpy(res->q_initial, res->samples[0].q, sizeof res->q_initial);
+    memcpy(res->q_final, res->samples[pb->num_samples - 1].q, sizeof res->q_final);
+    summarise(pb, req, searched, res);
+    return res->status;
+}
+
+static double seconds_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+sm_status sm_planner_solve(sm_planner *pl, const sm_request *req, sm_result *res)
+{
+    double start = seconds_now();
+    if (setup(pl, req, res) != SM_OK)
+        return res->status;
+    sm_ga_outcome ga;
+    if (sm_ga_minimize(&req->ga, a6_cost, &pl->prob, &ga) != SM_OK) {
+        snprintf(res->message, sizeof res->message, "out of memory");
+        return res->status = SM_INTERNAL;
+    }
+    finish(pl, req, ga.best_x, 1, res);
+    res->evaluations = ga.evaluations;
+    res->solve_seconds = seconds_now() - start;
+    return res->status;
+}
+
+sm_status sm_planner_evaluate(sm_planner *pl, const sm_request *req, double a6, sm_result *res)
+{
+    double start = seconds_now();
+    if (setup(pl, req, res) != SM_OK)
+        return res->status;
+    if (!isfinite(a6)) {
+        snprintf(res->message, sizeof res->message, "a6: must be finite");
+        return res->status = SM_INVALID;
+    }
+    finish(pl, req, a6, 0, res);
+    res->evaluations = 1;
+    res->solve_seconds = seconds_now() - start;
+    return res->status;
+}

@@ -1,0 +1,175 @@
+/* Request defaults and the one validation step every front end shares. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "sm_internal.h"
+
+const char *sm_status_name(sm_status status)
+{
+    switch (status) {
+    case SM_OK: return "ok";
+    case SM_INFEASIBLE: return "infeasible";
+    case SM_INVALID: return "invalid";
+    default: return "internal";
+    }
+}
+
+void sm_flag_names(unsigned flags, char *buf, size_t len)
+{
+    static const char *names[] = {"UNREACHABLE", "COLLISION", "JOINT_LIMIT", "SINGULAR"};
+    size_t used = 0;
+    buf[0] = '\0';
+    for (unsigned k = 0; k < sizeof names / sizeof names[0]; k++)
+        if (flags & (1u << k) && used < len)
+            used += (size_t)snprintf(buf + used, len - used, "%s%s", used ? "|" : "", names[k]);
+}
+
+void sm_request_init(sm_request *req)
+{
+    memset(req, 0, sizeof *req);
+    req->link_length[0] = 30.0;
+    req->link_length[1] = 30.0;
+    req->link_length[2] = 20.0;
+    req->pose_tolerance = 0.05;
+    req->num_samples = 201;
+    req->duration = 1.0;
+    req->solver = SM_SOLVER_GA;
+    req->ga.population = 20;
+    req->ga.generations = 100;
+    req->ga.selection_rate = 0.5;
+    req->ga.mutation_rate = 0.4;
+    req->ga.a6_min = -200.0;
+    req->ga.a6_max = 200.0;
+    req->ga.seed = 1;
+}
+
+void sm_result_free(sm_result *res)
+{
+    free(res->samples);
+    res->samples = NULL;
+    res->num_samples = 0;
+}
+
+#define FAIL(...) return snprintf(msg, len, __VA_ARGS__), SM_INVALID
+
+static int all_finite(const double *v, int n)
+{
+    for (int i = 0; i < n; i++)
+        if (!isfinite(v[i]))
+            return 0;
+    return 1;
+}
+
+static sm_status validate_obstacle(const sm_obstacle *o, int i, char *msg, size_t len)
+{
+    char why[160];
+    if (o->kind == SM_OBSTACLE_CIRCLE) {
+        if (!isfinite(o->center.x) || !isfinite(o->center.y))
+            FAIL("obstacles[%d].center: must be finite", i);
+        if (!isfinite(o->radius) || o->radius <= 0.0)
+            FAIL("obstacles[%d].radius: must be finite and > 0, got %g", i, o->radius);
+        return SM_OK;
+    }
+    if (o->kind != SM_OBSTACLE_POLYGON)
+        FAIL("obstacles[%d].kind: must be circle or polygon", i);
+    if (o->num_vertices < 3 || o->num_vertices > SM_MAX_VERTICES)
+        FAIL("obstacles[%d].vertices: a polygon has 3 to %d vertices, got %d", i, SM_MAX_VERTICES,
+             o->num_vertices);
+    for (int k = 0; k < o->num_vertices; k++)
+        if (!isfinite(o->vertices[k].x) || !isfinite(o->vertices[k].y))
+            FAIL("obstacles[%d].vertices[%d]: must be finite", i, k);
+    if (!sm_polygon_is_convex(o->vertices, o->num_vertices, why, sizeof why))
+        FAIL("obstacles[%d].vertices: %s", i, why);
+    return SM_OK;
+}
+
+static sm_status validate_ga(const sm_ga_params *ga, char *msg, size_t len)
+{
+    if (ga->population < 2 || ga->population > 100000)
+        FAIL("ga.population: must be 2 to 100000, got %d", ga->population);
+    if (ga->generations < 1 || ga->generations > 1000000)
+        FAIL("ga.generations: must be 1 to 1000000, got %d", ga->generations);
+    if (!(ga->selection_rate > 0.0 && ga->selection_rate <= 1.0))
+        FAIL("ga.selection_rate: must be in (0, 1], got %g", ga->selection_rate);
+    if (!(ga->mutation_rate >= 0.0 && ga->mutation_rate <= 1.0))
+        FAIL("ga.mutation_rate: must be in [0, 1], got %g", ga->mutation_rate);
+    if (!isfinite(ga->a6_min) || !isfinite(ga->a6_max) || !(ga->a6_min < ga->a6_max))
+        FAIL("ga.a6_min: a6_min and a6_max must be finite with a6_min < a6_max");
+    return SM_OK;
+}
+
+/* The start (goal) configuration must put the end effector on B0 (Bn). */
+static sm_status validate_pose(const sm_request *req, const double q[3], sm_vec2 target,
+                               const char *field, const char *point, char *msg, size_t len)
+{
+    sm_arm arm = {req->link_length[0], req->link_length[1], req->link_length[2]};
+    sm_vec2 at = sm_fk(&arm, q, NULL);
+    double miss = hypot(at.x - target.x, at.y - target.y);
+    if (miss > req->pose_tolerance)
+        FAIL("%s: puts the end effector at (%.6g, %.6g), %.4g from %s = (%.6g, %.6g); "
+             "pose_tolerance is %g",
+             field, at.x, at.y, miss, point, target.x, target.y, req->pose_tolerance);
+    return SM_OK;
+}
+
+static sm_status validate_arm(const sm_request *req, char *msg, size_t len)
+{
+    for (int j = 0; j < 3; j++)
+        if (!isfinite(req->link_length[j]) || req->link_length[j] <= 0.0)
+            FAIL("links[%d]: must be finite and > 0, got %g", j, req->link_length[j]);
+    if (!isfinite(req->link_radius) || req->link_radius < 0.0)
+        FAIL("link_radius: must be finite and >= 0, got %g", req->link_radius);
+    if (!isfinite(req->clearance) || req->clearance < 0.0)
+        FAIL("clearance: must be finite and >= 0, got %g", req->clearance);
+    if (req->has_joint_limits) {
+        if (!all_finite(req->joint_min, 3) || !all_finite(req->joint_max, 3))
+            FAIL("joint_limits: must be finite");
+        for (int j = 0; j < 3; j++)
+            if (!(req->joint_min[j] < req->joint_max[j]))
+                FAIL("joint_limits.min[%d]: must be below joint_limits.max[%d]", j, j);
+    }
+    return SM_OK;
+}
+
+sm_status sm_request_validate(const sm_request *req, char *msg, size_t len)
+{
+    sm_status st;
+    if ((st = validate_arm(req, msg, len)) != SM_OK)
+        return st;
+    if (req->num_control_points < 2 || req->num_control_points > SM_MAX_CONTROL_POINTS)
+        FAIL("control_points: need 2 to %d points (degree 1 to %d), got %d", SM_MAX_CONTROL_POINTS,
+             SM_MAX_CONTROL_POINTS - 1, req->num_control_points);
+    for (int k = 0; k < req->num_control_points; k++)
+        if (!isfinite(req->control_points[k].x) || !isfinite(req->control_points[k].y))
+            FAIL("control_points[%d]: must be finite", k);
+    if (!all_finite(req->q_initial, 3))
+        FAIL("q_initial: must be finite");
+    if (!all_finite(req->q_final, 3))
+        FAIL("q_final: must be finite");
+    if (!isfinite(req->pose_tolerance) || req->pose_tolerance <= 0.0)
+        FAIL("pose_tolerance: must be finite and > 0, got %g", req->pose_tolerance);
+    if (req->num_samples < 2 || req->num_samples > SM_MAX_SAMPLES)
+        FAIL("num_samples: must be 2 to %d, got %d", SM_MAX_SAMPLES, req->num_samples);
+    if (!isfinite(req->duration) || req->duration <= 0.0)
+        FAIL("duration: must be finite and > 0, got %g", req->duration);
+    if (req->num_obstacles < 0 || req->num_obstacles > SM_MAX_OBSTACLES)
+        FAIL("obstacles: at most %d, got %d", SM_MAX_OBSTACLES, req->num_obstacles);
+    if (req->num_obstacles > 0 && !req->obstacles)
+        FAIL("obstacles: missing");
+    for (int i = 0; i < req->num_obstacles; i++)
+        if ((st = validate_obstacle(&req->obstacles[i], i, msg, len)) != SM_OK)
+            return st;
+    if (req->solver != SM_SOLVER_GA)
+        FAIL("solver: unknown solver %d", (int)req->solver);
+    if ((st = validate_ga(&req->ga, msg, len)) != SM_OK)
+        return st;
+    if ((st = validate_pose(req, req->q_initial, req->control_points[0], "q_initial", "B0", msg,
+                            len)) != SM_OK)
+        return st;
+    char bn[16];
+    snprintf(bn, sizeof bn, "B%d", req->num_control_points - 1);
+    return validate_pose(req, req->q_final, req->control_points[req->num_control_points - 1],
+                         "q_final", bn, msg, len);
+}

@@ -1,0 +1,194 @@
+/*
+ * selfmotion: path following for a planar 3R arm by θg-polynomial self-motion.
+ *
+ * The end-effector orientation θg = q1 + q2 + q3 is a sixth-degree polynomial
+ * of normalised time r with one free coefficient a6; a solver picks a6 to
+ * minimise the arc length of θg while every sample is reachable, collision
+ * free and within the joint limits.  Units are the caller's (the shared cases
+ * use cm); angles are radians.
+ *
+ * The core knows nothing of JSON or LCM: callers fill an sm_request, hand it
+ * to an sm_planner and read an sm_result.
+ */
+#ifndef SM_H
+#define SM_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Input limits, the same for every front end. */
+#define SM_MAX_CONTROL_POINTS 16
+#define SM_MAX_SAMPLES 20000
+#define SM_MAX_OBSTACLES 256
+#define SM_MAX_VERTICES 64
+#define SM_MESSAGE_LEN 512
+
+/* Result codes, NLopt style: negative values are errors.  The absolute value
+ * is the exit code of selfmotion-plan. */
+typedef enum {
+    SM_OK = 0,
+    SM_INFEASIBLE = 1,
+    SM_INVALID = -2,
+    SM_INTERNAL = -3
+} sm_status;
+
+const char *sm_status_name(sm_status status);
+
+/* Per-sample flags; a result's flags are their OR over all samples. */
+enum {
+    SM_FLAG_UNREACHABLE = 1, /* |c2| > 1: s2 imaginary, position error */
+    SM_FLAG_COLLISION = 2,   /* a link capsule overlaps an obstacle */
+    SM_FLAG_JOINT_LIMIT = 4, /* an unwrapped joint angle is out of limits */
+    SM_FLAG_SINGULAR = 8     /* |s2| below tolerance: elbow stretched/folded */
+};
+
+/* Writes the names of the set flags ("UNREACHABLE|COLLISION") into buf. */
+void sm_flag_names(unsigned flags, char *buf, size_t len);
+
+typedef struct {
+    double x, y;
+} sm_vec2;
+
+typedef enum { SM_OBSTACLE_CIRCLE = 1, SM_OBSTACLE_POLYGON = 2 } sm_obstacle_kind;
+
+typedef struct {
+    sm_obstacle_kind kind;
+    sm_vec2 center;  /* circle */
+    double radius;   /* circle */
+    int num_vertices; /* polygon: convex, either orientation */
+    sm_vec2 vertices[SM_MAX_VERTICES];
+} sm_obstacle;
+
+typedef enum { SM_SOLVER_GA = 0 } sm_solver;
+
+typedef struct {
+    int population;
+    int generations;
+    double selection_rate;
+    double mutation_rate;
+    double a6_min, a6_max;
+    uint64_t seed;
+} sm_ga_params;
+
+typedef struct {
+    double link_length[3];
+    double link_radius; /* capsule radius of every link */
+    double clearance;   /* extra distance kept from obstacles */
+    int has_joint_limits;
+    double joint_min[3], joint_max[3]; /* on the unwrapped angles */
+    int num_control_points;            /* 2..SM_MAX_CONTROL_POINTS */
+    sm_vec2 control_points[SM_MAX_CONTROL_POINTS];
+    double q_initial[3], q_final[3];
+    double pose_tolerance; /* how far FK(q_initial) may lie from B0 */
+    int num_samples;       /* 2..SM_MAX_SAMPLES */
+    double duration;       /* T, seconds: t = r T */
+    int num_obstacles;
+    const sm_obstacle *obstacles; /* caller-owned */
+    sm_solver solver;
+    sm_ga_params ga;
+} sm_request;
+
+/* Fills every field with its default (the paper's GA, 201 samples, 1 s). */
+void sm_request_init(sm_request *req);
+
+/* Checks a request; on failure writes a message that starts with the field's
+ * name ("q_initial: ...") and returns SM_INVALID. */
+sm_status sm_request_validate(const sm_request *req, char *msg, size_t len);
+
+typedef struct {
+    double t, r;
+    double x, y;  /* the path point P(r) */
+    double theta_g;
+    double q[3], qd[3], qdd[3]; /* in time; NaN where undefined */
+    double position_error;      /* |P - FK(q)|, non-zero only if UNREACHABLE */
+    unsigned flags;
+} sm_sample;
+
+typedef enum {
+    SM_GOAL_REACHED = 0,
+    SM_GOAL_WRAPPED = 1, /* same pose as q_final, some joint 2πk away */
+    SM_GOAL_OTHER_BRANCH = 2 /* the other elbow: q_final is not reached */
+} sm_goal_match;
+
+typedef struct {
+    sm_status status;
+    char message[SM_MESSAGE_LEN];
+    unsigned flags;
+    int violations; /* number of flagged samples */
+    double a6, objective;
+    double theta_g_initial, theta_g_final;
+    double q_initial[3], q_final[3]; /* first and last sample of the plan */
+    sm_goal_match goal;
+    long evaluations;
+    double solve_seconds;
+    int num_samples;
+    sm_sample *samples; /* owned by the result: sm_result_free */
+} sm_result;
+
+void sm_result_free(sm_result *res);
+
+/* A planner holds the per-request working memory; reuse one per thread. */
+typedef struct sm_planner sm_planner;
+
+sm_planner *sm_planner_create(void);
+void sm_planner_destroy(sm_planner *planner);
+
+/* Validates, solves and fills res (which must be freed even on error).
+ * Returns res->status. */
+sm_status sm_planner_solve(sm_planner *planner, const sm_request *req, sm_result *res);
+
+/* Evaluates a given a6 without optimising; the result is what solve would
+ * report had its solver picked a6. */
+sm_status sm_planner_evaluate(sm_planner *planner, const sm_request *req, double a6,
+                              sm_result *res);
+
+/* ---- building blocks, exposed for tests and tools ---- */
+
+/* Bézier curve of degree n = count - 1 at r: position and first two
+ * derivatives with respect to r (any of d1, d2 may be NULL). */
+void sm_bezier_eval(const sm_vec2 *control, int count, double r, sm_vec2 *p, sm_vec2 *d1,
+                    sm_vec2 *d2);
+
+/* θg(r) = a6 r^6 + a5 r^5 + a4 r^4 + a3 r^3 + a0 */
+typedef struct {
+    double a0, a3, a4, a5, a6;
+} sm_theta_poly;
+
+sm_theta_poly sm_theta_g_coeffs(double a6, double theta_i, double theta_f);
+/* Value and derivatives with respect to r (d1, d2 may be NULL). */
+double sm_theta_g_eval(const sm_theta_poly *p, double r, double *d1, double *d2);
+/* Arc length ∫0..1 sqrt(1 + θg'(r)^2) dr, by Gauss–Legendre quadrature. */
+double sm_theta_g_arc_length(const sm_theta_poly *p);
+
+typedef struct {
+    double l1, l2, l3;
+} sm_arm;
+
+/* Forward kinematics: end-effector point and orientation θg. */
+sm_vec2 sm_fk(const sm_arm *arm, const double q[3], double *theta_g);
+/* Joint positions: base, elbow, wrist, end effector. */
+void sm_fk_points(const sm_arm *arm, const double q[3], sm_vec2 pts[4]);
+
+/* Closed-form IK for point p and orientation theta_g on elbow branch sigma
+ * (+1 or -1).  Angles in (-pi, pi].  Returns c2 before clamping: |c2| > 1
+ * means unreachable, and q is then the clamped (stretched or folded) pose. */
+double sm_ik(const sm_arm *arm, sm_vec2 p, double theta_g, int sigma, double q[3]);
+
+/* The seeded generator behind the GA: xoshiro256** seeded by splitmix64. */
+typedef struct {
+    uint64_t s[4];
+} sm_rng;
+
+void sm_rng_seed(sm_rng *rng, uint64_t seed);
+uint64_t sm_rng_next(sm_rng *rng);
+double sm_rng_uniform(sm_rng *rng); /* [0, 1) with 53 random bits */
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* SM_H */

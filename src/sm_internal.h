@@ -1,0 +1,88 @@
+/* Declarations shared between the core's source files; not public API. */
+#ifndef SM_INTERNAL_H
+#define SM_INTERNAL_H
+
+#include "sm.h"
+
+#define SM_PI 3.14159265358979323846
+#define SM_TWO_PI (2.0 * SM_PI)
+
+/* |s2| below this marks a sample SINGULAR: the 2R Jacobian's determinant is
+ * l1 l2 s2, so joint rates grow as 1/s2 there. */
+#define SM_SINGULAR_S2 1e-6
+
+/* ---- collision.c ---- */
+
+/* A link: the segment a-b inflated by radius; half_length = |b - a| / 2
+ * (known in advance for a link, so the broadphase needs no sqrt). */
+typedef struct {
+    sm_vec2 a, b;
+    double radius, half_length;
+} sm_capsule;
+
+/* An obstacle with the bounding circle its broadphase uses. */
+typedef struct {
+    const sm_obstacle *shape;
+    sm_vec2 bound_center;
+    double bound_radius;
+} sm_collider;
+
+/* Checks that a polygon is convex and simple; writes why not. */
+int sm_polygon_is_convex(const sm_vec2 *v, int n, char *why, size_t len);
+void sm_collider_init(sm_collider *c, const sm_obstacle *shape);
+/* Non-zero when the capsule and the obstacle overlap. */
+int sm_capsule_hits(const sm_capsule *link, const sm_collider *obstacle);
+
+/* ---- ga.c ---- */
+
+/* How good a candidate is: fewer flagged samples first, then a lower
+ * objective. */
+typedef struct {
+    int violations;
+    double objective;
+} sm_cost;
+
+int sm_cost_better(const sm_cost *a, const sm_cost *b);
+
+/* Computes the cost of x.  Once more than give_up_after samples are flagged
+ * the exact count no longer matters: any count above it will do. */
+typedef void (*sm_cost_fn)(void *ctx, double x, int give_up_after, sm_cost *cost);
+
+typedef struct {
+    double best_x;
+    sm_cost best;
+    long evaluations;
+} sm_ga_outcome;
+
+/* Minimises cost over [a6_min, a6_max]; returns SM_OK or SM_INTERNAL (out of
+ * memory). */
+sm_status sm_ga_minimize(const sm_ga_params *params, sm_cost_fn cost, void *ctx,
+                         sm_ga_outcome *out);
+
+/* ---- trajectory.c ---- */
+
+/* Everything about a request that does not depend on a6, computed once. */
+typedef struct {
+    sm_arm arm;
+    int sigma; /* elbow branch of the start configuration */
+    double theta_i, theta_f;
+    double duration;
+    double q_initial[3];
+    double capsule_radius;
+    int has_joint_limits;
+    double joint_min[3], joint_max[3];
+    int num_samples;
+    double *r;          /* sample parameters */
+    sm_vec2 *p, *dp, *ddp; /* path and its r-derivatives at r */
+    int num_obstacles;
+    sm_collider *obstacles;
+} sm_problem;
+
+/* Evaluates a6 at every sample and returns the number of flagged samples.
+ * With samples non-NULL it also fills them (angles unwrapped, rates in
+ * time); without, it computes only what the flags need, and stops once more
+ * than give_up_after samples are flagged. */
+int sm_trajectory_evaluate(const sm_problem *prob, double a6, sm_sample *samples,
+                           int give_up_after, unsigned *flags);
+
+#endif /* SM_INTERNAL_H */

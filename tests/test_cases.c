@@ -1,0 +1,222 @@
+/* The shared reference cases against what SPEC §5 reports, checked with
+ * independent geometry and dense scans, and the GA's determinism. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "sm_internal.h"
+#include "support.h"
+
+static sm_planner *planner;
+
+static int setup(void **state)
+{
+    (void)state;
+    planner = sm_planner_create();
+    return planner ? 0 : -1;
+}
+
+static int teardown(void **state)
+{
+    (void)state;
+    sm_planner_destroy(planner);
+    return 0;
+}
+
+static sm_status solve(const char *name, sm_json_request *in, sm_result *res)
+{
+    assert_true(load_case(name, in));
+    return sm_planner_solve(planner, &in->req, res);
+}
+
+static int feasible_at(const sm_request *req, double a6)
+{
+    sm_result res;
+    sm_status st = sm_planner_evaluate(planner, req, a6, &res);
+    sm_result_free(&res);
+    return st == SM_OK;
+}
+
+static double arc_length(const sm_request *req, double a6)
+{
+    const double *qi = req->q_initial, *qf = req->q_final;
+    sm_theta_poly p = sm_theta_g_coeffs(a6, qi[0] + qi[1] + qi[2], qf[0] + qf[1] + qf[2]);
+    return sm_theta_g_arc_length(&p);
+}
+
+/* Feasibility boundary between a feasible and an infeasible a6. */
+static double bisect(const sm_request *req, double good, double bad)
+{
+    while (fabs(good - bad) > 1e-9) {
+        double mid = 0.5 * (good + bad);
+        if (feasible_at(req, mid))
+            good = mid;
+        else
+            bad = mid;
+    }
+    return good;
+}
+
+static void test_paper_I(void **state)
+{
+    (void)state;
+    sm_json_request in;
+    sm_result res;
+    assert_int_equal(solve("paper-I", &in, &res), SM_OK);
+    assert_int_equal(res.flags, 0);
+    assert_true(fabs(res.a6) < 0.01);
+    assert_true(fabs(res.objective - 1.000001) < 1e-6);
+    assert_true(res.objective <= arc_length(&in.req, 0.0) + 1e-9);
+    assert_int_equal(res.num_samples, 201);
+    assert_true(feasible_at(&in.req, 75.0) && feasible_at(&in.req, -75.0));
+    sm_result_free(&res);
+    sm_json_request_free(&in);
+}
+
+/* The optimum sits on the feasibility boundary near -97.88; a6 = 0
+ * collides.  Both are confirmed with plain segment distances. */
+static void test_paper_I_obstacles(void **state)
+{
+    (void)state;
+    sm_json_request in;
+    sm_result res, at_zero;
+    assert_int_equal(solve("paper-I-obstacles", &in, &res), SM_OK);
+    double boundary = bisect(&in.req, res.a6, res.a6 + 1.0);
+    assert_true(fabs(boundary - (-97.88)) < 0.01);
+    assert_true(fabs(res.a6 - boundary) < 0.05);
+    assert_true(fabs(res.objective - 3.3218) < 1e-3);
+    sm_arm arm = {in.req.link_length[0], in.req.link_length[1], in.req.link_length[2]};
+    for (int i = 0; i < res.num_samples; i++)
+        assert_true(arm_clearance(&arm, res.samples[i].q, 0.0, in.obstacles, in.req.num_obstacles) > 0);
+
+    assert_int_equal(sm_planner_evaluate(planner, &in.req, 0.0, &at_zero), SM_INFEASIBLE);
+    assert_true(at_zero.flags & SM_FLAG_COLLISION);
+    int colliding = 0;
+    for (int i = 0; i < at_zero.num_samples; i++) {
+        double gap = arm_clearance(&arm, at_zero.samples[i].q, 0.0, in.obstacles, in.req.num_obstacles);
+        int flagged = (at_zero.samples[i].flags & SM_FLAG_COLLISION) != 0;
+        if (fabs(gap) > 1e-3)
+            assert_int_equal(flagged, gap < 0);
+        colliding += flagged;
+    }
+    assert_true(colliding > 0);
+    sm_result_free(&at_zero);
+    sm_result_free(&res);
+    sm_json_request_free(&in);
+}
+
+static void test_paper_II(void **state)
+{
+    (void)state;
+    sm_json_request in;
+    sm_result res;
+    assert_int_equal(solve("paper-II", &in, &res), SM_OK);
+    assert_true(fabs(res.a6) < 0.05);
+    assert_true(fabs(res.objective - 1.000001) < 1e-5);
+    /* SPEC: the feasible range is about [-102, 56]. */
+    double lo = bisect(&in.req, 0.0, -150.0), hi = bisect(&in.req, 0.0, 150.0);
+    assert_true(fabs(lo - (-102)) < 1.5 && fabs(hi - 56) < 1.5);
+    sm_result_free(&res);
+    sm_json_request_free(&in);
+}
+
+/* No a6 in [-200, 200] is feasible; the position errors are real.  Carrying
+ * the offending angle back by 2π makes each feasible (SPEC §5). */
+static void check_bad_case(const char *name, int joint, int final, double repaired_arc)
+{
+    sm_json_request in;
+    sm_result res;
+    assert_int_equal(solve(name, &in, &res), SM_INFEASIBLE);
+    assert_true(res.flags & SM_FLAG_UNREACHABLE);
+    assert_true(res.violations > 0);
+    double worst = 0;
+    for (int i = 0; i < res.num_samples; i++)
+        worst = fmax(worst, res.samples[i].position_error);
+    assert_true(worst > 0.1);
+    for (double a6 = -200; a6 <= 200; a6 += 0.25)
+        assert_false(feasible_at(&in.req, a6));
+
+    double *q = final ? in.req.q_final : in.req.q_initial;
+    q[joint] -= SM_TWO_PI;
+    sm_result_free(&res);
+    assert_int_equal(sm_planner_solve(planner, &in.req, &res), SM_OK);
+    assert_true(fabs(res.a6) < 0.5);
+    assert_true(fabs(res.objective - repaired_arc) < 1e-4);
+    sm_result_free(&res);
+    sm_json_request_free(&in);
+}
+
+static void test_paper_II_bad1(void **state)
+{
+    (void)state;
+    check_bad_case("paper-II-bad1", 2, 0, 1.8808);
+}
+
+static void test_paper_II_bad2(void **state)
+{
+    (void)state;
+    check_bad_case("paper-II-bad2", 2, 1, 1.0465);
+}
+
+/* Same request and seed, same bits; another seed, another search. */
+static void test_determinism(void **state)
+{
+    (void)state;
+    sm_json_request in;
+    sm_result a, b, c;
+    assert_true(load_case("paper-I-obstacles", &in));
+    sm_planner *other = sm_planner_create();
+    sm_planner_solve(planner, &in.req, &a);
+    sm_planner_solve(other, &in.req, &b);
+    assert_memory_equal(&a.a6, &b.a6, sizeof a.a6);
+    assert_int_equal(a.evaluations, b.evaluations);
+    assert_memory_equal(a.samples, b.samples, sizeof *a.samples * (size_t)a.num_samples);
+    in.req.ga.seed = 12345;
+    sm_planner_solve(planner, &in.req, &c);
+    assert_true(memcmp(&a.a6, &c.a6, sizeof a.a6) != 0);
+    assert_int_equal(c.status, SM_OK);
+    sm_result_free(&a);
+    sm_result_free(&b);
+    sm_result_free(&c);
+    sm_planner_destroy(other);
+    sm_json_request_free(&in);
+}
+
+/* The GA's seeded generator: the first outputs of xoshiro256** seeded by
+ * splitmix64(0), as an independent Python transcription of the reference
+ * algorithms gives them; then uniform in [0, 1). */
+static void test_rng(void **state)
+{
+    (void)state;
+    static const uint64_t first[4] = {0x99ec5f36cb75f2b4ull, 0xbf6e1f784956452aull,
+                                      0x1a5f849d4933e6e0ull, 0x6aa594f1262d2d2cull};
+    sm_rng rng;
+    sm_rng_seed(&rng, 0);
+    for (int i = 0; i < 4; i++)
+        assert_true(sm_rng_next(&rng) == first[i]);
+    double sum = 0;
+    for (int i = 0; i < 100000; i++) {
+        double u = sm_rng_uniform(&rng);
+        assert_true(u >= 0.0 && u < 1.0);
+        sum += u;
+    }
+    assert_true(fabs(sum / 100000 - 0.5) < 0.005);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_paper_I),
+        cmocka_unit_test(test_paper_I_obstacles),
+        cmocka_unit_test(test_paper_II),
+        cmocka_unit_test(test_paper_II_bad1),
+        cmocka_unit_test(test_paper_II_bad2),
+        cmocka_unit_test(test_determinism),
+        cmocka_unit_test(test_rng),
+    };
+    return cmocka_run_group_tests(tests, setup, teardown);
+}

@@ -1,0 +1,164 @@
+#!/usr/bin/env python3
+"""selfmotion-plan end to end: exit codes, result keys, overrides, and bad
+requests that must give exit code 2 with a message naming the field."""
+import json
+import math
+import os
+import subprocess
+import sys
+import tempfile
+import unittest
+
+PLAN = sys.argv[1]
+CASES = sys.argv[2]
+RESULT_KEYS = {"status", "message", "flags", "a6", "objective", "theta_g_initial",
+               "theta_g_final", "q_initial", "q_final", "evaluations", "solve_seconds", "samples"}
+SAMPLE_KEYS = {"t", "r", "x", "y", "theta_g", "q", "qd", "qdd", "position_error", "flags"}
+
+
+def case(name):
+    with open(os.path.join(CASES, name + ".json")) as f:
+        return json.load(f)
+
+
+def run(request=None, *args, path=None):
+    with tempfile.TemporaryDirectory() as tmp:
+        if path is None:
+            path = os.path.join(tmp, "request.json")
+            with open(path, "w") as f:
+                f.write(request if isinstance(request, str) else json.dumps(request))
+        p = subprocess.run([PLAN, *args, path], capture_output=True, text=True, timeout=120)
+    return p.returncode, p.stdout, p.stderr
+
+
+class SharedCases(unittest.TestCase):
+    def test_exit_codes_and_keys(self):
+        expect = {"paper-I": 0, "paper-I-obstacles": 0, "paper-II": 0,
+                  "paper-II-bad1": 1, "paper-II-bad2": 1}
+        for name, code in expect.items():
+            rc, out, _ = run(path=os.path.join(CASES, name + ".json"))
+            self.assertEqual(rc, code, name)
+            res = json.loads(out)
+            self.assertTrue(RESULT_KEYS <= res.keys(), name)
+            self.assertEqual(res["status"], "ok" if code == 0 else "infeasible")
+            self.assertEqual(len(res["samples"]), 201)
+            self.assertTrue(SAMPLE_KEYS <= res["samples"][0].keys())
+            flags = 0
+            for s in res["samples"]:
+                flags |= s["flags"]
+            self.assertEqual(flags, res["flags"])
+            if code == 1:
+                self.assertIn("UNREACHABLE", res["message"])
+                bad = [s for s in res["samples"] if s["flags"] & 1]
+                self.assertTrue(all(s["qd"][0] is None for s in bad))
+
+    def test_overrides(self):
+        path = os.path.join(CASES, "paper-I-obstacles.json")
+        rc, out, _ = run(None, "--samples", "51", "--seed", "7", "--compact", path=path)
+        self.assertEqual(rc, 0)
+        res = json.loads(out)
+        self.assertEqual(len(res["samples"]), 51)
+        rc2, out2, _ = run(None, "--samples", "51", "--seed", "7", path=path)
+        self.assertEqual(json.loads(out2)["a6"], res["a6"])
+        rc3, out3, _ = run(None, "--samples", "51", "--seed", "8", path=path)
+        self.assertNotEqual(json.loads(out3)["a6"], res["a6"])
+        for args in (["--solver", "nope"], ["--seed", "-3"], ["--samples", "1"], ["--frobnicate"]):
+            rc, _, err = run(None, *args, path=path)
+            self.assertEqual(rc, 2, args)
+
+    def test_stdin(self):
+        with open(os.path.join(CASES, "paper-I.json")) as f:
+            p = subprocess.run([PLAN, "-"], stdin=f, capture_output=True, text=True, timeout=60)
+        self.assertEqual(p.returncode, 0)
+        self.assertEqual(json.loads(p.stdout)["status"], "ok")
+
+
+class BadRequests(unittest.TestCase):
+    def expect_invalid(self, request, field):
+        rc, out, err = run(request)
+        self.assertEqual(rc, 2, (field, out, err))
+        res = json.loads(out)
+        self.assertEqual(res["status"], "invalid")
+        self.assertIn(field, res["message"])
+        self.assertIn(field, err)
+
+    def test_missing_keys(self):
+        for key in ("q_initial", "q_final", "control_points"):
+            r = case("paper-I")
+            del r[key]
+            self.expect_invalid(r, key + ": missing")
+
+    def test_unknown_key(self):
+        r = case("paper-I")
+        r["q_inital"] = [0, 0, 0]
+        self.expect_invalid(r, "q_inital: unknown key")
+        r = case("paper-I")
+        r["ga"] = {"populaton": 10}
+        self.expect_invalid(r, "ga.populaton: unknown key")
+
+    def test_not_finite(self):
+        text = json.dumps(case("paper-I")).replace("-1.6551", "NaN", 1)
+        self.expect_invalid(text, "not valid JSON")
+        text = json.dumps(case("paper-I")).replace("-1.6551", "1e999", 1)
+        self.expect_invalid(text, "q_initial")
+
+    def test_wrong_types(self):
+        r = case("paper-I")
+        r["links"] = "thirty"
+        self.expect_invalid(r, "links")
+        r = case("paper-I")
+        r["num_samples"] = 20.5
+        self.expect_invalid(r, "num_samples")
+        r = case("paper-I")
+        r["q_final"] = [1, 2]
+        self.expect_invalid(r, "q_final")
+        r = case("paper-I")
+        r["control_points"][2] = [1, "x"]
+        self.expect_invalid(r, "control_points[2][1]")
+
+    def test_non_convex_polygon(self):
+        r = case("paper-I-obstacles")
+        r["obstacles"][0]["vertices"] = [[0, 0], [4, 2], [0, 4], [2, 2]]
+        self.expect_invalid(r, "obstacles[0].vertices")
+
+    def test_start_not_on_path(self):
+        r = case("paper-I")
+        r["q_initial"][0] += 0.1
+        self.expect_invalid(r, "q_initial")
+        r = case("paper-I")
+        r["q_final"][2] += 0.1
+        self.expect_invalid(r, "q_final")
+
+    def test_too_few_samples_and_points(self):
+        r = case("paper-I")
+        r["num_samples"] = 1
+        self.expect_invalid(r, "num_samples")
+        r = case("paper-I")
+        r["control_points"] = r["control_points"][:1]
+        self.expect_invalid(r, "control_points")
+        r = case("paper-I")
+        r["control_points"] = r["control_points"] * 3
+        self.expect_invalid(r, "control_points")
+
+    def test_bad_obstacles_and_ga(self):
+        r = case("paper-I")
+        r["obstacles"] = [{"kind": "circle", "center": [0, 0], "radius": -1}]
+        self.expect_invalid(r, "obstacles[0].radius")
+        r["obstacles"] = [{"kind": "square", "center": [0, 0]}]
+        self.expect_invalid(r, "obstacles[0].kind")
+        r = case("paper-I")
+        r["ga"] = {"a6_min": 5, "a6_max": -5}
+        self.expect_invalid(r, "ga.a6_min")
+        r["ga"] = {"population": 1}
+        self.expect_invalid(r, "ga.population")
+
+    def test_malformed_and_missing_file(self):
+        self.expect_invalid('{"control_points": [[0, 0], ', "not valid JSON")
+        self.expect_invalid("[1, 2, 3]", "request")
+        rc, out, err = run(None, path="/nonexistent/request.json")
+        self.assertEqual(rc, 2)
+        self.assertEqual(json.loads(out)["status"], "invalid")
+
+
+if __name__ == "__main__":
+    unittest.main(argv=[sys.argv[0], "-v"])

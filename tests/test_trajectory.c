@@ -1,0 +1,243 @@
+/* A planned trajectory against independent computations: FK of every
+ * sample, joint rates against central differences of the closed-form IK,
+ * unwrapping, joint limits, goal mismatch and position errors. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "sm_internal.h"
+#include "support.h"
+
+static sm_arm arm_of(const sm_request *req)
+{
+    sm_arm a = {req->link_length[0], req->link_length[1], req->link_length[2]};
+    return a;
+}
+
+static sm_status evaluate(const sm_request *req, double a6, sm_result *res)
+{
+    sm_planner *pl = sm_planner_create();
+    sm_status st = sm_planner_evaluate(pl, req, a6, res);
+    sm_planner_destroy(pl);
+    return st;
+}
+
+/* q at r from the closed-form IK alone, carried onto the labels of near. */
+static void ik_at(const sm_request *req, double a6, double r, const double near[3], double q[3])
+{
+    const double *qi = req->q_initial, *qf = req->q_final;
+    sm_theta_poly p = sm_theta_g_coeffs(a6, qi[0] + qi[1] + qi[2], qf[0] + qf[1] + qf[2]);
+    sm_vec2 at;
+    sm_bezier_eval(req->control_points, req->num_control_points, r, &at, NULL, NULL);
+    sm_arm arm = arm_of(req);
+    sm_ik(&arm, at, sm_theta_g_eval(&p, r, NULL, NULL), sin(qi[1]) < 0 ? -1 : 1, q);
+    for (int j = 0; j < 3; j++)
+        q[j] += SM_TWO_PI * nearbyint((near[j] - q[j]) / SM_TWO_PI);
+}
+
+/* Central differences of q(t) at steps h and h/2, combined by Richardson
+ * extrapolation so that the truncation error (O(h^4)) stays far below the
+ * tolerance even where the jerk is large, near r = 0 and 1. */
+static void differences(const sm_request *req, double a6, const sm_sample *s, double dr,
+                        double qd[3], double qdd[3])
+{
+    double T = req->duration, d1[2][3], d2[2][3];
+    for (int k = 0; k < 2; k++) {
+        double h = dr / (1 << k), dt = h * T, up[3], mid[3], dn[3];
+        ik_at(req, a6, s->r + h, s->q, up);
+        ik_at(req, a6, s->r, s->q, mid);
+        ik_at(req, a6, s->r - h, s->q, dn);
+        for (int j = 0; j < 3; j++) {
+            d1[k][j] = (up[j] - dn[j]) / (2 * dt);
+            d2[k][j] = (up[j] - 2 * mid[j] + dn[j]) / (dt * dt);
+        }
+    }
+    for (int j = 0; j < 3; j++) {
+        qd[j] = (4 * d1[1][j] - d1[0][j]) / 3;
+        qdd[j] = (4 * d2[1][j] - d2[0][j]) / 3;
+    }
+}
+
+static void test_rates_match_differences(void **state)
+{
+    (void)state;
+    sm_json_request in;
+    sm_result res;
+    assert_true(load_case("paper-I", &in));
+    in.req.duration = 2.5;
+    in.req.num_samples = 1001;
+    assert_int_equal(evaluate(&in.req, 30.0, &res), SM_OK);
+    for (int i = 1; i < res.num_samples - 1; i += 7) {
+        const sm_sample *s = &res.samples[i];
+        double qd[3], qdd[3], q[3];
+        differences(&in.req, 30.0, s, 1e-3, qd, qdd);
+        ik_at(&in.req, 30.0, s->r, s->q, q);
+        for (int j = 0; j < 3; j++) {
+            assert_true(fabs(q[j] - s->q[j]) < 1e-10);
+            assert_true(fabs(qd[j] - s->qd[j]) < 1e-7 * (1 + fabs(s->qd[j])));
+            assert_true(fabs(qdd[j] - s->qdd[j]) < 1e-6 * (1 + fabs(s->qdd[j])));
+        }
+    }
+    sm_result_free(&res);
+    sm_json_request_free(&in);
+}
+
+/* Every reachable sample is an exact pose on the path with Σq = θg, the
+ * angles are continuous, and t = r T. */
+static void test_samples_are_poses_on_path(void **state)
+{
+    (void)state;
+    sm_json_request in;
+    sm_result res;
+    assert_true(load_case("paper-II", &in));
+    in.req.duration = 3.0;
+    assert_int_equal(evaluate(&in.req, -50.0, &res), SM_OK);
+    sm_arm arm = arm_of(&in.req);
+    for (int i = 0; i < res.num_samples; i++) {
+        const sm_sample *s = &res.samples[i];
+        sm_vec2 end = sm_fk(&arm, s->q, NULL), want;
+        sm_bezier_eval(in.req.control_points, in.req.num_control_points, s->r, &want, NULL, NULL);
+        assert_true(hypot(end.x - want.x, end.y - want.y) < 1e-9);
+        assert_true(fabs(s->x - want.x) < 1e-12 && fabs(s->y - want.y) < 1e-12);
+        assert_true(fabs(s->q[0] + s->q[1] + s->q[2] - s->theta_g) < 1e-12);
+        assert_true(fabs(s->r - (double)i / (res.num_samples - 1)) < 1e-15);
+        assert_true(fabs(s->t - 3.0 * s->r) < 1e-14);
+        assert_true(s->position_error < 1e-9);
+        if (i > 0)
+            for (int j = 0; j < 3; j++)
+                assert_true(fabs(s->q[j] - res.samples[i - 1].q[j]) < 0.2);
+    }
+    sm_result_free(&res);
+    sm_json_request_free(&in);
+}
+
+/* A start pose that lies exactly on B0 is sample 0, labels included; the
+ * paper's rounded ones differ by the rounding only, on their own labels
+ * (q3 = 4.5393 stays near 4.5393, not -1.7439). */
+static void test_start_configuration_kept(void **state)
+{
+    (void)state;
+    sm_json_request in;
+    sm_result res;
+    assert_true(load_case("paper-I", &in));
+    sm_arm arm = arm_of(&in.req);
+    double qi[3] = {-1.6551 + SM_TWO_PI, 2.3765, -0.717367 - SM_TWO_PI};
+    memcpy(in.req.q_initial, qi, sizeof qi);
+    in.req.control_points[0] = sm_fk(&arm, qi, NULL);
+    evaluate(&in.req, 0.0, &res);
+    for (int j = 0; j < 3; j++)
+        assert_true(fabs(res.samples[0].q[j] - qi[j]) < 1e-12);
+    sm_result_free(&res);
+    sm_json_request_free(&in);
+
+    assert_true(load_case("paper-II-bad1", &in));
+    evaluate(&in.req, 0.0, &res);
+    for (int j = 0; j < 3; j++)
+        assert_true(fabs(res.samples[0].q[j] - in.req.q_initial[j]) < 1e-3);
+    sm_result_free(&res);
+    sm_json_request_free(&in);
+}
+
+static void test_goal_mismatch_reported(void **state)
+{
+    (void)state;
+    sm_json_request in;
+    sm_result res;
+    assert_true(load_case("paper-I", &in));
+    sm_arm arm = arm_of(&in.req);
+    /* The same goal pose, labelled one turn apart on q1 and q3. */
+    in.req.q_final[0] += SM_TWO_PI;
+    in.req.q_final[2] -= SM_TWO_PI;
+    assert_int_equal(evaluate(&in.req, 0.0, &res), SM_OK);
+    assert_int_equal(res.goal, SM_GOAL_WRAPPED);
+    assert_non_null(strstr(res.message, "q_final"));
+    assert_non_null(strstr(res.message, "(-1, 0, 1)"));
+    sm_result_free(&res);
+
+    /* The other elbow at Bn, with the same θf. */
+    double theta_f = in.req.q_final[0] + in.req.q_final[1] + in.req.q_final[2], other[3];
+    sm_ik(&arm, in.req.control_points[5], theta_f, -1, other);
+    memcpy(in.req.q_final, other, sizeof other);
+    assert_int_equal(evaluate(&in.req, 0.0, &res), SM_INFEASIBLE);
+    assert_int_equal(res.goal, SM_GOAL_OTHER_BRANCH);
+    assert_int_equal(res.flags, 0);
+    assert_non_null(strstr(res.message, "other elbow branch"));
+    sm_result_free(&res);
+    sm_json_request_free(&in);
+}
+
+/* Joint limits flag exactly the samples whose unwrapped angle is outside. */
+static void test_joint_limits(void **state)
+{
+    (void)state;
+    sm_json_request in;
+    sm_result free_run, limited;
+    assert_true(load_case("paper-I", &in));
+    evaluate(&in.req, 40.0, &free_run);
+    double hi = -INFINITY;
+    for (int i = 0; i < free_run.num_samples; i++)
+        hi = fmax(hi, free_run.samples[i].q[0]);
+    in.req.has_joint_limits = 1;
+    for (int j = 0; j < 3; j++) {
+        in.req.joint_min[j] = -10;
+        in.req.joint_max[j] = 10;
+    }
+    in.req.joint_max[0] = hi - 0.05;
+    assert_int_equal(evaluate(&in.req, 40.0, &limited), SM_INFEASIBLE);
+    int flagged = 0;
+    for (int i = 0; i < limited.num_samples; i++) {
+        int outside = free_run.samples[i].q[0] > hi - 0.05;
+        assert_int_equal((limited.samples[i].flags & SM_FLAG_JOINT_LIMIT) != 0, outside);
+        flagged += outside;
+    }
+    assert_true(flagged > 0 && flagged == limited.violations);
+    sm_result_free(&free_run);
+    sm_result_free(&limited);
+    sm_json_request_free(&in);
+}
+
+/* Where s2 is imaginary the error is the wrist's distance outside the
+ * reachable annulus, computed here from P and θg alone. */
+static void test_position_errors(void **state)
+{
+    (void)state;
+    sm_json_request in;
+    sm_result res;
+    assert_true(load_case("paper-II-bad1", &in));
+    assert_int_equal(evaluate(&in.req, 0.0, &res), SM_INFEASIBLE);
+    sm_arm arm = arm_of(&in.req);
+    int unreachable = 0;
+    for (int i = 0; i < res.num_samples; i++) {
+        const sm_sample *s = &res.samples[i];
+        double wx = s->x - arm.l3 * cos(s->theta_g), wy = s->y - arm.l3 * sin(s->theta_g);
+        double w = hypot(wx, wy);
+        double miss = fmax(0.0, fmax(w - (arm.l1 + arm.l2), fabs(arm.l1 - arm.l2) - w));
+        assert_true(fabs(s->position_error - miss) < 1e-9);
+        assert_int_equal((s->flags & SM_FLAG_UNREACHABLE) != 0, miss > 0);
+        if (s->flags & SM_FLAG_UNREACHABLE) {
+            unreachable++;
+            assert_true(isnan(s->qd[0]) && isnan(s->qdd[2]));
+        }
+    }
+    assert_true(unreachable > 10);
+    assert_true(res.flags & SM_FLAG_UNREACHABLE);
+    sm_result_free(&res);
+    sm_json_request_free(&in);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_rates_match_differences),
+        cmocka_unit_test(test_samples_are_poses_on_path),
+        cmocka_unit_test(test_start_configuration_kept),
+        cmocka_unit_test(test_goal_mismatch_reported),
+        cmocka_unit_test(test_joint_limits),
+        cmocka_unit_test(test_position_errors),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

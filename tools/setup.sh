@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# Installs what the build, the tests and the tools need: Debian packages
+# (apt-get) and the project's Python virtual environment (.venv).  Safe to run
+# again; when everything is present it only checks, in well under a second.
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+
+debs=(cmake ninja-build gcc libc6-dev libccd-dev libcjson-dev libcmocka-dev)
+# A python3 that can make a virtual environment may come from elsewhere
+# (pyenv); only ask Debian for one when it cannot.
+python3 -c 'import ensurepip, venv' 2>/dev/null || debs+=(python3 python3-venv)
+
+missing=()
+for p in "${debs[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  echo "setup: installing ${missing[*]}"
+  sudo=; [ "$(id -u)" -eq 0 ] || sudo=sudo
+  $sudo apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
+
+# Pinned so every machine runs the same tools.
+pips=(lcm==1.5.3 numpy==2.4.6 matplotlib==3.11.2)
+venv=$root/.venv
+[ -x "$venv/bin/python" ] || python3 -m venv "$venv"
+if ! "$venv/bin/python" - "${pips[@]}" <<'PY' 2>/dev/null
+import sys
+from importlib.metadata import version
+sys.exit(any(version(n) != v for n, v in (p.split("==") for p in sys.argv[1:])))
+PY
+then
+  echo "setup: installing ${pips[*]} into .venv"
+  "$venv/bin/pip" install -q --disable-pip-version-check "${pips[@]}"
+fi
