@@ -32,6 +32,22 @@ endif()
 
 find_package(ccd REQUIRED)
 find_package(cJSON REQUIRED)
+find_package(Threads REQUIRED)
+
+# LCM >= 1.4 from PyPI's lcm wheel in the project's virtual environment
+# (tools/setup.sh puts it there); its lcm-gen is the one that matches the
+# library.  Its config names GLib2::glib for the static library, which we do
+# not use: liblcm.so brings its own glib.
+set(SM_VENV "${PROJECT_SOURCE_DIR}/.venv" CACHE PATH "The project's Python virtual environment")
+file(GLOB SM_LCM_PREFIX LIST_DIRECTORIES true "${SM_VENV}/lib/python3*/site-packages")
+list(APPEND CMAKE_PREFIX_PATH ${SM_LCM_PREFIX})
+if(NOT TARGET GLib2::glib)
+  add_library(GLib2::glib INTERFACE IMPORTED)
+endif()
+find_package(lcm 1.4 REQUIRED CONFIG)
+include(${LCM_USE_FILE})
+message(STATUS "LCM ${LCM_VERSION} from ${lcm_DIR}")
+add_compile_definitions(SM_VERSION="${PROJECT_VERSION}")
 
 # The planning core: no JSON, no LCM.
 add_library(selfmotion STATIC
@@ -44,8 +60,35 @@ target_link_libraries(selfmotion PRIVATE ccd PUBLIC m)
 add_library(selfmotion_json STATIC src/json.c)
 target_link_libraries(selfmotion_json PUBLIC selfmotion PRIVATE cjson)
 
+# LCM types: C for the daemon, Java for lcm-spy, Python for clients; all
+# generated at build time into build/lcmtypes/.
+file(GLOB SM_LCM_TYPES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/lcmtypes/*.lcm)
+set(SM_LCMTYPES_DIR ${CMAKE_BINARY_DIR}/lcmtypes)
+lcm_wrap_types(C_SOURCES sm_lcm_c_sources C_HEADERS sm_lcm_c_headers
+  DESTINATION ${SM_LCMTYPES_DIR}/c ${SM_LCM_TYPES})
+lcm_wrap_types(PYTHON_SOURCES sm_lcm_py_sources DESTINATION ${SM_LCMTYPES_DIR}/python ${SM_LCM_TYPES})
+lcm_wrap_types(JAVA_SOURCES sm_lcm_java_sources DESTINATION ${SM_LCMTYPES_DIR}/java ${SM_LCM_TYPES})
+
+add_library(selfmotion_lcmtypes STATIC ${sm_lcm_c_sources})
+target_include_directories(selfmotion_lcmtypes SYSTEM PUBLIC ${SM_LCMTYPES_DIR}/c)
+target_compile_options(selfmotion_lcmtypes PRIVATE -w)
+target_link_libraries(selfmotion_lcmtypes PUBLIC lcm)
+add_custom_target(selfmotion_lcmtypes_python ALL DEPENDS ${sm_lcm_py_sources})
+
+find_package(Java 11 REQUIRED COMPONENTS Development)
+include(UseJava)
+add_jar(selfmotion_lcmtypes_jar SOURCES ${sm_lcm_java_sources} INCLUDE_JARS lcm-java
+  OUTPUT_NAME selfmotion_lcmtypes OUTPUT_DIR ${SM_LCMTYPES_DIR})
+
+# The LCM glue: the only code that encodes or decodes the types.
+add_library(selfmotion_lcm STATIC src/lcm_glue.c src/replay.c)
+target_link_libraries(selfmotion_lcm PUBLIC selfmotion selfmotion_lcmtypes)
+
 add_executable(selfmotion-plan src/plan_main.c)
-target_link_libraries(selfmotion-plan PRIVATE selfmotion_json)
+target_link_libraries(selfmotion-plan PRIVATE selfmotion_json selfmotion_lcm)
+
+add_executable(selfmotiond src/daemon_main.c)
+target_link_libraries(selfmotiond PRIVATE selfmotion_lcm Threads::Threads)
 
 add_executable(selfmotion-bench tools/bench.c)
 target_link_libraries(selfmotion-bench PRIVATE selfmotion_json)

@@ -175,5 +175,10 @@ int sm_capsule_hits(const sm_capsule *link, const sm_collider *obstacle)
     ccd.support2 = obstacle_support;
     ccd.center1 = capsule_center;
     ccd.center2 = obstacle_center;
+    /* The default boundary tolerance (1e-4, absolute) lets a link graze an
+     * obstacle by about that much and still pass, and the GA's optimum lies
+     * exactly on such a boundary.  1e-11 of the shapes' size stays clear of
+     * rounding, so MPR still terminates, and costs a few more iterations. */
+    ccd.mpr_tolerance = 1e-11 * (2.0 * link->half_length + link->radius + obstacle->bound_radius);
     return ccdMPRIntersect(link, obstacle, &ccd);
 }

@@ -129,7 +129,17 @@ static void mutate(individual *pop, int n, const sm_ga_params *p, int hyper, sm_
     }
 }
 
-sm_status sm_ga_minimize(const sm_ga_params *p, sm_cost_fn cost, void *ctx, sm_ga_outcome *out)
+static void report(sm_progress_fn progress, void *ctx, int gen, const sm_ga_params *p,
+                   const individual *best, long evaluations)
+{
+    if (!progress)
+        return;
+    sm_progress pr = {gen, p->generations, best->cost.objective, best->cost.violations, evaluations};
+    progress(ctx, &pr);
+}
+
+sm_status sm_ga_minimize(const sm_ga_params *p, sm_cost_fn cost, void *ctx,
+                         sm_progress_fn progress, void *progress_ctx, sm_ga_outcome *out)
 {
     int n = p->population;
     int keep = (int)lround(n * p->selection_rate);
@@ -146,6 +156,7 @@ sm_status sm_ga_minimize(const sm_ga_params *p, sm_cost_fn cost, void *ctx, sm_g
     }
     out->evaluations = evaluate_stale(pop, n, keep, cost, ctx);
     sort_population(pop, n);
+    report(progress, progress_ctx, 1, p, &pop[0], out->evaluations);
 
     int stall = 0;
     for (int gen = 1; gen < p->generations; gen++) {
@@ -157,6 +168,7 @@ sm_status sm_ga_minimize(const sm_ga_params *p, sm_cost_fn cost, void *ctx, sm_g
         out->evaluations += evaluate_stale(pop, n, keep, cost, ctx);
         sort_population(pop, n);
         stall = (hyper || sm_cost_better(&pop[0].cost, &before)) ? 0 : stall + 1;
+        report(progress, progress_ctx, gen + 1, p, &pop[0], out->evaluations);
     }
     out->best_x = pop[0].x;
     out->best = pop[0].cost;

@@ -313,7 +313,22 @@ void sm_json_request_free(sm_json_request *r)
 
 /* ---- writing ---- */
 
-static cJSON *number(double v) { return isfinite(v) ? cJSON_CreateNumber(v) : cJSON_CreateNull(); }
+/* cJSON prints 15 digits whenever they come within an epsilon of the value,
+ * which can lose the last bit; a result must round-trip exactly (the same
+ * bits as over LCM), so numbers are printed here with the fewest digits
+ * that read back to the same double. */
+static cJSON *number(double v)
+{
+    char text[32];
+    if (!isfinite(v))
+        return cJSON_CreateNull();
+    for (int digits = 15; digits <= 17; digits++) {
+        snprintf(text, sizeof text, "%.*g", digits, v);
+        if (strtod(text, NULL) == v)
+            break;
+    }
+    return cJSON_CreateRaw(text);
+}
 
 static cJSON *vector3(const double v[3])
 {
@@ -335,7 +350,7 @@ static cJSON *sample_json(const sm_sample *s)
     cJSON_AddItemToObject(o, "qd", vector3(s->qd));
     cJSON_AddItemToObject(o, "qdd", vector3(s->qdd));
     cJSON_AddItemToObject(o, "position_error", number(s->position_error));
-    cJSON_AddNumberToObject(o, "flags", s->flags);
+    cJSON_AddItemToObject(o, "flags", number(s->flags));
     return o;
 }
 
@@ -356,9 +371,9 @@ char *sm_json_write_result(const sm_result *res, const char *name, int compact)
     cJSON_AddStringToObject(o, "message", res->message);
     if (res->num_samples > 0) {
         sm_flag_names(res->flags, names, sizeof names);
-        cJSON_AddNumberToObject(o, "flags", res->flags);
+        cJSON_AddItemToObject(o, "flags", number(res->flags));
         cJSON_AddStringToObject(o, "flag_names", names);
-        cJSON_AddNumberToObject(o, "violations", res->violations);
+        cJSON_AddItemToObject(o, "violations", number(res->violations));
         cJSON_AddItemToObject(o, "a6", number(res->a6));
         cJSON_AddItemToObject(o, "objective", number(res->objective));
         cJSON_AddItemToObject(o, "theta_g_initial", number(res->theta_g_initial));
@@ -366,8 +381,8 @@ char *sm_json_write_result(const sm_result *res, const char *name, int compact)
         cJSON_AddItemToObject(o, "q_initial", vector3(res->q_initial));
         cJSON_AddItemToObject(o, "q_final", vector3(res->q_final));
         cJSON_AddStringToObject(o, "goal", goal_name(res->goal));
-        cJSON_AddNumberToObject(o, "evaluations", (double)res->evaluations);
-        cJSON_AddNumberToObject(o, "solve_seconds", res->solve_seconds);
+        cJSON_AddItemToObject(o, "evaluations", number((double)res->evaluations));
+        cJSON_AddItemToObject(o, "solve_seconds", number(res->solve_seconds));
         cJSON *samples = cJSON_AddArrayToObject(o, "samples");
         for (int i = 0; i < res->num_samples; i++)
             cJSON_AddItemToArray(samples, sample_json(&res->samples[i]));

@@ -6,13 +6,17 @@
 #include <string.h>
 
 #include "sm_json.h"
+#include "sm_replay.h"
 
 static const char usage[] =
     "usage: selfmotion-plan [--solver ga] [--seed N] [--samples N] [--compact] CASE.json\n"
-    "       CASE.json may be - for standard input\n";
+    "       selfmotion-plan --lcm-log-in IN --lcm-log-out OUT [--channel-prefix P]\n"
+    "CASE.json may be - for standard input.  The second form answers the path\n"
+    "requests of an LCM log (as selfmotiond would) into another log.\n"
+    "Exit code: 0 ok, 1 infeasible, 2 invalid input, 3 internal error.\n";
 
 typedef struct {
-    const char *path, *solver, *seed, *samples;
+    const char *path, *solver, *seed, *samples, *log_in, *log_out, *prefix;
     int compact;
 } options;
 
@@ -65,6 +69,12 @@ static int parse_args(int argc, char **argv, options *opt)
             dst = &opt->seed;
         else if (strcmp(argv[i], "--samples") == 0)
             dst = &opt->samples;
+        else if (strcmp(argv[i], "--lcm-log-in") == 0)
+            dst = &opt->log_in;
+        else if (strcmp(argv[i], "--lcm-log-out") == 0)
+            dst = &opt->log_out;
+        else if (strcmp(argv[i], "--channel-prefix") == 0)
+            dst = &opt->prefix;
         else if (strcmp(argv[i], "--compact") == 0)
             opt->compact = 1;
         else if (argv[i][0] == '-' && argv[i][1] != '\0')
@@ -79,7 +89,22 @@ static int parse_args(int argc, char **argv, options *opt)
             *dst = argv[i];
         }
     }
+    if (opt->log_in || opt->log_out)
+        return opt->log_in && opt->log_out && !opt->path;
     return opt->path != NULL;
+}
+
+static int replay(const options *opt)
+{
+    char msg[SM_MESSAGE_LEN];
+    sm_replay_stats st;
+    if (!sm_replay_log(opt->log_in, opt->log_out, opt->prefix ? opt->prefix : "", &st, msg, sizeof msg)) {
+        fprintf(stderr, "selfmotion-plan: %s\n", msg);
+        return 2;
+    }
+    fprintf(stderr, "selfmotion-plan: %ld requests, %ld replies, %ld undecodable messages\n",
+            st.requests, st.replies, st.decode_errors);
+    return st.replies == st.requests ? 0 : 3;
 }
 
 /* Command-line overrides, checked as strictly as the file's keys. */
@@ -114,6 +139,8 @@ int main(int argc, char **argv)
         fputs(usage, stderr);
         return 2;
     }
+    if (opt.log_in)
+        return replay(&opt);
     FILE *f = strcmp(opt.path, "-") == 0 ? stdin : fopen(opt.path, "rb");
     if (!f) {
         snprintf(msg, sizeof msg, "%s: %s", opt.path, strerror(errno));

@@ -12,7 +12,15 @@
 struct sm_planner {
     sm_problem prob;
     int sample_capacity, obstacle_capacity;
+    sm_progress_fn progress;
+    void *progress_ctx;
 };
+
+void sm_planner_set_progress(sm_planner *pl, sm_progress_fn fn, void *ctx)
+{
+    pl->progress = fn;
+    pl->progress_ctx = ctx;
+}
 
 sm_planner *sm_planner_create(void) { return calloc(1, sizeof(sm_planner)); }
 
@@ -196,7 +204,7 @@ sm_status sm_planner_solve(sm_planner *pl, const sm_request *req, sm_result *res
     if (setup(pl, req, res) != SM_OK)
         return res->status;
     sm_ga_outcome ga;
-    if (sm_ga_minimize(&req->ga, a6_cost, &pl->prob, &ga) != SM_OK) {
+    if (sm_ga_minimize(&req->ga, a6_cost, &pl->prob, pl->progress, pl->progress_ctx, &ga) != SM_OK) {
         snprintf(res->message, sizeof res->message, "out of memory");
         return res->status = SM_INTERNAL;
     }

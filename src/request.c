@@ -42,7 +42,7 @@ void sm_request_init(sm_request *req)
     req->ga.mutation_rate = 0.4;
     req->ga.a6_min = -200.0;
     req->ga.a6_max = 200.0;
-    req->ga.seed = 1;
+    req->ga.seed = 0;
 }
 
 void sm_result_free(sm_result *res)
@@ -82,6 +82,20 @@ static sm_status validate_obstacle(const sm_obstacle *o, int i, char *msg, size_
             FAIL("obstacles[%d].vertices[%d]: must be finite", i, k);
     if (!sm_polygon_is_convex(o->vertices, o->num_vertices, why, sizeof why))
         FAIL("obstacles[%d].vertices: %s", i, why);
+    return SM_OK;
+}
+
+sm_status sm_obstacles_validate(const sm_obstacle *obstacles, int count, char *msg, size_t len)
+{
+    if (count < 0 || count > SM_MAX_OBSTACLES)
+        FAIL("obstacles: at most %d, got %d", SM_MAX_OBSTACLES, count);
+    if (count > 0 && !obstacles)
+        FAIL("obstacles: missing");
+    for (int i = 0; i < count; i++) {
+        sm_status st = validate_obstacle(&obstacles[i], i, msg, len);
+        if (st != SM_OK)
+            return st;
+    }
     return SM_OK;
 }
 
@@ -154,13 +168,8 @@ sm_status sm_request_validate(const sm_request *req, char *msg, size_t len)
         FAIL("num_samples: must be 2 to %d, got %d", SM_MAX_SAMPLES, req->num_samples);
     if (!isfinite(req->duration) || req->duration <= 0.0)
         FAIL("duration: must be finite and > 0, got %g", req->duration);
-    if (req->num_obstacles < 0 || req->num_obstacles > SM_MAX_OBSTACLES)
-        FAIL("obstacles: at most %d, got %d", SM_MAX_OBSTACLES, req->num_obstacles);
-    if (req->num_obstacles > 0 && !req->obstacles)
-        FAIL("obstacles: missing");
-    for (int i = 0; i < req->num_obstacles; i++)
-        if ((st = validate_obstacle(&req->obstacles[i], i, msg, len)) != SM_OK)
-            return st;
+    if ((st = sm_obstacles_validate(req->obstacles, req->num_obstacles, msg, len)) != SM_OK)
+        return st;
     if (req->solver != SM_SOLVER_GA)
         FAIL("solver: unknown solver %d", (int)req->solver);
     if ((st = validate_ga(&req->ga, msg, len)) != SM_OK)

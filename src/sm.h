@@ -98,6 +98,8 @@ void sm_request_init(sm_request *req);
 /* Checks a request; on failure writes a message that starts with the field's
  * name ("q_initial: ...") and returns SM_INVALID. */
 sm_status sm_request_validate(const sm_request *req, char *msg, size_t len);
+/* The obstacle part of that check, for a set received on its own. */
+sm_status sm_obstacles_validate(const sm_obstacle *obstacles, int count, char *msg, size_t len);
 
 typedef struct {
     double t, r;
@@ -136,6 +138,19 @@ typedef struct sm_planner sm_planner;
 
 sm_planner *sm_planner_create(void);
 void sm_planner_destroy(sm_planner *planner);
+
+/* How a search is going, reported after every GA generation. */
+typedef struct {
+    int generation, generations;
+    double best_objective;
+    int best_violations; /* 0: the best so far is feasible */
+    long evaluations;
+} sm_progress;
+
+typedef void (*sm_progress_fn)(void *ctx, const sm_progress *progress);
+
+/* Calls fn (from the solving thread) during later solves; NULL stops it. */
+void sm_planner_set_progress(sm_planner *planner, sm_progress_fn fn, void *ctx);
 
 /* Validates, solves and fills res (which must be freed even on error).
  * Returns res->status. */

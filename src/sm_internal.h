@@ -54,10 +54,10 @@ typedef struct {
     long evaluations;
 } sm_ga_outcome;
 
-/* Minimises cost over [a6_min, a6_max]; returns SM_OK or SM_INTERNAL (out of
- * memory). */
+/* Minimises cost over [a6_min, a6_max], calling progress (if not NULL) after
+ * every generation; returns SM_OK or SM_INTERNAL (out of memory). */
 sm_status sm_ga_minimize(const sm_ga_params *params, sm_cost_fn cost, void *ctx,
-                         sm_ga_outcome *out);
+                         sm_progress_fn progress, void *progress_ctx, sm_ga_outcome *out);
 
 /* ---- trajectory.c ---- */
 

@@ -1,0 +1,633 @@
+/* selfmotiond: plans path requests received over LCM and publishes joint
+ * trajectories.
+ *
+ * One LCM thread runs lcm_get_fileno + poll with a timeout (so heartbeats
+ * keep going); its handlers decode, look the request up in the reply cache
+ * and enqueue it.  Worker threads plan, each with its own sm_planner, and
+ * hand the encoded replies back through an outbox and a wake-up pipe: every
+ * LCM call stays on the LCM thread. */
+#include <errno.h>
+#include <fcntl.h>
+#include <poll.h>
+#include <pthread.h>
+#include <signal.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <lcm/lcm.h>
+
+#include "sm_lcm.h"
+
+#define DEFAULT_URL "udpm://239.255.76.67:7667?ttl=0"
+#define PROGRESS_PERIOD 0.05
+#define LCM_QUEUE_MESSAGES 8192
+
+static const char usage[] =
+    "usage: selfmotiond [options]\n"
+    "  --lcm-url URL         LCM provider (default: $LCM_DEFAULT_URL, else " DEFAULT_URL ")\n"
+    "  --channel-prefix P    prefix for every channel name (default: none)\n"
+    "  --workers N           planning threads, 1 to 64 (default 1)\n"
+    "  --queue N             requests waiting to be planned, 1 to 100000 (default 64);\n"
+    "                        beyond it a request is answered STATUS_BUSY at once\n"
+    "  --cache N             replies kept for retried request_ids (default 256)\n"
+    "  --log-level L         error, warn, info or debug (default info)\n"
+    "  --version, --help\n"
+    "Channels: SELFMOTION_PATH and SELFMOTION_OBSTACLES in; SELFMOTION_TRAJECTORY,\n"
+    "SELFMOTION_PROGRESS and SELFMOTION_STATUS (once a second) out.\n"
+    "SIGINT or SIGTERM: stop taking requests, publish the replies of those already\n"
+    "taken, exit 0.  A second signal exits at once with code 1.\n"
+    "Exit codes: 0 stopped by a signal, 1 second signal, 2 bad command line,\n"
+    "3 LCM or the system failed.\n";
+
+/* ---- logging ---- */
+
+enum { LOG_ERROR, LOG_WARN, LOG_INFO, LOG_DEBUG };
+static int log_level = LOG_INFO;
+
+static void logf_(int level, const char *fmt, ...)
+{
+    static const char *names[] = {"error", "warn", "info", "debug"};
+    if (level > log_level)
+        return;
+    char text[1024];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(text, sizeof text, fmt, ap);
+    va_end(ap);
+    struct timespec ts;
+    clock_gettime(CLOCK_REALTIME, &ts);
+    struct tm tm;
+    gmtime_r(&ts.tv_sec, &tm);
+    fprintf(stderr, "%04d-%02d-%02dT%02d:%02d:%02d.%03ldZ selfmotiond %s: %s\n", tm.tm_year + 1900,
+            tm.tm_mon + 1, tm.tm_mday, tm.tm_hour, tm.tm_min, tm.tm_sec, ts.tv_nsec / 1000000,
+            names[level], text);
+}
+
+static double mono_seconds(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+static int64_t utime_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_REALTIME, &ts);
+    return (int64_t)ts.tv_sec * 1000000 + ts.tv_nsec / 1000;
+}
+
+/* ---- state ---- */
+
+enum { ENTRY_EMPTY, ENTRY_IN_FLIGHT, ENTRY_DONE };
+
+/* A request the daemon has taken: its reply once planned, and how many
+ * retries arrived while it was in flight (each gets the reply too). */
+typedef struct {
+    int state;
+    int64_t request_id;
+    uint64_t digest;
+    int extra_replies;
+    unsigned long last_use;
+    sm_lcm_bytes reply;
+} cache_entry;
+
+typedef struct {
+    sm_lcm_path path;
+    sm_lcm_obstacles *obstacles;
+    cache_entry *entry;
+} job;
+
+typedef struct outbox_item {
+    struct outbox_item *next;
+    const char *channel;
+    sm_lcm_bytes bytes;
+    int is_reply;
+} outbox_item;
+
+typedef struct {
+    const char *url, *prefix;
+    int workers, queue_capacity, cache_capacity;
+} options;
+
+typedef struct {
+    options opt;
+    lcm_t *lcm;
+    char ch_path[256], ch_obstacles[256], ch_trajectory[256], ch_progress[256], ch_status[256];
+    int wake[2]; /* workers and signals write a byte here */
+
+    pthread_mutex_t lock; /* everything below */
+    pthread_cond_t work;
+    job *queue;
+    int queue_head, queue_len, in_flight, shutting_down;
+    cache_entry *cache;
+    int cache_size;
+    unsigned long use_clock;
+    outbox_item *out_head, *out_tail;
+    sm_lcm_obstacles *obstacles; /* the newest set; NULL before any */
+    sm_lcm_counters counters;
+    double plan_ms_total;
+    int64_t plans;
+} daemon_state;
+
+static volatile sig_atomic_t stop_requested;
+static int signal_wake_fd = -1;
+
+static void on_signal(int sig)
+{
+    (void)sig;
+    if (stop_requested)
+        _exit(1);
+    stop_requested = 1;
+    if (signal_wake_fd >= 0 && write(signal_wake_fd, "s", 1) < 0) {
+        /* Nothing to do: the poll timeout notices the flag. */
+    }
+}
+
+static void wake_lcm_thread(daemon_state *d)
+{
+    if (write(d->wake[1], "w", 1) < 0 && errno != EAGAIN)
+        logf_(LOG_WARN, "wake-up pipe: %s", strerror(errno));
+}
+
+/* Called with the lock held. */
+static void outbox_push(daemon_state *d, const char *channel, sm_lcm_bytes bytes, int is_reply)
+{
+    outbox_item *it = malloc(sizeof *it);
+    if (!it) {
+        logf_(LOG_ERROR, "out of memory: a message on %s is lost", channel);
+        sm_lcm_bytes_free(&bytes);
+        return;
+    }
+    *it = (outbox_item){NULL, channel, bytes, is_reply};
+    if (d->out_tail)
+        d->out_tail->next = it;
+    else
+        d->out_head = it;
+    d->out_tail = it;
+}
+
+static sm_lcm_bytes copy_bytes(const sm_lcm_bytes *b)
+{
+    sm_lcm_bytes c = {malloc((size_t)b->size), b->size};
+    if (c.data)
+        memcpy(c.data, b->data, (size_t)b->size);
+    else
+        c.size = 0;
+    return c;
+}
+
+/* ---- the reply cache (lock held) ---- */
+
+static cache_entry *cache_find(daemon_state *d, int64_t id, uint64_t digest)
+{
+    for (int i = 0; i < d->cache_size; i++) {
+        cache_entry *e = &d->cache[i];
+        if (e->state != ENTRY_EMPTY && e->request_id == id && e->digest == digest) {
+            e->last_use = ++d->use_clock;
+            return e;
+        }
+    }
+    return NULL;
+}
+
+/* The cache has room for every request that can be in flight plus
+ * cache_capacity done ones, so an empty or a done entry always exists. */
+static cache_entry *cache_claim(daemon_state *d, int64_t id, uint64_t digest)
+{
+    cache_entry *victim = NULL;
+    for (int i = 0; i < d->cache_size; i++) {
+        cache_entry *e = &d->cache[i];
+        if (e->state == ENTRY_EMPTY) {
+            victim = e;
+            break;
+        }
+        if (e->state == ENTRY_DONE && (!victim || e->last_use < victim->last_use))
+            victim = e;
+    }
+    sm_lcm_bytes_free(&victim->reply);
+    *victim = (cache_entry){ENTRY_IN_FLIGHT, id, digest, 0, ++d->use_clock, {NULL, 0}};
+    return victim;
+}
+
+/* ---- workers ---- */
+
+typedef struct {
+    daemon_state *d;
+    int64_t request_id;
+    double last_sent;
+    sm_progress last;
+    int reported;
+} progress_ctx;
+
+static void on_progress(void *ctx, const sm_progress *p)
+{
+    progress_ctx *pc = ctx;
+    pc->last = *p;
+    pc->reported = 1;
+    double now = mono_seconds();
+    if (now - pc->last_sent < PROGRESS_PERIOD)
+        return;
+    pc->last_sent = now;
+    sm_lcm_bytes b;
+    if (!sm_lcm_encode_progress(pc->request_id, utime_now(), p, 0, &b))
+        return;
+    pthread_mutex_lock(&pc->d->lock);
+    outbox_push(pc->d, pc->d->ch_progress, b, 0);
+    pthread_mutex_unlock(&pc->d->lock);
+    wake_lcm_thread(pc->d);
+}
+
+static void finish_job(daemon_state *d, job *jb, sm_lcm_bytes reply, int status, double ms,
+                       progress_ctx *pc)
+{
+    sm_lcm_bytes done = {NULL, 0};
+    if (pc->reported)
+        sm_lcm_encode_progress(jb->path.request_id, utime_now(), &pc->last, 1, &done);
+    pthread_mutex_lock(&d->lock);
+    if (done.data)
+        outbox_push(d, d->ch_progress, done, 0);
+    cache_entry *e = jb->entry;
+    e->state = ENTRY_DONE;
+    e->reply = reply;
+    for (int k = 0; k <= e->extra_replies; k++)
+        outbox_push(d, d->ch_trajectory, copy_bytes(&reply), 1);
+    e->extra_replies = 0;
+    d->in_flight--;
+    d->plans++;
+    d->plan_ms_total += ms;
+    if (ms > d->counters.max_plan_ms)
+        d->counters.max_plan_ms = ms;
+    d->counters.invalid_requests += status == SM_LCM_INVALID;
+    pthread_mutex_unlock(&d->lock);
+    wake_lcm_thread(d);
+}
+
+static void *worker_main(void *arg)
+{
+    daemon_state *d = arg;
+    sm_planner *planner = sm_planner_create();
+    if (!planner) {
+        logf_(LOG_ERROR, "out of memory: a worker could not start");
+        return NULL;
+    }
+    for (;;) {
+        pthread_mutex_lock(&d->lock);
+        while (d->queue_len == 0 && !d->shutting_down)
+            pthread_cond_wait(&d->work, &d->lock);
+        if (d->queue_len == 0) {
+            pthread_mutex_unlock(&d->lock);
+            break;
+        }
+        job jb = d->queue[d->queue_head];
+        d->queue_head = (d->queue_head + 1) % d->opt.queue_capacity;
+        d->queue_len--;
+        d->in_flight++;
+        pthread_mutex_unlock(&d->lock);
+
+        progress_ctx pc = {d, jb.path.request_id, mono_seconds(), {0}, 0};
+        sm_planner_set_progress(planner, on_progress, &pc);
+        double t0 = mono_seconds();
+        sm_lcm_bytes reply;
+        int status = sm_lcm_answer(planner, &jb.path, jb.obstacles, utime_now(), &reply);
+        double ms = 1e3 * (mono_seconds() - t0);
+        if (!reply.data)
+            status = sm_lcm_encode_bare_reply(jb.path.request_id, 0, utime_now(), SM_LCM_INTERNAL,
+                                              "out of memory", &reply);
+        logf_(LOG_DEBUG, "request %lld (%s): status %d in %.2f ms", (long long)jb.path.request_id,
+              jb.path.name, status, ms);
+        sm_lcm_obstacles_release(jb.obstacles);
+        finish_job(d, &jb, reply, status, ms, &pc);
+    }
+    sm_planner_destroy(planner);
+    return NULL;
+}
+
+/* ---- LCM handlers (LCM thread) ---- */
+
+static void publish(daemon_state *d, const char *channel, const sm_lcm_bytes *b)
+{
+    if (b->data && lcm_publish(d->lcm, channel, b->data, (unsigned)b->size) != 0)
+        logf_(LOG_WARN, "publish on %s failed", channel);
+}
+
+static void reply_busy(daemon_state *d, const sm_lcm_path *path, int64_t obstacles_utime)
+{
+    char msg[128];
+    sm_lcm_bytes b;
+    snprintf(msg, sizeof msg, "busy: %d requests already queued; retry later", d->opt.queue_capacity);
+    sm_lcm_encode_bare_reply(path->request_id, obstacles_utime, utime_now(), SM_LCM_BUSY, msg, &b);
+    publish(d, d->ch_trajectory, &b);
+    sm_lcm_bytes_free(&b);
+    pthread_mutex_lock(&d->lock);
+    d->counters.busy_replies++;
+    d->counters.replies_sent++;
+    pthread_mutex_unlock(&d->lock);
+}
+
+static void on_path(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
+{
+    daemon_state *d = user;
+    static sm_lcm_path path; /* large; the LCM thread is the only user */
+    if (!sm_lcm_path_decode(rbuf->data, (int)rbuf->data_size, &path)) {
+        pthread_mutex_lock(&d->lock);
+        d->counters.decode_errors++;
+        pthread_mutex_unlock(&d->lock);
+        logf_(LOG_WARN, "%s: %u bytes that are not a path_request_t", channel, rbuf->data_size);
+        return;
+    }
+    sm_lcm_bytes cached = {NULL, 0};
+    int busy = 0;
+    int64_t obstacles_utime = 0;
+    pthread_mutex_lock(&d->lock);
+    d->counters.requests_received++;
+    cache_entry *e = cache_find(d, path.request_id, path.digest);
+    if (e) {
+        d->counters.duplicate_requests++;
+        if (e->state == ENTRY_DONE)
+            cached = copy_bytes(&e->reply);
+        else
+            e->extra_replies++;
+    } else if (d->queue_len == d->opt.queue_capacity) {
+        busy = 1;
+        obstacles_utime = d->obstacles ? sm_lcm_obstacles_utime(d->obstacles) : 0;
+    } else {
+        job *jb = &d->queue[(d->queue_head + d->queue_len) % d->opt.queue_capacity];
+        jb->path = path;
+        jb->obstacles = sm_lcm_obstacles_retain(d->obstacles);
+        jb->entry = cache_claim(d, path.request_id, path.digest);
+        d->queue_len++;
+        pthread_cond_signal(&d->work);
+    }
+    pthread_mutex_unlock(&d->lock);
+    if (e)
+        logf_(LOG_DEBUG, "request %lld again: %s", (long long)path.request_id,
+              cached.data ? "cached reply" : "in flight, replied when done");
+    if (cached.data) {
+        publish(d, d->ch_trajectory, &cached);
+        sm_lcm_bytes_free(&cached);
+        pthread_mutex_lock(&d->lock);
+        d->counters.replies_sent++;
+        pthread_mutex_unlock(&d->lock);
+    }
+    if (busy)
+        reply_busy(d, &path, obstacles_utime);
+}
+
+static void on_obstacles(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
+{
+    daemon_state *d = user;
+    sm_lcm_obstacles *set = sm_lcm_obstacles_decode(rbuf->data, (int)rbuf->data_size);
+    if (!set) {
+        pthread_mutex_lock(&d->lock);
+        d->counters.decode_errors++;
+        pthread_mutex_unlock(&d->lock);
+        logf_(LOG_WARN, "%s: %u bytes that are not an obstacle_set_t", channel, rbuf->data_size);
+        return;
+    }
+    const char *err = sm_lcm_obstacles_error(set);
+    if (err)
+        logf_(LOG_WARN, "obstacle set utime %lld is not valid (requests against it will be "
+                        "answered STATUS_INVALID): %s",
+              (long long)sm_lcm_obstacles_utime(set), err);
+    else
+        logf_(LOG_DEBUG, "obstacle set utime %lld: %d obstacles", (long long)sm_lcm_obstacles_utime(set),
+              sm_lcm_obstacles_count(set));
+    pthread_mutex_lock(&d->lock);
+    sm_lcm_obstacles *old = d->obstacles;
+    d->obstacles = set;
+    d->counters.obstacle_sets++;
+    d->counters.invalid_obstacle_sets += err != NULL;
+    pthread_mutex_unlock(&d->lock);
+    sm_lcm_obstacles_release(old);
+}
+
+/* ---- the LCM thread's loop ---- */
+
+static void publish_outbox(daemon_state *d)
+{
+    pthread_mutex_lock(&d->lock);
+    outbox_item *it = d->out_head;
+    d->out_head = d->out_tail = NULL;
+    pthread_mutex_unlock(&d->lock);
+    int replies = 0;
+    while (it) {
+        outbox_item *next = it->next;
+        publish(d, it->channel, &it->bytes);
+        replies += it->is_reply;
+        sm_lcm_bytes_free(&it->bytes);
+        free(it);
+        it = next;
+    }
+    pthread_mutex_lock(&d->lock);
+    d->counters.replies_sent += replies;
+    pthread_mutex_unlock(&d->lock);
+}
+
+static void publish_status(daemon_state *d, double started)
+{
+    sm_lcm_counters c;
+    pthread_mutex_lock(&d->lock);
+    c = d->counters;
+    c.queue_depth = d->queue_len;
+    c.in_flight = d->in_flight;
+    c.mean_plan_ms = d->plans ? d->plan_ms_total / (double)d->plans : 0.0;
+    pthread_mutex_unlock(&d->lock);
+    c.uptime_seconds = mono_seconds() - started;
+    sm_lcm_bytes b;
+    if (sm_lcm_encode_status(utime_now(), &c, &b)) {
+        publish(d, d->ch_status, &b);
+        sm_lcm_bytes_free(&b);
+    }
+}
+
+static int drained(daemon_state *d)
+{
+    pthread_mutex_lock(&d->lock);
+    int done = d->queue_len == 0 && d->in_flight == 0 && d->out_head == NULL;
+    pthread_mutex_unlock(&d->lock);
+    return done;
+}
+
+static void drain_pipe(int fd)
+{
+    char buf[256];
+    while (read(fd, buf, sizeof buf) > 0) {
+    }
+}
+
+static int run_loop(daemon_state *d, lcm_subscription_t *subs[2])
+{
+    double started = mono_seconds(), next_status = started;
+    int lcm_fd = lcm_get_fileno(d->lcm), stopping = 0;
+    for (;;) {
+        double now = mono_seconds();
+        if (now >= next_status) {
+            publish_status(d, started);
+            next_status = now + 1.0;
+        }
+        if (stop_requested && !stopping) {
+            stopping = 1;
+            lcm_unsubscribe(d->lcm, subs[0]);
+            lcm_unsubscribe(d->lcm, subs[1]);
+            logf_(LOG_INFO, "stopping: no new requests; finishing those taken");
+        }
+        if (stopping && drained(d))
+            break;
+        struct pollfd fds[2] = {{lcm_fd, POLLIN, 0}, {d->wake[0], POLLIN, 0}};
+        int timeout = (int)(1e3 * (next_status - now)) + 1;
+        int n = poll(fds, 2, timeout);
+        if (n < 0 && errno != EINTR) {
+            logf_(LOG_ERROR, "poll: %s", strerror(errno));
+            return 3;
+        }
+        if (n > 0 && (fds[0].revents & POLLIN) && lcm_handle_timeout(d->lcm, 0) < 0) {
+            logf_(LOG_ERROR, "lcm_handle failed");
+            return 3;
+        }
+        if (n > 0 && (fds[1].revents & POLLIN))
+            drain_pipe(d->wake[0]);
+        publish_outbox(d);
+    }
+    publish_status(d, started);
+    return 0;
+}
+
+/* ---- set-up ---- */
+
+static int parse_int(const char *s, int lo, int hi, int *out)
+{
+    char *end;
+    errno = 0;
+    long v = strtol(s, &end, 10);
+    if (errno || *end || end == s || v < lo || v > hi)
+        return 0;
+    *out = (int)v;
+    return 1;
+}
+
+static int parse_args(int argc, char **argv, options *o)
+{
+    const char *env = getenv("LCM_DEFAULT_URL");
+    *o = (options){env && *env ? env : DEFAULT_URL, "", 1, 64, 256};
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+        int ok = v != NULL;
+        if (strcmp(a, "--help") == 0) {
+            fputs(usage, stdout);
+            exit(0);
+        } else if (strcmp(a, "--version") == 0) {
+            printf("selfmotiond %s\n", SM_VERSION);
+            exit(0);
+        } else if (strcmp(a, "--lcm-url") == 0 && ok)
+            o->url = v;
+        else if (strcmp(a, "--channel-prefix") == 0 && ok)
+            o->prefix = v;
+        else if (strcmp(a, "--workers") == 0 && ok)
+            ok = parse_int(v, 1, 64, &o->workers);
+        else if (strcmp(a, "--queue") == 0 && ok)
+            ok = parse_int(v, 1, 100000, &o->queue_capacity);
+        else if (strcmp(a, "--cache") == 0 && ok)
+            ok = parse_int(v, 1, 100000, &o->cache_capacity);
+        else if (strcmp(a, "--log-level") == 0 && ok) {
+            static const char *levels[] = {"error", "warn", "info", "debug"};
+            ok = 0;
+            for (int k = 0; k < 4; k++)
+                if (strcmp(v, levels[k]) == 0) {
+                    log_level = k;
+                    ok = 1;
+                }
+        } else
+            ok = 0;
+        if (!ok) {
+            fprintf(stderr, "selfmotiond: bad argument '%s'%s%s\n%s", a, v ? " " : "", v ? v : "", usage);
+            return 0;
+        }
+        i++;
+    }
+    return 1;
+}
+
+static int init_state(daemon_state *d)
+{
+    const char *p = d->opt.prefix;
+    snprintf(d->ch_path, sizeof d->ch_path, "%s%s", p, SM_LCM_CHANNEL_PATH);
+    snprintf(d->ch_obstacles, sizeof d->ch_obstacles, "%s%s", p, SM_LCM_CHANNEL_OBSTACLES);
+    snprintf(d->ch_trajectory, sizeof d->ch_trajectory, "%s%s", p, SM_LCM_CHANNEL_TRAJECTORY);
+    snprintf(d->ch_progress, sizeof d->ch_progress, "%s%s", p, SM_LCM_CHANNEL_PROGRESS);
+    snprintf(d->ch_status, sizeof d->ch_status, "%s%s", p, SM_LCM_CHANNEL_STATUS);
+    pthread_mutex_init(&d->lock, NULL);
+    pthread_cond_init(&d->work, NULL);
+    d->cache_size = d->opt.cache_capacity + d->opt.queue_capacity + d->opt.workers;
+    d->queue = calloc((size_t)d->opt.queue_capacity, sizeof *d->queue);
+    d->cache = calloc((size_t)d->cache_size, sizeof *d->cache);
+    d->counters.version = SM_VERSION;
+    d->counters.queue_capacity = d->opt.queue_capacity;
+    d->counters.workers = d->opt.workers;
+    if (!d->queue || !d->cache || pipe(d->wake) != 0)
+        return 0;
+    fcntl(d->wake[0], F_SETFL, O_NONBLOCK);
+    fcntl(d->wake[1], F_SETFL, O_NONBLOCK);
+    return 1;
+}
+
+static void install_signals(int wake_fd)
+{
+    signal_wake_fd = wake_fd;
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+    signal(SIGPIPE, SIG_IGN);
+}
+
+int main(int argc, char **argv)
+{
+    static daemon_state d;
+    if (!parse_args(argc, argv, &d.opt))
+        return 2;
+    if (!init_state(&d)) {
+        logf_(LOG_ERROR, "out of memory");
+        return 3;
+    }
+    install_signals(d.wake[1]);
+    d.lcm = lcm_create(d.opt.url);
+    if (!d.lcm) {
+        logf_(LOG_ERROR, "cannot open LCM at %s", d.opt.url);
+        return 3;
+    }
+    lcm_subscription_t *subs[2] = {lcm_subscribe(d.lcm, d.ch_path, on_path, &d),
+                                   lcm_subscribe(d.lcm, d.ch_obstacles, on_obstacles, &d)};
+    lcm_subscription_set_queue_capacity(subs[0], LCM_QUEUE_MESSAGES);
+    lcm_subscription_set_queue_capacity(subs[1], LCM_QUEUE_MESSAGES);
+
+    pthread_t threads[64];
+    int started = 0;
+    while (started < d.opt.workers && pthread_create(&threads[started], NULL, worker_main, &d) == 0)
+        started++;
+    int rc = started == d.opt.workers ? 0 : 3;
+    if (rc == 0) {
+        logf_(LOG_INFO, "version %s on %s, channel prefix '%s', %d worker(s), queue %d",
+              SM_VERSION, d.opt.url, d.opt.prefix, d.opt.workers, d.opt.queue_capacity);
+        rc = run_loop(&d, subs);
+    } else {
+        logf_(LOG_ERROR, "could not start %d workers", d.opt.workers);
+    }
+    pthread_mutex_lock(&d.lock);
+    d.shutting_down = 1;
+    pthread_cond_broadcast(&d.work);
+    pthread_mutex_unlock(&d.lock);
+    for (int i = 0; i < started; i++)
+        pthread_join(threads[i], NULL);
+    publish_outbox(&d);
+    logf_(LOG_INFO, "stopped: %lld requests, %lld replies", (long long)d.counters.requests_received,
+          (long long)d.counters.replies_sent);
+    lcm_destroy(d.lcm);
+    return rc;
+}

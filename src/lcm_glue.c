@@ -1,0 +1,349 @@
+/* LCM glue: selfmotion's LCM types to and from the core's structs.  Nothing
+ * else encodes or decodes them. */
+#include <math.h>
+#include <stdatomic.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "selfmotion_daemon_status_t.h"
+#include "selfmotion_joint_trajectory_t.h"
+#include "selfmotion_obstacle_set_t.h"
+#include "selfmotion_path_request_t.h"
+#include "selfmotion_plan_progress_t.h"
+#include "sm_lcm.h"
+
+struct sm_lcm_obstacles {
+    atomic_int refs;
+    int64_t utime;
+    int count;
+    sm_obstacle *items;
+    char error[SM_MESSAGE_LEN];
+};
+
+void sm_lcm_bytes_free(sm_lcm_bytes *b)
+{
+    free(b->data);
+    b->data = NULL;
+    b->size = 0;
+}
+
+/* ---- obstacle sets ---- */
+
+static void convert_obstacle(const selfmotion_obstacle_t *m, int i, sm_obstacle *o, char *err,
+                             size_t len)
+{
+    memset(o, 0, sizeof *o);
+    if (m->kind == SELFMOTION_OBSTACLE_T_CIRCLE) {
+        o->kind = SM_OBSTACLE_CIRCLE;
+        o->center.x = m->center.x;
+        o->center.y = m->center.y;
+        o->radius = m->radius;
+    } else if (m->kind == SELFMOTION_OBSTACLE_T_CONVEX_POLYGON) {
+        o->kind = SM_OBSTACLE_POLYGON;
+        if (m->num_vertices < 3 || m->num_vertices > SM_MAX_VERTICES) {
+            snprintf(err, len, "obstacles[%d].vertices: a polygon has 3 to %d vertices, got %d", i,
+                     SM_MAX_VERTICES, m->num_vertices);
+            return;
+        }
+        o->num_vertices = m->num_vertices;
+        for (int k = 0; k < m->num_vertices; k++) {
+            o->vertices[k].x = m->vertices[k].x;
+            o->vertices[k].y = m->vertices[k].y;
+        }
+    } else {
+        snprintf(err, len, "obstacles[%d].kind: must be CIRCLE (1) or CONVEX_POLYGON (2), got %d", i,
+                 m->kind);
+    }
+}
+
+sm_lcm_obstacles *sm_lcm_obstacles_decode(const void *buf, int size)
+{
+    selfmotion_obstacle_set_t m;
+    if (selfmotion_obstacle_set_t_decode(buf, 0, size, &m) < 0)
+        return NULL;
+    sm_lcm_obstacles *set = calloc(1, sizeof *set);
+    int n = m.num_obstacles;
+    if (set && n > 0 && n <= SM_MAX_OBSTACLES && !(set->items = calloc((size_t)n, sizeof *set->items))) {
+        free(set);
+        set = NULL;
+    }
+    if (set) {
+        atomic_init(&set->refs, 1);
+        set->utime = m.utime;
+        if (n > SM_MAX_OBSTACLES)
+            snprintf(set->error, sizeof set->error, "obstacles: at most %d, got %d", SM_MAX_OBSTACLES, n);
+        for (int i = 0; i < n && !set->error[0]; i++)
+            convert_obstacle(&m.obstacles[i], i, &set->items[i], set->error, sizeof set->error);
+        if (!set->error[0]) {
+            set->count = n;
+            sm_obstacles_validate(set->items, n, set->error, sizeof set->error);
+        }
+    }
+    selfmotion_obstacle_set_t_decode_cleanup(&m);
+    return set;
+}
+
+const char *sm_lcm_obstacles_error(const sm_lcm_obstacles *set)
+{
+    return set->error[0] ? set->error : NULL;
+}
+
+int64_t sm_lcm_obstacles_utime(const sm_lcm_obstacles *set) { return set->utime; }
+int sm_lcm_obstacles_count(const sm_lcm_obstacles *set) { return set->count; }
+
+sm_lcm_obstacles *sm_lcm_obstacles_retain(sm_lcm_obstacles *set)
+{
+    if (set)
+        atomic_fetch_add(&set->refs, 1);
+    return set;
+}
+
+void sm_lcm_obstacles_release(sm_lcm_obstacles *set)
+{
+    if (set && atomic_fetch_sub(&set->refs, 1) == 1) {
+        free(set->items);
+        free(set);
+    }
+}
+
+/* ---- path requests ---- */
+
+/* FNV-1a over the message with its utime (bytes 8..15, after the
+ * fingerprint) taken as zero: a retry carries a new utime. */
+static uint64_t content_digest(const unsigned char *buf, int size)
+{
+    uint64_t h = 0xcbf29ce484222325ull;
+    for (int i = 0; i < size; i++) {
+        h ^= (i >= 8 && i < 16) ? 0u : buf[i];
+        h *= 0x100000001b3ull;
+    }
+    return h;
+}
+
+/* Zero means the default wherever zero is not meaningful itself (see
+ * path_request_t.lcm). */
+static double or_default(double v, double dflt) { return v == 0.0 ? dflt : v; }
+
+static void convert_ga(const selfmotion_path_request_t *m, sm_ga_params *ga, char *err, size_t len)
+{
+    ga->population = m->population ? m->population : ga->population;
+    ga->generations = m->generations ? m->generations : ga->generations;
+    ga->selection_rate = or_default(m->selection_rate, ga->selection_rate);
+    ga->mutation_rate = or_default(m->mutation_rate, ga->mutation_rate);
+    if (m->a6_min != 0.0 || m->a6_max != 0.0) {
+        ga->a6_min = m->a6_min;
+        ga->a6_max = m->a6_max;
+    }
+    if (m->seed < 0 || m->seed > (INT64_C(1) << 53))
+        snprintf(err, len, "seed: must be 0 to 2^53, got %lld", (long long)m->seed);
+    else
+        ga->seed = (uint64_t)m->seed;
+}
+
+static void convert_solver(const selfmotion_path_request_t *m, char *err, size_t len)
+{
+    if (m->solver == SELFMOTION_PATH_REQUEST_T_SOLVER_GA_NLOPT || m->solver == SELFMOTION_PATH_REQUEST_T_SOLVER_EXACT)
+        snprintf(err, len, "solver: %s is not available in this version; use SOLVER_GA (0)",
+                 m->solver == SELFMOTION_PATH_REQUEST_T_SOLVER_EXACT ? "SOLVER_EXACT" : "SOLVER_GA_NLOPT");
+    else if (m->solver != SELFMOTION_PATH_REQUEST_T_SOLVER_GA)
+        snprintf(err, len, "solver: unknown value %d", m->solver);
+    else if (m->repair)
+        snprintf(err, len, "repair: not available in this version; send repair = false");
+}
+
+static void convert_path(const selfmotion_path_request_t *m, sm_lcm_path *out)
+{
+    sm_request *req = &out->req;
+    sm_request_init(req);
+    if (m->link_length[0] != 0.0 || m->link_length[1] != 0.0 || m->link_length[2] != 0.0)
+        memcpy(req->link_length, m->link_length, sizeof req->link_length);
+    req->link_radius = m->link_radius;
+    req->clearance = m->clearance;
+    req->has_joint_limits = m->has_joint_limits;
+    memcpy(req->joint_min, m->joint_min, sizeof req->joint_min);
+    memcpy(req->joint_max, m->joint_max, sizeof req->joint_max);
+    /* More than the limit is copied no further; validation rejects it. */
+    req->num_control_points = m->num_control_points;
+    for (int k = 0; k < m->num_control_points && k < SM_MAX_CONTROL_POINTS; k++) {
+        req->control_points[k].x = m->control_points[k].x;
+        req->control_points[k].y = m->control_points[k].y;
+    }
+    memcpy(req->q_initial, m->q_initial, sizeof req->q_initial);
+    memcpy(req->q_final, m->q_final, sizeof req->q_final);
+    req->pose_tolerance = or_default(m->pose_tolerance, req->pose_tolerance);
+    req->num_samples = m->num_samples ? m->num_samples : req->num_samples;
+    req->duration = or_default(m->duration, req->duration);
+    convert_solver(m, out->error, sizeof out->error);
+    if (!out->error[0])
+        convert_ga(m, &req->ga, out->error, sizeof out->error);
+}
+
+int sm_lcm_path_decode(const void *buf, int size, sm_lcm_path *out)
+{
+    selfmotion_path_request_t m;
+    memset(out, 0, sizeof *out);
+    if (selfmotion_path_request_t_decode(buf, 0, size, &m) < 0)
+        return 0;
+    out->request_id = m.request_id;
+    out->utime = m.utime;
+    out->digest = content_digest(buf, size);
+    snprintf(out->name, sizeof out->name, "%s", m.name ? m.name : "");
+    convert_path(&m, out);
+    selfmotion_path_request_t_decode_cleanup(&m);
+    return 1;
+}
+
+/* ---- replies ---- */
+
+static int lcm_status(sm_status st)
+{
+    switch (st) {
+    case SM_OK: return SM_LCM_OK;
+    case SM_INFEASIBLE: return SM_LCM_INFEASIBLE;
+    case SM_INVALID: return SM_LCM_INVALID;
+    default: return SM_LCM_INTERNAL;
+    }
+}
+
+static void copy_sample(const sm_sample *s, selfmotion_trajectory_sample_t *m)
+{
+    m->t = s->t;
+    m->r = s->r;
+    m->position.x = s->x;
+    m->position.y = s->y;
+    m->theta_g = s->theta_g;
+    memcpy(m->q, s->q, sizeof m->q);
+    memcpy(m->qd, s->qd, sizeof m->qd);
+    memcpy(m->qdd, s->qdd, sizeof m->qdd);
+    m->position_error = s->position_error;
+    m->flags = (int32_t)s->flags;
+}
+
+static int encode_reply(int64_t request_id, int64_t obstacles_utime, int64_t utime, int status,
+                        const sm_result *res, sm_lcm_bytes *out)
+{
+    selfmotion_joint_trajectory_t m;
+    memset(&m, 0, sizeof m);
+    m.utime = utime;
+    m.request_id = request_id;
+    m.obstacles_utime = obstacles_utime;
+    m.status = status;
+    m.message = (char *)res->message;
+    m.flags = (int32_t)res->flags;
+    m.violations = res->violations;
+    m.goal = (int8_t)res->goal;
+    m.a6 = res->a6;
+    m.objective = res->objective;
+    m.theta_g_initial = res->theta_g_initial;
+    m.theta_g_final = res->theta_g_final;
+    memcpy(m.q_initial, res->q_initial, sizeof m.q_initial);
+    memcpy(m.q_final, res->q_final, sizeof m.q_final);
+    m.evaluations = (int32_t)res->evaluations;
+    m.solve_seconds = res->solve_seconds;
+    m.num_samples = res->num_samples;
+    m.samples = res->num_samples ? malloc(sizeof *m.samples * (size_t)res->num_samples) : NULL;
+    out->data = NULL;
+    out->size = 0;
+    if (res->num_samples && !m.samples)
+        return status;
+    for (int i = 0; i < res->num_samples; i++)
+        copy_sample(&res->samples[i], &m.samples[i]);
+    int size = selfmotion_joint_trajectory_t_encoded_size(&m);
+    out->data = malloc((size_t)size);
+    if (out->data && selfmotion_joint_trajectory_t_encode(out->data, 0, size, &m) == size)
+        out->size = size;
+    else
+        sm_lcm_bytes_free(out);
+    free(m.samples);
+    return status;
+}
+
+int sm_lcm_encode_bare_reply(int64_t request_id, int64_t obstacles_utime, int64_t utime, int status,
+                             const char *message, sm_lcm_bytes *out)
+{
+    sm_result res;
+    memset(&res, 0, sizeof res);
+    snprintf(res.message, sizeof res.message, "%s", message);
+    return encode_reply(request_id, obstacles_utime, utime, status, &res, out);
+}
+
+int sm_lcm_answer(sm_planner *planner, const sm_lcm_path *path, const sm_lcm_obstacles *obstacles,
+                  int64_t utime, sm_lcm_bytes *out)
+{
+    int64_t obstacles_utime = obstacles ? obstacles->utime : 0;
+    char msg[SM_MESSAGE_LEN];
+    if (path->error[0])
+        return sm_lcm_encode_bare_reply(path->request_id, obstacles_utime, utime, SM_LCM_INVALID,
+                                        path->error, out);
+    if (obstacles && obstacles->error[0]) {
+        snprintf(msg, sizeof msg, "%.300s (obstacle set utime %lld)", obstacles->error,
+                 (long long)obstacles->utime);
+        return sm_lcm_encode_bare_reply(path->request_id, obstacles_utime, utime, SM_LCM_INVALID, msg,
+                                        out);
+    }
+    sm_request req = path->req;
+    req.obstacles = obstacles ? obstacles->items : NULL;
+    req.num_obstacles = obstacles ? obstacles->count : 0;
+    sm_result res;
+    sm_status st = sm_planner_solve(planner, &req, &res);
+    int status = encode_reply(path->request_id, obstacles_utime, utime, lcm_status(st), &res, out);
+    sm_result_free(&res);
+    return status;
+}
+
+/* ---- progress and status ---- */
+
+#define ENCODE_INTO(type, msg, out)                                                              \
+    do {                                                                                          \
+        int size_ = type##_encoded_size(msg);                                                     \
+        (out)->data = malloc((size_t)size_);                                                      \
+        (out)->size = 0;                                                                          \
+        if ((out)->data && type##_encode((out)->data, 0, size_, msg) == size_)                    \
+            (out)->size = size_;                                                                  \
+        else                                                                                      \
+            sm_lcm_bytes_free(out);                                                               \
+    } while (0)
+
+int sm_lcm_encode_progress(int64_t request_id, int64_t utime, const sm_progress *p, int done,
+                           sm_lcm_bytes *out)
+{
+    selfmotion_plan_progress_t m = {
+        .utime = utime,
+        .request_id = request_id,
+        .generation = p->generation,
+        .generations = p->generations,
+        .best_objective = p->best_objective,
+        .best_feasible = p->best_violations == 0,
+        .best_violations = p->best_violations,
+        .evaluations = p->evaluations,
+        .done = done != 0,
+    };
+    ENCODE_INTO(selfmotion_plan_progress_t, &m, out);
+    return out->data != NULL;
+}
+
+int sm_lcm_encode_status(int64_t utime, const sm_lcm_counters *c, sm_lcm_bytes *out)
+{
+    selfmotion_daemon_status_t m = {
+        .utime = utime,
+        .version = (char *)c->version,
+        .uptime_seconds = c->uptime_seconds,
+        .requests_received = c->requests_received,
+        .replies_sent = c->replies_sent,
+        .decode_errors = c->decode_errors,
+        .invalid_requests = c->invalid_requests,
+        .busy_replies = c->busy_replies,
+        .duplicate_requests = c->duplicate_requests,
+        .obstacle_sets = c->obstacle_sets,
+        .invalid_obstacle_sets = c->invalid_obstacle_sets,
+        .queue_depth = c->queue_depth,
+        .queue_capacity = c->queue_capacity,
+        .workers = c->workers,
+        .in_flight = c->in_flight,
+        .mean_plan_ms = c->mean_plan_ms,
+        .max_plan_ms = c->max_plan_ms,
+    };
+    ENCODE_INTO(selfmotion_daemon_status_t, &m, out);
+    return out->data != NULL;
+}

@@ -1,0 +1,82 @@
+/* LCM glue: the only place that encodes and decodes selfmotion's LCM types.
+ * The daemon and the log replay of selfmotion-plan both answer requests
+ * through sm_lcm_answer, so a reply is the same whichever way it came. */
+#ifndef SM_LCM_H
+#define SM_LCM_H
+
+#include <stdint.h>
+
+#include "sm.h"
+
+#define SM_LCM_CHANNEL_PATH "SELFMOTION_PATH"
+#define SM_LCM_CHANNEL_OBSTACLES "SELFMOTION_OBSTACLES"
+#define SM_LCM_CHANNEL_TRAJECTORY "SELFMOTION_TRAJECTORY"
+#define SM_LCM_CHANNEL_PROGRESS "SELFMOTION_PROGRESS"
+#define SM_LCM_CHANNEL_STATUS "SELFMOTION_STATUS"
+
+/* joint_trajectory_t.status */
+enum {
+    SM_LCM_OK = 0,
+    SM_LCM_INFEASIBLE = 1,
+    SM_LCM_INVALID = 2,
+    SM_LCM_BUSY = 3,
+    SM_LCM_INTERNAL = 4
+};
+
+/* An obstacle set as received: shared, reference counted, immutable. */
+typedef struct sm_lcm_obstacles sm_lcm_obstacles;
+
+/* NULL when the bytes are not an obstacle_set_t (or out of memory).  A set
+ * that decodes but is not valid is returned with its reason. */
+sm_lcm_obstacles *sm_lcm_obstacles_decode(const void *buf, int size);
+const char *sm_lcm_obstacles_error(const sm_lcm_obstacles *set); /* NULL if valid */
+int64_t sm_lcm_obstacles_utime(const sm_lcm_obstacles *set);
+int sm_lcm_obstacles_count(const sm_lcm_obstacles *set);
+sm_lcm_obstacles *sm_lcm_obstacles_retain(sm_lcm_obstacles *set);
+void sm_lcm_obstacles_release(sm_lcm_obstacles *set);
+
+/* A decoded path request. */
+typedef struct {
+    int64_t request_id, utime;
+    uint64_t digest; /* of the content, utime left out: spots a client's retry */
+    char name[128];
+    sm_request req; /* zeros replaced by defaults; obstacles not yet attached */
+    char error[SM_MESSAGE_LEN]; /* non-empty: invalid before planning */
+} sm_lcm_path;
+
+/* 0 when the bytes are not a path_request_t. */
+int sm_lcm_path_decode(const void *buf, int size, sm_lcm_path *out);
+
+/* An encoded message, malloc'd. */
+typedef struct {
+    void *data;
+    int size;
+} sm_lcm_bytes;
+
+void sm_lcm_bytes_free(sm_lcm_bytes *b);
+
+/* Plans path against obstacles (NULL for none) and encodes the reply.
+ * Returns the joint_trajectory_t status; out->data is NULL only when out of
+ * memory. */
+int sm_lcm_answer(sm_planner *planner, const sm_lcm_path *path, const sm_lcm_obstacles *obstacles,
+                  int64_t utime, sm_lcm_bytes *out);
+
+/* A reply without a plan (STATUS_BUSY, STATUS_INTERNAL). */
+int sm_lcm_encode_bare_reply(int64_t request_id, int64_t obstacles_utime, int64_t utime, int status,
+                             const char *message, sm_lcm_bytes *out);
+
+int sm_lcm_encode_progress(int64_t request_id, int64_t utime, const sm_progress *progress, int done,
+                           sm_lcm_bytes *out);
+
+typedef struct {
+    const char *version;
+    double uptime_seconds;
+    int64_t requests_received, replies_sent, decode_errors, invalid_requests, busy_replies,
+        duplicate_requests, obstacle_sets, invalid_obstacle_sets;
+    int32_t queue_depth, queue_capacity, workers, in_flight;
+    double mean_plan_ms, max_plan_ms;
+} sm_lcm_counters;
+
+int sm_lcm_encode_status(int64_t utime, const sm_lcm_counters *c, sm_lcm_bytes *out);
+
+#endif /* SM_LCM_H */

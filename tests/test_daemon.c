@@ -1,0 +1,464 @@
+/* selfmotiond over real LCM: each test starts the daemon on a private udpm
+ * port (ttl=0) and talks to it as a C client would, with the generated
+ * bindings. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include <cmocka.h>
+
+#include <errno.h>
+#include <signal.h>
+#include <string.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <lcm/eventlog.h>
+#include <lcm/lcm.h>
+
+#include "selfmotion_daemon_status_t.h"
+#include "selfmotion_joint_trajectory_t.h"
+#include "selfmotion_obstacle_set_t.h"
+#include "selfmotion_path_request_t.h"
+#include "support.h"
+
+#define MAX_REPLIES 4096
+
+typedef struct {
+    pid_t pid;
+    char url[128];
+    lcm_t *lcm;
+    selfmotion_joint_trajectory_t replies[MAX_REPLIES];
+    int num_replies;
+    selfmotion_daemon_status_t status;
+    int status_count;
+} session;
+
+static int port_base;
+
+static void sleep_ms(long ms)
+{
+    struct timespec ts = {ms / 1000, (ms % 1000) * 1000000L};
+    nanosleep(&ts, NULL);
+}
+
+static void on_reply(const lcm_recv_buf_t *rb, const char *ch, void *user)
+{
+    (void)ch;
+    session *s = user;
+    if (s->num_replies < MAX_REPLIES &&
+        selfmotion_joint_trajectory_t_decode(rb->data, 0, (int)rb->data_size, &s->replies[s->num_replies]) > 0)
+        s->num_replies++;
+}
+
+static void on_status(const lcm_recv_buf_t *rb, const char *ch, void *user)
+{
+    (void)ch;
+    session *s = user;
+    if (s->status_count)
+        selfmotion_daemon_status_t_decode_cleanup(&s->status);
+    if (selfmotion_daemon_status_t_decode(rb->data, 0, (int)rb->data_size, &s->status) > 0)
+        s->status_count++;
+}
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+/* Handles messages until cond(s) holds or timeout seconds pass. */
+static int pump_until(session *s, int (*cond)(session *, const void *), const void *arg, double timeout)
+{
+    double end = now_s() + timeout;
+    while (!cond(s, arg)) {
+        if (now_s() > end)
+            return 0;
+        lcm_handle_timeout(s->lcm, 20);
+    }
+    return 1;
+}
+
+static int have_status(session *s, const void *arg)
+{
+    return s->status_count >= *(const int *)arg;
+}
+
+static session *start_daemon(int port_offset, const char *const *extra)
+{
+    session *s = calloc(1, sizeof *s);
+    /* Everyone on the group receives all its traffic, so both ends ask for a
+     * receive buffer that holds a burst (the kernel caps it at rmem_max). */
+    snprintf(s->url, sizeof s->url, "udpm://239.255.76.67:%d?ttl=0&recv_buf_size=4194304",
+             port_base + port_offset);
+    s->lcm = lcm_create(s->url);
+    assert_non_null(s->lcm);
+    lcm_subscription_set_queue_capacity(
+        lcm_subscribe(s->lcm, "SELFMOTION_TRAJECTORY", on_reply, s), MAX_REPLIES);
+    lcm_subscribe(s->lcm, "SELFMOTION_STATUS", on_status, s);
+    const char *argv[32] = {SM_DAEMON, "--lcm-url", s->url, "--log-level", "warn"};
+    int argc = 5;
+    for (int i = 0; extra && extra[i]; i++)
+        argv[argc++] = extra[i];
+    s->pid = fork();
+    assert_true(s->pid >= 0);
+    if (s->pid == 0) {
+        prctl(PR_SET_PDEATHSIG, SIGKILL); /* a failed test leaves no daemon behind */
+        execv(SM_DAEMON, (char *const *)argv);
+        _exit(127);
+    }
+    int one = 1;
+    assert_true(pump_until(s, have_status, &one, 10.0)); /* the daemon is up */
+    return s;
+}
+
+static int stop_daemon(session *s)
+{
+    int status = 0;
+    if (s->pid > 0) {
+        kill(s->pid, SIGTERM);
+        waitpid(s->pid, &status, 0);
+    }
+    for (int i = 0; i < s->num_replies; i++)
+        selfmotion_joint_trajectory_t_decode_cleanup(&s->replies[i]);
+    if (s->status_count)
+        selfmotion_daemon_status_t_decode_cleanup(&s->status);
+    lcm_destroy(s->lcm);
+    free(s);
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+/* The test's own encoding of a request (independent of the daemon's glue). */
+static void publish_request(session *s, const sm_request *req, int64_t id)
+{
+    selfmotion_point2_t pts[SM_MAX_CONTROL_POINTS];
+    for (int k = 0; k < req->num_control_points; k++)
+        pts[k] = (selfmotion_point2_t){req->control_points[k].x, req->control_points[k].y};
+    selfmotion_path_request_t m = {
+        .utime = 1, .request_id = id, .name = "test",
+        .link_radius = req->link_radius, .clearance = req->clearance,
+        .num_control_points = req->num_control_points, .control_points = pts,
+        .num_samples = req->num_samples, .duration = req->duration,
+        .population = req->ga.population, .generations = req->ga.generations,
+        .seed = (int64_t)req->ga.seed,
+    };
+    memcpy(m.link_length, req->link_length, sizeof m.link_length);
+    memcpy(m.q_initial, req->q_initial, sizeof m.q_initial);
+    memcpy(m.q_final, req->q_final, sizeof m.q_final);
+    assert_int_equal(selfmotion_path_request_t_publish(s->lcm, "SELFMOTION_PATH", &m), 0);
+}
+
+static void publish_obstacles(session *s, const sm_obstacle *obs, int n, int64_t utime)
+{
+    selfmotion_obstacle_t items[8];
+    selfmotion_point2_t verts[8][SM_MAX_VERTICES];
+    for (int i = 0; i < n; i++) {
+        const sm_obstacle *o = &obs[i];
+        items[i] = (selfmotion_obstacle_t){
+            .kind = o->kind == SM_OBSTACLE_CIRCLE ? SELFMOTION_OBSTACLE_T_CIRCLE : SELFMOTION_OBSTACLE_T_CONVEX_POLYGON,
+            .center = {o->center.x, o->center.y}, .radius = o->radius,
+            .num_vertices = o->num_vertices, .vertices = verts[i]};
+        for (int k = 0; k < o->num_vertices; k++)
+            verts[i][k] = (selfmotion_point2_t){o->vertices[k].x, o->vertices[k].y};
+    }
+    selfmotion_obstacle_set_t m = {.utime = utime, .num_obstacles = n, .obstacles = items};
+    assert_int_equal(selfmotion_obstacle_set_t_publish(s->lcm, "SELFMOTION_OBSTACLES", &m), 0);
+}
+
+static int has_reply(session *s, const void *arg)
+{
+    for (int i = 0; i < s->num_replies; i++)
+        if (s->replies[i].request_id == *(const int64_t *)arg)
+            return 1;
+    return 0;
+}
+
+static const selfmotion_joint_trajectory_t *wait_reply(session *s, int64_t id, double timeout)
+{
+    if (!pump_until(s, has_reply, &id, timeout))
+        return NULL;
+    for (int i = s->num_replies - 1; i >= 0; i--)
+        if (s->replies[i].request_id == id)
+            return &s->replies[i];
+    return NULL;
+}
+
+/* The reply carries the very numbers the core computes in process. */
+static void assert_same_plan(const selfmotion_joint_trajectory_t *m, const sm_result *res)
+{
+    assert_int_equal(m->status, res->status < 0 ? -res->status : res->status);
+    assert_memory_equal(&m->a6, &res->a6, sizeof m->a6);
+    assert_memory_equal(&m->objective, &res->objective, sizeof m->objective);
+    assert_int_equal(m->flags, (int)res->flags);
+    assert_int_equal(m->evaluations, (int)res->evaluations);
+    assert_int_equal(m->num_samples, res->num_samples);
+    for (int i = 0; i < m->num_samples; i++) {
+        assert_memory_equal(m->samples[i].q, res->samples[i].q, sizeof m->samples[i].q);
+        assert_memory_equal(&m->samples[i].position_error, &res->samples[i].position_error, sizeof(double));
+        assert_int_equal(m->samples[i].flags, (int)res->samples[i].flags);
+    }
+    assert_string_equal(m->message, res->message);
+}
+
+static void test_shared_cases(void **state)
+{
+    (void)state;
+    static const char *names[] = {"paper-I", "paper-II", "paper-II-bad1", "paper-II-bad2"};
+    session *s = start_daemon(0, NULL);
+    sm_planner *pl = sm_planner_create();
+    publish_obstacles(s, NULL, 0, 5);
+    sleep_ms(50);
+    for (int c = 0; c < 4; c++) {
+        sm_json_request in;
+        sm_result res;
+        assert_true(load_case(names[c], &in));
+        publish_request(s, &in.req, 100 + c);
+        const selfmotion_joint_trajectory_t *m = wait_reply(s, 100 + c, 10.0);
+        assert_non_null(m);
+        sm_planner_solve(pl, &in.req, &res);
+        assert_same_plan(m, &res);
+        assert_true(m->obstacles_utime == 5);
+        sm_result_free(&res);
+        sm_json_request_free(&in);
+    }
+    sm_json_request in;
+    sm_result res;
+    assert_true(load_case("paper-I-obstacles", &in));
+    publish_obstacles(s, in.obstacles, in.req.num_obstacles, 77);
+    sleep_ms(50);
+    publish_request(s, &in.req, 200);
+    const selfmotion_joint_trajectory_t *m = wait_reply(s, 200, 10.0);
+    assert_non_null(m);
+    assert_true(m->obstacles_utime == 77);
+    sm_planner_solve(pl, &in.req, &res);
+    assert_same_plan(m, &res);
+    assert_true(fabs(m->a6 - (-97.88)) < 0.05);
+    sm_result_free(&res);
+    sm_json_request_free(&in);
+    sm_planner_destroy(pl);
+    assert_int_equal(stop_daemon(s), 0);
+}
+
+static int decode_errors_seen(session *s, const void *arg)
+{
+    (void)arg;
+    return s->status_count && s->status.decode_errors >= 1;
+}
+
+/* Garbage is counted, never fatal; invalid content is answered with the
+ * field's name; a retry gets the cached reply without a second plan. */
+static void test_bad_input_and_retries(void **state)
+{
+    (void)state;
+    session *s = start_daemon(1, NULL);
+    static const char garbage[] = "definitely not a path_request_t";
+    lcm_publish(s->lcm, "SELFMOTION_PATH", garbage, sizeof garbage);
+    lcm_publish(s->lcm, "SELFMOTION_OBSTACLES", garbage, 5);
+    assert_true(pump_until(s, decode_errors_seen, NULL, 5.0));
+
+    sm_json_request in;
+    assert_true(load_case("paper-I", &in));
+    in.req.q_initial[0] = NAN;
+    publish_request(s, &in.req, 1);
+    const selfmotion_joint_trajectory_t *m = wait_reply(s, 1, 5.0);
+    assert_non_null(m);
+    assert_int_equal(m->status, SELFMOTION_JOINT_TRAJECTORY_T_STATUS_INVALID);
+    assert_non_null(strstr(m->message, "q_initial"));
+
+    in.req.q_initial[0] = -1.6551;
+    in.req.num_samples = 20001;
+    publish_request(s, &in.req, 2);
+    assert_non_null(m = wait_reply(s, 2, 5.0));
+    assert_int_equal(m->status, SELFMOTION_JOINT_TRAJECTORY_T_STATUS_INVALID);
+    assert_non_null(strstr(m->message, "num_samples"));
+
+    sm_obstacle arrow = {.kind = SM_OBSTACLE_POLYGON, .num_vertices = 4,
+                         .vertices = {{0, 0}, {4, 2}, {0, 4}, {2, 2}}};
+    publish_obstacles(s, &arrow, 1, 9);
+    sleep_ms(50);
+    in.req.num_samples = 201;
+    publish_request(s, &in.req, 3);
+    assert_non_null(m = wait_reply(s, 3, 5.0));
+    assert_int_equal(m->status, SELFMOTION_JOINT_TRAJECTORY_T_STATUS_INVALID);
+    assert_non_null(strstr(m->message, "obstacles[0].vertices"));
+
+    publish_obstacles(s, NULL, 0, 10);
+    sleep_ms(50);
+    publish_request(s, &in.req, 4);
+    assert_non_null(m = wait_reply(s, 4, 5.0));
+    assert_int_equal(m->status, SELFMOTION_JOINT_TRAJECTORY_T_STATUS_OK);
+    int before = s->num_replies;
+    publish_request(s, &in.req, 4); /* a client's retry */
+    int64_t id = 4;
+    double end = now_s() + 5.0;
+    while (s->num_replies == before && now_s() < end)
+        lcm_handle_timeout(s->lcm, 20);
+    assert_int_equal(s->num_replies, before + 1);
+    const selfmotion_joint_trajectory_t *again = &s->replies[before];
+    assert_true(again->request_id == id);
+    assert_true(again->utime == m->utime); /* the cached reply itself */
+    assert_memory_equal(&again->a6, &m->a6, sizeof m->a6);
+
+    int want = s->status_count + 2;
+    assert_true(pump_until(s, have_status, &want, 5.0));
+    assert_true(s->status.decode_errors == 2);
+    assert_true(s->status.duplicate_requests == 1);
+    assert_true(s->status.invalid_requests == 3);
+    assert_true(s->status.invalid_obstacle_sets == 1);
+    assert_true(s->status.requests_received == 5);
+    assert_true(s->status.replies_sent == 5);
+    sm_json_request_free(&in);
+    assert_int_equal(stop_daemon(s), 0);
+}
+
+/* SIGTERM while a plan runs: its reply still comes, then exit 0. */
+static void test_sigterm_finishes_in_flight(void **state)
+{
+    (void)state;
+    session *s = start_daemon(2, NULL);
+    sm_json_request in;
+    assert_true(load_case("paper-I-obstacles", &in));
+    publish_obstacles(s, in.obstacles, in.req.num_obstacles, 1);
+    sleep_ms(50);
+    in.req.ga.generations = 3000; /* long enough to be in flight for a while */
+    publish_request(s, &in.req, 42);
+    sleep_ms(150);
+    kill(s->pid, SIGTERM);
+    const selfmotion_joint_trajectory_t *m = wait_reply(s, 42, 30.0);
+    assert_non_null(m);
+    assert_int_equal(m->status, SELFMOTION_JOINT_TRAJECTORY_T_STATUS_OK);
+    assert_int_equal(m->evaluations > 20000, 1);
+    int status;
+    assert_int_equal(waitpid(s->pid, &status, 0), s->pid);
+    assert_true(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+    s->pid = -1; /* already reaped: stop_daemon's kill and wait do nothing */
+    sm_json_request_free(&in);
+    stop_daemon(s);
+}
+
+static int all_answered(session *s, const void *arg)
+{
+    return s->num_replies >= *(const int *)arg;
+}
+
+/* 1000 requests at once: 1000 replies, each request_id exactly once, and
+ * with a queue of 4 some of them STATUS_BUSY. */
+static void test_burst(void **state)
+{
+    (void)state;
+    static const char *const args[] = {"--queue", "4", NULL};
+    session *s = start_daemon(3, args);
+    sm_json_request in;
+    assert_true(load_case("paper-I", &in));
+    in.req.num_samples = 21;
+    in.req.ga.generations = 10;
+    const int n = 1000;
+    for (int i = 0; i < n; i++) {
+        publish_request(s, &in.req, 10000 + i);
+        while (lcm_handle_timeout(s->lcm, 0) > 0) { /* keep our socket drained */
+        }
+    }
+    if (!pump_until(s, all_answered, &n, 60.0)) {
+        int want = s->status_count + 1;
+        pump_until(s, have_status, &want, 2.0);
+        fail_msg("%d replies; the daemon received %lld requests and sent %lld replies", s->num_replies,
+                 (long long)s->status.requests_received, (long long)s->status.replies_sent);
+    }
+    lcm_handle_timeout(s->lcm, 300); /* anything extra would show now */
+    assert_int_equal(s->num_replies, n);
+    static int seen[1000];
+    int busy = 0, ok = 0;
+    for (int i = 0; i < s->num_replies; i++) {
+        int64_t k = s->replies[i].request_id - 10000;
+        assert_true(k >= 0 && k < n);
+        assert_int_equal(seen[k]++, 0);
+        busy += s->replies[i].status == SELFMOTION_JOINT_TRAJECTORY_T_STATUS_BUSY;
+        ok += s->replies[i].status == SELFMOTION_JOINT_TRAJECTORY_T_STATUS_OK;
+    }
+    assert_true(busy > 0 && ok > 0 && busy + ok == n);
+    sm_json_request_free(&in);
+    assert_int_equal(stop_daemon(s), 0);
+}
+
+/* Traffic recorded with lcm-logger, replayed by selfmotion-plan, gives the
+ * live daemon's replies (all but utime and solve_seconds). */
+static void test_log_replay(void **state)
+{
+    (void)state;
+    session *s = start_daemon(4, NULL);
+    char log_in[256], log_out[256];
+    snprintf(log_in, sizeof log_in, "%s/replay-%d.lcmlog", SM_TEST_TMP, (int)getpid());
+    snprintf(log_out, sizeof log_out, "%s/replay-%d.out.lcmlog", SM_TEST_TMP, (int)getpid());
+    pid_t logger = fork();
+    if (logger == 0) {
+        prctl(PR_SET_PDEATHSIG, SIGKILL);
+        execl(SM_LCM_LOGGER, SM_LCM_LOGGER, "-f", "-l", s->url, log_in, (char *)NULL);
+        _exit(127);
+    }
+    sleep_ms(500);
+    sm_json_request in;
+    assert_true(load_case("paper-I-obstacles", &in));
+    publish_obstacles(s, in.obstacles, in.req.num_obstacles, 3);
+    sleep_ms(50);
+    publish_request(s, &in.req, 1);
+    assert_non_null(wait_reply(s, 1, 10.0));
+    publish_obstacles(s, NULL, 0, 4);
+    sleep_ms(50);
+    publish_request(s, &in.req, 2);
+    in.req.q_initial[1] = 99;
+    publish_request(s, &in.req, 3);
+    assert_non_null(wait_reply(s, 2, 10.0));
+    assert_non_null(wait_reply(s, 3, 10.0));
+    sleep_ms(300);
+    kill(logger, SIGINT);
+    waitpid(logger, NULL, 0);
+
+    char cmd[1024];
+    snprintf(cmd, sizeof cmd, "%s --lcm-log-in %s --lcm-log-out %s", SM_PLAN, log_in, log_out);
+    assert_int_equal(system(cmd), 0);
+    lcm_eventlog_t *log = lcm_eventlog_create(log_out, "r");
+    assert_non_null(log);
+    int matched = 0;
+    for (lcm_eventlog_event_t *ev; (ev = lcm_eventlog_read_next_event(log)); lcm_eventlog_free_event(ev)) {
+        selfmotion_joint_trajectory_t r;
+        assert_true(selfmotion_joint_trajectory_t_decode(ev->data, 0, ev->datalen, &r) > 0);
+        const selfmotion_joint_trajectory_t *live = wait_reply(s, r.request_id, 0.0);
+        assert_non_null(live);
+        selfmotion_joint_trajectory_t a = *live;
+        a.utime = r.utime;
+        a.solve_seconds = r.solve_seconds;
+        int size = selfmotion_joint_trajectory_t_encoded_size(&a);
+        assert_int_equal(size, selfmotion_joint_trajectory_t_encoded_size(&r));
+        void *x = malloc((size_t)size), *y = malloc((size_t)size);
+        selfmotion_joint_trajectory_t_encode(x, 0, size, &a);
+        selfmotion_joint_trajectory_t_encode(y, 0, size, &r);
+        assert_memory_equal(x, y, (size_t)size);
+        free(x);
+        free(y);
+        selfmotion_joint_trajectory_t_decode_cleanup(&r);
+        matched++;
+    }
+    lcm_eventlog_destroy(log);
+    assert_int_equal(matched, 3);
+    unlink(log_in);
+    unlink(log_out);
+    sm_json_request_free(&in);
+    assert_int_equal(stop_daemon(s), 0);
+}
+
+int main(void)
+{
+    port_base = 20000 + (int)(getpid() % 2000) * 10;
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_shared_cases),
+        cmocka_unit_test(test_bad_input_and_retries),
+        cmocka_unit_test(test_sigterm_finishes_in_flight),
+        cmocka_unit_test(test_burst),
+        cmocka_unit_test(test_log_replay),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

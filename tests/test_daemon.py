@@ -1,0 +1,86 @@
+#!/usr/bin/env python3
+"""selfmotiond from Python, with the generated bindings and PyPI's lcm: the
+shared cases over LCM give the very numbers selfmotion-plan prints as JSON,
+progress ends with done, and the heartbeat reports the counters.
+
+usage: test_daemon.py SELFMOTIOND SELFMOTION-PLAN CASES_DIR"""
+import json
+import math
+import os
+import subprocess
+import sys
+import time
+import unittest
+
+DAEMON, PLAN, CASES = sys.argv[1:4]
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tools"))
+import lcm_cases  # noqa: E402
+from selfmotion import daemon_status_t  # noqa: E402
+
+URL = "udpm://239.255.76.67:%d?ttl=0&recv_buf_size=4194304" % (40000 + os.getpid() % 10000)
+STATUS = {"ok": 0, "infeasible": 1, "invalid": 2, "internal": 4}
+
+
+def same(json_value, lcm_value):
+    """JSON writes NaN as null and doubles with 17 digits, so equality is exact."""
+    if json_value is None:
+        return math.isnan(lcm_value)
+    return json_value == lcm_value
+
+
+class Daemon(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.proc = subprocess.Popen([DAEMON, "--lcm-url", URL, "--log-level", "warn"])
+        cls.client = lcm_cases.Client(URL)
+        cls.status = []
+        cls.client.lc.subscribe("SELFMOTION_STATUS",
+                                lambda ch, data: cls.status.append(daemon_status_t.decode(data)))
+        end = time.monotonic() + 10
+        while not cls.status and time.monotonic() < end:
+            cls.client.lc.handle_timeout(50)
+        assert cls.status, "the daemon did not start"
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.proc.terminate()
+        assert cls.proc.wait(timeout=30) == 0
+
+    def test_replies_match_selfmotion_plan(self):
+        for i, name in enumerate(sorted(os.listdir(CASES))):
+            path = os.path.join(CASES, name)
+            with open(path) as f:
+                case = json.load(f)
+            out = subprocess.run([PLAN, "--compact", path], capture_output=True, text=True, timeout=60)
+            want = json.loads(out.stdout)
+            got, _ = self.client.plan(case, 500 + i)
+            self.assertEqual(got.status, STATUS[want["status"]], name)
+            self.assertEqual(got.message, want["message"], name)
+            for key in ("flags", "violations", "a6", "objective", "theta_g_initial", "theta_g_final",
+                        "evaluations"):
+                self.assertTrue(same(want[key], getattr(got, key)), (name, key))
+            self.assertEqual(list(got.q_initial), want["q_initial"])
+            self.assertEqual(got.num_samples, len(want["samples"]))
+            for s, w in zip(got.samples, want["samples"]):
+                self.assertEqual((s.t, s.r, s.position.x, s.position.y, s.theta_g), (w["t"], w["r"], w["x"], w["y"], w["theta_g"]))
+                for key in ("q", "qd", "qdd"):
+                    self.assertTrue(all(same(a, b) for a, b in zip(w[key], getattr(s, key))), (name, key))
+                self.assertTrue(same(w["position_error"], s.position_error))
+                self.assertEqual(s.flags, w["flags"])
+            progress = self.client.progress.get(500 + i, [])
+            self.assertTrue(progress and progress[-1].done, name)
+            self.assertEqual(progress[-1].evaluations, got.evaluations)
+            self.assertEqual(progress[-1].best_feasible, got.status == 0)
+
+    def test_heartbeat(self):
+        count = len(self.status)
+        self.client.pump(2.2)
+        self.assertGreaterEqual(len(self.status) - count, 2)
+        last = self.status[-1]
+        self.assertTrue(last.version)
+        self.assertEqual(last.workers, 1)
+        self.assertEqual(last.replies_sent, last.requests_received)
+
+
+if __name__ == "__main__":
+    unittest.main(argv=[sys.argv[0], "-v"])
