@@ -91,7 +91,7 @@ add_executable(selfmotiond src/daemon_main.c)
 target_link_libraries(selfmotiond PRIVATE selfmotion_lcm Threads::Threads)
 
 add_executable(selfmotion-bench tools/bench.c)
-target_link_libraries(selfmotion-bench PRIVATE selfmotion_json)
+target_link_libraries(selfmotion-bench PRIVATE selfmotion_json selfmotion_lcm)
 target_compile_definitions(selfmotion-bench PRIVATE SM_CASES_DIR="${SM_SHARED_DIR}/cases")
 
 include(CTest)

@@ -347,3 +347,83 @@ int sm_lcm_encode_status(int64_t utime, const sm_lcm_counters *c, sm_lcm_bytes *
     ENCODE_INTO(selfmotion_daemon_status_t, &m, out);
     return out->data != NULL;
 }
+
+/* ---- the client's side ---- */
+
+int sm_lcm_encode_request(int64_t request_id, int64_t utime, const char *name, const sm_request *req,
+                          sm_lcm_bytes *out)
+{
+    selfmotion_point2_t pts[SM_MAX_CONTROL_POINTS];
+    int n = req->num_control_points < SM_MAX_CONTROL_POINTS ? req->num_control_points : SM_MAX_CONTROL_POINTS;
+    for (int k = 0; k < n; k++)
+        pts[k] = (selfmotion_point2_t){req->control_points[k].x, req->control_points[k].y};
+    selfmotion_path_request_t m = {
+        .utime = utime,
+        .request_id = request_id,
+        .name = (char *)(name ? name : ""),
+        .link_radius = req->link_radius,
+        .clearance = req->clearance,
+        .has_joint_limits = req->has_joint_limits != 0,
+        .num_control_points = n,
+        .control_points = pts,
+        .pose_tolerance = req->pose_tolerance,
+        .num_samples = req->num_samples,
+        .duration = req->duration,
+        .solver = SELFMOTION_PATH_REQUEST_T_SOLVER_GA,
+        .population = req->ga.population,
+        .generations = req->ga.generations,
+        .selection_rate = req->ga.selection_rate,
+        .mutation_rate = req->ga.mutation_rate,
+        .a6_min = req->ga.a6_min,
+        .a6_max = req->ga.a6_max,
+        .seed = (int64_t)req->ga.seed,
+    };
+    memcpy(m.link_length, req->link_length, sizeof m.link_length);
+    memcpy(m.joint_min, req->joint_min, sizeof m.joint_min);
+    memcpy(m.joint_max, req->joint_max, sizeof m.joint_max);
+    memcpy(m.q_initial, req->q_initial, sizeof m.q_initial);
+    memcpy(m.q_final, req->q_final, sizeof m.q_final);
+    ENCODE_INTO(selfmotion_path_request_t, &m, out);
+    return out->data != NULL;
+}
+
+int sm_lcm_encode_obstacles(int64_t utime, const sm_obstacle *obstacles, int count, sm_lcm_bytes *out)
+{
+    selfmotion_obstacle_t *items = calloc((size_t)(count > 0 ? count : 1), sizeof *items);
+    selfmotion_point2_t *verts = calloc((size_t)(count > 0 ? count : 1) * SM_MAX_VERTICES, sizeof *verts);
+    out->data = NULL;
+    out->size = 0;
+    if (items && verts) {
+        for (int i = 0; i < count; i++) {
+            const sm_obstacle *o = &obstacles[i];
+            selfmotion_point2_t *v = verts + (size_t)i * SM_MAX_VERTICES;
+            for (int k = 0; k < o->num_vertices; k++)
+                v[k] = (selfmotion_point2_t){o->vertices[k].x, o->vertices[k].y};
+            items[i] = (selfmotion_obstacle_t){
+                .kind = o->kind == SM_OBSTACLE_CIRCLE ? SELFMOTION_OBSTACLE_T_CIRCLE
+                                                      : SELFMOTION_OBSTACLE_T_CONVEX_POLYGON,
+                .center = {o->center.x, o->center.y},
+                .radius = o->radius,
+                .num_vertices = o->kind == SM_OBSTACLE_CIRCLE ? 0 : o->num_vertices,
+                .vertices = v,
+            };
+        }
+        selfmotion_obstacle_set_t m = {.utime = utime, .num_obstacles = count, .obstacles = items};
+        ENCODE_INTO(selfmotion_obstacle_set_t, &m, out);
+    }
+    free(items);
+    free(verts);
+    return out->data != NULL;
+}
+
+int sm_lcm_reply_peek(const void *buf, int size, sm_lcm_reply_info *info)
+{
+    selfmotion_joint_trajectory_t m;
+    if (selfmotion_joint_trajectory_t_decode(buf, 0, size, &m) < 0)
+        return 0;
+    info->request_id = m.request_id;
+    info->status = m.status;
+    info->solve_seconds = m.solve_seconds;
+    selfmotion_joint_trajectory_t_decode_cleanup(&m);
+    return 1;
+}

@@ -68,6 +68,19 @@ int sm_lcm_encode_bare_reply(int64_t request_id, int64_t obstacles_utime, int64_
 int sm_lcm_encode_progress(int64_t request_id, int64_t utime, const sm_progress *progress, int done,
                            sm_lcm_bytes *out);
 
+/* The client's side, for tools: a request and an obstacle set encoded, and a
+ * reply's request_id status and plan time read back (0 when it does not decode). */
+int sm_lcm_encode_request(int64_t request_id, int64_t utime, const char *name, const sm_request *req,
+                          sm_lcm_bytes *out);
+int sm_lcm_encode_obstacles(int64_t utime, const sm_obstacle *obstacles, int count, sm_lcm_bytes *out);
+typedef struct {
+    int64_t request_id;
+    int status;
+    double solve_seconds;
+} sm_lcm_reply_info;
+
+int sm_lcm_reply_peek(const void *buf, int size, sm_lcm_reply_info *info);
+
 typedef struct {
     const char *version;
     double uptime_seconds;

@@ -1,15 +1,25 @@
 /* selfmotion-bench: plans each case repeatedly in one process and prints the
- * median (and p90) time per plan and per evaluation.  A benchmark, not a
- * test: the figures depend on the machine and its load.
+ * median (and p90) time per plan and per evaluation; with --daemon, also the
+ * request-to-reply latency through a selfmotiond it starts on a private LCM
+ * URL.  A benchmark, not a test: the figures depend on the machine and its
+ * load.
  *
- * usage: selfmotion-bench [--runs N] [CASE.json ...]   (default: the shared cases) */
+ * usage: selfmotion-bench [--runs N] [--daemon SELFMOTIOND [--latency-case CASE.json]]
+ *                         [CASE.json ...]   (default: the shared cases) */
 #include <dirent.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
 #include <time.h>
+#include <unistd.h>
+
+#include <lcm/lcm.h>
 
 #include "sm_json.h"
+#include "sm_lcm.h"
 
 #define MAX_CASES 64
 
@@ -51,17 +61,40 @@ static char *slurp(const char *path)
     return buf;
 }
 
-static int bench_case(const char *path, int runs, sm_planner *pl)
+static int load(const char *path, sm_json_request *in)
 {
     char msg[SM_MESSAGE_LEN];
     char *text = slurp(path);
-    sm_json_request in;
-    if (!text || sm_json_read_request(text, &in, msg, sizeof msg) != SM_OK) {
+    if (!text || sm_json_read_request(text, in, msg, sizeof msg) != SM_OK) {
         fprintf(stderr, "%s: %s\n", path, text ? msg : "cannot read");
         free(text);
         return 0;
     }
     free(text);
+    return 1;
+}
+
+/* In-process plan times: fills q[0] with the median and q[1] with the p99. */
+static void plan_quantiles(const sm_json_request *in, int runs, sm_planner *pl, double q[2])
+{
+    double *ms = malloc(sizeof *ms * (size_t)runs);
+    sm_result res;
+    for (int k = 0; k < runs; k++) {
+        double t0 = now();
+        sm_planner_solve(pl, &in->req, &res);
+        ms[k] = 1e3 * (now() - t0);
+        sm_result_free(&res);
+    }
+    q[0] = quantile(ms, runs, 0.5);
+    q[1] = quantile(ms, runs, 0.99);
+    free(ms);
+}
+
+static int bench_case(const char *path, int runs, sm_planner *pl)
+{
+    sm_json_request in;
+    if (!load(path, &in))
+        return 0;
     double *ms = malloc(sizeof *ms * (size_t)runs);
     sm_result res;
     long evals = 0;
@@ -80,6 +113,107 @@ static int bench_case(const char *path, int runs, sm_planner *pl)
     free(ms);
     sm_json_request_free(&in);
     return 1;
+}
+
+/* ---- latency through the daemon ---- */
+
+typedef struct {
+    int64_t waiting_for;
+    int answered, up;
+    double solve_ms;
+} latency_client;
+
+static void on_reply(const lcm_recv_buf_t *rb, const char *ch, void *user)
+{
+    (void)ch;
+    latency_client *c = user;
+    sm_lcm_reply_info info;
+    if (sm_lcm_reply_peek(rb->data, (int)rb->data_size, &info) && info.request_id == c->waiting_for) {
+        c->answered = 1;
+        c->solve_ms = 1e3 * info.solve_seconds;
+    }
+}
+
+static void on_status(const lcm_recv_buf_t *rb, const char *ch, void *user)
+{
+    (void)rb;
+    (void)ch;
+    ((latency_client *)user)->up = 1;
+}
+
+static pid_t spawn_daemon(const char *daemon, const char *url)
+{
+    pid_t pid = fork();
+    if (pid == 0) {
+        prctl(PR_SET_PDEATHSIG, SIGKILL);
+        execl(daemon, daemon, "--lcm-url", url, "--log-level", "warn", (char *)NULL);
+        _exit(127);
+    }
+    return pid;
+}
+
+static int bench_latency(const char *daemon, const char *path, int runs, sm_planner *pl)
+{
+    sm_json_request in;
+    if (!load(path, &in))
+        return 0;
+    char url[128];
+    snprintf(url, sizeof url, "udpm://239.255.76.67:%d?ttl=0&recv_buf_size=4194304",
+             30000 + (int)(getpid() % 5000));
+    latency_client c = {-1, 0, 0, 0.0};
+    lcm_t *lcm = lcm_create(url);
+    pid_t pid = lcm ? spawn_daemon(daemon, url) : -1;
+    if (pid < 0) {
+        fprintf(stderr, "cannot start %s on %s\n", daemon, url);
+        return 0;
+    }
+    lcm_subscribe(lcm, SM_LCM_CHANNEL_TRAJECTORY, on_reply, &c);
+    lcm_subscribe(lcm, SM_LCM_CHANNEL_STATUS, on_status, &c);
+    for (double end = now() + 10; !c.up && now() < end;)
+        lcm_handle_timeout(lcm, 50);
+    sm_lcm_bytes obs, req;
+    sm_lcm_encode_obstacles(1, in.obstacles, in.req.num_obstacles, &obs);
+    lcm_publish(lcm, SM_LCM_CHANNEL_OBSTACLES, obs.data, (unsigned)obs.size);
+    sm_lcm_bytes_free(&obs);
+    int warmup = 5, total = runs + warmup, got = 0;
+    double *latency = malloc(sizeof(double) * (size_t)total), *solve = malloc(sizeof(double) * (size_t)total),
+           *overhead = malloc(sizeof(double) * (size_t)total);
+    for (int k = 0; k < total; k++) {
+        sm_lcm_encode_request(k + 1, 0, in.name, &in.req, &req);
+        c.waiting_for = k + 1;
+        c.answered = 0;
+        double t0 = now();
+        lcm_publish(lcm, SM_LCM_CHANNEL_PATH, req.data, (unsigned)req.size);
+        sm_lcm_bytes_free(&req);
+        while (!c.answered && now() - t0 < 10)
+            lcm_handle_timeout(lcm, 100);
+        if (c.answered && k >= warmup) {
+            latency[got] = 1e3 * (now() - t0);
+            solve[got] = c.solve_ms;
+            overhead[got] = latency[got] - solve[got];
+            got++;
+        }
+    }
+    double plan[2];
+    plan_quantiles(&in, runs, pl, plan);
+    if (got > 0) {
+        printf("\nrequest-to-reply over LCM loopback (%s, %d requests, one at a time)\n", in.name, got);
+        printf("  latency                   median %8.3f ms   p99 %8.3f ms\n", quantile(latency, got, 0.5),
+               quantile(latency, got, 0.99));
+        printf("  plan, in this process     median %8.3f ms   p99 %8.3f ms\n", plan[0], plan[1]);
+        printf("  plan, in the daemon       median %8.3f ms   p99 %8.3f ms\n", quantile(solve, got, 0.5),
+               quantile(solve, got, 0.99));
+        printf("  latency - its plan time   median %8.3f ms   p99 %8.3f ms\n", quantile(overhead, got, 0.5),
+               quantile(overhead, got, 0.99));
+    }
+    free(latency);
+    free(solve);
+    free(overhead);
+    kill(pid, SIGTERM);
+    waitpid(pid, NULL, 0);
+    lcm_destroy(lcm);
+    sm_json_request_free(&in);
+    return got == runs;
 }
 
 static int list_cases(const char *dir, char paths[][512])
@@ -108,16 +242,22 @@ int main(int argc, char **argv)
 {
     static char paths[MAX_CASES][512];
     int runs = 51, n = 0;
+    const char *daemon = NULL, *latency_case = SM_CASES_DIR "/paper-I-obstacles.json";
     for (int i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--runs") == 0 && i + 1 < argc)
             runs = atoi(argv[++i]);
+        else if (strcmp(argv[i], "--daemon") == 0 && i + 1 < argc)
+            daemon = argv[++i];
+        else if (strcmp(argv[i], "--latency-case") == 0 && i + 1 < argc)
+            latency_case = argv[++i];
         else if (n < MAX_CASES)
             snprintf(paths[n++], 512, "%s", argv[i]);
     }
     if (n == 0)
         n = list_cases(SM_CASES_DIR, paths);
     if (runs < 1 || n == 0) {
-        fprintf(stderr, "usage: selfmotion-bench [--runs N] [CASE.json ...]\n");
+        fprintf(stderr, "usage: selfmotion-bench [--runs N] [--daemon SELFMOTIOND "
+                        "[--latency-case CASE.json]] [CASE.json ...]\n");
         return 2;
     }
     sm_planner *pl = sm_planner_create();
@@ -127,6 +267,8 @@ int main(int argc, char **argv)
     int ok = 1;
     for (int i = 0; i < n; i++)
         ok &= bench_case(paths[i], runs, pl);
+    if (daemon)
+        ok &= bench_latency(daemon, latency_case, 4 * runs, pl);
     sm_planner_destroy(pl);
     return ok ? 0 : 1;
 }

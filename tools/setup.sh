@@ -9,6 +9,8 @@ debs=(cmake ninja-build gcc libc6-dev libccd-dev libcjson-dev libcmocka-dev)
 # A python3 that can make a virtual environment may come from elsewhere
 # (pyenv); only ask Debian for one when it cannot.
 python3 -c 'import ensurepip, venv' 2>/dev/null || debs+=(python3 python3-venv)
+# javac and jar build the LCM types' jar for lcm-spy.
+command -v javac >/dev/null && command -v jar >/dev/null || debs+=(default-jdk-headless)
 
 missing=()
 for p in "${debs[@]}"; do
