@@ -23,6 +23,7 @@
 #include "selfmotion_joint_trajectory_t.h"
 #include "selfmotion_obstacle_set_t.h"
 #include "selfmotion_path_request_t.h"
+#include "selfmotion_plan_progress_t.h"
 #include "support.h"
 
 #define MAX_REPLIES 4096
@@ -35,6 +36,7 @@ typedef struct {
     int num_replies;
     selfmotion_daemon_status_t status;
     int status_count;
+    int64_t progress_of; /* request_id of the newest plan_progress_t */
 } session;
 
 static int port_base;
@@ -62,6 +64,17 @@ static void on_status(const lcm_recv_buf_t *rb, const char *ch, void *user)
         selfmotion_daemon_status_t_decode_cleanup(&s->status);
     if (selfmotion_daemon_status_t_decode(rb->data, 0, (int)rb->data_size, &s->status) > 0)
         s->status_count++;
+}
+
+static void on_progress(const lcm_recv_buf_t *rb, const char *ch, void *user)
+{
+    (void)ch;
+    session *s = user;
+    selfmotion_plan_progress_t m;
+    if (selfmotion_plan_progress_t_decode(rb->data, 0, (int)rb->data_size, &m) > 0) {
+        s->progress_of = m.request_id;
+        selfmotion_plan_progress_t_decode_cleanup(&m);
+    }
 }
 
 static double now_s(void)
@@ -100,6 +113,7 @@ static session *start_daemon(int port_offset, const char *const *extra)
     lcm_subscription_set_queue_capacity(
         lcm_subscribe(s->lcm, "SELFMOTION_TRAJECTORY", on_reply, s), MAX_REPLIES);
     lcm_subscribe(s->lcm, "SELFMOTION_STATUS", on_status, s);
+    lcm_subscribe(s->lcm, "SELFMOTION_PROGRESS", on_progress, s);
     const char *argv[32] = {SM_DAEMON, "--lcm-url", s->url, "--log-level", "warn"};
     int argc = 5;
     for (int i = 0; extra && extra[i]; i++)
@@ -315,6 +329,11 @@ static void test_bad_input_and_retries(void **state)
     assert_int_equal(stop_daemon(s), 0);
 }
 
+static int is_in_flight(session *s, const void *arg)
+{
+    return s->progress_of == *(const int64_t *)arg;
+}
+
 /* SIGTERM while a plan runs: its reply still comes, then exit 0. */
 static void test_sigterm_finishes_in_flight(void **state)
 {
@@ -326,7 +345,8 @@ static void test_sigterm_finishes_in_flight(void **state)
     sleep_ms(50);
     in.req.ga.generations = 3000; /* long enough to be in flight for a while */
     publish_request(s, &in.req, 42);
-    sleep_ms(150);
+    int64_t id = 42;
+    assert_true(pump_until(s, is_in_flight, &id, 10.0)); /* its progress shows it planning */
     kill(s->pid, SIGTERM);
     const selfmotion_joint_trajectory_t *m = wait_reply(s, 42, 30.0);
     assert_non_null(m);
