@@ -32,6 +32,7 @@ endif()
 
 find_package(ccd REQUIRED)
 find_package(cJSON REQUIRED)
+find_package(NLopt REQUIRED)
 find_package(Threads REQUIRED)
 
 # LCM >= 1.4 from PyPI's lcm wheel in the project's virtual environment
@@ -52,9 +53,9 @@ add_compile_definitions(SM_VERSION="${PROJECT_VERSION}")
 # The planning core: no JSON, no LCM.
 add_library(selfmotion STATIC
   src/bezier.c src/theta.c src/kinematics.c src/collision.c src/rng.c src/ga.c
-  src/trajectory.c src/request.c src/planner.c)
+  src/trajectory.c src/exact.c src/refine.c src/request.c src/planner.c)
 target_include_directories(selfmotion PUBLIC src)
-target_link_libraries(selfmotion PRIVATE ccd PUBLIC m)
+target_link_libraries(selfmotion PRIVATE ccd NLopt::nlopt PUBLIC m)
 
 # The JSON front end, shared by the CLI and the tests.
 add_library(selfmotion_json STATIC src/json.c)
@@ -93,6 +94,9 @@ target_link_libraries(selfmotiond PRIVATE selfmotion_lcm Threads::Threads)
 add_executable(selfmotion-bench tools/bench.c)
 target_link_libraries(selfmotion-bench PRIVATE selfmotion_json selfmotion_lcm)
 target_compile_definitions(selfmotion-bench PRIVATE SM_CASES_DIR="${SM_SHARED_DIR}/cases")
+
+add_executable(selfmotion-quality tools/quality.c)
+target_link_libraries(selfmotion-quality PRIVATE selfmotion)
 
 include(CTest)
 if(BUILD_TESTING)

@@ -158,6 +158,20 @@ static double segment_point_dist2(sm_vec2 a, sm_vec2 b, sm_vec2 c)
 /* Broadphase in two steps against the obstacle's bounding circle: the
  * link's own bounding circle (a few multiplications), then the exact
  * segment-to-centre distance, which is tight for long thin links. */
+static void init_ccd(ccd_t *ccd, const sm_capsule *link, const sm_collider *obstacle)
+{
+    CCD_INIT(ccd);
+    ccd->support1 = capsule_support;
+    ccd->support2 = obstacle_support;
+    ccd->center1 = capsule_center;
+    ccd->center2 = obstacle_center;
+    /* The default boundary tolerance (1e-4, absolute) lets a link graze an
+     * obstacle by about that much and still pass, and the GA's optimum lies
+     * exactly on such a boundary.  1e-11 of the shapes' size stays clear of
+     * rounding, so MPR still terminates, and costs a few more iterations. */
+    ccd->mpr_tolerance = 1e-11 * (2.0 * link->half_length + link->radius + obstacle->bound_radius);
+}
+
 int sm_capsule_hits(const sm_capsule *link, const sm_collider *obstacle)
 {
     sm_vec2 mid = {0.5 * (link->a.x + link->b.x), 0.5 * (link->a.y + link->b.y)};
@@ -170,15 +184,22 @@ int sm_capsule_hits(const sm_capsule *link, const sm_collider *obstacle)
         return 0;
 
     ccd_t ccd;
-    CCD_INIT(&ccd);
-    ccd.support1 = capsule_support;
-    ccd.support2 = obstacle_support;
-    ccd.center1 = capsule_center;
-    ccd.center2 = obstacle_center;
-    /* The default boundary tolerance (1e-4, absolute) lets a link graze an
-     * obstacle by about that much and still pass, and the GA's optimum lies
-     * exactly on such a boundary.  1e-11 of the shapes' size stays clear of
-     * rounding, so MPR still terminates, and costs a few more iterations. */
-    ccd.mpr_tolerance = 1e-11 * (2.0 * link->half_length + link->radius + obstacle->bound_radius);
+    init_ccd(&ccd, link, obstacle);
     return ccdMPRIntersect(link, obstacle, &ccd);
+}
+
+/* In the prisms' 3-D the shallowest way out may be through a face, so the
+ * depth is at most the prism height: a measure of violation, not a
+ * distance. */
+double sm_capsule_penetration(const sm_capsule *link, const sm_collider *obstacle)
+{
+    if (!sm_capsule_hits(link, obstacle))
+        return 0.0;
+    ccd_t ccd;
+    ccd_real_t depth;
+    ccd_vec3_t dir, pos;
+    init_ccd(&ccd, link, obstacle);
+    if (ccdMPRPenetration(link, obstacle, &ccd, &depth, &dir, &pos) != 0)
+        return 0.0;
+    return depth;
 }

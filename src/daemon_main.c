@@ -246,7 +246,7 @@ static void finish_job(daemon_state *d, job *jb, sm_lcm_bytes reply, int status,
                        progress_ctx *pc)
 {
     sm_lcm_bytes done = {NULL, 0};
-    if (pc->reported)
+    if (status == SM_LCM_OK || status == SM_LCM_INFEASIBLE) /* it was planned: close its progress */
         sm_lcm_encode_progress(jb->path.request_id, utime_now(), &pc->last, 1, &done);
     pthread_mutex_lock(&d->lock);
     if (done.data)
@@ -293,7 +293,7 @@ static void *worker_main(void *arg)
         sm_planner_set_progress(planner, on_progress, &pc);
         double t0 = mono_seconds();
         sm_lcm_bytes reply;
-        int status = sm_lcm_answer(planner, &jb.path, jb.obstacles, utime_now(), &reply);
+        int status = sm_lcm_answer(planner, &jb.path, jb.obstacles, utime_now(), &reply, &pc.last);
         double ms = 1e3 * (mono_seconds() - t0);
         if (!reply.data)
             status = sm_lcm_encode_bare_reply(jb.path.request_id, 0, utime_now(), SM_LCM_INTERNAL,

@@ -207,12 +207,9 @@ static int read_joint_limits(const cJSON *obj, sm_request *req, errbuf *e)
 
 static int read_solver(const cJSON *item, sm_request *req, errbuf *e)
 {
-    const char *s = cJSON_GetStringValue(item);
-    if (s && strcmp(s, "ga") == 0) {
-        req->solver = SM_SOLVER_GA;
+    if (sm_solver_from_name(cJSON_GetStringValue(item), &req->solver))
         return 1;
-    }
-    FAIL(e, "solver: must be \"ga\"");
+    FAIL(e, "solver: must be \"ga\", \"ga+nlopt\" or \"exact\"");
 }
 
 static int read_root(const cJSON *root, sm_json_request *out, errbuf *e)
@@ -220,7 +217,7 @@ static int read_root(const cJSON *root, sm_json_request *out, errbuf *e)
     static const char *const keys[] = {"name", "links", "control_points", "q_initial", "q_final",
                                        "num_samples", "duration", "link_radius", "clearance",
                                        "pose_tolerance", "obstacles", "joint_limits", "solver", "ga",
-                                       NULL};
+                                       "scan_resolution", "feasible_intervals", NULL};
     sm_request *req = &out->req;
     const cJSON *it;
     long long v;
@@ -255,7 +252,8 @@ static int read_root(const cJSON *root, sm_json_request *out, errbuf *e)
     } reals[] = {{"duration", &req->duration},
                  {"link_radius", &req->link_radius},
                  {"clearance", &req->clearance},
-                 {"pose_tolerance", &req->pose_tolerance}};
+                 {"pose_tolerance", &req->pose_tolerance},
+                 {"scan_resolution", &req->scan_resolution}};
     for (size_t k = 0; k < sizeof reals / sizeof reals[0]; k++)
         if ((it = cJSON_GetObjectItemCaseSensitive(root, reals[k].key)) &&
             !read_number(it, reals[k].key, reals[k].dst, e))
@@ -267,6 +265,11 @@ static int read_root(const cJSON *root, sm_json_request *out, errbuf *e)
         return 0;
     if ((it = cJSON_GetObjectItemCaseSensitive(root, "solver")) && !read_solver(it, req, e))
         return 0;
+    if ((it = cJSON_GetObjectItemCaseSensitive(root, "feasible_intervals"))) {
+        if (!cJSON_IsBool(it))
+            FAIL(e, "feasible_intervals: must be true or false");
+        req->feasible_intervals = cJSON_IsTrue(it);
+    }
     if ((it = cJSON_GetObjectItemCaseSensitive(root, "ga")) && !read_ga(it, &req->ga, e))
         return 0;
     return 1;
@@ -354,6 +357,19 @@ static cJSON *sample_json(const sm_sample *s)
     return o;
 }
 
+static void add_intervals(cJSON *o, const sm_result *res)
+{
+    cJSON *list = cJSON_AddArrayToObject(o, "feasible_intervals");
+    for (int i = 0; i < res->num_intervals; i++) {
+        cJSON *pair = cJSON_CreateArray();
+        cJSON_AddItemToArray(pair, number(res->intervals[i].lo));
+        cJSON_AddItemToArray(pair, number(res->intervals[i].hi));
+        cJSON_AddItemToArray(list, pair);
+    }
+    cJSON_AddItemToObject(o, "interval_resolution", number(res->interval_resolution));
+    cJSON_AddBoolToObject(o, "intervals_truncated", res->intervals_truncated);
+}
+
 static const char *goal_name(sm_goal_match g)
 {
     return g == SM_GOAL_REACHED ? "reached" : g == SM_GOAL_WRAPPED ? "wrapped" : "other_branch";
@@ -381,8 +397,11 @@ char *sm_json_write_result(const sm_result *res, const char *name, int compact)
         cJSON_AddItemToObject(o, "q_initial", vector3(res->q_initial));
         cJSON_AddItemToObject(o, "q_final", vector3(res->q_final));
         cJSON_AddStringToObject(o, "goal", goal_name(res->goal));
+        cJSON_AddStringToObject(o, "solver", sm_solver_name(res->solver));
         cJSON_AddItemToObject(o, "evaluations", number((double)res->evaluations));
         cJSON_AddItemToObject(o, "solve_seconds", number(res->solve_seconds));
+        if (res->interval_resolution > 0.0)
+            add_intervals(o, res);
         cJSON *samples = cJSON_AddArrayToObject(o, "samples");
         for (int i = 0; i < res->num_samples; i++)
             cJSON_AddItemToArray(samples, sample_json(&res->samples[i]));

@@ -141,15 +141,14 @@ static void convert_ga(const selfmotion_path_request_t *m, sm_ga_params *ga, cha
         ga->seed = (uint64_t)m->seed;
 }
 
-static void convert_solver(const selfmotion_path_request_t *m, char *err, size_t len)
+static void convert_solver(const selfmotion_path_request_t *m, sm_request *req, char *err, size_t len)
 {
-    if (m->solver == SELFMOTION_PATH_REQUEST_T_SOLVER_GA_NLOPT || m->solver == SELFMOTION_PATH_REQUEST_T_SOLVER_EXACT)
-        snprintf(err, len, "solver: %s is not available in this version; use SOLVER_GA (0)",
-                 m->solver == SELFMOTION_PATH_REQUEST_T_SOLVER_EXACT ? "SOLVER_EXACT" : "SOLVER_GA_NLOPT");
-    else if (m->solver != SELFMOTION_PATH_REQUEST_T_SOLVER_GA)
+    if (m->solver != SELFMOTION_PATH_REQUEST_T_SOLVER_GA && m->solver != SELFMOTION_PATH_REQUEST_T_SOLVER_GA_NLOPT &&
+        m->solver != SELFMOTION_PATH_REQUEST_T_SOLVER_EXACT)
         snprintf(err, len, "solver: unknown value %d", m->solver);
     else if (m->repair)
         snprintf(err, len, "repair: not available in this version; send repair = false");
+    req->solver = (sm_solver)m->solver; /* the enum values are the message's */
 }
 
 static void convert_path(const selfmotion_path_request_t *m, sm_lcm_path *out)
@@ -174,7 +173,9 @@ static void convert_path(const selfmotion_path_request_t *m, sm_lcm_path *out)
     req->pose_tolerance = or_default(m->pose_tolerance, req->pose_tolerance);
     req->num_samples = m->num_samples ? m->num_samples : req->num_samples;
     req->duration = or_default(m->duration, req->duration);
-    convert_solver(m, out->error, sizeof out->error);
+    req->scan_resolution = or_default(m->scan_resolution, req->scan_resolution);
+    req->feasible_intervals = m->feasible_intervals;
+    convert_solver(m, req, out->error, sizeof out->error);
     if (!out->error[0])
         convert_ga(m, &req->ga, out->error, sizeof out->error);
 }
@@ -241,6 +242,14 @@ static int encode_reply(int64_t request_id, int64_t obstacles_utime, int64_t uti
     memcpy(m.q_final, res->q_final, sizeof m.q_final);
     m.evaluations = (int32_t)res->evaluations;
     m.solve_seconds = res->solve_seconds;
+    m.solver = (int8_t)res->solver;
+    selfmotion_a6_interval_t intervals[SM_MAX_INTERVALS];
+    for (int i = 0; i < res->num_intervals; i++)
+        intervals[i] = (selfmotion_a6_interval_t){res->intervals[i].lo, res->intervals[i].hi};
+    m.interval_resolution = res->interval_resolution;
+    m.intervals_truncated = res->intervals_truncated != 0;
+    m.num_intervals = res->num_intervals;
+    m.feasible_intervals = intervals;
     m.num_samples = res->num_samples;
     m.samples = res->num_samples ? malloc(sizeof *m.samples * (size_t)res->num_samples) : NULL;
     out->data = NULL;
@@ -269,7 +278,7 @@ int sm_lcm_encode_bare_reply(int64_t request_id, int64_t obstacles_utime, int64_
 }
 
 int sm_lcm_answer(sm_planner *planner, const sm_lcm_path *path, const sm_lcm_obstacles *obstacles,
-                  int64_t utime, sm_lcm_bytes *out)
+                  int64_t utime, sm_lcm_bytes *out, sm_progress *final)
 {
     int64_t obstacles_utime = obstacles ? obstacles->utime : 0;
     char msg[SM_MESSAGE_LEN];
@@ -287,6 +296,12 @@ int sm_lcm_answer(sm_planner *planner, const sm_lcm_path *path, const sm_lcm_obs
     req.num_obstacles = obstacles ? obstacles->count : 0;
     sm_result res;
     sm_status st = sm_planner_solve(planner, &req, &res);
+    if (final) {
+        final->generation = final->generations = req.ga.generations;
+        final->best_objective = res.objective;
+        final->best_violations = res.violations;
+        final->evaluations = res.evaluations;
+    }
     int status = encode_reply(path->request_id, obstacles_utime, utime, lcm_status(st), &res, out);
     sm_result_free(&res);
     return status;
@@ -369,7 +384,9 @@ int sm_lcm_encode_request(int64_t request_id, int64_t utime, const char *name, c
         .pose_tolerance = req->pose_tolerance,
         .num_samples = req->num_samples,
         .duration = req->duration,
-        .solver = SELFMOTION_PATH_REQUEST_T_SOLVER_GA,
+        .solver = (int8_t)req->solver,
+        .scan_resolution = req->scan_resolution,
+        .feasible_intervals = req->feasible_intervals != 0,
         .population = req->ga.population,
         .generations = req->ga.generations,
         .selection_rate = req->ga.selection_rate,

@@ -9,7 +9,8 @@
 #include "sm_replay.h"
 
 static const char usage[] =
-    "usage: selfmotion-plan [--solver ga] [--seed N] [--samples N] [--compact] CASE.json\n"
+    "usage: selfmotion-plan [--solver ga|ga+nlopt|exact] [--seed N] [--samples N] [--compact]\n"
+    "                       CASE.json\n"
     "       selfmotion-plan --lcm-log-in IN --lcm-log-out OUT [--channel-prefix P]\n"
     "CASE.json may be - for standard input.  The second form answers the path\n"
     "requests of an LCM log (as selfmotiond would) into another log.\n"
@@ -111,8 +112,8 @@ static int replay(const options *opt)
 static int apply_overrides(const options *opt, sm_request *req, char *msg, size_t len)
 {
     char *end;
-    if (opt->solver && strcmp(opt->solver, "ga") != 0)
-        return snprintf(msg, len, "--solver: must be ga, got '%s'", opt->solver), 0;
+    if (opt->solver && !sm_solver_from_name(opt->solver, &req->solver))
+        return snprintf(msg, len, "--solver: must be ga, ga+nlopt or exact, got '%s'", opt->solver), 0;
     if (opt->seed) {
         errno = 0;
         unsigned long long v = strtoull(opt->seed, &end, 10);

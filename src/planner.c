@@ -102,12 +102,16 @@ static sm_status setup(sm_planner *pl, const sm_request *req, sm_result *res)
     return SM_OK;
 }
 
+const sm_problem *sm_planner_problem(sm_planner *pl, const sm_request *req, sm_result *res)
+{
+    return setup(pl, req, res) == SM_OK ? &pl->prob : NULL;
+}
+
 static void a6_cost(void *ctx, double a6, int give_up_after, sm_cost *cost)
 {
     const sm_problem *pb = ctx;
-    sm_theta_poly poly = sm_theta_g_coeffs(a6, pb->theta_i, pb->theta_f);
     cost->violations = sm_trajectory_evaluate(pb, a6, NULL, give_up_after, NULL);
-    cost->objective = sm_theta_g_arc_length(&poly);
+    cost->objective = sm_objective(pb, a6);
 }
 
 /* The plan ends where the IK puts it; say how that compares with q_final. */
@@ -145,7 +149,12 @@ static void summarise(const sm_problem *pb, const sm_request *req, int searched,
     if (res->violations) {
         describe_flags(res, detail, sizeof detail);
         res->status = SM_INFEASIBLE;
-        if (searched)
+        if (searched && req->solver == SM_SOLVER_EXACT)
+            snprintf(res->message, sizeof res->message,
+                     "no feasible a6 in [%g, %g] at scan resolution %g; a6 = %.9g, the "
+                     "unconstrained optimum: %s",
+                     req->ga.a6_min, req->ga.a6_max, req->scan_resolution, res->a6, detail);
+        else if (searched)
             snprintf(res->message, sizeof res->message,
                      "no feasible a6 found in [%g, %g]; best a6 = %.9g: %s", req->ga.a6_min,
                      req->ga.a6_max, res->a6, detail);
@@ -181,8 +190,7 @@ static sm_status finish(sm_planner *pl, const sm_request *req, double a6, int se
     res->num_samples = pb->num_samples;
     res->a6 = a6;
     res->violations = sm_trajectory_evaluate(pb, a6, res->samples, INT_MAX, &res->flags);
-    sm_theta_poly poly = sm_theta_g_coeffs(a6, pb->theta_i, pb->theta_f);
-    res->objective = sm_theta_g_arc_length(&poly);
+    res->objective = sm_objective(pb, a6);
     res->theta_g_initial = pb->theta_i;
     res->theta_g_final = pb->theta_f;
     memcpy(res->q_initial, res->samples[0].q, sizeof res->q_initial);
@@ -198,18 +206,54 @@ static double seconds_now(void)
     return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
+/* The paper's GA, optionally refined by NLopt: returns the chosen a6. */
+static sm_status solve_ga(sm_planner *pl, const sm_request *req, double *a6, long *evaluations)
+{
+    sm_ga_outcome ga;
+    if (sm_ga_minimize(&req->ga, a6_cost, &pl->prob, pl->progress, pl->progress_ctx, &ga) != SM_OK)
+        return SM_INTERNAL;
+    *a6 = ga.best_x;
+    *evaluations = ga.evaluations;
+    if (req->solver == SM_SOLVER_GA_NLOPT) {
+        sm_refine_outcome ref;
+        sm_refine(&pl->prob, req->ga.a6_min, req->ga.a6_max, ga.best_x, ga.best.violations == 0, &ref);
+        *evaluations += ref.evaluations;
+        if (ref.feasible)
+            *a6 = ref.a6;
+    }
+    return SM_OK;
+}
+
+static void feasible_band(sm_planner *pl, const sm_request *req, sm_result *res)
+{
+    long evaluations = 0;
+    res->num_intervals = sm_feasible_band(&pl->prob, req->ga.a6_min, req->ga.a6_max, req->scan_resolution,
+                                          res->intervals, SM_MAX_INTERVALS, &evaluations,
+                                          &res->intervals_truncated);
+    res->interval_resolution = req->scan_resolution;
+    res->evaluations += evaluations;
+}
+
 sm_status sm_planner_solve(sm_planner *pl, const sm_request *req, sm_result *res)
 {
-    double start = seconds_now();
+    double start = seconds_now(), a6 = 0.0;
+    long evaluations = 0;
     if (setup(pl, req, res) != SM_OK)
         return res->status;
-    sm_ga_outcome ga;
-    if (sm_ga_minimize(&req->ga, a6_cost, &pl->prob, pl->progress, pl->progress_ctx, &ga) != SM_OK) {
+    if (req->solver == SM_SOLVER_EXACT) {
+        sm_exact_outcome ex;
+        sm_exact_minimize(&pl->prob, req->ga.a6_min, req->ga.a6_max, req->scan_resolution, &ex);
+        a6 = ex.a6;
+        evaluations = ex.evaluations;
+    } else if (solve_ga(pl, req, &a6, &evaluations) != SM_OK) {
         snprintf(res->message, sizeof res->message, "out of memory");
         return res->status = SM_INTERNAL;
     }
-    finish(pl, req, ga.best_x, 1, res);
-    res->evaluations = ga.evaluations;
+    finish(pl, req, a6, 1, res);
+    res->solver = req->solver;
+    res->evaluations = evaluations;
+    if (req->feasible_intervals)
+        feasible_band(pl, req, res);
     res->solve_seconds = seconds_now() - start;
     return res->status;
 }
@@ -224,7 +268,10 @@ sm_status sm_planner_evaluate(sm_planner *pl, const sm_request *req, double a6, 
         return res->status = SM_INVALID;
     }
     finish(pl, req, a6, 0, res);
+    res->solver = req->solver;
     res->evaluations = 1;
+    if (req->feasible_intervals)
+        feasible_band(pl, req, res);
     res->solve_seconds = seconds_now() - start;
     return res->status;
 }

@@ -47,7 +47,7 @@ static void handle_event(const lcm_eventlog_event_t *ev, const channels *ch, sm_
     st->requests++;
     sm_lcm_bytes reply;
     /* The reply's utime is the request's log time, so a replay repeats. */
-    sm_lcm_answer(planner, &path, *current, ev->timestamp, &reply);
+    sm_lcm_answer(planner, &path, *current, ev->timestamp, &reply, NULL);
     if (reply.data) {
         write_reply(out, ch->trajectory, ev->timestamp, &reply);
         st->replies++;

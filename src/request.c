@@ -16,6 +16,27 @@ const char *sm_status_name(sm_status status)
     }
 }
 
+const char *sm_solver_name(sm_solver solver)
+{
+    switch (solver) {
+    case SM_SOLVER_GA: return "ga";
+    case SM_SOLVER_GA_NLOPT: return "ga+nlopt";
+    case SM_SOLVER_EXACT: return "exact";
+    default: return "unknown";
+    }
+}
+
+int sm_solver_from_name(const char *name, sm_solver *out)
+{
+    static const sm_solver all[] = {SM_SOLVER_GA, SM_SOLVER_GA_NLOPT, SM_SOLVER_EXACT};
+    for (size_t k = 0; name && k < sizeof all / sizeof all[0]; k++)
+        if (strcmp(name, sm_solver_name(all[k])) == 0) {
+            *out = all[k];
+            return 1;
+        }
+    return 0;
+}
+
 void sm_flag_names(unsigned flags, char *buf, size_t len)
 {
     static const char *names[] = {"UNREACHABLE", "COLLISION", "JOINT_LIMIT", "SINGULAR"};
@@ -35,7 +56,8 @@ void sm_request_init(sm_request *req)
     req->pose_tolerance = 0.05;
     req->num_samples = 201;
     req->duration = 1.0;
-    req->solver = SM_SOLVER_GA;
+    req->solver = SM_SOLVER_GA_NLOPT;
+    req->scan_resolution = SM_DEFAULT_SCAN_RESOLUTION;
     req->ga.population = 20;
     req->ga.generations = 100;
     req->ga.selection_rate = 0.5;
@@ -170,10 +192,14 @@ sm_status sm_request_validate(const sm_request *req, char *msg, size_t len)
         FAIL("duration: must be finite and > 0, got %g", req->duration);
     if ((st = sm_obstacles_validate(req->obstacles, req->num_obstacles, msg, len)) != SM_OK)
         return st;
-    if (req->solver != SM_SOLVER_GA)
+    if (req->solver != SM_SOLVER_GA && req->solver != SM_SOLVER_GA_NLOPT && req->solver != SM_SOLVER_EXACT)
         FAIL("solver: unknown solver %d", (int)req->solver);
     if ((st = validate_ga(&req->ga, msg, len)) != SM_OK)
         return st;
+    /* At most a million grid points, so a scan ends in bounded time. */
+    if (!isfinite(req->scan_resolution) || !(req->scan_resolution >= (req->ga.a6_max - req->ga.a6_min) * 1e-6))
+        FAIL("scan_resolution: must be finite and at least (a6_max - a6_min) / 1e6, got %g",
+             req->scan_resolution);
     if ((st = validate_pose(req, req->q_initial, req->control_points[0], "q_initial", "B0", msg,
                             len)) != SM_OK)
         return st;

@@ -63,7 +63,18 @@ typedef struct {
     sm_vec2 vertices[SM_MAX_VERTICES];
 } sm_obstacle;
 
-typedef enum { SM_SOLVER_GA = 0 } sm_solver;
+/* The values match path_request_t.SOLVER_*. */
+typedef enum { SM_SOLVER_GA = 0, SM_SOLVER_GA_NLOPT = 1, SM_SOLVER_EXACT = 2 } sm_solver;
+
+const char *sm_solver_name(sm_solver solver); /* "ga", "ga+nlopt", "exact" */
+int sm_solver_from_name(const char *name, sm_solver *out); /* 0 if unknown */
+
+#define SM_MAX_INTERVALS 64
+#define SM_DEFAULT_SCAN_RESOLUTION 0.05
+
+typedef struct {
+    double lo, hi;
+} sm_interval;
 
 typedef struct {
     int population;
@@ -90,6 +101,10 @@ typedef struct {
     const sm_obstacle *obstacles; /* caller-owned */
     sm_solver solver;
     sm_ga_params ga;
+    /* Grid step in a6 of the exact solver's outward search and of the
+     * feasible band: feasible intervals narrower than it may be missed. */
+    double scan_resolution;
+    int feasible_intervals; /* non-zero: also compute the feasible band */
 } sm_request;
 
 /* Fills every field with its default (the paper's GA, 201 samples, 1 s). */
@@ -125,10 +140,15 @@ typedef struct {
     double theta_g_initial, theta_g_final;
     double q_initial[3], q_final[3]; /* first and last sample of the plan */
     sm_goal_match goal;
+    sm_solver solver;
     long evaluations;
     double solve_seconds;
     int num_samples;
     sm_sample *samples; /* owned by the result: sm_result_free */
+    /* The feasible band, when the request asked for it. */
+    int num_intervals, intervals_truncated;
+    double interval_resolution;
+    sm_interval intervals[SM_MAX_INTERVALS];
 } sm_result;
 
 void sm_result_free(sm_result *res);
@@ -178,6 +198,10 @@ sm_theta_poly sm_theta_g_coeffs(double a6, double theta_i, double theta_f);
 double sm_theta_g_eval(const sm_theta_poly *p, double r, double *d1, double *d2);
 /* Arc length ∫0..1 sqrt(1 + θg'(r)^2) dr, by Gauss–Legendre quadrature. */
 double sm_theta_g_arc_length(const sm_theta_poly *p);
+/* The arc length and its first two derivatives with respect to a6. */
+void sm_theta_g_arc_length_derivs(const sm_theta_poly *p, double *f, double *df, double *d2f);
+/* The a6 in [lo, hi] of least arc length (the objective is convex in a6). */
+double sm_theta_g_best_a6(double theta_i, double theta_f, double lo, double hi);
 
 typedef struct {
     double l1, l2, l3;

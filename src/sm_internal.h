@@ -32,6 +32,8 @@ int sm_polygon_is_convex(const sm_vec2 *v, int n, char *why, size_t len);
 void sm_collider_init(sm_collider *c, const sm_obstacle *shape);
 /* Non-zero when the capsule and the obstacle overlap. */
 int sm_capsule_hits(const sm_capsule *link, const sm_collider *obstacle);
+/* How deep they overlap (0 when they do not), at most the prism height. */
+double sm_capsule_penetration(const sm_capsule *link, const sm_collider *obstacle);
 
 /* ---- ga.c ---- */
 
@@ -78,11 +80,63 @@ typedef struct {
     sm_collider *obstacles;
 } sm_problem;
 
+/* The arc length of θg for a6: the objective. */
+double sm_objective(const sm_problem *prob, double a6);
+
 /* Evaluates a6 at every sample and returns the number of flagged samples.
  * With samples non-NULL it also fills them (angles unwrapped, rates in
  * time); without, it computes only what the flags need, and stops once more
  * than give_up_after samples are flagged. */
 int sm_trajectory_evaluate(const sm_problem *prob, double a6, sm_sample *samples,
                            int give_up_after, unsigned *flags);
+
+/* A continuous measure of how far a6 is from feasible: the largest, over
+ * the samples, of how far the wrist is out of reach, how deep a link is in an
+ * obstacle, and how far (times the arm's reach) an angle is past its limit.
+ * Zero exactly where no sample is flagged (SINGULAR aside). */
+double sm_trajectory_violation(const sm_problem *prob, double a6);
+
+/* ---- planner.c ---- */
+
+/* Validates req and sets up the planner's problem for it (NULL, with
+ * res->message, when invalid): for tools that probe a6 directly. */
+const sm_problem *sm_planner_problem(sm_planner *planner, const sm_request *req, sm_result *res);
+
+/* ---- exact.c ---- */
+
+/* Boundaries of the feasible set are bisected to this width in a6. */
+#define SM_BOUNDARY_TOL 1e-9
+
+/* Whether a6 has no flagged sample (stops at the first); counts the call. */
+int sm_feasible(const sm_problem *prob, double a6, long *evaluations);
+/* The feasible end of [good, bad] narrowed to SM_BOUNDARY_TOL. */
+double sm_bisect_boundary(const sm_problem *prob, double good, double bad, long *evaluations);
+
+typedef struct {
+    double a6, unconstrained;
+    int feasible;
+    long evaluations;
+} sm_exact_outcome;
+
+void sm_exact_minimize(const sm_problem *prob, double lo, double hi, double resolution,
+                       sm_exact_outcome *out);
+
+/* The feasible intervals of a6 over [lo, hi] at the given grid resolution;
+ * returns their number (at most max, *truncated set when there were more). */
+int sm_feasible_band(const sm_problem *prob, double lo, double hi, double resolution,
+                     sm_interval *intervals, int max, long *evaluations, int *truncated);
+
+/* ---- refine.c ---- */
+
+typedef struct {
+    double a6;
+    int feasible, nlopt_ok;
+    long evaluations;
+} sm_refine_outcome;
+
+/* Refines start (the GA's best) locally; never returns a worse feasible
+ * point than start when start_feasible. */
+void sm_refine(const sm_problem *prob, double lo, double hi, double start, int start_feasible,
+               sm_refine_outcome *out);
 
 #endif /* SM_INTERNAL_H */

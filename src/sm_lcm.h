@@ -57,9 +57,10 @@ void sm_lcm_bytes_free(sm_lcm_bytes *b);
 
 /* Plans path against obstacles (NULL for none) and encodes the reply.
  * Returns the joint_trajectory_t status; out->data is NULL only when out of
- * memory. */
+ * memory.  final, if not NULL, gets the finished plan's figures for a last
+ * progress message. */
 int sm_lcm_answer(sm_planner *planner, const sm_lcm_path *path, const sm_lcm_obstacles *obstacles,
-                  int64_t utime, sm_lcm_bytes *out);
+                  int64_t utime, sm_lcm_bytes *out, sm_progress *final);
 
 /* A reply without a plan (STATUS_BUSY, STATUS_INTERNAL). */
 int sm_lcm_encode_bare_reply(int64_t request_id, int64_t obstacles_utime, int64_t utime, int status,

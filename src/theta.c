@@ -33,50 +33,114 @@ static const double gl_x[4] = {0.1834346424956498, 0.5255324099163290, 0.7966664
 static const double gl_w[4] = {0.3626837833783620, 0.3137066458778873, 0.2223810344533745,
                                0.1012285362903763};
 
-static double slope(const sm_theta_poly *p, double r)
+/* Accumulates, with weight w at r: the integrand sqrt(1 + θ'^2) and, when
+ * derivs, its first two derivatives in a6.  θ' is linear in a6 with
+ * ∂θ'/∂a6 = 3 r^2 (r - 1)^2 (2 r - 1). */
+static void integrand(const sm_theta_poly *p, double r, double w, int derivs, double acc[3])
 {
-    double d1;
-    sm_theta_g_eval(p, r, &d1, NULL);
-    return d1;
+    double u;
+    sm_theta_g_eval(p, r, &u, NULL);
+    double s = sqrt(1.0 + u * u);
+    acc[0] += w * s;
+    if (derivs) {
+        double h = 3.0 * r * r * (r - 1.0) * (r - 1.0) * (2.0 * r - 1.0);
+        acc[1] += w * u * h / s;
+        acc[2] += w * h * h / (s * s * s);
+    }
 }
 
-static double gl_panel(const sm_theta_poly *p, double a, double b)
+static void gl_panel(const sm_theta_poly *p, double a, double b, int derivs, double acc[3])
 {
-    double half = 0.5 * (b - a), mid = 0.5 * (a + b), sum = 0.0;
+    double half = 0.5 * (b - a), mid = 0.5 * (a + b);
     for (int k = 0; k < 4; k++) {
-        double u = slope(p, mid - half * gl_x[k]), v = slope(p, mid + half * gl_x[k]);
-        sum += gl_w[k] * (sqrt(1.0 + u * u) + sqrt(1.0 + v * v));
+        integrand(p, mid - half * gl_x[k], half * gl_w[k], derivs, acc);
+        integrand(p, mid + half * gl_x[k], half * gl_w[k], derivs, acc);
     }
-    return half * sum;
 }
 
 /* sqrt(1 + θ'^2) is analytic on the real line but, where θ' is steep, has
  * complex singularities (θ' = ±i) close to the zeros of θ': r = 0 and 1
  * (double zeros) and the third zero r*.  Panels graded geometrically toward
  * each zero keep every singularity a panel width away, so 8-point rules stay
- * accurate for every a6 in range. */
+ * accurate for every a6 in range.  The derivatives' integrands share those
+ * singularities. */
 #define GRADING_LEVELS 5
 
-static double graded_piece(const sm_theta_poly *p, double a, double b)
+static void graded_piece(const sm_theta_poly *p, double a, double b, int derivs, double acc[3])
 {
-    double mid = 0.5 * (a + b), h = mid - a, sum = 0.0;
-    double outer = h;
+    double outer = 0.5 * (b - a);
     for (int k = 0; k < GRADING_LEVELS; k++) {
         double inner = 0.5 * outer;
-        sum += gl_panel(p, a + inner, a + outer) + gl_panel(p, b - outer, b - inner);
+        gl_panel(p, a + inner, a + outer, derivs, acc);
+        gl_panel(p, b - outer, b - inner, derivs, acc);
         outer = inner;
     }
-    return sum + gl_panel(p, a, a + outer) + gl_panel(p, b - outer, b);
+    gl_panel(p, a, a + outer, derivs, acc);
+    gl_panel(p, b - outer, b, derivs, acc);
 }
 
 /* θ'(r) = r^2 (1 - r)^2 (6 a6 r + 5 a5 + 12 a6): the third zero is
  * r* = -(5 a5 + 12 a6) / (6 a6) (SPEC §6 gives the corrected form). */
-double sm_theta_g_arc_length(const sm_theta_poly *p)
+static void arc_length_integrals(const sm_theta_poly *p, int derivs, double acc[3])
 {
     double root = -1.0;
+    acc[0] = acc[1] = acc[2] = 0.0;
     if (p->a6 != 0.0)
         root = -(5.0 * p->a5 + 12.0 * p->a6) / (6.0 * p->a6);
-    if (root > 0.0 && root < 1.0)
-        return graded_piece(p, 0.0, root) + graded_piece(p, root, 1.0);
-    return graded_piece(p, 0.0, 1.0);
+    if (root > 0.0 && root < 1.0) {
+        graded_piece(p, 0.0, root, derivs, acc);
+        graded_piece(p, root, 1.0, derivs, acc);
+    } else {
+        graded_piece(p, 0.0, 1.0, derivs, acc);
+    }
+}
+
+double sm_theta_g_arc_length(const sm_theta_poly *p)
+{
+    double acc[3];
+    arc_length_integrals(p, 0, acc);
+    return acc[0];
+}
+
+void sm_theta_g_arc_length_derivs(const sm_theta_poly *p, double *f, double *df, double *d2f)
+{
+    double acc[3];
+    arc_length_integrals(p, 1, acc);
+    *f = acc[0];
+    *df = acc[1];
+    *d2f = acc[2];
+}
+
+/* f is convex (f'' > 0), so f' is increasing: Newton's method on f', kept
+ * inside a bracket where f' changes sign, falling back to bisection when a
+ * step would leave it. */
+double sm_theta_g_best_a6(double theta_i, double theta_f, double lo, double hi)
+{
+    double f, d1, d2;
+    sm_theta_poly p = sm_theta_g_coeffs(lo, theta_i, theta_f);
+    sm_theta_g_arc_length_derivs(&p, &f, &d1, &d2);
+    if (d1 >= 0.0)
+        return lo;
+    p = sm_theta_g_coeffs(hi, theta_i, theta_f);
+    sm_theta_g_arc_length_derivs(&p, &f, &d1, &d2);
+    if (d1 <= 0.0)
+        return hi;
+    double x = lo < 0.0 && hi > 0.0 ? 0.0 : 0.5 * (lo + hi);
+    for (int it = 0; it < 200; it++) {
+        p = sm_theta_g_coeffs(x, theta_i, theta_f);
+        sm_theta_g_arc_length_derivs(&p, &f, &d1, &d2);
+        if (d1 == 0.0)
+            return x;
+        if (d1 < 0.0)
+            lo = x;
+        else
+            hi = x;
+        double next = x - d1 / d2;
+        if (!(next > lo && next < hi))
+            next = 0.5 * (lo + hi);
+        if (fabs(next - x) <= 1e-14 * (1.0 + fabs(x)) || hi - lo <= 1e-14 * (1.0 + fabs(x)))
+            return next;
+        x = next;
+    }
+    return x;
 }

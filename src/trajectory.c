@@ -35,18 +35,26 @@ static wrist_solution solve_wrist(const sm_problem *pb, sm_vec2 p, double theta)
     return ws;
 }
 
-static unsigned collision_flags(const sm_problem *pb, const wrist_solution *ws, sm_vec2 p)
+/* The three links as capsules; the elbow is l1 (c1, s1). */
+static void link_capsules(const sm_problem *pb, const wrist_solution *ws, sm_vec2 p,
+                          sm_capsule links[3])
 {
-    if (pb->num_obstacles == 0 || (ws->flags & SM_FLAG_UNREACHABLE))
-        return 0;
     double d2 = ws->wrist.x * ws->wrist.x + ws->wrist.y * ws->wrist.y;
     double scale = d2 > 0.0 ? pb->arm.l1 / d2 : 0.0;
     sm_vec2 elbow = {scale * (ws->k1 * ws->wrist.x + ws->k2 * ws->wrist.y),
                      scale * (ws->k1 * ws->wrist.y - ws->k2 * ws->wrist.x)};
     double r = pb->capsule_radius;
-    sm_capsule links[3] = {{{0.0, 0.0}, elbow, r, 0.5 * pb->arm.l1},
-                           {elbow, ws->wrist, r, 0.5 * pb->arm.l2},
-                           {ws->wrist, p, r, 0.5 * pb->arm.l3}};
+    links[0] = (sm_capsule){{0.0, 0.0}, elbow, r, 0.5 * pb->arm.l1};
+    links[1] = (sm_capsule){elbow, ws->wrist, r, 0.5 * pb->arm.l2};
+    links[2] = (sm_capsule){ws->wrist, p, r, 0.5 * pb->arm.l3};
+}
+
+static unsigned collision_flags(const sm_problem *pb, const wrist_solution *ws, sm_vec2 p)
+{
+    if (pb->num_obstacles == 0 || (ws->flags & SM_FLAG_UNREACHABLE))
+        return 0;
+    sm_capsule links[3];
+    link_capsules(pb, ws, p, links);
     for (int k = 0; k < 3; k++)
         for (int j = 0; j < pb->num_obstacles; j++)
             if (sm_capsule_hits(&links[k], &pb->obstacles[j]))
@@ -141,6 +149,12 @@ static void fill_sample(const sm_problem *pb, const wrist_solution *ws, int i, d
     s->position_error = hypot(end.x - pb->p[i].x, end.y - pb->p[i].y);
 }
 
+double sm_objective(const sm_problem *pb, double a6)
+{
+    sm_theta_poly poly = sm_theta_g_coeffs(a6, pb->theta_i, pb->theta_f);
+    return sm_theta_g_arc_length(&poly);
+}
+
 int sm_trajectory_evaluate(const sm_problem *pb, double a6, sm_sample *samples, int give_up_after,
                            unsigned *flags)
 {
@@ -171,4 +185,48 @@ int sm_trajectory_evaluate(const sm_problem *pb, double a6, sm_sample *samples, 
     if (flags)
         *flags = all;
     return violations;
+}
+
+static double collision_depth(const sm_problem *pb, const wrist_solution *ws, sm_vec2 p)
+{
+    if (pb->num_obstacles == 0 || (ws->flags & SM_FLAG_UNREACHABLE))
+        return 0.0;
+    double depth = 0.0;
+    sm_capsule links[3];
+    link_capsules(pb, ws, p, links);
+    for (int k = 0; k < 3; k++)
+        for (int j = 0; j < pb->num_obstacles; j++)
+            depth = fmax(depth, sm_capsule_penetration(&links[k], &pb->obstacles[j]));
+    return depth;
+}
+
+static double reach_miss(const sm_problem *pb, const wrist_solution *ws)
+{
+    double w = hypot(ws->wrist.x, ws->wrist.y);
+    return fmax(0.0, fmax(w - (pb->arm.l1 + pb->arm.l2), fabs(pb->arm.l1 - pb->arm.l2) - w));
+}
+
+static double limit_excess(const sm_problem *pb, const double q[3])
+{
+    double excess = 0.0, reach = pb->arm.l1 + pb->arm.l2 + pb->arm.l3;
+    for (int j = 0; j < 3; j++)
+        excess = fmax(excess, fmax(pb->joint_min[j] - q[j], q[j] - pb->joint_max[j]));
+    return reach * excess;
+}
+
+double sm_trajectory_violation(const sm_problem *pb, double a6)
+{
+    sm_theta_poly poly = sm_theta_g_coeffs(a6, pb->theta_i, pb->theta_f);
+    double worst = 0.0, q[3];
+    unwrapper u;
+    for (int i = 0; i < pb->num_samples; i++) {
+        wrist_solution ws = solve_wrist(pb, pb->p[i], sm_theta_g_eval(&poly, pb->r[i], NULL, NULL));
+        worst = fmax(worst, reach_miss(pb, &ws));
+        worst = fmax(worst, collision_depth(pb, &ws, pb->p[i]));
+        if (pb->has_joint_limits) {
+            unwrap_angles(pb, &u, i == 0, &ws, q);
+            worst = fmax(worst, limit_excess(pb, q));
+        }
+    }
+    return worst;
 }

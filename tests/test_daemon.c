@@ -158,7 +158,8 @@ static void publish_request(session *s, const sm_request *req, int64_t id)
         .num_control_points = req->num_control_points, .control_points = pts,
         .num_samples = req->num_samples, .duration = req->duration,
         .population = req->ga.population, .generations = req->ga.generations,
-        .seed = (int64_t)req->ga.seed,
+        .seed = (int64_t)req->ga.seed, .solver = (int8_t)req->solver,
+        .scan_resolution = req->scan_resolution, .feasible_intervals = req->feasible_intervals != 0,
     };
     memcpy(m.link_length, req->link_length, sizeof m.link_length);
     memcpy(m.q_initial, req->q_initial, sizeof m.q_initial);

@@ -20,6 +20,8 @@ import lcm  # noqa: E402
 from selfmotion import (joint_trajectory_t, obstacle_set_t, obstacle_t,  # noqa: E402
                         path_request_t, plan_progress_t, point2_t)
 
+SOLVERS = {"ga": path_request_t.SOLVER_GA, "ga+nlopt": path_request_t.SOLVER_GA_NLOPT,
+           "exact": path_request_t.SOLVER_EXACT}
 STATUS_NAMES = {0: "ok", 1: "infeasible", 2: "invalid", 3: "busy", 4: "internal"}
 FLAG_NAMES = [(1, "UNREACHABLE"), (2, "COLLISION"), (4, "JOINT_LIMIT"), (8, "SINGULAR")]
 
@@ -74,6 +76,10 @@ def request_from_case(case, request_id):
     r.a6_min = float(ga.get("a6_min", 0))
     r.a6_max = float(ga.get("a6_max", 0))
     r.seed = int(ga.get("seed", 0))
+    # JSON's default solver is ga+nlopt; over LCM 0 means SOLVER_GA.
+    r.solver = SOLVERS[case.get("solver", "ga+nlopt")]
+    r.scan_resolution = float(case.get("scan_resolution", 0))
+    r.feasible_intervals = bool(case.get("feasible_intervals", False))
     return r
 
 

@@ -5,7 +5,7 @@
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 
-debs=(cmake ninja-build gcc libc6-dev libccd-dev libcjson-dev libcmocka-dev)
+debs=(cmake ninja-build gcc libc6-dev libccd-dev libnlopt-dev libcjson-dev libcmocka-dev)
 # A python3 that can make a virtual environment may come from elsewhere
 # (pyenv); only ask Debian for one when it cannot.
 python3 -c 'import ensurepip, venv' 2>/dev/null || debs+=(python3 python3-venv)
