@@ -155,9 +155,6 @@ static double segment_point_dist2(sm_vec2 a, sm_vec2 b, sm_vec2 c)
     return dot(d, d);
 }
 
-/* Broadphase in two steps against the obstacle's bounding circle: the
- * link's own bounding circle (a few multiplications), then the exact
- * segment-to-centre distance, which is tight for long thin links. */
 static void init_ccd(ccd_t *ccd, const sm_capsule *link, const sm_collider *obstacle)
 {
     CCD_INIT(ccd);
@@ -172,6 +169,9 @@ static void init_ccd(ccd_t *ccd, const sm_capsule *link, const sm_collider *obst
     ccd->mpr_tolerance = 1e-11 * (2.0 * link->half_length + link->radius + obstacle->bound_radius);
 }
 
+/* Broadphase in two steps against the obstacle's bounding circle: the
+ * link's own bounding circle (a few multiplications), then the exact
+ * segment-to-centre distance, which is tight for long thin links. */
 int sm_capsule_hits(const sm_capsule *link, const sm_collider *obstacle)
 {
     sm_vec2 mid = {0.5 * (link->a.x + link->b.x), 0.5 * (link->a.y + link->b.y)};

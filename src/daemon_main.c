@@ -29,11 +29,12 @@
 static const char usage[] =
     "usage: selfmotiond [options]\n"
     "  --lcm-url URL         LCM provider (default: $LCM_DEFAULT_URL, else " DEFAULT_URL ")\n"
-    "  --channel-prefix P    prefix for every channel name (default: none)\n"
+    "  --channel-prefix P    prefix for every channel name, of A-Z a-z 0-9 _ / - (default: none)\n"
     "  --workers N           planning threads, 1 to 64 (default 1)\n"
     "  --queue N             requests waiting to be planned, 1 to 100000 (default 64);\n"
     "                        beyond it a request is answered STATUS_BUSY at once\n"
-    "  --cache N             replies kept for retried request_ids (default 256)\n"
+    "  --cache N             replies kept for retried request_ids (default 256),\n"
+    "  --cache-mb M          and at most M MB of them (default 64)\n"
     "  --log-level L         error, warn, info or debug (default info)\n"
     "  --version, --help\n"
     "Channels: SELFMOTION_PATH and SELFMOTION_OBSTACLES in; SELFMOTION_TRAJECTORY,\n"
@@ -91,6 +92,7 @@ typedef struct {
     int state;
     int64_t request_id;
     uint64_t digest;
+    unsigned long obstacle_set; /* which set it was planned against */
     int extra_replies;
     unsigned long last_use;
     sm_lcm_bytes reply;
@@ -111,7 +113,7 @@ typedef struct outbox_item {
 
 typedef struct {
     const char *url, *prefix;
-    int workers, queue_capacity, cache_capacity;
+    int workers, queue_capacity, cache_capacity, cache_mb;
 } options;
 
 typedef struct {
@@ -126,9 +128,11 @@ typedef struct {
     int queue_head, queue_len, in_flight, shutting_down;
     cache_entry *cache;
     int cache_size;
+    size_t cache_bytes;
     unsigned long use_clock;
     outbox_item *out_head, *out_tail;
     sm_lcm_obstacles *obstacles; /* the newest set; NULL before any */
+    unsigned long obstacle_set;  /* how many sets have arrived */
     sm_lcm_counters counters;
     double plan_ms_total;
     int64_t plans;
@@ -181,13 +185,16 @@ static sm_lcm_bytes copy_bytes(const sm_lcm_bytes *b)
     return c;
 }
 
-/* ---- the reply cache (lock held) ---- */
+/* ---- the reply cache (lock held) ----
+ * A retry is the same request_id with the same content under the same
+ * obstacle set: after a new set, the same request is planned anew. */
 
 static cache_entry *cache_find(daemon_state *d, int64_t id, uint64_t digest)
 {
     for (int i = 0; i < d->cache_size; i++) {
         cache_entry *e = &d->cache[i];
-        if (e->state != ENTRY_EMPTY && e->request_id == id && e->digest == digest) {
+        if (e->state != ENTRY_EMPTY && e->request_id == id && e->digest == digest &&
+            e->obstacle_set == d->obstacle_set) {
             e->last_use = ++d->use_clock;
             return e;
         }
@@ -209,9 +216,30 @@ static cache_entry *cache_claim(daemon_state *d, int64_t id, uint64_t digest)
         if (e->state == ENTRY_DONE && (!victim || e->last_use < victim->last_use))
             victim = e;
     }
+    d->cache_bytes -= (size_t)victim->reply.size;
     sm_lcm_bytes_free(&victim->reply);
-    *victim = (cache_entry){ENTRY_IN_FLIGHT, id, digest, 0, ++d->use_clock, {NULL, 0}};
+    *victim = (cache_entry){ENTRY_IN_FLIGHT, id, digest, d->obstacle_set, 0, ++d->use_clock, {NULL, 0}};
     return victim;
+}
+
+/* Drops the least recently used done replies, other than keep, while the
+ * cache holds more than its byte budget. */
+static void cache_trim(daemon_state *d, const cache_entry *keep)
+{
+    size_t budget = (size_t)d->opt.cache_mb << 20;
+    while (d->cache_bytes > budget) {
+        cache_entry *victim = NULL;
+        for (int i = 0; i < d->cache_size; i++) {
+            cache_entry *e = &d->cache[i];
+            if (e->state == ENTRY_DONE && e != keep && (!victim || e->last_use < victim->last_use))
+                victim = e;
+        }
+        if (!victim)
+            return;
+        d->cache_bytes -= (size_t)victim->reply.size;
+        sm_lcm_bytes_free(&victim->reply);
+        victim->state = ENTRY_EMPTY;
+    }
 }
 
 /* ---- workers ---- */
@@ -254,6 +282,8 @@ static void finish_job(daemon_state *d, job *jb, sm_lcm_bytes reply, int status,
     cache_entry *e = jb->entry;
     e->state = ENTRY_DONE;
     e->reply = reply;
+    d->cache_bytes += (size_t)reply.size;
+    cache_trim(d, e);
     for (int k = 0; k <= e->extra_replies; k++)
         outbox_push(d, d->ch_trajectory, copy_bytes(&reply), 1);
     e->extra_replies = 0;
@@ -400,6 +430,7 @@ static void on_obstacles(const lcm_recv_buf_t *rbuf, const char *channel, void *
     pthread_mutex_lock(&d->lock);
     sm_lcm_obstacles *old = d->obstacles;
     d->obstacles = set;
+    d->obstacle_set++;
     d->counters.obstacle_sets++;
     d->counters.invalid_obstacle_sets += err != NULL;
     pthread_mutex_unlock(&d->lock);
@@ -513,7 +544,7 @@ static int parse_int(const char *s, int lo, int hi, int *out)
 static int parse_args(int argc, char **argv, options *o)
 {
     const char *env = getenv("LCM_DEFAULT_URL");
-    *o = (options){env && *env ? env : DEFAULT_URL, "", 1, 64, 256};
+    *o = (options){env && *env ? env : DEFAULT_URL, "", 1, 64, 256, 64};
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
         int ok = v != NULL;
@@ -525,14 +556,19 @@ static int parse_args(int argc, char **argv, options *o)
             exit(0);
         } else if (strcmp(a, "--lcm-url") == 0 && ok)
             o->url = v;
-        else if (strcmp(a, "--channel-prefix") == 0 && ok)
+        else if (strcmp(a, "--channel-prefix") == 0 && ok) {
+            /* LCM subscribes by regular expression: keep the prefix literal. */
             o->prefix = v;
+            ok = strspn(v, "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_/-") == strlen(v);
+        }
         else if (strcmp(a, "--workers") == 0 && ok)
             ok = parse_int(v, 1, 64, &o->workers);
         else if (strcmp(a, "--queue") == 0 && ok)
             ok = parse_int(v, 1, 100000, &o->queue_capacity);
         else if (strcmp(a, "--cache") == 0 && ok)
             ok = parse_int(v, 1, 100000, &o->cache_capacity);
+        else if (strcmp(a, "--cache-mb") == 0 && ok)
+            ok = parse_int(v, 0, 65536, &o->cache_mb);
         else if (strcmp(a, "--log-level") == 0 && ok) {
             static const char *levels[] = {"error", "warn", "info", "debug"};
             ok = 0;
@@ -604,8 +640,13 @@ int main(int argc, char **argv)
     }
     lcm_subscription_t *subs[2] = {lcm_subscribe(d.lcm, d.ch_path, on_path, &d),
                                    lcm_subscribe(d.lcm, d.ch_obstacles, on_obstacles, &d)};
+    if (!subs[0] || !subs[1]) {
+        logf_(LOG_ERROR, "cannot subscribe to %s and %s", d.ch_path, d.ch_obstacles);
+        return 3;
+    }
     lcm_subscription_set_queue_capacity(subs[0], LCM_QUEUE_MESSAGES);
     lcm_subscription_set_queue_capacity(subs[1], LCM_QUEUE_MESSAGES);
+    sm_lcm_prepare(); /* before any thread encodes */
 
     pthread_t threads[64];
     int started = 0;

@@ -62,38 +62,62 @@ static void sort_population(individual *pop, int n)
     }
 }
 
-/* The number of violations the keep-th best known individual has, or
- * INT_MAX while fewer than keep are known. */
-static int survival_bound(const individual *pop, int n, int keep)
+/* The keep smallest violation counts seen so far, in a max-heap, so that
+ * its top is the count an individual must not exceed to survive. */
+typedef struct {
+    int *heap;
+    int count, keep;
+} survivors;
+
+static void survivors_add(survivors *s, int v)
 {
-    int worst[n];
-    int count = 0;
-    for (int i = 0; i < n; i++) {
-        if (pop[i].stale)
-            continue;
-        int v = pop[i].cost.violations, j = count < keep ? count++ : keep;
-        while (j > 0 && worst[j - 1] > v) {
-            if (j < keep)
-                worst[j] = worst[j - 1];
-            j--;
+    int i;
+    if (s->count < s->keep) {
+        i = s->count++;
+    } else if (v < s->heap[0]) {
+        /* Replace the top and sift it down. */
+        i = 0;
+        for (;;) {
+            int c = 2 * i + 1;
+            if (c >= s->count)
+                break;
+            if (c + 1 < s->count && s->heap[c + 1] > s->heap[c])
+                c++;
+            if (s->heap[c] <= v)
+                break;
+            s->heap[i] = s->heap[c];
+            i = c;
         }
-        if (j < keep)
-            worst[j] = v;
+        s->heap[i] = v;
+        return;
+    } else {
+        return;
     }
-    return count < keep ? INT_MAX : worst[keep - 1];
+    while (i > 0 && s->heap[(i - 1) / 2] < v) { /* sift up */
+        s->heap[i] = s->heap[(i - 1) / 2];
+        i = (i - 1) / 2;
+    }
+    s->heap[i] = v;
 }
+
+static int survival_bound(const survivors *s) { return s->count < s->keep ? INT_MAX : s->heap[0]; }
 
 /* An individual with more violations than keep others already have cannot
  * survive the next selection, and survivors are all the GA ever reads
  * again, so its evaluation may stop at that count: the survivors, their
  * order and so the whole run are what a full evaluation would give. */
-static long evaluate_stale(individual *pop, int n, int keep, sm_cost_fn cost, void *ctx)
+static long evaluate_stale(individual *pop, int n, int keep, int *scratch, sm_cost_fn cost, void *ctx)
 {
+    survivors s = {scratch, 0, keep};
     long count = 0;
     for (int i = 0; i < n; i++)
+        if (!pop[i].stale)
+            survivors_add(&s, pop[i].cost.violations);
+    for (int i = 0; i < n; i++)
         if (pop[i].stale) {
-            cost(ctx, pop[i].x, survival_bound(pop, n, keep), &pop[i].cost);
+            cost(ctx, pop[i].x, survival_bound(&s), &pop[i].cost);
             pop[i].stale = 0;
+            survivors_add(&s, pop[i].cost.violations);
             count++;
         }
     return count;
@@ -145,8 +169,12 @@ sm_status sm_ga_minimize(const sm_ga_params *p, sm_cost_fn cost, void *ctx,
     int keep = (int)lround(n * p->selection_rate);
     keep = keep < 1 ? 1 : keep > n ? n : keep;
     individual *pop = malloc(sizeof *pop * (size_t)n);
-    if (!pop)
+    int *scratch = malloc(sizeof *scratch * (size_t)n);
+    if (!pop || !scratch) {
+        free(pop);
+        free(scratch);
         return SM_INTERNAL;
+    }
 
     sm_rng rng;
     sm_rng_seed(&rng, p->seed);
@@ -154,7 +182,7 @@ sm_status sm_ga_minimize(const sm_ga_params *p, sm_cost_fn cost, void *ctx,
         pop[i].x = p->a6_min + (p->a6_max - p->a6_min) * sm_rng_uniform(&rng);
         pop[i].stale = 1;
     }
-    out->evaluations = evaluate_stale(pop, n, keep, cost, ctx);
+    out->evaluations = evaluate_stale(pop, n, keep, scratch, cost, ctx);
     sort_population(pop, n);
     report(progress, progress_ctx, 1, p, &pop[0], out->evaluations);
 
@@ -165,7 +193,7 @@ sm_status sm_ga_minimize(const sm_ga_params *p, sm_cost_fn cost, void *ctx,
         crossover(pop, n, keep, &rng);
         if (n > 1)
             mutate(pop, n, p, hyper, &rng);
-        out->evaluations += evaluate_stale(pop, n, keep, cost, ctx);
+        out->evaluations += evaluate_stale(pop, n, keep, scratch, cost, ctx);
         sort_population(pop, n);
         stall = (hyper || sm_cost_better(&pop[0].cost, &before)) ? 0 : stall + 1;
         report(progress, progress_ctx, gen + 1, p, &pop[0], out->evaluations);
@@ -173,5 +201,6 @@ sm_status sm_ga_minimize(const sm_ga_params *p, sm_cost_fn cost, void *ctx,
     out->best_x = pop[0].x;
     out->best = pop[0].cost;
     free(pop);
+    free(scratch);
     return SM_OK;
 }

@@ -78,7 +78,8 @@ static int read_points(const cJSON *item, const char *path, int max, sm_vec2 *pt
     return 1;
 }
 
-/* Every key of obj must be one of keys[]. */
+/* Every key of obj must be one of keys[], once: cJSON would read the first
+ * of two and ignore the other. */
 static int check_keys(const cJSON *obj, const char *path, const char *const *keys, errbuf *e)
 {
     for (const cJSON *it = obj->child; it; it = it->next) {
@@ -87,6 +88,9 @@ static int check_keys(const cJSON *obj, const char *path, const char *const *key
             known = strcmp(it->string, keys[k]) == 0;
         if (!known)
             FAIL(e, "%s%s%s: unknown key", path, *path ? "." : "", it->string);
+        for (const cJSON *later = it->next; later; later = later->next)
+            if (strcmp(it->string, later->string) == 0)
+                FAIL(e, "%s%s%s: given twice", path, *path ? "." : "", it->string);
     }
     return 1;
 }

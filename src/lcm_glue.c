@@ -21,11 +21,84 @@ struct sm_lcm_obstacles {
     char error[SM_MESSAGE_LEN];
 };
 
+void sm_lcm_prepare(void)
+{
+    (void)__selfmotion_path_request_t_get_hash();
+    (void)__selfmotion_obstacle_set_t_get_hash();
+    (void)__selfmotion_joint_trajectory_t_get_hash();
+    (void)__selfmotion_plan_progress_t_get_hash();
+    (void)__selfmotion_daemon_status_t_get_hash();
+}
+
 void sm_lcm_bytes_free(sm_lcm_bytes *b)
 {
     free(b->data);
     b->data = NULL;
     b->size = 0;
+}
+
+/* ---- untrusted bytes ----
+ * The generated decoders allocate count x element bytes before they check
+ * that the message holds that many elements, and write through the pointer
+ * even when that allocation failed: a packet announcing 2^31 points crashes
+ * them.  So the counts are read off the wire first, and a count that is
+ * negative or cannot fit in the bytes left is refused as undecodable. */
+
+typedef struct {
+    const unsigned char *p;
+    int size, pos;
+} wire;
+
+static int wire_skip(wire *w, int64_t n)
+{
+    if (n < 0 || w->size - w->pos < n)
+        return 0;
+    w->pos += (int)n;
+    return 1;
+}
+
+static int wire_int32(wire *w, int32_t *v)
+{
+    if (w->size - w->pos < 4)
+        return 0;
+    const unsigned char *b = w->p + w->pos;
+    *v = (int32_t)((uint32_t)b[0] << 24 | (uint32_t)b[1] << 16 | (uint32_t)b[2] << 8 | b[3]);
+    w->pos += 4;
+    return 1;
+}
+
+/* A count of elements that take at least element_size bytes each. */
+static int wire_count(wire *w, int element_size, int32_t *n)
+{
+    return wire_int32(w, n) && *n >= 0 && *n <= (w->size - w->pos) / element_size;
+}
+
+#define FINGERPRINT 8
+#define POINT2 16
+
+/* path_request_t: utime, request_id, name, then fixed fields up to
+ * num_control_points (see path_request_t.lcm). */
+static int path_counts_fit(const void *buf, int size)
+{
+    wire w = {buf, size, 0};
+    int32_t name_len, n;
+    return wire_skip(&w, FINGERPRINT + 8 + 8) && wire_int32(&w, &name_len) && wire_skip(&w, name_len) &&
+           wire_skip(&w, 3 * 8 + 8 + 8 + 1 + 3 * 8 + 3 * 8) && wire_count(&w, POINT2, &n);
+}
+
+/* obstacle_set_t: utime, num_obstacles, then each obstacle_t: kind,
+ * center, radius, num_vertices, vertices. */
+static int obstacle_counts_fit(const void *buf, int size)
+{
+    enum { OBSTACLE_HEAD = 1 + POINT2 + 8 };
+    wire w = {buf, size, 0};
+    int32_t n, v;
+    if (!wire_skip(&w, FINGERPRINT + 8) || !wire_count(&w, OBSTACLE_HEAD + 4, &n))
+        return 0;
+    for (int32_t i = 0; i < n; i++)
+        if (!wire_skip(&w, OBSTACLE_HEAD) || !wire_count(&w, POINT2, &v) || !wire_skip(&w, (int64_t)POINT2 * v))
+            return 0;
+    return 1;
 }
 
 /* ---- obstacle sets ---- */
@@ -60,7 +133,7 @@ static void convert_obstacle(const selfmotion_obstacle_t *m, int i, sm_obstacle 
 sm_lcm_obstacles *sm_lcm_obstacles_decode(const void *buf, int size)
 {
     selfmotion_obstacle_set_t m;
-    if (selfmotion_obstacle_set_t_decode(buf, 0, size, &m) < 0)
+    if (!obstacle_counts_fit(buf, size) || selfmotion_obstacle_set_t_decode(buf, 0, size, &m) < 0)
         return NULL;
     sm_lcm_obstacles *set = calloc(1, sizeof *set);
     int n = m.num_obstacles;
@@ -184,7 +257,7 @@ int sm_lcm_path_decode(const void *buf, int size, sm_lcm_path *out)
 {
     selfmotion_path_request_t m;
     memset(out, 0, sizeof *out);
-    if (selfmotion_path_request_t_decode(buf, 0, size, &m) < 0)
+    if (!path_counts_fit(buf, size) || selfmotion_path_request_t_decode(buf, 0, size, &m) < 0)
         return 0;
     out->request_id = m.request_id;
     out->utime = m.utime;

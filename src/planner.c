@@ -118,7 +118,7 @@ static void a6_cost(void *ctx, double a6, int give_up_after, sm_cost *cost)
 static sm_goal_match goal_match(const sm_problem *pb, const double q_end[3], const double q_final[3],
                                 int turns[3])
 {
-    for (int j = 0; j < 3; j++)
+    for (int j = 0; j < 3; j++) /* |q| <= 1e3 after validation, so this fits */
         turns[j] = (int)nearbyint((q_end[j] - q_final[j]) / SM_TWO_PI);
     if ((sin(q_final[1]) < 0.0 ? -1 : 1) != pb->sigma)
         return SM_GOAL_OTHER_BRANCH;
@@ -195,6 +195,10 @@ static sm_status finish(sm_planner *pl, const sm_request *req, double a6, int se
     res->theta_g_final = pb->theta_f;
     memcpy(res->q_initial, res->samples[0].q, sizeof res->q_initial);
     memcpy(res->q_final, res->samples[pb->num_samples - 1].q, sizeof res->q_final);
+    if (!isfinite(res->a6) || !isfinite(res->objective) || !isfinite(res->q_final[0] + res->q_final[1] + res->q_final[2])) {
+        snprintf(res->message, sizeof res->message, "the plan has non-finite values (a6 = %g)", res->a6);
+        return res->status = SM_INTERNAL;
+    }
     summarise(pb, req, searched, res);
     return res->status;
 }

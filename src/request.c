@@ -76,22 +76,34 @@ void sm_result_free(sm_result *res)
 
 #define FAIL(...) return snprintf(msg, len, __VA_ARGS__), SM_INVALID
 
-static int all_finite(const double *v, int n)
+/* Magnitudes past these overflow somewhere (squared lengths, sums of
+ * angles) long before they mean anything for an arm. */
+#define MAX_LENGTH 1e6
+#define MAX_ANGLE 1e3
+#define MAX_A6 1e6
+/* Work one request may ask for, in sample evaluations: about a minute. */
+#define MAX_WORK 5e9
+
+static int within(double v, double limit) { return fabs(v) <= limit; } /* false for NaN */
+
+static int all_within(const double *v, int n, double limit)
 {
     for (int i = 0; i < n; i++)
-        if (!isfinite(v[i]))
+        if (!within(v[i], limit))
             return 0;
     return 1;
 }
+
+static int point_within(sm_vec2 p) { return within(p.x, MAX_LENGTH) && within(p.y, MAX_LENGTH); }
 
 static sm_status validate_obstacle(const sm_obstacle *o, int i, char *msg, size_t len)
 {
     char why[160];
     if (o->kind == SM_OBSTACLE_CIRCLE) {
-        if (!isfinite(o->center.x) || !isfinite(o->center.y))
-            FAIL("obstacles[%d].center: must be finite", i);
-        if (!isfinite(o->radius) || o->radius <= 0.0)
-            FAIL("obstacles[%d].radius: must be finite and > 0, got %g", i, o->radius);
+        if (!point_within(o->center))
+            FAIL("obstacles[%d].center: must be finite, at most %g in size", i, MAX_LENGTH);
+        if (!within(o->radius, MAX_LENGTH) || o->radius <= 0.0)
+            FAIL("obstacles[%d].radius: must be > 0 and at most %g, got %g", i, MAX_LENGTH, o->radius);
         return SM_OK;
     }
     if (o->kind != SM_OBSTACLE_POLYGON)
@@ -100,8 +112,8 @@ static sm_status validate_obstacle(const sm_obstacle *o, int i, char *msg, size_
         FAIL("obstacles[%d].vertices: a polygon has 3 to %d vertices, got %d", i, SM_MAX_VERTICES,
              o->num_vertices);
     for (int k = 0; k < o->num_vertices; k++)
-        if (!isfinite(o->vertices[k].x) || !isfinite(o->vertices[k].y))
-            FAIL("obstacles[%d].vertices[%d]: must be finite", i, k);
+        if (!point_within(o->vertices[k]))
+            FAIL("obstacles[%d].vertices[%d]: must be finite, at most %g in size", i, k, MAX_LENGTH);
     if (!sm_polygon_is_convex(o->vertices, o->num_vertices, why, sizeof why))
         FAIL("obstacles[%d].vertices: %s", i, why);
     return SM_OK;
@@ -121,18 +133,21 @@ sm_status sm_obstacles_validate(const sm_obstacle *obstacles, int count, char *m
     return SM_OK;
 }
 
-static sm_status validate_ga(const sm_ga_params *ga, char *msg, size_t len)
+static sm_status validate_ga(const sm_ga_params *ga, int samples, char *msg, size_t len)
 {
-    if (ga->population < 2 || ga->population > 100000)
-        FAIL("ga.population: must be 2 to 100000, got %d", ga->population);
+    if (ga->population < 2 || ga->population > 10000)
+        FAIL("ga.population: must be 2 to 10000, got %d", ga->population);
     if (ga->generations < 1 || ga->generations > 1000000)
         FAIL("ga.generations: must be 1 to 1000000, got %d", ga->generations);
+    if ((double)ga->population * ga->generations * samples > MAX_WORK)
+        FAIL("ga.generations: population x generations x num_samples is %.3g, more than %g",
+             (double)ga->population * ga->generations * samples, MAX_WORK);
     if (!(ga->selection_rate > 0.0 && ga->selection_rate <= 1.0))
         FAIL("ga.selection_rate: must be in (0, 1], got %g", ga->selection_rate);
     if (!(ga->mutation_rate >= 0.0 && ga->mutation_rate <= 1.0))
         FAIL("ga.mutation_rate: must be in [0, 1], got %g", ga->mutation_rate);
-    if (!isfinite(ga->a6_min) || !isfinite(ga->a6_max) || !(ga->a6_min < ga->a6_max))
-        FAIL("ga.a6_min: a6_min and a6_max must be finite with a6_min < a6_max");
+    if (!within(ga->a6_min, MAX_A6) || !within(ga->a6_max, MAX_A6) || !(ga->a6_min < ga->a6_max))
+        FAIL("ga.a6_min: a6_min < a6_max, both within +-%g", MAX_A6);
     return SM_OK;
 }
 
@@ -153,15 +168,15 @@ static sm_status validate_pose(const sm_request *req, const double q[3], sm_vec2
 static sm_status validate_arm(const sm_request *req, char *msg, size_t len)
 {
     for (int j = 0; j < 3; j++)
-        if (!isfinite(req->link_length[j]) || req->link_length[j] <= 0.0)
-            FAIL("links[%d]: must be finite and > 0, got %g", j, req->link_length[j]);
-    if (!isfinite(req->link_radius) || req->link_radius < 0.0)
-        FAIL("link_radius: must be finite and >= 0, got %g", req->link_radius);
-    if (!isfinite(req->clearance) || req->clearance < 0.0)
-        FAIL("clearance: must be finite and >= 0, got %g", req->clearance);
+        if (!within(req->link_length[j], MAX_LENGTH) || req->link_length[j] <= 0.0)
+            FAIL("links[%d]: must be > 0 and at most %g, got %g", j, MAX_LENGTH, req->link_length[j]);
+    if (!within(req->link_radius, MAX_LENGTH) || req->link_radius < 0.0)
+        FAIL("link_radius: must be >= 0 and at most %g, got %g", MAX_LENGTH, req->link_radius);
+    if (!within(req->clearance, MAX_LENGTH) || req->clearance < 0.0)
+        FAIL("clearance: must be >= 0 and at most %g, got %g", MAX_LENGTH, req->clearance);
     if (req->has_joint_limits) {
-        if (!all_finite(req->joint_min, 3) || !all_finite(req->joint_max, 3))
-            FAIL("joint_limits: must be finite");
+        if (!all_within(req->joint_min, 3, MAX_ANGLE) || !all_within(req->joint_max, 3, MAX_ANGLE))
+            FAIL("joint_limits: must be finite, within +-%g rad", MAX_ANGLE);
         for (int j = 0; j < 3; j++)
             if (!(req->joint_min[j] < req->joint_max[j]))
                 FAIL("joint_limits.min[%d]: must be below joint_limits.max[%d]", j, j);
@@ -178,28 +193,30 @@ sm_status sm_request_validate(const sm_request *req, char *msg, size_t len)
         FAIL("control_points: need 2 to %d points (degree 1 to %d), got %d", SM_MAX_CONTROL_POINTS,
              SM_MAX_CONTROL_POINTS - 1, req->num_control_points);
     for (int k = 0; k < req->num_control_points; k++)
-        if (!isfinite(req->control_points[k].x) || !isfinite(req->control_points[k].y))
-            FAIL("control_points[%d]: must be finite", k);
-    if (!all_finite(req->q_initial, 3))
-        FAIL("q_initial: must be finite");
-    if (!all_finite(req->q_final, 3))
-        FAIL("q_final: must be finite");
-    if (!isfinite(req->pose_tolerance) || req->pose_tolerance <= 0.0)
-        FAIL("pose_tolerance: must be finite and > 0, got %g", req->pose_tolerance);
+        if (!point_within(req->control_points[k]))
+            FAIL("control_points[%d]: must be finite, at most %g in size", k, MAX_LENGTH);
+    if (!all_within(req->q_initial, 3, MAX_ANGLE))
+        FAIL("q_initial: must be finite, within +-%g rad", MAX_ANGLE);
+    if (!all_within(req->q_final, 3, MAX_ANGLE))
+        FAIL("q_final: must be finite, within +-%g rad", MAX_ANGLE);
+    if (!within(req->pose_tolerance, MAX_LENGTH) || req->pose_tolerance <= 0.0)
+        FAIL("pose_tolerance: must be > 0 and at most %g, got %g", MAX_LENGTH, req->pose_tolerance);
     if (req->num_samples < 2 || req->num_samples > SM_MAX_SAMPLES)
         FAIL("num_samples: must be 2 to %d, got %d", SM_MAX_SAMPLES, req->num_samples);
-    if (!isfinite(req->duration) || req->duration <= 0.0)
-        FAIL("duration: must be finite and > 0, got %g", req->duration);
+    if (!(req->duration >= 1e-6 && req->duration <= 1e6))
+        FAIL("duration: must be 1e-6 to 1e6 s, got %g", req->duration);
     if ((st = sm_obstacles_validate(req->obstacles, req->num_obstacles, msg, len)) != SM_OK)
         return st;
     if (req->solver != SM_SOLVER_GA && req->solver != SM_SOLVER_GA_NLOPT && req->solver != SM_SOLVER_EXACT)
         FAIL("solver: unknown solver %d", (int)req->solver);
-    if ((st = validate_ga(&req->ga, msg, len)) != SM_OK)
+    if ((st = validate_ga(&req->ga, req->num_samples, msg, len)) != SM_OK)
         return st;
-    /* At most a million grid points, so a scan ends in bounded time. */
-    if (!isfinite(req->scan_resolution) || !(req->scan_resolution >= (req->ga.a6_max - req->ga.a6_min) * 1e-6))
-        FAIL("scan_resolution: must be finite and at least (a6_max - a6_min) / 1e6, got %g",
-             req->scan_resolution);
+    /* A scan visits (a6_max - a6_min) / scan_resolution points. */
+    double points = (req->ga.a6_max - req->ga.a6_min) / req->scan_resolution;
+    if (!(req->scan_resolution > 0.0) || !(points * req->num_samples <= MAX_WORK))
+        FAIL("scan_resolution: (a6_max - a6_min) / scan_resolution x num_samples must stay within %g, "
+             "got %g",
+             MAX_WORK, points * req->num_samples);
     if ((st = validate_pose(req, req->q_initial, req->control_points[0], "q_initial", "B0", msg,
                             len)) != SM_OK)
         return st;

@@ -23,6 +23,11 @@ enum {
     SM_LCM_INTERNAL = 4
 };
 
+/* Computes the types' fingerprints once: the generated code caches them in
+ * unsynchronised statics, so a threaded program calls this before it starts
+ * its threads. */
+void sm_lcm_prepare(void);
+
 /* An obstacle set as received: shared, reference counted, immutable. */
 typedef struct sm_lcm_obstacles sm_lcm_obstacles;
 

@@ -25,7 +25,7 @@ static wrist_solution solve_wrist(const sm_problem *pb, sm_vec2 p, double theta)
     ws.wrist.y = p.y - arm->l3 * ws.st;
     double d2 = ws.wrist.x * ws.wrist.x + ws.wrist.y * ws.wrist.y;
     double c2 = (d2 - arm->l1 * arm->l1 - arm->l2 * arm->l2) / (2.0 * arm->l1 * arm->l2);
-    ws.flags = fabs(c2) > 1.0 ? SM_FLAG_UNREACHABLE : 0;
+    ws.flags = fabs(c2) <= 1.0 ? 0 : SM_FLAG_UNREACHABLE; /* NaN fails closed */
     ws.c2 = c2 > 1.0 ? 1.0 : c2 < -1.0 ? -1.0 : c2; /* fmin/fmax are calls here */
     ws.s2 = pb->sigma * sqrt(1.0 - ws.c2 * ws.c2);
     if (!ws.flags && (fabs(ws.s2) < SM_SINGULAR_S2 || d2 == 0.0))

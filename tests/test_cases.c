@@ -109,6 +109,30 @@ static void test_paper_I_obstacles(void **state)
     sm_json_request_free(&in);
 }
 
+/* At a6 = -97.8845 a link grazes an obstacle by 6e-6 (sample 146): with
+ * libccd's default MPR tolerance, 1e-4, that passed as clear.  Plain geometry
+ * says it overlaps; so must the plan. */
+static void test_grazing_contact_is_a_collision(void **state)
+{
+    (void)state;
+    sm_json_request in;
+    sm_result res;
+    assert_true(load_case("paper-I-obstacles", &in));
+    assert_int_equal(sm_planner_evaluate(planner, &in.req, -97.8845, &res), SM_INFEASIBLE);
+    sm_arm arm = {in.req.link_length[0], in.req.link_length[1], in.req.link_length[2]};
+    int grazing = 0;
+    for (int i = 0; i < res.num_samples; i++) {
+        double gap = arm_clearance(&arm, res.samples[i].q, 0.0, in.obstacles, in.req.num_obstacles);
+        if (gap < 0) {
+            grazing++;
+            assert_true(res.samples[i].flags & SM_FLAG_COLLISION);
+        }
+    }
+    assert_true(grazing > 0);
+    sm_result_free(&res);
+    sm_json_request_free(&in);
+}
+
 static void test_paper_II(void **state)
 {
     (void)state;
@@ -212,6 +236,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_paper_I),
         cmocka_unit_test(test_paper_I_obstacles),
+        cmocka_unit_test(test_grazing_contact_is_a_collision),
         cmocka_unit_test(test_paper_II),
         cmocka_unit_test(test_paper_II_bad1),
         cmocka_unit_test(test_paper_II_bad2),

@@ -116,6 +116,21 @@ class BadRequests(unittest.TestCase):
         r["control_points"][2] = [1, "x"]
         self.expect_invalid(r, "control_points[2][1]")
 
+    def test_duplicate_key(self):
+        text = json.dumps(case("paper-I"))[:-1] + ', "num_samples": 201, "num_samples": "lots"}'
+        self.expect_invalid(text, "num_samples: given twice")
+
+    def test_absurd_magnitudes(self):
+        r = case("paper-I")
+        r["ga"] = {"a6_min": -1e308, "a6_max": 1e308}
+        self.expect_invalid(r, "ga.a6_min")
+        r = case("paper-I")
+        r["links"] = [1e160, 30, 20]
+        self.expect_invalid(r, "links[0]")
+        r = case("paper-I")
+        r["ga"] = {"population": 10000, "generations": 100000}
+        self.expect_invalid(r, "ga.generations")
+
     def test_non_convex_polygon(self):
         r = case("paper-I-obstacles")
         r["obstacles"][0]["vertices"] = [[0, 0], [4, 2], [0, 4], [2, 2]]

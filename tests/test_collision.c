@@ -68,8 +68,8 @@ static int overlaps(sm_vec2 a, sm_vec2 b, double radius, const sm_obstacle *o)
     return seg_obstacle_dist(a, b, o) < radius;
 }
 
-/* A case is ambiguous when moving the capsule by 1e-3 (ten times MPR's
- * boundary tolerance) in some direction changes the answer. */
+/* A case is ambiguous when moving the capsule by 1e-3 in some direction
+ * changes the answer: such near-contacts are test_grazing's. */
 static int ambiguous(const sm_capsule *c, const sm_obstacle *o)
 {
     static const double shift[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};

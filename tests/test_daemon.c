@@ -146,14 +146,16 @@ static int stop_daemon(session *s)
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
-/* The test's own encoding of a request (independent of the daemon's glue). */
+/* The test's own encoding of a request (independent of the daemon's glue).
+ * A new utime each time, as a client's retry would carry. */
 static void publish_request(session *s, const sm_request *req, int64_t id)
 {
+    static int64_t utime;
     selfmotion_point2_t pts[SM_MAX_CONTROL_POINTS];
     for (int k = 0; k < req->num_control_points; k++)
         pts[k] = (selfmotion_point2_t){req->control_points[k].x, req->control_points[k].y};
     selfmotion_path_request_t m = {
-        .utime = 1, .request_id = id, .name = "test",
+        .utime = ++utime, .request_id = id, .name = "test",
         .link_radius = req->link_radius, .clearance = req->clearance,
         .num_control_points = req->num_control_points, .control_points = pts,
         .num_samples = req->num_samples, .duration = req->duration,
@@ -182,6 +184,11 @@ static void publish_obstacles(session *s, const sm_obstacle *obs, int n, int64_t
     }
     selfmotion_obstacle_set_t m = {.utime = utime, .num_obstacles = n, .obstacles = items};
     assert_int_equal(selfmotion_obstacle_set_t_publish(s->lcm, "SELFMOTION_OBSTACLES", &m), 0);
+}
+
+static int is_in_flight(session *s, const void *arg)
+{
+    return s->progress_of == *(const int64_t *)arg;
 }
 
 static int has_reply(session *s, const void *arg)
@@ -258,6 +265,50 @@ static void test_shared_cases(void **state)
     assert_int_equal(stop_daemon(s), 0);
 }
 
+/* Well-formed messages whose array counts lie: 2^31 - 1 control points, a
+ * negative count, 2^31 - 1 obstacles, 2^31 - 1 vertices.  The generated
+ * decoders would allocate first and crash; they must count as undecodable. */
+#define CRAFTED_PACKETS 4
+
+static void put_int32(unsigned char *p, int32_t v)
+{
+    uint32_t u = (uint32_t)v;
+    p[0] = (unsigned char)(u >> 24);
+    p[1] = (unsigned char)(u >> 16);
+    p[2] = (unsigned char)(u >> 8);
+    p[3] = (unsigned char)u;
+}
+
+static void publish_crafted_counts(session *s)
+{
+    sm_json_request in;
+    assert_true(load_case("paper-I-obstacles", &in));
+    selfmotion_point2_t pts[6];
+    for (int k = 0; k < 6; k++)
+        pts[k] = (selfmotion_point2_t){in.req.control_points[k].x, in.req.control_points[k].y};
+    selfmotion_path_request_t m = {.name = "test", .num_control_points = 6, .control_points = pts};
+    unsigned char buf[4096];
+    int n = selfmotion_path_request_t_encode(buf, 0, sizeof buf, &m);
+    /* fingerprint, utime, request_id, name (4 + 5 bytes), 113 bytes of fixed fields */
+    const int count_at = 8 + 8 + 8 + 4 + 5 + 24 + 8 + 8 + 1 + 24 + 24;
+    put_int32(buf + count_at, INT32_MAX);
+    lcm_publish(s->lcm, "SELFMOTION_PATH", buf, (unsigned)n);
+    put_int32(buf + count_at, -3);
+    lcm_publish(s->lcm, "SELFMOTION_PATH", buf, (unsigned)n);
+
+    selfmotion_point2_t verts[4] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+    selfmotion_obstacle_t o = {.kind = 2, .num_vertices = 4, .vertices = verts};
+    selfmotion_obstacle_set_t set = {.utime = 1, .num_obstacles = 1, .obstacles = &o};
+    n = selfmotion_obstacle_set_t_encode(buf, 0, sizeof buf, &set);
+    unsigned char copy[4096];
+    memcpy(copy, buf, (size_t)n);
+    put_int32(copy + 16, INT32_MAX); /* num_obstacles */
+    lcm_publish(s->lcm, "SELFMOTION_OBSTACLES", copy, (unsigned)n);
+    put_int32(buf + 16 + 4 + 25, INT32_MAX); /* the first obstacle's num_vertices */
+    lcm_publish(s->lcm, "SELFMOTION_OBSTACLES", buf, (unsigned)n);
+    sm_json_request_free(&in);
+}
+
 static int decode_errors_seen(session *s, const void *arg)
 {
     (void)arg;
@@ -274,6 +325,7 @@ static void test_bad_input_and_retries(void **state)
     lcm_publish(s->lcm, "SELFMOTION_PATH", garbage, sizeof garbage);
     lcm_publish(s->lcm, "SELFMOTION_OBSTACLES", garbage, 5);
     assert_true(pump_until(s, decode_errors_seen, NULL, 5.0));
+    publish_crafted_counts(s);
 
     sm_json_request in;
     assert_true(load_case("paper-I", &in));
@@ -320,7 +372,7 @@ static void test_bad_input_and_retries(void **state)
 
     int want = s->status_count + 2;
     assert_true(pump_until(s, have_status, &want, 5.0));
-    assert_true(s->status.decode_errors == 2);
+    assert_true(s->status.decode_errors == 2 + CRAFTED_PACKETS);
     assert_true(s->status.duplicate_requests == 1);
     assert_true(s->status.invalid_requests == 3);
     assert_true(s->status.invalid_obstacle_sets == 1);
@@ -328,11 +380,6 @@ static void test_bad_input_and_retries(void **state)
     assert_true(s->status.replies_sent == 5);
     sm_json_request_free(&in);
     assert_int_equal(stop_daemon(s), 0);
-}
-
-static int is_in_flight(session *s, const void *arg)
-{
-    return s->progress_of == *(const int64_t *)arg;
 }
 
 /* SIGTERM while a plan runs: its reply still comes, then exit 0. */
@@ -357,6 +404,90 @@ static void test_sigterm_finishes_in_flight(void **state)
     assert_int_equal(waitpid(s->pid, &status, 0), s->pid);
     assert_true(WIFEXITED(status) && WEXITSTATUS(status) == 0);
     s->pid = -1; /* already reaped: stop_daemon's kill and wait do nothing */
+    sm_json_request_free(&in);
+    stop_daemon(s);
+}
+
+static int count_replies(const session *s, int64_t id)
+{
+    int n = 0;
+    for (int i = 0; i < s->num_replies; i++)
+        n += s->replies[i].request_id == id;
+    return n;
+}
+
+static int replies_for(session *s, const void *arg)
+{
+    const int64_t *want = arg; /* {id, count} */
+    return count_replies(s, want[0]) >= want[1];
+}
+
+/* Retries while the original is still planning get the same reply once it
+ * is done, without a second plan; a retry after a new obstacle set is
+ * planned again, against the new set. */
+static void test_retries(void **state)
+{
+    (void)state;
+    session *s = start_daemon(5, NULL);
+    sm_json_request in;
+    assert_true(load_case("paper-I-obstacles", &in));
+    publish_obstacles(s, NULL, 0, 1);
+    sleep_ms(50);
+    in.req.ga.generations = 1500;
+    publish_request(s, &in.req, 9);
+    int64_t id = 9;
+    assert_true(pump_until(s, is_in_flight, &id, 10.0));
+    publish_request(s, &in.req, 9);
+    publish_request(s, &in.req, 9);
+    int64_t want[2] = {9, 3};
+    assert_true(pump_until(s, replies_for, want, 30.0));
+    const selfmotion_joint_trajectory_t *first = NULL;
+    for (int i = 0; i < s->num_replies; i++) {
+        const selfmotion_joint_trajectory_t *m = &s->replies[i];
+        if (m->request_id != 9)
+            continue;
+        if (!first)
+            first = m;
+        assert_true(m->utime == first->utime);
+        assert_memory_equal(&m->a6, &first->a6, sizeof m->a6);
+        assert_true(m->obstacles_utime == 1);
+    }
+    int64_t first_utime = first->utime;
+
+    publish_obstacles(s, in.obstacles, in.req.num_obstacles, 2);
+    sleep_ms(50);
+    publish_request(s, &in.req, 9);
+    want[1] = 4;
+    assert_true(pump_until(s, replies_for, want, 30.0));
+    const selfmotion_joint_trajectory_t *last = &s->replies[s->num_replies - 1];
+    assert_true(last->request_id == 9 && last->obstacles_utime == 2 && last->utime != first_utime);
+
+    int after = s->status_count + 2;
+    assert_true(pump_until(s, have_status, &after, 5.0));
+    assert_true(s->status.duplicate_requests == 2);
+    assert_true(s->status.replies_sent == 4);
+    sm_json_request_free(&in);
+    assert_int_equal(stop_daemon(s), 0);
+}
+
+/* A second signal ends the daemon at once, with exit code 1. */
+static void test_second_signal(void **state)
+{
+    (void)state;
+    session *s = start_daemon(6, NULL);
+    sm_json_request in;
+    assert_true(load_case("paper-I-obstacles", &in));
+    in.req.ga.generations = 20000;
+    publish_request(s, &in.req, 5);
+    int64_t id = 5;
+    assert_true(pump_until(s, is_in_flight, &id, 10.0));
+    kill(s->pid, SIGTERM);
+    sleep_ms(50);
+    kill(s->pid, SIGTERM);
+    int status;
+    assert_int_equal(waitpid(s->pid, &status, 0), s->pid);
+    assert_true(WIFEXITED(status) && WEXITSTATUS(status) == 1);
+    s->pid = -1;
     sm_json_request_free(&in);
     stop_daemon(s);
 }
@@ -478,6 +609,8 @@ int main(void)
         cmocka_unit_test(test_shared_cases),
         cmocka_unit_test(test_bad_input_and_retries),
         cmocka_unit_test(test_sigterm_finishes_in_flight),
+        cmocka_unit_test(test_retries),
+        cmocka_unit_test(test_second_signal),
         cmocka_unit_test(test_burst),
         cmocka_unit_test(test_log_replay),
     };

@@ -73,13 +73,22 @@ class Daemon(unittest.TestCase):
             self.assertEqual(progress[-1].best_feasible, got.status == 0)
 
     def test_heartbeat(self):
+        """Once a second, with counters that follow the traffic (this test
+        sends its own request, whatever ran before it)."""
+        before = self.status[-1]
+        with open(os.path.join(CASES, "paper-I.json")) as f:
+            case = json.load(f)
+        self.client.plan(case, 900)
         count = len(self.status)
         self.client.pump(2.2)
         self.assertGreaterEqual(len(self.status) - count, 2)
         last = self.status[-1]
         self.assertTrue(last.version)
         self.assertEqual(last.workers, 1)
+        self.assertGreaterEqual(last.requests_received, before.requests_received + 1)
         self.assertEqual(last.replies_sent, last.requests_received)
+        self.assertGreater(last.mean_plan_ms, 0)
+        self.assertGreaterEqual(last.max_plan_ms, last.mean_plan_ms)
 
 
 if __name__ == "__main__":
