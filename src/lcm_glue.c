@@ -313,7 +313,7 @@ static int encode_reply(int64_t request_id, int64_t obstacles_utime, int64_t uti
     m.theta_g_final = res->theta_g_final;
     memcpy(m.q_initial, res->q_initial, sizeof m.q_initial);
     memcpy(m.q_final, res->q_final, sizeof m.q_final);
-    m.evaluations = (int32_t)res->evaluations;
+    m.evaluations = res->evaluations;
     m.solve_seconds = res->solve_seconds;
     m.solver = (int8_t)res->solver;
     selfmotion_a6_interval_t intervals[SM_MAX_INTERVALS];

@@ -121,7 +121,7 @@ typedef struct {
     double x, y;  /* the path point P(r) */
     double theta_g;
     double q[3], qd[3], qdd[3]; /* in time; NaN where undefined */
-    double position_error;      /* |P - FK(q)|, non-zero only if UNREACHABLE */
+    double position_error;      /* |P - FK(q)|: rounding only, unless UNREACHABLE */
     unsigned flags;
 } sm_sample;
 

@@ -1,11 +1,12 @@
 find_package(cmocka REQUIRED)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 
-foreach(name kinematics theta bezier collision trajectory cases)
+foreach(name kinematics theta bezier collision trajectory cases solvers)
   add_executable(test_${name} test_${name}.c)
   target_include_directories(test_${name} PRIVATE ${CMOCKA_INCLUDE_DIR})
   target_link_libraries(test_${name} PRIVATE selfmotion_json ${CMOCKA_LIBRARIES})
-  target_compile_definitions(test_${name} PRIVATE SM_CASES_DIR="${SM_SHARED_DIR}/cases")
+  target_compile_definitions(test_${name} PRIVATE SM_CASES_DIR="${SM_SHARED_DIR}/cases"
+    SM_TEST_CASES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/cases")
   add_test(NAME ${name} COMMAND test_${name})
 endforeach()
 
@@ -20,6 +21,7 @@ target_include_directories(test_daemon PRIVATE ${CMOCKA_INCLUDE_DIR})
 target_link_libraries(test_daemon PRIVATE selfmotion_json selfmotion_lcmtypes ${CMOCKA_LIBRARIES})
 target_compile_definitions(test_daemon PRIVATE
   SM_CASES_DIR="${SM_SHARED_DIR}/cases"
+  SM_TEST_CASES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/cases"
   SM_DAEMON="$<TARGET_FILE:selfmotiond>"
   SM_PLAN="$<TARGET_FILE:selfmotion-plan>"
   SM_LCM_LOGGER="${SM_LCM_LOGGER}"

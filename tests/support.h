@@ -9,11 +9,16 @@
 
 #include "sm_json.h"
 
+/* A case from ../shared/cases, or else from tests/cases. */
 static inline int load_case(const char *name, sm_json_request *out)
 {
     char path[512], msg[SM_MESSAGE_LEN];
     snprintf(path, sizeof path, "%s/%s.json", SM_CASES_DIR, name);
     FILE *f = fopen(path, "rb");
+    if (!f) {
+        snprintf(path, sizeof path, "%s/%s.json", SM_TEST_CASES_DIR, name);
+        f = fopen(path, "rb");
+    }
     if (!f)
         return 0;
     static char text[1 << 20];

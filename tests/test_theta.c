@@ -125,6 +125,46 @@ static void test_arc_length_convex(void **state)
     }
 }
 
+/* The objective's derivatives against central differences, and its
+ * minimiser against a golden-section search on the objective alone. */
+static void test_derivatives_and_minimiser(void **state)
+{
+    (void)state;
+    srand(24);
+    for (int k = 0; k < 300; k++) {
+        double ti = uniform(-3, 3), tf = uniform(-3, 3), a6 = uniform(-150, 150), h = 1e-4;
+        sm_theta_poly p = sm_theta_g_coeffs(a6, ti, tf), up = sm_theta_g_coeffs(a6 + h, ti, tf),
+                      dn = sm_theta_g_coeffs(a6 - h, ti, tf);
+        double f, df, d2f, fu, fd;
+        sm_theta_g_arc_length_derivs(&p, &f, &df, &d2f);
+        fu = sm_theta_g_arc_length(&up);
+        fd = sm_theta_g_arc_length(&dn);
+        assert_true(fabs(f - sm_theta_g_arc_length(&p)) < 1e-14 * f);
+        assert_true(fabs((fu - fd) / (2 * h) - df) < 1e-6 * (1 + fabs(df)));
+        assert_true(fabs((fu - 2 * f + fd) / (h * h) - d2f) < 1e-3 * (1 + d2f));
+        assert_true(d2f > 0);
+    }
+    for (int k = 0; k < 100; k++) {
+        double ti = uniform(-3, 3), tf = uniform(-3, 3), lo = -200, hi = 200;
+        double a = lo, b = hi, g = 0.5 * (sqrt(5.0) - 1);
+        for (int it = 0; it < 200; it++) { /* golden section */
+            double c = b - g * (b - a), d = a + g * (b - a);
+            sm_theta_poly pc = sm_theta_g_coeffs(c, ti, tf), pd = sm_theta_g_coeffs(d, ti, tf);
+            if (sm_theta_g_arc_length(&pc) < sm_theta_g_arc_length(&pd))
+                b = d;
+            else
+                a = c;
+        }
+        double best = sm_theta_g_best_a6(ti, tf, lo, hi), golden = 0.5 * (a + b);
+        sm_theta_poly pb = sm_theta_g_coeffs(best, ti, tf), pg = sm_theta_g_coeffs(golden, ti, tf);
+        assert_true(sm_theta_g_arc_length(&pb) <= sm_theta_g_arc_length(&pg) + 1e-13);
+        assert_true(fabs(best - golden) < 1e-4 * (1 + fabs(best)));
+    }
+    /* A range that excludes the minimiser: the nearer end. */
+    assert_true(sm_theta_g_best_a6(0.0, 1.0, 10, 50) == 10);
+    assert_true(sm_theta_g_best_a6(0.0, 1.0, -50, -10) == -10);
+}
+
 /* SPEC §5: paper-I's arc length is about 1.000001 at a6 = 0 and 2.6504 at
  * a6 = ±75. */
 static void test_paper_values(void **state)
@@ -150,6 +190,7 @@ int main(void)
         cmocka_unit_test(test_derivatives_match_differences),
         cmocka_unit_test(test_arc_length_against_reference),
         cmocka_unit_test(test_arc_length_convex),
+        cmocka_unit_test(test_derivatives_and_minimiser),
         cmocka_unit_test(test_paper_values),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -273,6 +273,8 @@ int main(int argc, char **argv)
         pr.req.feasible_intervals = 1;
         sm_planner_solve(pl, &pr.req, &res);
         multi += res.num_intervals > 1;
+        if (res.num_intervals > 1)
+            fprintf(stderr, "problem %d: %d feasible intervals\n", i, res.num_intervals);
         sm_result_free(&res);
     }
     printf("%d problems (seed %llu): %d feasible by the reference (grid %.3g + bisection), %d of them with "

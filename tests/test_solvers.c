@@ -1,0 +1,221 @@
+/* The three solvers (ga, ga+nlopt, exact) and the feasible band, checked
+ * against plain geometry and against the test's own bisection. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "sm_internal.h"
+#include "support.h"
+
+static sm_planner *planner;
+
+static int setup(void **state)
+{
+    (void)state;
+    planner = sm_planner_create();
+    return planner ? 0 : -1;
+}
+
+static int teardown(void **state)
+{
+    (void)state;
+    sm_planner_destroy(planner);
+    return 0;
+}
+
+static const sm_solver solvers[] = {SM_SOLVER_GA, SM_SOLVER_GA_NLOPT, SM_SOLVER_EXACT};
+
+static sm_status solve_with(sm_json_request *in, sm_solver solver, uint64_t seed, sm_result *res)
+{
+    in->req.solver = solver;
+    in->req.ga.seed = seed;
+    return sm_planner_solve(planner, &in->req, res);
+}
+
+static int feasible_at(const sm_request *req, double a6)
+{
+    sm_result res;
+    sm_status st = sm_planner_evaluate(planner, req, a6, &res);
+    sm_result_free(&res);
+    return st == SM_OK;
+}
+
+static double objective_at(const sm_request *req, double a6)
+{
+    const double *qi = req->q_initial, *qf = req->q_final;
+    sm_theta_poly p = sm_theta_g_coeffs(a6, qi[0] + qi[1] + qi[2], qf[0] + qf[1] + qf[2]);
+    return sm_theta_g_arc_length(&p);
+}
+
+static double clearance_at(const sm_json_request *in, double a6)
+{
+    sm_result res;
+    sm_planner_evaluate(planner, &in->req, a6, &res);
+    sm_arm arm = {in->req.link_length[0], in->req.link_length[1], in->req.link_length[2]};
+    double gap = INFINITY;
+    for (int i = 0; i < res.num_samples; i++)
+        gap = fmin(gap, arm_clearance(&arm, res.samples[i].q, 0.0, in->obstacles, in->req.num_obstacles));
+    sm_result_free(&res);
+    return gap;
+}
+
+/* SPEC §5 for every solver. */
+static void test_shared_cases_every_solver(void **state)
+{
+    (void)state;
+    static const struct {
+        const char *name;
+        sm_status status;
+        double a6, tol;
+    } cases[] = {{"paper-I", SM_OK, 0.0, 0.01},
+                 {"paper-II", SM_OK, 0.0, 0.05},
+                 {"paper-I-obstacles", SM_OK, -97.88, 0.05},
+                 {"paper-II-bad1", SM_INFEASIBLE, 0, 0},
+                 {"paper-II-bad2", SM_INFEASIBLE, 0, 0}};
+    for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++)
+        for (size_t s = 0; s < 3; s++) {
+            sm_json_request in;
+            sm_result res;
+            assert_true(load_case(cases[c].name, &in));
+            assert_int_equal(solve_with(&in, solvers[s], 0, &res), cases[c].status);
+            assert_int_equal(res.solver, solvers[s]);
+            if (cases[c].status == SM_OK)
+                assert_true(fabs(res.a6 - cases[c].a6) < cases[c].tol);
+            else
+                assert_true(res.flags & SM_FLAG_UNREACHABLE);
+            sm_result_free(&res);
+            sm_json_request_free(&in);
+        }
+}
+
+/* exact lands on the boundary to 1e-6: clear there by plain geometry, in
+ * contact 1e-6 further toward the unconstrained optimum. */
+static void test_exact_reaches_the_boundary(void **state)
+{
+    (void)state;
+    sm_json_request in;
+    sm_result res;
+    assert_true(load_case("paper-I-obstacles", &in));
+    assert_int_equal(solve_with(&in, SM_SOLVER_EXACT, 0, &res), SM_OK);
+    assert_true(fabs(res.a6 - (-97.88)) < 0.01);
+    assert_true(clearance_at(&in, res.a6) >= 0.0);
+    assert_true(clearance_at(&in, res.a6 + 1e-6) < 0.0);
+    /* and it is the best feasible a6: the test's own scan finds none better */
+    for (double a6 = res.a6 + 0.01; a6 < 200; a6 += 0.01)
+        if (objective_at(&in.req, a6) < res.objective)
+            assert_false(feasible_at(&in.req, a6));
+    sm_result_free(&res);
+    sm_json_request_free(&in);
+}
+
+static void test_exact_reports_no_feasible_a6(void **state)
+{
+    (void)state;
+    const char *names[] = {"paper-II-bad1", "paper-II-bad2"};
+    for (int c = 0; c < 2; c++) {
+        sm_json_request in;
+        sm_result res;
+        assert_true(load_case(names[c], &in));
+        in.req.feasible_intervals = 1;
+        assert_int_equal(solve_with(&in, SM_SOLVER_EXACT, 0, &res), SM_INFEASIBLE);
+        assert_non_null(strstr(res.message, "scan resolution"));
+        assert_int_equal(res.num_intervals, 0);
+        sm_result_free(&res);
+        sm_json_request_free(&in);
+    }
+}
+
+/* ga+nlopt is never worse than the GA it starts from. */
+static void test_refinement_never_worse(void **state)
+{
+    (void)state;
+    const char *names[] = {"paper-I", "paper-I-obstacles", "paper-II", "two-intervals"};
+    for (int c = 0; c < 4; c++)
+        for (uint64_t seed = 0; seed < 8; seed++) {
+            sm_json_request in;
+            sm_result ga, refined;
+            assert_true(load_case(names[c], &in));
+            sm_status st = solve_with(&in, SM_SOLVER_GA, seed, &ga);
+            sm_status st2 = solve_with(&in, SM_SOLVER_GA_NLOPT, seed, &refined);
+            if (st == SM_OK) {
+                assert_int_equal(st2, SM_OK);
+                assert_true(refined.objective <= ga.objective);
+            }
+            sm_result_free(&ga);
+            sm_result_free(&refined);
+            sm_json_request_free(&in);
+        }
+}
+
+/* The band of paper-II is about [-102, 56] (SPEC §5), its ends bisected:
+ * feasible at each end, infeasible 1e-8 beyond. */
+static void test_feasible_band(void **state)
+{
+    (void)state;
+    sm_json_request in;
+    sm_result res;
+    assert_true(load_case("paper-II", &in));
+    in.req.feasible_intervals = 1;
+    assert_int_equal(solve_with(&in, SM_SOLVER_GA_NLOPT, 0, &res), SM_OK);
+    assert_int_equal(res.num_intervals, 1);
+    assert_true(res.interval_resolution == SM_DEFAULT_SCAN_RESOLUTION);
+    double lo = res.intervals[0].lo, hi = res.intervals[0].hi;
+    assert_true(fabs(lo - (-102)) < 0.5 && fabs(hi - 56) < 0.5);
+    in.req.feasible_intervals = 0;
+    assert_true(feasible_at(&in.req, lo) && feasible_at(&in.req, hi));
+    assert_false(feasible_at(&in.req, lo - 1e-8));
+    assert_false(feasible_at(&in.req, hi + 1e-8));
+    sm_result_free(&res);
+    sm_json_request_free(&in);
+}
+
+/* A feasible set of two separate intervals (tests/cases/two-intervals.json,
+ * drawn by selfmotion-quality): exact picks the better interval's end, as the
+ * band's ends say, and ga+nlopt finds it too. */
+static void test_two_intervals(void **state)
+{
+    (void)state;
+    sm_json_request in;
+    sm_result band, ex;
+    assert_true(load_case("two-intervals", &in));
+    in.req.feasible_intervals = 1;
+    solve_with(&in, SM_SOLVER_EXACT, 0, &band);
+    assert_true(band.num_intervals >= 2);
+    const double *qi = in.req.q_initial, *qf = in.req.q_final;
+    double star = sm_theta_g_best_a6(qi[0] + qi[1] + qi[2], qf[0] + qf[1] + qf[2], -200, 200), best = INFINITY;
+    for (int i = 0; i < band.num_intervals; i++) {
+        double x = fmin(band.intervals[i].hi, fmax(band.intervals[i].lo, star));
+        best = fmin(best, objective_at(&in.req, x));
+    }
+    in.req.feasible_intervals = 0;
+    assert_int_equal(solve_with(&in, SM_SOLVER_EXACT, 0, &ex), SM_OK);
+    assert_true(fabs(ex.objective - best) <= 1e-9 * best);
+    int found = 0;
+    for (uint64_t seed = 0; seed < 8; seed++) {
+        sm_result r;
+        if (solve_with(&in, SM_SOLVER_GA_NLOPT, seed, &r) == SM_OK)
+            found += fabs(r.objective - best) <= 1e-6 * best;
+        sm_result_free(&r);
+    }
+    assert_true(found >= 6);
+    sm_result_free(&band);
+    sm_result_free(&ex);
+    sm_json_request_free(&in);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_shared_cases_every_solver),
+        cmocka_unit_test(test_exact_reaches_the_boundary),
+        cmocka_unit_test(test_exact_reports_no_feasible_a6),
+        cmocka_unit_test(test_refinement_never_worse),
+        cmocka_unit_test(test_feasible_band),
+        cmocka_unit_test(test_two_intervals),
+    };
+    return cmocka_run_group_tests(tests, setup, teardown);
+}
