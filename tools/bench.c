@@ -90,26 +90,31 @@ static void plan_quantiles(const sm_json_request *in, int runs, sm_planner *pl, 
     free(ms);
 }
 
+/* Each solver on one case: a row of medians. */
 static int bench_case(const char *path, int runs, sm_planner *pl)
 {
+    static const sm_solver solvers[] = {SM_SOLVER_GA, SM_SOLVER_GA_NLOPT, SM_SOLVER_EXACT};
     sm_json_request in;
     if (!load(path, &in))
         return 0;
     double *ms = malloc(sizeof *ms * (size_t)runs);
-    sm_result res;
-    long evals = 0;
-    sm_status st = SM_OK;
-    for (int k = 0; k < runs; k++) {
-        double t0 = now();
-        st = sm_planner_solve(pl, &in.req, &res);
-        ms[k] = 1e3 * (now() - t0);
-        evals = res.evaluations;
-        sm_result_free(&res);
+    for (size_t s = 0; s < sizeof solvers / sizeof solvers[0]; s++) {
+        sm_result res;
+        long evals = 0;
+        sm_status st = SM_OK;
+        in.req.solver = solvers[s];
+        for (int k = 0; k < runs; k++) {
+            double t0 = now();
+            st = sm_planner_solve(pl, &in.req, &res);
+            ms[k] = 1e3 * (now() - t0);
+            evals = res.evaluations;
+            sm_result_free(&res);
+        }
+        double med = quantile(ms, runs, 0.5), p90 = quantile(ms, runs, 0.9);
+        printf("%-20s %-9s %-10s %6d %6ld %9.3f %9.3f %9.2f %9.1f\n", in.name, sm_solver_name(solvers[s]),
+               sm_status_name(st), in.req.num_samples, evals, med, p90, 1e3 * med / (double)evals,
+               1e6 * med / ((double)evals * in.req.num_samples));
     }
-    double med = quantile(ms, runs, 0.5), p90 = quantile(ms, runs, 0.9);
-    printf("%-20s %-10s %6d %6ld %9.3f %9.3f %9.2f %9.1f\n", in.name, sm_status_name(st),
-           in.req.num_samples, evals, med, p90, 1e3 * med / (double)evals,
-           1e6 * med / ((double)evals * in.req.num_samples));
     free(ms);
     sm_json_request_free(&in);
     return 1;
@@ -261,8 +266,8 @@ int main(int argc, char **argv)
         return 2;
     }
     sm_planner *pl = sm_planner_create();
-    printf("solver ga, %d runs per case, medians\n", runs);
-    printf("%-20s %-10s %6s %6s %9s %9s %9s %9s\n", "case", "status", "samp", "evals", "ms/plan",
+    printf("%d runs per case and solver, medians (evals: trajectory evaluations per plan)\n", runs);
+    printf("%-20s %-9s %-10s %6s %6s %9s %9s %9s %9s\n", "case", "solver", "status", "samp", "evals", "ms/plan",
            "p90 ms", "us/eval", "ns/samp");
     int ok = 1;
     for (int i = 0; i < n; i++)
