@@ -98,6 +98,23 @@ static inline double arm_clearance(const sm_arm *arm, const double q[3], double 
     return gap;
 }
 
+/* Whether the plan for a6 alone is ok (no flagged sample, goal reached). */
+static inline int feasible_at(sm_planner *planner, const sm_request *req, double a6)
+{
+    sm_result res;
+    sm_status st = sm_planner_evaluate(planner, req, a6, &res);
+    sm_result_free(&res);
+    return st == SM_OK;
+}
+
+/* The arc length of θg for a6 under req's start and goal. */
+static inline double objective_at(const sm_request *req, double a6)
+{
+    const double *qi = req->q_initial, *qf = req->q_final;
+    sm_theta_poly p = sm_theta_g_coeffs(a6, qi[0] + qi[1] + qi[2], qf[0] + qf[1] + qf[2]);
+    return sm_theta_g_arc_length(&p);
+}
+
 static inline double uniform(double lo, double hi)
 {
     return lo + (hi - lo) * ((double)rand() / RAND_MAX);

@@ -33,27 +33,12 @@ static sm_status solve(const char *name, sm_json_request *in, sm_result *res)
     return sm_planner_solve(planner, &in->req, res);
 }
 
-static int feasible_at(const sm_request *req, double a6)
-{
-    sm_result res;
-    sm_status st = sm_planner_evaluate(planner, req, a6, &res);
-    sm_result_free(&res);
-    return st == SM_OK;
-}
-
-static double arc_length(const sm_request *req, double a6)
-{
-    const double *qi = req->q_initial, *qf = req->q_final;
-    sm_theta_poly p = sm_theta_g_coeffs(a6, qi[0] + qi[1] + qi[2], qf[0] + qf[1] + qf[2]);
-    return sm_theta_g_arc_length(&p);
-}
-
 /* Feasibility boundary between a feasible and an infeasible a6. */
 static double bisect(const sm_request *req, double good, double bad)
 {
     while (fabs(good - bad) > 1e-9) {
         double mid = 0.5 * (good + bad);
-        if (feasible_at(req, mid))
+        if (feasible_at(planner, req, mid))
             good = mid;
         else
             bad = mid;
@@ -70,9 +55,9 @@ static void test_paper_I(void **state)
     assert_int_equal(res.flags, 0);
     assert_true(fabs(res.a6) < 0.01);
     assert_true(fabs(res.objective - 1.000001) < 1e-6);
-    assert_true(res.objective <= arc_length(&in.req, 0.0) + 1e-9);
+    assert_true(res.objective <= objective_at(&in.req, 0.0) + 1e-9);
     assert_int_equal(res.num_samples, 201);
-    assert_true(feasible_at(&in.req, 75.0) && feasible_at(&in.req, -75.0));
+    assert_true(feasible_at(planner, &in.req, 75.0) && feasible_at(planner, &in.req, -75.0));
     sm_result_free(&res);
     sm_json_request_free(&in);
 }
@@ -162,7 +147,7 @@ static void check_bad_case(const char *name, int joint, int final, double repair
         worst = fmax(worst, res.samples[i].position_error);
     assert_true(worst > 0.1);
     for (double a6 = -200; a6 <= 200; a6 += 0.25)
-        assert_false(feasible_at(&in.req, a6));
+        assert_false(feasible_at(planner, &in.req, a6));
 
     double *q = final ? in.req.q_final : in.req.q_initial;
     q[joint] -= SM_TWO_PI;

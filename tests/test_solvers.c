@@ -36,21 +36,6 @@ static sm_status solve_with(sm_json_request *in, sm_solver solver, uint64_t seed
     return sm_planner_solve(planner, &in->req, res);
 }
 
-static int feasible_at(const sm_request *req, double a6)
-{
-    sm_result res;
-    sm_status st = sm_planner_evaluate(planner, req, a6, &res);
-    sm_result_free(&res);
-    return st == SM_OK;
-}
-
-static double objective_at(const sm_request *req, double a6)
-{
-    const double *qi = req->q_initial, *qf = req->q_final;
-    sm_theta_poly p = sm_theta_g_coeffs(a6, qi[0] + qi[1] + qi[2], qf[0] + qf[1] + qf[2]);
-    return sm_theta_g_arc_length(&p);
-}
-
 static double clearance_at(const sm_json_request *in, double a6)
 {
     sm_result res;
@@ -107,7 +92,7 @@ static void test_exact_reaches_the_boundary(void **state)
     /* and it is the best feasible a6: the test's own scan finds none better */
     for (double a6 = res.a6 + 0.01; a6 < 200; a6 += 0.01)
         if (objective_at(&in.req, a6) < res.objective)
-            assert_false(feasible_at(&in.req, a6));
+            assert_false(feasible_at(planner, &in.req, a6));
     sm_result_free(&res);
     sm_json_request_free(&in);
 }
@@ -166,9 +151,9 @@ static void test_feasible_band(void **state)
     double lo = res.intervals[0].lo, hi = res.intervals[0].hi;
     assert_true(fabs(lo - (-102)) < 0.5 && fabs(hi - 56) < 0.5);
     in.req.feasible_intervals = 0;
-    assert_true(feasible_at(&in.req, lo) && feasible_at(&in.req, hi));
-    assert_false(feasible_at(&in.req, lo - 1e-8));
-    assert_false(feasible_at(&in.req, hi + 1e-8));
+    assert_true(feasible_at(planner, &in.req, lo) && feasible_at(planner, &in.req, hi));
+    assert_false(feasible_at(planner, &in.req, lo - 1e-8));
+    assert_false(feasible_at(planner, &in.req, hi + 1e-8));
     sm_result_free(&res);
     sm_json_request_free(&in);
 }
