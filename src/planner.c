@@ -32,6 +32,8 @@ void sm_planner_destroy(sm_planner *pl)
     free(pl->prob.p);
     free(pl->prob.dp);
     free(pl->prob.ddp);
+    free(pl->prob.near_link2);
+    free(pl->prob.near_link3);
     free(pl->prob.obstacles);
     free(pl);
 }
@@ -52,7 +54,13 @@ static int reserve(sm_planner *pl, int samples, int obstacles)
         sm_vec2 *ddp = realloc(pb->ddp, sizeof *ddp * (size_t)samples);
         if (ddp)
             pb->ddp = ddp;
-        if (!r || !p || !dp || !ddp)
+        uint64_t *n2 = realloc(pb->near_link2, sizeof *n2 * (size_t)samples);
+        if (n2)
+            pb->near_link2 = n2;
+        uint64_t *n3 = realloc(pb->near_link3, sizeof *n3 * (size_t)samples);
+        if (n3)
+            pb->near_link3 = n3;
+        if (!r || !p || !dp || !ddp || !n2 || !n3)
             return 0;
         pl->sample_capacity = samples;
     }
@@ -64,6 +72,33 @@ static int reserve(sm_planner *pl, int samples, int obstacles)
         pl->obstacle_capacity = obstacles;
     }
     return 1;
+}
+
+static int within_reach(sm_vec2 from, const sm_collider *c, double reach)
+{
+    double dx = c->bound_center.x - from.x, dy = c->bound_center.y - from.y;
+    reach += c->bound_radius;
+    return dx * dx + dy * dy <= reach * reach;
+}
+
+/* The a6-independent culling masks of sm_problem; a slack of 1e-9 of the
+ * arm's reach keeps them conservative through rounding. */
+static void cull_obstacles(sm_problem *pb)
+{
+    const sm_arm *a = &pb->arm;
+    double slack = 1e-9 * (a->l1 + a->l2 + a->l3), r = pb->capsule_radius + slack;
+    sm_vec2 base = {0.0, 0.0};
+    int n = pb->num_obstacles < 64 ? pb->num_obstacles : 64;
+    pb->near_base = 0;
+    for (int j = 0; j < n; j++)
+        pb->near_base |= (uint64_t)within_reach(base, &pb->obstacles[j], a->l1 + r) << j;
+    for (int i = 0; i < pb->num_samples; i++) {
+        pb->near_link2[i] = pb->near_link3[i] = 0;
+        for (int j = 0; j < n; j++) {
+            pb->near_link2[i] |= (uint64_t)within_reach(pb->p[i], &pb->obstacles[j], a->l2 + a->l3 + r) << j;
+            pb->near_link3[i] |= (uint64_t)within_reach(pb->p[i], &pb->obstacles[j], a->l3 + r) << j;
+        }
+    }
 }
 
 /* Everything that does not depend on a6: the path is sampled once. */
@@ -99,6 +134,7 @@ static sm_status setup(sm_planner *pl, const sm_request *req, sm_result *res)
     pb->num_obstacles = req->num_obstacles;
     for (int j = 0; j < req->num_obstacles; j++)
         sm_collider_init(&pb->obstacles[j], &req->obstacles[j]);
+    cull_obstacles(pb);
     return SM_OK;
 }
 

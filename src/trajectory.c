@@ -49,15 +49,23 @@ static void link_capsules(const sm_problem *pb, const wrist_solution *ws, sm_vec
     links[2] = (sm_capsule){ws->wrist, p, r, 0.5 * pb->arm.l3};
 }
 
-static unsigned collision_flags(const sm_problem *pb, const wrist_solution *ws, sm_vec2 p)
+static int may_hit(const sm_problem *pb, int i, int link, int j)
+{
+    if (j >= 64)
+        return 1;
+    uint64_t near = link == 0 ? pb->near_base : link == 1 ? pb->near_link2[i] : pb->near_link3[i];
+    return (near >> j) & 1u;
+}
+
+static unsigned collision_flags(const sm_problem *pb, int i, const wrist_solution *ws)
 {
     if (pb->num_obstacles == 0 || (ws->flags & SM_FLAG_UNREACHABLE))
         return 0;
     sm_capsule links[3];
-    link_capsules(pb, ws, p, links);
+    link_capsules(pb, ws, pb->p[i], links);
     for (int k = 0; k < 3; k++)
         for (int j = 0; j < pb->num_obstacles; j++)
-            if (sm_capsule_hits(&links[k], &pb->obstacles[j]))
+            if (may_hit(pb, i, k, j) && sm_capsule_hits(&links[k], &pb->obstacles[j]))
                 return SM_FLAG_COLLISION;
     return 0;
 }
@@ -167,7 +175,7 @@ int sm_trajectory_evaluate(const sm_problem *pb, double a6, sm_sample *samples, 
         double th = sm_theta_g_eval(&poly, pb->r[i], samples ? &th_d : NULL,
                                     samples ? &th_dd : NULL);
         wrist_solution ws = solve_wrist(pb, pb->p[i], th);
-        unsigned f = ws.flags | collision_flags(pb, &ws, pb->p[i]);
+        unsigned f = ws.flags | collision_flags(pb, i, &ws);
         if (need_angles) {
             unwrap_angles(pb, &u, i == 0, &ws, q);
             if (pb->has_joint_limits)
@@ -187,16 +195,17 @@ int sm_trajectory_evaluate(const sm_problem *pb, double a6, sm_sample *samples, 
     return violations;
 }
 
-static double collision_depth(const sm_problem *pb, const wrist_solution *ws, sm_vec2 p)
+static double collision_depth(const sm_problem *pb, int i, const wrist_solution *ws)
 {
     if (pb->num_obstacles == 0 || (ws->flags & SM_FLAG_UNREACHABLE))
         return 0.0;
     double depth = 0.0;
     sm_capsule links[3];
-    link_capsules(pb, ws, p, links);
+    link_capsules(pb, ws, pb->p[i], links);
     for (int k = 0; k < 3; k++)
         for (int j = 0; j < pb->num_obstacles; j++)
-            depth = fmax(depth, sm_capsule_penetration(&links[k], &pb->obstacles[j]));
+            if (may_hit(pb, i, k, j))
+                depth = fmax(depth, sm_capsule_penetration(&links[k], &pb->obstacles[j]));
     return depth;
 }
 
@@ -222,7 +231,7 @@ double sm_trajectory_violation(const sm_problem *pb, double a6)
     for (int i = 0; i < pb->num_samples; i++) {
         wrist_solution ws = solve_wrist(pb, pb->p[i], sm_theta_g_eval(&poly, pb->r[i], NULL, NULL));
         worst = fmax(worst, reach_miss(pb, &ws));
-        worst = fmax(worst, collision_depth(pb, &ws, pb->p[i]));
+        worst = fmax(worst, collision_depth(pb, i, &ws));
         if (pb->has_joint_limits) {
             unwrap_angles(pb, &u, i == 0, &ws, q);
             worst = fmax(worst, limit_excess(pb, q));
