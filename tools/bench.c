@@ -103,6 +103,8 @@ static int bench_case(const char *path, int runs, sm_planner *pl)
         long evals = 0;
         sm_status st = SM_OK;
         in.req.solver = solvers[s];
+        sm_planner_solve(pl, &in.req, &res); /* warm-up, untimed */
+        sm_result_free(&res);
         for (int k = 0; k < runs; k++) {
             double t0 = now();
             st = sm_planner_solve(pl, &in.req, &res);
