@@ -52,10 +52,11 @@ static double next_point(const side *s)
     return s->dir > 0 ? fmin(x, s->limit) : fmax(x, s->limit);
 }
 
-/* Both sides advance together, always the one whose next point has the
- * lower objective.  Since the objective grows outward on each side, once one
- * side has found a feasible boundary the other need only go on while its
- * points could still beat it. */
+/* Both sides advance together, always the one whose last infeasible point
+ * has the lower objective.  Since the objective grows outward on each side,
+ * a side's boundary, wherever it lies beyond that point, cannot beat a
+ * boundary already found once that point's objective does not: the side is
+ * then closed. */
 void sm_exact_minimize(const sm_problem *pb, double lo, double hi, double resolution,
                        sm_exact_outcome *out)
 {
@@ -67,13 +68,15 @@ void sm_exact_minimize(const sm_problem *pb, double lo, double hi, double resolu
     if (out->feasible)
         return;
     side sides[2] = {make_side(best, lo, resolution), make_side(best, hi, resolution)};
-    double found_f = INFINITY;
-    while (sides[0].open || sides[1].open) {
-        double f0 = sides[0].open ? sm_objective(pb, next_point(&sides[0])) : INFINITY;
-        double f1 = sides[1].open ? sm_objective(pb, next_point(&sides[1])) : INFINITY;
-        side *s = f0 <= f1 ? &sides[0] : &sides[1];
-        if (fmin(f0, f1) >= found_f)
-            break;
+    double found_f = INFINITY, frontier[2] = {sm_objective(pb, best), sm_objective(pb, best)};
+    for (;;) {
+        for (int k = 0; k < 2; k++)
+            if (frontier[k] >= found_f)
+                sides[k].open = 0;
+        if (!sides[0].open && !sides[1].open)
+            return;
+        int k = !sides[0].open || (sides[1].open && frontier[1] < frontier[0]);
+        side *s = &sides[k];
         double x = next_point(s);
         s->k++;
         if (sm_feasible(pb, x, &out->evaluations)) {
@@ -86,6 +89,7 @@ void sm_exact_minimize(const sm_problem *pb, double lo, double hi, double resolu
             s->open = 0;
         } else {
             s->prev = x;
+            frontier[k] = sm_objective(pb, x);
             s->open = x != s->limit;
         }
     }

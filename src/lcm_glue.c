@@ -76,14 +76,21 @@ static int wire_count(wire *w, int element_size, int32_t *n)
 #define FINGERPRINT 8
 #define POINT2 16
 
-/* path_request_t: utime, request_id, name, then fixed fields up to
- * num_control_points (see path_request_t.lcm). */
+/* path_request_t: utime, request_id, name, fixed fields, num_control_points,
+ * the points, and a fixed tail (see path_request_t.lcm).  The decoder does
+ * not check that the name ends in a NUL, and leaks what it allocated when the
+ * tail is cut short: both are refused here. */
+enum { PATH_TAIL = 3 * 8 + 3 * 8 + 8 + 4 + 8 + 1 + 1 + 4 + 4 + 8 + 8 + 8 + 8 + 8 + 8 + 1 };
+
 static int path_counts_fit(const void *buf, int size)
 {
     wire w = {buf, size, 0};
     int32_t name_len, n;
-    return wire_skip(&w, FINGERPRINT + 8 + 8) && wire_int32(&w, &name_len) && wire_skip(&w, name_len) &&
-           wire_skip(&w, 3 * 8 + 8 + 8 + 1 + 3 * 8 + 3 * 8) && wire_count(&w, POINT2, &n);
+    if (!wire_skip(&w, FINGERPRINT + 8 + 8) || !wire_int32(&w, &name_len) || name_len < 1 ||
+        !wire_skip(&w, name_len) || w.p[w.pos - 1] != 0)
+        return 0;
+    return wire_skip(&w, 3 * 8 + 8 + 8 + 1 + 3 * 8 + 3 * 8) && wire_count(&w, POINT2, &n) &&
+           wire_skip(&w, (int64_t)POINT2 * n) && w.size - w.pos >= PATH_TAIL;
 }
 
 /* obstacle_set_t: utime, num_obstacles, then each obstacle_t: kind,

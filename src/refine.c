@@ -13,8 +13,10 @@
 
 #include "sm_internal.h"
 
+/* Only an evaluation budget: a wall-clock limit (nlopt_set_maxtime) would
+ * make the answer depend on the machine's load, and the same request and
+ * seed must give the same bits.  Validation bounds each evaluation's cost. */
 #define REFINE_MAXEVAL 200
-#define REFINE_MAXTIME 0.25 /* seconds */
 
 typedef struct {
     const sm_problem *pb;
@@ -70,7 +72,6 @@ static int run_cobyla(refine_ctx *c, double lo, double hi, double start)
     nlopt_set_xtol_abs1(opt, SM_BOUNDARY_TOL);
     nlopt_set_initial_step1(opt, step);
     nlopt_set_maxeval(opt, REFINE_MAXEVAL);
-    nlopt_set_maxtime(opt, REFINE_MAXTIME);
     nlopt_result r = nlopt_optimize(opt, &x, &fval);
     nlopt_destroy(opt);
     return r > 0 || r == NLOPT_ROUNDOFF_LIMITED;

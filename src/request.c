@@ -81,8 +81,10 @@ void sm_result_free(sm_result *res)
 #define MAX_LENGTH 1e6
 #define MAX_ANGLE 1e3
 #define MAX_A6 1e6
-/* Work one request may ask for, in sample evaluations: about a minute. */
-#define MAX_WORK 5e9
+/* Work one request may ask for, in sample evaluations weighted by what the
+ * obstacles add to a sample (see request_work): about two minutes on the
+ * 2-core machine this was measured on (some 40 ns a unit). */
+#define MAX_WORK 3e9
 
 static int within(double v, double limit) { return fabs(v) <= limit; } /* false for NaN */
 
@@ -133,15 +135,13 @@ sm_status sm_obstacles_validate(const sm_obstacle *obstacles, int count, char *m
     return SM_OK;
 }
 
-static sm_status validate_ga(const sm_ga_params *ga, int samples, char *msg, size_t len)
+static sm_status validate_ga(const sm_ga_params *ga, char *msg, size_t len)
 {
     if (ga->population < 2 || ga->population > 10000)
         FAIL("ga.population: must be 2 to 10000, got %d", ga->population);
     if (ga->generations < 1 || ga->generations > 1000000)
         FAIL("ga.generations: must be 1 to 1000000, got %d", ga->generations);
-    if ((double)ga->population * ga->generations * samples > MAX_WORK)
-        FAIL("ga.generations: population x generations x num_samples is %.3g, more than %g",
-             (double)ga->population * ga->generations * samples, MAX_WORK);
+
     if (!(ga->selection_rate > 0.0 && ga->selection_rate <= 1.0))
         FAIL("ga.selection_rate: must be in (0, 1], got %g", ga->selection_rate);
     if (!(ga->mutation_rate >= 0.0 && ga->mutation_rate <= 1.0))
@@ -149,6 +149,31 @@ static sm_status validate_ga(const sm_ga_params *ga, int samples, char *msg, siz
     if (!within(ga->a6_min, MAX_A6) || !within(ga->a6_max, MAX_A6) || !(ga->a6_min < ga->a6_max))
         FAIL("ga.a6_min: a6_min < a6_max, both within +-%g", MAX_A6);
     return SM_OK;
+}
+
+/* What a request costs, in sample evaluations, each weighted by the
+ * obstacles' share of a sample's cost: the solver's evaluations (the GA's
+ * and the refinement's, or a full scan of a6 for exact) plus the band's
+ * scan, times the samples. */
+static double request_work(const sm_request *req, double *scans)
+{
+    double per_sample = 1.0;
+    for (int j = 0; j < req->num_obstacles; j++)
+        per_sample += 1.0 + (req->obstacles[j].kind == SM_OBSTACLE_POLYGON ? req->obstacles[j].num_vertices / 8.0 : 0.0);
+    double grid = (req->ga.a6_max - req->ga.a6_min) / req->scan_resolution + 1.0;
+    double ga = req->solver == SM_SOLVER_EXACT ? 0.0 : (double)req->ga.population * req->ga.generations + 300.0;
+    *scans = (req->solver == SM_SOLVER_EXACT ? grid : 0.0) + (req->feasible_intervals ? grid : 0.0);
+    return (ga + *scans) * req->num_samples * per_sample;
+}
+
+static sm_status validate_work(const sm_request *req, char *msg, size_t len)
+{
+    double scans, work = request_work(req, &scans);
+    if (work <= MAX_WORK)
+        return SM_OK;
+    FAIL("%s: the request would take some %.3g weighted sample evaluations, more than %g: fewer "
+         "samples, generations or obstacles, or a coarser scan_resolution",
+         scans * req->num_samples > work / 2 ? "scan_resolution" : "ga.generations", work, MAX_WORK);
 }
 
 /* The start (goal) configuration must put the end effector on B0 (Bn). */
@@ -209,14 +234,12 @@ sm_status sm_request_validate(const sm_request *req, char *msg, size_t len)
         return st;
     if (req->solver != SM_SOLVER_GA && req->solver != SM_SOLVER_GA_NLOPT && req->solver != SM_SOLVER_EXACT)
         FAIL("solver: unknown solver %d", (int)req->solver);
-    if ((st = validate_ga(&req->ga, req->num_samples, msg, len)) != SM_OK)
+    if ((st = validate_ga(&req->ga, msg, len)) != SM_OK)
         return st;
-    /* A scan visits (a6_max - a6_min) / scan_resolution points. */
-    double points = (req->ga.a6_max - req->ga.a6_min) / req->scan_resolution;
-    if (!(req->scan_resolution > 0.0) || !(points * req->num_samples <= MAX_WORK))
-        FAIL("scan_resolution: (a6_max - a6_min) / scan_resolution x num_samples must stay within %g, "
-             "got %g",
-             MAX_WORK, points * req->num_samples);
+    if (!(req->scan_resolution > 0.0) || !within(req->scan_resolution, MAX_A6))
+        FAIL("scan_resolution: must be > 0, got %g", req->scan_resolution);
+    if ((st = validate_work(req, msg, len)) != SM_OK)
+        return st;
     if ((st = validate_pose(req, req->q_initial, req->control_points[0], "q_initial", "B0", msg,
                             len)) != SM_OK)
         return st;

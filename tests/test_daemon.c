@@ -266,9 +266,11 @@ static void test_shared_cases(void **state)
 }
 
 /* Well-formed messages whose array counts lie: 2^31 - 1 control points, a
- * negative count, 2^31 - 1 obstacles, 2^31 - 1 vertices.  The generated
- * decoders would allocate first and crash; they must count as undecodable. */
-#define CRAFTED_PACKETS 4
+ * negative count, 2^31 - 1 obstacles, 2^31 - 1 vertices (the generated
+ * decoders would allocate first and crash); a name without its NUL (read
+ * past its end); a request cut short after its points (the decoder leaks).
+ * All must count as undecodable. */
+#define CRAFTED_PACKETS 6
 
 static void put_int32(unsigned char *p, int32_t v)
 {
@@ -294,6 +296,10 @@ static void publish_crafted_counts(session *s)
     put_int32(buf + count_at, INT32_MAX);
     lcm_publish(s->lcm, "SELFMOTION_PATH", buf, (unsigned)n);
     put_int32(buf + count_at, -3);
+    lcm_publish(s->lcm, "SELFMOTION_PATH", buf, (unsigned)n);
+    put_int32(buf + count_at, 6);
+    lcm_publish(s->lcm, "SELFMOTION_PATH", buf, (unsigned)n - 10);
+    buf[8 + 8 + 8 + 4 + 4] = 'A'; /* "test\0" becomes "testA" */
     lcm_publish(s->lcm, "SELFMOTION_PATH", buf, (unsigned)n);
 
     selfmotion_point2_t verts[4] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};

@@ -118,8 +118,8 @@ static void test_exact_reports_no_feasible_a6(void **state)
 static void test_refinement_never_worse(void **state)
 {
     (void)state;
-    const char *names[] = {"paper-I", "paper-I-obstacles", "paper-II", "two-intervals"};
-    for (int c = 0; c < 4; c++)
+    const char *names[] = {"paper-I", "paper-I-obstacles", "paper-II", "two-intervals", "both-sides"};
+    for (int c = 0; c < 5; c++)
         for (uint64_t seed = 0; seed < 8; seed++) {
             sm_json_request in;
             sm_result ga, refined;
@@ -158,38 +158,119 @@ static void test_feasible_band(void **state)
     sm_json_request_free(&in);
 }
 
-/* A feasible set of two separate intervals (tests/cases/two-intervals.json,
- * drawn by selfmotion-quality): exact picks the better interval's end, as the
- * band's ends say, and ga+nlopt finds it too. */
-static void test_two_intervals(void **state)
+/* exact's answer is the best of the band's interval ends (or of the
+ * unconstrained optimum inside one), computed here from the band. */
+static double best_from_band(const sm_request *req, const sm_result *band)
+{
+    const double *qi = req->q_initial, *qf = req->q_final;
+    double star = sm_theta_g_best_a6(qi[0] + qi[1] + qi[2], qf[0] + qf[1] + qf[2], req->ga.a6_min, req->ga.a6_max);
+    double best = INFINITY;
+    for (int i = 0; i < band->num_intervals; i++)
+        best = fmin(best, objective_at(req, fmin(band->intervals[i].hi, fmax(band->intervals[i].lo, star))));
+    return best;
+}
+
+/* Two problems whose feasible sets are separate intervals (tests/cases):
+ * two-intervals, drawn by selfmotion-quality, where the better interval is
+ * narrow and far from the worse; both-sides, where feasible boundaries lie
+ * close on both sides of the unconstrained optimum and the better one is
+ * on the side first searched less (their objectives differ by 1.5e-6).
+ * exact picks the better end; ga+nlopt, a local method, finds the better
+ * interval of two-intervals from most seeds. */
+static void test_separate_intervals(void **state)
 {
     (void)state;
-    sm_json_request in;
-    sm_result band, ex;
-    assert_true(load_case("two-intervals", &in));
-    in.req.feasible_intervals = 1;
-    solve_with(&in, SM_SOLVER_EXACT, 0, &band);
-    assert_true(band.num_intervals >= 2);
-    const double *qi = in.req.q_initial, *qf = in.req.q_final;
-    double star = sm_theta_g_best_a6(qi[0] + qi[1] + qi[2], qf[0] + qf[1] + qf[2], -200, 200), best = INFINITY;
-    for (int i = 0; i < band.num_intervals; i++) {
-        double x = fmin(band.intervals[i].hi, fmax(band.intervals[i].lo, star));
-        best = fmin(best, objective_at(&in.req, x));
+    const char *names[] = {"two-intervals", "both-sides"};
+    for (int c = 0; c < 2; c++) {
+        sm_json_request in;
+        sm_result band, ex;
+        assert_true(load_case(names[c], &in));
+        in.req.feasible_intervals = 1;
+        solve_with(&in, SM_SOLVER_EXACT, 0, &band);
+        assert_true(band.num_intervals >= 2);
+        double best = best_from_band(&in.req, &band);
+        in.req.feasible_intervals = 0;
+        assert_int_equal(solve_with(&in, SM_SOLVER_EXACT, 0, &ex), SM_OK);
+        assert_true(fabs(ex.objective - best) <= 1e-9 * best);
+        int found = 0;
+        for (uint64_t seed = 0; c == 0 && seed < 8; seed++) {
+            sm_result r;
+            if (solve_with(&in, SM_SOLVER_GA_NLOPT, seed, &r) == SM_OK)
+                found += fabs(r.objective - best) <= 1e-6 * best;
+            sm_result_free(&r);
+        }
+        assert_true(c != 0 || found >= 6);
+        sm_result_free(&band);
+        sm_result_free(&ex);
+        sm_json_request_free(&in);
     }
-    in.req.feasible_intervals = 0;
-    assert_int_equal(solve_with(&in, SM_SOLVER_EXACT, 0, &ex), SM_OK);
-    assert_true(fabs(ex.objective - best) <= 1e-9 * best);
-    int found = 0;
-    for (uint64_t seed = 0; seed < 8; seed++) {
-        sm_result r;
-        if (solve_with(&in, SM_SOLVER_GA_NLOPT, seed, &r) == SM_OK)
-            found += fabs(r.objective - best) <= 1e-6 * best;
-        sm_result_free(&r);
+}
+
+/* The GA stops evaluating a candidate once it cannot survive selection;
+ * that must change nothing: the same best a6, bit for bit, as when every
+ * candidate is evaluated in full. */
+static void full_cost(void *ctx, double a6, int give_up_after, sm_cost *cost)
+{
+    (void)give_up_after;
+    cost->violations = sm_trajectory_evaluate(ctx, a6, NULL, INT32_MAX, NULL);
+    cost->objective = sm_objective(ctx, a6);
+}
+
+static void early_cost(void *ctx, double a6, int give_up_after, sm_cost *cost)
+{
+    cost->violations = sm_trajectory_evaluate(ctx, a6, NULL, give_up_after, NULL);
+    cost->objective = sm_objective(ctx, a6);
+}
+
+static void test_early_exit_changes_nothing(void **state)
+{
+    (void)state;
+    const char *names[] = {"paper-I-obstacles", "paper-II-bad1", "two-intervals"};
+    for (int c = 0; c < 3; c++)
+        for (uint64_t seed = 0; seed < 4; seed++) {
+            sm_json_request in;
+            sm_result res;
+            assert_true(load_case(names[c], &in));
+            in.req.ga.seed = seed;
+            in.req.ga.population = seed % 2 ? 7 : 20;
+            in.req.ga.selection_rate = seed % 2 ? 0.3 : 0.5;
+            sm_problem *pb = (sm_problem *)sm_planner_problem(planner, &in.req, &res);
+            assert_non_null(pb);
+            sm_ga_outcome full, early;
+            sm_ga_minimize(&in.req.ga, full_cost, pb, NULL, NULL, &full);
+            sm_ga_minimize(&in.req.ga, early_cost, pb, NULL, NULL, &early);
+            assert_memory_equal(&full.best_x, &early.best_x, sizeof full.best_x);
+            assert_int_equal(full.best.violations, early.best.violations);
+            assert_int_equal(full.evaluations, early.evaluations);
+            sm_json_request_free(&in);
+        }
+}
+
+/* The obstacle culling skips only pairs that cannot collide: with every
+ * mask bit set, the flags of every sample are the same. */
+static void test_culling_is_conservative(void **state)
+{
+    (void)state;
+    const char *names[] = {"paper-I-obstacles", "two-intervals", "both-sides"};
+    for (int c = 0; c < 3; c++) {
+        sm_json_request in;
+        sm_result res;
+        assert_true(load_case(names[c], &in));
+        sm_problem *pb = (sm_problem *)sm_planner_problem(planner, &in.req, &res);
+        assert_non_null(pb);
+        static sm_sample culled[SM_MAX_SAMPLES], all[SM_MAX_SAMPLES];
+        for (double a6 = -200; a6 <= 200; a6 += 0.5) {
+            sm_trajectory_evaluate(pb, a6, culled, INT32_MAX, NULL);
+            pb->near_base = ~UINT64_C(0);
+            for (int i = 0; i < pb->num_samples; i++)
+                pb->near_link2[i] = pb->near_link3[i] = ~UINT64_C(0);
+            sm_trajectory_evaluate(pb, a6, all, INT32_MAX, NULL);
+            for (int i = 0; i < pb->num_samples; i++)
+                assert_int_equal(culled[i].flags, all[i].flags);
+            sm_planner_problem(planner, &in.req, &res); /* the masks again */
+        }
+        sm_json_request_free(&in);
     }
-    assert_true(found >= 6);
-    sm_result_free(&band);
-    sm_result_free(&ex);
-    sm_json_request_free(&in);
 }
 
 int main(void)
@@ -200,7 +281,9 @@ int main(void)
         cmocka_unit_test(test_exact_reports_no_feasible_a6),
         cmocka_unit_test(test_refinement_never_worse),
         cmocka_unit_test(test_feasible_band),
-        cmocka_unit_test(test_two_intervals),
+        cmocka_unit_test(test_separate_intervals),
+        cmocka_unit_test(test_early_exit_changes_nothing),
+        cmocka_unit_test(test_culling_is_conservative),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }
