@@ -49,24 +49,36 @@ static void link_capsules(const sm_problem *pb, const wrist_solution *ws, sm_vec
     links[2] = (sm_capsule){ws->wrist, p, r, 0.5 * pb->arm.l3};
 }
 
-static int may_hit(const sm_problem *pb, int i, int link, int j)
+/* The obstacles link k could reach at sample i (bit j for j < 64); those
+ * from 64 on are always checked. */
+static uint64_t near_mask(const sm_problem *pb, int i, int link)
 {
-    if (j >= 64)
-        return 1;
-    uint64_t near = link == 0 ? pb->near_base : link == 1 ? pb->near_link2[i] : pb->near_link3[i];
-    return (near >> j) & 1u;
+    return link == 0 ? pb->near_base : link == 1 ? pb->near_link2[i] : pb->near_link3[i];
+}
+
+static int link_hits(const sm_problem *pb, const sm_capsule *link, uint64_t near)
+{
+    for (; near; near &= near - 1)
+        if (sm_capsule_hits(link, &pb->obstacles[__builtin_ctzll(near)]))
+            return 1;
+    for (int j = 64; j < pb->num_obstacles; j++)
+        if (sm_capsule_hits(link, &pb->obstacles[j]))
+            return 1;
+    return 0;
 }
 
 static unsigned collision_flags(const sm_problem *pb, int i, const wrist_solution *ws)
 {
     if (pb->num_obstacles == 0 || (ws->flags & SM_FLAG_UNREACHABLE))
         return 0;
+    uint64_t near[3] = {near_mask(pb, i, 0), near_mask(pb, i, 1), near_mask(pb, i, 2)};
+    if (!(near[0] | near[1] | near[2]) && pb->num_obstacles <= 64)
+        return 0;
     sm_capsule links[3];
     link_capsules(pb, ws, pb->p[i], links);
     for (int k = 0; k < 3; k++)
-        for (int j = 0; j < pb->num_obstacles; j++)
-            if (may_hit(pb, i, k, j) && sm_capsule_hits(&links[k], &pb->obstacles[j]))
-                return SM_FLAG_COLLISION;
+        if (link_hits(pb, &links[k], near[k]))
+            return SM_FLAG_COLLISION;
     return 0;
 }
 
@@ -204,7 +216,7 @@ static double collision_depth(const sm_problem *pb, int i, const wrist_solution 
     link_capsules(pb, ws, pb->p[i], links);
     for (int k = 0; k < 3; k++)
         for (int j = 0; j < pb->num_obstacles; j++)
-            if (may_hit(pb, i, k, j))
+            if (j >= 64 || (near_mask(pb, i, k) >> j & 1u))
                 depth = fmax(depth, sm_capsule_penetration(&links[k], &pb->obstacles[j]));
     return depth;
 }
