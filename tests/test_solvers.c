@@ -247,7 +247,7 @@ static void test_early_exit_changes_nothing(void **state)
 }
 
 /* The obstacle culling skips only pairs that cannot collide: with every
- * mask bit set, the flags of every sample are the same. */
+ * obstacle's bit set, the flags of every sample are the same. */
 static void test_culling_is_conservative(void **state)
 {
     (void)state;
@@ -259,11 +259,12 @@ static void test_culling_is_conservative(void **state)
         sm_problem *pb = (sm_problem *)sm_planner_problem(planner, &in.req, &res);
         assert_non_null(pb);
         static sm_sample culled[SM_MAX_SAMPLES], all[SM_MAX_SAMPLES];
+        uint64_t every = pb->num_obstacles >= 64 ? ~UINT64_C(0) : (UINT64_C(1) << pb->num_obstacles) - 1;
         for (double a6 = -200; a6 <= 200; a6 += 0.5) {
             sm_trajectory_evaluate(pb, a6, culled, INT32_MAX, NULL);
-            pb->near_base = ~UINT64_C(0);
+            pb->near_base = every;
             for (int i = 0; i < pb->num_samples; i++)
-                pb->near_link2[i] = pb->near_link3[i] = ~UINT64_C(0);
+                pb->near_link2[i] = pb->near_link3[i] = every;
             sm_trajectory_evaluate(pb, a6, all, INT32_MAX, NULL);
             for (int i = 0; i < pb->num_samples; i++)
                 assert_int_equal(culled[i].flags, all[i].flags);
