@@ -81,7 +81,7 @@ typedef struct {
     /* Obstacles (bit j for j < 64) each link could reach, by bounds that do
      * not depend on a6: link 1 stays within l1 of the base, link 2 within
      * l2 + l3 of P(r_i), link 3 within l3 of it.  Obstacles from 64 on are
-     * always checked. */
+     * always checked; bits past num_obstacles are zero. */
     uint64_t near_base, *near_link2, *near_link3;
 } sm_problem;
 
