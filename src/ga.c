@@ -200,6 +200,11 @@ sm_status sm_ga_minimize(const sm_ga_params *p, sm_cost_fn cost, void *ctx,
     }
     out->best_x = pop[0].x;
     out->best = pop[0].cost;
+    out->finalists = n < SM_GA_FINALISTS ? n : SM_GA_FINALISTS;
+    for (int i = 0; i < out->finalists; i++) {
+        out->finalist_x[i] = pop[i].x;
+        out->finalist_violations[i] = pop[i].cost.violations;
+    }
     free(pop);
     free(scratch);
     return SM_OK;

@@ -256,7 +256,7 @@ static sm_status solve_ga(sm_planner *pl, const sm_request *req, double *a6, lon
     *evaluations = ga.evaluations;
     if (req->solver == SM_SOLVER_GA_NLOPT) {
         sm_refine_outcome ref;
-        sm_refine(&pl->prob, req->ga.a6_min, req->ga.a6_max, ga.best_x, ga.best.violations == 0, &ref);
+        sm_refine(&pl->prob, req->ga.a6_min, req->ga.a6_max, &ga, &ref);
         *evaluations += ref.evaluations;
         if (ref.feasible)
             *a6 = ref.a6;

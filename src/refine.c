@@ -6,7 +6,9 @@
  * best feasible point is kept here, and only points the flag check confirms
  * are feasible count.  Last, since the objective is convex, moving from that
  * point toward the unconstrained minimiser a* can only improve it: a* itself
- * if feasible, else the feasibility boundary bisected between them. */
+ * if feasible, else the feasibility boundary bisected between them; and the
+ * same from the best feasible GA finalist on a*'s other side, since the
+ * optimum may be the boundary on either side. */
 #include <math.h>
 
 #include <nlopt.h>
@@ -77,19 +79,47 @@ static int run_cobyla(refine_ctx *c, double lo, double hi, double start)
     return r > 0 || r == NLOPT_ROUNDOFF_LIMITED;
 }
 
-void sm_refine(const sm_problem *pb, double lo, double hi, double start, int start_feasible,
-               sm_refine_outcome *out)
+/* From a feasible point, toward the unconstrained optimum: the optimum
+ * itself if feasible, else the boundary bisected between them. */
+static void polish_toward(refine_ctx *c, double from, double target)
 {
-    refine_ctx c = {pb, start, sm_objective(pb, start), start_feasible, 0};
+    if (from == target)
+        return;
+    if (sm_feasible(c->pb, target, &c->evaluations))
+        consider(c, target);
+    else
+        consider(c, sm_bisect_boundary(c->pb, from, target, &c->evaluations));
+}
+
+/* The feasible finalist with the least objective on the other side of
+ * target than x, if any. */
+static int other_side(const sm_problem *pb, const sm_ga_outcome *ga, double target, double x,
+                      double *found)
+{
+    double best_f = INFINITY;
+    for (int i = 0; i < ga->finalists; i++) {
+        double y = ga->finalist_x[i];
+        if (ga->finalist_violations[i] != 0 || (y - target) * (x - target) >= 0.0)
+            continue;
+        double f = sm_objective(pb, y);
+        if (f < best_f) {
+            best_f = f;
+            *found = y;
+        }
+    }
+    return best_f < INFINITY;
+}
+
+void sm_refine(const sm_problem *pb, double lo, double hi, const sm_ga_outcome *ga, sm_refine_outcome *out)
+{
+    double start = ga->best_x, other;
+    refine_ctx c = {pb, start, sm_objective(pb, start), ga->best.violations == 0, 0};
     out->nlopt_ok = run_cobyla(&c, lo, hi, start);
     if (c.have_best) {
-        double target = sm_theta_g_best_a6(pb->theta_i, pb->theta_f, lo, hi);
-        if (target != c.best_x) {
-            if (sm_feasible(pb, target, &c.evaluations))
-                consider(&c, target);
-            else
-                consider(&c, sm_bisect_boundary(pb, c.best_x, target, &c.evaluations));
-        }
+        double target = sm_theta_g_best_a6(pb->theta_i, pb->theta_f, lo, hi), from = c.best_x;
+        polish_toward(&c, from, target);
+        if (other_side(pb, ga, target, from, &other))
+            polish_toward(&c, other, target);
     }
     out->feasible = c.have_best;
     out->a6 = c.have_best ? c.best_x : start;

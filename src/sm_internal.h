@@ -50,10 +50,16 @@ int sm_cost_better(const sm_cost *a, const sm_cost *b);
  * the exact count no longer matters: any count above it will do. */
 typedef void (*sm_cost_fn)(void *ctx, double x, int give_up_after, sm_cost *cost);
 
+#define SM_GA_FINALISTS 64
+
 typedef struct {
     double best_x;
     sm_cost best;
     long evaluations;
+    /* The final population's best, in rank order (the first is best_x). */
+    int finalists;
+    double finalist_x[SM_GA_FINALISTS];
+    int finalist_violations[SM_GA_FINALISTS];
 } sm_ga_outcome;
 
 /* Minimises cost over [a6_min, a6_max], calling progress (if not NULL) after
@@ -139,9 +145,11 @@ typedef struct {
     long evaluations;
 } sm_refine_outcome;
 
-/* Refines start (the GA's best) locally; never returns a worse feasible
- * point than start when start_feasible. */
-void sm_refine(const sm_problem *prob, double lo, double hi, double start, int start_feasible,
+/* Refines the GA's answer locally: its best (ga->best_x), and the best
+ * feasible finalist on the other side of the unconstrained optimum, since
+ * the optimum may be the boundary on either side.  Never returns a worse
+ * point than the GA's best when that one is feasible. */
+void sm_refine(const sm_problem *prob, double lo, double hi, const sm_ga_outcome *ga,
                sm_refine_outcome *out);
 
 #endif /* SM_INTERNAL_H */
