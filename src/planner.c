@@ -11,6 +11,7 @@
 
 struct sm_planner {
     sm_problem prob;
+    void *sample_block; /* every per-sample array of prob, in one allocation */
     int sample_capacity, obstacle_capacity;
     sm_progress_fn progress;
     void *progress_ctx;
@@ -28,12 +29,7 @@ void sm_planner_destroy(sm_planner *pl)
 {
     if (!pl)
         return;
-    free(pl->prob.r);
-    free(pl->prob.p);
-    free(pl->prob.dp);
-    free(pl->prob.ddp);
-    free(pl->prob.near_link2);
-    free(pl->prob.near_link3);
+    free(pl->sample_block);
     free(pl->prob.obstacles);
     free(pl);
 }
@@ -42,26 +38,20 @@ static int reserve(sm_planner *pl, int samples, int obstacles)
 {
     sm_problem *pb = &pl->prob;
     if (samples > pl->sample_capacity) {
-        double *r = realloc(pb->r, sizeof *r * (size_t)samples);
-        if (r)
-            pb->r = r;
-        sm_vec2 *p = realloc(pb->p, sizeof *p * (size_t)samples);
-        if (p)
-            pb->p = p;
-        sm_vec2 *dp = realloc(pb->dp, sizeof *dp * (size_t)samples);
-        if (dp)
-            pb->dp = dp;
-        sm_vec2 *ddp = realloc(pb->ddp, sizeof *ddp * (size_t)samples);
-        if (ddp)
-            pb->ddp = ddp;
-        uint64_t *n2 = realloc(pb->near_link2, sizeof *n2 * (size_t)samples);
-        if (n2)
-            pb->near_link2 = n2;
-        uint64_t *n3 = realloc(pb->near_link3, sizeof *n3 * (size_t)samples);
-        if (n3)
-            pb->near_link3 = n3;
-        if (!r || !p || !dp || !ddp || !n2 || !n3)
+        /* set-up refills every array, so nothing needs carrying over; all
+         * the element types are 8-byte aligned */
+        size_t n = (size_t)samples;
+        char *block = malloc(n * (sizeof *pb->r + 3 * sizeof *pb->p + 2 * sizeof *pb->near_link2));
+        if (!block)
             return 0;
+        free(pl->sample_block);
+        pl->sample_block = block;
+        pb->r = (double *)block;
+        pb->p = (sm_vec2 *)(pb->r + n);
+        pb->dp = pb->p + n;
+        pb->ddp = pb->dp + n;
+        pb->near_link2 = (uint64_t *)(pb->ddp + n);
+        pb->near_link3 = pb->near_link2 + n;
         pl->sample_capacity = samples;
     }
     if (obstacles > pl->obstacle_capacity) {
