@@ -345,18 +345,32 @@ static void publish(daemon_state *d, const char *channel, const sm_lcm_bytes *b)
         logf_(LOG_WARN, "publish on %s failed", channel);
 }
 
+/* Publishes a reply from the LCM thread, frees it and counts it. */
+static void publish_reply(daemon_state *d, sm_lcm_bytes *b, int busy)
+{
+    publish(d, d->ch_trajectory, b);
+    sm_lcm_bytes_free(b);
+    pthread_mutex_lock(&d->lock);
+    d->counters.replies_sent++;
+    d->counters.busy_replies += busy;
+    pthread_mutex_unlock(&d->lock);
+}
+
+static void count_decode_error(daemon_state *d, const char *channel, unsigned size, const char *what)
+{
+    pthread_mutex_lock(&d->lock);
+    d->counters.decode_errors++;
+    pthread_mutex_unlock(&d->lock);
+    logf_(LOG_WARN, "%s: %u bytes that are not %s", channel, size, what);
+}
+
 static void reply_busy(daemon_state *d, const sm_lcm_path *path, int64_t obstacles_utime)
 {
     char msg[128];
     sm_lcm_bytes b;
     snprintf(msg, sizeof msg, "busy: %d requests already queued; retry later", d->opt.queue_capacity);
     sm_lcm_encode_bare_reply(path->request_id, obstacles_utime, utime_now(), SM_LCM_BUSY, msg, &b);
-    publish(d, d->ch_trajectory, &b);
-    sm_lcm_bytes_free(&b);
-    pthread_mutex_lock(&d->lock);
-    d->counters.busy_replies++;
-    d->counters.replies_sent++;
-    pthread_mutex_unlock(&d->lock);
+    publish_reply(d, &b, 1);
 }
 
 static void on_path(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
@@ -364,10 +378,7 @@ static void on_path(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
     daemon_state *d = user;
     static sm_lcm_path path; /* large; the LCM thread is the only user */
     if (!sm_lcm_path_decode(rbuf->data, (int)rbuf->data_size, &path)) {
-        pthread_mutex_lock(&d->lock);
-        d->counters.decode_errors++;
-        pthread_mutex_unlock(&d->lock);
-        logf_(LOG_WARN, "%s: %u bytes that are not a path_request_t", channel, rbuf->data_size);
+        count_decode_error(d, channel, rbuf->data_size, "a path_request_t");
         return;
     }
     sm_lcm_bytes cached = {NULL, 0};
@@ -397,13 +408,8 @@ static void on_path(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
     if (e)
         logf_(LOG_DEBUG, "request %lld again: %s", (long long)path.request_id,
               cached.data ? "cached reply" : "in flight, replied when done");
-    if (cached.data) {
-        publish(d, d->ch_trajectory, &cached);
-        sm_lcm_bytes_free(&cached);
-        pthread_mutex_lock(&d->lock);
-        d->counters.replies_sent++;
-        pthread_mutex_unlock(&d->lock);
-    }
+    if (cached.data)
+        publish_reply(d, &cached, 0);
     if (busy)
         reply_busy(d, &path, obstacles_utime);
 }
@@ -413,10 +419,7 @@ static void on_obstacles(const lcm_recv_buf_t *rbuf, const char *channel, void *
     daemon_state *d = user;
     sm_lcm_obstacles *set = sm_lcm_obstacles_decode(rbuf->data, (int)rbuf->data_size);
     if (!set) {
-        pthread_mutex_lock(&d->lock);
-        d->counters.decode_errors++;
-        pthread_mutex_unlock(&d->lock);
-        logf_(LOG_WARN, "%s: %u bytes that are not an obstacle_set_t", channel, rbuf->data_size);
+        count_decode_error(d, channel, rbuf->data_size, "an obstacle_set_t");
         return;
     }
     const char *err = sm_lcm_obstacles_error(set);
