@@ -188,6 +188,95 @@ int sm_capsule_hits(const sm_capsule *link, const sm_collider *obstacle)
     return ccdMPRIntersect(link, obstacle, &ccd);
 }
 
+/* The hull of the two segments' four ends, inflated: the farther of the two
+ * capsules' support points. */
+static void sweep_support(const void *obj, const ccd_vec3_t *dir, ccd_vec3_t *out)
+{
+    const sm_sweep *s = obj;
+    sm_vec2 d = {ccdVec3X(dir), ccdVec3Y(dir)}, best = s->a0;
+    const sm_vec2 ends[3] = {s->b0, s->a1, s->b1};
+    double best_dot = dot(best, d);
+    for (int k = 0; k < 3; k++)
+        if (dot(ends[k], d) > best_dot) {
+            best_dot = dot(ends[k], d);
+            best = ends[k];
+        }
+    prism_point(inflate(best, s->radius, dir), dir, out);
+}
+
+static void sweep_center(const void *obj, ccd_vec3_t *out)
+{
+    const sm_sweep *s = obj;
+    ccdVec3Set(out, 0.25 * (s->a0.x + s->b0.x + s->a1.x + s->b1.x),
+               0.25 * (s->a0.y + s->b0.y + s->a1.y + s->b1.y), 0.0);
+}
+
+/* Broadphase: the hull lies within e of the first segment, e being how far
+ * the second segment's ends moved (distance to a segment is convex, so no
+ * point of the hull is farther), so the capsule around the first segment
+ * with radius + e bounds it: its bounding circle first, then the exact
+ * segment-to-centre distance. */
+static double orient(sm_vec2 a, sm_vec2 b, sm_vec2 c) { return cross(sub(b, a), sub(c, a)); }
+
+/* Inside or on the triangle; a degenerate triangle errs towards inside. */
+static int in_triangle(sm_vec2 a, sm_vec2 b, sm_vec2 c, sm_vec2 p)
+{
+    double o1 = orient(a, b, p), o2 = orient(b, c, p), o3 = orient(c, a, p);
+    return (o1 >= 0.0 && o2 >= 0.0 && o3 >= 0.0) || (o1 <= 0.0 && o2 <= 0.0 && o3 <= 0.0);
+}
+
+/* Squared distance from c to the hull of the sweep's four ends: 0 inside,
+ * else the nearest of the six segments between them (the hull's edges are
+ * among them, and all of them lie in the hull). */
+static double hull_point_dist2(const sm_sweep *s, sm_vec2 c)
+{
+    const sm_vec2 p[4] = {s->a0, s->b0, s->a1, s->b1};
+    if (in_triangle(p[0], p[1], p[2], c) || in_triangle(p[0], p[1], p[3], c) ||
+        in_triangle(p[0], p[2], p[3], c) || in_triangle(p[1], p[2], p[3], c))
+        return 0.0;
+    double d2 = INFINITY;
+    for (int i = 0; i < 4; i++)
+        for (int j = i + 1; j < 4; j++) {
+            double dij = segment_point_dist2(p[i], p[j], c);
+            d2 = dij < d2 ? dij : d2;
+        }
+    return d2;
+}
+
+/* Broadphase: the hull lies within e of the first segment, e being how far
+ * the second segment's ends moved (distance to a segment is convex, so no
+ * point of the hull is farther), so the capsule around the first segment
+ * with radius + e bounds it: its bounding circle first, then the
+ * segment-to-centre distance.  Against the obstacle's bounding circle the
+ * hull's own distance is exact: conclusive for a circle, a last cheap
+ * rejection for a polygon, which MPR then decides. */
+int sm_sweep_hits(const sm_sweep *sweep, const sm_collider *obstacle)
+{
+    sm_vec2 da = sub(sweep->a1, sweep->a0), db = sub(sweep->b1, sweep->b0);
+    double e2a = dot(da, da), e2b = dot(db, db), e = sqrt(e2a > e2b ? e2a : e2b);
+    double tight = sweep->radius + obstacle->bound_radius, reach = tight + e;
+    double loose = reach + sweep->half_length;
+    sm_vec2 mid = {0.5 * (sweep->a0.x + sweep->b0.x), 0.5 * (sweep->a0.y + sweep->b0.y)};
+    sm_vec2 gap = sub(obstacle->bound_center, mid);
+    if (dot(gap, gap) > loose * loose)
+        return 0;
+    if (segment_point_dist2(sweep->a0, sweep->b0, obstacle->bound_center) > reach * reach)
+        return 0;
+    if (hull_point_dist2(sweep, obstacle->bound_center) > tight * tight)
+        return 0;
+    if (obstacle->shape->kind == SM_OBSTACLE_CIRCLE)
+        return 1;
+
+    ccd_t ccd;
+    CCD_INIT(&ccd);
+    ccd.support1 = sweep_support;
+    ccd.support2 = obstacle_support;
+    ccd.center1 = sweep_center;
+    ccd.center2 = obstacle_center;
+    ccd.mpr_tolerance = 1e-11 * (2.0 * sweep->half_length + e + sweep->radius + obstacle->bound_radius);
+    return ccdMPRIntersect(sweep, obstacle, &ccd);
+}
+
 /* In the prisms' 3-D the shallowest way out may be through a face, so the
  * depth is at most the prism height: a measure of violation, not a
  * distance. */

@@ -209,6 +209,14 @@ static int read_joint_limits(const cJSON *obj, sm_request *req, errbuf *e)
            read_numbers(hi, "joint_limits.max", req->joint_max, 3, e);
 }
 
+static int read_bool(const cJSON *item, const char *path, int *out, errbuf *e)
+{
+    if (!cJSON_IsBool(item))
+        FAIL(e, "%s: must be true or false", path);
+    *out = cJSON_IsTrue(item);
+    return 1;
+}
+
 static int read_solver(const cJSON *item, sm_request *req, errbuf *e)
 {
     if (sm_solver_from_name(cJSON_GetStringValue(item), &req->solver))
@@ -221,7 +229,8 @@ static int read_root(const cJSON *root, sm_json_request *out, errbuf *e)
     static const char *const keys[] = {"name", "links", "control_points", "q_initial", "q_final",
                                        "num_samples", "duration", "link_radius", "clearance",
                                        "pose_tolerance", "obstacles", "joint_limits", "solver", "ga",
-                                       "scan_resolution", "feasible_intervals", NULL};
+                                       "scan_resolution", "feasible_intervals", "swept_checks",
+                                       "velocity_limits", "acceleration_limits", NULL};
     sm_request *req = &out->req;
     const cJSON *it;
     long long v;
@@ -267,13 +276,24 @@ static int read_root(const cJSON *root, sm_json_request *out, errbuf *e)
     if ((it = cJSON_GetObjectItemCaseSensitive(root, "joint_limits")) &&
         !read_joint_limits(it, req, e))
         return 0;
+    if ((it = cJSON_GetObjectItemCaseSensitive(root, "velocity_limits"))) {
+        if (!read_numbers(it, "velocity_limits", req->velocity_max, 3, e))
+            return 0;
+        req->has_velocity_limits = 1;
+    }
+    if ((it = cJSON_GetObjectItemCaseSensitive(root, "acceleration_limits"))) {
+        if (!read_numbers(it, "acceleration_limits", req->acceleration_max, 3, e))
+            return 0;
+        req->has_acceleration_limits = 1;
+    }
     if ((it = cJSON_GetObjectItemCaseSensitive(root, "solver")) && !read_solver(it, req, e))
         return 0;
-    if ((it = cJSON_GetObjectItemCaseSensitive(root, "feasible_intervals"))) {
-        if (!cJSON_IsBool(it))
-            FAIL(e, "feasible_intervals: must be true or false");
-        req->feasible_intervals = cJSON_IsTrue(it);
-    }
+    if ((it = cJSON_GetObjectItemCaseSensitive(root, "feasible_intervals")) &&
+        !read_bool(it, "feasible_intervals", &req->feasible_intervals, e))
+        return 0;
+    if ((it = cJSON_GetObjectItemCaseSensitive(root, "swept_checks")) &&
+        !read_bool(it, "swept_checks", &req->swept_checks, e))
+        return 0;
     if ((it = cJSON_GetObjectItemCaseSensitive(root, "ga")) && !read_ga(it, &req->ga, e))
         return 0;
     return 1;
@@ -382,7 +402,7 @@ static const char *goal_name(sm_goal_match g)
 char *sm_json_write_result(const sm_result *res, const char *name, int compact)
 {
     cJSON *o = cJSON_CreateObject();
-    char names[64];
+    char names[128];
     if (!o)
         return NULL;
     if (name && *name)
@@ -393,6 +413,9 @@ char *sm_json_write_result(const sm_result *res, const char *name, int compact)
         sm_flag_names(res->flags, names, sizeof names);
         cJSON_AddItemToObject(o, "flags", number(res->flags));
         cJSON_AddStringToObject(o, "flag_names", names);
+        sm_check_names(res->checks, names, sizeof names);
+        cJSON_AddItemToObject(o, "checks", number(res->checks));
+        cJSON_AddStringToObject(o, "check_names", names);
         cJSON_AddItemToObject(o, "violations", number(res->violations));
         cJSON_AddItemToObject(o, "a6", number(res->a6));
         cJSON_AddItemToObject(o, "objective", number(res->objective));

@@ -80,7 +80,7 @@ static int wire_count(wire *w, int element_size, int32_t *n)
  * the points, and a fixed tail (see path_request_t.lcm).  The decoder does
  * not check that the name ends in a NUL, and leaks what it allocated when the
  * tail is cut short: both are refused here. */
-enum { PATH_TAIL = 3 * 8 + 3 * 8 + 8 + 4 + 8 + 1 + 1 + 4 + 4 + 8 + 8 + 8 + 8 + 8 + 8 + 1 };
+enum { PATH_TAIL = 3 * 8 + 3 * 8 + 8 + 4 + 8 + 1 + 1 + 4 + 4 + 8 + 8 + 8 + 8 + 8 + 8 + 1 + 1 };
 
 static int path_counts_fit(const void *buf, int size)
 {
@@ -89,7 +89,7 @@ static int path_counts_fit(const void *buf, int size)
     if (!wire_skip(&w, FINGERPRINT + 8 + 8) || !wire_int32(&w, &name_len) || name_len < 1 ||
         !wire_skip(&w, name_len) || w.p[w.pos - 1] != 0)
         return 0;
-    return wire_skip(&w, 3 * 8 + 8 + 8 + 1 + 3 * 8 + 3 * 8) && wire_count(&w, POINT2, &n) &&
+    return wire_skip(&w, 3 * 8 + 8 + 8 + 1 + 3 * 8 + 3 * 8 + 1 + 3 * 8 + 1 + 3 * 8) && wire_count(&w, POINT2, &n) &&
            wire_skip(&w, (int64_t)POINT2 * n) && w.size - w.pos >= PATH_TAIL;
 }
 
@@ -242,6 +242,10 @@ static void convert_path(const selfmotion_path_request_t *m, sm_lcm_path *out)
     req->has_joint_limits = m->has_joint_limits;
     memcpy(req->joint_min, m->joint_min, sizeof req->joint_min);
     memcpy(req->joint_max, m->joint_max, sizeof req->joint_max);
+    req->has_velocity_limits = m->has_velocity_limits;
+    memcpy(req->velocity_max, m->velocity_max, sizeof req->velocity_max);
+    req->has_acceleration_limits = m->has_acceleration_limits;
+    memcpy(req->acceleration_max, m->acceleration_max, sizeof req->acceleration_max);
     /* More than the limit is copied no further; validation rejects it. */
     req->num_control_points = m->num_control_points;
     for (int k = 0; k < m->num_control_points && k < SM_MAX_CONTROL_POINTS; k++) {
@@ -255,7 +259,11 @@ static void convert_path(const selfmotion_path_request_t *m, sm_lcm_path *out)
     req->duration = or_default(m->duration, req->duration);
     req->scan_resolution = or_default(m->scan_resolution, req->scan_resolution);
     req->feasible_intervals = m->feasible_intervals;
+    req->swept_checks = m->swept_checks != SELFMOTION_PATH_REQUEST_T_SWEPT_OFF;
     convert_solver(m, req, out->error, sizeof out->error);
+    if (!out->error[0] && (m->swept_checks < SELFMOTION_PATH_REQUEST_T_SWEPT_DEFAULT ||
+                           m->swept_checks > SELFMOTION_PATH_REQUEST_T_SWEPT_OFF))
+        snprintf(out->error, sizeof out->error, "swept_checks: unknown value %d", m->swept_checks);
     if (!out->error[0])
         convert_ga(m, &req->ga, out->error, sizeof out->error);
 }
@@ -313,6 +321,7 @@ static int encode_reply(int64_t request_id, int64_t obstacles_utime, int64_t uti
     m.message = (char *)res->message;
     m.flags = (int32_t)res->flags;
     m.violations = res->violations;
+    m.checks = (int32_t)res->checks;
     m.goal = (int8_t)res->goal;
     m.a6 = res->a6;
     m.objective = res->objective;
@@ -459,6 +468,9 @@ int sm_lcm_encode_request(int64_t request_id, int64_t utime, const char *name, c
         .link_radius = req->link_radius,
         .clearance = req->clearance,
         .has_joint_limits = req->has_joint_limits != 0,
+        .has_velocity_limits = req->has_velocity_limits != 0,
+        .has_acceleration_limits = req->has_acceleration_limits != 0,
+        .swept_checks = req->swept_checks ? SELFMOTION_PATH_REQUEST_T_SWEPT_ON : SELFMOTION_PATH_REQUEST_T_SWEPT_OFF,
         .num_control_points = n,
         .control_points = pts,
         .pose_tolerance = req->pose_tolerance,
@@ -478,6 +490,8 @@ int sm_lcm_encode_request(int64_t request_id, int64_t utime, const char *name, c
     memcpy(m.link_length, req->link_length, sizeof m.link_length);
     memcpy(m.joint_min, req->joint_min, sizeof m.joint_min);
     memcpy(m.joint_max, req->joint_max, sizeof m.joint_max);
+    memcpy(m.velocity_max, req->velocity_max, sizeof m.velocity_max);
+    memcpy(m.acceleration_max, req->acceleration_max, sizeof m.acceleration_max);
     memcpy(m.q_initial, req->q_initial, sizeof m.q_initial);
     memcpy(m.q_final, req->q_final, sizeof m.q_final);
     ENCODE_INTO(selfmotion_path_request_t, &m, out);

@@ -12,7 +12,7 @@
 struct sm_planner {
     sm_problem prob;
     void *sample_block; /* every per-sample array of prob, in one allocation */
-    int sample_capacity, obstacle_capacity;
+    int sample_capacity, mask_capacity, obstacle_capacity;
     sm_progress_fn progress;
     void *progress_ctx;
 };
@@ -34,14 +34,19 @@ void sm_planner_destroy(sm_planner *pl)
     free(pl);
 }
 
+/* The masks' words per sample: one bit per obstacle, at least one word. */
+static int mask_words(int obstacles) { return obstacles > 64 ? (obstacles + 63) / 64 : 1; }
+
 static int reserve(sm_planner *pl, int samples, int obstacles)
 {
     sm_problem *pb = &pl->prob;
-    if (samples > pl->sample_capacity) {
+    size_t words = (size_t)mask_words(obstacles);
+    if (samples > pl->sample_capacity || (int)words > pl->mask_capacity) {
         /* set-up refills every array, so nothing needs carrying over; all
          * the element types are 8-byte aligned */
-        size_t n = (size_t)samples;
-        char *block = malloc(n * (sizeof *pb->r + 3 * sizeof *pb->p + 2 * sizeof *pb->near_link2));
+        size_t n = (size_t)(samples > pl->sample_capacity ? samples : pl->sample_capacity);
+        size_t w = words > (size_t)pl->mask_capacity ? words : (size_t)pl->mask_capacity;
+        char *block = malloc(n * (sizeof *pb->r + 3 * sizeof *pb->p + 4 * w * sizeof *pb->near_link2));
         if (!block)
             return 0;
         free(pl->sample_block);
@@ -51,8 +56,11 @@ static int reserve(sm_planner *pl, int samples, int obstacles)
         pb->dp = pb->p + n;
         pb->ddp = pb->dp + n;
         pb->near_link2 = (uint64_t *)(pb->ddp + n);
-        pb->near_link3 = pb->near_link2 + n;
-        pl->sample_capacity = samples;
+        pb->near_link3 = pb->near_link2 + n * w;
+        pb->sweep_link2 = pb->near_link3 + n * w;
+        pb->sweep_link3 = pb->sweep_link2 + n * w;
+        pl->sample_capacity = (int)n;
+        pl->mask_capacity = (int)w;
     }
     if (obstacles > pl->obstacle_capacity) {
         sm_collider *c = realloc(pb->obstacles, sizeof *c * (size_t)obstacles);
@@ -71,24 +79,62 @@ static int within_reach(sm_vec2 from, const sm_collider *c, double reach)
     return dx * dx + dy * dy <= reach * reach;
 }
 
+/* Sets in mask the obstacles within reach of from. */
+static void mask_within(const sm_problem *pb, sm_vec2 from, double reach, uint64_t *mask)
+{
+    for (int j = 0; j < pb->num_obstacles; j++)
+        mask[j / 64] |= (uint64_t)within_reach(from, &pb->obstacles[j], reach) << (j % 64);
+}
+
 /* The a6-independent culling masks of sm_problem; a slack of 1e-9 of the
  * arm's reach keeps them conservative through rounding. */
 static void cull_obstacles(sm_problem *pb)
 {
     const sm_arm *a = &pb->arm;
     double slack = 1e-9 * (a->l1 + a->l2 + a->l3), r = pb->capsule_radius + slack;
+    size_t w = (size_t)pb->mask_words, n = (size_t)pb->num_samples;
     sm_vec2 base = {0.0, 0.0};
-    int n = pb->num_obstacles < 64 ? pb->num_obstacles : 64;
-    pb->near_base = 0;
-    for (int j = 0; j < n; j++)
-        pb->near_base |= (uint64_t)within_reach(base, &pb->obstacles[j], a->l1 + r) << j;
-    for (int i = 0; i < pb->num_samples; i++) {
-        pb->near_link2[i] = pb->near_link3[i] = 0;
-        for (int j = 0; j < n; j++) {
-            pb->near_link2[i] |= (uint64_t)within_reach(pb->p[i], &pb->obstacles[j], a->l2 + a->l3 + r) << j;
-            pb->near_link3[i] |= (uint64_t)within_reach(pb->p[i], &pb->obstacles[j], a->l3 + r) << j;
+    memset(pb->near_base, 0, sizeof pb->near_base);
+    uint64_t *masks[4] = {pb->near_link2, pb->near_link3, pb->sweep_link2, pb->sweep_link3};
+    for (int k = 0; k < 4; k++)
+        memset(masks[k], 0, n * w * sizeof *masks[k]);
+    mask_within(pb, base, a->l1 + r, pb->near_base);
+    for (size_t i = 0; i < n; i++) {
+        mask_within(pb, pb->p[i], a->l2 + a->l3 + r, pb->near_link2 + i * w);
+        mask_within(pb, pb->p[i], a->l3 + r, pb->near_link3 + i * w);
+    }
+    for (size_t i = 0; i + 1 < n; i++) {
+        double travel = 0.5 * pb->dp_bound * (pb->r[i + 1] - pb->r[i]);
+        for (size_t e = i; e <= i + 1; e++) {
+            mask_within(pb, pb->p[e], a->l2 + a->l3 + r + travel, pb->sweep_link2 + i * w);
+            mask_within(pb, pb->p[e], a->l3 + r + travel, pb->sweep_link3 + i * w);
         }
     }
+}
+
+/* Bounds over [0, 1] on |P'| and |P'''| from the hodographs' control points
+ * (a Bézier curve stays in their convex hull), with a little slack for
+ * rounding. */
+static void path_bounds(const sm_request *req, double *dp_bound, double *dddp_bound)
+{
+    const sm_vec2 *b = req->control_points;
+    int n = req->num_control_points - 1;
+    double d1 = 0.0, d3 = 0.0;
+    for (int k = 0; k < n; k++)
+        d1 = fmax(d1, hypot(b[k + 1].x - b[k].x, b[k + 1].y - b[k].y));
+    for (int k = 0; k + 2 < n; k++)
+        d3 = fmax(d3, hypot(b[k + 3].x - 3.0 * b[k + 2].x + 3.0 * b[k + 1].x - b[k].x,
+                            b[k + 3].y - 3.0 * b[k + 2].y + 3.0 * b[k + 1].y - b[k].y));
+    *dp_bound = (1.0 + 1e-9) * n * d1;
+    *dddp_bound = (1.0 + 1e-9) * n * (n - 1) * (n - 2) * d3;
+}
+
+/* The wrist's |W|^2 where |s2| = SM_SINGULAR_S2 on either side. */
+static void reach_band(sm_problem *pb)
+{
+    double l1 = pb->arm.l1, l2 = pb->arm.l2, c2 = sqrt(1.0 - SM_SINGULAR_S2 * SM_SINGULAR_S2);
+    pb->reach_g_lo = l1 * l1 + l2 * l2 - 2.0 * l1 * l2 * c2;
+    pb->reach_g_hi = l1 * l1 + l2 * l2 + 2.0 * l1 * l2 * c2;
 }
 
 /* Everything that does not depend on a6: the path is sampled once. */
@@ -115,6 +161,15 @@ static sm_status setup(sm_planner *pl, const sm_request *req, sm_result *res)
     pb->has_joint_limits = req->has_joint_limits;
     memcpy(pb->joint_min, req->joint_min, sizeof pb->joint_min);
     memcpy(pb->joint_max, req->joint_max, sizeof pb->joint_max);
+    pb->has_velocity_limits = req->has_velocity_limits;
+    pb->has_acceleration_limits = req->has_acceleration_limits;
+    memcpy(pb->velocity_max, req->velocity_max, sizeof pb->velocity_max);
+    memcpy(pb->acceleration_max, req->acceleration_max, sizeof pb->acceleration_max);
+    pb->swept = req->swept_checks != 0;
+    pb->num_control_points = req->num_control_points;
+    memcpy(pb->control_points, req->control_points, sizeof pb->control_points);
+    path_bounds(req, &pb->dp_bound, &pb->dddp_bound);
+    reach_band(pb);
     pb->num_samples = req->num_samples;
     for (int i = 0; i < req->num_samples; i++) {
         pb->r[i] = (double)i / (req->num_samples - 1);
@@ -122,6 +177,7 @@ static sm_status setup(sm_planner *pl, const sm_request *req, sm_result *res)
                        &pb->dp[i], &pb->ddp[i]);
     }
     pb->num_obstacles = req->num_obstacles;
+    pb->mask_words = mask_words(req->num_obstacles);
     for (int j = 0; j < req->num_obstacles; j++)
         sm_collider_init(&pb->obstacles[j], &req->obstacles[j]);
     cull_obstacles(pb);
@@ -154,7 +210,7 @@ static sm_goal_match goal_match(const sm_problem *pb, const double q_end[3], con
 static void describe_flags(const sm_result *res, char *buf, size_t len)
 {
     int first = -1, last = -1;
-    char names[64];
+    char names[128];
     for (int i = 0; i < res->num_samples; i++)
         if (res->samples[i].flags) {
             if (first < 0)
@@ -217,6 +273,9 @@ static sm_status finish(sm_planner *pl, const sm_request *req, double a6, int se
     res->a6 = a6;
     res->violations = sm_trajectory_evaluate(pb, a6, res->samples, INT_MAX, &res->flags);
     res->objective = sm_objective(pb, a6);
+    res->checks = SM_CHECK_SAMPLES | (pb->has_joint_limits ? SM_CHECK_JOINT_LIMITS : 0u) |
+                  (pb->swept ? SM_CHECK_SWEPT : 0u) | (pb->has_velocity_limits ? SM_CHECK_VELOCITY : 0u) |
+                  (pb->has_acceleration_limits ? SM_CHECK_ACCELERATION : 0u);
     res->theta_g_initial = pb->theta_i;
     res->theta_g_final = pb->theta_f;
     memcpy(res->q_initial, res->samples[0].q, sizeof res->q_initial);

@@ -37,14 +37,27 @@ int sm_solver_from_name(const char *name, sm_solver *out)
     return 0;
 }
 
-void sm_flag_names(unsigned flags, char *buf, size_t len)
+/* Bit k of bits named names[k], joined by '|'. */
+static void bit_names(unsigned bits, const char *const *names, unsigned count, char *buf, size_t len)
 {
-    static const char *names[] = {"UNREACHABLE", "COLLISION", "JOINT_LIMIT", "SINGULAR"};
     size_t used = 0;
     buf[0] = '\0';
-    for (unsigned k = 0; k < sizeof names / sizeof names[0]; k++)
-        if (flags & (1u << k) && used < len)
+    for (unsigned k = 0; k < count; k++)
+        if (bits & (1u << k) && used < len)
             used += (size_t)snprintf(buf + used, len - used, "%s%s", used ? "|" : "", names[k]);
+}
+
+void sm_flag_names(unsigned flags, char *buf, size_t len)
+{
+    static const char *const names[] = {"UNREACHABLE", "COLLISION", "JOINT_LIMIT", "SINGULAR",
+                                        "SWEPT_COLLISION", "VELOCITY_LIMIT", "ACCEL_LIMIT"};
+    bit_names(flags, names, sizeof names / sizeof names[0], buf, len);
+}
+
+void sm_check_names(unsigned checks, char *buf, size_t len)
+{
+    static const char *const names[] = {"samples", "joint_limits", "swept", "velocity", "acceleration"};
+    bit_names(checks, names, sizeof names / sizeof names[0], buf, len);
 }
 
 void sm_request_init(sm_request *req)
@@ -58,6 +71,7 @@ void sm_request_init(sm_request *req)
     req->duration = 1.0;
     req->solver = SM_SOLVER_GA_NLOPT;
     req->scan_resolution = SM_DEFAULT_SCAN_RESOLUTION;
+    req->swept_checks = 1;
     req->ga.population = 20;
     req->ga.generations = 100;
     req->ga.selection_rate = 0.5;
@@ -152,14 +166,15 @@ static sm_status validate_ga(const sm_ga_params *ga, char *msg, size_t len)
 }
 
 /* What a request costs, in sample evaluations, each weighted by the
- * obstacles' share of a sample's cost: the solver's evaluations (the GA's
- * and the refinement's, or a full scan of a6 for exact) plus the band's
- * scan, times the samples. */
+ * obstacles' share of a sample's cost (twice that with swept checks): the
+ * solver's evaluations (the GA's and the refinement's, or a full scan of a6
+ * for exact) plus the band's scan, times the samples. */
 static double request_work(const sm_request *req, double *scans)
 {
     double per_sample = 1.0;
     for (int j = 0; j < req->num_obstacles; j++)
-        per_sample += 1.0 + (req->obstacles[j].kind == SM_OBSTACLE_POLYGON ? req->obstacles[j].num_vertices / 8.0 : 0.0);
+        per_sample += (req->swept_checks ? 2.0 : 1.0) *
+                      (1.0 + (req->obstacles[j].kind == SM_OBSTACLE_POLYGON ? req->obstacles[j].num_vertices / 8.0 : 0.0));
     double grid = (req->ga.a6_max - req->ga.a6_min) / req->scan_resolution + 1.0;
     double ga = req->solver == SM_SOLVER_EXACT ? 0.0 : (double)req->ga.population * req->ga.generations + 300.0;
     *scans = (req->solver == SM_SOLVER_EXACT ? grid : 0.0) + (req->feasible_intervals ? grid : 0.0);
@@ -190,6 +205,14 @@ static sm_status validate_pose(const sm_request *req, const double q[3], sm_vec2
     return SM_OK;
 }
 
+static sm_status validate_rate_limits(const char *field, const double *max, char *msg, size_t len)
+{
+    for (int j = 0; j < 3; j++)
+        if (!(max[j] > 0.0) || !within(max[j], MAX_LENGTH))
+            FAIL("%s[%d]: must be > 0 and at most %g, got %g", field, j, MAX_LENGTH, max[j]);
+    return SM_OK;
+}
+
 static sm_status validate_arm(const sm_request *req, char *msg, size_t len)
 {
     for (int j = 0; j < 3; j++)
@@ -206,6 +229,12 @@ static sm_status validate_arm(const sm_request *req, char *msg, size_t len)
             if (!(req->joint_min[j] < req->joint_max[j]))
                 FAIL("joint_limits.min[%d]: must be below joint_limits.max[%d]", j, j);
     }
+    if (req->has_velocity_limits &&
+        validate_rate_limits("velocity_limits", req->velocity_max, msg, len) != SM_OK)
+        return SM_INVALID;
+    if (req->has_acceleration_limits &&
+        validate_rate_limits("acceleration_limits", req->acceleration_max, msg, len) != SM_OK)
+        return SM_INVALID;
     return SM_OK;
 }
 

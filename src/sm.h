@@ -38,13 +38,31 @@ typedef enum {
 
 const char *sm_status_name(sm_status status);
 
-/* Per-sample flags; a result's flags are their OR over all samples. */
+/* Per-sample flags; a result's flags are their OR over all samples.  With
+ * swept checks a sample's flags also cover the motion from it to the next
+ * sample: UNREACHABLE, SINGULAR and JOINT_LIMIT there as well, and
+ * SWEPT_COLLISION, which only that motion can have. */
 enum {
-    SM_FLAG_UNREACHABLE = 1, /* |c2| > 1: s2 imaginary, position error */
-    SM_FLAG_COLLISION = 2,   /* a link capsule overlaps an obstacle */
-    SM_FLAG_JOINT_LIMIT = 4, /* an unwrapped joint angle is out of limits */
-    SM_FLAG_SINGULAR = 8     /* |s2| below tolerance: elbow stretched/folded */
+    SM_FLAG_UNREACHABLE = 1,      /* |c2| > 1: s2 imaginary, position error */
+    SM_FLAG_COLLISION = 2,        /* a link capsule overlaps an obstacle */
+    SM_FLAG_JOINT_LIMIT = 4,      /* an unwrapped joint angle is out of limits */
+    SM_FLAG_SINGULAR = 8,         /* |s2| below tolerance: elbow stretched/folded */
+    SM_FLAG_SWEPT_COLLISION = 16, /* a link hits an obstacle between two samples */
+    SM_FLAG_VELOCITY_LIMIT = 32,  /* |qd| above the joint's velocity limit */
+    SM_FLAG_ACCEL_LIMIT = 64      /* |qdd| above the joint's acceleration limit */
 };
+
+/* Which checks a plan went through (sm_result.checks). */
+enum {
+    SM_CHECK_SAMPLES = 1,      /* reach, singularity and collision at the samples */
+    SM_CHECK_JOINT_LIMITS = 2, /* joint limits at the samples */
+    SM_CHECK_SWEPT = 4,        /* all of the above between the samples too */
+    SM_CHECK_VELOCITY = 8,     /* velocity limits at the samples */
+    SM_CHECK_ACCELERATION = 16 /* acceleration limits at the samples */
+};
+
+/* Writes the names of the set checks ("samples|swept") into buf. */
+void sm_check_names(unsigned checks, char *buf, size_t len);
 
 /* Writes the names of the set flags ("UNREACHABLE|COLLISION") into buf. */
 void sm_flag_names(unsigned flags, char *buf, size_t len);
@@ -91,6 +109,13 @@ typedef struct {
     double clearance;   /* extra distance kept from obstacles */
     int has_joint_limits;
     double joint_min[3], joint_max[3]; /* on the unwrapped angles */
+    int has_velocity_limits, has_acceleration_limits;
+    double velocity_max[3];     /* |qd| per joint, rad/s, for the given duration */
+    double acceleration_max[3]; /* |qdd| per joint, rad/s^2 */
+    /* Non-zero (the default): the motion between samples is checked too,
+     * for reach, collision and joint limits.  Zero checks the samples only,
+     * which is faster and can miss a thin obstacle between two of them. */
+    int swept_checks;
     int num_control_points;            /* 2..SM_MAX_CONTROL_POINTS */
     sm_vec2 control_points[SM_MAX_CONTROL_POINTS];
     double q_initial[3], q_final[3];
@@ -135,7 +160,8 @@ typedef struct {
     sm_status status;
     char message[SM_MESSAGE_LEN];
     unsigned flags;
-    int violations; /* number of flagged samples */
+    unsigned checks; /* SM_CHECK_*: what the flags were computed from */
+    int violations;  /* number of flagged samples */
     double a6, objective;
     double theta_g_initial, theta_g_final;
     double q_initial[3], q_final[3]; /* first and last sample of the plan */

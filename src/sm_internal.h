@@ -32,6 +32,16 @@ int sm_polygon_is_convex(const sm_vec2 *v, int n, char *why, size_t len);
 void sm_collider_init(sm_collider *c, const sm_obstacle *shape);
 /* Non-zero when the capsule and the obstacle overlap. */
 int sm_capsule_hits(const sm_capsule *link, const sm_collider *obstacle);
+
+/* A link over a stretch of motion: the convex hull of its segment at the
+ * two ends (a0-b0 and a1-b1), inflated by radius; half_length = |b0 - a0| / 2. */
+typedef struct {
+    sm_vec2 a0, b0, a1, b1;
+    double radius, half_length;
+} sm_sweep;
+
+/* Non-zero when the swept hull and the obstacle overlap. */
+int sm_sweep_hits(const sm_sweep *sweep, const sm_collider *obstacle);
 /* How deep they overlap (0 when they do not), at most the prism height. */
 double sm_capsule_penetration(const sm_capsule *link, const sm_collider *obstacle);
 
@@ -69,6 +79,8 @@ sm_status sm_ga_minimize(const sm_ga_params *params, sm_cost_fn cost, void *ctx,
 
 /* ---- trajectory.c ---- */
 
+#define SM_MASK_WORDS (SM_MAX_OBSTACLES / 64)
+
 /* Everything about a request that does not depend on a6, computed once. */
 typedef struct {
     sm_arm arm;
@@ -79,17 +91,72 @@ typedef struct {
     double capsule_radius;
     int has_joint_limits;
     double joint_min[3], joint_max[3];
+    int has_velocity_limits, has_acceleration_limits;
+    double velocity_max[3], acceleration_max[3];
+    int swept; /* check the motion between samples too */
+    int num_control_points;
+    sm_vec2 control_points[SM_MAX_CONTROL_POINTS];
+    double dp_bound, dddp_bound; /* |P'| and |P'''| over [0, 1] */
+    /* |W|^2 of a wrist point W with |s2| >= SM_SINGULAR_S2: the band the
+     * swept checks keep the wrist in. */
+    double reach_g_lo, reach_g_hi;
     int num_samples;
     double *r;          /* sample parameters */
     sm_vec2 *p, *dp, *ddp; /* path and its r-derivatives at r */
     int num_obstacles;
     sm_collider *obstacles;
-    /* Obstacles (bit j for j < 64) each link could reach, by bounds that do
-     * not depend on a6: link 1 stays within l1 of the base, link 2 within
-     * l2 + l3 of P(r_i), link 3 within l3 of it.  Obstacles from 64 on are
-     * always checked; bits past num_obstacles are zero. */
-    uint64_t near_base, *near_link2, *near_link3;
+    /* Obstacle masks, mask_words words each (bit j of word w: obstacle 64 w
+     * + j; bits past num_obstacles are zero): the obstacles each link could
+     * reach, by bounds that do not depend on a6.  Link 1 stays within l1 of
+     * the base, link 2 within l2 + l3 of P(r), link 3 within l3 of it; at
+     * sample i (near_link2, near_link3: row i) and over the motion from
+     * sample i to i + 1 (sweep_link2, sweep_link3), where P(r) stays within
+     * dp_bound h / 2 of one end. */
+    int mask_words;
+    uint64_t near_base[SM_MASK_WORDS];
+    uint64_t *near_link2, *near_link3, *sweep_link2, *sweep_link3;
 } sm_problem;
+
+/* The part of a sample the flags need: no atan2, since the elbow point
+ * follows from c1 = cos q1, s1 = sin q1 directly (SPEC §1). */
+typedef struct {
+    double theta, ct, st;
+    sm_vec2 wrist;
+    double c2, s2; /* c2 clamped to [-1, 1] */
+    double k1, k2; /* l1 + l2 c2, l2 s2 */
+    unsigned flags; /* UNREACHABLE or SINGULAR */
+} sm_wrist;
+
+sm_wrist sm_solve_wrist(const sm_problem *prob, sm_vec2 p, double theta);
+sm_vec2 sm_elbow_point(const sm_problem *prob, const sm_wrist *ws);
+/* The three links at a pose whose elbow is known. */
+void sm_link_capsules(const sm_problem *prob, sm_vec2 elbow, sm_vec2 wrist, sm_vec2 p,
+                      sm_capsule links[3]);
+/* Whether the link hits one of the obstacles in mask (mask_words words). */
+int sm_link_hits(const sm_problem *prob, const sm_capsule *link, const uint64_t *mask);
+
+/* Angles in (-pi, pi] carried onto the start configuration's own labels at
+ * sample 0, then kept continuous. */
+typedef struct {
+    double q1_prev, q2_offset;
+} sm_unwrapper;
+
+void sm_unwrap_angles(const sm_problem *prob, sm_unwrapper *u, int first, const sm_wrist *ws,
+                      double q[3]);
+unsigned sm_limit_flags(const sm_problem *prob, const double q[3]);
+
+/* Sample i's own angles and the flags that need no collision test (reach,
+ * singularity, joint, velocity and acceleration limits); fills *fill (flags
+ * aside) when not NULL. */
+typedef struct {
+    double theta_d, theta_dd; /* dθg/dr, d²θg/dr² (swept checks and rates only) */
+    sm_wrist ws;
+    double q[3]; /* unwrapped; only when angles are needed */
+    unsigned flags;
+} sm_sample_state;
+
+void sm_sample_solve(const sm_problem *prob, const sm_theta_poly *poly, int i, sm_unwrapper *u,
+                     sm_sample *fill, sm_sample_state *st);
 
 /* The arc length of θg for a6: the objective. */
 double sm_objective(const sm_problem *prob, double a6);
@@ -106,6 +173,12 @@ int sm_trajectory_evaluate(const sm_problem *prob, double a6, sm_sample *samples
  * obstacle, and how far (times the arm's reach) an angle is past its limit.
  * Zero exactly where no sample is flagged (SINGULAR aside). */
 double sm_trajectory_violation(const sm_problem *prob, double a6);
+
+/* ---- swept.c ---- */
+
+/* sm_trajectory_evaluate with the motion between samples checked too. */
+int sm_swept_evaluate(const sm_problem *prob, double a6, sm_sample *samples, int give_up_after,
+                      unsigned *flags);
 
 /* ---- planner.c ---- */
 

@@ -4,20 +4,10 @@
 
 #include "sm_internal.h"
 
-/* The part of a sample the flags need: no atan2, since the elbow point
- * follows from c1 = cos q1, s1 = sin q1 directly (SPEC §1). */
-typedef struct {
-    double theta, ct, st;
-    sm_vec2 wrist;
-    double c2, s2; /* c2 clamped to [-1, 1] */
-    double k1, k2; /* l1 + l2 c2, l2 s2 */
-    unsigned flags;
-} wrist_solution;
-
-static wrist_solution solve_wrist(const sm_problem *pb, sm_vec2 p, double theta)
+sm_wrist sm_solve_wrist(const sm_problem *pb, sm_vec2 p, double theta)
 {
     const sm_arm *arm = &pb->arm;
-    wrist_solution ws;
+    sm_wrist ws;
     ws.theta = theta;
     ws.ct = cos(theta);
     ws.st = sin(theta);
@@ -35,68 +25,75 @@ static wrist_solution solve_wrist(const sm_problem *pb, sm_vec2 p, double theta)
     return ws;
 }
 
-/* The three links as capsules; the elbow is l1 (c1, s1). */
-static void link_capsules(const sm_problem *pb, const wrist_solution *ws, sm_vec2 p,
-                          sm_capsule links[3])
+/* The elbow is l1 (c1, s1), with (c1, s1) the wrist direction turned by the
+ * 2R triangle's angle at the base. */
+sm_vec2 sm_elbow_point(const sm_problem *pb, const sm_wrist *ws)
 {
     double d2 = ws->wrist.x * ws->wrist.x + ws->wrist.y * ws->wrist.y;
     double scale = d2 > 0.0 ? pb->arm.l1 / d2 : 0.0;
     sm_vec2 elbow = {scale * (ws->k1 * ws->wrist.x + ws->k2 * ws->wrist.y),
                      scale * (ws->k1 * ws->wrist.y - ws->k2 * ws->wrist.x)};
+    return elbow;
+}
+
+void sm_link_capsules(const sm_problem *pb, sm_vec2 elbow, sm_vec2 wrist, sm_vec2 p,
+                      sm_capsule links[3])
+{
     double r = pb->capsule_radius;
     links[0] = (sm_capsule){{0.0, 0.0}, elbow, r, 0.5 * pb->arm.l1};
-    links[1] = (sm_capsule){elbow, ws->wrist, r, 0.5 * pb->arm.l2};
-    links[2] = (sm_capsule){ws->wrist, p, r, 0.5 * pb->arm.l3};
+    links[1] = (sm_capsule){elbow, wrist, r, 0.5 * pb->arm.l2};
+    links[2] = (sm_capsule){wrist, p, r, 0.5 * pb->arm.l3};
 }
 
-/* The obstacles link k could reach at sample i (bit j for j < 64); those
- * from 64 on are always checked. */
-static uint64_t near_mask(const sm_problem *pb, int i, int link)
+/* The obstacles link k could reach at sample i. */
+static const uint64_t *near_mask(const sm_problem *pb, int i, int link)
 {
-    return link == 0 ? pb->near_base : link == 1 ? pb->near_link2[i] : pb->near_link3[i];
+    size_t row = (size_t)i * (size_t)pb->mask_words;
+    return link == 0 ? pb->near_base : link == 1 ? pb->near_link2 + row : pb->near_link3 + row;
 }
 
-static int link_hits(const sm_problem *pb, const sm_capsule *link, uint64_t near)
+int sm_link_hits(const sm_problem *pb, const sm_capsule *link, const uint64_t *mask)
 {
-    for (; near; near &= near - 1)
-        if (sm_capsule_hits(link, &pb->obstacles[__builtin_ctzll(near)]))
-            return 1;
-    for (int j = 64; j < pb->num_obstacles; j++)
-        if (sm_capsule_hits(link, &pb->obstacles[j]))
-            return 1;
+    for (int w = 0; w < pb->mask_words; w++)
+        for (uint64_t m = mask[w]; m; m &= m - 1)
+            if (sm_capsule_hits(link, &pb->obstacles[64 * w + __builtin_ctzll(m)]))
+                return 1;
     return 0;
 }
 
-static unsigned collision_flags(const sm_problem *pb, int i, const wrist_solution *ws)
+static int any_bit(const sm_problem *pb, const uint64_t *mask)
+{
+    uint64_t any = 0;
+    for (int w = 0; w < pb->mask_words; w++)
+        any |= mask[w];
+    return any != 0;
+}
+
+static unsigned collision_flags(const sm_problem *pb, int i, const sm_wrist *ws)
 {
     if (pb->num_obstacles == 0 || (ws->flags & SM_FLAG_UNREACHABLE))
         return 0;
-    uint64_t near[3] = {near_mask(pb, i, 0), near_mask(pb, i, 1), near_mask(pb, i, 2)};
-    if (!(near[0] | near[1] | near[2]) && pb->num_obstacles <= 64)
+    const uint64_t *near[3] = {near_mask(pb, i, 0), near_mask(pb, i, 1), near_mask(pb, i, 2)};
+    if (!any_bit(pb, near[0]) && !any_bit(pb, near[1]) && !any_bit(pb, near[2]))
         return 0;
     sm_capsule links[3];
-    link_capsules(pb, ws, pb->p[i], links);
+    sm_link_capsules(pb, sm_elbow_point(pb, ws), ws->wrist, pb->p[i], links);
     for (int k = 0; k < 3; k++)
-        if (link_hits(pb, &links[k], near[k]))
+        if (sm_link_hits(pb, &links[k], near[k]))
             return SM_FLAG_COLLISION;
     return 0;
 }
 
-/* Angles in (-pi, pi] carried onto the start configuration's own labels at
- * sample 0, then kept continuous.  q2 cannot wrap within one elbow branch,
- * so its offset is fixed at the start; q3 = θg - q1 - q2 inherits θg's
- * continuity. */
-typedef struct {
-    double q1_prev, q2_offset;
-} unwrapper;
+/* q2 cannot wrap within one elbow branch, so its offset is fixed at the
+ * start; q3 = θg - q1 - q2 inherits θg's continuity. */
 
 static double nearest_turn(double target, double angle)
 {
     return SM_TWO_PI * nearbyint((target - angle) / SM_TWO_PI);
 }
 
-static void unwrap_angles(const sm_problem *pb, unwrapper *u, int first,
-                          const wrist_solution *ws, double q[3])
+void sm_unwrap_angles(const sm_problem *pb, sm_unwrapper *u, int first, const sm_wrist *ws,
+                      double q[3])
 {
     double q1 = atan2(ws->k1 * ws->wrist.y - ws->k2 * ws->wrist.x,
                       ws->k1 * ws->wrist.x + ws->k2 * ws->wrist.y);
@@ -111,7 +108,7 @@ static void unwrap_angles(const sm_problem *pb, unwrapper *u, int first,
     u->q1_prev = q[0];
 }
 
-static unsigned limit_flags(const sm_problem *pb, const double q[3])
+unsigned sm_limit_flags(const sm_problem *pb, const double q[3])
 {
     for (int j = 0; j < 3; j++)
         if (q[j] < pb->joint_min[j] || q[j] > pb->joint_max[j])
@@ -122,7 +119,7 @@ static unsigned limit_flags(const sm_problem *pb, const double q[3])
 /* Joint rates through the 2R Jacobian of the wrist, whose determinant is
  * l1 l2 sin q2: w' = J(q1, q2) (q1', q2'), and w'' = J q'' + (the terms in
  * q'^2), with w's derivatives from those of P and θg. */
-static void joint_rates(const sm_problem *pb, const wrist_solution *ws, int i, double th_d,
+static void joint_rates(const sm_problem *pb, const sm_wrist *ws, int i, double th_d,
                         double th_dd, sm_sample *s)
 {
     const sm_arm *arm = &pb->arm;
@@ -154,7 +151,7 @@ static void joint_rates(const sm_problem *pb, const wrist_solution *ws, int i, d
     s->qdd[2] = th_dd - q1dd - q2dd;
 }
 
-static void fill_sample(const sm_problem *pb, const wrist_solution *ws, int i, double th_d,
+static void fill_sample(const sm_problem *pb, const sm_wrist *ws, int i, double th_d,
                         double th_dd, const double q[3], sm_sample *s)
 {
     s->r = pb->r[i];
@@ -175,28 +172,59 @@ double sm_objective(const sm_problem *pb, double a6)
     return sm_theta_g_arc_length(&poly);
 }
 
-int sm_trajectory_evaluate(const sm_problem *pb, double a6, sm_sample *samples, int give_up_after,
+static unsigned rate_flags(const sm_problem *pb, const sm_sample *s)
+{
+    unsigned f = 0;
+    for (int j = 0; j < 3; j++) { /* NaN rates belong to samples flagged already */
+        if (pb->has_velocity_limits && fabs(s->qd[j]) > pb->velocity_max[j])
+            f |= SM_FLAG_VELOCITY_LIMIT;
+        if (pb->has_acceleration_limits && fabs(s->qdd[j]) > pb->acceleration_max[j])
+            f |= SM_FLAG_ACCEL_LIMIT;
+    }
+    return f;
+}
+
+void sm_sample_solve(const sm_problem *pb, const sm_theta_poly *poly, int i, sm_unwrapper *u,
+                     sm_sample *fill, sm_sample_state *st)
+{
+    int rates = fill || pb->has_velocity_limits || pb->has_acceleration_limits;
+    int derivs = rates || pb->swept;
+    double th = sm_theta_g_eval(poly, pb->r[i], derivs ? &st->theta_d : NULL,
+                                derivs ? &st->theta_dd : NULL);
+    st->ws = sm_solve_wrist(pb, pb->p[i], th);
+    st->flags = st->ws.flags;
+    if (!rates && !pb->has_joint_limits)
+        return;
+    sm_unwrap_angles(pb, u, i == 0, &st->ws, st->q);
+    if (pb->has_joint_limits)
+        st->flags |= sm_limit_flags(pb, st->q);
+    if (!rates)
+        return;
+    sm_sample scratch, *s = fill ? fill : &scratch;
+    double inv_t = 1.0 / pb->duration;
+    if (fill) {
+        fill_sample(pb, &st->ws, i, st->theta_d, st->theta_dd, st->q, fill);
+    } else {
+        for (int j = 0; j < 3; j++)
+            scratch.q[j] = st->q[j];
+        joint_rates(pb, &st->ws, i, st->theta_d * inv_t, st->theta_dd * inv_t * inv_t, &scratch);
+    }
+    st->flags |= rate_flags(pb, s);
+}
+
+static int sample_evaluate(const sm_problem *pb, double a6, sm_sample *samples, int give_up_after,
                            unsigned *flags)
 {
     sm_theta_poly poly = sm_theta_g_coeffs(a6, pb->theta_i, pb->theta_f);
-    int need_angles = samples || pb->has_joint_limits, violations = 0;
+    int violations = 0;
     unsigned all = 0;
-    unwrapper u;
+    sm_unwrapper u;
     for (int i = 0; i < pb->num_samples; i++) {
-        double th_d, th_dd, q[3];
-        double th = sm_theta_g_eval(&poly, pb->r[i], samples ? &th_d : NULL,
-                                    samples ? &th_dd : NULL);
-        wrist_solution ws = solve_wrist(pb, pb->p[i], th);
-        unsigned f = ws.flags | collision_flags(pb, i, &ws);
-        if (need_angles) {
-            unwrap_angles(pb, &u, i == 0, &ws, q);
-            if (pb->has_joint_limits)
-                f |= limit_flags(pb, q);
-        }
-        if (samples) {
-            fill_sample(pb, &ws, i, th_d, th_dd, q, &samples[i]);
+        sm_sample_state st;
+        sm_sample_solve(pb, &poly, i, &u, samples ? &samples[i] : NULL, &st);
+        unsigned f = st.flags | collision_flags(pb, i, &st.ws);
+        if (samples)
             samples[i].flags = f;
-        }
         violations += f != 0;
         all |= f;
         if (violations > give_up_after && !samples)
@@ -207,21 +235,31 @@ int sm_trajectory_evaluate(const sm_problem *pb, double a6, sm_sample *samples, 
     return violations;
 }
 
-static double collision_depth(const sm_problem *pb, int i, const wrist_solution *ws)
+int sm_trajectory_evaluate(const sm_problem *pb, double a6, sm_sample *samples, int give_up_after,
+                           unsigned *flags)
+{
+    if (pb->swept)
+        return sm_swept_evaluate(pb, a6, samples, give_up_after, flags);
+    return sample_evaluate(pb, a6, samples, give_up_after, flags);
+}
+
+static double collision_depth(const sm_problem *pb, int i, const sm_wrist *ws)
 {
     if (pb->num_obstacles == 0 || (ws->flags & SM_FLAG_UNREACHABLE))
         return 0.0;
     double depth = 0.0;
     sm_capsule links[3];
-    link_capsules(pb, ws, pb->p[i], links);
-    for (int k = 0; k < 3; k++)
+    sm_link_capsules(pb, sm_elbow_point(pb, ws), ws->wrist, pb->p[i], links);
+    for (int k = 0; k < 3; k++) {
+        const uint64_t *near = near_mask(pb, i, k);
         for (int j = 0; j < pb->num_obstacles; j++)
-            if (j >= 64 || (near_mask(pb, i, k) >> j & 1u))
+            if (near[j / 64] >> (j % 64) & 1u)
                 depth = fmax(depth, sm_capsule_penetration(&links[k], &pb->obstacles[j]));
+    }
     return depth;
 }
 
-static double reach_miss(const sm_problem *pb, const wrist_solution *ws)
+static double reach_miss(const sm_problem *pb, const sm_wrist *ws)
 {
     double w = hypot(ws->wrist.x, ws->wrist.y);
     return fmax(0.0, fmax(w - (pb->arm.l1 + pb->arm.l2), fabs(pb->arm.l1 - pb->arm.l2) - w));
@@ -229,25 +267,44 @@ static double reach_miss(const sm_problem *pb, const wrist_solution *ws)
 
 static double limit_excess(const sm_problem *pb, const double q[3])
 {
-    double excess = 0.0, reach = pb->arm.l1 + pb->arm.l2 + pb->arm.l3;
+    double excess = 0.0;
     for (int j = 0; j < 3; j++)
         excess = fmax(excess, fmax(pb->joint_min[j] - q[j], q[j] - pb->joint_max[j]));
-    return reach * excess;
+    return excess;
 }
 
+/* How far past its limit the fastest joint is, as a fraction of the limit. */
+static double rate_excess(const sm_problem *pb, const sm_sample *s)
+{
+    double excess = 0.0;
+    for (int j = 0; j < 3; j++) {
+        if (pb->has_velocity_limits && isfinite(s->qd[j]))
+            excess = fmax(excess, fabs(s->qd[j]) / pb->velocity_max[j] - 1.0);
+        if (pb->has_acceleration_limits && isfinite(s->qdd[j]))
+            excess = fmax(excess, fabs(s->qdd[j]) / pb->acceleration_max[j] - 1.0);
+    }
+    return excess;
+}
+
+/* The swept checks add no term: a violation between samples only, where
+ * this is zero, is caught by the flag check that confirms every point the
+ * refinement keeps. */
 double sm_trajectory_violation(const sm_problem *pb, double a6)
 {
     sm_theta_poly poly = sm_theta_g_coeffs(a6, pb->theta_i, pb->theta_f);
-    double worst = 0.0, q[3];
-    unwrapper u;
+    int rates = pb->has_velocity_limits || pb->has_acceleration_limits;
+    double worst = 0.0, reach = pb->arm.l1 + pb->arm.l2 + pb->arm.l3;
+    sm_unwrapper u;
     for (int i = 0; i < pb->num_samples; i++) {
-        wrist_solution ws = solve_wrist(pb, pb->p[i], sm_theta_g_eval(&poly, pb->r[i], NULL, NULL));
-        worst = fmax(worst, reach_miss(pb, &ws));
-        worst = fmax(worst, collision_depth(pb, i, &ws));
-        if (pb->has_joint_limits) {
-            unwrap_angles(pb, &u, i == 0, &ws, q);
-            worst = fmax(worst, limit_excess(pb, q));
-        }
+        sm_sample_state st;
+        sm_sample scratch;
+        sm_sample_solve(pb, &poly, i, &u, rates ? &scratch : NULL, &st);
+        worst = fmax(worst, reach_miss(pb, &st.ws));
+        worst = fmax(worst, collision_depth(pb, i, &st.ws));
+        if (pb->has_joint_limits)
+            worst = fmax(worst, reach * limit_excess(pb, st.q));
+        if (rates)
+            worst = fmax(worst, reach * rate_excess(pb, &scratch));
     }
     return worst;
 }

@@ -62,14 +62,18 @@ static void test_paper_I(void **state)
     sm_json_request_free(&in);
 }
 
-/* The optimum sits on the feasibility boundary near -97.88; a6 = 0
- * collides.  Both are confirmed with plain segment distances. */
+/* With the paper's checks, at the samples only, the optimum sits on the
+ * feasibility boundary near -97.88 (the paper's figure); a6 = 0 collides.
+ * Both are confirmed with plain segment distances.  (Between the samples
+ * that optimum collides: test_swept.) */
 static void test_paper_I_obstacles(void **state)
 {
     (void)state;
     sm_json_request in;
     sm_result res, at_zero;
-    assert_int_equal(solve("paper-I-obstacles", &in, &res), SM_OK);
+    assert_true(load_case("paper-I-obstacles", &in));
+    in.req.swept_checks = 0;
+    assert_int_equal(sm_planner_solve(planner, &in.req, &res), SM_OK);
     double boundary = bisect(&in.req, res.a6, res.a6 + 1.0);
     assert_true(fabs(boundary - (-97.88)) < 0.01);
     assert_true(fabs(res.a6 - boundary) < 0.05);

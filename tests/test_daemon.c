@@ -291,8 +291,8 @@ static void publish_crafted_counts(session *s)
     selfmotion_path_request_t m = {.name = "test", .num_control_points = 6, .control_points = pts};
     unsigned char buf[4096];
     int n = selfmotion_path_request_t_encode(buf, 0, sizeof buf, &m);
-    /* fingerprint, utime, request_id, name (4 + 5 bytes), 113 bytes of fixed fields */
-    const int count_at = 8 + 8 + 8 + 4 + 5 + 24 + 8 + 8 + 1 + 24 + 24;
+    /* fingerprint, utime, request_id, name (4 + 5 bytes), 163 bytes of fixed fields */
+    const int count_at = 8 + 8 + 8 + 4 + 5 + 24 + 8 + 8 + 1 + 24 + 24 + 1 + 24 + 1 + 24;
     put_int32(buf + count_at, INT32_MAX);
     lcm_publish(s->lcm, "SELFMOTION_PATH", buf, (unsigned)n);
     put_int32(buf + count_at, -3);

@@ -78,13 +78,15 @@ static void test_shared_cases_every_solver(void **state)
 }
 
 /* exact lands on the boundary to 1e-6: clear there by plain geometry, in
- * contact 1e-6 further toward the unconstrained optimum. */
+ * contact 1e-6 further toward the unconstrained optimum.  At the samples
+ * only, where a pose's clearance decides; test_swept checks the motion. */
 static void test_exact_reaches_the_boundary(void **state)
 {
     (void)state;
     sm_json_request in;
     sm_result res;
     assert_true(load_case("paper-I-obstacles", &in));
+    in.req.swept_checks = 0;
     assert_int_equal(solve_with(&in, SM_SOLVER_EXACT, 0, &res), SM_OK);
     assert_true(fabs(res.a6 - (-97.88)) < 0.01);
     assert_true(clearance_at(&in, res.a6) >= 0.0);
@@ -185,6 +187,7 @@ static void test_separate_intervals(void **state)
         sm_json_request in;
         sm_result band, ex;
         assert_true(load_case(names[c], &in));
+        in.req.swept_checks = 0; /* drawn for samples-only checks: swept, both-sides has one interval */
         in.req.feasible_intervals = 1;
         solve_with(&in, SM_SOLVER_EXACT, 0, &band);
         assert_true(band.num_intervals >= 2);
@@ -246,32 +249,46 @@ static void test_early_exit_changes_nothing(void **state)
         }
 }
 
+/* Sets every obstacle's bit in a mask of pb->mask_words words. */
+static void set_every(const sm_problem *pb, uint64_t *mask)
+{
+    for (int j = 0; j < pb->num_obstacles; j++)
+        mask[j / 64] |= UINT64_C(1) << (j % 64);
+}
+
 /* The obstacle culling skips only pairs that cannot collide: with every
- * obstacle's bit set, the flags of every sample are the same. */
+ * obstacle's bit set, the flags of every sample are the same, with the
+ * swept checks and without. */
 static void test_culling_is_conservative(void **state)
 {
     (void)state;
     const char *names[] = {"paper-I-obstacles", "two-intervals", "both-sides"};
-    for (int c = 0; c < 3; c++) {
-        sm_json_request in;
-        sm_result res;
-        assert_true(load_case(names[c], &in));
-        sm_problem *pb = (sm_problem *)sm_planner_problem(planner, &in.req, &res);
-        assert_non_null(pb);
-        static sm_sample culled[SM_MAX_SAMPLES], all[SM_MAX_SAMPLES];
-        uint64_t every = pb->num_obstacles >= 64 ? ~UINT64_C(0) : (UINT64_C(1) << pb->num_obstacles) - 1;
-        for (double a6 = -200; a6 <= 200; a6 += 0.5) {
-            sm_trajectory_evaluate(pb, a6, culled, INT32_MAX, NULL);
-            pb->near_base = every;
-            for (int i = 0; i < pb->num_samples; i++)
-                pb->near_link2[i] = pb->near_link3[i] = every;
-            sm_trajectory_evaluate(pb, a6, all, INT32_MAX, NULL);
-            for (int i = 0; i < pb->num_samples; i++)
-                assert_int_equal(culled[i].flags, all[i].flags);
-            sm_planner_problem(planner, &in.req, &res); /* the masks again */
+    for (int c = 0; c < 3; c++)
+        for (int swept = 0; swept <= 1; swept++) {
+            sm_json_request in;
+            sm_result res;
+            assert_true(load_case(names[c], &in));
+            in.req.swept_checks = swept;
+            sm_problem *pb = (sm_problem *)sm_planner_problem(planner, &in.req, &res);
+            assert_non_null(pb);
+            static sm_sample culled[SM_MAX_SAMPLES], all[SM_MAX_SAMPLES];
+            size_t w = (size_t)pb->mask_words;
+            for (double a6 = -200; a6 <= 200; a6 += 0.5) {
+                sm_trajectory_evaluate(pb, a6, culled, INT32_MAX, NULL);
+                set_every(pb, pb->near_base);
+                for (int i = 0; i < pb->num_samples; i++) {
+                    set_every(pb, pb->near_link2 + i * w);
+                    set_every(pb, pb->near_link3 + i * w);
+                    set_every(pb, pb->sweep_link2 + i * w);
+                    set_every(pb, pb->sweep_link3 + i * w);
+                }
+                sm_trajectory_evaluate(pb, a6, all, INT32_MAX, NULL);
+                for (int i = 0; i < pb->num_samples; i++)
+                    assert_int_equal(culled[i].flags, all[i].flags);
+                sm_planner_problem(planner, &in.req, &res); /* the masks again */
+            }
+            sm_json_request_free(&in);
         }
-        sm_json_request_free(&in);
-    }
 }
 
 int main(void)

@@ -170,13 +170,15 @@ static void test_goal_mismatch_reported(void **state)
     sm_json_request_free(&in);
 }
 
-/* Joint limits flag exactly the samples whose unwrapped angle is outside. */
+/* Joint limits flag exactly the samples whose unwrapped angle is outside
+ * (checked at the samples only: test_swept covers the motion between). */
 static void test_joint_limits(void **state)
 {
     (void)state;
     sm_json_request in;
     sm_result free_run, limited;
     assert_true(load_case("paper-I", &in));
+    in.req.swept_checks = 0;
     evaluate(&in.req, 40.0, &free_run);
     double hi = -INFINITY;
     for (int i = 0; i < free_run.num_samples; i++)

@@ -1,0 +1,460 @@
+/* The motion between samples: reach, joint limits and collisions checked for
+ * every r between two samples, not only at the samples.
+ *
+ * Between samples the arm follows the IK of P(r) and θg(r).  Over a span
+ * [a, b] of length h, bounds on derivatives give what holds throughout:
+ * - |P''| from its values at the ends and a bound on |P'''| (from the
+ *   Bézier hodograph), |θg'| and |θg''| by Taylor about the span's middle,
+ *   hence |W''| for the wrist W = P - l3 (cos θg, sin θg);
+ * - the inverse of the 2R Jacobian, whose rows have norms 1/(l1 |s2|),
+ *   |W|/(l1 l2 |s2|) and 1/(l2 |s2|), turns those into bounds on the joint
+ *   rates and accelerations once |s2| is bounded below.
+ * Reach: |W|^2 is bounded on the span by Taylor from either end with its
+ * second derivative bounded; inside the band where |s2| >= SM_SINGULAR_S2
+ * the span is proven reachable and |s2| is bounded below.  Joint limits:
+ * each angle likewise, from its value and rate at either end.  Collisions:
+ * a joint point X with |X''| <= M stays within M h^2 / 8 of the chord of its
+ * two positions, so the link stays in the hull of its two poses inflated by
+ * that much, which libccd tests against the obstacle.
+ *
+ * What these cannot prove is split at the midpoint, whose pose is solved
+ * afresh, until it is proven or a violating pose is found.  What is still
+ * unproven after SPLIT_DEPTH halvings, or SPLIT_BUDGET poses in one span, is
+ * flagged: a conservative answer, never a silent pass.
+ *
+ * A span's flags go on its first sample.  A sample's own capsules need
+ * testing only against the obstacles whose hull hit on the span before it
+ * (or, for sample 0, after it): a hull that misses proves both ends clear. */
+#include <math.h>
+#include <string.h>
+
+#include "sm_internal.h"
+
+#define SPLIT_DEPTH 30
+#define SPLIT_BUDGET 512
+
+/* Rounding slack on derived bounds: they must not come out a hair small. */
+#define BOUND_SLACK (1.0 + 1e-9)
+
+typedef struct {
+    const sm_problem *pb;
+    sm_theta_poly poly;
+    double inv_l1, inv_l2, inv_2l1l2;
+    int first_only; /* a search: the first flag found in a span will do */
+    int budget;     /* poses the current span may still solve */
+} motion;
+
+/* One end of a span. */
+typedef struct {
+    double r;
+    sm_vec2 p, dp, ddp; /* P and its r-derivatives */
+    double theta_d;
+    sm_wrist ws;
+    sm_vec2 elbow, wrist_d; /* E and dW/dr */
+    double g, g_d;          /* |W|^2 and its r-derivative */
+    double dist, speed, ddp_norm; /* |W|, |dW/dr|, |P''| */
+    double q[3], q_d[3];    /* unwrapped angles and their r-derivatives (joint limits only) */
+} pose;
+
+/* What is still to prove about a span. */
+typedef struct {
+    int reach, limits;
+    uint64_t pairs[3][SM_MASK_WORDS]; /* link k against obstacle 64 w + bit */
+} todo;
+
+typedef struct {
+    int reach_ok;
+    double inflate[3]; /* how far each link may stray outside its hull; INFINITY: unknown */
+    double q_dd[3];    /* |q_j''| on the span, when reach_ok */
+} span_bounds;
+
+/* fmax and fmin are library calls here (NaN rules); these are not. */
+static double max_of(double a, double b) { return a > b ? a : b; }
+static double min_of(double a, double b) { return a < b ? a : b; }
+static double dot(sm_vec2 a, sm_vec2 b) { return a.x * b.x + a.y * b.y; }
+static sm_vec2 sub(sm_vec2 a, sm_vec2 b) { return (sm_vec2){a.x - b.x, a.y - b.y}; }
+
+static void motion_init(motion *m, const sm_problem *pb, double a6, int first_only)
+{
+    sm_theta_poly c = sm_theta_g_coeffs(a6, pb->theta_i, pb->theta_f);
+    m->pb = pb;
+    m->poly = c;
+    m->inv_l1 = 1.0 / pb->arm.l1;
+    m->inv_l2 = 1.0 / pb->arm.l2;
+    m->inv_2l1l2 = 0.5 * m->inv_l1 * m->inv_l2;
+    m->first_only = first_only;
+}
+
+/* The wrist's rate and, with joint limits, the joint rates: the Jacobian's
+ * inverse applied to dW/dr, its determinant l1 l2 s2 (never 0 here, since
+ * singular poses end a span's checks). */
+static void pose_finish(const motion *m, pose *s)
+{
+    const sm_problem *pb = m->pb;
+    double l3 = pb->arm.l3;
+    sm_vec2 w = s->ws.wrist;
+    if (pb->num_obstacles > 0 || pb->has_joint_limits)
+        s->elbow = sm_elbow_point(pb, &s->ws);
+    s->wrist_d = (sm_vec2){s->dp.x + l3 * s->theta_d * s->ws.st, s->dp.y - l3 * s->theta_d * s->ws.ct};
+    s->g = dot(w, w);
+    s->g_d = 2.0 * dot(w, s->wrist_d);
+    s->dist = sqrt(s->g);
+    s->speed = sqrt(dot(s->wrist_d, s->wrist_d));
+    s->ddp_norm = sqrt(dot(s->ddp, s->ddp));
+    if (pb->has_joint_limits && !s->ws.flags) {
+        double det = pb->arm.l1 * pb->arm.l2 * s->ws.s2;
+        s->q_d[0] = dot(sub(w, s->elbow), s->wrist_d) / det;
+        s->q_d[1] = -dot(w, s->wrist_d) / det;
+        s->q_d[2] = s->theta_d - s->q_d[0] - s->q_d[1];
+    }
+}
+
+static void sample_pose(const motion *m, int i, const sm_sample_state *st, pose *s)
+{
+    s->r = m->pb->r[i];
+    s->p = m->pb->p[i];
+    s->dp = m->pb->dp[i];
+    s->ddp = m->pb->ddp[i];
+    s->theta_d = st->theta_d;
+    s->ws = st->ws;
+    if (m->pb->has_joint_limits)
+        memcpy(s->q, st->q, sizeof s->q);
+    pose_finish(m, s);
+}
+
+static double turn_toward(double target, double angle)
+{
+    return angle + SM_TWO_PI * nearbyint((target - angle) / SM_TWO_PI);
+}
+
+/* The pose at r, its angles carried onto the labels of a nearby pose. */
+static void pose_between(const motion *m, double r, const pose *near, pose *s)
+{
+    const sm_problem *pb = m->pb;
+    s->r = r;
+    sm_bezier_eval(pb->control_points, pb->num_control_points, r, &s->p, &s->dp, &s->ddp);
+    s->ws = sm_solve_wrist(pb, s->p, sm_theta_g_eval(&m->poly, r, &s->theta_d, NULL));
+    if (s->ws.flags)
+        return;
+    if (pb->has_joint_limits) {
+        const sm_wrist *ws = &s->ws;
+        s->q[0] = turn_toward(near->q[0], atan2(ws->k1 * ws->wrist.y - ws->k2 * ws->wrist.x,
+                                                ws->k1 * ws->wrist.x + ws->k2 * ws->wrist.y));
+        s->q[1] = turn_toward(near->q[1], atan2(ws->s2, ws->c2));
+        s->q[2] = ws->theta - s->q[0] - s->q[1];
+    }
+    pose_finish(m, s);
+}
+
+/* The range over the span of f, known at both ends with its derivative,
+ * given |f''| <= f_dd: from each end f stays between two parabolas, whose
+ * extremes over [0, h] lie at the ends of that interval. */
+static void taylor_range(double fa, double fa_d, double fb, double fb_d, double f_dd, double h,
+                         double *lo, double *hi)
+{
+    double quad = 0.5 * f_dd * h * h;
+    *lo = max_of(min_of(fa, fa + fa_d * h - quad), min_of(fb, fb - fb_d * h - quad));
+    *hi = min_of(max_of(fa, fa + fa_d * h + quad), max_of(fb, fb - fb_d * h + quad));
+}
+
+/* |θg'| and |θg''| within rho of c, by Taylor's expansion about c, which is
+ * exact for a polynomial. */
+static void theta_bounds(const sm_theta_poly *p, double c, double rho, double *th_d, double *th_dd)
+{
+    double d[7];
+    d[1] = c * c * (3 * p->a3 + c * (4 * p->a4 + c * (5 * p->a5 + c * 6 * p->a6)));
+    d[2] = c * (6 * p->a3 + c * (12 * p->a4 + c * (20 * p->a5 + c * 30 * p->a6)));
+    d[3] = 6 * p->a3 + c * (24 * p->a4 + c * (60 * p->a5 + c * 120 * p->a6));
+    d[4] = 24 * p->a4 + c * (120 * p->a5 + c * 360 * p->a6);
+    d[5] = 120 * p->a5 + c * 720 * p->a6;
+    d[6] = 720 * p->a6;
+    double r1 = 0.0, r2 = 0.0, term = 1.0;
+    for (int k = 0; k <= 5; k++) { /* term = rho^k / k! */
+        r1 += fabs(d[1 + k]) * term;
+        if (k <= 4)
+            r2 += fabs(d[2 + k]) * term;
+        term *= rho / (k + 1);
+    }
+    *th_d = BOUND_SLACK * r1;
+    *th_dd = BOUND_SLACK * r2;
+}
+
+/* The bounds on [a, b]; those through the Jacobian only when need_arm. */
+static void span_bounds_of(const motion *m, const pose *a, const pose *b, int need_arm, span_bounds *sb)
+{
+    const sm_problem *pb = m->pb;
+    const sm_arm *arm = &pb->arm;
+    double h = b->r - a->r, h2_8 = 0.125 * h * h;
+    double th_d, th_dd;
+    theta_bounds(&m->poly, 0.5 * (a->r + b->r), 0.5 * h, &th_d, &th_dd);
+    double p_dd = max_of(a->ddp_norm, b->ddp_norm) + 0.5 * pb->dddp_bound * h;
+    double w_dd = BOUND_SLACK * (p_dd + arm->l3 * (th_dd + th_d * th_d));
+    double w_d = max_of(a->speed, b->speed) + 0.5 * w_dd * h;
+    double d_max = max_of(a->dist, b->dist) + 0.5 * w_d * h;
+    double g_lo, g_hi;
+    taylor_range(a->g, a->g_d, b->g, b->g_d, BOUND_SLACK * 2.0 * (w_d * w_d + d_max * w_dd), h, &g_lo, &g_hi);
+    double dev_w = w_dd * h2_8;
+    sb->inflate[2] = max_of(dev_w, p_dd * h2_8);
+    sb->reach_ok = g_lo >= pb->reach_g_lo && g_hi <= pb->reach_g_hi;
+    if (!sb->reach_ok || !need_arm) {
+        sb->inflate[0] = sb->inflate[1] = INFINITY;
+        return;
+    }
+    /* |s2| is least where |c2| is most, at one end of the range of |W|^2 */
+    double l1 = arm->l1, l2 = arm->l2, base = l1 * l1 + l2 * l2;
+    double c_lo = (g_lo - base) * m->inv_2l1l2, c_hi = (g_hi - base) * m->inv_2l1l2;
+    double inv_s = BOUND_SLACK / sqrt(1.0 - max_of(c_lo * c_lo, c_hi * c_hi)), w_hi = sqrt(g_hi);
+    double q1_d = w_d * inv_s * m->inv_l1, q12_d = w_d * inv_s * m->inv_l2;
+    /* J q'' = W'' + l1 q1'^2 e(q1) + l2 q12'^2 e(q12) */
+    double rhs = (w_dd + l1 * q1_d * q1_d + l2 * q12_d * q12_d) * inv_s * BOUND_SLACK;
+    sb->q_dd[0] = rhs * m->inv_l1;
+    sb->q_dd[1] = w_hi * rhs * m->inv_l1 * m->inv_l2;
+    sb->q_dd[2] = BOUND_SLACK * (th_dd + rhs * m->inv_l2);
+    double dev_e = BOUND_SLACK * l1 * (sb->q_dd[0] + q1_d * q1_d) * h2_8; /* E = l1 e(q1) */
+    sb->inflate[0] = dev_e;
+    sb->inflate[1] = max_of(dev_e, dev_w);
+}
+
+static int limits_hold(const sm_problem *pb, const pose *a, const pose *b, const span_bounds *sb)
+{
+    double h = b->r - a->r, lo, hi;
+    for (int j = 0; j < 3; j++) {
+        taylor_range(a->q[j], a->q_d[j], b->q[j], b->q_d[j], sb->q_dd[j], h, &lo, &hi);
+        if (lo < pb->joint_min[j] || hi > pb->joint_max[j])
+            return 0;
+    }
+    return 1;
+}
+
+static void link_ends(const pose *s, int k, sm_vec2 *from, sm_vec2 *to)
+{
+    static const sm_vec2 base = {0.0, 0.0};
+    *from = k == 0 ? base : k == 1 ? s->elbow : s->ws.wrist;
+    *to = k == 0 ? s->elbow : k == 1 ? s->ws.wrist : s->p;
+}
+
+static int any_pair(const sm_problem *pb, const uint64_t *mask)
+{
+    uint64_t any = 0;
+    for (int w = 0; w < pb->mask_words; w++)
+        any |= mask[w];
+    return any != 0;
+}
+
+static double cross(sm_vec2 a, sm_vec2 b) { return a.x * b.y - a.y * b.x; }
+static sm_vec2 lerp(sm_vec2 a, sm_vec2 b, double t) { return (sm_vec2){a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)}; }
+
+/* Whether segments a0-a1 and b0-b1 cross, and at which parameters. */
+static int crossing(sm_vec2 a0, sm_vec2 a1, sm_vec2 b0, sm_vec2 b1, double *s, double *t)
+{
+    sm_vec2 da = sub(a1, a0), db = sub(b1, b0), w = sub(b0, a0);
+    double den = cross(da, db);
+    if (den == 0.0)
+        return 0;
+    *s = cross(w, db) / den;
+    *t = cross(w, da) / den;
+    return *s > 0.0 && *s < 1.0 && *t > 0.0 && *t < 1.0;
+}
+
+/* A link's two poses as one hull (sw[0]) and, where the two segments
+ * cross, as two (sw[1], sw[2]).  Every point of the link stays near the
+ * chord between its own two positions, and those chords fill the hull of
+ * the two segments except where the segments cross: a link pivoting about a
+ * point on itself (rolling round an obstacle, typically) leaves a wedge of
+ * width ~ h there that it never sweeps.  Split at the crossing, each
+ * piece's hull is tight to second order. */
+static int link_sweeps(const sm_problem *pb, const pose *a, const pose *b, int k, double radius,
+                       sm_sweep sw[3])
+{
+    double s, t, half = 0.5 * (k == 0 ? pb->arm.l1 : k == 1 ? pb->arm.l2 : pb->arm.l3);
+    link_ends(a, k, &sw[0].a0, &sw[0].b0);
+    link_ends(b, k, &sw[0].a1, &sw[0].b1);
+    sw[0].radius = radius;
+    sw[0].half_length = half;
+    if (!crossing(sw[0].a0, sw[0].b0, sw[0].a1, sw[0].b1, &s, &t))
+        return 1;
+    double cut = 0.5 * (s + t);
+    sm_vec2 mid0 = lerp(sw[0].a0, sw[0].b0, cut), mid1 = lerp(sw[0].a1, sw[0].b1, cut);
+    sw[1] = (sm_sweep){sw[0].a0, mid0, sw[0].a1, mid1, radius, cut * half};
+    sw[2] = (sm_sweep){mid0, sw[0].b0, mid1, sw[0].b1, radius, (1.0 - cut) * half};
+    return 3;
+}
+
+/* Drops from mask the obstacles link k's inflated sweep misses: the whole
+ * hull first, which most obstacles miss, then the pieces. */
+static void clear_missed(const sm_problem *pb, const pose *a, const pose *b, int k, double inflate,
+                         uint64_t *mask)
+{
+    sm_sweep sw[3];
+    int pieces = link_sweeps(pb, a, b, k, pb->capsule_radius + inflate, sw);
+    for (int w = 0; w < pb->mask_words; w++)
+        for (uint64_t bits = mask[w]; bits; bits &= bits - 1) {
+            int j = __builtin_ctzll(bits);
+            const sm_collider *o = &pb->obstacles[64 * w + j];
+            if (!sm_sweep_hits(&sw[0], o) ||
+                (pieces == 3 && !sm_sweep_hits(&sw[1], o) && !sm_sweep_hits(&sw[2], o)))
+                mask[w] &= ~(1ull << j);
+        }
+}
+
+/* Proves what it can of t on [a, b]; returns whether anything is left. */
+static int resolve(const motion *m, const pose *a, const pose *b, todo *t)
+{
+    const sm_problem *pb = m->pb;
+    span_bounds sb;
+    int need_arm = t->limits || any_pair(pb, t->pairs[0]) || any_pair(pb, t->pairs[1]);
+    span_bounds_of(m, a, b, need_arm, &sb);
+    if (sb.reach_ok) {
+        t->reach = 0;
+        if (t->limits && limits_hold(pb, a, b, &sb))
+            t->limits = 0;
+    }
+    int left = t->reach || t->limits;
+    for (int k = 0; k < 3; k++) {
+        if (isfinite(sb.inflate[k]) && any_pair(pb, t->pairs[k]))
+            clear_missed(pb, a, b, k, sb.inflate[k], t->pairs[k]);
+        left |= any_pair(pb, t->pairs[k]);
+    }
+    return left;
+}
+
+/* Tests the pose's capsules against the pairs in mask; sets the pairs that
+ * hit in hits (when not NULL) and returns whether any did. */
+static int pose_hits(const sm_problem *pb, const pose *s, uint64_t mask[3][SM_MASK_WORDS],
+                     uint64_t hits[3][SM_MASK_WORDS], int first_only)
+{
+    sm_capsule links[3];
+    int any = 0;
+    sm_link_capsules(pb, s->elbow, s->ws.wrist, s->p, links);
+    for (int k = 0; k < 3; k++)
+        for (int w = 0; w < pb->mask_words; w++)
+            for (uint64_t bits = mask[k][w]; bits; bits &= bits - 1) {
+                int j = __builtin_ctzll(bits);
+                if (!sm_capsule_hits(&links[k], &pb->obstacles[64 * w + j]))
+                    continue;
+                any = 1;
+                if (first_only)
+                    return 1;
+                hits[k][w] |= 1ull << j;
+            }
+    return any;
+}
+
+static unsigned unproven(const sm_problem *pb, const todo *t)
+{
+
+
+
+    if (t->reach)
+        return SM_FLAG_SINGULAR; /* within rounding of the singular band */
+    unsigned f = t->limits ? SM_FLAG_JOINT_LIMIT : 0u;
+    for (int k = 0; k < 3; k++)
+        if (any_pair(pb, t->pairs[k]))
+            f |= SM_FLAG_SWEPT_COLLISION;
+    return f;
+}
+
+/* Splits [a, b] at its midpoint until t is proven or found violated. */
+static unsigned split(motion *m, const pose *a, const pose *b, todo t, int depth)
+{
+    const sm_problem *pb = m->pb;
+    if (depth == SPLIT_DEPTH || m->budget-- <= 0)
+        return unproven(pb, &t);
+    pose mid;
+    pose_between(m, 0.5 * (a->r + b->r), a, &mid);
+    if (mid.ws.flags)
+        return mid.ws.flags; /* the motion leaves the reach band: nothing further holds */
+    unsigned found = 0;
+    if (t.limits && sm_limit_flags(pb, mid.q)) {
+        found |= SM_FLAG_JOINT_LIMIT;
+        t.limits = 0;
+    }
+    if (pose_hits(pb, &mid, t.pairs, NULL, 1)) {
+        found |= SM_FLAG_SWEPT_COLLISION;
+        memset(t.pairs, 0, sizeof t.pairs);
+    }
+    if (found && m->first_only)
+        return found;
+    todo right = t;
+    if (resolve(m, a, &mid, &t))
+        found |= split(m, a, &mid, t, depth + 1);
+    if (found & (SM_FLAG_UNREACHABLE | SM_FLAG_SINGULAR) || (found && m->first_only))
+        return found;
+    if (found & SM_FLAG_JOINT_LIMIT)
+        right.limits = 0;
+    if (found & SM_FLAG_SWEPT_COLLISION)
+        memset(right.pairs, 0, sizeof right.pairs);
+    if (resolve(m, &mid, b, &right))
+        found |= split(m, &mid, b, right, depth + 1);
+    return found;
+}
+
+/* The span from sample i (a, flags *fa) to sample i + 1 (b, *fb): the
+ * samples' own collision tests, then the motion between.  hits_a holds
+ * a's colliding pairs (filled here for sample 0); hits_b gets b's. */
+static void check_span(motion *m, int i, const pose *a, const pose *b, unsigned *fa, unsigned *fb,
+                       uint64_t hits_a[3][SM_MASK_WORDS], uint64_t hits_b[3][SM_MASK_WORDS])
+{
+    const sm_problem *pb = m->pb;
+    size_t row = (size_t)i * (size_t)pb->mask_words, bytes = sizeof(uint64_t) * (size_t)pb->mask_words;
+    int sweep = !(a->ws.flags | b->ws.flags) && !(*fa && m->first_only);
+    todo t = {sweep, sweep && pb->has_joint_limits, {{0}}};
+    memcpy(t.pairs[0], pb->near_base, bytes);
+    memcpy(t.pairs[1], pb->sweep_link2 + row, bytes);
+    memcpy(t.pairs[2], pb->sweep_link3 + row, bytes);
+    int left = sweep && resolve(m, a, b, &t);
+    /* t.pairs now holds the pairs whose hull hit (all of them unswept) */
+    memset(hits_b, 0, sizeof(uint64_t) * 3 * SM_MASK_WORDS);
+    if (i == 0 && !(a->ws.flags & SM_FLAG_UNREACHABLE) && pose_hits(pb, a, t.pairs, hits_a, 0))
+        *fa |= SM_FLAG_COLLISION;
+    if (!(b->ws.flags & SM_FLAG_UNREACHABLE) && pose_hits(pb, b, t.pairs, hits_b, 0))
+        *fb |= SM_FLAG_COLLISION;
+    if (!left)
+        return;
+    for (int k = 0; k < 3; k++)
+        for (int w = 0; w < pb->mask_words; w++)
+            t.pairs[k][w] &= ~(hits_a[k][w] | hits_b[k][w]);
+    if (!t.reach && !t.limits && !any_pair(pb, t.pairs[0]) && !any_pair(pb, t.pairs[1]) &&
+        !any_pair(pb, t.pairs[2]))
+        return;
+    m->budget = SPLIT_BUDGET;
+    *fa |= split(m, a, b, t, 0);
+}
+
+int sm_swept_evaluate(const sm_problem *pb, double a6, sm_sample *samples, int give_up_after,
+                      unsigned *flags)
+{
+    motion m;
+    motion_init(&m, pb, a6, samples == NULL);
+    pose ends[2];
+    unsigned own[2] = {0, 0}, all = 0;
+    uint64_t hits[2][3][SM_MASK_WORDS];
+    int violations = 0, n = pb->num_samples, done = 0;
+    sm_unwrapper u;
+    memset(hits, 0, sizeof hits);
+    for (int i = 0; i < n && !done; i++) {
+        int cur = i & 1, prev = !cur;
+        sm_sample_state st;
+        sm_sample_solve(pb, &m.poly, i, &u, samples ? &samples[i] : NULL, &st);
+        sample_pose(&m, i, &st, &ends[cur]);
+        own[cur] = st.flags;
+        if (i == 0)
+            continue;
+        check_span(&m, i - 1, &ends[prev], &ends[cur], &own[prev], &own[cur], hits[prev], hits[cur]);
+        if (samples)
+            samples[i - 1].flags = own[prev];
+        violations += own[prev] != 0;
+        all |= own[prev];
+        done = !samples && violations > give_up_after;
+    }
+    if (!done) {
+        int last = (n - 1) & 1;
+        if (samples)
+            samples[n - 1].flags = own[last];
+        violations += own[last] != 0;
+        all |= own[last];
+    }
+    if (flags)
+        *flags = all;
+    return violations;
+}
