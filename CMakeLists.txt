@@ -95,8 +95,13 @@ add_executable(selfmotion-bench tools/bench.c)
 target_link_libraries(selfmotion-bench PRIVATE selfmotion_json selfmotion_lcm)
 target_compile_definitions(selfmotion-bench PRIVATE SM_CASES_DIR="${SM_SHARED_DIR}/cases")
 
+# Random problems, for the quality benchmark and the tests.
+add_library(selfmotion_problems STATIC tools/random_problem.c)
+target_include_directories(selfmotion_problems PUBLIC tools)
+target_link_libraries(selfmotion_problems PUBLIC selfmotion)
+
 add_executable(selfmotion-quality tools/quality.c)
-target_link_libraries(selfmotion-quality PRIVATE selfmotion)
+target_link_libraries(selfmotion-quality PRIVATE selfmotion_problems)
 
 include(CTest)
 if(BUILD_TESTING)
