@@ -91,6 +91,33 @@ static void plan_quantiles(const sm_json_request *in, int runs, sm_planner *pl, 
 }
 
 /* Each solver on one case: a row of medians. */
+typedef struct {
+    double median, p90;
+    long evals;
+    sm_status status;
+} plan_times;
+
+/* Times runs plans of in after one untimed warm-up. */
+static plan_times time_plans(sm_json_request *in, int runs, sm_planner *pl, double *ms)
+{
+    plan_times t = {0, 0, 0, SM_OK};
+    sm_result res;
+    sm_planner_solve(pl, &in->req, &res);
+    sm_result_free(&res);
+    for (int k = 0; k < runs; k++) {
+        double t0 = now();
+        t.status = sm_planner_solve(pl, &in->req, &res);
+        ms[k] = 1e3 * (now() - t0);
+        t.evals = res.evaluations;
+        sm_result_free(&res);
+    }
+    t.median = quantile(ms, runs, 0.5);
+    t.p90 = quantile(ms, runs, 0.9);
+    return t;
+}
+
+/* Each solver with swept checks (the default) and with samples-only
+ * checks, and the ratio of their medians. */
 static int bench_case(const char *path, int runs, sm_planner *pl)
 {
     static const sm_solver solvers[] = {SM_SOLVER_GA, SM_SOLVER_GA_NLOPT, SM_SOLVER_EXACT};
@@ -99,23 +126,20 @@ static int bench_case(const char *path, int runs, sm_planner *pl)
         return 0;
     double *ms = malloc(sizeof *ms * (size_t)runs);
     for (size_t s = 0; s < sizeof solvers / sizeof solvers[0]; s++) {
-        sm_result res;
-        long evals = 0;
-        sm_status st = SM_OK;
+        plan_times t[2];
         in.req.solver = solvers[s];
-        sm_planner_solve(pl, &in.req, &res); /* warm-up, untimed */
-        sm_result_free(&res);
-        for (int k = 0; k < runs; k++) {
-            double t0 = now();
-            st = sm_planner_solve(pl, &in.req, &res);
-            ms[k] = 1e3 * (now() - t0);
-            evals = res.evaluations;
-            sm_result_free(&res);
+        for (int swept = 1; swept >= 0; swept--) {
+            in.req.swept_checks = swept;
+            t[swept] = time_plans(&in, runs, pl, ms);
+            printf("%-20s %-9s %-8s %-10s %6d %6ld %9.3f %9.3f %9.2f %9.1f\n", in.name,
+                   sm_solver_name(solvers[s]), swept ? "swept" : "samples", sm_status_name(t[swept].status),
+                   in.req.num_samples, t[swept].evals, t[swept].median, t[swept].p90,
+                   1e3 * t[swept].median / (double)t[swept].evals,
+                   1e6 * t[swept].median / ((double)t[swept].evals * in.req.num_samples));
         }
-        double med = quantile(ms, runs, 0.5), p90 = quantile(ms, runs, 0.9);
-        printf("%-20s %-9s %-10s %6d %6ld %9.3f %9.3f %9.2f %9.1f\n", in.name, sm_solver_name(solvers[s]),
-               sm_status_name(st), in.req.num_samples, evals, med, p90, 1e3 * med / (double)evals,
-               1e6 * med / ((double)evals * in.req.num_samples));
+        printf("%-20s %-9s swept/samples: %.2fx per plan, %.2fx per evaluation\n", in.name,
+               sm_solver_name(solvers[s]), t[1].median / t[0].median,
+               (t[1].median / (double)t[1].evals) / (t[0].median / (double)t[0].evals));
     }
     free(ms);
     sm_json_request_free(&in);
@@ -269,8 +293,8 @@ int main(int argc, char **argv)
     }
     sm_planner *pl = sm_planner_create();
     printf("%d runs per case and solver, medians (evals: trajectory evaluations per plan)\n", runs);
-    printf("%-20s %-9s %-10s %6s %6s %9s %9s %9s %9s\n", "case", "solver", "status", "samp", "evals", "ms/plan",
-           "p90 ms", "us/eval", "ns/samp");
+    printf("%-20s %-9s %-8s %-10s %6s %6s %9s %9s %9s %9s\n", "case", "solver", "checks", "status", "samp", "evals",
+           "ms/plan", "p90 ms", "us/eval", "ns/samp");
     int ok = 1;
     for (int i = 0; i < n; i++)
         ok &= bench_case(paths[i], runs, pl);
