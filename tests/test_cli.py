@@ -167,6 +167,24 @@ class BadRequests(unittest.TestCase):
         r["ga"] = {"population": 1}
         self.expect_invalid(r, "ga.population")
 
+    def test_checks_and_rate_limits(self):
+        r = case("paper-I")
+        r["swept_checks"] = "yes"
+        self.expect_invalid(r, "swept_checks")
+        r = case("paper-I")
+        r["velocity_limits"] = [1, -1, 1]
+        self.expect_invalid(r, "velocity_limits[1]")
+        r = case("paper-I")
+        r["acceleration_limits"] = [1, 1]
+        self.expect_invalid(r, "acceleration_limits")
+        for swept, names in ((True, "samples|swept|velocity"), (False, "samples|velocity")):
+            r = case("paper-I")
+            r["swept_checks"] = swept
+            r["velocity_limits"] = [100, 100, 100]
+            rc, out, _ = run(json.dumps(r))
+            res = json.loads(out)
+            self.assertEqual((rc, res["check_names"]), (0, names))
+
     def test_malformed_and_missing_file(self):
         self.expect_invalid('{"control_points": [[0, 0], ', "not valid JSON")
         self.expect_invalid("[1, 2, 3]", "request")

@@ -23,7 +23,9 @@ from selfmotion import (joint_trajectory_t, obstacle_set_t, obstacle_t,  # noqa:
 SOLVERS = {"ga": path_request_t.SOLVER_GA, "ga+nlopt": path_request_t.SOLVER_GA_NLOPT,
            "exact": path_request_t.SOLVER_EXACT}
 STATUS_NAMES = {0: "ok", 1: "infeasible", 2: "invalid", 3: "busy", 4: "internal"}
-FLAG_NAMES = [(1, "UNREACHABLE"), (2, "COLLISION"), (4, "JOINT_LIMIT"), (8, "SINGULAR")]
+# From the generated constants, lowest bit first: FLAG_SWEPT_COLLISION -> SWEPT_COLLISION.
+FLAG_NAMES = sorted((v, k[len("FLAG_"):]) for k, v in vars(joint_trajectory_t).items()
+                    if k.startswith("FLAG_") and isinstance(v, int))
 
 
 def point(xy):
@@ -61,6 +63,12 @@ def request_from_case(case, request_id):
         r.has_joint_limits = True
         r.joint_min = [float(v) for v in case["joint_limits"]["min"]]
         r.joint_max = [float(v) for v in case["joint_limits"]["max"]]
+    if "velocity_limits" in case:
+        r.has_velocity_limits = True
+        r.velocity_max = [float(v) for v in case["velocity_limits"]]
+    if "acceleration_limits" in case:
+        r.has_acceleration_limits = True
+        r.acceleration_max = [float(v) for v in case["acceleration_limits"]]
     r.control_points = [point(p) for p in case["control_points"]]
     r.num_control_points = len(r.control_points)
     r.q_initial = [float(v) for v in case["q_initial"]]
@@ -80,6 +88,8 @@ def request_from_case(case, request_id):
     r.solver = SOLVERS[case.get("solver", "ga+nlopt")]
     r.scan_resolution = float(case.get("scan_resolution", 0))
     r.feasible_intervals = bool(case.get("feasible_intervals", False))
+    if "swept_checks" in case:
+        r.swept_checks = path_request_t.SWEPT_ON if case["swept_checks"] else path_request_t.SWEPT_OFF
     return r
 
 
