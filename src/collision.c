@@ -155,18 +155,25 @@ static double segment_point_dist2(sm_vec2 a, sm_vec2 b, sm_vec2 c)
     return dot(d, d);
 }
 
-static void init_ccd(ccd_t *ccd, const sm_capsule *link, const sm_collider *obstacle)
+/* MPR of a link shape (support1, center1) against an obstacle; size is
+ * the two shapes' extent together. */
+static void init_mpr(ccd_t *ccd, ccd_support_fn support1, ccd_center_fn center1, double size)
 {
     CCD_INIT(ccd);
-    ccd->support1 = capsule_support;
+    ccd->support1 = support1;
     ccd->support2 = obstacle_support;
-    ccd->center1 = capsule_center;
+    ccd->center1 = center1;
     ccd->center2 = obstacle_center;
     /* The default boundary tolerance (1e-4, absolute) lets a link graze an
      * obstacle by about that much and still pass, and the GA's optimum lies
      * exactly on such a boundary.  1e-11 of the shapes' size stays clear of
      * rounding, so MPR still terminates, and costs a few more iterations. */
-    ccd->mpr_tolerance = 1e-11 * (2.0 * link->half_length + link->radius + obstacle->bound_radius);
+    ccd->mpr_tolerance = 1e-11 * size;
+}
+
+static void init_ccd(ccd_t *ccd, const sm_capsule *link, const sm_collider *obstacle)
+{
+    init_mpr(ccd, capsule_support, capsule_center, 2.0 * link->half_length + link->radius + obstacle->bound_radius);
 }
 
 /* Broadphase in two steps against the obstacle's bounding circle: the
@@ -211,11 +218,6 @@ static void sweep_center(const void *obj, ccd_vec3_t *out)
                0.25 * (s->a0.y + s->b0.y + s->a1.y + s->b1.y), 0.0);
 }
 
-/* Broadphase: the hull lies within e of the first segment, e being how far
- * the second segment's ends moved (distance to a segment is convex, so no
- * point of the hull is farther), so the capsule around the first segment
- * with radius + e bounds it: its bounding circle first, then the exact
- * segment-to-centre distance. */
 static double orient(sm_vec2 a, sm_vec2 b, sm_vec2 c) { return cross(sub(b, a), sub(c, a)); }
 
 /* Inside or on the triangle; a degenerate triangle errs towards inside. */
@@ -268,12 +270,7 @@ int sm_sweep_hits(const sm_sweep *sweep, const sm_collider *obstacle)
         return 1;
 
     ccd_t ccd;
-    CCD_INIT(&ccd);
-    ccd.support1 = sweep_support;
-    ccd.support2 = obstacle_support;
-    ccd.center1 = sweep_center;
-    ccd.center2 = obstacle_center;
-    ccd.mpr_tolerance = 1e-11 * (2.0 * sweep->half_length + e + sweep->radius + obstacle->bound_radius);
+    init_mpr(&ccd, sweep_support, sweep_center, 2.0 * sweep->half_length + e + sweep->radius + obstacle->bound_radius);
     return ccdMPRIntersect(sweep, obstacle, &ccd);
 }
 

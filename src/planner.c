@@ -103,13 +103,18 @@ static void cull_obstacles(sm_problem *pb)
         mask_within(pb, pb->p[i], a->l2 + a->l3 + r, pb->near_link2 + i * w);
         mask_within(pb, pb->p[i], a->l3 + r, pb->near_link3 + i * w);
     }
-    for (size_t i = 0; i + 1 < n; i++) {
-        double travel = 0.5 * pb->dp_bound * (pb->r[i + 1] - pb->r[i]);
-        for (size_t e = i; e <= i + 1; e++) {
-            mask_within(pb, pb->p[e], a->l2 + a->l3 + r + travel, pb->sweep_link2 + i * w);
-            mask_within(pb, pb->p[e], a->l3 + r + travel, pb->sweep_link3 + i * w);
-        }
+    /* a span's mask is its two ends' masks widened by the travel; the
+     * samples are evenly spaced, so each end's is computed once */
+    double travel = 0.5 * pb->dp_bound / (double)(n - 1);
+    for (size_t i = 0; i < n; i++) {
+        mask_within(pb, pb->p[i], a->l2 + a->l3 + r + travel, pb->sweep_link2 + i * w);
+        mask_within(pb, pb->p[i], a->l3 + r + travel, pb->sweep_link3 + i * w);
     }
+    for (size_t i = 0; i + 1 < n; i++)
+        for (size_t k = 0; k < w; k++) {
+            pb->sweep_link2[i * w + k] |= pb->sweep_link2[(i + 1) * w + k];
+            pb->sweep_link3[i * w + k] |= pb->sweep_link3[(i + 1) * w + k];
+        }
 }
 
 /* Bounds over [0, 1] on |P'| and |P'''| from the hodographs' control points

@@ -134,6 +134,8 @@ void sm_link_capsules(const sm_problem *prob, sm_vec2 elbow, sm_vec2 wrist, sm_v
                       sm_capsule links[3]);
 /* Whether the link hits one of the obstacles in mask (mask_words words). */
 int sm_link_hits(const sm_problem *prob, const sm_capsule *link, const uint64_t *mask);
+/* Whether mask (mask_words words) has any obstacle in it. */
+int sm_mask_any(const sm_problem *prob, const uint64_t *mask);
 
 /* Angles in (-pi, pi] carried onto the start configuration's own labels at
  * sample 0, then kept continuous. */
@@ -143,13 +145,15 @@ typedef struct {
 
 void sm_unwrap_angles(const sm_problem *prob, sm_unwrapper *u, int first, const sm_wrist *ws,
                       double q[3]);
+/* The multiple of 2 pi that carries angle nearest to target. */
+double sm_nearest_turn(double target, double angle);
 unsigned sm_limit_flags(const sm_problem *prob, const double q[3]);
 
 /* Sample i's own angles and the flags that need no collision test (reach,
  * singularity, joint, velocity and acceleration limits); fills *fill (flags
  * aside) when not NULL. */
 typedef struct {
-    double theta_d, theta_dd; /* dθg/dr, d²θg/dr² (swept checks and rates only) */
+    double theta_d, theta_dd; /* dθg/dr (swept checks and rates only), d²θg/dr² (rates only) */
     sm_wrist ws;
     double q[3]; /* unwrapped; only when angles are needed */
     unsigned flags;

@@ -47,7 +47,7 @@ typedef struct {
 /* One end of a span. */
 typedef struct {
     double r;
-    sm_vec2 p, dp, ddp; /* P and its r-derivatives */
+    sm_vec2 p, dp; /* P and dP/dr */
     double theta_d;
     sm_wrist ws;
     sm_vec2 elbow, wrist_d; /* E and dW/dr */
@@ -100,7 +100,6 @@ static void pose_finish(const motion *m, pose *s)
     s->g_d = 2.0 * dot(w, s->wrist_d);
     s->dist = sqrt(s->g);
     s->speed = sqrt(dot(s->wrist_d, s->wrist_d));
-    s->ddp_norm = sqrt(dot(s->ddp, s->ddp));
     if (pb->has_joint_limits && !s->ws.flags) {
         double det = pb->arm.l1 * pb->arm.l2 * s->ws.s2;
         s->q_d[0] = dot(sub(w, s->elbow), s->wrist_d) / det;
@@ -114,7 +113,7 @@ static void sample_pose(const motion *m, int i, const sm_sample_state *st, pose 
     s->r = m->pb->r[i];
     s->p = m->pb->p[i];
     s->dp = m->pb->dp[i];
-    s->ddp = m->pb->ddp[i];
+    s->ddp_norm = sqrt(dot(m->pb->ddp[i], m->pb->ddp[i]));
     s->theta_d = st->theta_d;
     s->ws = st->ws;
     if (m->pb->has_joint_limits)
@@ -122,25 +121,23 @@ static void sample_pose(const motion *m, int i, const sm_sample_state *st, pose 
     pose_finish(m, s);
 }
 
-static double turn_toward(double target, double angle)
-{
-    return angle + SM_TWO_PI * nearbyint((target - angle) / SM_TWO_PI);
-}
-
 /* The pose at r, its angles carried onto the labels of a nearby pose. */
 static void pose_between(const motion *m, double r, const pose *near, pose *s)
 {
     const sm_problem *pb = m->pb;
+    sm_vec2 ddp;
     s->r = r;
-    sm_bezier_eval(pb->control_points, pb->num_control_points, r, &s->p, &s->dp, &s->ddp);
+    sm_bezier_eval(pb->control_points, pb->num_control_points, r, &s->p, &s->dp, &ddp);
+    s->ddp_norm = sqrt(dot(ddp, ddp));
     s->ws = sm_solve_wrist(pb, s->p, sm_theta_g_eval(&m->poly, r, &s->theta_d, NULL));
     if (s->ws.flags)
         return;
     if (pb->has_joint_limits) {
         const sm_wrist *ws = &s->ws;
-        s->q[0] = turn_toward(near->q[0], atan2(ws->k1 * ws->wrist.y - ws->k2 * ws->wrist.x,
-                                                ws->k1 * ws->wrist.x + ws->k2 * ws->wrist.y));
-        s->q[1] = turn_toward(near->q[1], atan2(ws->s2, ws->c2));
+        double q1 = atan2(ws->k1 * ws->wrist.y - ws->k2 * ws->wrist.x, ws->k1 * ws->wrist.x + ws->k2 * ws->wrist.y);
+        double q2 = atan2(ws->s2, ws->c2);
+        s->q[0] = q1 + sm_nearest_turn(near->q[0], q1);
+        s->q[1] = q2 + sm_nearest_turn(near->q[1], q2);
         s->q[2] = ws->theta - s->q[0] - s->q[1];
     }
     pose_finish(m, s);
@@ -233,14 +230,6 @@ static void link_ends(const pose *s, int k, sm_vec2 *from, sm_vec2 *to)
     *to = k == 0 ? s->elbow : k == 1 ? s->ws.wrist : s->p;
 }
 
-static int any_pair(const sm_problem *pb, const uint64_t *mask)
-{
-    uint64_t any = 0;
-    for (int w = 0; w < pb->mask_words; w++)
-        any |= mask[w];
-    return any != 0;
-}
-
 static double cross(sm_vec2 a, sm_vec2 b) { return a.x * b.y - a.y * b.x; }
 static sm_vec2 lerp(sm_vec2 a, sm_vec2 b, double t) { return (sm_vec2){a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)}; }
 
@@ -302,7 +291,7 @@ static int resolve(const motion *m, const pose *a, const pose *b, todo *t)
 {
     const sm_problem *pb = m->pb;
     span_bounds sb;
-    int need_arm = t->limits || any_pair(pb, t->pairs[0]) || any_pair(pb, t->pairs[1]);
+    int need_arm = t->limits || sm_mask_any(pb, t->pairs[0]) || sm_mask_any(pb, t->pairs[1]);
     span_bounds_of(m, a, b, need_arm, &sb);
     if (sb.reach_ok) {
         t->reach = 0;
@@ -311,9 +300,9 @@ static int resolve(const motion *m, const pose *a, const pose *b, todo *t)
     }
     int left = t->reach || t->limits;
     for (int k = 0; k < 3; k++) {
-        if (isfinite(sb.inflate[k]) && any_pair(pb, t->pairs[k]))
+        if (isfinite(sb.inflate[k]) && sm_mask_any(pb, t->pairs[k]))
             clear_missed(pb, a, b, k, sb.inflate[k], t->pairs[k]);
-        left |= any_pair(pb, t->pairs[k]);
+        left |= sm_mask_any(pb, t->pairs[k]);
     }
     return left;
 }
@@ -342,14 +331,11 @@ static int pose_hits(const sm_problem *pb, const pose *s, uint64_t mask[3][SM_MA
 
 static unsigned unproven(const sm_problem *pb, const todo *t)
 {
-
-
-
     if (t->reach)
         return SM_FLAG_SINGULAR; /* within rounding of the singular band */
     unsigned f = t->limits ? SM_FLAG_JOINT_LIMIT : 0u;
     for (int k = 0; k < 3; k++)
-        if (any_pair(pb, t->pairs[k]))
+        if (sm_mask_any(pb, t->pairs[k]))
             f |= SM_FLAG_SWEPT_COLLISION;
     return f;
 }
@@ -414,8 +400,8 @@ static void check_span(motion *m, int i, const pose *a, const pose *b, unsigned 
     for (int k = 0; k < 3; k++)
         for (int w = 0; w < pb->mask_words; w++)
             t.pairs[k][w] &= ~(hits_a[k][w] | hits_b[k][w]);
-    if (!t.reach && !t.limits && !any_pair(pb, t.pairs[0]) && !any_pair(pb, t.pairs[1]) &&
-        !any_pair(pb, t.pairs[2]))
+    if (!t.reach && !t.limits && !sm_mask_any(pb, t.pairs[0]) && !sm_mask_any(pb, t.pairs[1]) &&
+        !sm_mask_any(pb, t.pairs[2]))
         return;
     m->budget = SPLIT_BUDGET;
     *fa |= split(m, a, b, t, 0);

@@ -61,7 +61,7 @@ int sm_link_hits(const sm_problem *pb, const sm_capsule *link, const uint64_t *m
     return 0;
 }
 
-static int any_bit(const sm_problem *pb, const uint64_t *mask)
+int sm_mask_any(const sm_problem *pb, const uint64_t *mask)
 {
     uint64_t any = 0;
     for (int w = 0; w < pb->mask_words; w++)
@@ -74,7 +74,7 @@ static unsigned collision_flags(const sm_problem *pb, int i, const sm_wrist *ws)
     if (pb->num_obstacles == 0 || (ws->flags & SM_FLAG_UNREACHABLE))
         return 0;
     const uint64_t *near[3] = {near_mask(pb, i, 0), near_mask(pb, i, 1), near_mask(pb, i, 2)};
-    if (!any_bit(pb, near[0]) && !any_bit(pb, near[1]) && !any_bit(pb, near[2]))
+    if (!sm_mask_any(pb, near[0]) && !sm_mask_any(pb, near[1]) && !sm_mask_any(pb, near[2]))
         return 0;
     sm_capsule links[3];
     sm_link_capsules(pb, sm_elbow_point(pb, ws), ws->wrist, pb->p[i], links);
@@ -84,14 +84,13 @@ static unsigned collision_flags(const sm_problem *pb, int i, const sm_wrist *ws)
     return 0;
 }
 
-/* q2 cannot wrap within one elbow branch, so its offset is fixed at the
- * start; q3 = θg - q1 - q2 inherits θg's continuity. */
-
-static double nearest_turn(double target, double angle)
+double sm_nearest_turn(double target, double angle)
 {
     return SM_TWO_PI * nearbyint((target - angle) / SM_TWO_PI);
 }
 
+/* q2 cannot wrap within one elbow branch, so its offset is fixed at the
+ * start; q3 = θg - q1 - q2 inherits θg's continuity. */
 void sm_unwrap_angles(const sm_problem *pb, sm_unwrapper *u, int first, const sm_wrist *ws,
                       double q[3])
 {
@@ -100,9 +99,9 @@ void sm_unwrap_angles(const sm_problem *pb, sm_unwrapper *u, int first, const sm
     double q2 = atan2(ws->s2, ws->c2);
     if (first) {
         u->q1_prev = pb->q_initial[0];
-        u->q2_offset = nearest_turn(pb->q_initial[1], q2);
+        u->q2_offset = sm_nearest_turn(pb->q_initial[1], q2);
     }
-    q[0] = q1 + nearest_turn(u->q1_prev, q1);
+    q[0] = q1 + sm_nearest_turn(u->q1_prev, q1);
     q[1] = q2 + u->q2_offset;
     q[2] = ws->theta - q[0] - q[1];
     u->q1_prev = q[0];
@@ -188,9 +187,8 @@ void sm_sample_solve(const sm_problem *pb, const sm_theta_poly *poly, int i, sm_
                      sm_sample *fill, sm_sample_state *st)
 {
     int rates = fill || pb->has_velocity_limits || pb->has_acceleration_limits;
-    int derivs = rates || pb->swept;
-    double th = sm_theta_g_eval(poly, pb->r[i], derivs ? &st->theta_d : NULL,
-                                derivs ? &st->theta_dd : NULL);
+    double th = sm_theta_g_eval(poly, pb->r[i], rates || pb->swept ? &st->theta_d : NULL,
+                                rates ? &st->theta_dd : NULL);
     st->ws = sm_solve_wrist(pb, pb->p[i], th);
     st->flags = st->ws.flags;
     if (!rates && !pb->has_joint_limits)
