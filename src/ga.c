@@ -1,4 +1,5 @@
-/* The paper's real-coded GA with hypermutation, over one gene (a6).
+/* The paper's real-coded GA with hypermutation, over one gene (a6) or a few
+ * (the repair's start and goal orientations with a6).
  *
  * Each generation keeps the best selection_rate share of the population,
  * refills the rest with blend-crossover children of rank-weighted parents,
@@ -11,6 +12,7 @@
 #include <limits.h>
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "sm_internal.h"
 
@@ -25,7 +27,7 @@ int sm_cost_better(const sm_cost *a, const sm_cost *b)
 }
 
 typedef struct {
-    double x;
+    double x[SM_GA_MAX_GENES];
     sm_cost cost;
     int stale; /* changed since its cost was computed */
 } individual;
@@ -123,31 +125,39 @@ static long evaluate_stale(individual *pop, int n, int keep, int *scratch, sm_co
     return count;
 }
 
-static void crossover(individual *pop, int n, int keep, sm_rng *rng)
+/* One blend factor per pair: the children lie on the line between the
+ * parents, whatever the number of genes. */
+static void crossover(individual *pop, int n, int keep, int genes, sm_rng *rng)
 {
     for (int j = keep; j < n; j += 2) {
-        double ma = pop[pick_parent(rng, keep)].x, pa = pop[pick_parent(rng, keep)].x;
+        const double *ma = pop[pick_parent(rng, keep)].x, *pa = pop[pick_parent(rng, keep)].x;
         double beta = sm_rng_uniform(rng);
-        pop[j].x = ma - beta * (ma - pa);
-        pop[j].stale = 1;
-        if (j + 1 < n) {
-            pop[j + 1].x = pa + beta * (ma - pa);
-            pop[j + 1].stale = 1;
+        for (int g = 0; g < genes; g++) {
+            double m = ma[g], f = pa[g];
+            pop[j].x[g] = m - beta * (m - f);
+            if (j + 1 < n)
+                pop[j + 1].x[g] = f + beta * (m - f);
         }
+        pop[j].stale = 1;
+        if (j + 1 < n)
+            pop[j + 1].stale = 1;
     }
 }
 
-static void mutate(individual *pop, int n, const sm_ga_params *p, int hyper, sm_rng *rng)
+static void mutate(individual *pop, int n, const sm_ga_params *p, const sm_ga_space *sp,
+                   int hyper, sm_rng *rng)
 {
-    double span = p->a6_max - p->a6_min;
     long count = lround(p->mutation_rate * (n - 1));
     for (long m = 0; m < count; m++) {
         individual *v = &pop[1 + uniform_index(rng, n - 1)];
-        if (hyper) {
-            v->x = p->a6_min + span * sm_rng_uniform(rng);
-        } else {
-            double step = ldexp(span, -uniform_index(rng, MAX_STEP_EXP + 1));
-            v->x = fmin(p->a6_max, fmax(p->a6_min, v->x + step * (2.0 * sm_rng_uniform(rng) - 1.0)));
+        for (int g = 0; g < sp->genes; g++) {
+            double lo = sp->lo[g], hi = sp->hi[g], span = hi - lo;
+            if (hyper) {
+                v->x[g] = lo + span * sm_rng_uniform(rng);
+            } else {
+                double step = ldexp(span, -uniform_index(rng, MAX_STEP_EXP + 1));
+                v->x[g] = fmin(hi, fmax(lo, v->x[g] + step * (2.0 * sm_rng_uniform(rng) - 1.0)));
+            }
         }
         v->stale = 1;
     }
@@ -162,13 +172,13 @@ static void report(sm_progress_fn progress, void *ctx, int gen, const sm_ga_para
     progress(ctx, &pr);
 }
 
-sm_status sm_ga_minimize(const sm_ga_params *p, sm_cost_fn cost, void *ctx,
+sm_status sm_ga_minimize(const sm_ga_params *p, const sm_ga_space *sp, sm_cost_fn cost, void *ctx,
                          sm_progress_fn progress, void *progress_ctx, sm_ga_outcome *out)
 {
     int n = p->population;
     int keep = (int)lround(n * p->selection_rate);
     keep = keep < 1 ? 1 : keep > n ? n : keep;
-    individual *pop = malloc(sizeof *pop * (size_t)n);
+    individual *pop = calloc((size_t)n, sizeof *pop); /* unused genes stay 0 */
     int *scratch = malloc(sizeof *scratch * (size_t)n);
     if (!pop || !scratch) {
         free(pop);
@@ -179,7 +189,8 @@ sm_status sm_ga_minimize(const sm_ga_params *p, sm_cost_fn cost, void *ctx,
     sm_rng rng;
     sm_rng_seed(&rng, p->seed);
     for (int i = 0; i < n; i++) {
-        pop[i].x = p->a6_min + (p->a6_max - p->a6_min) * sm_rng_uniform(&rng);
+        for (int g = 0; g < sp->genes; g++)
+            pop[i].x[g] = sp->lo[g] + (sp->hi[g] - sp->lo[g]) * sm_rng_uniform(&rng);
         pop[i].stale = 1;
     }
     out->evaluations = evaluate_stale(pop, n, keep, scratch, cost, ctx);
@@ -190,19 +201,19 @@ sm_status sm_ga_minimize(const sm_ga_params *p, sm_cost_fn cost, void *ctx,
     for (int gen = 1; gen < p->generations; gen++) {
         sm_cost before = pop[0].cost;
         int hyper = stall >= STALL_GENERATIONS;
-        crossover(pop, n, keep, &rng);
+        crossover(pop, n, keep, sp->genes, &rng);
         if (n > 1)
-            mutate(pop, n, p, hyper, &rng);
+            mutate(pop, n, p, sp, hyper, &rng);
         out->evaluations += evaluate_stale(pop, n, keep, scratch, cost, ctx);
         sort_population(pop, n);
         stall = (hyper || sm_cost_better(&pop[0].cost, &before)) ? 0 : stall + 1;
         report(progress, progress_ctx, gen + 1, p, &pop[0], out->evaluations);
     }
-    out->best_x = pop[0].x;
+    memcpy(out->best_x, pop[0].x, sizeof out->best_x);
     out->best = pop[0].cost;
     out->finalists = n < SM_GA_FINALISTS ? n : SM_GA_FINALISTS;
     for (int i = 0; i < out->finalists; i++) {
-        out->finalist_x[i] = pop[i].x;
+        memcpy(out->finalist_x[i], pop[i].x, sizeof out->finalist_x[i]);
         out->finalist_violations[i] = pop[i].cost.violations;
     }
     free(pop);

@@ -230,7 +230,7 @@ static int read_root(const cJSON *root, sm_json_request *out, errbuf *e)
                                        "num_samples", "duration", "link_radius", "clearance",
                                        "pose_tolerance", "obstacles", "joint_limits", "solver", "ga",
                                        "scan_resolution", "feasible_intervals", "swept_checks",
-                                       "velocity_limits", "acceleration_limits", NULL};
+                                       "velocity_limits", "acceleration_limits", "repair", NULL};
     sm_request *req = &out->req;
     const cJSON *it;
     long long v;
@@ -293,6 +293,9 @@ static int read_root(const cJSON *root, sm_json_request *out, errbuf *e)
         return 0;
     if ((it = cJSON_GetObjectItemCaseSensitive(root, "swept_checks")) &&
         !read_bool(it, "swept_checks", &req->swept_checks, e))
+        return 0;
+    if ((it = cJSON_GetObjectItemCaseSensitive(root, "repair")) &&
+        !read_bool(it, "repair", &req->repair, e))
         return 0;
     if ((it = cJSON_GetObjectItemCaseSensitive(root, "ga")) && !read_ga(it, &req->ga, e))
         return 0;
@@ -381,6 +384,13 @@ static cJSON *sample_json(const sm_sample *s)
     return o;
 }
 
+static void add_samples(cJSON *o, const char *key, const sm_sample *s, int n)
+{
+    cJSON *list = cJSON_AddArrayToObject(o, key);
+    for (int i = 0; i < n; i++)
+        cJSON_AddItemToArray(list, sample_json(&s[i]));
+}
+
 static void add_intervals(cJSON *o, const sm_result *res)
 {
     cJSON *list = cJSON_AddArrayToObject(o, "feasible_intervals");
@@ -429,9 +439,11 @@ char *sm_json_write_result(const sm_result *res, const char *name, int compact)
         cJSON_AddItemToObject(o, "solve_seconds", number(res->solve_seconds));
         if (res->interval_resolution > 0.0)
             add_intervals(o, res);
-        cJSON *samples = cJSON_AddArrayToObject(o, "samples");
-        for (int i = 0; i < res->num_samples; i++)
-            cJSON_AddItemToArray(samples, sample_json(&res->samples[i]));
+        cJSON_AddBoolToObject(o, "repaired", res->repaired);
+        cJSON_AddStringToObject(o, "repair", sm_repair_name(res->repair));
+        add_samples(o, "pre_samples", res->pre_samples, res->num_pre_samples);
+        add_samples(o, "samples", res->samples, res->num_samples);
+        add_samples(o, "post_samples", res->post_samples, res->num_post_samples);
     }
     char *text = compact ? cJSON_PrintUnformatted(o) : cJSON_Print(o);
     cJSON_Delete(o);

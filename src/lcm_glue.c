@@ -226,9 +226,8 @@ static void convert_solver(const selfmotion_path_request_t *m, sm_request *req, 
     if (m->solver != SELFMOTION_PATH_REQUEST_T_SOLVER_GA && m->solver != SELFMOTION_PATH_REQUEST_T_SOLVER_GA_NLOPT &&
         m->solver != SELFMOTION_PATH_REQUEST_T_SOLVER_EXACT)
         snprintf(err, len, "solver: unknown value %d", m->solver);
-    else if (m->repair)
-        snprintf(err, len, "repair: not available in this version; send repair = false");
     req->solver = (sm_solver)m->solver; /* the enum values are the message's */
+    req->repair = m->repair != 0;
 }
 
 static void convert_path(const selfmotion_path_request_t *m, sm_lcm_path *out)
@@ -309,6 +308,18 @@ static void copy_sample(const sm_sample *s, selfmotion_trajectory_sample_t *m)
     m->flags = (int32_t)s->flags;
 }
 
+/* The samples as the message's; NULL (and 1) for none, NULL and 0 when out
+ * of memory. */
+static int copy_samples(const sm_sample *s, int n, selfmotion_trajectory_sample_t **out)
+{
+    *out = n ? malloc(sizeof **out * (size_t)n) : NULL;
+    if (n && !*out)
+        return 0;
+    for (int i = 0; i < n; i++)
+        copy_sample(&s[i], &(*out)[i]);
+    return 1;
+}
+
 static int encode_reply(int64_t request_id, int64_t obstacles_utime, int64_t utime, int status,
                         const sm_result *res, sm_lcm_bytes *out)
 {
@@ -339,21 +350,26 @@ static int encode_reply(int64_t request_id, int64_t obstacles_utime, int64_t uti
     m.intervals_truncated = res->intervals_truncated != 0;
     m.num_intervals = res->num_intervals;
     m.feasible_intervals = intervals;
+    m.repaired = res->repaired != 0;
+    m.repair = (int8_t)res->repair; /* the enum values are the message's */
     m.num_samples = res->num_samples;
-    m.samples = res->num_samples ? malloc(sizeof *m.samples * (size_t)res->num_samples) : NULL;
+    m.num_pre_samples = res->num_pre_samples;
+    m.num_post_samples = res->num_post_samples;
     out->data = NULL;
     out->size = 0;
-    if (res->num_samples && !m.samples)
-        return status;
-    for (int i = 0; i < res->num_samples; i++)
-        copy_sample(&res->samples[i], &m.samples[i]);
-    int size = selfmotion_joint_trajectory_t_encoded_size(&m);
-    out->data = malloc((size_t)size);
-    if (out->data && selfmotion_joint_trajectory_t_encode(out->data, 0, size, &m) == size)
-        out->size = size;
-    else
-        sm_lcm_bytes_free(out);
+    if (copy_samples(res->samples, res->num_samples, &m.samples) &&
+        copy_samples(res->pre_samples, res->num_pre_samples, &m.pre_samples) &&
+        copy_samples(res->post_samples, res->num_post_samples, &m.post_samples)) {
+        int size = selfmotion_joint_trajectory_t_encoded_size(&m);
+        out->data = malloc((size_t)size);
+        if (out->data && selfmotion_joint_trajectory_t_encode(out->data, 0, size, &m) == size)
+            out->size = size;
+        else
+            sm_lcm_bytes_free(out);
+    }
     free(m.samples);
+    free(m.pre_samples);
+    free(m.post_samples);
     return status;
 }
 
@@ -477,6 +493,7 @@ int sm_lcm_encode_request(int64_t request_id, int64_t utime, const char *name, c
         .num_samples = req->num_samples,
         .duration = req->duration,
         .solver = (int8_t)req->solver,
+        .repair = req->repair != 0,
         .scan_resolution = req->scan_resolution,
         .feasible_intervals = req->feasible_intervals != 0,
         .population = req->ga.population,

@@ -194,20 +194,18 @@ const sm_problem *sm_planner_problem(sm_planner *pl, const sm_request *req, sm_r
     return setup(pl, req, res) == SM_OK ? &pl->prob : NULL;
 }
 
-static void a6_cost(void *ctx, double a6, int give_up_after, sm_cost *cost)
+static void a6_cost(void *ctx, const double *a6, int give_up_after, sm_cost *cost)
 {
     const sm_problem *pb = ctx;
-    cost->violations = sm_trajectory_evaluate(pb, a6, NULL, give_up_after, NULL);
-    cost->objective = sm_objective(pb, a6);
+    cost->violations = sm_trajectory_evaluate(pb, a6[0], NULL, give_up_after, NULL);
+    cost->objective = sm_objective(pb, a6[0]);
 }
 
-/* The plan ends where the IK puts it; say how that compares with q_final. */
-static sm_goal_match goal_match(const sm_problem *pb, const double q_end[3], const double q_final[3],
-                                int turns[3])
+sm_goal_match sm_goal_of(int sigma, const double q_end[3], const double q_final[3], int turns[3])
 {
     for (int j = 0; j < 3; j++) /* |q| <= 1e3 after validation, so this fits */
         turns[j] = (int)nearbyint((q_end[j] - q_final[j]) / SM_TWO_PI);
-    if ((sin(q_final[1]) < 0.0 ? -1 : 1) != pb->sigma)
+    if ((sin(q_final[1]) < 0.0 ? -1 : 1) != sigma)
         return SM_GOAL_OTHER_BRANCH;
     return (turns[0] || turns[1] || turns[2]) ? SM_GOAL_WRAPPED : SM_GOAL_REACHED;
 }
@@ -232,7 +230,7 @@ static void summarise(const sm_problem *pb, const sm_request *req, int searched,
 {
     int turns[3];
     char detail[256];
-    res->goal = goal_match(pb, res->q_final, req->q_final, turns);
+    res->goal = sm_goal_of(pb->sigma, res->q_final, req->q_final, turns);
     if (res->violations) {
         describe_flags(res, detail, sizeof detail);
         res->status = SM_INFEASIBLE;
@@ -293,7 +291,7 @@ static sm_status finish(sm_planner *pl, const sm_request *req, double a6, int se
     return res->status;
 }
 
-static double seconds_now(void)
+double sm_seconds_now(void)
 {
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
@@ -304,9 +302,10 @@ static double seconds_now(void)
 static sm_status solve_ga(sm_planner *pl, const sm_request *req, double *a6, long *evaluations)
 {
     sm_ga_outcome ga;
-    if (sm_ga_minimize(&req->ga, a6_cost, &pl->prob, pl->progress, pl->progress_ctx, &ga) != SM_OK)
+    sm_ga_space space = {1, {req->ga.a6_min}, {req->ga.a6_max}};
+    if (sm_ga_minimize(&req->ga, &space, a6_cost, &pl->prob, pl->progress, pl->progress_ctx, &ga) != SM_OK)
         return SM_INTERNAL;
-    *a6 = ga.best_x;
+    *a6 = ga.best_x[0];
     *evaluations = ga.evaluations;
     if (req->solver == SM_SOLVER_GA_NLOPT) {
         sm_refine_outcome ref;
@@ -328,10 +327,18 @@ static void feasible_band(sm_planner *pl, const sm_request *req, sm_result *res)
     res->evaluations += evaluations;
 }
 
+void sm_planner_progress(const sm_planner *pl, sm_progress_fn *fn, void **ctx)
+{
+    *fn = pl->progress;
+    *ctx = pl->progress_ctx;
+}
+
 sm_status sm_planner_solve(sm_planner *pl, const sm_request *req, sm_result *res)
 {
-    double start = seconds_now(), a6 = 0.0;
+    double start = sm_seconds_now(), a6 = 0.0;
     long evaluations = 0;
+    if (req->repair)
+        return sm_repair_solve(pl, req, res);
     if (setup(pl, req, res) != SM_OK)
         return res->status;
     if (req->solver == SM_SOLVER_EXACT) {
@@ -348,13 +355,13 @@ sm_status sm_planner_solve(sm_planner *pl, const sm_request *req, sm_result *res
     res->evaluations = evaluations;
     if (req->feasible_intervals)
         feasible_band(pl, req, res);
-    res->solve_seconds = seconds_now() - start;
+    res->solve_seconds = sm_seconds_now() - start;
     return res->status;
 }
 
 sm_status sm_planner_evaluate(sm_planner *pl, const sm_request *req, double a6, sm_result *res)
 {
-    double start = seconds_now();
+    double start = sm_seconds_now();
     if (setup(pl, req, res) != SM_OK)
         return res->status;
     if (!isfinite(a6)) {
@@ -366,6 +373,6 @@ sm_status sm_planner_evaluate(sm_planner *pl, const sm_request *req, double a6, 
     res->evaluations = 1;
     if (req->feasible_intervals)
         feasible_band(pl, req, res);
-    res->solve_seconds = seconds_now() - start;
+    res->solve_seconds = sm_seconds_now() - start;
     return res->status;
 }

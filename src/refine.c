@@ -98,7 +98,7 @@ static int other_side(const sm_problem *pb, const sm_ga_outcome *ga, double targ
 {
     double best_f = INFINITY;
     for (int i = 0; i < ga->finalists; i++) {
-        double y = ga->finalist_x[i];
+        double y = ga->finalist_x[i][0];
         if (ga->finalist_violations[i] != 0 || (y - target) * (x - target) >= 0.0)
             continue;
         double f = sm_objective(pb, y);
@@ -112,7 +112,7 @@ static int other_side(const sm_problem *pb, const sm_ga_outcome *ga, double targ
 
 void sm_refine(const sm_problem *pb, double lo, double hi, const sm_ga_outcome *ga, sm_refine_outcome *out)
 {
-    double start = ga->best_x, other;
+    double start = ga->best_x[0], other;
     refine_ctx c = {pb, start, sm_objective(pb, start), ga->best.violations == 0, 0};
     out->nlopt_ok = run_cobyla(&c, lo, hi, start);
     if (c.have_best) {

@@ -81,11 +81,23 @@ void sm_request_init(sm_request *req)
     req->ga.seed = 0;
 }
 
+const char *sm_repair_name(sm_repair_kind kind)
+{
+    switch (kind) {
+    case SM_REPAIR_NONE: return "none";
+    case SM_REPAIR_LABELS: return "labels";
+    case SM_REPAIR_SELF_MOTION: return "self_motion";
+    default: return "other_branch";
+    }
+}
+
 void sm_result_free(sm_result *res)
 {
     free(res->samples);
-    res->samples = NULL;
-    res->num_samples = 0;
+    free(res->pre_samples);
+    free(res->post_samples);
+    res->samples = res->pre_samples = res->post_samples = NULL;
+    res->num_samples = res->num_pre_samples = res->num_post_samples = 0;
 }
 
 #define FAIL(...) return snprintf(msg, len, __VA_ARGS__), SM_INVALID
@@ -99,6 +111,9 @@ void sm_result_free(sm_result *res)
  * obstacles add to a sample (see request_work): about two minutes on the
  * 2-core machine this was measured on (some 40 ns a unit). */
 #define MAX_WORK 3e9
+/* What a repair may cost, in plans: the request's own, four relabellings,
+ * three GA runs over the ends, and all of it again on the other branch. */
+#define REPAIR_PLANS 16.0
 
 static int within(double v, double limit) { return fabs(v) <= limit; } /* false for NaN */
 
@@ -168,7 +183,8 @@ static sm_status validate_ga(const sm_ga_params *ga, char *msg, size_t len)
 /* What a request costs, in sample evaluations, each weighted by the
  * obstacles' share of a sample's cost (twice that with swept checks): the
  * solver's evaluations (the GA's and the refinement's, or a full scan of a6
- * for exact) plus the band's scan, times the samples. */
+ * for exact) plus the band's scan, times the samples, REPAIR_PLANS times
+ * over with repair. */
 static double request_work(const sm_request *req, double *scans)
 {
     double per_sample = 1.0;
@@ -178,7 +194,7 @@ static double request_work(const sm_request *req, double *scans)
     double grid = (req->ga.a6_max - req->ga.a6_min) / req->scan_resolution + 1.0;
     double ga = req->solver == SM_SOLVER_EXACT ? 0.0 : (double)req->ga.population * req->ga.generations + 300.0;
     *scans = (req->solver == SM_SOLVER_EXACT ? grid : 0.0) + (req->feasible_intervals ? grid : 0.0);
-    return (ga + *scans) * req->num_samples * per_sample;
+    return (ga + *scans) * req->num_samples * per_sample * (req->repair ? REPAIR_PLANS : 1.0);
 }
 
 static sm_status validate_work(const sm_request *req, char *msg, size_t len)

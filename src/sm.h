@@ -25,7 +25,7 @@ extern "C" {
 #define SM_MAX_SAMPLES 20000
 #define SM_MAX_OBSTACLES 256
 #define SM_MAX_VERTICES 64
-#define SM_MESSAGE_LEN 512
+#define SM_MESSAGE_LEN 1024
 
 /* Result codes, NLopt style: negative values are errors.  The absolute value
  * is the exit code of selfmotion-plan. */
@@ -130,6 +130,9 @@ typedef struct {
      * feasible band: feasible intervals narrower than it may be missed. */
     double scan_resolution;
     int feasible_intervals; /* non-zero: also compute the feasible band */
+    /* Non-zero: when the plan for q_initial and q_final is infeasible, look
+     * for a repair (sm_repair_kind) and report what it changes. */
+    int repair;
 } sm_request;
 
 /* Fills every field with its default (the paper's GA, 201 samples, 1 s). */
@@ -156,6 +159,18 @@ typedef enum {
     SM_GOAL_OTHER_BRANCH = 2 /* the other elbow: q_final is not reached */
 } sm_goal_match;
 
+/* What a repair changed (sm_result.repair). */
+typedef enum {
+    SM_REPAIR_NONE = 0,        /* the plan is for the request as given */
+    SM_REPAIR_LABELS = 1,      /* other 2π labels of the same start and goal poses */
+    SM_REPAIR_SELF_MOTION = 2, /* θg moves at B0 first and/or at Bn last: pre/post samples */
+    /* Proposed, not applied: the path is feasible on the other elbow branch,
+     * but getting there passes through a singular pose, which is flagged. */
+    SM_REPAIR_OTHER_BRANCH = 3
+} sm_repair_kind;
+
+const char *sm_repair_name(sm_repair_kind kind); /* "none", "labels", ... */
+
 typedef struct {
     sm_status status;
     char message[SM_MESSAGE_LEN];
@@ -175,6 +190,15 @@ typedef struct {
     int num_intervals, intervals_truncated;
     double interval_resolution;
     sm_interval intervals[SM_MAX_INTERVALS];
+    /* With sm_request.repair.  repaired: the plan is ok and differs from
+     * the request as message says; q_initial and q_final above are then the
+     * repaired ones.  The self-motion at B0 before the path runs over t in
+     * [-T_pre, 0] (pre_samples), the one at Bn after it over [T, T + T_post]
+     * (post_samples); their flags count in flags and violations. */
+    int repaired;
+    sm_repair_kind repair;
+    int num_pre_samples, num_post_samples;
+    sm_sample *pre_samples, *post_samples; /* owned by the result */
 } sm_result;
 
 void sm_result_free(sm_result *res);
@@ -203,7 +227,7 @@ void sm_planner_set_progress(sm_planner *planner, sm_progress_fn fn, void *ctx);
 sm_status sm_planner_solve(sm_planner *planner, const sm_request *req, sm_result *res);
 
 /* Evaluates a given a6 without optimising; the result is what solve would
- * report had its solver picked a6. */
+ * report had its solver picked a6 (repair aside: it is not tried here). */
 sm_status sm_planner_evaluate(sm_planner *planner, const sm_request *req, double a6,
                               sm_result *res);
 

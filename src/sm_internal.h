@@ -56,26 +56,36 @@ typedef struct {
 
 int sm_cost_better(const sm_cost *a, const sm_cost *b);
 
-/* Computes the cost of x.  Once more than give_up_after samples are flagged
- * the exact count no longer matters: any count above it will do. */
-typedef void (*sm_cost_fn)(void *ctx, double x, int give_up_after, sm_cost *cost);
+/* Computes the cost of x (space.genes values).  Once more than
+ * give_up_after samples are flagged the exact count no longer matters: any
+ * count above it will do. */
+typedef void (*sm_cost_fn)(void *ctx, const double *x, int give_up_after, sm_cost *cost);
 
 #define SM_GA_FINALISTS 64
+#define SM_GA_MAX_GENES 3
+
+/* The box the GA searches: gene g in [lo[g], hi[g]]. */
+typedef struct {
+    int genes;
+    double lo[SM_GA_MAX_GENES], hi[SM_GA_MAX_GENES];
+} sm_ga_space;
 
 typedef struct {
-    double best_x;
+    double best_x[SM_GA_MAX_GENES];
     sm_cost best;
     long evaluations;
     /* The final population's best, in rank order (the first is best_x). */
     int finalists;
-    double finalist_x[SM_GA_FINALISTS];
+    double finalist_x[SM_GA_FINALISTS][SM_GA_MAX_GENES];
     int finalist_violations[SM_GA_FINALISTS];
 } sm_ga_outcome;
 
-/* Minimises cost over [a6_min, a6_max], calling progress (if not NULL) after
- * every generation; returns SM_OK or SM_INTERNAL (out of memory). */
-sm_status sm_ga_minimize(const sm_ga_params *params, sm_cost_fn cost, void *ctx,
-                         sm_progress_fn progress, void *progress_ctx, sm_ga_outcome *out);
+/* Minimises cost over the space with params' population, rates and seed
+ * (its a6 range is the caller's to put in space), calling progress (if not
+ * NULL) after every generation; returns SM_OK or SM_INTERNAL (out of
+ * memory).  With one gene it is the paper's GA over a6. */
+sm_status sm_ga_minimize(const sm_ga_params *params, const sm_ga_space *space, sm_cost_fn cost,
+                         void *ctx, sm_progress_fn progress, void *progress_ctx, sm_ga_outcome *out);
 
 /* ---- trajectory.c ---- */
 
@@ -189,6 +199,19 @@ int sm_swept_evaluate(const sm_problem *prob, double a6, sm_sample *samples, int
 /* Validates req and sets up the planner's problem for it (NULL, with
  * res->message, when invalid): for tools that probe a6 directly. */
 const sm_problem *sm_planner_problem(sm_planner *planner, const sm_request *req, sm_result *res);
+/* The progress callback set on the planner (NULL for none). */
+void sm_planner_progress(const sm_planner *planner, sm_progress_fn *fn, void **ctx);
+/* How a plan ending at q_end on elbow branch sigma compares with q_final;
+ * turns gets q_end - q_final in whole turns. */
+sm_goal_match sm_goal_of(int sigma, const double q_end[3], const double q_final[3], int turns[3]);
+/* CLOCK_MONOTONIC, in seconds. */
+double sm_seconds_now(void);
+
+/* ---- repair.c ---- */
+
+/* sm_planner_solve for a request with repair set: the plain plan, and when
+ * that is infeasible the repairs of sm_repair_kind in turn. */
+sm_status sm_repair_solve(sm_planner *planner, const sm_request *req, sm_result *res);
 
 /* ---- exact.c ---- */
 

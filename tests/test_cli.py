@@ -185,6 +185,20 @@ class BadRequests(unittest.TestCase):
             res = json.loads(out)
             self.assertEqual((rc, res["check_names"]), (0, names))
 
+    def test_repair(self):
+        r = case("paper-II-bad2")
+        r["repair"] = "yes"
+        self.expect_invalid(r, "repair")
+        rc, out, _ = run(json.dumps(case("paper-II-bad2")))
+        res = json.loads(out)
+        self.assertEqual((rc, res["repaired"], res["repair"]), (1, False, "none"))
+        r["repair"] = True
+        rc, out, _ = run(json.dumps(r))
+        res = json.loads(out)
+        self.assertEqual((rc, res["status"], res["repaired"], res["repair"]), (0, "ok", True, "labels"))
+        self.assertEqual((res["pre_samples"], res["post_samples"]), ([], []))
+        self.assertIn("q_final[2]", res["message"])
+
     def test_malformed_and_missing_file(self):
         self.expect_invalid('{"control_points": [[0, 0], ', "not valid JSON")
         self.expect_invalid("[1, 2, 3]", "request")

@@ -15,7 +15,12 @@ import unittest
 DAEMON, PLAN, CASES = sys.argv[1:4]
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tools"))
 import lcm_cases  # noqa: E402
-from selfmotion import daemon_status_t  # noqa: E402
+from selfmotion import daemon_status_t, joint_trajectory_t  # noqa: E402
+
+TEST_CASES = os.path.join(os.path.dirname(os.path.abspath(__file__)), "cases")
+REPAIRS = {"none": joint_trajectory_t.REPAIR_NONE, "labels": joint_trajectory_t.REPAIR_LABELS,
+           "self_motion": joint_trajectory_t.REPAIR_SELF_MOTION,
+           "other_branch": joint_trajectory_t.REPAIR_OTHER_BRANCH}
 
 URL = "udpm://239.255.76.67:%d?ttl=0&recv_buf_size=4194304" % (40000 + os.getpid() % 10000)
 STATUS = {"ok": 0, "infeasible": 1, "invalid": 2, "internal": 4}
@@ -46,31 +51,52 @@ class Daemon(unittest.TestCase):
         cls.proc.terminate()
         assert cls.proc.wait(timeout=30) == 0
 
-    def test_replies_match_selfmotion_plan(self):
-        for i, name in enumerate(sorted(os.listdir(CASES))):
-            path = os.path.join(CASES, name)
-            with open(path) as f:
-                case = json.load(f)
-            out = subprocess.run([PLAN, "--compact", path], capture_output=True, text=True, timeout=60)
-            want = json.loads(out.stdout)
-            got, _ = self.client.plan(case, 500 + i)
-            self.assertEqual(got.status, STATUS[want["status"]], name)
-            self.assertEqual(got.message, want["message"], name)
-            for key in ("flags", "violations", "a6", "objective", "theta_g_initial", "theta_g_final",
-                        "evaluations"):
-                self.assertTrue(same(want[key], getattr(got, key)), (name, key))
-            self.assertEqual(list(got.q_initial), want["q_initial"])
-            self.assertEqual(got.num_samples, len(want["samples"]))
-            for s, w in zip(got.samples, want["samples"]):
+    def check_reply(self, case, request_id):
+        """One case over LCM against selfmotion-plan's JSON for it."""
+        name = case["name"]
+        out = subprocess.run([PLAN, "--compact", "-"], input=json.dumps(case), capture_output=True,
+                             text=True, timeout=60)
+        want = json.loads(out.stdout)
+        got, _ = self.client.plan(case, request_id)
+        self.assertEqual(got.status, STATUS[want["status"]], name)
+        self.assertEqual(got.message, want["message"], name)
+        for key in ("flags", "violations", "a6", "objective", "theta_g_initial", "theta_g_final",
+                    "evaluations", "repaired"):
+            self.assertTrue(same(want[key], getattr(got, key)), (name, key))
+        self.assertEqual(got.repair, REPAIRS[want["repair"]], name)
+        self.assertEqual(list(got.q_initial), want["q_initial"])
+        for part in ("pre_samples", "samples", "post_samples"):
+            samples = getattr(got, part)
+            self.assertEqual(len(samples), len(want[part]), (name, part))
+            for s, w in zip(samples, want[part]):
                 self.assertEqual((s.t, s.r, s.position.x, s.position.y, s.theta_g), (w["t"], w["r"], w["x"], w["y"], w["theta_g"]))
                 for key in ("q", "qd", "qdd"):
                     self.assertTrue(all(same(a, b) for a, b in zip(w[key], getattr(s, key))), (name, key))
                 self.assertTrue(same(w["position_error"], s.position_error))
                 self.assertEqual(s.flags, w["flags"])
-            progress = self.client.progress.get(500 + i, [])
-            self.assertTrue(progress and progress[-1].done, name)
-            self.assertEqual(progress[-1].evaluations, got.evaluations)
-            self.assertEqual(progress[-1].best_feasible, got.status == 0)
+        progress = self.client.progress.get(request_id, [])
+        self.assertTrue(progress and progress[-1].done, name)
+        self.assertEqual(progress[-1].evaluations, got.evaluations)
+        self.assertEqual(progress[-1].best_feasible, got.status == 0)
+        return got
+
+    def test_replies_match_selfmotion_plan(self):
+        for i, name in enumerate(sorted(os.listdir(CASES))):
+            with open(os.path.join(CASES, name)) as f:
+                self.check_reply(json.load(f), 500 + i)
+
+    def test_repairs_match_selfmotion_plan(self):
+        """path_request_t.repair: the bad cases relabelled, and a real
+        self-motion with its pre- and post-samples."""
+        with open(os.path.join(CASES, "paper-II-bad1.json")) as f:
+            case = json.load(f)
+        case["repair"] = True
+        got = self.check_reply(case, 700)
+        self.assertEqual((got.status, got.repaired, got.repair), (0, True, joint_trajectory_t.REPAIR_LABELS))
+        with open(os.path.join(TEST_CASES, "repair-self-motion.json")) as f:
+            got = self.check_reply(json.load(f), 701)
+        self.assertEqual(got.repair, joint_trajectory_t.REPAIR_SELF_MOTION)
+        self.assertTrue(got.num_pre_samples > 0 and got.num_post_samples > 0)
 
     def test_heartbeat(self):
         """Once a second, with counters that follow the traffic (this test

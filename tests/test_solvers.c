@@ -212,17 +212,17 @@ static void test_separate_intervals(void **state)
 /* The GA stops evaluating a candidate once it cannot survive selection;
  * that must change nothing: the same best a6, bit for bit, as when every
  * candidate is evaluated in full. */
-static void full_cost(void *ctx, double a6, int give_up_after, sm_cost *cost)
+static void full_cost(void *ctx, const double *a6, int give_up_after, sm_cost *cost)
 {
     (void)give_up_after;
-    cost->violations = sm_trajectory_evaluate(ctx, a6, NULL, INT32_MAX, NULL);
-    cost->objective = sm_objective(ctx, a6);
+    cost->violations = sm_trajectory_evaluate(ctx, a6[0], NULL, INT32_MAX, NULL);
+    cost->objective = sm_objective(ctx, a6[0]);
 }
 
-static void early_cost(void *ctx, double a6, int give_up_after, sm_cost *cost)
+static void early_cost(void *ctx, const double *a6, int give_up_after, sm_cost *cost)
 {
-    cost->violations = sm_trajectory_evaluate(ctx, a6, NULL, give_up_after, NULL);
-    cost->objective = sm_objective(ctx, a6);
+    cost->violations = sm_trajectory_evaluate(ctx, a6[0], NULL, give_up_after, NULL);
+    cost->objective = sm_objective(ctx, a6[0]);
 }
 
 static void test_early_exit_changes_nothing(void **state)
@@ -240,8 +240,9 @@ static void test_early_exit_changes_nothing(void **state)
             sm_problem *pb = (sm_problem *)sm_planner_problem(planner, &in.req, &res);
             assert_non_null(pb);
             sm_ga_outcome full, early;
-            sm_ga_minimize(&in.req.ga, full_cost, pb, NULL, NULL, &full);
-            sm_ga_minimize(&in.req.ga, early_cost, pb, NULL, NULL, &early);
+            sm_ga_space space = {1, {in.req.ga.a6_min}, {in.req.ga.a6_max}};
+            sm_ga_minimize(&in.req.ga, &space, full_cost, pb, NULL, NULL, &full);
+            sm_ga_minimize(&in.req.ga, &space, early_cost, pb, NULL, NULL, &early);
             assert_memory_equal(&full.best_x, &early.best_x, sizeof full.best_x);
             assert_int_equal(full.best.violations, early.best.violations);
             assert_int_equal(full.evaluations, early.evaluations);

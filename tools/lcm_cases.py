@@ -88,6 +88,7 @@ def request_from_case(case, request_id):
     r.solver = SOLVERS[case.get("solver", "ga+nlopt")]
     r.scan_resolution = float(case.get("scan_resolution", 0))
     r.feasible_intervals = bool(case.get("feasible_intervals", False))
+    r.repair = bool(case.get("repair", False))
     if "swept_checks" in case:
         r.swept_checks = path_request_t.SWEPT_ON if case["swept_checks"] else path_request_t.SWEPT_OFF
     return r
@@ -154,7 +155,7 @@ def main():
         name = case.get("name", os.path.basename(path))
         print(f"{name:<20} {STATUS_NAMES.get(m.status, m.status):<11} {m.a6:>12.5f} {m.objective:>10.6f} "
               f"{flag_names(m.flags):<12} {1e3 * m.solve_seconds:>8.2f} {1e3 * seconds:>8.2f}")
-        if m.status not in (0, 1):
+        if m.repair or m.status not in (0, 1):
             print(f"  {m.message}")
             worst = 1
     return worst

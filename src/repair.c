@@ -1,0 +1,756 @@
+/* Repair by self-motion: the paper's remedy when the start and goal angles
+ * make the path infeasible.  Tried in turn, once the plan as requested is
+ * infeasible:
+ *
+ * 1. Labels.  Without joint limits every joint turns freely, so q and
+ *    q + 2πk are one pose, and another count of whole turns in θf - θi
+ *    costs no extra motion.
+ * 2. Self-motion.  The orientations θg at which the arm holds B0 (Bn) clear
+ *    of obstacles, within reach and limits, form an interval around the
+ *    requested one; a scan finds it.  The GA searches (θi, θf, a6) over the
+ *    two intervals and a6's range for the least arc length plus the θg
+ *    turned at the ends, COBYLA refines that, and the two self-motions are
+ *    planned as paths of their own: a fixed point and a6 = 0, the same
+ *    smooth profile, checked like any plan.
+ * 3. The other elbow branch.  The branch cannot change without passing
+ *    through s2 = 0, which only an interval's end cut by reach touches.  When
+ *    the path is feasible on the other branch from there, that plan is
+ *    reported with the crossing flagged SINGULAR, and not applied.
+ *
+ * The planning core does the work: every plan here is an sm_planner_solve
+ * or sm_planner_evaluate of a request derived from the caller's. */
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <nlopt.h>
+
+#include "sm_internal.h"
+
+#define SCAN_STEPS 720 /* scan points per turn of θg, each way from the start */
+#define SCAN_STEP (SM_TWO_PI / SCAN_STEPS)
+#define ANGLE_TOL 1e-9     /* an interval's ends are bisected to this */
+#define SNAP_SLACK 1e-9    /* an end that need not move is not moved */
+#define REFINE_MAXEVAL 300 /* COBYLA over three variables, per start */
+#define REFINE_STARTS 4
+#define SEARCH_RUNS 3 /* GA runs over (θi, θf, a6): one finds the feasible set too rarely */
+#define MIN_SEGMENT_SHARE 0.1
+#define MIN_SEGMENT_SAMPLES 11
+
+/* The θg interval [lo, hi] around theta0 that the arm can turn through
+ * while holding `at`, and the q1 labels met on the way (q2's offset is fixed
+ * on one branch, q3 follows from θg), so that a pose inside it gets the
+ * labels the self-motion arrives with. */
+typedef struct {
+    sm_vec2 at;
+    double q0[3], theta0, lo, hi;
+    unsigned flags0;         /* non-zero: the configuration itself is flagged */
+    unsigned cut_lo, cut_hi; /* flags past each end; 0: a whole turn, no cut */
+    double q2_offset;
+    int n_lo, n_hi;
+    double q1_lo[SCAN_STEPS + 1], q1_hi[SCAN_STEPS + 1]; /* at theta0 -/+ k SCAN_STEP */
+} reorientation;
+
+static int branch_of(const double q[3]) { return sin(q[1]) < 0.0 ? -1 : 1; }
+
+static double angle_sum(const double q[3]) { return q[0] + q[1] + q[2]; }
+
+/* The flags of the arm holding `at` at orientation theta, its angles carried
+ * on from u (which moves on to them); every obstacle is tested. */
+static unsigned pose_flags(const sm_problem *pb, sm_vec2 at, double theta, sm_unwrapper *u,
+                           double q[3])
+{
+    uint64_t all[SM_MASK_WORDS] = {0};
+    for (int j = 0; j < pb->num_obstacles; j++)
+        all[j / 64] |= (uint64_t)1 << (j % 64);
+    sm_wrist ws = sm_solve_wrist(pb, at, theta);
+    if (ws.flags)
+        return ws.flags;
+    sm_unwrap_angles(pb, u, 0, &ws, q);
+    unsigned f = pb->has_joint_limits ? sm_limit_flags(pb, q) : 0u;
+    sm_capsule links[3];
+    sm_link_capsules(pb, sm_elbow_point(pb, &ws), ws.wrist, at, links);
+    for (int k = 0; k < 3 && !(f & SM_FLAG_COLLISION); k++)
+        if (sm_link_hits(pb, &links[k], all))
+            f |= SM_FLAG_COLLISION;
+    return f;
+}
+
+/* One way from theta0 until the first flagged scan point, whose boundary is
+ * then bisected; u holds theta0's labels. */
+static void scan_side(const sm_problem *pb, reorientation *ro, sm_unwrapper u, int dir)
+{
+    double *table = dir > 0 ? ro->q1_hi : ro->q1_lo, good = ro->theta0, q[3];
+    unsigned cut = 0;
+    int k;
+    table[0] = u.q1_prev;
+    for (k = 1; k <= SCAN_STEPS; k++) {
+        double theta = ro->theta0 + dir * k * SCAN_STEP;
+        sm_unwrapper v = u;
+        if ((cut = pose_flags(pb, ro->at, theta, &v, q)) != 0) {
+            double bad = theta;
+            while (fabs(bad - good) > ANGLE_TOL) {
+                double mid = 0.5 * (good + bad);
+                sm_unwrapper w = u;
+                unsigned f = pose_flags(pb, ro->at, mid, &w, q);
+                if (mid == good || mid == bad)
+                    break;
+                if (f) {
+                    bad = mid;
+                    cut = f;
+                } else {
+                    good = mid;
+                }
+            }
+            break;
+        }
+        u = v;
+        table[k] = u.q1_prev;
+        good = theta;
+    }
+    if (dir > 0) {
+        ro->hi = good;
+        ro->cut_hi = cut;
+        ro->n_hi = k;
+    } else {
+        ro->lo = good;
+        ro->cut_lo = cut;
+        ro->n_lo = k;
+    }
+}
+
+/* The configuration q must be on the problem's elbow branch. */
+static void scan_reorientation(const sm_problem *pb, sm_vec2 at, const double q[3], reorientation *ro)
+{
+    double q_here[3];
+    memcpy(ro->q0, q, sizeof ro->q0);
+    ro->at = at;
+    ro->theta0 = ro->lo = ro->hi = angle_sum(q);
+    ro->n_lo = ro->n_hi = 1;
+    ro->q1_lo[0] = ro->q1_hi[0] = q[0];
+    sm_wrist ws = sm_solve_wrist(pb, at, ro->theta0);
+    sm_unwrapper u = {q[0], sm_nearest_turn(q[1], atan2(ws.s2, ws.c2))};
+    ro->q2_offset = u.q2_offset;
+    ro->flags0 = ro->cut_lo = ro->cut_hi = pose_flags(pb, at, ro->theta0, &u, q_here);
+    if (ro->flags0)
+        return;
+    scan_side(pb, ro, u, 1);
+    scan_side(pb, ro, u, -1);
+}
+
+/* The pose at theta inside the interval, with the labels the self-motion
+ * from q0 arrives with; q0 itself at theta0. */
+static void labels_at(const sm_problem *pb, const reorientation *ro, double theta, double q[3])
+{
+    if (theta == ro->theta0) {
+        memcpy(q, ro->q0, sizeof ro->q0);
+        return;
+    }
+    long k = lround((theta - ro->theta0) / SCAN_STEP);
+    double q1 = k >= 0 ? ro->q1_hi[k < ro->n_hi ? k : ro->n_hi - 1]
+                       : ro->q1_lo[-k < ro->n_lo ? -k : ro->n_lo - 1];
+    sm_unwrapper u = {q1, ro->q2_offset};
+    sm_wrist ws = sm_solve_wrist(pb, ro->at, theta);
+    sm_unwrap_angles(pb, &u, 0, &ws, q);
+}
+
+static void describe_interval(const reorientation *ro, const char *point, char *buf, size_t len)
+{
+    char lo[64], hi[64];
+    sm_flag_names(ro->cut_lo, lo, sizeof lo);
+    sm_flag_names(ro->cut_hi, hi, sizeof hi);
+    snprintf(buf, len, "at %s theta_g can turn within [%.6g, %.6g] (%s below, %s above)", point,
+             ro->lo, ro->hi, ro->cut_lo ? lo : "a whole turn", ro->cut_hi ? hi : "a whole turn");
+}
+
+/* ---- the search over (θi, θf, a6) ---- */
+
+typedef struct {
+    const sm_problem *pb;
+    sm_problem work; /* pb with the candidate's ends */
+    const reorientation *start, *goal;
+    double q_start[3], q_goal[3];
+    double a6_lo, a6_hi;
+    long evaluations;
+    int have_best;
+    double best_x[3], best_f;
+} search;
+
+/* x = (θi, θf, a6).  θi and θf are taken as the sums of the labels, as
+ * the planner takes them from a request, so the final plan's bits match. */
+static void set_ends(search *s, const double *x)
+{
+    labels_at(s->pb, s->start, x[0], s->q_start);
+    labels_at(s->pb, s->goal, x[1], s->q_goal);
+    memcpy(s->work.q_initial, s->q_start, sizeof s->q_start);
+    s->work.theta_i = angle_sum(s->q_start);
+    s->work.theta_f = angle_sum(s->q_goal);
+}
+
+/* The arc length of the path's θg plus the θg turned at its two ends. */
+static double total_cost(const search *s, double a6)
+{
+    return sm_objective(&s->work, a6) + fabs(s->work.theta_i - s->start->theta0) +
+           fabs(s->work.theta_f - s->goal->theta0);
+}
+
+static void search_cost(void *ctx, const double *x, int give_up_after, sm_cost *cost)
+{
+    search *s = ctx;
+    set_ends(s, x);
+    cost->violations = sm_trajectory_evaluate(&s->work, x[2], NULL, give_up_after, NULL);
+    cost->objective = total_cost(s, x[2]);
+}
+
+static int feasible(search *s, const double *x)
+{
+    set_ends(s, x);
+    return sm_feasible(&s->work, x[2], &s->evaluations);
+}
+
+static void consider(search *s, const double *x)
+{
+    set_ends(s, x);
+    double f = total_cost(s, x[2]);
+    if ((!s->have_best || f < s->best_f) && sm_feasible(&s->work, x[2], &s->evaluations)) {
+        memcpy(s->best_x, x, sizeof s->best_x);
+        s->best_f = f;
+        s->have_best = 1;
+    }
+}
+
+static double cobyla_objective(unsigned n, const double *x, double *grad, void *data)
+{
+    search *s = data;
+    (void)n;
+    (void)grad;
+    set_ends(s, x);
+    return total_cost(s, x[2]);
+}
+
+/* As in refine.c: a continuous guide for COBYLA, and only points the flag
+ * check confirms count. */
+static double cobyla_violation(unsigned n, const double *x, double *grad, void *data)
+{
+    search *s = data;
+    (void)n;
+    (void)grad;
+    set_ends(s, x);
+    s->evaluations++;
+    double g = sm_trajectory_violation(&s->work, x[2]);
+    if (g <= 0.0)
+        consider(s, x);
+    return g;
+}
+
+static void refine(search *s, const sm_ga_space *sp, const double *from)
+{
+    nlopt_opt opt = nlopt_create(NLOPT_LN_COBYLA, 3);
+    if (!opt)
+        return;
+    double x[3], step[3], fval;
+    for (int g = 0; g < 3; g++) {
+        x[g] = fmin(sp->hi[g], fmax(sp->lo[g], from[g]));
+        step[g] = fmax(1e-3 * (sp->hi[g] - sp->lo[g]), 1e-9);
+    }
+    nlopt_set_lower_bounds(opt, sp->lo);
+    nlopt_set_upper_bounds(opt, sp->hi);
+    nlopt_set_min_objective(opt, cobyla_objective, s);
+    nlopt_add_inequality_constraint(opt, cobyla_violation, s, 0.0);
+    nlopt_set_xtol_abs1(opt, SM_BOUNDARY_TOL);
+    nlopt_set_initial_step(opt, step);
+    nlopt_set_maxeval(opt, REFINE_MAXEVAL);
+    nlopt_optimize(opt, x, &fval);
+    nlopt_destroy(opt);
+}
+
+/* For fixed ends the cost is convex in a6: from a feasible x, toward the
+ * unconstrained optimum as far as feasibility allows. */
+static void polish_a6(search *s, double *x)
+{
+    set_ends(s, x);
+    double target = sm_theta_g_best_a6(s->work.theta_i, s->work.theta_f, s->a6_lo, s->a6_hi);
+    if (target == x[2])
+        return;
+    if (sm_feasible(&s->work, target, &s->evaluations))
+        x[2] = target;
+    else
+        x[2] = sm_bisect_boundary(&s->work, x[2], target, &s->evaluations);
+}
+
+/* An end that has moved a hair is put back when that costs nothing: no
+ * self-motion beats a tiny one. */
+static void snap_ends(search *s)
+{
+    for (int e = 0; e < 2; e++) {
+        double x[3];
+        memcpy(x, s->best_x, sizeof x);
+        x[e] = e ? s->goal->theta0 : s->start->theta0;
+        if (x[e] == s->best_x[e] || !feasible(s, x))
+            continue;
+        polish_a6(s, x);
+        set_ends(s, x);
+        double f = total_cost(s, x[2]);
+        if (f <= s->best_f + SNAP_SLACK) {
+            memcpy(s->best_x, x, sizeof x);
+            s->best_f = f;
+        }
+    }
+}
+
+/* One GA run over the space, then COBYLA from each of its best few
+ * finalists: the feasible set is rarely convex here. */
+static void search_run(sm_planner *pl, const sm_ga_params *params, const sm_ga_space *sp, search *s,
+                       sm_cost *ga_best)
+{
+    sm_ga_outcome ga;
+    sm_progress_fn progress;
+    void *progress_ctx;
+    sm_planner_progress(pl, &progress, &progress_ctx);
+    if (sm_ga_minimize(params, sp, search_cost, s, progress, progress_ctx, &ga) != SM_OK)
+        return;
+    s->evaluations += ga.evaluations;
+    if (sm_cost_better(&ga.best, ga_best))
+        *ga_best = ga.best;
+    for (int i = 0, starts = 0; i < ga.finalists && starts < REFINE_STARTS; i++) {
+        if (i > 0 && ga.finalist_violations[i] != 0)
+            continue;
+        if (ga.finalist_violations[i] == 0)
+            consider(s, ga.finalist_x[i]);
+        refine(s, sp, ga.finalist_x[i]);
+        starts++;
+    }
+}
+
+/* The best feasible (θi, θf, a6) within the two intervals, if any, from
+ * SEARCH_RUNS GA runs with seeds drawn from the request's. */
+static int search_ends(sm_planner *pl, const sm_request *req, const sm_problem *pb, search *s,
+                       sm_cost *ga_best)
+{
+    sm_ga_space sp = {3, {s->start->lo, s->goal->lo, req->ga.a6_min}, {s->start->hi, s->goal->hi, req->ga.a6_max}};
+    sm_ga_params params = req->ga;
+    sm_rng seeds;
+    sm_rng_seed(&seeds, req->ga.seed);
+    s->pb = pb;
+    s->work = *pb;
+    s->a6_lo = req->ga.a6_min;
+    s->a6_hi = req->ga.a6_max;
+    ga_best->violations = INT32_MAX;
+    ga_best->objective = INFINITY;
+    for (int run = 0; run < SEARCH_RUNS; run++) {
+        params.seed = run == 0 ? req->ga.seed : sm_rng_next(&seeds) >> 11;
+        search_run(pl, &params, &sp, s, ga_best);
+    }
+    if (!s->have_best)
+        return 0;
+    polish_a6(s, s->best_x);
+    set_ends(s, s->best_x);
+    s->best_f = total_cost(s, s->best_x[2]);
+    snap_ends(s);
+    return 1;
+}
+
+/* ---- segments and results ---- */
+
+/* The self-motion from q_from to q_to holding `at`: a path of one point
+ * with a6 = 0, so θg follows the same smooth profile, zero rates at both
+ * ends.  Its duration is the request's, scaled by the turn over π (at least
+ * MIN_SEGMENT_SHARE of it), at the request's sample density. */
+static sm_status plan_segment(sm_planner *pl, const sm_request *base, sm_vec2 at, const double q_from[3],
+                              const double q_to[3], sm_result *seg)
+{
+    sm_request r = *base;
+    double turn = fabs(angle_sum(q_to) - angle_sum(q_from));
+    r.num_control_points = 2;
+    r.control_points[0] = r.control_points[1] = at;
+    memcpy(r.q_initial, q_from, sizeof r.q_initial);
+    memcpy(r.q_final, q_to, sizeof r.q_final);
+    r.duration = base->duration * fmax(MIN_SEGMENT_SHARE, turn / SM_PI);
+    double n = ceil((base->num_samples - 1) * r.duration / base->duration) + 1.0;
+    r.num_samples = n < MIN_SEGMENT_SAMPLES ? MIN_SEGMENT_SAMPLES : n > SM_MAX_SAMPLES ? SM_MAX_SAMPLES : (int)n;
+    r.feasible_intervals = 0;
+    r.repair = 0;
+    r.ga.population = 2; /* nothing is searched: keeps the work estimate small */
+    r.ga.generations = 1;
+    return sm_planner_evaluate(pl, &r, 0.0, seg);
+}
+
+static void shift_times(sm_sample *s, int n, double dt)
+{
+    for (int i = 0; i < n; i++)
+        s[i].t += dt;
+}
+
+/* Moves seg's samples into res as its pre- (before) or post-segment. */
+static void attach_segment(sm_result *res, sm_result *seg, int before)
+{
+    int n = seg->num_samples;
+    if (before) {
+        shift_times(seg->samples, n, -seg->samples[n - 1].t);
+        res->pre_samples = seg->samples;
+        res->num_pre_samples = n;
+    } else {
+        shift_times(seg->samples, n, res->samples[res->num_samples - 1].t);
+        res->post_samples = seg->samples;
+        res->num_post_samples = n;
+    }
+    res->flags |= seg->flags;
+    res->violations += seg->violations;
+    res->evaluations += seg->evaluations;
+    seg->samples = NULL;
+    seg->num_samples = 0;
+}
+
+static sm_vec2 last_point(const sm_request *req) { return req->control_points[req->num_control_points - 1]; }
+
+/* The plan for ends x of s, with its self-motions; status from all three. */
+static void plan_repaired(sm_planner *pl, const sm_request *req, search *s, const double *x, sm_result *out)
+{
+    sm_request main_req = *req;
+    set_ends(s, x);
+    memcpy(main_req.q_initial, s->q_start, sizeof main_req.q_initial);
+    memcpy(main_req.q_final, s->q_goal, sizeof main_req.q_final);
+    sm_planner_evaluate(pl, &main_req, x[2], out);
+    if (out->status < 0 || out->num_samples == 0)
+        return;
+    sm_result seg;
+    if (x[0] != s->start->theta0) {
+        plan_segment(pl, req, req->control_points[0], req->q_initial, out->samples[0].q, &seg);
+        attach_segment(out, &seg, 1);
+        sm_result_free(&seg);
+    }
+    if (x[1] != s->goal->theta0) {
+        plan_segment(pl, req, last_point(req), out->samples[out->num_samples - 1].q, req->q_final, &seg);
+        attach_segment(out, &seg, 0);
+        sm_result_free(&seg);
+    }
+    const double *end = out->num_post_samples ? out->post_samples[out->num_post_samples - 1].q : out->q_final;
+    int turns[3];
+    out->goal = sm_goal_of(branch_of(req->q_initial), end, req->q_final, turns);
+    out->status = out->violations || out->goal == SM_GOAL_OTHER_BRANCH ? SM_INFEASIBLE : SM_OK;
+}
+
+static void describe_self_motion(const sm_result *res, char *buf, size_t len)
+{
+    size_t used = (size_t)snprintf(buf, len, "repaired by self-motion:");
+    if (res->num_pre_samples) {
+        const sm_sample *a = &res->pre_samples[0], *b = &res->pre_samples[res->num_pre_samples - 1];
+        used += (size_t)snprintf(buf + used, len - used,
+                                 " first theta_g turns from %.6g to %.6g at B0 (pre_samples, %.3g s);",
+                                 a->theta_g, b->theta_g, b->t - a->t);
+    }
+    if (res->num_post_samples && used < len) {
+        const sm_sample *a = &res->post_samples[0], *b = &res->post_samples[res->num_post_samples - 1];
+        used += (size_t)snprintf(buf + used, len - used,
+                                 " last it turns from %.6g to %.6g at Bn (post_samples, %.3g s);",
+                                 a->theta_g, b->theta_g, b->t - a->t);
+    }
+    if (used < len)
+        snprintf(buf + used, len - used, " the path runs with a6 = %.9g, arc length %.7g",
+                 res->a6, res->objective);
+}
+
+/* ---- the three repairs ---- */
+
+typedef struct {
+    sm_planner *pl;
+    const sm_request *req; /* the caller's, with repair off */
+    long evaluations;
+    char why[SM_MESSAGE_LEN];
+} attempt;
+
+static void note_why(attempt *at, const char *fmt, const char *detail)
+{
+    size_t used = strlen(at->why);
+    if (used + 2 < sizeof at->why)
+        snprintf(at->why + used, sizeof at->why - used, fmt, detail);
+}
+
+/* The end whose θg lands nearer zero carries the turn. */
+static int try_labels(attempt *at, sm_result *res)
+{
+    const sm_request *req = at->req;
+    if (req->has_joint_limits) {
+        note_why(at, "%s", "labels: with joint limits each angle's label is physical; ");
+        return 0;
+    }
+    double ti = angle_sum(req->q_initial), tf = angle_sum(req->q_final), d = tf - ti;
+    int turns[4] = {1, -1, 2, -2};
+    for (int a = 1; a < 4; a++) /* by the sweep they give, least first */
+        for (int b = a; b > 0 && fabs(d + SM_TWO_PI * turns[b]) < fabs(d + SM_TWO_PI * turns[b - 1]); b--) {
+            int t = turns[b];
+            turns[b] = turns[b - 1];
+            turns[b - 1] = t;
+        }
+    for (int k = 0; k < 4; k++) {
+        double turn = SM_TWO_PI * turns[k];
+        int at_goal = fabs(ti) + fabs(tf + turn) < fabs(ti - turn) + fabs(tf);
+        sm_request r = *req;
+        sm_result t;
+        if (at_goal)
+            r.q_final[2] += turn;
+        else
+            r.q_initial[2] -= turn;
+        r.feasible_intervals = 0;
+        sm_status st = sm_planner_solve(at->pl, &r, &t);
+        at->evaluations += t.evaluations;
+        if (st == SM_OK && req->feasible_intervals) {
+            double a6 = t.a6;
+            sm_result_free(&t);
+            r.feasible_intervals = 1;
+            st = sm_planner_evaluate(at->pl, &r, a6, &t);
+            at->evaluations += t.evaluations;
+        }
+        if (st == SM_OK) {
+            int k3[3];
+            sm_result_free(res);
+            *res = t;
+            res->goal = sm_goal_of(branch_of(req->q_initial), res->q_final, req->q_final, k3);
+            res->repaired = 1;
+            res->repair = SM_REPAIR_LABELS;
+            snprintf(res->message, sizeof res->message,
+                     "repaired by relabelling: %s[2] taken as %.6g (%+d turn), the same pose, so "
+                     "theta_g sweeps %.6g instead of %.6g; a6 = %.9g, arc length %.7g",
+                     at_goal ? "q_final" : "q_initial", at_goal ? r.q_final[2] : r.q_initial[2],
+                     at_goal ? turns[k] : -turns[k], d + turn, d, res->a6, res->objective);
+            return 1;
+        }
+        sm_result_free(&t);
+    }
+    note_why(at, "%s", "labels: no other count of whole turns (up to 2) in theta_f - theta_i is feasible; ");
+    return 0;
+}
+
+static int try_self_motion(attempt *at, sm_result *res)
+{
+    const sm_request *req = at->req;
+    sm_result scratch;
+    const sm_problem *pb = sm_planner_problem(at->pl, req, &scratch);
+    if (!pb)
+        return 0;
+    if (branch_of(req->q_final) != pb->sigma) {
+        note_why(at, "%s", "self-motion: q_final is on the other elbow branch; ");
+        return 0;
+    }
+    reorientation *ro = malloc(2 * sizeof *ro);
+    search *s = calloc(1, sizeof *s);
+    int ok = 0;
+    char detail[320], names[64];
+    if (!ro || !s)
+        goto done;
+    scan_reorientation(pb, req->control_points[0], req->q_initial, &ro[0]);
+    scan_reorientation(pb, last_point(req), req->q_final, &ro[1]);
+    if (ro[0].flags0 || ro[1].flags0) {
+        int bad = ro[0].flags0 ? 0 : 1;
+        sm_flag_names(ro[bad].flags0, names, sizeof names);
+        snprintf(detail, sizeof detail, "self-motion: %s itself is flagged %s; ",
+                 bad ? "q_final" : "q_initial", names);
+        note_why(at, "%s", detail);
+        goto done;
+    }
+    s->start = &ro[0];
+    s->goal = &ro[1];
+    sm_cost ga_best;
+    int found = search_ends(at->pl, req, pb, s, &ga_best);
+    at->evaluations += s->evaluations;
+    if (!found) {
+        char a[160], b[160];
+        describe_interval(&ro[0], "B0", a, sizeof a);
+        describe_interval(&ro[1], "Bn", b, sizeof b);
+        snprintf(detail, sizeof detail,
+                 "self-motion: %s, %s, and no theta_i, theta_f, a6 there is feasible (the best has %d "
+                 "flagged samples); ", a, b, ga_best.violations);
+        note_why(at, "%s", detail);
+        goto done;
+    }
+    sm_result t;
+    plan_repaired(at->pl, req, s, s->best_x, &t);
+    at->evaluations += t.evaluations;
+    if (t.status != SM_OK) {
+        sm_flag_names(t.flags, names, sizeof names);
+        snprintf(detail, sizeof detail,
+                 "self-motion: the best ends found give a plan flagged %s (%d samples); ", names,
+                 t.violations);
+        note_why(at, "%s", detail);
+        sm_result_free(&t);
+        goto done;
+    }
+    sm_result_free(res);
+    *res = t;
+    res->repaired = 1;
+    res->repair = SM_REPAIR_SELF_MOTION;
+    describe_self_motion(res, res->message, sizeof res->message);
+    ok = 1;
+done:
+    free(ro);
+    free(s);
+    return ok;
+}
+
+/* ---- the other elbow branch ---- */
+
+#define REACH_FLAGS (SM_FLAG_UNREACHABLE | SM_FLAG_SINGULAR)
+#define BRANCH_MARGIN 1e-4 /* rad of θg inside the reach limit, so s2 is clearly signed */
+
+/* Where the configuration's branch meets the other one: the end of its
+ * reorientation nearest theta0 that reach cuts; the pose just inside it on
+ * both branches, with matching labels.  0 when reach cuts neither end. */
+static int branch_crossing(const sm_problem *pb, const reorientation *ro, double q_this[3],
+                           double q_other[3], double *c2)
+{
+    int lo = (ro->cut_lo & REACH_FLAGS) != 0, hi = (ro->cut_hi & REACH_FLAGS) != 0;
+    if (!lo && !hi)
+        return 0;
+    int use_hi = hi && (!lo || ro->hi - ro->theta0 <= ro->theta0 - ro->lo);
+    double end = use_hi ? ro->hi : ro->lo, inside = end + (use_hi ? -BRANCH_MARGIN : BRANCH_MARGIN);
+    double theta = (inside - ro->theta0) * (end - ro->theta0) > 0.0 ? inside : ro->theta0;
+    labels_at(pb, ro, theta, q_this);
+    *c2 = sm_ik(&pb->arm, ro->at, theta, -pb->sigma, q_other);
+    q_other[0] += sm_nearest_turn(q_this[0], q_other[0]);
+    q_other[1] += sm_nearest_turn(q_this[1], q_other[1]);
+    q_other[2] = theta - q_other[0] - q_other[1];
+    return 1;
+}
+
+/* The request's plan, repaired on its own branch if need be. */
+static int plan_or_repair(sm_planner *pl, const sm_request *req, sm_result *res, long *evaluations)
+{
+    sm_status st = sm_planner_solve(pl, req, res);
+    *evaluations += res->evaluations;
+    if (st != SM_INFEASIBLE)
+        return st == SM_OK;
+    attempt at = {pl, req, 0, ""};
+    int ok = try_labels(&at, res) || try_self_motion(&at, res);
+    *evaluations += at.evaluations;
+    return ok;
+}
+
+/* Puts the switch segment seg before (at B0) or after (at Bn) res's own
+ * pre- or post-samples; the sample before the crossing is flagged. */
+static void attach_switch(sm_result *res, sm_result *seg, int before)
+{
+    int n = seg->num_samples, m = before ? res->num_pre_samples : res->num_post_samples;
+    sm_sample *old = before ? res->pre_samples : res->post_samples;
+    sm_sample *all = malloc(sizeof *all * (size_t)(n + m));
+    if (!all)
+        return;
+    if (before) {
+        double t0 = m ? old[0].t : 0.0;
+        shift_times(seg->samples, n, t0 - seg->samples[n - 1].t);
+        seg->samples[n - 1].flags |= SM_FLAG_SINGULAR;
+        memcpy(all, seg->samples, sizeof *all * (size_t)n);
+        memcpy(all + n, old, sizeof *all * (size_t)m);
+        res->pre_samples = all;
+        res->num_pre_samples = n + m;
+    } else {
+        sm_sample *last = m ? &old[m - 1] : &res->samples[res->num_samples - 1];
+        last->flags |= SM_FLAG_SINGULAR;
+        shift_times(seg->samples, n, last->t);
+        memcpy(all, old, sizeof *all * (size_t)m);
+        memcpy(all + m, seg->samples, sizeof *all * (size_t)n);
+        res->post_samples = all;
+        res->num_post_samples = n + m;
+    }
+    free(old);
+    res->flags |= seg->flags | SM_FLAG_SINGULAR;
+}
+
+static void count_flags(sm_result *res)
+{
+    const sm_sample *parts[3] = {res->pre_samples, res->samples, res->post_samples};
+    int sizes[3] = {res->num_pre_samples, res->num_samples, res->num_post_samples};
+    res->violations = 0;
+    res->flags = 0;
+    for (int k = 0; k < 3; k++)
+        for (int i = 0; i < sizes[k]; i++) {
+            res->violations += parts[k][i].flags != 0;
+            res->flags |= parts[k][i].flags;
+        }
+}
+
+static const char *elbow_word(double c2) { return c2 > 0.0 ? "straight" : "folded"; }
+
+static int try_other_branch(attempt *at, sm_result *res)
+{
+    const sm_request *req = at->req;
+    sm_result scratch;
+    const sm_problem *pb = sm_planner_problem(at->pl, req, &scratch);
+    if (!pb)
+        return 0;
+    int goal_switch = branch_of(req->q_final) == pb->sigma, ok = 0;
+    reorientation *ro = malloc(2 * sizeof *ro);
+    double q_in[3], q_alt_i[3], q_out[3], q_alt_f[3], c2_in = 0.0, c2_out = 0.0;
+    sm_request alt = *req;
+    sm_result plan, seg;
+    if (!ro)
+        return 0;
+    scan_reorientation(pb, req->control_points[0], req->q_initial, &ro[0]);
+    if (goal_switch)
+        scan_reorientation(pb, last_point(req), req->q_final, &ro[1]);
+    if (ro[0].flags0 || !branch_crossing(pb, &ro[0], q_in, q_alt_i, &c2_in) ||
+        (goal_switch && (ro[1].flags0 || !branch_crossing(pb, &ro[1], q_out, q_alt_f, &c2_out)))) {
+        note_why(at, "%s", "other branch: reach cuts neither end of the reorientation at B0 or at Bn, "
+                           "so the elbow cannot pass straight or folded there; ");
+        free(ro);
+        return 0;
+    }
+    memcpy(alt.q_initial, q_alt_i, sizeof alt.q_initial);
+    if (goal_switch)
+        memcpy(alt.q_final, q_alt_f, sizeof alt.q_final);
+    if (!plan_or_repair(at->pl, &alt, &plan, &at->evaluations)) {
+        note_why(at, "%s", "other branch: not feasible either; ");
+        sm_result_free(&plan);
+        free(ro);
+        return 0;
+    }
+    plan_segment(at->pl, req, req->control_points[0], req->q_initial, q_in, &seg);
+    attach_switch(&plan, &seg, 1);
+    sm_result_free(&seg);
+    if (goal_switch) {
+        plan_segment(at->pl, req, last_point(req), q_out, req->q_final, &seg);
+        attach_switch(&plan, &seg, 0);
+        sm_result_free(&seg);
+    }
+    count_flags(&plan);
+    int turns[3];
+    const double *end = plan.num_post_samples ? plan.post_samples[plan.num_post_samples - 1].q : plan.q_final;
+    plan.goal = sm_goal_of(pb->sigma, end, req->q_final, turns);
+    plan.status = SM_INFEASIBLE;
+    plan.repaired = 0;
+    plan.repair = SM_REPAIR_OTHER_BRANCH;
+    char why[SM_MESSAGE_LEN];
+    snprintf(why, sizeof why, "%s", at->why);
+    snprintf(plan.message, sizeof plan.message,
+             "not applied: on the other elbow branch the path is feasible (a6 = %.9g, arc length %.7g); "
+             "the samples show it, the branch changed at B0 with the elbow %s (theta_g %.6g)%s%s, a "
+             "singular pose, flagged SINGULAR; on q_initial's branch: %s",
+             plan.a6, plan.objective, elbow_word(c2_in), angle_sum(q_in), goal_switch ? " and back at Bn with it " : "",
+             goal_switch ? elbow_word(c2_out) : "", why);
+    sm_result_free(res);
+    *res = plan;
+    ok = 1;
+    free(ro);
+    return ok;
+}
+
+sm_status sm_repair_solve(sm_planner *pl, const sm_request *req, sm_result *res)
+{
+    double start = sm_seconds_now();
+    sm_request plain = *req;
+    plain.repair = 0;
+    if (sm_planner_solve(pl, &plain, res) != SM_INFEASIBLE)
+        return res->status;
+    attempt at = {pl, &plain, res->evaluations, ""};
+    if (!try_labels(&at, res) && !try_self_motion(&at, res) && !try_other_branch(&at, res)) {
+        size_t used = strlen(res->message), why = strlen(at.why);
+        if (why >= 2)
+            at.why[why - 2] = '\0'; /* the last reason's "; " */
+        if (used + 2 < sizeof res->message)
+            snprintf(res->message + used, sizeof res->message - used, "; no repair found: %s", at.why);
+    }
+    res->evaluations = at.evaluations;
+    res->solve_seconds = sm_seconds_now() - start;
+    return res->status;
+}
