@@ -45,6 +45,7 @@
  * labels the self-motion arrives with. */
 typedef struct {
     sm_vec2 at;
+    uint64_t all[SM_MASK_WORDS]; /* every obstacle */
     double q0[3], theta0, lo, hi;
     unsigned flags0;         /* non-zero: the configuration itself is flagged */
     unsigned cut_lo, cut_hi; /* flags past each end; 0: a whole turn, no cut */
@@ -57,23 +58,20 @@ static int branch_of(const double q[3]) { return sin(q[1]) < 0.0 ? -1 : 1; }
 
 static double angle_sum(const double q[3]) { return q[0] + q[1] + q[2]; }
 
-/* The flags of the arm holding `at` at orientation theta, its angles carried
- * on from u (which moves on to them); every obstacle is tested. */
-static unsigned pose_flags(const sm_problem *pb, sm_vec2 at, double theta, sm_unwrapper *u,
+/* The flags of the arm holding ro's point at orientation theta, its angles
+ * carried on from u (which moves on to them); every obstacle is tested. */
+static unsigned pose_flags(const sm_problem *pb, const reorientation *ro, double theta, sm_unwrapper *u,
                            double q[3])
 {
-    uint64_t all[SM_MASK_WORDS] = {0};
-    for (int j = 0; j < pb->num_obstacles; j++)
-        all[j / 64] |= (uint64_t)1 << (j % 64);
-    sm_wrist ws = sm_solve_wrist(pb, at, theta);
+    sm_wrist ws = sm_solve_wrist(pb, ro->at, theta);
     if (ws.flags)
         return ws.flags;
     sm_unwrap_angles(pb, u, 0, &ws, q);
     unsigned f = pb->has_joint_limits ? sm_limit_flags(pb, q) : 0u;
     sm_capsule links[3];
-    sm_link_capsules(pb, sm_elbow_point(pb, &ws), ws.wrist, at, links);
+    sm_link_capsules(pb, sm_elbow_point(pb, &ws), ws.wrist, ro->at, links);
     for (int k = 0; k < 3 && !(f & SM_FLAG_COLLISION); k++)
-        if (sm_link_hits(pb, &links[k], all))
+        if (sm_link_hits(pb, &links[k], ro->all))
             f |= SM_FLAG_COLLISION;
     return f;
 }
@@ -89,12 +87,12 @@ static void scan_side(const sm_problem *pb, reorientation *ro, sm_unwrapper u, i
     for (k = 1; k <= SCAN_STEPS; k++) {
         double theta = ro->theta0 + dir * k * SCAN_STEP;
         sm_unwrapper v = u;
-        if ((cut = pose_flags(pb, ro->at, theta, &v, q)) != 0) {
+        if ((cut = pose_flags(pb, ro, theta, &v, q)) != 0) {
             double bad = theta;
             while (fabs(bad - good) > ANGLE_TOL) {
                 double mid = 0.5 * (good + bad);
                 sm_unwrapper w = u;
-                unsigned f = pose_flags(pb, ro->at, mid, &w, q);
+                unsigned f = pose_flags(pb, ro, mid, &w, q);
                 if (mid == good || mid == bad)
                     break;
                 if (f) {
@@ -127,13 +125,16 @@ static void scan_reorientation(const sm_problem *pb, sm_vec2 at, const double q[
     double q_here[3];
     memcpy(ro->q0, q, sizeof ro->q0);
     ro->at = at;
+    memset(ro->all, 0, sizeof ro->all);
+    for (int j = 0; j < pb->num_obstacles; j++)
+        ro->all[j / 64] |= (uint64_t)1 << (j % 64);
     ro->theta0 = ro->lo = ro->hi = angle_sum(q);
     ro->n_lo = ro->n_hi = 1;
     ro->q1_lo[0] = ro->q1_hi[0] = q[0];
     sm_wrist ws = sm_solve_wrist(pb, at, ro->theta0);
     sm_unwrapper u = {q[0], sm_nearest_turn(q[1], atan2(ws.s2, ws.c2))};
     ro->q2_offset = u.q2_offset;
-    ro->flags0 = ro->cut_lo = ro->cut_hi = pose_flags(pb, at, ro->theta0, &u, q_here);
+    ro->flags0 = ro->cut_lo = ro->cut_hi = pose_flags(pb, ro, ro->theta0, &u, q_here);
     if (ro->flags0)
         return;
     scan_side(pb, ro, u, 1);
@@ -383,24 +384,58 @@ static void shift_times(sm_sample *s, int n, double dt)
         s[i].t += dt;
 }
 
-/* Moves seg's samples into res as its pre- (before) or post-segment. */
-static void attach_segment(sm_result *res, sm_result *seg, int before)
+/* Moves seg's samples into res beside the path, on one clock: before its
+ * pre-samples (at B0) or after its post-samples (at Bn).  crossing: the
+ * elbow changes branch where the two meet, which is flagged SINGULAR on the
+ * sample before (a sample's flags cover the motion to the next).  0 when
+ * out of memory. */
+static int attach_segment(sm_result *res, sm_result *seg, int before, int crossing)
 {
-    int n = seg->num_samples;
+    int n = seg->num_samples, m = before ? res->num_pre_samples : res->num_post_samples;
+    sm_sample *old = before ? res->pre_samples : res->post_samples, *junction;
+    sm_sample *all = malloc(sizeof *all * (size_t)(n + m));
+    if (!all)
+        return 0;
     if (before) {
-        shift_times(seg->samples, n, -seg->samples[n - 1].t);
-        res->pre_samples = seg->samples;
-        res->num_pre_samples = n;
+        shift_times(seg->samples, n, (m ? old[0].t : 0.0) - seg->samples[n - 1].t);
+        memcpy(all, seg->samples, sizeof *all * (size_t)n);
+        memcpy(all + n, old, sizeof *all * (size_t)m);
+        junction = &all[n - 1];
+        res->pre_samples = all;
+        res->num_pre_samples = n + m;
     } else {
-        shift_times(seg->samples, n, res->samples[res->num_samples - 1].t);
-        res->post_samples = seg->samples;
-        res->num_post_samples = n;
+        junction = m ? &all[m - 1] : &res->samples[res->num_samples - 1];
+        shift_times(seg->samples, n, (m ? old[m - 1] : *junction).t);
+        memcpy(all, old, sizeof *all * (size_t)m);
+        memcpy(all + m, seg->samples, sizeof *all * (size_t)n);
+        res->post_samples = all;
+        res->num_post_samples = n + m;
     }
+    free(old);
     res->flags |= seg->flags;
     res->violations += seg->violations;
     res->evaluations += seg->evaluations;
-    seg->samples = NULL;
-    seg->num_samples = 0;
+    if (crossing) {
+        res->violations += junction->flags == 0;
+        junction->flags |= SM_FLAG_SINGULAR;
+        res->flags |= SM_FLAG_SINGULAR;
+    }
+    return 1;
+}
+
+/* Plans the self-motion from q_from to q_to at `at` and attaches it. */
+static int add_segment(sm_planner *pl, const sm_request *req, sm_vec2 at, const double q_from[3],
+                       const double q_to[3], int before, int crossing, sm_result *res)
+{
+    sm_result seg;
+    int ok = plan_segment(pl, req, at, q_from, q_to, &seg) >= 0 && seg.num_samples > 0 &&
+             attach_segment(res, &seg, before, crossing);
+    sm_result_free(&seg);
+    if (!ok) {
+        snprintf(res->message, sizeof res->message, "out of memory planning a self-motion");
+        res->status = SM_INTERNAL;
+    }
+    return ok;
 }
 
 static sm_vec2 last_point(const sm_request *req) { return req->control_points[req->num_control_points - 1]; }
@@ -415,17 +450,12 @@ static void plan_repaired(sm_planner *pl, const sm_request *req, search *s, cons
     sm_planner_evaluate(pl, &main_req, x[2], out);
     if (out->status < 0 || out->num_samples == 0)
         return;
-    sm_result seg;
-    if (x[0] != s->start->theta0) {
-        plan_segment(pl, req, req->control_points[0], req->q_initial, out->samples[0].q, &seg);
-        attach_segment(out, &seg, 1);
-        sm_result_free(&seg);
-    }
-    if (x[1] != s->goal->theta0) {
-        plan_segment(pl, req, last_point(req), out->samples[out->num_samples - 1].q, req->q_final, &seg);
-        attach_segment(out, &seg, 0);
-        sm_result_free(&seg);
-    }
+    if (x[0] != s->start->theta0 &&
+        !add_segment(pl, req, req->control_points[0], req->q_initial, out->samples[0].q, 1, 0, out))
+        return;
+    if (x[1] != s->goal->theta0 &&
+        !add_segment(pl, req, last_point(req), out->samples[out->num_samples - 1].q, req->q_final, 0, 0, out))
+        return;
     const double *end = out->num_post_samples ? out->post_samples[out->num_post_samples - 1].q : out->q_final;
     int turns[3];
     out->goal = sm_goal_of(branch_of(req->q_initial), end, req->q_final, turns);
@@ -461,11 +491,11 @@ typedef struct {
     char why[SM_MESSAGE_LEN];
 } attempt;
 
-static void note_why(attempt *at, const char *fmt, const char *detail)
+static void note_why(attempt *at, const char *reason)
 {
     size_t used = strlen(at->why);
     if (used + 2 < sizeof at->why)
-        snprintf(at->why + used, sizeof at->why - used, fmt, detail);
+        snprintf(at->why + used, sizeof at->why - used, "%s", reason);
 }
 
 /* The end whose θg lands nearer zero carries the turn. */
@@ -473,7 +503,7 @@ static int try_labels(attempt *at, sm_result *res)
 {
     const sm_request *req = at->req;
     if (req->has_joint_limits) {
-        note_why(at, "%s", "labels: with joint limits each angle's label is physical; ");
+        note_why(at, "labels: with joint limits each angle's label is physical; ");
         return 0;
     }
     double ti = angle_sum(req->q_initial), tf = angle_sum(req->q_final), d = tf - ti;
@@ -519,35 +549,47 @@ static int try_labels(attempt *at, sm_result *res)
         }
         sm_result_free(&t);
     }
-    note_why(at, "%s", "labels: no other count of whole turns (up to 2) in theta_f - theta_i is feasible; ");
+    note_why(at, "labels: no other count of whole turns (up to 2) in theta_f - theta_i is feasible; ");
     return 0;
+}
+
+/* Sets up the request's problem and scans the reorientation at B0, and at
+ * Bn when q_final is on q_initial's branch (*goal_on_branch).  NULL when out
+ * of memory. */
+static reorientation *scan_ends(attempt *at, const sm_problem **pb, int *goal_on_branch)
+{
+    const sm_request *req = at->req;
+    sm_result scratch;
+    reorientation *ro;
+    if (!(*pb = sm_planner_problem(at->pl, req, &scratch)) || !(ro = malloc(2 * sizeof *ro)))
+        return NULL;
+    scan_reorientation(*pb, req->control_points[0], req->q_initial, &ro[0]);
+    *goal_on_branch = branch_of(req->q_final) == (*pb)->sigma;
+    if (*goal_on_branch)
+        scan_reorientation(*pb, last_point(req), req->q_final, &ro[1]);
+    return ro;
 }
 
 static int try_self_motion(attempt *at, sm_result *res)
 {
     const sm_request *req = at->req;
-    sm_result scratch;
-    const sm_problem *pb = sm_planner_problem(at->pl, req, &scratch);
-    if (!pb)
-        return 0;
-    if (branch_of(req->q_final) != pb->sigma) {
-        note_why(at, "%s", "self-motion: q_final is on the other elbow branch; ");
-        return 0;
-    }
-    reorientation *ro = malloc(2 * sizeof *ro);
+    const sm_problem *pb;
+    int goal_on_branch, ok = 0;
+    reorientation *ro = scan_ends(at, &pb, &goal_on_branch);
     search *s = calloc(1, sizeof *s);
-    int ok = 0;
     char detail[320], names[64];
     if (!ro || !s)
         goto done;
-    scan_reorientation(pb, req->control_points[0], req->q_initial, &ro[0]);
-    scan_reorientation(pb, last_point(req), req->q_final, &ro[1]);
+    if (!goal_on_branch) {
+        note_why(at, "self-motion: q_final is on the other elbow branch; ");
+        goto done;
+    }
     if (ro[0].flags0 || ro[1].flags0) {
         int bad = ro[0].flags0 ? 0 : 1;
         sm_flag_names(ro[bad].flags0, names, sizeof names);
         snprintf(detail, sizeof detail, "self-motion: %s itself is flagged %s; ",
                  bad ? "q_final" : "q_initial", names);
-        note_why(at, "%s", detail);
+        note_why(at, detail);
         goto done;
     }
     s->start = &ro[0];
@@ -562,18 +604,24 @@ static int try_self_motion(attempt *at, sm_result *res)
         snprintf(detail, sizeof detail,
                  "self-motion: %s, %s, and no theta_i, theta_f, a6 there is feasible (the best has %d "
                  "flagged samples); ", a, b, ga_best.violations);
-        note_why(at, "%s", detail);
+        note_why(at, detail);
         goto done;
     }
     sm_result t;
     plan_repaired(at->pl, req, s, s->best_x, &t);
     at->evaluations += t.evaluations;
+    if (t.status == SM_INTERNAL) { /* out of memory: nothing more to try */
+        sm_result_free(res);
+        *res = t;
+        ok = 1;
+        goto done;
+    }
     if (t.status != SM_OK) {
         sm_flag_names(t.flags, names, sizeof names);
         snprintf(detail, sizeof detail,
                  "self-motion: the best ends found give a plan flagged %s (%d samples); ", names,
                  t.violations);
-        note_why(at, "%s", detail);
+        note_why(at, detail);
         sm_result_free(&t);
         goto done;
     }
@@ -627,72 +675,23 @@ static int plan_or_repair(sm_planner *pl, const sm_request *req, sm_result *res,
     return ok;
 }
 
-/* Puts the switch segment seg before (at B0) or after (at Bn) res's own
- * pre- or post-samples; the sample before the crossing is flagged. */
-static void attach_switch(sm_result *res, sm_result *seg, int before)
-{
-    int n = seg->num_samples, m = before ? res->num_pre_samples : res->num_post_samples;
-    sm_sample *old = before ? res->pre_samples : res->post_samples;
-    sm_sample *all = malloc(sizeof *all * (size_t)(n + m));
-    if (!all)
-        return;
-    if (before) {
-        double t0 = m ? old[0].t : 0.0;
-        shift_times(seg->samples, n, t0 - seg->samples[n - 1].t);
-        seg->samples[n - 1].flags |= SM_FLAG_SINGULAR;
-        memcpy(all, seg->samples, sizeof *all * (size_t)n);
-        memcpy(all + n, old, sizeof *all * (size_t)m);
-        res->pre_samples = all;
-        res->num_pre_samples = n + m;
-    } else {
-        sm_sample *last = m ? &old[m - 1] : &res->samples[res->num_samples - 1];
-        last->flags |= SM_FLAG_SINGULAR;
-        shift_times(seg->samples, n, last->t);
-        memcpy(all, old, sizeof *all * (size_t)m);
-        memcpy(all + m, seg->samples, sizeof *all * (size_t)n);
-        res->post_samples = all;
-        res->num_post_samples = n + m;
-    }
-    free(old);
-    res->flags |= seg->flags | SM_FLAG_SINGULAR;
-}
-
-static void count_flags(sm_result *res)
-{
-    const sm_sample *parts[3] = {res->pre_samples, res->samples, res->post_samples};
-    int sizes[3] = {res->num_pre_samples, res->num_samples, res->num_post_samples};
-    res->violations = 0;
-    res->flags = 0;
-    for (int k = 0; k < 3; k++)
-        for (int i = 0; i < sizes[k]; i++) {
-            res->violations += parts[k][i].flags != 0;
-            res->flags |= parts[k][i].flags;
-        }
-}
-
 static const char *elbow_word(double c2) { return c2 > 0.0 ? "straight" : "folded"; }
 
 static int try_other_branch(attempt *at, sm_result *res)
 {
     const sm_request *req = at->req;
-    sm_result scratch;
-    const sm_problem *pb = sm_planner_problem(at->pl, req, &scratch);
-    if (!pb)
-        return 0;
-    int goal_switch = branch_of(req->q_final) == pb->sigma, ok = 0;
-    reorientation *ro = malloc(2 * sizeof *ro);
+    const sm_problem *pb;
+    int goal_switch;
+    reorientation *ro = scan_ends(at, &pb, &goal_switch);
     double q_in[3], q_alt_i[3], q_out[3], q_alt_f[3], c2_in = 0.0, c2_out = 0.0;
     sm_request alt = *req;
-    sm_result plan, seg;
+    sm_result plan;
     if (!ro)
         return 0;
-    scan_reorientation(pb, req->control_points[0], req->q_initial, &ro[0]);
-    if (goal_switch)
-        scan_reorientation(pb, last_point(req), req->q_final, &ro[1]);
     if (ro[0].flags0 || !branch_crossing(pb, &ro[0], q_in, q_alt_i, &c2_in) ||
         (goal_switch && (ro[1].flags0 || !branch_crossing(pb, &ro[1], q_out, q_alt_f, &c2_out)))) {
-        note_why(at, "%s", "other branch: reach cuts neither end of the reorientation at B0 or at Bn, "
-                           "so the elbow cannot pass straight or folded there; ");
+        note_why(at, "other branch: reach cuts neither end of the reorientation at B0 or at Bn, "
+                     "so the elbow cannot pass straight or folded there; ");
         free(ro);
         return 0;
     }
@@ -700,39 +699,33 @@ static int try_other_branch(attempt *at, sm_result *res)
     if (goal_switch)
         memcpy(alt.q_final, q_alt_f, sizeof alt.q_final);
     if (!plan_or_repair(at->pl, &alt, &plan, &at->evaluations)) {
-        note_why(at, "%s", "other branch: not feasible either; ");
+        note_why(at, "other branch: not feasible either; ");
         sm_result_free(&plan);
         free(ro);
         return 0;
     }
-    plan_segment(at->pl, req, req->control_points[0], req->q_initial, q_in, &seg);
-    attach_switch(&plan, &seg, 1);
-    sm_result_free(&seg);
-    if (goal_switch) {
-        plan_segment(at->pl, req, last_point(req), q_out, req->q_final, &seg);
-        attach_switch(&plan, &seg, 0);
-        sm_result_free(&seg);
+    free(ro);
+    if (!add_segment(at->pl, req, req->control_points[0], req->q_initial, q_in, 1, 1, &plan) ||
+        (goal_switch && !add_segment(at->pl, req, last_point(req), q_out, req->q_final, 0, 1, &plan))) {
+        sm_result_free(res);
+        *res = plan;
+        return 1;
     }
-    count_flags(&plan);
     int turns[3];
     const double *end = plan.num_post_samples ? plan.post_samples[plan.num_post_samples - 1].q : plan.q_final;
     plan.goal = sm_goal_of(pb->sigma, end, req->q_final, turns);
     plan.status = SM_INFEASIBLE;
     plan.repaired = 0;
     plan.repair = SM_REPAIR_OTHER_BRANCH;
-    char why[SM_MESSAGE_LEN];
-    snprintf(why, sizeof why, "%s", at->why);
     snprintf(plan.message, sizeof plan.message,
              "not applied: on the other elbow branch the path is feasible (a6 = %.9g, arc length %.7g); "
              "the samples show it, the branch changed at B0 with the elbow %s (theta_g %.6g)%s%s, a "
              "singular pose, flagged SINGULAR; on q_initial's branch: %s",
              plan.a6, plan.objective, elbow_word(c2_in), angle_sum(q_in), goal_switch ? " and back at Bn with it " : "",
-             goal_switch ? elbow_word(c2_out) : "", why);
+             goal_switch ? elbow_word(c2_out) : "", at->why);
     sm_result_free(res);
     *res = plan;
-    ok = 1;
-    free(ro);
-    return ok;
+    return 1;
 }
 
 sm_status sm_repair_solve(sm_planner *pl, const sm_request *req, sm_result *res)
