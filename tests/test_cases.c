@@ -10,22 +10,7 @@
 
 #include "sm_internal.h"
 #include "support.h"
-
-static sm_planner *planner;
-
-static int setup(void **state)
-{
-    (void)state;
-    planner = sm_planner_create();
-    return planner ? 0 : -1;
-}
-
-static int teardown(void **state)
-{
-    (void)state;
-    sm_planner_destroy(planner);
-    return 0;
-}
+#include "planner_fixture.h"
 
 static sm_status solve(const char *name, sm_json_request *in, sm_result *res)
 {

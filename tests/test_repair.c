@@ -12,23 +12,8 @@
 #include <cmocka.h>
 
 #include "support.h"
+#include "planner_fixture.h"
 #include "dense.h"
-
-static sm_planner *planner;
-
-static int setup(void **state)
-{
-    (void)state;
-    planner = sm_planner_create();
-    return planner ? 0 : -1;
-}
-
-static int teardown(void **state)
-{
-    (void)state;
-    sm_planner_destroy(planner);
-    return 0;
-}
 
 static sm_status solve_case(const char *name, int repair, sm_json_request *in, sm_result *res)
 {

@@ -12,24 +12,9 @@
 
 #include "random_problem.h"
 #include "support.h"
+#include "planner_fixture.h"
 #include "dense.h"
 
-
-static sm_planner *planner;
-
-static int setup(void **state)
-{
-    (void)state;
-    planner = sm_planner_create();
-    return planner ? 0 : -1;
-}
-
-static int teardown(void **state)
-{
-    (void)state;
-    sm_planner_destroy(planner);
-    return 0;
-}
 
 /* ---- requests built here ---- */
 
