@@ -221,7 +221,18 @@ static int read_solver(const cJSON *item, sm_request *req, errbuf *e)
 {
     if (sm_solver_from_name(cJSON_GetStringValue(item), &req->solver))
         return 1;
-    FAIL(e, "solver: must be \"ga\", \"ga+nlopt\" or \"exact\"");
+    FAIL(e, "solver: must be \"ga\", \"ga+nlopt\", \"exact\" or \"fixed\"");
+}
+
+/* a6 is what solver "fixed" evaluates: one without the other is a mistake. */
+static int read_fixed_a6(const cJSON *root, sm_request *req, errbuf *e)
+{
+    const cJSON *it = cJSON_GetObjectItemCaseSensitive(root, "a6");
+    if (it && req->solver != SM_SOLVER_FIXED)
+        FAIL(e, "a6: only with solver \"fixed\" (the other solvers choose a6)");
+    if (!it && req->solver == SM_SOLVER_FIXED)
+        FAIL(e, "a6: required with solver \"fixed\"");
+    return !it || read_number(it, "a6", &req->a6, e);
 }
 
 static int read_root(const cJSON *root, sm_json_request *out, errbuf *e)
@@ -230,7 +241,7 @@ static int read_root(const cJSON *root, sm_json_request *out, errbuf *e)
                                        "num_samples", "duration", "link_radius", "clearance",
                                        "pose_tolerance", "obstacles", "joint_limits", "solver", "ga",
                                        "scan_resolution", "feasible_intervals", "swept_checks",
-                                       "velocity_limits", "acceleration_limits", "repair", NULL};
+                                       "velocity_limits", "acceleration_limits", "repair", "a6", NULL};
     sm_request *req = &out->req;
     const cJSON *it;
     long long v;
@@ -287,6 +298,8 @@ static int read_root(const cJSON *root, sm_json_request *out, errbuf *e)
         req->has_acceleration_limits = 1;
     }
     if ((it = cJSON_GetObjectItemCaseSensitive(root, "solver")) && !read_solver(it, req, e))
+        return 0;
+    if (!read_fixed_a6(root, req, e))
         return 0;
     if ((it = cJSON_GetObjectItemCaseSensitive(root, "feasible_intervals")) &&
         !read_bool(it, "feasible_intervals", &req->feasible_intervals, e))

@@ -224,9 +224,12 @@ static void convert_ga(const selfmotion_path_request_t *m, sm_ga_params *ga, cha
 static void convert_solver(const selfmotion_path_request_t *m, sm_request *req, char *err, size_t len)
 {
     if (m->solver != SELFMOTION_PATH_REQUEST_T_SOLVER_GA && m->solver != SELFMOTION_PATH_REQUEST_T_SOLVER_GA_NLOPT &&
-        m->solver != SELFMOTION_PATH_REQUEST_T_SOLVER_EXACT)
+        m->solver != SELFMOTION_PATH_REQUEST_T_SOLVER_EXACT && m->solver != SELFMOTION_PATH_REQUEST_T_SOLVER_FIXED)
         snprintf(err, len, "solver: unknown value %d", m->solver);
+    else if (m->solver != SELFMOTION_PATH_REQUEST_T_SOLVER_FIXED && m->a6 != 0.0)
+        snprintf(err, len, "a6: only with SOLVER_FIXED (the other solvers choose a6), got %g", m->a6);
     req->solver = (sm_solver)m->solver; /* the enum values are the message's */
+    req->a6 = m->a6;
     req->repair = m->repair != 0;
 }
 
@@ -493,6 +496,7 @@ int sm_lcm_encode_request(int64_t request_id, int64_t utime, const char *name, c
         .num_samples = req->num_samples,
         .duration = req->duration,
         .solver = (int8_t)req->solver,
+        .a6 = req->a6,
         .repair = req->repair != 0,
         .scan_resolution = req->scan_resolution,
         .feasible_intervals = req->feasible_intervals != 0,

@@ -9,15 +9,16 @@
 #include "sm_replay.h"
 
 static const char usage[] =
-    "usage: selfmotion-plan [--solver ga|ga+nlopt|exact] [--seed N] [--samples N] [--compact]\n"
-    "                       CASE.json\n"
+    "usage: selfmotion-plan [--solver ga|ga+nlopt|exact|fixed] [--a6 V] [--seed N] [--samples N]\n"
+    "                       [--compact] CASE.json\n"
     "       selfmotion-plan --lcm-log-in IN --lcm-log-out OUT [--channel-prefix P]\n"
-    "CASE.json may be - for standard input.  The second form answers the path\n"
-    "requests of an LCM log (as selfmotiond would) into another log.\n"
+    "CASE.json may be - for standard input; --a6 V evaluates that a6 without a\n"
+    "search (solver fixed).  The second form answers the path requests of an LCM\n"
+    "log (as selfmotiond would) into another log.\n"
     "Exit code: 0 ok, 1 infeasible, 2 invalid input, 3 internal error.\n";
 
 typedef struct {
-    const char *path, *solver, *seed, *samples, *log_in, *log_out, *prefix;
+    const char *path, *solver, *a6, *seed, *samples, *log_in, *log_out, *prefix;
     int compact;
 } options;
 
@@ -66,6 +67,8 @@ static int parse_args(int argc, char **argv, options *opt)
         const char **dst = NULL;
         if (strcmp(argv[i], "--solver") == 0)
             dst = &opt->solver;
+        else if (strcmp(argv[i], "--a6") == 0)
+            dst = &opt->a6;
         else if (strcmp(argv[i], "--seed") == 0)
             dst = &opt->seed;
         else if (strcmp(argv[i], "--samples") == 0)
@@ -112,8 +115,20 @@ static int replay(const options *opt)
 static int apply_overrides(const options *opt, sm_request *req, char *msg, size_t len)
 {
     char *end;
+    int fixed_in_file = req->solver == SM_SOLVER_FIXED;
     if (opt->solver && !sm_solver_from_name(opt->solver, &req->solver))
-        return snprintf(msg, len, "--solver: must be ga, ga+nlopt or exact, got '%s'", opt->solver), 0;
+        return snprintf(msg, len, "--solver: must be ga, ga+nlopt, exact or fixed, got '%s'", opt->solver), 0;
+    if (opt->a6) {
+        errno = 0;
+        double v = strtod(opt->a6, &end);
+        if (errno || *end || end == opt->a6)
+            return snprintf(msg, len, "--a6: must be a number, got '%s'", opt->a6), 0;
+        if (opt->solver && req->solver != SM_SOLVER_FIXED)
+            return snprintf(msg, len, "--a6: only with --solver fixed"), 0;
+        req->solver = SM_SOLVER_FIXED;
+        req->a6 = v;
+    } else if (opt->solver && req->solver == SM_SOLVER_FIXED && !fixed_in_file)
+        return snprintf(msg, len, "--solver fixed: needs --a6 (or a6 in the request)"), 0;
     if (opt->seed) {
         errno = 0;
         unsigned long long v = strtoull(opt->seed, &end, 10);

@@ -341,7 +341,10 @@ sm_status sm_planner_solve(sm_planner *pl, const sm_request *req, sm_result *res
         return sm_repair_solve(pl, req, res);
     if (setup(pl, req, res) != SM_OK)
         return res->status;
-    if (req->solver == SM_SOLVER_EXACT) {
+    if (req->solver == SM_SOLVER_FIXED) {
+        a6 = req->a6;
+        evaluations = 1;
+    } else if (req->solver == SM_SOLVER_EXACT) {
         sm_exact_outcome ex;
         sm_exact_minimize(&pl->prob, req->ga.a6_min, req->ga.a6_max, req->scan_resolution, &ex);
         a6 = ex.a6;
@@ -350,7 +353,7 @@ sm_status sm_planner_solve(sm_planner *pl, const sm_request *req, sm_result *res
         snprintf(res->message, sizeof res->message, "out of memory");
         return res->status = SM_INTERNAL;
     }
-    finish(pl, req, a6, 1, res);
+    finish(pl, req, a6, req->solver != SM_SOLVER_FIXED, res);
     res->solver = req->solver;
     res->evaluations = evaluations;
     if (req->feasible_intervals)

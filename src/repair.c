@@ -733,6 +733,10 @@ sm_status sm_repair_solve(sm_planner *pl, const sm_request *req, sm_result *res)
     double start = sm_seconds_now();
     sm_request plain = *req;
     plain.repair = 0;
+    /* What only a repair request can get wrong is checked with repair on. */
+    memset(res, 0, sizeof *res);
+    if ((res->status = sm_request_validate(req, res->message, sizeof res->message)) != SM_OK)
+        return res->status;
     if (sm_planner_solve(pl, &plain, res) != SM_INFEASIBLE)
         return res->status;
     attempt at = {pl, &plain, res->evaluations, ""};

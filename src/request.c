@@ -22,13 +22,14 @@ const char *sm_solver_name(sm_solver solver)
     case SM_SOLVER_GA: return "ga";
     case SM_SOLVER_GA_NLOPT: return "ga+nlopt";
     case SM_SOLVER_EXACT: return "exact";
+    case SM_SOLVER_FIXED: return "fixed";
     default: return "unknown";
     }
 }
 
 int sm_solver_from_name(const char *name, sm_solver *out)
 {
-    static const sm_solver all[] = {SM_SOLVER_GA, SM_SOLVER_GA_NLOPT, SM_SOLVER_EXACT};
+    static const sm_solver all[] = {SM_SOLVER_GA, SM_SOLVER_GA_NLOPT, SM_SOLVER_EXACT, SM_SOLVER_FIXED};
     for (size_t k = 0; name && k < sizeof all / sizeof all[0]; k++)
         if (strcmp(name, sm_solver_name(all[k])) == 0) {
             *out = all[k];
@@ -180,6 +181,22 @@ static sm_status validate_ga(const sm_ga_params *ga, char *msg, size_t len)
     return SM_OK;
 }
 
+static sm_status validate_solver(const sm_request *req, char *msg, size_t len)
+{
+    if (req->solver != SM_SOLVER_GA && req->solver != SM_SOLVER_GA_NLOPT && req->solver != SM_SOLVER_EXACT &&
+        req->solver != SM_SOLVER_FIXED)
+        FAIL("solver: unknown solver %d", (int)req->solver);
+    if (req->solver != SM_SOLVER_FIXED)
+        return SM_OK;
+    if (!within(req->a6, MAX_A6))
+        FAIL("a6: must be finite, within +-%g, got %g", MAX_A6, req->a6);
+    /* A repair searches the ends together with a6; a fixed a6 leaves it
+     * nothing to search with, so asking for both is a contradiction. */
+    if (req->repair)
+        FAIL("repair: needs a solver that searches a6 (ga, ga+nlopt or exact), not fixed");
+    return SM_OK;
+}
+
 /* What a request costs, in sample evaluations, each weighted by the
  * obstacles' share of a sample's cost (twice that with swept checks): the
  * solver's evaluations (the GA's and the refinement's, or a full scan of a6
@@ -192,7 +209,9 @@ static double request_work(const sm_request *req, double *scans)
         per_sample += (req->swept_checks ? 2.0 : 1.0) *
                       (1.0 + (req->obstacles[j].kind == SM_OBSTACLE_POLYGON ? req->obstacles[j].num_vertices / 8.0 : 0.0));
     double grid = (req->ga.a6_max - req->ga.a6_min) / req->scan_resolution + 1.0;
-    double ga = req->solver == SM_SOLVER_EXACT ? 0.0 : (double)req->ga.population * req->ga.generations + 300.0;
+    double ga = req->solver == SM_SOLVER_EXACT   ? 0.0
+                : req->solver == SM_SOLVER_FIXED ? 1.0
+                                                 : (double)req->ga.population * req->ga.generations + 300.0;
     *scans = (req->solver == SM_SOLVER_EXACT ? grid : 0.0) + (req->feasible_intervals ? grid : 0.0);
     return (ga + *scans) * req->num_samples * per_sample * (req->repair ? REPAIR_PLANS : 1.0);
 }
@@ -277,8 +296,8 @@ sm_status sm_request_validate(const sm_request *req, char *msg, size_t len)
         FAIL("duration: must be 1e-6 to 1e6 s, got %g", req->duration);
     if ((st = sm_obstacles_validate(req->obstacles, req->num_obstacles, msg, len)) != SM_OK)
         return st;
-    if (req->solver != SM_SOLVER_GA && req->solver != SM_SOLVER_GA_NLOPT && req->solver != SM_SOLVER_EXACT)
-        FAIL("solver: unknown solver %d", (int)req->solver);
+    if ((st = validate_solver(req, msg, len)) != SM_OK)
+        return st;
     if ((st = validate_ga(&req->ga, msg, len)) != SM_OK)
         return st;
     if (!(req->scan_resolution > 0.0) || !within(req->scan_resolution, MAX_A6))

@@ -82,9 +82,9 @@ typedef struct {
 } sm_obstacle;
 
 /* The values match path_request_t.SOLVER_*. */
-typedef enum { SM_SOLVER_GA = 0, SM_SOLVER_GA_NLOPT = 1, SM_SOLVER_EXACT = 2 } sm_solver;
+typedef enum { SM_SOLVER_GA = 0, SM_SOLVER_GA_NLOPT = 1, SM_SOLVER_EXACT = 2, SM_SOLVER_FIXED = 3 } sm_solver;
 
-const char *sm_solver_name(sm_solver solver); /* "ga", "ga+nlopt", "exact" */
+const char *sm_solver_name(sm_solver solver); /* "ga", "ga+nlopt", "exact", "fixed" */
 int sm_solver_from_name(const char *name, sm_solver *out); /* 0 if unknown */
 
 #define SM_MAX_INTERVALS 64
@@ -125,6 +125,7 @@ typedef struct {
     int num_obstacles;
     const sm_obstacle *obstacles; /* caller-owned */
     sm_solver solver;
+    double a6; /* SM_SOLVER_FIXED: the a6 evaluated, without a search */
     sm_ga_params ga;
     /* Grid step in a6 of the exact solver's outward search and of the
      * feasible band: feasible intervals narrower than it may be missed. */

@@ -32,3 +32,12 @@ add_test(NAME daemon_python
   COMMAND ${SM_VENV}/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/test_daemon.py
           $<TARGET_FILE:selfmotiond> $<TARGET_FILE:selfmotion-plan> ${SM_SHARED_DIR}/cases)
 set_tests_properties(daemon daemon_python PROPERTIES TIMEOUT 180)
+
+# The Python tools: figures, and the client against a live daemon.
+add_test(NAME plot
+  COMMAND ${SM_VENV}/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/test_plot.py
+          $<TARGET_FILE:selfmotion-plan> ${SM_SHARED_DIR}/cases)
+add_test(NAME client
+  COMMAND ${SM_VENV}/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/test_client.py
+          $<TARGET_FILE:selfmotiond> $<TARGET_FILE:selfmotion-plan> ${SM_SHARED_DIR}/cases)
+set_tests_properties(plot client PROPERTIES TIMEOUT 180)

@@ -199,6 +199,64 @@ class BadRequests(unittest.TestCase):
         self.assertEqual((res["pre_samples"], res["post_samples"]), ([], []))
         self.assertIn("q_final[2]", res["message"])
 
+    def test_fixed_solver(self):
+        """solver "fixed" plans the given a6 as is: theta_g is the SPEC's
+        polynomial at every sample, the objective its arc length (summed
+        here on a dense grid), and a6 = +-75 are the paper's larger
+        envelopes; exact's optimum given back as fixed is exact's plan."""
+        base = case("paper-I")
+        theta_i, theta_f = sum(base["q_initial"]), sum(base["q_final"])
+        d = theta_f - theta_i
+        for a6 in (75.0, -75.0):
+            rc, out, _ = run(None, "--a6", repr(a6), path=os.path.join(CASES, "paper-I.json"))
+            res = json.loads(out)
+            self.assertEqual((rc, res["solver"], res["a6"], res["evaluations"]), (0, "fixed", a6, 1))
+            a5 = -3 * a6 + 6 * d
+            a4 = (-9 * a6 - 5 * a5) / 2
+            a3 = d - a6 - a5 - a4
+            theta = lambda r: a6 * r**6 + a5 * r**5 + a4 * r**4 + a3 * r**3 + theta_i
+            for s in res["samples"]:
+                self.assertAlmostEqual(s["theta_g"], theta(s["r"]), delta=1e-12)
+            n = 20000
+            arc = sum(math.hypot(1.0 / n, theta((k + 1) / n) - theta(k / n)) for k in range(n))
+            self.assertAlmostEqual(res["objective"], arc, delta=1e-6)
+            self.assertAlmostEqual(res["objective"], 2.6504, delta=1e-4)  # SPEC, the paper's figures
+        r = case("paper-I-obstacles")
+        r["solver"] = "exact"
+        rc, out, _ = run(json.dumps(r))
+        exact = json.loads(out)
+        r["solver"], r["a6"] = "fixed", exact["a6"]
+        rc2, out, _ = run(json.dumps(r))
+        fixed = json.loads(out)
+        self.assertEqual((rc, rc2), (0, 0))
+        self.assertEqual(fixed["samples"], exact["samples"])
+        self.assertEqual(fixed["objective"], exact["objective"])
+        rc, out, _ = run(None, "--a6", "0", path=os.path.join(CASES, "paper-I-obstacles.json"))
+        res = json.loads(out)
+        self.assertEqual((rc, res["status"]), (1, "infeasible"))  # SPEC: a6 = 0 collides
+        self.assertIn("a6 = 0 is infeasible", res["message"])
+        self.assertIn("COLLISION", res["flag_names"])
+
+    def test_fixed_solver_errors(self):
+        r = case("paper-I")
+        r["solver"] = "fixed"
+        self.expect_invalid(r, "a6: required")
+        r["a6"] = "big"
+        self.expect_invalid(r, "a6")
+        r["a6"] = 1e7
+        self.expect_invalid(r, "a6")
+        r["a6"], r["repair"] = 1.0, True
+        self.expect_invalid(r, "repair")
+        r = case("paper-I")
+        r["a6"] = 3.0
+        self.expect_invalid(r, "a6: only with solver")
+        path = os.path.join(CASES, "paper-I.json")
+        for args, field in ((("--solver", "fixed"), "--solver fixed"), (("--solver", "ga", "--a6", "1"), "--a6"),
+                            (("--a6", "x"), "--a6")):
+            rc, _, err = run(None, *args, path=path)
+            self.assertEqual(rc, 2, args)
+            self.assertIn(field, err)
+
     def test_malformed_and_missing_file(self):
         self.expect_invalid('{"control_points": [[0, 0], ', "not valid JSON")
         self.expect_invalid("[1, 2, 3]", "request")

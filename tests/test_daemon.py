@@ -14,7 +14,7 @@ import unittest
 
 DAEMON, PLAN, CASES = sys.argv[1:4]
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tools"))
-import lcm_cases  # noqa: E402
+import selfmotion_lcm  # noqa: E402
 from selfmotion import daemon_status_t, joint_trajectory_t  # noqa: E402
 
 TEST_CASES = os.path.join(os.path.dirname(os.path.abspath(__file__)), "cases")
@@ -37,7 +37,7 @@ class Daemon(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         cls.proc = subprocess.Popen([DAEMON, "--lcm-url", URL, "--log-level", "warn"])
-        cls.client = lcm_cases.Client(URL)
+        cls.client = selfmotion_lcm.Client(URL)
         cls.status = []
         cls.client.lc.subscribe("SELFMOTION_STATUS",
                                 lambda ch, data: cls.status.append(daemon_status_t.decode(data)))
@@ -97,6 +97,19 @@ class Daemon(unittest.TestCase):
             got = self.check_reply(json.load(f), 701)
         self.assertEqual(got.repair, joint_trajectory_t.REPAIR_SELF_MOTION)
         self.assertTrue(got.num_pre_samples > 0 and got.num_post_samples > 0)
+
+    def test_fixed_a6_matches_selfmotion_plan(self):
+        """SOLVER_FIXED with path_request_t.a6: the paper's a6 = +-75."""
+        with open(os.path.join(CASES, "paper-I.json")) as f:
+            case = json.load(f)
+        for k, a6 in enumerate((75.0, -75.0)):
+            case["solver"], case["a6"] = "fixed", a6
+            got = self.check_reply(case, 800 + k)
+            self.assertEqual((got.solver, got.a6, got.evaluations), (selfmotion_lcm.SOLVERS["fixed"], a6, 1))
+        case["solver"] = "ga"  # a6 is for SOLVER_FIXED only
+        got, _ = self.client.plan(case, 802)
+        self.assertEqual(got.status, STATUS["invalid"])
+        self.assertTrue(got.message.startswith("a6: only with SOLVER_FIXED"), got.message)
 
     def test_heartbeat(self):
         """Once a second, with counters that follow the traffic (this test

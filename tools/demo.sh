@@ -1,18 +1,47 @@
 #!/usr/bin/env bash
 # Sets up, builds, starts selfmotiond on LCM's own multicast URL with ttl=0
-# (nothing leaves the host), sends it every shared case over LCM and prints a
-# table made from the replies, then stops the daemon.
+# (nothing leaves the host) and sends it, through tools/selfmotion-client, the
+# shared cases plus a6 = +-75 for paper-I (solver fixed) and the bad cases of
+# paper-II repaired.  Prints the table, writes each plan's reply (out/results)
+# and figures (out/NAME-envelope.png, -joints.png, -error.png) and the
+# overlay of paper-I's optimum with a6 = +-75, then stops the daemon.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 "$root/tools/setup.sh"
 "$root/tools/build.sh" >/dev/null
 url=${SM_DEMO_URL:-udpm://239.255.76.67:7667?ttl=0}
 cases=${SM_CASES_DIR:-$root/../shared/cases}
+out=$root/out
+py=$root/.venv/bin/python
+mkdir -p "$out/cases" "$out/results"
+
+# The variants, as requests of their own so that each has its name.
+"$py" - "$cases" "$out/cases" <<'PY'
+import json, os, sys
+src, dst = sys.argv[1:3]
+def variant(name, new_name, **keys):
+    with open(os.path.join(src, name + ".json")) as f:
+        case = json.load(f)
+    case.update(keys, name=new_name)
+    with open(os.path.join(dst, new_name + ".json"), "w") as f:
+        json.dump(case, f, indent=1)
+for a6 in (75, -75):
+    variant("paper-I", "paper-I-a6%+d" % a6, solver="fixed", a6=a6)
+for bad in ("paper-II-bad1", "paper-II-bad2"):
+    variant(bad, bad + "-repaired", repair=True)
+PY
 
 "$root/build/selfmotiond" --lcm-url "$url" --log-level warn &
 daemon=$!
 trap 'kill "$daemon" 2>/dev/null || true' EXIT
-"$root/.venv/bin/python" "$root/tools/lcm_cases.py" --lcm-url "$url" "$cases"/*.json
+# Exit code 1 (some plan infeasible) is expected: the bad cases as given are.
+rc=0
+"$root/tools/selfmotion-client" --lcm-url "$url" --retry-after 0.5 --save "$out/results" --plot "$out" \
+  "$cases"/*.json "$out"/cases/*.json || rc=$?
 kill -TERM "$daemon"
 wait "$daemon"
 trap - EXIT
+((rc <= 1)) || exit "$rc"
+"$py" "$root/tools/plot.py" --overlay --case "$cases/paper-I.json" --out-dir "$out" --name paper-I-a6-overlay \
+  "$out/results/paper-I.json" "$out/results/paper-I-a6+75.json" "$out/results/paper-I-a6-75.json" >/dev/null
+echo "figures: $out/*.png ($(ls "$out"/*.png | wc -l) files), replies: $out/results/"

@@ -1,0 +1,144 @@
+#!/usr/bin/env python3
+"""tools/selfmotion-client against a live selfmotiond on a private URL: the
+saved reply is selfmotion-plan's JSON for the same request, exit codes are
+selfmotion-plan's, a case given on the command line is the same case, a
+request sent before the daemon is up is retried and planned against the
+client's own obstacles, and with no daemon the client times out with code 4.
+
+usage: test_client.py SELFMOTIOND SELFMOTION-PLAN CASES_DIR"""
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import time
+import unittest
+
+DAEMON, PLAN, CASES = sys.argv[1:4]
+CLIENT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tools", "selfmotion-client")
+PORT = 30000 + os.getpid() % 10000
+URL = "udpm://239.255.76.67:%d?ttl=0&recv_buf_size=4194304" % PORT
+QUIET_URL = "udpm://239.255.76.67:%d?ttl=0" % (PORT + 1)  # nobody listens here
+
+
+def case_path(name):
+    return os.path.join(CASES, name + ".json")
+
+
+def plan(path, *args):
+    """selfmotion-plan's JSON, without the one field that is a measurement."""
+    out = subprocess.run([PLAN, *args, path], capture_output=True, text=True, timeout=60).stdout
+    res = json.loads(out)
+    res.pop("solve_seconds", None)
+    return res
+
+
+def start_daemon(url=URL):
+    return subprocess.Popen([DAEMON, "--lcm-url", url, "--log-level", "warn"])
+
+
+class Client(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.TemporaryDirectory()
+        cls.daemon = start_daemon()
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.daemon.terminate()
+        assert cls.daemon.wait(timeout=30) == 0
+        cls.tmp.cleanup()
+
+    def client(self, *args, url=URL, timeout=60):
+        return subprocess.run([CLIENT, "--lcm-url", url, "--retry-after", "0.5", *args], capture_output=True,
+                              text=True, timeout=timeout)
+
+    def saved(self, name):
+        with open(os.path.join(self.tmp.name, name)) as f:
+            res = json.load(f)
+        res.pop("solve_seconds", None)
+        return res
+
+    def test_round_trip_is_selfmotion_plan(self):
+        for name, code in (("paper-I-obstacles", 0), ("paper-II-bad1", 1)):
+            out = os.path.join(self.tmp.name, name + ".json")
+            p = self.client(case_path(name), "--save", out, "--progress", "on")
+            self.assertEqual(p.returncode, code, p.stderr)
+            self.assertEqual(self.saved(name + ".json"), plan(case_path(name)), name)
+            self.assertIn(name + ": " + ("ok" if code == 0 else "infeasible"), p.stdout)
+            self.assertRegex(p.stderr, r"\[#{30}\] 100/100 .* done")  # progress to the end
+        self.assertIn("r 0.165 to 0.38 (samples 33-76): UNREACHABLE, position error up to", p.stdout)
+
+    def test_several_cases_and_fixed_a6(self):
+        """paper-II's feasible a6 end near 56 (SPEC), so at 75 it is
+        infeasible, and the exit code is the worse of the two."""
+        p = self.client(case_path("paper-I"), case_path("paper-II"), "--a6", "75", "--save", self.tmp.name)
+        self.assertEqual(p.returncode, 1, p.stderr)
+        rows = {l.split()[0]: l.split()[1] for l in p.stdout.splitlines()[1:] if not l.startswith(" ")}
+        self.assertEqual(rows, {"paper-I": "ok", "paper-II": "infeasible"}, p.stdout)
+        for name in ("paper-I", "paper-II"):
+            got = self.saved(name + ".json")
+            self.assertEqual(got, plan(case_path(name), "--a6", "75"), name)
+            self.assertEqual((got["solver"], got["a6"]), ("fixed", 75))
+
+    def test_case_on_the_command_line(self):
+        with open(case_path("paper-I-obstacles")) as f:
+            case = json.load(f)
+        args = ["--path", " ".join("%r,%r" % tuple(p) for p in case["control_points"]),
+                "--q-initial", ",".join(map(repr, case["q_initial"])),
+                "--q-final", ",".join(map(repr, case["q_final"])),
+                "--links", ",".join(map(repr, case["links"])), "--name", "paper-I-obstacles"]
+        for o in case["obstacles"]:
+            if o["kind"] == "circle":
+                args += ["--circle", "%r,%r,%r" % (*o["center"], o["radius"])]
+            else:
+                args += ["--polygon", " ".join("%r,%r" % tuple(v) for v in o["vertices"])]
+        out = os.path.join(self.tmp.name, "command-line.json")
+        p = self.client(*args, "--save", out)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertEqual(self.saved("command-line.json"), plan(case_path("paper-I-obstacles")))
+
+    def test_invalid_and_usage(self):
+        with open(case_path("paper-I")) as f:
+            case = json.load(f)
+        case["q_initial"] = [0, 0, 0]
+        path = os.path.join(self.tmp.name, "off-path.json")
+        with open(path, "w") as f:
+            json.dump(case, f)
+        p = self.client(path)
+        self.assertEqual(p.returncode, 2)
+        self.assertIn("q_initial: puts the end effector", p.stdout)
+        p = self.client("--solver", "ga", "--a6", "3", case_path("paper-I"))
+        self.assertEqual(p.returncode, 2)
+        self.assertIn("--a6", p.stderr)
+
+    def test_retries_until_the_daemon_is_up(self):
+        """Sent before any daemon listens: the retries reach it, and the
+        first reply (planned before it had any obstacle set) is refused for
+        its obstacles_utime, so the answer is planned against the case's."""
+        url = "udpm://239.255.76.67:%d?ttl=0" % (PORT + 2)
+        out = os.path.join(self.tmp.name, "late.json")
+        client = subprocess.Popen([CLIENT, "--lcm-url", url, "--retry-after", "0.3", "--timeout", "30",
+                                   "--save", out, case_path("paper-I-obstacles")],
+                                  stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        time.sleep(1.0)
+        late = start_daemon(url)
+        try:
+            stdout, stderr = client.communicate(timeout=60)
+        finally:
+            late.terminate()
+            late.wait(timeout=30)
+        self.assertEqual(client.returncode, 0, stderr)
+        self.assertIn("reply planned against another obstacle set (utime 0", stderr)
+        self.assertEqual(self.saved("late.json"), plan(case_path("paper-I-obstacles")))
+
+    def test_times_out_without_a_daemon(self):
+        start = time.monotonic()
+        p = self.client("--timeout", "1.5", case_path("paper-I"), url=QUIET_URL)
+        self.assertEqual(p.returncode, 4)
+        self.assertIn("no plan: no reply within 1.5 s", p.stderr)
+        self.assertLess(time.monotonic() - start, 20)
+
+
+if __name__ == "__main__":
+    unittest.main(argv=[sys.argv[0], "-v"])

@@ -1,0 +1,166 @@
+#!/usr/bin/env python3
+"""tools/plot.py: every shared case renders its three figures at the size
+asked for; the arm it draws is the planner's (forward kinematics lands on
+the samples' path points); flagged samples, and only they, are red; overlays,
+SVG and LCM logs (requests in one log, replies in another) work.
+
+usage: test_plot.py SELFMOTION-PLAN CASES_DIR"""
+import json
+import os
+import struct
+import subprocess
+import sys
+import tempfile
+import time
+import unittest
+
+import numpy as np
+
+PLAN, CASES = sys.argv[1:3]
+TOOLS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tools")
+sys.path.insert(0, TOOLS)
+import plot  # noqa: E402
+
+PLOT = [sys.executable, os.path.join(TOOLS, "plot.py")]
+RED = np.array([0xd6, 0x27, 0x28]) / 255.0
+
+
+def png_size(path):
+    with open(path, "rb") as f:
+        head = f.read(24)
+    assert head[:8] == b"\x89PNG\r\n\x1a\n" and head[12:16] == b"IHDR", path
+    return struct.unpack(">II", head[16:24])
+
+
+def red_pixels(path, alpha=1.0):
+    """Pixels of the flag red (alpha < 1: that red blended on white)."""
+    img = plt_imread(path)[:, :, :3]
+    want = alpha * RED + (1 - alpha) * np.ones(3)
+    return int(np.sum(np.all(np.abs(img - want) < 0.03, axis=2)))
+
+
+def plt_imread(path):
+    import matplotlib.image
+    return matplotlib.image.imread(path)
+
+
+def load(name):
+    with open(os.path.join(CASES, name + ".json")) as f:
+        return json.load(f)
+
+
+class Plot(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.TemporaryDirectory()
+        cls.dir = cls.tmp.name
+        cls.results = {}
+        for name in sorted(os.path.splitext(n)[0] for n in os.listdir(CASES)):
+            path = os.path.join(cls.dir, name + ".json")
+            with open(path, "w") as f:
+                subprocess.run([PLAN, os.path.join(CASES, name + ".json")], stdout=f, timeout=60)
+            with open(path) as f:
+                cls.results[name] = json.load(f)
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.tmp.cleanup()
+
+    def render(self, *args):
+        p = subprocess.run(PLOT + list(args), capture_output=True, text=True, timeout=120)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        return p.stdout.split(), p.stderr
+
+    def test_every_shared_case_renders_at_its_size(self):
+        for name in self.results:
+            out, _ = self.render("--case", os.path.join(CASES, name + ".json"), "--out-dir", self.dir,
+                                 "--size", "800x600", os.path.join(self.dir, name + ".json"))
+            self.assertEqual(out, [os.path.join(self.dir, "%s-%s.png" % (name, k))
+                                   for k in ("envelope", "joints", "error")])
+            for path in out:
+                self.assertEqual(png_size(path), (800, 600), path)
+                self.assertGreater(os.path.getsize(path), 10000, path)  # something was drawn
+
+    def test_flagged_samples_and_only_they_are_red(self):
+        self.render("--case", os.path.join(CASES, "paper-I.json"), "--out-dir", self.dir,
+                    os.path.join(self.dir, "paper-I.json"), os.path.join(self.dir, "paper-II-bad1.json"))
+        self.assertEqual(self.results["paper-I"]["flags"], 0)
+        self.assertEqual(self.results["paper-II-bad1"]["flags"], 1)
+        self.assertEqual(red_pixels(os.path.join(self.dir, "paper-I-envelope.png")), 0)
+        self.assertGreater(red_pixels(os.path.join(self.dir, "paper-II-bad1-envelope.png")), 200)
+        # The UNREACHABLE stretch is shaded (alpha 0.18) on the error plot.
+        self.assertEqual(red_pixels(os.path.join(self.dir, "paper-I-error.png"), 0.18), 0)
+        self.assertGreater(red_pixels(os.path.join(self.dir, "paper-II-bad1-error.png"), 0.18), 10000)
+
+    def test_the_drawn_arm_is_on_the_path(self):
+        """The tip of the arm plot.py draws (its own forward kinematics) is
+        the sample's path point wherever the sample is reachable, and the
+        link lengths recovered from the samples are the case's."""
+        for name, res in self.results.items():
+            links = load(name).get("links", [30, 30, 20])
+            reachable = [s for s in res["samples"] if not s["flags"] & 1]
+            self.assertTrue(reachable, name)
+            for s in reachable:
+                tip = plot.arm_points(s["q"], links)[-1]
+                self.assertLess(np.hypot(tip[0] - s["x"], tip[1] - s["y"]), 1e-9, (name, s["r"]))
+            np.testing.assert_allclose(plot.infer_links(res), links, atol=1e-9)
+
+    def test_overlay_and_svg(self):
+        case = os.path.join(CASES, "paper-I.json")
+        inputs = []
+        for a6 in ("75", "-75"):
+            path = os.path.join(self.dir, "paper-I%s.json" % a6)
+            with open(path, "w") as f:
+                subprocess.run([PLAN, "--a6", a6, case], stdout=f, timeout=60)
+            inputs.append(path)
+        out, _ = self.render("--overlay", "--case", case, "--out-dir", self.dir, "--name", "fig6-8",
+                             "--format", "svg", os.path.join(self.dir, "paper-I.json"), *inputs)
+        self.assertEqual(len(out), 3)
+        for path in out:
+            with open(path) as f:
+                text = f.read()
+            self.assertIn("<svg", text)
+            self.assertIn("a6 = 75", text.replace("&#45;", "-"))  # the legend names each plan
+
+    def test_lcm_logs(self):
+        """Requests and obstacles in one log, the replay's replies in another:
+        the figures carry the request's name and geometry."""
+        import lcm
+        import selfmotion_lcm as sml
+        case = load("paper-I-obstacles")
+        requests = os.path.join(self.dir, "requests.lcmlog")
+        replies = os.path.join(self.dir, "replies.lcmlog")
+        log = lcm.EventLog(requests, "w", overwrite=True)
+        now = int(time.time() * 1e6)
+        log.write_event(now, sml.OBSTACLES, sml.obstacles_from_case(case, now).encode())
+        log.write_event(now + 1, sml.PATH, sml.request_from_case(case, 42).encode())
+        log.close()
+        p = subprocess.run([PLAN, "--lcm-log-in", requests, "--lcm-log-out", replies], capture_output=True,
+                           text=True, timeout=60)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        pairs = plot.load_inputs([requests, replies])
+        self.assertEqual(len(pairs), 1)
+        result, geometry = pairs[0]
+        self.assertEqual((result["name"], result["request_id"]), ("paper-I-obstacles", 42))
+        self.assertEqual(len(geometry["obstacles"]), len(case["obstacles"]))
+        out, err = self.render("--out-dir", self.dir, "--size", "640x480", requests, replies)
+        self.assertEqual(err, "")
+        self.assertEqual([os.path.basename(p) for p in out],
+                         ["paper-I-obstacles-%s.png" % k for k in ("envelope", "joints", "error")])
+        self.assertEqual(png_size(out[0]), (640, 480))
+        _, err = self.render("--out-dir", self.dir, "--request-id", "42", replies)
+        self.assertIn("obstacles not drawn", err)
+
+    def test_bad_inputs(self):
+        bad = os.path.join(self.dir, "bad.json")
+        with open(bad, "w") as f:
+            f.write('{"status": "invalid", "message": "q_initial: ..."}')
+        p = subprocess.run(PLOT + [bad], capture_output=True, text=True, timeout=60)
+        self.assertEqual(p.returncode, 2)
+        self.assertIn("without samples", p.stderr)
+        p = subprocess.run(PLOT + ["--size", "10x10", bad], capture_output=True, text=True, timeout=60)
+        self.assertEqual(p.returncode, 2)
+
+
+if __name__ == "__main__":
+    unittest.main(argv=[sys.argv[0], "-v"])

@@ -1,0 +1,329 @@
+#!/usr/bin/env python3
+"""Figures of selfmotion plans, as in the paper: the motion envelope (the arm
+drawn along the path, obstacles filled, start and goal postures emphasised,
+flagged samples in red), the joint angles and theta_g against time, and the
+position error against r with the UNREACHABLE stretches shaded.
+
+    tools/plot.py [--case CASE.json] [--overlay] [--out-dir DIR] [--name NAME]
+                  [--format png|svg] [--size WxH] [--every K] INPUT [INPUT ...]
+
+An INPUT is a result JSON (selfmotion-plan's output, or a reply saved by
+selfmotion-client) or an LCM log with joint_trajectory_t replies (several
+logs are read together, so the requests may be in one and the replies in
+another; --request-id picks replies).  Each plan gives DIR/NAME-envelope,
+-joints and -error; --overlay draws all of them on one set of axes (e.g. the
+optimum and a6 = +-75, with solver "fixed").  The arm's geometry comes from
+--case, or for a log from the logged request and obstacle set; without
+either, link lengths are recovered from the samples and no obstacles are
+drawn."""
+import argparse
+import json
+import math
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from matplotlib.patches import Circle, Polygon  # noqa: E402
+
+UNREACHABLE = 1
+FLAGGED = "#d62728"            # flagged samples, and nothing else, are this red
+PLAN_COLOURS = ["#1f77b4", "#ff7f0e", "#17becf", "#8c564b", "#e377c2", "#bcbd22", "#7f7f7f"]
+POSTURE = "#7f9fbf"
+START, GOAL = "#2ca02c", "#6a3d9a"
+SELF_MOTION = "#efe7f7"
+DPI = 100
+
+
+class PlotError(Exception):
+    pass
+
+
+# ---- geometry ----
+
+def arm_points(q, links):
+    """Base, elbow, wrist and tip of the arm at joint angles q."""
+    pts, angle, at = [(0.0, 0.0)], 0.0, np.zeros(2)
+    for qj, lj in zip(q, links):
+        angle += qj
+        at = at + lj * np.array([math.cos(angle), math.sin(angle)])
+        pts.append(tuple(at))
+    return np.array(pts)
+
+
+def infer_links(result):
+    """Link lengths from the samples alone: where a sample is reachable its
+    point is exactly l1 u1 + l2 u2 + l3 u3 (u the links' directions), so a
+    least-squares fit over those samples recovers l."""
+    rows, rhs = [], []
+    for s in all_samples(result):
+        if s["flags"] & UNREACHABLE or s["position_error"] is None or s["position_error"] > 1e-9:
+            continue
+        a = np.cumsum(s["q"])
+        rows += [np.cos(a), np.sin(a)]
+        rhs += [s["x"], s["y"]]
+    if len(rows) < 6:
+        raise PlotError("%s: too few reachable samples to recover the links; give --case" % result.get("name", "plan"))
+    links, *_ = np.linalg.lstsq(np.array(rows), np.array(rhs), rcond=None)
+    return [float(v) for v in links]
+
+
+def links_of(result, case):
+    return case.get("links", [30.0, 30.0, 20.0]) if case else infer_links(result)
+
+
+def all_samples(result):
+    return result.get("pre_samples", []) + result.get("samples", []) + result.get("post_samples", [])
+
+
+def _q(s):
+    return [math.nan if v is None else v for v in s["q"]]
+
+
+# ---- inputs ----
+
+def load_inputs(paths, case_path=None, prefix="", request_ids=None):
+    """(result, case) pairs, in order: JSON results as given, then the
+    replies of the logs (read together)."""
+    case = None
+    if case_path:
+        with open(case_path) as f:
+            case = json.load(f)
+    pairs, logs = [], []
+    for path in paths:
+        with open(path, "rb") as f:
+            head = f.read(4)
+        if head == b"\xed\xa1\xda\x01":
+            logs.append(path)
+            continue
+        with open(path) as f:
+            try:
+                result = json.load(f)
+            except json.JSONDecodeError as e:
+                raise PlotError("%s: not a result JSON or an LCM log (%s)" % (path, e))
+        if "samples" not in result:
+            raise PlotError("%s: a result without samples (status %s: %s)" % (
+                path, result.get("status"), result.get("message")))
+        result.setdefault("name", os.path.splitext(os.path.basename(path))[0])
+        pairs.append((result, case))
+    if logs:
+        import selfmotion_lcm  # needs the generated bindings; JSON inputs do not
+        seen = set()
+        for result, logged in selfmotion_lcm.read_log(logs, prefix):
+            rid = result["request_id"]
+            if rid in seen or (request_ids and rid not in request_ids) or not result.get("samples"):
+                continue
+            seen.add(rid)
+            pairs.append((result, case or logged))
+    if not pairs:
+        raise PlotError("no plan with samples in the inputs")
+    return pairs
+
+
+# ---- figures ----
+
+def _title(result):
+    return "%s: %s, a6 = %.6g, arc length of θg %.5f" % (
+        result.get("name", "plan"), result["status"], result["a6"], result["objective"])
+
+
+def _label(result):
+    return "a6 = %.6g (arc length %.4f, %s)" % (result["a6"], result["objective"], result["status"])
+
+
+def _draw_obstacles(ax, case):
+    for o in (case or {}).get("obstacles", []):
+        if o["kind"] == "circle":
+            ax.add_patch(Circle(o["center"], o["radius"], facecolor="#9a9a9a", edgecolor="#404040",
+                                alpha=0.7, zorder=1))
+        else:
+            ax.add_patch(Polygon(o["vertices"], closed=True, facecolor="#9a9a9a", edgecolor="#404040",
+                                 alpha=0.7, zorder=1))
+
+
+def _draw_arm(ax, q, links, colour, width, alpha=1.0, label=None, zorder=2):
+    p = arm_points(q, links)
+    ax.plot(p[:, 0], p[:, 1], "-o", color=colour, lw=width, ms=width + 1.5, alpha=alpha, label=label,
+            zorder=zorder, solid_capstyle="round")
+
+
+def envelope(ax, pairs, every=None):
+    overlay = len(pairs) > 1
+    result0, case0 = pairs[0]
+    _draw_obstacles(ax, case0)
+    for k, (result, case) in enumerate(pairs):
+        links = links_of(result, case)
+        samples = result["samples"]
+        step = every or max(1, round(len(samples) / 25))
+        colour = PLAN_COLOURS[k % len(PLAN_COLOURS)] if overlay else POSTURE
+        shown = sorted(set(range(0, len(samples), step)) | {len(samples) - 1})
+        for n, i in enumerate(shown):
+            s = samples[i]
+            _draw_arm(ax, _q(s), links, FLAGGED if s["flags"] else colour, 1.0, alpha=0.75,
+                      label=_label(result) if overlay and n == 0 else None)
+        for part in ("pre_samples", "post_samples"):
+            seg = result.get(part, [])
+            for s in seg[:: max(1, len(seg) // 6)]:
+                _draw_arm(ax, _q(s), links, FLAGGED if s["flags"] else "#b39ddb", 1.0, alpha=0.8)
+        bad = [s for s in all_samples(result) if s["flags"]]
+        if bad:
+            ax.plot([s["x"] for s in bad], [s["y"] for s in bad], "x", color=FLAGGED, ms=6, mew=1.5,
+                    zorder=4, label="flagged samples" if k == 0 else None)
+    ax.plot([s["x"] for s in result0["samples"]], [s["y"] for s in result0["samples"]], "-",
+            color="black", lw=1.5, zorder=3, label="path")
+    everything = all_samples(result0)
+    links0 = links_of(result0, case0)
+    _draw_arm(ax, _q(everything[0]), links0, START, 3.0, label="start", zorder=5)
+    _draw_arm(ax, _q(everything[-1]), links0, GOAL, 3.0, label="goal", zorder=5)
+    ax.plot([0], [0], "s", color="black", ms=8, zorder=6)
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.grid(True, alpha=0.3)
+    ax.set_xlabel("x")
+    ax.set_ylabel("y")
+    ax.legend(loc="best", fontsize="small")
+    ax.set_title("motion envelope" if overlay else _title(result0))
+
+
+def _shade_self_motion(axes, result):
+    pre, post = result.get("pre_samples", []), result.get("post_samples", [])
+    for seg in (pre, post):
+        if seg:
+            for ax in axes:
+                ax.axvspan(seg[0]["t"], seg[-1]["t"], color=SELF_MOTION, zorder=0)
+
+
+def joints(axes, pairs):
+    overlay = len(pairs) > 1
+    top, bottom = axes
+    for k, (result, _) in enumerate(pairs):
+        samples = all_samples(result)
+        t = [s["t"] for s in samples]
+        q = np.array([_q(s) for s in samples])
+        theta = [s["theta_g"] for s in samples]
+        _shade_self_motion(axes, result)
+        for j in range(3):
+            colour = PLAN_COLOURS[k % len(PLAN_COLOURS)] if overlay else PLAN_COLOURS[j]
+            style = ("-", "--", ":")[j] if overlay else "-"
+            top.plot(t, q[:, j], style, color=colour, lw=1.5,
+                     label=("q%d" % (j + 1)) if not overlay else (_label(result) if j == 0 else None))
+        colour = PLAN_COLOURS[k % len(PLAN_COLOURS)] if overlay else "black"
+        bottom.plot(t, theta, "-", color=colour, lw=1.5, label=_label(result) if overlay else "θg")
+        bad = [s for s in samples if s["flags"]]
+        if bad:
+            bottom.plot([s["t"] for s in bad], [s["theta_g"] for s in bad], ".", color=FLAGGED, ms=5,
+                        label="flagged samples" if k == 0 else None)
+    top.set_ylabel("joint angle (rad)" + (": q1 solid, q2 dashed, q3 dotted" if overlay else ""))
+    bottom.set_ylabel("θg (rad)")
+    bottom.set_xlabel("t (s)")
+    for ax in axes:
+        ax.grid(True, alpha=0.3)
+        ax.legend(loc="best", fontsize="small")
+    top.set_title("joint angles and θg" if overlay else _title(pairs[0][0]))
+
+
+def _runs(samples, bit):
+    """Consecutive stretches of samples with the given flag bit, as index pairs."""
+    runs, first = [], None
+    for i, s in enumerate(samples + [{"flags": 0}]):
+        if s["flags"] & bit and first is None:
+            first = i
+        elif not s["flags"] & bit and first is not None:
+            runs.append((first, i - 1))
+            first = None
+    return runs
+
+
+def position_error(ax, pairs):
+    overlay = len(pairs) > 1
+    worst = 0.0
+    for k, (result, _) in enumerate(pairs):
+        samples = result["samples"]
+        r = [s["r"] for s in samples]
+        err = [math.nan if s["position_error"] is None else s["position_error"] for s in samples]
+        worst = max([worst] + [e for e in err if e == e])
+        colour = PLAN_COLOURS[k % len(PLAN_COLOURS)] if overlay else "black"
+        ax.plot(r, err, "-", color=colour, lw=1.5, label=_label(result) if overlay else "position error")
+        half = 0.5 / max(1, len(samples) - 1)
+        for n, (a, b) in enumerate(_runs(samples, UNREACHABLE)):
+            ax.axvspan(r[a] - half, r[b] + half, color=FLAGGED, alpha=0.18, zorder=0,
+                       label="UNREACHABLE" if k == 0 and n == 0 else None)
+    if worst < 1e-9:
+        ax.text(0.5, 0.5, "every sample reachable: the errors are rounding (at most %.1e)" % worst,
+                transform=ax.transAxes, ha="center", va="center")
+        ax.set_ylim(-1, 1)
+    ax.set_xlim(0, 1)
+    ax.set_xlabel("r (normalised time)")
+    ax.set_ylabel("position error |P(r) − FK(q)|")
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="best", fontsize="small")
+    ax.set_title("position error" if overlay else _title(pairs[0][0]))
+
+
+def write_figures(pairs, prefix, fmt="png", size=(1200, 900), every=None):
+    """The three figures of one plan (or of several, overlaid) as
+    PREFIX-envelope.FMT, -joints and -error; returns their paths."""
+    figsize = (size[0] / DPI, size[1] / DPI)
+    out = []
+    for kind in ("envelope", "joints", "error"):
+        if kind == "joints":
+            fig, axes = plt.subplots(2, 1, figsize=figsize, dpi=DPI, sharex=True)
+            joints(axes, pairs)
+        else:
+            fig, ax = plt.subplots(figsize=figsize, dpi=DPI)
+            (envelope(ax, pairs, every) if kind == "envelope" else position_error(ax, pairs))
+        fig.tight_layout()
+        path = "%s-%s.%s" % (prefix, kind, fmt)
+        fig.savefig(path, dpi=DPI, format=fmt)  # no bbox_inches: the size stays as asked
+        plt.close(fig)
+        out.append(path)
+    return out
+
+
+def _size(text):
+    try:
+        w, h = (int(v) for v in text.lower().split("x"))
+    except ValueError:
+        raise argparse.ArgumentTypeError("must be WIDTHxHEIGHT in pixels, e.g. 1200x900")
+    if not (100 <= w <= 10000 and 100 <= h <= 10000):
+        raise argparse.ArgumentTypeError("each side must be 100 to 10000 pixels")
+    return w, h
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("inputs", nargs="+", metavar="INPUT")
+    ap.add_argument("--case", help="the request the results were planned for (links, obstacles)")
+    ap.add_argument("--overlay", action="store_true", help="all plans on one set of axes")
+    ap.add_argument("--out-dir", default=".")
+    ap.add_argument("--name", help="file name prefix (default: the plan's name; 'overlay' with --overlay)")
+    ap.add_argument("--format", choices=("png", "svg"), default="png")
+    ap.add_argument("--size", type=_size, default=(1200, 900), help="WIDTHxHEIGHT pixels (1200x900)")
+    ap.add_argument("--every", type=int, help="draw the arm at every K-th sample (about 25 postures)")
+    ap.add_argument("--request-id", type=int, action="append", help="LCM logs: only these replies")
+    ap.add_argument("--channel-prefix", default="")
+    args = ap.parse_args(argv)
+    try:
+        pairs = load_inputs(args.inputs, args.case, args.channel_prefix, args.request_id)
+        os.makedirs(args.out_dir, exist_ok=True)
+        if not args.case and any(case is None for _, case in pairs):
+            print("plot.py: no --case: link lengths recovered from the samples, obstacles not drawn",
+                  file=sys.stderr)
+        groups = [pairs] if args.overlay else [[p] for p in pairs]
+        if args.name and len(groups) > 1:
+            raise PlotError("--name names one figure set: use --overlay, or one input")
+        for group in groups:
+            name = args.name or ("overlay" if args.overlay else group[0][0].get("name", "plan"))
+            for path in write_figures(group, os.path.join(args.out_dir, name), args.format, args.size,
+                                      args.every):
+                print(path)
+    except (OSError, PlotError) as e:
+        print("plot.py: %s" % e, file=sys.stderr)
+        return 2
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

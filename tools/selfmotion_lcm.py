@@ -1,0 +1,260 @@
+"""selfmotion's LCM messages from Python: JSON requests (the format of
+../shared/cases and selfmotion-plan) to messages and back, replies to the
+result JSON selfmotion-plan prints, LCM logs read, and a client that
+publishes requests and collects replies and progress by request_id.
+
+Used by tools/selfmotion-client, tools/plot.py (for logs) and the tests.
+The generated bindings come from build/lcmtypes/python."""
+import math
+import os
+import struct
+import sys
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(HERE, "..", "build", "lcmtypes", "python"))
+
+import lcm  # noqa: E402
+from selfmotion import (joint_trajectory_t, obstacle_set_t, obstacle_t,  # noqa: E402
+                        path_request_t, plan_progress_t, point2_t)
+
+DEFAULT_URL = os.environ.get("LCM_DEFAULT_URL", "udpm://239.255.76.67:7667?ttl=0")
+PATH, OBSTACLES, TRAJECTORY, PROGRESS, STATUS = (
+    "SELFMOTION_PATH", "SELFMOTION_OBSTACLES", "SELFMOTION_TRAJECTORY", "SELFMOTION_PROGRESS",
+    "SELFMOTION_STATUS")
+
+SOLVERS = {"ga": path_request_t.SOLVER_GA, "ga+nlopt": path_request_t.SOLVER_GA_NLOPT,
+           "exact": path_request_t.SOLVER_EXACT, "fixed": path_request_t.SOLVER_FIXED}
+SOLVER_NAMES = {v: k for k, v in SOLVERS.items()}
+STATUS_NAMES = {joint_trajectory_t.STATUS_OK: "ok", joint_trajectory_t.STATUS_INFEASIBLE: "infeasible",
+                joint_trajectory_t.STATUS_INVALID: "invalid", joint_trajectory_t.STATUS_BUSY: "busy",
+                joint_trajectory_t.STATUS_INTERNAL: "internal"}
+GOAL_NAMES = {joint_trajectory_t.GOAL_REACHED: "reached", joint_trajectory_t.GOAL_WRAPPED: "wrapped",
+              joint_trajectory_t.GOAL_OTHER_BRANCH: "other_branch"}
+REPAIR_NAMES = {joint_trajectory_t.REPAIR_NONE: "none", joint_trajectory_t.REPAIR_LABELS: "labels",
+                joint_trajectory_t.REPAIR_SELF_MOTION: "self_motion",
+                joint_trajectory_t.REPAIR_OTHER_BRANCH: "other_branch"}
+
+
+def _bit_names(prefix):
+    """The generated constants PREFIX_NAME = bit, lowest bit first."""
+    return sorted((v, k[len(prefix):]) for k, v in vars(joint_trajectory_t).items()
+                  if k.startswith(prefix) and isinstance(v, int))
+
+
+FLAG_NAMES = _bit_names("FLAG_")   # [(1, "UNREACHABLE"), (2, "COLLISION"), ...]
+CHECK_NAMES = [(bit, name.lower()) for bit, name in _bit_names("CHECK_")]
+
+# selfmotion-plan's exit codes, and the client's for a plan it never got.
+EXIT_CODES = {"ok": 0, "infeasible": 1, "invalid": 2, "internal": 3}
+EXIT_NO_REPLY = 4
+
+
+def flag_names(flags, names=FLAG_NAMES):
+    """As selfmotion-plan writes them: "UNREACHABLE|COLLISION", "" for none."""
+    return "|".join(n for bit, n in names if flags & bit)
+
+
+# ---- JSON requests -> messages ----
+
+def point(xy):
+    p = point2_t()
+    p.x, p.y = float(xy[0]), float(xy[1])
+    return p
+
+
+def obstacles_from_case(case, utime):
+    msg = obstacle_set_t()
+    msg.utime = utime
+    for o in case.get("obstacles", []):
+        m = obstacle_t()
+        if o["kind"] == "circle":
+            m.kind, m.center, m.radius = obstacle_t.CIRCLE, point(o["center"]), float(o["radius"])
+        else:
+            m.kind = obstacle_t.CONVEX_POLYGON
+            m.vertices = [point(v) for v in o["vertices"]]
+            m.num_vertices = len(m.vertices)
+        msg.obstacles.append(m)
+    msg.num_obstacles = len(msg.obstacles)
+    return msg
+
+
+def request_from_case(case, request_id):
+    """A path_request_t for a JSON request; absent keys stay 0 (the default)."""
+    r = path_request_t()
+    r.utime = int(time.time() * 1e6)
+    r.request_id = request_id
+    r.name = case.get("name", "")
+    r.link_length = [float(v) for v in case.get("links", [0, 0, 0])]
+    r.link_radius = float(case.get("link_radius", 0))
+    r.clearance = float(case.get("clearance", 0))
+    if "joint_limits" in case:
+        r.has_joint_limits = True
+        r.joint_min = [float(v) for v in case["joint_limits"]["min"]]
+        r.joint_max = [float(v) for v in case["joint_limits"]["max"]]
+    if "velocity_limits" in case:
+        r.has_velocity_limits = True
+        r.velocity_max = [float(v) for v in case["velocity_limits"]]
+    if "acceleration_limits" in case:
+        r.has_acceleration_limits = True
+        r.acceleration_max = [float(v) for v in case["acceleration_limits"]]
+    r.control_points = [point(p) for p in case["control_points"]]
+    r.num_control_points = len(r.control_points)
+    r.q_initial = [float(v) for v in case["q_initial"]]
+    r.q_final = [float(v) for v in case["q_final"]]
+    r.pose_tolerance = float(case.get("pose_tolerance", 0))
+    r.num_samples = int(case.get("num_samples", 0))
+    r.duration = float(case.get("duration", 0))
+    ga = case.get("ga", {})
+    r.population = int(ga.get("population", 0))
+    r.generations = int(ga.get("generations", 0))
+    r.selection_rate = float(ga.get("selection_rate", 0))
+    r.mutation_rate = float(ga.get("mutation_rate", 0))
+    r.a6_min = float(ga.get("a6_min", 0))
+    r.a6_max = float(ga.get("a6_max", 0))
+    r.seed = int(ga.get("seed", 0))
+    # JSON's default solver is ga+nlopt; over LCM 0 means SOLVER_GA.
+    r.solver = SOLVERS[case.get("solver", "ga+nlopt")]
+    r.a6 = float(case.get("a6", 0))
+    r.scan_resolution = float(case.get("scan_resolution", 0))
+    r.feasible_intervals = bool(case.get("feasible_intervals", False))
+    r.repair = bool(case.get("repair", False))
+    if "swept_checks" in case:
+        r.swept_checks = path_request_t.SWEPT_ON if case["swept_checks"] else path_request_t.SWEPT_OFF
+    return r
+
+
+# ---- messages -> JSON ----
+
+def _number(v):
+    """JSON has no NaN: selfmotion-plan writes null."""
+    return None if isinstance(v, float) and not math.isfinite(v) else v
+
+
+def _sample(s):
+    return {"t": s.t, "r": s.r, "x": s.position.x, "y": s.position.y, "theta_g": s.theta_g,
+            "q": [_number(v) for v in s.q], "qd": [_number(v) for v in s.qd],
+            "qdd": [_number(v) for v in s.qdd], "position_error": _number(s.position_error),
+            "flags": s.flags}
+
+
+def result_from_reply(m, name=""):
+    """A joint_trajectory_t as the JSON selfmotion-plan prints for the same
+    request: the same keys in the same order, the same numbers."""
+    out = {"name": name} if name else {}
+    out["status"] = STATUS_NAMES.get(m.status, str(m.status))
+    out["message"] = m.message
+    if m.num_samples == 0:
+        return out
+    out.update({"flags": m.flags, "flag_names": flag_names(m.flags), "checks": m.checks,
+                "check_names": flag_names(m.checks, CHECK_NAMES), "violations": m.violations,
+                "a6": m.a6, "objective": m.objective, "theta_g_initial": m.theta_g_initial,
+                "theta_g_final": m.theta_g_final, "q_initial": list(m.q_initial),
+                "q_final": list(m.q_final), "goal": GOAL_NAMES.get(m.goal, str(m.goal)),
+                "solver": SOLVER_NAMES.get(m.solver, str(m.solver)), "evaluations": m.evaluations,
+                "solve_seconds": m.solve_seconds})
+    if m.interval_resolution > 0:
+        out["feasible_intervals"] = [[i.lo, i.hi] for i in m.feasible_intervals]
+        out["interval_resolution"] = m.interval_resolution
+        out["intervals_truncated"] = bool(m.intervals_truncated)
+    out["repaired"] = bool(m.repaired)
+    out["repair"] = REPAIR_NAMES.get(m.repair, str(m.repair))
+    for part in ("pre_samples", "samples", "post_samples"):
+        out[part] = [_sample(s) for s in getattr(m, part)]
+    return out
+
+
+def case_from_messages(req, obstacles):
+    """The geometry of a logged request (links, path, obstacles) as a JSON
+    request, enough to draw it: link lengths 0 are the default."""
+    links = list(req.link_length) if any(req.link_length) else [30.0, 30.0, 20.0]
+    case = {"name": req.name, "links": links,
+            "control_points": [[p.x, p.y] for p in req.control_points],
+            "q_initial": list(req.q_initial), "q_final": list(req.q_final),
+            "link_radius": req.link_radius, "clearance": req.clearance, "obstacles": []}
+    for o in (obstacles.obstacles if obstacles else []):
+        if o.kind == obstacle_t.CIRCLE:
+            case["obstacles"].append({"kind": "circle", "center": [o.center.x, o.center.y],
+                                      "radius": o.radius})
+        else:
+            case["obstacles"].append({"kind": "polygon", "vertices": [[v.x, v.y] for v in o.vertices]})
+    return case
+
+
+def is_lcm_log(path):
+    """LCM logs start every event with the sync word 0xEDA1DA01."""
+    with open(path, "rb") as f:
+        return f.read(4) == b"\xed\xa1\xda\x01"
+
+
+def read_log(paths, prefix=""):
+    """The replies in one or more LCM logs, in log order, as (result, case)
+    pairs: the result as selfmotion-plan's JSON, the case (or None) from the
+    logged request with that request_id and the obstacle set it was planned
+    against.  Messages that do not decode are skipped."""
+    requests, sets, replies = {}, {}, []
+    for path in paths:
+        for event in lcm.EventLog(path, "r"):
+            try:
+                if event.channel == prefix + PATH:
+                    m = path_request_t.decode(event.data)
+                    requests[m.request_id] = m
+                elif event.channel == prefix + OBSTACLES:
+                    m = obstacle_set_t.decode(event.data)
+                    sets[m.utime] = m
+                elif event.channel == prefix + TRAJECTORY:
+                    replies.append(joint_trajectory_t.decode(event.data))
+            except (ValueError, struct.error):
+                continue
+    out = []
+    for m in replies:
+        req = requests.get(m.request_id)
+        case = case_from_messages(req, sets.get(m.obstacles_utime)) if req else None
+        name = req.name if req and req.name else "request-%d" % m.request_id
+        result = result_from_reply(m, name)
+        result["request_id"] = m.request_id
+        out.append((result, case))
+    return out
+
+
+# ---- the client's side ----
+
+class Client:
+    """Publishes requests and collects replies and progress by request_id."""
+
+    def __init__(self, url=DEFAULT_URL, prefix=""):
+        self.lc = lcm.LCM(url)
+        self.prefix = prefix
+        self.replies, self.progress = {}, {}
+        self.lc.subscribe(prefix + TRAJECTORY, self._on_reply)
+        self.lc.subscribe(prefix + PROGRESS, self._on_progress)
+
+    def _on_reply(self, channel, data):
+        m = joint_trajectory_t.decode(data)
+        self.replies.setdefault(m.request_id, []).append(m)
+
+    def _on_progress(self, channel, data):
+        m = plan_progress_t.decode(data)
+        self.progress.setdefault(m.request_id, []).append(m)
+
+    def publish(self, channel, msg):
+        self.lc.publish(self.prefix + channel, msg.encode())
+
+    def plan(self, case, request_id, timeout=30.0):
+        """Sends the case's obstacles and request once; returns the reply and
+        the seconds from request to reply (the tests' simple round trip;
+        tools/selfmotion-client retries)."""
+        self.publish(OBSTACLES, obstacles_from_case(case, request_id))
+        self.pump(0.05)
+        start = time.monotonic()
+        self.publish(PATH, request_from_case(case, request_id))
+        while request_id not in self.replies:
+            if time.monotonic() - start > timeout:
+                raise TimeoutError("no reply to request %d within %g s" % (request_id, timeout))
+            self.lc.handle_timeout(20)
+        return self.replies[request_id][0], time.monotonic() - start
+
+    def pump(self, seconds):
+        end = time.monotonic() + seconds
+        while time.monotonic() < end:
+            self.lc.handle_timeout(10)

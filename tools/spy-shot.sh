@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# Checks tools/spy.sh on a virtual display: starts Xvfb, selfmotiond and
+# lcm-spy on a private URL, sends one request through the client, opens the
+# decoded SELFMOTION_TRAJECTORY message (a double click on its row) and
+# saves a screenshot: the channel list with each selfmotion type, and the
+# reply's fields.
+#   tools/spy-shot.sh [OUT.png]      (default out/lcm-spy.png)
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+shot=${1:-$root/out/lcm-spy.png}
+"$root/tools/setup.sh" xvfb x11-utils xdotool imagemagick
+"$root/tools/build.sh" >/dev/null
+mkdir -p "$(dirname "$shot")"
+url="udpm://239.255.76.67:$((50000 + $$ % 10000))?ttl=0"
+display=:$((90 + $$ % 100))
+
+pids=()
+trap 'kill "${pids[@]}" 2>/dev/null || true' EXIT
+Xvfb "$display" -screen 0 1400x900x24 -nolisten tcp &
+pids+=($!)
+export DISPLAY=$display
+for _ in $(seq 50); do xdpyinfo >/dev/null 2>&1 && break; sleep 0.1; done
+"$root/build/selfmotiond" --lcm-url "$url" --log-level warn &
+pids+=($!)
+"$root/tools/spy.sh" "$url" >/dev/null 2>&1 &
+pids+=($!)
+sleep 4   # the JVM and lcm-spy's window
+"$root/tools/selfmotion-client" --lcm-url "$url" --quiet "$root/../shared/cases/paper-I-obstacles.json" || true
+sleep 3   # a few heartbeats on SELFMOTION_STATUS too
+# The rows are sorted by channel name: LCM_SELF_TEST, then the five
+# SELFMOTION_* channels, SELFMOTION_TRAJECTORY last (the 6th row).
+xdotool mousemove 60 107 click --repeat 2 --delay 80 1
+sleep 2
+# Without a window manager the viewer opens over the list: move it beside.
+for w in $(xdotool search --name SELFMOTION_TRAJECTORY 2>/dev/null); do
+  xdotool windowmove "$w" 790 0 windowsize "$w" 600 880
+done
+sleep 2
+import -window root "$shot"
+echo "$shot"
