@@ -10,16 +10,16 @@
 
 static const char usage[] =
     "usage: selfmotion-plan [--solver ga|ga+nlopt|exact|fixed] [--a6 V] [--seed N] [--samples N]\n"
-    "                       [--compact] CASE.json\n"
+    "                       [--compact] [--check] CASE.json\n"
     "       selfmotion-plan --lcm-log-in IN --lcm-log-out OUT [--channel-prefix P]\n"
     "CASE.json may be - for standard input; --a6 V evaluates that a6 without a\n"
-    "search (solver fixed).  The second form answers the path requests of an LCM\n"
+    "search (solver fixed); --check validates the request and plans nothing.  The second form answers the path requests of an LCM\n"
     "log (as selfmotiond would) into another log.\n"
     "Exit code: 0 ok, 1 infeasible, 2 invalid input, 3 internal error.\n";
 
 typedef struct {
     const char *path, *solver, *a6, *seed, *samples, *log_in, *log_out, *prefix;
-    int compact;
+    int compact, check;
 } options;
 
 static char *read_all(FILE *f)
@@ -81,6 +81,8 @@ static int parse_args(int argc, char **argv, options *opt)
             dst = &opt->prefix;
         else if (strcmp(argv[i], "--compact") == 0)
             opt->compact = 1;
+        else if (strcmp(argv[i], "--check") == 0)
+            opt->check = 1;
         else if (argv[i][0] == '-' && argv[i][1] != '\0')
             return 0;
         else if (opt->path)
@@ -93,8 +95,9 @@ static int parse_args(int argc, char **argv, options *opt)
             *dst = argv[i];
         }
     }
-    if (opt->log_in || opt->log_out)
-        return opt->log_in && opt->log_out && !opt->path;
+    if (opt->log_in || opt->log_out) /* the log's requests are planned as they are */
+        return opt->log_in && opt->log_out && !opt->path && !opt->solver && !opt->a6 && !opt->seed &&
+               !opt->samples && !opt->check;
     return opt->path != NULL;
 }
 
@@ -176,6 +179,15 @@ int main(int argc, char **argv)
     if (!apply_overrides(&opt, &in.req, msg, sizeof msg)) {
         sm_json_request_free(&in);
         return fail(SM_INVALID, in.name, msg);
+    }
+
+    if (opt.check) {
+        st = sm_request_validate(&in.req, msg, sizeof msg);
+        sm_json_request_free(&in);
+        if (st != SM_OK)
+            return fail(st, in.name, msg);
+        puts("{\"status\": \"ok\", \"message\": \"valid\"}");
+        return 0;
     }
 
     sm_planner *planner = sm_planner_create();

@@ -257,6 +257,20 @@ class BadRequests(unittest.TestCase):
             self.assertEqual(rc, 2, args)
             self.assertIn(field, err)
 
+    def test_check_plans_nothing(self):
+        rc, out, _ = run(None, "--check", path=os.path.join(CASES, "paper-I-obstacles.json"))
+        self.assertEqual((rc, json.loads(out)), (0, {"status": "ok", "message": "valid"}))
+        r = case("paper-I")
+        r["q_final"] = [0, 0, 0]
+        rc, out, err = run(r, "--check")
+        self.assertEqual((rc, json.loads(out)["status"]), (2, "invalid"))
+        self.assertIn("q_final", err)
+        # The log replay plans the log's requests as they are: no overrides.
+        p = subprocess.run([PLAN, "--lcm-log-in", "a", "--lcm-log-out", "b", "--a6", "1"], capture_output=True,
+                           text=True, timeout=60)
+        self.assertEqual(p.returncode, 2)
+        self.assertIn("usage", p.stderr)
+
     def test_malformed_and_missing_file(self):
         self.expect_invalid('{"control_points": [[0, 0], ', "not valid JSON")
         self.expect_invalid("[1, 2, 3]", "request")

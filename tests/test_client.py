@@ -15,8 +15,10 @@ import time
 import unittest
 
 DAEMON, PLAN, CASES = sys.argv[1:4]
-CLIENT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tools", "selfmotion-client")
-PORT = 30000 + os.getpid() % 10000
+TOOLS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tools")
+CLIENT = os.path.join(TOOLS, "selfmotion-client")
+sys.path.insert(0, TOOLS)
+PORT = 30000 + 3 * (os.getpid() % 3333)  # three ports of its own: PORT, +1, +2
 URL = "udpm://239.255.76.67:%d?ttl=0&recv_buf_size=4194304" % PORT
 QUIET_URL = "udpm://239.255.76.67:%d?ttl=0" % (PORT + 1)  # nobody listens here
 
@@ -31,6 +33,26 @@ def plan(path, *args):
     res = json.loads(out)
     res.pop("solve_seconds", None)
     return res
+
+
+class Heartbeats:
+    """The daemon's SELFMOTION_STATUS, as a test's own LCM subscriber."""
+
+    def __init__(self, url):
+        import selfmotion_lcm as sml
+        self.sml = sml
+        self.lc = sml.lcm.LCM(url)
+        self.last = None
+        self.lc.subscribe(sml.STATUS, self._on)
+
+    def _on(self, channel, data):
+        self.last = self.sml.daemon_status_t.decode(data)
+
+    def after(self, when):
+        """The last heartbeat heard by then."""
+        while time.monotonic() < when or self.last is None:
+            self.lc.handle_timeout(50)
+        return self.last
 
 
 def start_daemon(url=URL):
@@ -99,18 +121,31 @@ class Client(unittest.TestCase):
         self.assertEqual(self.saved("command-line.json"), plan(case_path("paper-I-obstacles")))
 
     def test_invalid_and_usage(self):
+        """Exit 2 with selfmotion-plan's own message, which names the field,
+        for whatever selfmotion-plan refuses."""
         with open(case_path("paper-I")) as f:
-            case = json.load(f)
-        case["q_initial"] = [0, 0, 0]
-        path = os.path.join(self.tmp.name, "off-path.json")
-        with open(path, "w") as f:
-            json.dump(case, f)
-        p = self.client(path)
-        self.assertEqual(p.returncode, 2)
-        self.assertIn("q_initial: puts the end effector", p.stdout)
-        p = self.client("--solver", "ga", "--a6", "3", case_path("paper-I"))
-        self.assertEqual(p.returncode, 2)
-        self.assertIn("--a6", p.stderr)
+            good = json.load(f)
+        bad = [({"q_initial": [0, 0, 0]}, "q_initial: puts the end effector"),
+               ({"solver": "fixed"}, "a6: required"), ({"a6": 0}, "a6: only with solver"),
+               ({"solver": "bogus"}, "solver"), ({"links": [30, 30]}, "links"),
+               ({"num_samples": 2.5}, "num_samples"), ({"swept_checks": "yes"}, "swept_checks"),
+               ({"colour": "red"}, "colour"), ({"obstacles": [{"kind": "triangle"}]}, "obstacles[0]")]
+        for change, field in bad:
+            path = os.path.join(self.tmp.name, "bad.json")
+            with open(path, "w") as f:
+                json.dump(dict(good, **change), f)
+            p = self.client(path)
+            self.assertEqual(p.returncode, 2, (change, p.stdout, p.stderr))
+            self.assertIn(field, p.stdout, change)
+            want = subprocess.run([PLAN, path], capture_output=True, text=True, timeout=60)
+            self.assertEqual(want.returncode, 2, change)
+            self.assertIn(json.loads(want.stdout)["message"], p.stdout, change)
+        for args, text in ((("--solver", "ga", "--a6", "3", case_path("paper-I")), "--a6"),
+                           (("--name", "x", case_path("paper-I"), case_path("paper-II")), "--name"),
+                           ((case_path("paper-I"), "--lcm-url", "bogus://x"), "selfmotion-client")):
+            p = self.client(*args)
+            self.assertEqual(p.returncode, 2, (args, p.stderr))
+            self.assertIn(text, p.stderr)
 
     def test_retries_until_the_daemon_is_up(self):
         """Sent before any daemon listens: the retries reach it, and the
@@ -123,21 +158,28 @@ class Client(unittest.TestCase):
                                   stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         time.sleep(1.0)
         late = start_daemon(url)
+        heartbeats = Heartbeats(url)
         try:
             stdout, stderr = client.communicate(timeout=60)
+            last = heartbeats.after(time.monotonic() + 1.2)
         finally:
             late.terminate()
             late.wait(timeout=30)
         self.assertEqual(client.returncode, 0, stderr)
         self.assertIn("reply planned against another obstacle set (utime 0", stderr)
         self.assertEqual(self.saved("late.json"), plan(case_path("paper-I-obstacles")))
+        # Planned twice: without obstacles (the first copy that got in), then
+        # against the set sent again; no more, whatever copies came after.
+        planned = last.requests_received - last.duplicate_requests - last.busy_replies
+        self.assertEqual(planned, 2, (last.requests_received, last.duplicate_requests))
+        self.assertEqual(last.obstacle_sets, 1)
 
     def test_times_out_without_a_daemon(self):
         start = time.monotonic()
         p = self.client("--timeout", "1.5", case_path("paper-I"), url=QUIET_URL)
         self.assertEqual(p.returncode, 4)
         self.assertIn("no plan: no reply within 1.5 s", p.stderr)
-        self.assertLess(time.monotonic() - start, 20)
+        self.assertLess(time.monotonic() - start, 5)  # the client's own start-up included
 
 
 if __name__ == "__main__":

@@ -17,6 +17,7 @@ import unittest
 import numpy as np
 
 PLAN, CASES = sys.argv[1:3]
+TEST_CASES = os.path.join(os.path.dirname(os.path.abspath(__file__)), "cases")
 TOOLS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tools")
 sys.path.insert(0, TOOLS)
 import plot  # noqa: E402
@@ -151,6 +152,60 @@ class Plot(unittest.TestCase):
         _, err = self.render("--out-dir", self.dir, "--request-id", "42", replies)
         self.assertIn("obstacles not drawn", err)
 
+    def test_repair_segments(self):
+        """A self-motion repair: pre- and post-samples drawn too."""
+        case = os.path.join(TEST_CASES, "repair-self-motion.json")
+        path = os.path.join(self.dir, "repair.json")
+        with open(path, "w") as f:
+            subprocess.run([PLAN, case], stdout=f, timeout=120)
+        with open(path) as f:
+            res = json.load(f)
+        self.assertTrue(res["pre_samples"] and res["post_samples"])
+        out, _ = self.render("--case", case, "--out-dir", self.dir, "--size", "640x480", path)
+        self.assertEqual([png_size(p) for p in out], [(640, 480)] * 3)
+
+    def test_log_keeps_the_reply_its_client_took(self):
+        """A client's session in one log: its request answered first from a
+        daemon that had no obstacle set (obstacles_utime 0, after a
+        restart), then against its set, then once more (a retry's copy);
+        and the same request_id used again later for another case.  The
+        figures are of the plan the client took and of the later case."""
+        import lcm
+        import selfmotion_lcm as sml
+        log_path = os.path.join(self.dir, "session.lcmlog")
+        first, second = load("paper-I-obstacles"), load("paper-II")
+        replies = {}
+        for name, case in (("first", first), ("second", second)):
+            req_log = os.path.join(self.dir, name + "-req.lcmlog")
+            rep_log = os.path.join(self.dir, name + "-rep.lcmlog")
+            log = lcm.EventLog(req_log, "w", overwrite=True)
+            log.write_event(1, sml.OBSTACLES, sml.obstacles_from_case(case, 777).encode())
+            log.write_event(2, sml.PATH, sml.request_from_case(case, 42).encode())
+            log.close()
+            subprocess.run([PLAN, "--lcm-log-in", req_log, "--lcm-log-out", rep_log], check=True, timeout=60)
+            replies[name] = next(e for e in lcm.EventLog(rep_log, "r") if e.channel == sml.TRAJECTORY).data
+        stale = sml.joint_trajectory_t.decode(replies["first"])
+        stale.obstacles_utime, stale.a6 = 0, 12345.0
+        t0 = int(time.time() * 1e6)
+        log = lcm.EventLog(log_path, "w", overwrite=True)
+        events = [(sml.OBSTACLES, sml.obstacles_from_case(first, 777).encode()),
+                  (sml.PATH, sml.request_from_case(first, 42).encode()),
+                  (sml.TRAJECTORY, stale.encode()), (sml.TRAJECTORY, replies["first"]),
+                  (sml.TRAJECTORY, replies["first"]),
+                  (sml.OBSTACLES, sml.obstacles_from_case(second, 778).encode()),
+                  (sml.PATH, sml.request_from_case(second, 42).encode()), (sml.TRAJECTORY, replies["second"])]
+        second_reply = sml.joint_trajectory_t.decode(replies["second"])
+        second_reply.obstacles_utime = 778
+        events[-1] = (sml.TRAJECTORY, second_reply.encode())
+        for k, (channel, data) in enumerate(events):
+            log.write_event(t0 + k, channel, data)
+        log.close()
+        pairs = plot.load_inputs([log_path])
+        self.assertEqual([(r["name"], r["a6"]) for r, _ in pairs],
+                         [("paper-I-obstacles", self.results["paper-I-obstacles"]["a6"]),
+                          ("paper-II", self.results["paper-II"]["a6"])])
+        self.assertEqual([len(c["obstacles"]) for _, c in pairs], [len(first["obstacles"]), 0])
+
     def test_bad_inputs(self):
         bad = os.path.join(self.dir, "bad.json")
         with open(bad, "w") as f:
@@ -160,6 +215,17 @@ class Plot(unittest.TestCase):
         self.assertIn("without samples", p.stderr)
         p = subprocess.run(PLOT + ["--size", "10x10", bad], capture_output=True, text=True, timeout=60)
         self.assertEqual(p.returncode, 2)
+        for text, why in (('{"status": "ok", "samples": []}', "without samples"), ("[1, 2]", "not a selfmotion result"),
+                          ("{", "not a result JSON")):
+            with open(bad, "w") as f:
+                f.write(text)
+            p = subprocess.run(PLOT + [bad], capture_output=True, text=True, timeout=60)
+            self.assertEqual(p.returncode, 2, text)
+            self.assertIn(why, p.stderr)
+        # A name is a file name, never a path.
+        src = os.path.join(self.dir, "paper-I.json")
+        out, _ = self.render("--out-dir", self.dir, "--name", "../escape/x", src)
+        self.assertTrue(all(os.path.dirname(p) == self.dir for p in out), out)
 
 
 if __name__ == "__main__":

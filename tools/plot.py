@@ -20,6 +20,7 @@ import argparse
 import json
 import math
 import os
+import re
 import sys
 
 import matplotlib
@@ -102,21 +103,20 @@ def load_inputs(paths, case_path=None, prefix="", request_ids=None):
         with open(path) as f:
             try:
                 result = json.load(f)
-            except json.JSONDecodeError as e:
+            except (json.JSONDecodeError, UnicodeDecodeError) as e:
                 raise PlotError("%s: not a result JSON or an LCM log (%s)" % (path, e))
-        if "samples" not in result:
+        if not isinstance(result, dict) or "status" not in result:
+            raise PlotError("%s: not a selfmotion result" % path)
+        if not result.get("samples"):
             raise PlotError("%s: a result without samples (status %s: %s)" % (
                 path, result.get("status"), result.get("message")))
         result.setdefault("name", os.path.splitext(os.path.basename(path))[0])
         pairs.append((result, case))
     if logs:
         import selfmotion_lcm  # needs the generated bindings; JSON inputs do not
-        seen = set()
         for result, logged in selfmotion_lcm.read_log(logs, prefix):
-            rid = result["request_id"]
-            if rid in seen or (request_ids and rid not in request_ids) or not result.get("samples"):
+            if (request_ids and result["request_id"] not in request_ids) or not result.get("samples"):
                 continue
-            seen.add(rid)
             pairs.append((result, case or logged))
     if not pairs:
         raise PlotError("no plan with samples in the inputs")
@@ -125,13 +125,19 @@ def load_inputs(paths, case_path=None, prefix="", request_ids=None):
 
 # ---- figures ----
 
+def _fmt(v, spec):
+    return "-" if v is None else spec % v  # null: not a number (NaN in the plan)
+
+
 def _title(result):
-    return "%s: %s, a6 = %.6g, arc length of θg %.5f" % (
-        result.get("name", "plan"), result["status"], result["a6"], result["objective"])
+    return "%s: %s, a6 = %s, arc length of θg %s" % (
+        result.get("name", "plan"), result["status"], _fmt(result.get("a6"), "%.6g"),
+        _fmt(result.get("objective"), "%.5f"))
 
 
 def _label(result):
-    return "a6 = %.6g (arc length %.4f, %s)" % (result["a6"], result["objective"], result["status"])
+    return "a6 = %s (arc length %s, %s)" % (_fmt(result.get("a6"), "%.6g"), _fmt(result.get("objective"), "%.4f"),
+                                            result["status"])
 
 
 def _draw_obstacles(ax, case):
@@ -238,19 +244,20 @@ def _runs(samples, bit):
 
 def position_error(ax, pairs):
     overlay = len(pairs) > 1
-    worst = 0.0
+    worst, any_error = 0.0, False
     for k, (result, _) in enumerate(pairs):
         samples = result["samples"]
         r = [s["r"] for s in samples]
         err = [math.nan if s["position_error"] is None else s["position_error"] for s in samples]
-        worst = max([worst] + [e for e in err if e == e])
+        known = [e for e in err if e == e]
+        worst, any_error = max([worst] + known), any_error or bool(known)
         colour = PLAN_COLOURS[k % len(PLAN_COLOURS)] if overlay else "black"
         ax.plot(r, err, "-", color=colour, lw=1.5, label=_label(result) if overlay else "position error")
         half = 0.5 / max(1, len(samples) - 1)
         for n, (a, b) in enumerate(_runs(samples, UNREACHABLE)):
             ax.axvspan(r[a] - half, r[b] + half, color=FLAGGED, alpha=0.18, zorder=0,
                        label="UNREACHABLE" if k == 0 and n == 0 else None)
-    if worst < 1e-9:
+    if worst < 1e-9 and any_error:
         ax.text(0.5, 0.5, "every sample reachable: the errors are rounding (at most %.1e)" % worst,
                 transform=ax.transAxes, ha="center", va="center")
         ax.set_ylim(-1, 1)
@@ -316,6 +323,7 @@ def main(argv=None):
             raise PlotError("--name names one figure set: use --overlay, or one input")
         for group in groups:
             name = args.name or ("overlay" if args.overlay else group[0][0].get("name", "plan"))
+            name = re.sub(r"[^A-Za-z0-9._+-]", "_", name).lstrip(".") or "plan"  # a file name, no path
             for path in write_figures(group, os.path.join(args.out_dir, name), args.format, args.size,
                                       args.every):
                 print(path)

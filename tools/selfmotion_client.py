@@ -8,18 +8,23 @@ A case is a JSON request (../shared/cases, selfmotion-plan's input).  Its
 obstacles are published as an obstacle set, then the request; a live
 progress bar follows SELFMOTION_PROGRESS.  The request is sent again, with
 the same request_id and bytes, whenever nothing (no progress, no reply) has
-come for --retry-after seconds or the daemon answered BUSY; a reply planned
-against another obstacle set than this client's (the daemon restarted, or
-another client published one in between) makes it publish its set again
-and retry.  After --timeout seconds without a reply it gives up.
+come for --retry-after seconds (doubling with each resend) and the daemon's
+heartbeat does not show it busy, or when the daemon answered BUSY; a reply
+planned against another obstacle set than this client's (the daemon
+restarted, or another client published one in between) makes it publish its
+set again and retry.  After --timeout seconds with no reply and no progress
+it gives up.
 
 One case: a one-screen summary; several: one table row each.  --save writes
 the reply as selfmotion-plan's JSON (a directory for several cases), --plot
 DIR the figures of tools/plot.py.
 
+A case is first read and validated by selfmotion-plan --check, as strictly
+as selfmotion-plan reads it, so an invalid one never reaches the bus.
+
 Exit code (as selfmotion-plan): 0 ok, 1 infeasible, 2 invalid (request or
-command line), 3 internal error, 4 no plan: no reply within --timeout, or
-still BUSY.  With several cases, the largest."""
+command line), 3 internal error, 4 no plan: no reply within --timeout of the
+last progress, or still BUSY.  With several cases, the largest."""
 import argparse
 import json
 import os
@@ -67,10 +72,10 @@ def apply_overrides(case, args):
         case["name"] = args.name
     if args.solver:
         case["solver"] = args.solver
+        if args.solver != "fixed":
+            case.pop("a6", None)  # as selfmotion-plan's --solver: the case's fixed a6 goes
     if args.a6 is not None:
         case["solver"], case["a6"] = "fixed", args.a6
-    elif case.get("solver") != "fixed":
-        case.pop("a6", None)
     if args.seed is not None:
         case.setdefault("ga", {})
         case["ga"] = dict(case["ga"], seed=args.seed)
@@ -113,51 +118,73 @@ class Progress:
             sys.stderr.write(("\r\x1b[K" if self.tty and self.on else "") + text + "\n")
 
 
-def request_once(client, case, request_id, args, progress):
-    """Publishes and waits; returns (reply or None, seconds, why none)."""
-    obstacle_utime = int(time.time() * 1e6)
-    obstacles = sml.obstacles_from_case(case, obstacle_utime).encode()
-    request = sml.request_from_case(case, request_id).encode()
-    start = time.monotonic()
-    deadline = start + args.timeout
+class Exchange:
+    """One request and the wait for its reply.
 
-    def send(with_obstacles):
+    Resends, always the same bytes: after a silence (no progress on this
+    request, no reply) of `wait` seconds, which doubles with each resend up
+    to MAX_BACKOFF times --retry-after, unless the daemon's last heartbeat
+    says it is busy (its queue or workers may hold this request: another
+    copy would only queue up behind it); and after a BUSY reply.  A reply
+    planned against another obstacle set than ours brings our set and the
+    request again, at most once per --retry-after: the daemon answers every
+    copy of a request that reached it while it was planning, so stale
+    replies come in bursts.  The deadline is --timeout after the last
+    progress on this request."""
+
+    MAX_BACKOFF = 8
+
+    def __init__(self, client, case, request_id, args, progress):
+        self.client, self.id, self.args, self.progress = client, request_id, args, progress
+        self.set_utime = time.time_ns() // 1000
+        self.obstacles = sml.obstacles_from_case(case, self.set_utime).encode()
+        self.request = sml.request_from_case(case, request_id).encode()
+        self.sends, self.why = 0, "no reply"
+
+    def send(self, with_obstacles):
         # One socket and one daemon thread keep the set ahead of the request.
-        if with_obstacles and not args.bus_obstacles:
-            client.lc.publish(client.prefix + sml.OBSTACLES, obstacles)
-        client.lc.publish(client.prefix + sml.PATH, request)
+        c = self.client
+        if with_obstacles and not self.args.bus_obstacles:
+            c.lc.publish(c.prefix + sml.OBSTACLES, self.obstacles)
+            self.set_sent = time.monotonic()
+        c.lc.publish(c.prefix + sml.PATH, self.request)
+        self.sends += 1
+        self.last_send = time.monotonic()
 
-    send(True)
-    heard, seen_progress, sends, why = time.monotonic(), 0, 1, "no reply"
-    while time.monotonic() < deadline:
-        client.lc.handle_timeout(20)
-        now = time.monotonic()
-        updates = client.progress.get(request_id, [])
-        if len(updates) > seen_progress:
-            seen_progress = len(updates)
-            heard = now
-            progress.show(updates[-1], now - start)
-        busy = False
-        for m in client.replies.pop(request_id, []):
-            if m.status == sml.joint_trajectory_t.STATUS_BUSY:
-                busy, why = True, "the daemon stayed busy"
-            elif not args.bus_obstacles and m.obstacles_utime != obstacle_utime:
-                progress.note("reply planned against another obstacle set (utime %d, not %d): "
-                              "sending ours again" % (m.obstacles_utime, obstacle_utime))
-                send(True)
-                sends, heard = sends + 1, now
-            else:
-                return m, now - start, ""
-        # Silence: the request or its reply was lost, or no daemon was up yet.
-        # Only the request goes again: a new obstacle set would make a live
-        # daemon plan it twice, and a restarted one shows itself in the
-        # reply's obstacles_utime above.
-        if busy or now - heard >= args.retry_after:
-            if busy:
-                time.sleep(min(0.25, max(0.0, deadline - now)))
-            send(False)
-            sends, heard = sends + 1, time.monotonic()
-    return None, time.monotonic() - start, "%s within %g s (%d sends)" % (why, args.timeout, sends)
+    def daemon_busy(self, now):
+        hb = self.client.status
+        return hb is not None and now - self.client.status_time < 1.5 and (hb.in_flight or hb.queue_depth)
+
+    def run(self):
+        """The reply, or None; and the seconds from first send."""
+        args, start = self.args, time.monotonic()
+        self.send(True)
+        wait, last_progress, seen = args.retry_after, start, 0
+        while time.monotonic() < last_progress + args.timeout:
+            self.client.lc.handle_timeout(20)
+            now = time.monotonic()
+            updates = self.client.progress.get(self.id, [])
+            if len(updates) > seen:
+                seen, last_progress = len(updates), now
+                self.progress.show(updates[-1], now - start)
+            busy = False
+            for m in self.client.replies.pop(self.id, []):
+                if m.status == sml.joint_trajectory_t.STATUS_BUSY:
+                    busy, self.why = True, "the daemon stayed busy"
+                elif args.bus_obstacles or m.obstacles_utime == self.set_utime:
+                    return m, now - start
+                elif now - self.set_sent >= args.retry_after:
+                    self.progress.note("reply planned against another obstacle set (utime %d, not %d): "
+                                       "sending ours again" % (m.obstacles_utime, self.set_utime))
+                    self.send(True)
+            quiet = now - max(self.last_send, last_progress)
+            if (busy and quiet >= min(wait, 0.25)) or (quiet >= wait and not self.daemon_busy(now)):
+                self.send(False)
+                wait = min(2 * wait, self.MAX_BACKOFF * args.retry_after)
+        return None, time.monotonic() - start
+
+    def failure(self):
+        return "%s within %g s of the last progress (%d sends)" % (self.why, self.args.timeout, self.sends)
 
 
 def problem_runs(result, limit=6):
@@ -236,7 +263,8 @@ def parse_args(argv):
     ap.add_argument("cases", nargs="*", metavar="CASE.json")
     ap.add_argument("--lcm-url", default=sml.DEFAULT_URL)
     ap.add_argument("--channel-prefix", default="")
-    ap.add_argument("--timeout", type=float, default=30.0, help="seconds to wait for each reply (30)")
+    ap.add_argument("--timeout", type=float, default=30.0,
+                    help="seconds to wait for a reply after the last progress on it (30)")
     ap.add_argument("--retry-after", type=float, default=2.0,
                     help="send again after this many seconds without a word from the daemon (2)")
     ap.add_argument("--request-id", type=int, help="of the first case (default: from the clock)")
@@ -268,6 +296,8 @@ def parse_args(argv):
         ap.error("--path needs --q-initial and --q-final")
     if args.solver and args.solver != "fixed" and args.a6 is not None:
         ap.error("--a6: only with --solver fixed")
+    if args.name and len(args.cases) > 1:
+        ap.error("--name: names one case, not %d" % len(args.cases))
     if args.timeout <= 0 or args.retry_after <= 0:
         ap.error("--timeout and --retry-after must be > 0")
     return ap, args
@@ -300,7 +330,7 @@ def save(result, args, several):
         return
     if several or os.path.isdir(args.save):
         os.makedirs(args.save, exist_ok=True)
-        path = os.path.join(args.save, result["name"] + ".json")
+        path = os.path.join(args.save, sml.safe_name(result["name"]) + ".json")
     else:
         path = args.save
     with open(path, "w") as f:
@@ -312,12 +342,24 @@ def plot(result, case, args):
         return []
     import plot as plotting  # matplotlib loads only when asked for
     os.makedirs(args.plot, exist_ok=True)
-    return plotting.write_figures([(result, case)], os.path.join(args.plot, result["name"]))
+    return plotting.write_figures([(result, case)], os.path.join(args.plot, sml.safe_name(result["name"])))
 
 
-def main(argv=None):
-    ap, args = parse_args(argv)
-    cases = [apply_overrides(c, args) for c in load_cases(ap, args)]
+def answer(client, case, request_id, args):
+    """The result (selfmotion-plan's JSON) and seconds to reply, or None."""
+    problem = sml.check_case(case)
+    if problem:  # the daemon would say the same; no need to ask it
+        return {"name": case["name"], "status": "invalid", "message": problem}, 0.0
+    progress = Progress(case["name"], "off" if args.quiet else args.progress)
+    exchange = Exchange(client, case, request_id, args, progress)
+    reply, seconds = exchange.run()
+    if reply is None:
+        print("%s: no plan: %s" % (case["name"], exchange.failure()), file=sys.stderr)
+        return None, seconds
+    return sml.result_from_reply(reply, case["name"]), seconds
+
+
+def run(args, cases):
     client = sml.Client(args.lcm_url, args.channel_prefix)
     first_id = args.request_id if args.request_id is not None else time.time_ns() // 1000
     several = len(cases) > 1
@@ -327,28 +369,39 @@ def main(argv=None):
     worst = written = 0
     for k, case in enumerate(cases):
         request_id = first_id + k
-        progress = Progress(case["name"], "off" if args.quiet else args.progress)
-        reply, seconds, why = request_once(client, case, request_id, args, progress)
-        if reply is None:
-            print("%s: no plan: %s" % (case["name"], why), file=sys.stderr)
+        result, seconds = answer(client, case, request_id, args)
+        if result is None:
             worst = max(worst, sml.EXIT_NO_REPLY)
             continue
-        result = sml.result_from_reply(reply, case["name"])
         worst = max(worst, sml.EXIT_CODES.get(result["status"], sml.EXIT_NO_REPLY))
         save(result, args, several)
         figures = plot(result, case, args)
+        written += len(figures)
         if args.quiet:
             continue
         print(table_row(result, seconds) if several else summary(result, seconds, request_id))
         if several and (result["status"] != "ok" or result.get("repair", "none") != "none"):
             print("  " + result["message"])
-        if not several:
-            for path in figures:
-                print("  wrote " + path)
-        written += len(figures)
+        for path in [] if several else figures:
+            print("  wrote " + path)
     if several and written and not args.quiet:
         print("wrote %d figures to %s" % (written, args.plot))
     return worst
+
+
+def main(argv=None):
+    ap, args = parse_args(argv)
+    cases = [apply_overrides(c, args) for c in load_cases(ap, args)]
+    try:
+        return run(args, cases)
+    except KeyboardInterrupt:
+        return 130
+    except (OSError, RuntimeError) as e:  # a URL LCM refuses, a file that cannot be written
+        print("selfmotion-client: %s" % e, file=sys.stderr)
+        return 2
+    except Exception as e:  # noqa: BLE001 - a bug: say so, with selfmotion-plan's code for it
+        print("selfmotion-client: internal error: %r" % e, file=sys.stderr)
+        return 3
 
 
 if __name__ == "__main__":

@@ -5,9 +5,12 @@ publishes requests and collects replies and progress by request_id.
 
 Used by tools/selfmotion-client, tools/plot.py (for logs) and the tests.
 The generated bindings come from build/lcmtypes/python."""
+import json
 import math
 import os
+import re
 import struct
+import subprocess
 import sys
 import time
 
@@ -15,9 +18,10 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", "build", "lcmtypes", "python"))
 
 import lcm  # noqa: E402
-from selfmotion import (joint_trajectory_t, obstacle_set_t, obstacle_t,  # noqa: E402
-                        path_request_t, plan_progress_t, point2_t)
+from selfmotion import (daemon_status_t, joint_trajectory_t, obstacle_set_t,  # noqa: E402
+                        obstacle_t, path_request_t, plan_progress_t, point2_t)
 
+PLAN = os.path.join(HERE, "..", "build", "selfmotion-plan")
 DEFAULT_URL = os.environ.get("LCM_DEFAULT_URL", "udpm://239.255.76.67:7667?ttl=0")
 PATH, OBSTACLES, TRAJECTORY, PROGRESS, STATUS = (
     "SELFMOTION_PATH", "SELFMOTION_OBSTACLES", "SELFMOTION_TRAJECTORY", "SELFMOTION_PROGRESS",
@@ -55,7 +59,25 @@ def flag_names(flags, names=FLAG_NAMES):
     return "|".join(n for bit, n in names if flags & bit)
 
 
+def safe_name(name):
+    """A plan's name as a file name: no directories, nothing hidden."""
+    return re.sub(r"[^A-Za-z0-9._+-]", "_", name).lstrip(".") or "plan"
+
+
 # ---- JSON requests -> messages ----
+
+def check_case(case):
+    """selfmotion-plan's own strict reading and validation of a request (no
+    planning): None when valid, else its message, which names the field.
+    The conversions below assume a case that passed."""
+    p = subprocess.run([PLAN, "--check", "-"], input=json.dumps(case), capture_output=True, text=True,
+                       timeout=60)
+    if p.returncode == 0:
+        return None
+    try:
+        return json.loads(p.stdout)["message"]
+    except (ValueError, KeyError):
+        return p.stderr.strip() or "selfmotion-plan --check failed (exit %d)" % p.returncode
 
 def point(xy):
     p = point2_t()
@@ -187,33 +209,54 @@ def is_lcm_log(path):
         return f.read(4) == b"\xed\xa1\xda\x01"
 
 
+def _events(paths):
+    """The events of the logs merged in time order (ties: the order given,
+    so requests logged in one file come before a replay's replies)."""
+    events = []
+    for k, path in enumerate(paths):
+        for n, event in enumerate(lcm.EventLog(path, "r")):
+            events.append((event.timestamp, k, n, event.channel, event.data))
+    events.sort(key=lambda e: e[:3])
+    return [(channel, data) for _, _, _, channel, data in events]
+
+
 def read_log(paths, prefix=""):
-    """The replies in one or more LCM logs, in log order, as (result, case)
-    pairs: the result as selfmotion-plan's JSON, the case (or None) from the
-    logged request with that request_id and the obstacle set it was planned
-    against.  Messages that do not decode are skipped."""
-    requests, sets, replies = {}, {}, []
-    for path in paths:
-        for event in lcm.EventLog(path, "r"):
-            try:
-                if event.channel == prefix + PATH:
-                    m = path_request_t.decode(event.data)
-                    requests[m.request_id] = m
-                elif event.channel == prefix + OBSTACLES:
-                    m = obstacle_set_t.decode(event.data)
-                    sets[m.utime] = m
-                elif event.channel == prefix + TRAJECTORY:
-                    replies.append(joint_trajectory_t.decode(event.data))
-            except (ValueError, struct.error):
-                continue
-    out = []
-    for m in replies:
-        req = requests.get(m.request_id)
-        case = case_from_messages(req, sets.get(m.obstacles_utime)) if req else None
-        name = req.name if req and req.name else "request-%d" % m.request_id
-        result = result_from_reply(m, name)
-        result["request_id"] = m.request_id
-        out.append((result, case))
+    """The plans in one or more LCM logs, in time order, as (result, case)
+    pairs: the result as selfmotion-plan's JSON (plus its request_id), the
+    case (or None) from the request it answers.
+
+    A reply answers the latest request before it with its request_id.  Of
+    the replies to one request only the first is kept whose obstacles_utime
+    is the set that was current when the request was sent, the one its
+    client waited for; the others are copies for retries, or plans against
+    a set the daemon had when it should have had another (after a restart,
+    say).  Without that set in the log, the first reply is kept.  Messages
+    that do not decode are skipped."""
+    sets, current, requests, out = {}, None, {}, []
+    for channel, data in _events(paths):
+        try:
+            if channel == prefix + PATH:
+                m = path_request_t.decode(data)
+                requests[m.request_id] = {"msg": m, "set": current, "answered": False}
+            elif channel == prefix + OBSTACLES:
+                current = obstacle_set_t.decode(data)
+                sets[current.utime] = current
+            elif channel == prefix + TRAJECTORY:
+                m = joint_trajectory_t.decode(data)
+                req = requests.get(m.request_id)
+                if req is None:
+                    requests[m.request_id] = req = {"msg": None, "set": None, "answered": False}
+                expected = req["set"].utime if req["set"] is not None else m.obstacles_utime
+                if req["answered"] or m.status == joint_trajectory_t.STATUS_BUSY or m.obstacles_utime != expected:
+                    continue
+                req["answered"] = True
+                r = req["msg"]
+                case = case_from_messages(r, sets.get(m.obstacles_utime)) if r else None
+                result = result_from_reply(m, r.name if r and r.name else "request-%d" % m.request_id)
+                result["request_id"] = m.request_id
+                out.append((result, case))
+        except (ValueError, struct.error):
+            continue
     return out
 
 
@@ -226,8 +269,10 @@ class Client:
         self.lc = lcm.LCM(url)
         self.prefix = prefix
         self.replies, self.progress = {}, {}
+        self.status, self.status_time = None, 0.0  # the daemon's last heartbeat
         self.lc.subscribe(prefix + TRAJECTORY, self._on_reply)
         self.lc.subscribe(prefix + PROGRESS, self._on_progress)
+        self.lc.subscribe(prefix + STATUS, self._on_status)
 
     def _on_reply(self, channel, data):
         m = joint_trajectory_t.decode(data)
@@ -236,6 +281,9 @@ class Client:
     def _on_progress(self, channel, data):
         m = plan_progress_t.decode(data)
         self.progress.setdefault(m.request_id, []).append(m)
+
+    def _on_status(self, channel, data):
+        self.status, self.status_time = daemon_status_t.decode(data), time.monotonic()
 
     def publish(self, channel, msg):
         self.lc.publish(self.prefix + channel, msg.encode())

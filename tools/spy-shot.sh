@@ -2,8 +2,10 @@
 # Checks tools/spy.sh on a virtual display: starts Xvfb, selfmotiond and
 # lcm-spy on a private URL, sends one request through the client, opens the
 # decoded SELFMOTION_TRAJECTORY message (a double click on its row) and
-# saves a screenshot: the channel list with each selfmotion type, and the
-# reply's fields.
+# saves a screenshot (the channel list with each selfmotion type, and the
+# reply's fields) for a person to look at.  It fails when the client gets no
+# ok reply or lcm-spy opens no viewer for the reply's channel, which it
+# names only once the message decodes with the types jar.
 #   tools/spy-shot.sh [OUT.png]      (default out/lcm-spy.png)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -25,14 +27,16 @@ pids+=($!)
 "$root/tools/spy.sh" "$url" >/dev/null 2>&1 &
 pids+=($!)
 sleep 4   # the JVM and lcm-spy's window
-"$root/tools/selfmotion-client" --lcm-url "$url" --quiet "$root/../shared/cases/paper-I-obstacles.json" || true
+"$root/tools/selfmotion-client" --lcm-url "$url" --quiet "$root/../shared/cases/paper-I-obstacles.json"
 sleep 3   # a few heartbeats on SELFMOTION_STATUS too
 # The rows are sorted by channel name: LCM_SELF_TEST, then the five
 # SELFMOTION_* channels, SELFMOTION_TRAJECTORY last (the 6th row).
 xdotool mousemove 60 107 click --repeat 2 --delay 80 1
 sleep 2
 # Without a window manager the viewer opens over the list: move it beside.
-for w in $(xdotool search --name SELFMOTION_TRAJECTORY 2>/dev/null); do
+viewers=$(xdotool search --name SELFMOTION_TRAJECTORY 2>/dev/null || true)
+[ -n "$viewers" ] || { echo "spy-shot: lcm-spy opened no SELFMOTION_TRAJECTORY viewer" >&2; exit 1; }
+for w in $viewers; do
   xdotool windowmove "$w" 790 0 windowsize "$w" 600 880
 done
 sleep 2
