@@ -91,8 +91,8 @@ target_link_libraries(selfmotion-plan PRIVATE selfmotion_json selfmotion_lcm)
 add_executable(selfmotiond src/daemon_main.c)
 target_link_libraries(selfmotiond PRIVATE selfmotion_lcm Threads::Threads)
 
-add_executable(selfmotion-bench tools/bench.c)
-target_link_libraries(selfmotion-bench PRIVATE selfmotion_json selfmotion_lcm)
+add_executable(selfmotion-bench tools/bench.c tools/bench_daemon.c)
+target_link_libraries(selfmotion-bench PRIVATE selfmotion_json selfmotion_lcm cjson)
 target_compile_definitions(selfmotion-bench PRIVATE SM_CASES_DIR="${SM_SHARED_DIR}/cases")
 
 # Random problems, for the quality benchmark and the tests.

@@ -64,62 +64,134 @@ static void sort_population(individual *pop, int n)
     }
 }
 
-/* The keep smallest violation counts seen so far, in a max-heap, so that
- * its top is the count an individual must not exceed to survive. */
+/* The keep best costs seen so far, in a max-heap, so that its top is the
+ * cost an individual must beat to survive the next selection. */
 typedef struct {
-    int *heap;
+    sm_cost *heap;
     int count, keep;
 } survivors;
 
-static void survivors_add(survivors *s, int v)
+static void sift_down(survivors *s, sm_cost v)
 {
-    int i;
-    if (s->count < s->keep) {
-        i = s->count++;
-    } else if (v < s->heap[0]) {
-        /* Replace the top and sift it down. */
-        i = 0;
-        for (;;) {
-            int c = 2 * i + 1;
-            if (c >= s->count)
-                break;
-            if (c + 1 < s->count && s->heap[c + 1] > s->heap[c])
-                c++;
-            if (s->heap[c] <= v)
-                break;
-            s->heap[i] = s->heap[c];
-            i = c;
-        }
-        s->heap[i] = v;
-        return;
-    } else {
+    int i = 0;
+    for (;;) {
+        int c = 2 * i + 1;
+        if (c >= s->count)
+            break;
+        if (c + 1 < s->count && sm_cost_better(&s->heap[c], &s->heap[c + 1]))
+            c++;
+        if (!sm_cost_better(&v, &s->heap[c]))
+            break;
+        s->heap[i] = s->heap[c];
+        i = c;
+    }
+    s->heap[i] = v;
+}
+
+static void survivors_add(survivors *s, sm_cost v)
+{
+    if (s->count == s->keep) {
+        if (sm_cost_better(&v, &s->heap[0]))
+            sift_down(s, v);
         return;
     }
-    while (i > 0 && s->heap[(i - 1) / 2] < v) { /* sift up */
+    int i = s->count++;
+    while (i > 0 && sm_cost_better(&s->heap[(i - 1) / 2], &v)) { /* sift up */
         s->heap[i] = s->heap[(i - 1) / 2];
         i = (i - 1) / 2;
     }
     s->heap[i] = v;
 }
 
-static int survival_bound(const survivors *s) { return s->count < s->keep ? INT_MAX : s->heap[0]; }
+int sm_give_up_after(const sm_cost *bar, double objective)
+{
+    if (!bar)
+        return INT_MAX;
+    /* With a worse objective only fewer flagged samples than the bar's would
+     * survive; -1: none can, so the count need not be computed at all. */
+    return objective > bar->objective ? bar->violations - 1 : bar->violations;
+}
 
-/* An individual with more violations than keep others already have cannot
- * survive the next selection, and survivors are all the GA ever reads
- * again, so its evaluation may stop at that count: the survivors, their
- * order and so the whole run are what a full evaluation would give. */
-static long evaluate_stale(individual *pop, int n, int keep, int *scratch, sm_cost_fn cost, void *ctx)
+/* The costs already computed in this run, by the genes' bits: a converged
+ * population breeds copies of its members (blending two equal parents
+ * gives them back exactly), and a copy's cost is its original's.  A count
+ * cut short (partial) still rules a copy out against a bar it exceeds. */
+#define MEMO_SLOTS 4096 /* a power of two, above the paper's budget of 2000 */
+#define MEMO_PROBES 8
+
+typedef struct {
+    double x[SM_GA_MAX_GENES];
+    sm_cost cost;
+    int used, partial;
+} memo_entry;
+
+static unsigned memo_slot(const double *x)
+{
+    uint64_t h = 0xcbf29ce484222325ull, bits[SM_GA_MAX_GENES];
+    memcpy(bits, x, sizeof bits); /* unused genes are 0 */
+    for (int g = 0; g < SM_GA_MAX_GENES; g++)
+        h = (h ^ bits[g]) * 0x100000001b3ull;
+    return (unsigned)(h ^ (h >> 29)) & (MEMO_SLOTS - 1);
+}
+
+static memo_entry *memo_find(memo_entry *memo, const double *x, int *free_slot)
+{
+    unsigned at = memo_slot(x);
+    *free_slot = (int)at; /* no room: the first probe is overwritten */
+    for (int k = 0; k < MEMO_PROBES; k++) {
+        memo_entry *e = &memo[(at + k) & (MEMO_SLOTS - 1)];
+        if (!e->used) {
+            *free_slot = (int)((at + k) & (MEMO_SLOTS - 1));
+            return NULL;
+        }
+        if (memcmp(e->x, x, sizeof e->x) == 0)
+            return e;
+    }
+    return NULL;
+}
+
+/* The cost of x against bar: from the memo when that settles it, else from
+ * cost(), remembered. */
+static void cost_of(const double *x, const sm_cost *bar, memo_entry *memo, sm_cost_fn cost, void *ctx,
+                    sm_cost *out)
+{
+    int slot;
+    memo_entry *e = memo_find(memo, x, &slot);
+    if (e && (!e->partial || e->cost.violations > sm_give_up_after(bar, e->cost.objective))) {
+        *out = e->cost;
+        return;
+    }
+    cost(ctx, x, bar, out);
+    e = e ? e : &memo[slot];
+    memcpy(e->x, x, sizeof e->x);
+    e->cost = *out;
+    e->used = 1;
+    e->partial = out->violations > sm_give_up_after(bar, out->objective);
+}
+
+/* An individual strictly worse than keep others cannot survive the next
+ * selection, and survivors are all the GA reads again, so its evaluation may
+ * stop as soon as that is certain (sm_give_up_after): the survivors, their
+ * order and so the whole run are what full evaluations would give.  Only
+ * in the last generation does every individual's count have to say whether
+ * it is feasible, for the refinement reads the finalists: there the bar
+ * counts flagged samples only. */
+static long evaluate_stale(individual *pop, int n, int keep, int last, sm_cost *scratch, memo_entry *memo,
+                           sm_cost_fn cost, void *ctx)
 {
     survivors s = {scratch, 0, keep};
     long count = 0;
     for (int i = 0; i < n; i++)
         if (!pop[i].stale)
-            survivors_add(&s, pop[i].cost.violations);
+            survivors_add(&s, pop[i].cost);
     for (int i = 0; i < n; i++)
         if (pop[i].stale) {
-            cost(ctx, pop[i].x, survival_bound(&s), &pop[i].cost);
+            sm_cost bar = s.heap[0];
+            if (last)
+                bar.objective = INFINITY;
+            cost_of(pop[i].x, s.count == keep ? &bar : NULL, memo, cost, ctx, &pop[i].cost);
             pop[i].stale = 0;
-            survivors_add(&s, pop[i].cost.violations);
+            survivors_add(&s, pop[i].cost);
             count++;
         }
     return count;
@@ -179,10 +251,12 @@ sm_status sm_ga_minimize(const sm_ga_params *p, const sm_ga_space *sp, sm_cost_f
     int keep = (int)lround(n * p->selection_rate);
     keep = keep < 1 ? 1 : keep > n ? n : keep;
     individual *pop = calloc((size_t)n, sizeof *pop); /* unused genes stay 0 */
-    int *scratch = malloc(sizeof *scratch * (size_t)n);
-    if (!pop || !scratch) {
+    sm_cost *scratch = malloc(sizeof *scratch * (size_t)n);
+    memo_entry *memo = calloc(MEMO_SLOTS, sizeof *memo);
+    if (!pop || !scratch || !memo) {
         free(pop);
         free(scratch);
+        free(memo);
         return SM_INTERNAL;
     }
 
@@ -193,7 +267,7 @@ sm_status sm_ga_minimize(const sm_ga_params *p, const sm_ga_space *sp, sm_cost_f
             pop[i].x[g] = sp->lo[g] + (sp->hi[g] - sp->lo[g]) * sm_rng_uniform(&rng);
         pop[i].stale = 1;
     }
-    out->evaluations = evaluate_stale(pop, n, keep, scratch, cost, ctx);
+    out->evaluations = evaluate_stale(pop, n, keep, p->generations == 1, scratch, memo, cost, ctx);
     sort_population(pop, n);
     report(progress, progress_ctx, 1, p, &pop[0], out->evaluations);
 
@@ -204,7 +278,7 @@ sm_status sm_ga_minimize(const sm_ga_params *p, const sm_ga_space *sp, sm_cost_f
         crossover(pop, n, keep, sp->genes, &rng);
         if (n > 1)
             mutate(pop, n, p, sp, hyper, &rng);
-        out->evaluations += evaluate_stale(pop, n, keep, scratch, cost, ctx);
+        out->evaluations += evaluate_stale(pop, n, keep, gen == p->generations - 1, scratch, memo, cost, ctx);
         sort_population(pop, n);
         stall = (hyper || sm_cost_better(&pop[0].cost, &before)) ? 0 : stall + 1;
         report(progress, progress_ctx, gen + 1, p, &pop[0], out->evaluations);
@@ -218,5 +292,6 @@ sm_status sm_ga_minimize(const sm_ga_params *p, const sm_ga_space *sp, sm_cost_f
     }
     free(pop);
     free(scratch);
+    free(memo);
     return SM_OK;
 }

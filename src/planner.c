@@ -194,11 +194,12 @@ const sm_problem *sm_planner_problem(sm_planner *pl, const sm_request *req, sm_r
     return setup(pl, req, res) == SM_OK ? &pl->prob : NULL;
 }
 
-static void a6_cost(void *ctx, const double *a6, int give_up_after, sm_cost *cost)
+static void a6_cost(void *ctx, const double *a6, const sm_cost *bar, sm_cost *cost)
 {
     const sm_problem *pb = ctx;
-    cost->violations = sm_trajectory_evaluate(pb, a6[0], NULL, give_up_after, NULL);
     cost->objective = sm_objective(pb, a6[0]);
+    int give_up_after = sm_give_up_after(bar, cost->objective);
+    cost->violations = give_up_after < 0 ? 0 : sm_trajectory_evaluate(pb, a6[0], NULL, give_up_after, NULL);
 }
 
 sm_goal_match sm_goal_of(int sigma, const double q_end[3], const double q_final[3], int turns[3])

@@ -197,12 +197,13 @@ static double total_cost(const search *s, double a6)
            fabs(s->work.theta_f - s->goal->theta0);
 }
 
-static void search_cost(void *ctx, const double *x, int give_up_after, sm_cost *cost)
+static void search_cost(void *ctx, const double *x, const sm_cost *bar, sm_cost *cost)
 {
     search *s = ctx;
     set_ends(s, x);
-    cost->violations = sm_trajectory_evaluate(&s->work, x[2], NULL, give_up_after, NULL);
     cost->objective = total_cost(s, x[2]);
+    int give_up_after = sm_give_up_after(bar, cost->objective);
+    cost->violations = give_up_after < 0 ? 0 : sm_trajectory_evaluate(&s->work, x[2], NULL, give_up_after, NULL);
 }
 
 static int feasible(search *s, const double *x)

@@ -56,10 +56,12 @@ typedef struct {
 
 int sm_cost_better(const sm_cost *a, const sm_cost *b);
 
-/* Computes the cost of x (space.genes values).  Once more than
- * give_up_after samples are flagged the exact count no longer matters: any
- * count above it will do. */
-typedef void (*sm_cost_fn)(void *ctx, const double *x, int give_up_after, sm_cost *cost);
+/* Computes the cost of x (space.genes values).  bar (NULL: none) is a cost
+ * that x must beat to be of any use: once its objective is known, more than
+ * sm_give_up_after(bar, objective) flagged samples settle that it does not,
+ * and any count above that will do (with -1, no count need be computed). */
+typedef void (*sm_cost_fn)(void *ctx, const double *x, const sm_cost *bar, sm_cost *cost);
+int sm_give_up_after(const sm_cost *bar, double objective);
 
 #define SM_GA_FINALISTS 64
 #define SM_GA_MAX_GENES 3

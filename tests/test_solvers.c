@@ -194,20 +194,23 @@ static void test_separate_intervals(void **state)
     }
 }
 
-/* The GA stops evaluating a candidate once it cannot survive selection;
- * that must change nothing: the same best a6, bit for bit, as when every
- * candidate is evaluated in full. */
-static void full_cost(void *ctx, const double *a6, int give_up_after, sm_cost *cost)
+/* The GA stops evaluating a candidate once it cannot survive selection
+ * (more flagged samples than the bar allows, or a worse objective than a
+ * feasible bar's: then none at all); that must change nothing: the same
+ * best a6, bit for bit, and the same finalists, feasible or not, as when
+ * every candidate is evaluated in full. */
+static void full_cost(void *ctx, const double *a6, const sm_cost *bar, sm_cost *cost)
 {
-    (void)give_up_after;
+    (void)bar;
     cost->violations = sm_trajectory_evaluate(ctx, a6[0], NULL, INT32_MAX, NULL);
     cost->objective = sm_objective(ctx, a6[0]);
 }
 
-static void early_cost(void *ctx, const double *a6, int give_up_after, sm_cost *cost)
+static void early_cost(void *ctx, const double *a6, const sm_cost *bar, sm_cost *cost)
 {
-    cost->violations = sm_trajectory_evaluate(ctx, a6[0], NULL, give_up_after, NULL);
     cost->objective = sm_objective(ctx, a6[0]);
+    int give_up_after = sm_give_up_after(bar, cost->objective);
+    cost->violations = give_up_after < 0 ? 0 : sm_trajectory_evaluate(ctx, a6[0], NULL, give_up_after, NULL);
 }
 
 static void test_early_exit_changes_nothing(void **state)
@@ -231,8 +234,66 @@ static void test_early_exit_changes_nothing(void **state)
             assert_memory_equal(&full.best_x, &early.best_x, sizeof full.best_x);
             assert_int_equal(full.best.violations, early.best.violations);
             assert_int_equal(full.evaluations, early.evaluations);
+            /* The refinement reads the feasible finalists (a partial count
+             * orders the others differently, and nothing reads them). */
+            assert_int_equal(full.finalists, early.finalists);
+            int feasible_full = 0, feasible_early = 0;
+            for (int i = 0; i < full.finalists; i++) {
+                feasible_full += full.finalist_violations[i] == 0;
+                feasible_early += early.finalist_violations[i] == 0;
+            }
+            assert_int_equal(feasible_full, feasible_early);
+            for (int i = 0, k = 0; i < full.finalists; i++) {
+                if (full.finalist_violations[i] != 0)
+                    continue;
+                while (early.finalist_violations[k] != 0)
+                    k++;
+                assert_memory_equal(full.finalist_x[i], early.finalist_x[k++], sizeof full.finalist_x[i]);
+            }
             sm_json_request_free(&in);
         }
+}
+
+/* The memo: a candidate bit-identical to one fully costed before is not
+ * evaluated again, so a converged run calls the cost function fewer times
+ * than it reports evaluations, and (within the paper's budget, which the
+ * memo holds) never twice for an a6 whose first count was complete. */
+typedef struct {
+    const sm_problem *pb;
+    long calls;
+    double seen[4096];
+    int complete[4096];
+} call_log;
+
+static void logged_cost(void *ctx, const double *a6, const sm_cost *bar, sm_cost *cost)
+{
+    call_log *log = ctx;
+    for (long k = 0; k < log->calls && k < 4096; k++)
+        assert_false(log->seen[k] == a6[0] && log->complete[k]);
+    early_cost((void *)log->pb, a6, bar, cost);
+    if (log->calls < 4096) {
+        log->seen[log->calls] = a6[0];
+        log->complete[log->calls] = cost->violations <= sm_give_up_after(bar, cost->objective);
+    }
+    log->calls++;
+}
+
+static void test_memo_spares_repeats(void **state)
+{
+    (void)state;
+    sm_json_request in;
+    sm_result res;
+    assert_true(load_case("paper-I-obstacles", &in));
+    static call_log log;
+    log.pb = sm_planner_problem(planner, &in.req, &res);
+    assert_non_null(log.pb);
+    sm_ga_outcome with_memo, plain;
+    sm_ga_space space = {1, {in.req.ga.a6_min}, {in.req.ga.a6_max}};
+    sm_ga_minimize(&in.req.ga, &space, logged_cost, &log, NULL, NULL, &with_memo);
+    sm_ga_minimize(&in.req.ga, &space, early_cost, (void *)log.pb, NULL, NULL, &plain);
+    assert_true(log.calls < with_memo.evaluations);
+    assert_memory_equal(&with_memo.best_x, &plain.best_x, sizeof plain.best_x);
+    sm_json_request_free(&in);
 }
 
 /* Sets every obstacle's bit in a mask of pb->mask_words words. */
@@ -287,6 +348,7 @@ int main(void)
         cmocka_unit_test(test_feasible_band),
         cmocka_unit_test(test_separate_intervals),
         cmocka_unit_test(test_early_exit_changes_nothing),
+        cmocka_unit_test(test_memo_spares_repeats),
         cmocka_unit_test(test_culling_is_conservative),
     };
     return cmocka_run_group_tests(tests, setup, teardown);

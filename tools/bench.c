@@ -1,29 +1,23 @@
-/* selfmotion-bench: plans each case repeatedly in one process and prints the
- * median (and p90) time per plan and per evaluation; with --daemon, also the
- * request-to-reply latency through a selfmotiond it starts on a private LCM
- * URL.  A benchmark, not a test: the figures depend on the machine and its
- * load.
- *
- * usage: selfmotion-bench [--runs N] [--daemon SELFMOTIOND [--latency-case CASE.json]]
- *                         [CASE.json ...]   (default: the shared cases) */
+/* selfmotion-bench: plans each case with each solver repeatedly in one
+ * process (medians and p90 of ms per plan, evaluations, ns per sample
+ * evaluated); scaling runs against num_samples and the obstacle count; and
+ * with --daemon, plans per second through selfmotiond with 1 and 2 workers
+ * and request-to-reply latency over LCM loopback.  A table, or JSON with
+ * --json.  A benchmark, not a test: the figures depend on the machine and
+ * its load.  BENCHMARKS.md has a run and the command. */
 #include <dirent.h>
-#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/prctl.h>
-#include <sys/wait.h>
 #include <time.h>
-#include <unistd.h>
 
-#include <lcm/lcm.h>
+#include <cjson/cJSON.h>
 
-#include "sm_json.h"
-#include "sm_lcm.h"
+#include "bench.h"
 
 #define MAX_CASES 64
 
-static double now(void)
+double bench_now(void)
 {
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
@@ -36,7 +30,7 @@ static int by_value(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
-static double quantile(double *v, int n, double q)
+double bench_quantile(double *v, int n, double q)
 {
     qsort(v, (size_t)n, sizeof *v, by_value);
     return v[(int)(q * (n - 1) + 0.5)];
@@ -74,177 +68,218 @@ static int load(const char *path, sm_json_request *in)
     return 1;
 }
 
-/* In-process plan times: fills q[0] with the median and q[1] with the p99. */
-static void plan_quantiles(const sm_json_request *in, int runs, sm_planner *pl, double q[2])
-{
-    double *ms = malloc(sizeof *ms * (size_t)runs);
-    sm_result res;
-    for (int k = 0; k < runs; k++) {
-        double t0 = now();
-        sm_planner_solve(pl, &in->req, &res);
-        ms[k] = 1e3 * (now() - t0);
-        sm_result_free(&res);
-    }
-    q[0] = quantile(ms, runs, 0.5);
-    q[1] = quantile(ms, runs, 0.99);
-    free(ms);
-}
+/* ---- plans in this process ---- */
 
-/* Each solver on one case: a row of medians. */
 typedef struct {
-    double median, p90;
-    long evals;
+    const char *name, *solver, *checks;
+    int samples, obstacles;
     sm_status status;
-} plan_times;
+    long evals;
+    double median_ms, p90_ms;
+} plan_row;
 
 /* Times runs plans of in after one untimed warm-up. */
-static plan_times time_plans(sm_json_request *in, int runs, sm_planner *pl, double *ms)
+static plan_row time_plans(const sm_json_request *in, int runs, sm_planner *pl)
 {
-    plan_times t = {0, 0, 0, SM_OK};
+    plan_row row = {in->name, sm_solver_name(in->req.solver), in->req.swept_checks ? "swept" : "samples",
+                    in->req.num_samples, in->req.num_obstacles, SM_OK, 0, 0, 0};
+    double *ms = malloc(sizeof *ms * (size_t)runs);
     sm_result res;
     sm_planner_solve(pl, &in->req, &res);
     sm_result_free(&res);
-    for (int k = 0; k < runs; k++) {
-        double t0 = now();
-        t.status = sm_planner_solve(pl, &in->req, &res);
-        ms[k] = 1e3 * (now() - t0);
-        t.evals = res.evaluations;
+    for (int k = 0; k < runs && ms; k++) {
+        double t0 = bench_now();
+        row.status = sm_planner_solve(pl, &in->req, &res);
+        ms[k] = 1e3 * (bench_now() - t0);
+        row.evals = res.evaluations;
         sm_result_free(&res);
     }
-    t.median = quantile(ms, runs, 0.5);
-    t.p90 = quantile(ms, runs, 0.9);
-    return t;
+    if (ms) {
+        row.median_ms = bench_quantile(ms, runs, 0.5);
+        row.p90_ms = bench_quantile(ms, runs, 0.9);
+    }
+    free(ms);
+    return row;
 }
 
-/* Each solver with swept checks (the default) and with samples-only
- * checks, and the ratio of their medians. */
-static int bench_case(const char *path, int runs, sm_planner *pl)
+static double ns_per_sample(const plan_row *r)
+{
+    return 1e6 * r->median_ms / ((double)r->evals * r->samples);
+}
+
+static void print_header(const char *title)
+{
+    printf("\n%s\n%-20s %-9s %-8s %-10s %5s %4s %6s %9s %9s %8s\n", title, "case", "solver", "checks",
+           "status", "samp", "obst", "evals", "ms/plan", "p90 ms", "ns/samp");
+}
+
+static void print_row(const plan_row *r)
+{
+    printf("%-20s %-9s %-8s %-10s %5d %4d %6ld %9.3f %9.3f %8.1f\n", r->name, r->solver, r->checks,
+           sm_status_name(r->status), r->samples, r->obstacles, r->evals, r->median_ms, r->p90_ms,
+           ns_per_sample(r));
+}
+
+static cJSON *row_json(const plan_row *r)
+{
+    cJSON *o = cJSON_CreateObject();
+    cJSON_AddStringToObject(o, "case", r->name);
+    cJSON_AddStringToObject(o, "solver", r->solver);
+    cJSON_AddStringToObject(o, "checks", r->checks);
+    cJSON_AddStringToObject(o, "status", sm_status_name(r->status));
+    cJSON_AddNumberToObject(o, "samples", r->samples);
+    cJSON_AddNumberToObject(o, "obstacles", r->obstacles);
+    cJSON_AddNumberToObject(o, "evaluations", (double)r->evals);
+    cJSON_AddNumberToObject(o, "median_ms", r->median_ms);
+    cJSON_AddNumberToObject(o, "p90_ms", r->p90_ms);
+    cJSON_AddNumberToObject(o, "ns_per_sample", ns_per_sample(r));
+    return o;
+}
+
+/* A section's rows go to the table as they come, or into JSON. */
+typedef struct {
+    cJSON *json; /* NULL: print a table */
+    cJSON *rows;
+} report;
+
+static void section(report *rep, const char *key, const char *title)
+{
+    if (rep->json)
+        rep->rows = cJSON_AddArrayToObject(rep->json, key);
+    else
+        print_header(title);
+}
+
+static void emit(report *rep, const plan_row *r)
+{
+    if (rep->json)
+        cJSON_AddItemToArray(rep->rows, row_json(r));
+    else {
+        print_row(r);
+        fflush(stdout);
+    }
+}
+
+/* Each solver, with swept checks (the default) and with samples only. */
+static int bench_case(const char *path, int runs, sm_planner *pl, report *rep)
 {
     static const sm_solver solvers[] = {SM_SOLVER_GA, SM_SOLVER_GA_NLOPT, SM_SOLVER_EXACT};
     sm_json_request in;
     if (!load(path, &in))
         return 0;
-    double *ms = malloc(sizeof *ms * (size_t)runs);
-    for (size_t s = 0; s < sizeof solvers / sizeof solvers[0]; s++) {
-        plan_times t[2];
-        in.req.solver = solvers[s];
+    for (size_t s = 0; s < sizeof solvers / sizeof solvers[0]; s++)
         for (int swept = 1; swept >= 0; swept--) {
+            in.req.solver = solvers[s];
             in.req.swept_checks = swept;
-            t[swept] = time_plans(&in, runs, pl, ms);
-            printf("%-20s %-9s %-8s %-10s %6d %6ld %9.3f %9.3f %9.2f %9.1f\n", in.name,
-                   sm_solver_name(solvers[s]), swept ? "swept" : "samples", sm_status_name(t[swept].status),
-                   in.req.num_samples, t[swept].evals, t[swept].median, t[swept].p90,
-                   1e3 * t[swept].median / (double)t[swept].evals,
-                   1e6 * t[swept].median / ((double)t[swept].evals * in.req.num_samples));
+            plan_row r = time_plans(&in, runs, pl);
+            emit(rep, &r);
         }
-        printf("%-20s %-9s swept/samples: %.2fx per plan, %.2fx per evaluation\n", in.name,
-               sm_solver_name(solvers[s]), t[1].median / t[0].median,
-               (t[1].median / (double)t[1].evals) / (t[0].median / (double)t[0].evals));
-    }
-    free(ms);
     sm_json_request_free(&in);
     return 1;
 }
 
-/* ---- latency through the daemon ---- */
+/* ---- scaling ---- */
 
-typedef struct {
-    int64_t waiting_for;
-    int answered, up;
-    double solve_ms;
-} latency_client;
+#define FAR_OBSTACLES 64
 
-static void on_reply(const lcm_recv_buf_t *rb, const char *ch, void *user)
-{
-    (void)ch;
-    latency_client *c = user;
-    sm_lcm_reply_info info;
-    if (sm_lcm_reply_peek(rb->data, (int)rb->data_size, &info) && info.request_id == c->waiting_for) {
-        c->answered = 1;
-        c->solve_ms = 1e3 * info.solve_seconds;
-    }
-}
-
-static void on_status(const lcm_recv_buf_t *rb, const char *ch, void *user)
-{
-    (void)rb;
-    (void)ch;
-    ((latency_client *)user)->up = 1;
-}
-
-static pid_t spawn_daemon(const char *daemon, const char *url)
-{
-    pid_t pid = fork();
-    if (pid == 0) {
-        prctl(PR_SET_PDEATHSIG, SIGKILL);
-        execl(daemon, daemon, "--lcm-url", url, "--log-level", "warn", (char *)NULL);
-        _exit(127);
-    }
-    return pid;
-}
-
-static int bench_latency(const char *daemon, const char *path, int runs, sm_planner *pl)
+/* paper-I-obstacles's GA with num_samples from 101 to 3201, then paper-I
+ * with 0 to 64 small circles where the arm never goes (x < -10), as in a
+ * scene whose obstacles are mostly elsewhere: what the broadphase costs. */
+static int bench_scaling(int runs, sm_planner *pl, report *rep)
 {
     sm_json_request in;
-    if (!load(path, &in))
+    if (!load(SM_CASES_DIR "/paper-I-obstacles.json", &in))
         return 0;
-    char url[128];
-    snprintf(url, sizeof url, "udpm://239.255.76.67:%d?ttl=0&recv_buf_size=4194304",
-             30000 + (int)(getpid() % 5000));
-    latency_client c = {-1, 0, 0, 0.0};
-    lcm_t *lcm = lcm_create(url);
-    pid_t pid = lcm ? spawn_daemon(daemon, url) : -1;
-    if (pid < 0) {
-        fprintf(stderr, "cannot start %s on %s\n", daemon, url);
-        return 0;
+    in.req.solver = SM_SOLVER_GA;
+    section(rep, "scaling_samples", "scaling: plan time against num_samples (ga, swept)");
+    for (int n = 101; n <= 3201; n = 2 * n - 1) {
+        in.req.num_samples = n;
+        plan_row r = time_plans(&in, runs * 201 / n > 3 ? runs * 201 / n : 3, pl);
+        emit(rep, &r);
     }
-    lcm_subscribe(lcm, SM_LCM_CHANNEL_TRAJECTORY, on_reply, &c);
-    lcm_subscribe(lcm, SM_LCM_CHANNEL_STATUS, on_status, &c);
-    for (double end = now() + 10; !c.up && now() < end;)
-        lcm_handle_timeout(lcm, 50);
-    sm_lcm_bytes obs, req;
-    sm_lcm_encode_obstacles(1, in.obstacles, in.req.num_obstacles, &obs);
-    lcm_publish(lcm, SM_LCM_CHANNEL_OBSTACLES, obs.data, (unsigned)obs.size);
-    sm_lcm_bytes_free(&obs);
-    int warmup = 5, total = runs + warmup, got = 0;
-    double *latency = malloc(sizeof(double) * (size_t)total), *solve = malloc(sizeof(double) * (size_t)total),
-           *overhead = malloc(sizeof(double) * (size_t)total);
-    for (int k = 0; k < total; k++) {
-        sm_lcm_encode_request(k + 1, 0, in.name, &in.req, &req);
-        c.waiting_for = k + 1;
-        c.answered = 0;
-        double t0 = now();
-        lcm_publish(lcm, SM_LCM_CHANNEL_PATH, req.data, (unsigned)req.size);
-        sm_lcm_bytes_free(&req);
-        while (!c.answered && now() - t0 < 10)
-            lcm_handle_timeout(lcm, 100);
-        if (c.answered && k >= warmup) {
-            latency[got] = 1e3 * (now() - t0);
-            solve[got] = c.solve_ms;
-            overhead[got] = latency[got] - solve[got];
-            got++;
-        }
-    }
-    double plan[2];
-    plan_quantiles(&in, runs, pl, plan);
-    if (got > 0) {
-        printf("\nrequest-to-reply over LCM loopback (%s, %d requests, one at a time)\n", in.name, got);
-        printf("  latency                   median %8.3f ms   p99 %8.3f ms\n", quantile(latency, got, 0.5),
-               quantile(latency, got, 0.99));
-        printf("  plan, in this process     median %8.3f ms   p99 %8.3f ms\n", plan[0], plan[1]);
-        printf("  plan, in the daemon       median %8.3f ms   p99 %8.3f ms\n", quantile(solve, got, 0.5),
-               quantile(solve, got, 0.99));
-        printf("  latency - its plan time   median %8.3f ms   p99 %8.3f ms\n", quantile(overhead, got, 0.5),
-               quantile(overhead, got, 0.99));
-    }
-    free(latency);
-    free(solve);
-    free(overhead);
-    kill(pid, SIGTERM);
-    waitpid(pid, NULL, 0);
-    lcm_destroy(lcm);
     sm_json_request_free(&in);
-    return got == runs;
+    if (!load(SM_CASES_DIR "/paper-I.json", &in))
+        return 0;
+    static sm_obstacle far[FAR_OBSTACLES];
+    for (int k = 0; k < FAR_OBSTACLES; k++)
+        far[k] = (sm_obstacle){.kind = SM_OBSTACLE_CIRCLE, .center = {-15.0 - 5.0 * (k % 8), -35.0 + 10.0 * (k / 8)},
+                               .radius = 1.5};
+    in.req.solver = SM_SOLVER_GA;
+    in.req.obstacles = far;
+    section(rep, "scaling_obstacles", "scaling: plan time against obstacles away from the arm (ga, swept)");
+    for (int count = 0; count <= FAR_OBSTACLES; count = count ? 2 * count : 1) {
+        in.req.num_obstacles = count;
+        plan_row r = time_plans(&in, runs, pl);
+        emit(rep, &r);
+    }
+    in.req.obstacles = NULL; /* not the reader's to free */
+    in.req.num_obstacles = 0;
+    sm_json_request_free(&in);
+    return 1;
+}
+
+/* ---- through the daemon ---- */
+
+#define THROUGHPUT_ROUNDS 5
+
+/* case: NULL for paper-I-obstacles with the paper's GA; else as the file says. */
+static int bench_daemon(const char *daemon, const char *case_path, int requests, int runs, report *rep)
+{
+    sm_json_request in;
+    bench_throughput t[2];
+    bench_latency lat;
+    if (!load(case_path ? case_path : SM_CASES_DIR "/paper-I-obstacles.json", &in))
+        return 0;
+    if (!case_path)
+        in.req.solver = SM_SOLVER_GA;
+    int ok = 1;
+    /* Rounds alternate between the worker counts, so that a spell of load
+     * from elsewhere on this shared machine falls on both; the median round
+     * of each is reported. */
+    double rate[2][THROUGHPUT_ROUNDS];
+    for (int round = 0; round < THROUGHPUT_ROUNDS; round++)
+        for (int w = 0; w < 2; w++) {
+            ok &= bench_daemon_throughput(daemon, &in, w + 1, requests, &t[w]);
+            rate[w][round] = t[w].plans_per_second;
+        }
+    for (int w = 0; w < 2; w++)
+        t[w].plans_per_second = bench_quantile(rate[w], THROUGHPUT_ROUNDS, 0.5);
+    ok &= bench_daemon_latency(daemon, &in, runs, &lat);
+    if (!ok) {
+        fprintf(stderr, "selfmotion-bench: the daemon did not answer every request\n");
+        sm_json_request_free(&in);
+        return 0;
+    }
+    if (rep->json) {
+        cJSON *d = cJSON_AddObjectToObject(rep->json, "daemon");
+        cJSON_AddStringToObject(d, "case", in.name);
+        cJSON_AddStringToObject(d, "solver", sm_solver_name(in.req.solver));
+        for (int w = 0; w < 2; w++) {
+            char key[32];
+            snprintf(key, sizeof key, "plans_per_second_workers_%d", w + 1);
+            cJSON_AddNumberToObject(d, key, t[w].plans_per_second);
+        }
+        cJSON_AddNumberToObject(d, "speedup_2_workers", t[1].plans_per_second / t[0].plans_per_second);
+        cJSON_AddNumberToObject(d, "latency_median_ms", lat.median_ms);
+        cJSON_AddNumberToObject(d, "latency_p99_ms", lat.p99_ms);
+        cJSON_AddNumberToObject(d, "plan_median_ms", lat.plan_median_ms);
+        cJSON_AddNumberToObject(d, "plan_p99_ms", lat.plan_p99_ms);
+        cJSON_AddNumberToObject(d, "overhead_median_ms", lat.overhead_median_ms);
+        cJSON_AddNumberToObject(d, "overhead_p99_ms", lat.overhead_p99_ms);
+        sm_json_request_free(&in);
+        return 1;
+    }
+    printf("\nthrough selfmotiond (%s, %s, %d requests, 2 x workers + 1 in flight, median of %d rounds)\n", in.name,
+           sm_solver_name(in.req.solver), requests, THROUGHPUT_ROUNDS);
+    for (int w = 0; w < 2; w++)
+        printf("  --workers %d        %8.1f plans/s\n", w + 1, t[w].plans_per_second);
+    printf("  2 workers / 1      %8.2fx\n", t[1].plans_per_second / t[0].plans_per_second);
+    printf("request to reply over LCM loopback (%d requests, one at a time)\n", lat.requests);
+    printf("  latency            median %8.3f ms   p99 %8.3f ms\n", lat.median_ms, lat.p99_ms);
+    printf("  plan in the daemon median %8.3f ms   p99 %8.3f ms\n", lat.plan_median_ms, lat.plan_p99_ms);
+    printf("  latency - its plan median %8.3f ms   p99 %8.3f ms\n", lat.overhead_median_ms, lat.overhead_p99_ms);
+    sm_json_request_free(&in);
+    return 1;
 }
 
 static int list_cases(const char *dir, char paths[][512])
@@ -269,37 +304,62 @@ static int list_cases(const char *dir, char paths[][512])
     return n;
 }
 
+static const char usage[] =
+    "usage: selfmotion-bench [--runs N] [--json] [--no-scaling]\n"
+    "                        [--daemon SELFMOTIOND [--requests N] [--daemon-case CASE.json]]\n"
+    "                        [CASE.json ...]   (default: the shared cases)\n";
+
 int main(int argc, char **argv)
 {
     static char paths[MAX_CASES][512];
-    int runs = 51, n = 0;
-    const char *daemon = NULL, *latency_case = SM_CASES_DIR "/paper-I-obstacles.json";
+    int runs = 21, n = 0, requests = 40, scaling = 1, json = 0;
+    const char *daemon = NULL, *daemon_case = NULL;
     for (int i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--runs") == 0 && i + 1 < argc)
             runs = atoi(argv[++i]);
+        else if (strcmp(argv[i], "--requests") == 0 && i + 1 < argc)
+            requests = atoi(argv[++i]);
         else if (strcmp(argv[i], "--daemon") == 0 && i + 1 < argc)
             daemon = argv[++i];
-        else if (strcmp(argv[i], "--latency-case") == 0 && i + 1 < argc)
-            latency_case = argv[++i];
-        else if (n < MAX_CASES)
+        else if (strcmp(argv[i], "--daemon-case") == 0 && i + 1 < argc)
+            daemon_case = argv[++i];
+        else if (strcmp(argv[i], "--json") == 0)
+            json = 1;
+        else if (strcmp(argv[i], "--no-scaling") == 0)
+            scaling = 0;
+        else if (argv[i][0] == '-' || n == MAX_CASES)
+            runs = 0;
+        else
             snprintf(paths[n++], 512, "%s", argv[i]);
     }
     if (n == 0)
         n = list_cases(SM_CASES_DIR, paths);
-    if (runs < 1 || n == 0) {
-        fprintf(stderr, "usage: selfmotion-bench [--runs N] [--daemon SELFMOTIOND "
-                        "[--latency-case CASE.json]] [CASE.json ...]\n");
+    if (runs < 1 || requests < 1 || n == 0) {
+        fputs(usage, stderr);
         return 2;
     }
     sm_planner *pl = sm_planner_create();
-    printf("%d runs per case and solver, medians (evals: trajectory evaluations per plan)\n", runs);
-    printf("%-20s %-9s %-8s %-10s %6s %6s %9s %9s %9s %9s\n", "case", "solver", "checks", "status", "samp", "evals",
-           "ms/plan", "p90 ms", "us/eval", "ns/samp");
+    report rep = {json ? cJSON_CreateObject() : NULL, NULL};
+    if (json) {
+        cJSON_AddNumberToObject(rep.json, "runs", runs);
+    } else {
+        printf("%d runs per row, medians and p90; evals: trajectory evaluations per plan; ns/samp: per\n"
+               "sample evaluated (ms/plan over evals x samples)\n", runs);
+    }
+    section(&rep, "plans", "plans in one process");
     int ok = 1;
     for (int i = 0; i < n; i++)
-        ok &= bench_case(paths[i], runs, pl);
+        ok &= bench_case(paths[i], runs, pl, &rep);
+    if (scaling)
+        ok &= bench_scaling(runs, pl, &rep);
     if (daemon)
-        ok &= bench_latency(daemon, latency_case, 4 * runs, pl);
+        ok &= bench_daemon(daemon, daemon_case, requests, 4 * runs, &rep);
+    if (json) {
+        char *text = cJSON_Print(rep.json);
+        puts(text ? text : "{}");
+        free(text);
+        cJSON_Delete(rep.json);
+    }
     sm_planner_destroy(pl);
     return ok ? 0 : 1;
 }

@@ -1,0 +1,191 @@
+/* selfmotion-bench through the daemon: plans per second with one or more
+ * workers, and request-to-reply latency over LCM loopback. */
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <lcm/lcm.h>
+
+#include "bench.h"
+#include "sm_lcm.h"
+
+#define WARMUP 5
+
+typedef struct {
+    lcm_t *lcm;
+    pid_t pid;
+    int up;
+    int64_t first_id;
+    int answered;      /* replies to ids first_id.. first_id + count - 1 */
+    char *seen;        /* which of them */
+    int count;
+    double last_reply, solve_ms;
+} session;
+
+static void on_reply(const lcm_recv_buf_t *rb, const char *ch, void *user)
+{
+    (void)ch;
+    session *s = user;
+    sm_lcm_reply_info info;
+    if (!sm_lcm_reply_peek(rb->data, (int)rb->data_size, &info))
+        return;
+    int64_t k = info.request_id - s->first_id;
+    if (k < 0 || k >= s->count || s->seen[k])
+        return;
+    s->seen[k] = 1;
+    s->answered++;
+    s->last_reply = bench_now();
+    s->solve_ms = 1e3 * info.solve_seconds;
+}
+
+static void on_status(const lcm_recv_buf_t *rb, const char *ch, void *user)
+{
+    (void)rb;
+    (void)ch;
+    ((session *)user)->up = 1;
+}
+
+/* A daemon of its own on a private URL, and a client of it. */
+static int session_start(session *s, const char *daemon, int workers, int queue)
+{
+    static int started;
+    char url[128], w[16], q[16];
+    memset(s, 0, sizeof *s);
+    snprintf(url, sizeof url, "udpm://239.255.76.67:%d?ttl=0&recv_buf_size=4194304",
+             30000 + (int)(getpid() % 3000) * 3 + started++ % 3);
+    snprintf(w, sizeof w, "%d", workers);
+    snprintf(q, sizeof q, "%d", queue);
+    if (!(s->lcm = lcm_create(url)))
+        return 0;
+    s->pid = fork();
+    if (s->pid == 0) {
+        prctl(PR_SET_PDEATHSIG, SIGKILL);
+        execl(daemon, daemon, "--lcm-url", url, "--log-level", "warn", "--workers", w, "--queue", q,
+              (char *)NULL);
+        _exit(127);
+    }
+    lcm_subscribe(s->lcm, SM_LCM_CHANNEL_TRAJECTORY, on_reply, s);
+    lcm_subscribe(s->lcm, SM_LCM_CHANNEL_STATUS, on_status, s);
+    for (double end = bench_now() + 10; !s->up && bench_now() < end;)
+        lcm_handle_timeout(s->lcm, 50);
+    if (!s->up)
+        fprintf(stderr, "selfmotion-bench: %s did not start on %s\n", daemon, url);
+    return s->up;
+}
+
+static void session_stop(session *s)
+{
+    if (s->pid > 0) {
+        kill(s->pid, SIGTERM);
+        waitpid(s->pid, NULL, 0);
+    }
+    if (s->lcm)
+        lcm_destroy(s->lcm);
+    free(s->seen);
+}
+
+/* Expects replies to count ids from first_id on. */
+static void expect(session *s, int64_t first_id, int count)
+{
+    free(s->seen);
+    s->seen = calloc((size_t)count, 1);
+    s->first_id = first_id;
+    s->count = count;
+    s->answered = 0;
+}
+
+static void publish(session *s, const char *channel, sm_lcm_bytes *b)
+{
+    lcm_publish(s->lcm, channel, b->data, (unsigned)b->size);
+    sm_lcm_bytes_free(b);
+}
+
+static void send_obstacles(session *s, const sm_json_request *in)
+{
+    sm_lcm_bytes b;
+    sm_lcm_encode_obstacles(1, in->obstacles, in->req.num_obstacles, &b);
+    publish(s, SM_LCM_CHANNEL_OBSTACLES, &b);
+}
+
+static void send_request(session *s, const sm_json_request *in, int64_t id)
+{
+    sm_lcm_bytes b;
+    sm_lcm_encode_request(id, 0, in->name, &in->req, &b);
+    publish(s, SM_LCM_CHANNEL_PATH, &b);
+}
+
+static void wait_replies(session *s, double timeout)
+{
+    for (double end = bench_now() + timeout; s->answered < s->count && bench_now() < end;)
+        lcm_handle_timeout(s->lcm, 50);
+}
+
+int bench_daemon_throughput(const char *daemon, const sm_json_request *in, int workers, int requests,
+                            bench_throughput *out)
+{
+    session s;
+    int ok = session_start(&s, daemon, workers, requests + WARMUP);
+    if (ok) {
+        send_obstacles(&s, in);
+        expect(&s, 1, WARMUP); /* the workers' planners grow their buffers once */
+        for (int k = 0; k < WARMUP; k++)
+            send_request(&s, in, 1 + k);
+        wait_replies(&s, 60);
+        /* A window of requests in flight, topped up as replies come: the
+         * queue never runs dry, and a burst of replies never overflows the
+         * socket buffers (which would lose them). */
+        expect(&s, 1000, requests);
+        int sent = 0, window = 2 * workers + 1;
+        double t0 = bench_now(), end = t0 + 120;
+        while (s.answered < requests && bench_now() < end) {
+            while (sent < requests && sent - s.answered < window)
+                send_request(&s, in, 1000 + sent++);
+            lcm_handle_timeout(s.lcm, 50);
+        }
+        ok = s.answered == requests;
+        *out = (bench_throughput){workers, requests, s.last_reply - t0, requests / (s.last_reply - t0)};
+    }
+    session_stop(&s);
+    return ok;
+}
+
+int bench_daemon_latency(const char *daemon, const sm_json_request *in, int runs, bench_latency *out)
+{
+    session s;
+    int ok = session_start(&s, daemon, 1, 4), got = 0;
+    double *lat = malloc(sizeof *lat * (size_t)runs), *plan = malloc(sizeof *plan * (size_t)runs),
+           *over = malloc(sizeof *over * (size_t)runs);
+    if (ok && lat && plan && over) {
+        send_obstacles(&s, in);
+        for (int k = 0; k < runs + WARMUP; k++) {
+            expect(&s, 1 + k, 1);
+            double t0 = bench_now();
+            send_request(&s, in, 1 + k);
+            wait_replies(&s, 30);
+            if (s.answered && k >= WARMUP) {
+                lat[got] = 1e3 * (s.last_reply - t0);
+                plan[got] = s.solve_ms;
+                over[got] = lat[got] - plan[got];
+                got++;
+            }
+        }
+        out->requests = got;
+        if (got) {
+            out->median_ms = bench_quantile(lat, got, 0.5);
+            out->p99_ms = bench_quantile(lat, got, 0.99);
+            out->plan_median_ms = bench_quantile(plan, got, 0.5);
+            out->plan_p99_ms = bench_quantile(plan, got, 0.99);
+            out->overhead_median_ms = bench_quantile(over, got, 0.5);
+            out->overhead_p99_ms = bench_quantile(over, got, 0.99);
+        }
+    }
+    free(lat);
+    free(plan);
+    free(over);
+    session_stop(&s);
+    return ok && got == runs;
+}
