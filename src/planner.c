@@ -11,6 +11,7 @@
 
 struct sm_planner {
     sm_problem prob;
+    int probe_start;
     void *sample_block; /* every per-sample array of prob, in one allocation */
     int sample_capacity, mask_capacity, obstacle_capacity;
     sm_progress_fn progress;
@@ -183,6 +184,8 @@ static sm_status setup(sm_planner *pl, const sm_request *req, sm_result *res)
     }
     pb->num_obstacles = req->num_obstacles;
     pb->mask_words = mask_words(req->num_obstacles);
+    pl->probe_start = 0;
+    pb->probe_start = &pl->probe_start;
     for (int j = 0; j < req->num_obstacles; j++)
         sm_collider_init(&pb->obstacles[j], &req->obstacles[j]);
     cull_obstacles(pb);

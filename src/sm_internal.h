@@ -127,6 +127,10 @@ typedef struct {
     int mask_words;
     uint64_t near_base[SM_MASK_WORDS];
     uint64_t *near_link2, *near_link3, *sweep_link2, *sweep_link3;
+    /* Where the last feasibility probe found a flagged sample (the
+     * planner's, so writable through a const problem): the next probe
+     * starts there, where a neighbouring a6 most likely fails too. */
+    int *probe_start;
 } sm_problem;
 
 /* The part of a sample the flags need: no atan2, since the elbow point
@@ -193,6 +197,9 @@ double sm_trajectory_violation(const sm_problem *prob, double a6);
 /* ---- swept.c ---- */
 
 /* sm_trajectory_evaluate with the motion between samples checked too. */
+/* Whether an evaluation is a feasibility probe (only 0 or not wanted: no
+ * output, give_up_after 0) that may visit the samples in another order. */
+int sm_probe_applies(const sm_problem *prob, const sm_sample *samples, int give_up_after, const unsigned *flags);
 int sm_swept_evaluate(const sm_problem *prob, double a6, sm_sample *samples, int give_up_after,
                       unsigned *flags);
 

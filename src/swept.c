@@ -378,7 +378,7 @@ static unsigned split(motion *m, const pose *a, const pose *b, todo t, int depth
 /* The span from sample i (a, flags *fa) to sample i + 1 (b, *fb): the
  * samples' own collision tests, then the motion between.  hits_a holds
  * a's colliding pairs (filled here for sample 0); hits_b gets b's. */
-static void check_span(motion *m, int i, const pose *a, const pose *b, unsigned *fa, unsigned *fb,
+static void check_span(motion *m, int i, int test_a, const pose *a, const pose *b, unsigned *fa, unsigned *fb,
                        uint64_t hits_a[3][SM_MASK_WORDS], uint64_t hits_b[3][SM_MASK_WORDS])
 {
     const sm_problem *pb = m->pb;
@@ -391,7 +391,7 @@ static void check_span(motion *m, int i, const pose *a, const pose *b, unsigned 
     int left = sweep && resolve(m, a, b, &t);
     /* t.pairs now holds the pairs whose hull hit (all of them unswept) */
     memset(hits_b, 0, sizeof(uint64_t) * 3 * SM_MASK_WORDS);
-    if (i == 0 && !(a->ws.flags & SM_FLAG_UNREACHABLE) && pose_hits(pb, a, t.pairs, hits_a, 0))
+    if (test_a && !(a->ws.flags & SM_FLAG_UNREACHABLE) && pose_hits(pb, a, t.pairs, hits_a, 0))
         *fa |= SM_FLAG_COLLISION;
     if (!(b->ws.flags & SM_FLAG_UNREACHABLE) && pose_hits(pb, b, t.pairs, hits_b, 0))
         *fb |= SM_FLAG_COLLISION;
@@ -407,9 +407,55 @@ static void check_span(motion *m, int i, const pose *a, const pose *b, unsigned 
     *fa |= split(m, a, b, t, 0);
 }
 
+/* Samples first..last and the spans between them, as in order, until one
+ * is flagged: its index, else -1.  Each sample's own capsules are tested
+ * as the end of the span before it (sample 0's as the start of the first):
+ * the route the in-order evaluation takes, so a run that starts later
+ * leaves its first sample to the run that covers the span before it. */
+static int probe_run(motion *m, int first, int last)
+{
+    const sm_problem *pb = m->pb;
+    pose ends[2];
+    unsigned own[2] = {0, 0};
+    uint64_t hits[2][3][SM_MASK_WORDS];
+    sm_unwrapper u = {pb->q_initial[0], 0.0}; /* labels unused without limits */
+    memset(hits, 0, sizeof hits);
+    for (int i = first; i <= last; i++) {
+        int cur = i & 1, prev = !cur;
+        sm_sample_state st;
+        sm_sample_solve(pb, &m->poly, i, &u, NULL, &st);
+        sample_pose(m, i, &st, &ends[cur]);
+        own[cur] = st.flags;
+        if (i == first)
+            continue;
+        check_span(m, i - 1, i - 1 == 0, &ends[prev], &ends[cur], &own[prev], &own[cur], hits[prev], hits[cur]);
+        if (own[prev])
+            return i - 1;
+    }
+    return own[last & 1] ? last : -1;
+}
+
+/* A feasibility probe (see sample_probe): every span and sample once, from
+ * just before where the last probe found a flag, round to it.  Only
+ * whether one is flagged is the in-order answer; which one is not. */
+static int swept_probe(const sm_problem *pb, double a6)
+{
+    motion m;
+    motion_init(&m, pb, a6, 1);
+    int n = pb->num_samples, start = *pb->probe_start > 0 ? *pb->probe_start - 1 : 0;
+    int at = probe_run(&m, start, n - 1);
+    if (at < 0 && start > 0)
+        at = probe_run(&m, 0, start);
+    if (at >= 0)
+        *pb->probe_start = at;
+    return at >= 0;
+}
+
 int sm_swept_evaluate(const sm_problem *pb, double a6, sm_sample *samples, int give_up_after,
                       unsigned *flags)
 {
+    if (sm_probe_applies(pb, samples, give_up_after, flags))
+        return swept_probe(pb, a6);
     motion m;
     motion_init(&m, pb, a6, samples == NULL);
     pose ends[2];
@@ -426,7 +472,7 @@ int sm_swept_evaluate(const sm_problem *pb, double a6, sm_sample *samples, int g
         own[cur] = st.flags;
         if (i == 0)
             continue;
-        check_span(&m, i - 1, &ends[prev], &ends[cur], &own[prev], &own[cur], hits[prev], hits[cur]);
+        check_span(&m, i - 1, i - 1 == 0, &ends[prev], &ends[cur], &own[prev], &own[cur], hits[prev], hits[cur]);
         if (samples)
             samples[i - 1].flags = own[prev];
         violations += own[prev] != 0;

@@ -210,9 +210,38 @@ void sm_sample_solve(const sm_problem *pb, const sm_theta_poly *poly, int i, sm_
     st->flags |= rate_flags(pb, s);
 }
 
+/* A feasibility probe needs only whether any sample is flagged, and where
+ * the last probe found one is where a neighbouring a6 most likely fails
+ * too: it starts there.  Without joint limits no sample's flags depend on
+ * those before it (the angle labels matter only to limits), so the answer
+ * is the in-order one. */
+static int sample_probe(const sm_problem *pb, double a6)
+{
+    sm_theta_poly poly = sm_theta_g_coeffs(a6, pb->theta_i, pb->theta_f);
+    int n = pb->num_samples, start = *pb->probe_start;
+    sm_unwrapper u = {pb->q_initial[0], 0.0}; /* labels unused without limits */
+    for (int k = 0; k < n; k++) {
+        int i = start + k < n ? start + k : start + k - n;
+        sm_sample_state st;
+        sm_sample_solve(pb, &poly, i, &u, NULL, &st);
+        if (st.flags | collision_flags(pb, i, &st.ws)) {
+            *pb->probe_start = i;
+            return 1;
+        }
+    }
+    return 0;
+}
+
+int sm_probe_applies(const sm_problem *pb, const sm_sample *samples, int give_up_after, const unsigned *flags)
+{
+    return give_up_after == 0 && !samples && !flags && !pb->has_joint_limits && pb->probe_start;
+}
+
 static int sample_evaluate(const sm_problem *pb, double a6, sm_sample *samples, int give_up_after,
                            unsigned *flags)
 {
+    if (sm_probe_applies(pb, samples, give_up_after, flags))
+        return sample_probe(pb, a6);
     sm_theta_poly poly = sm_theta_g_coeffs(a6, pb->theta_i, pb->theta_f);
     int violations = 0;
     unsigned all = 0;

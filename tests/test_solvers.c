@@ -296,6 +296,35 @@ static void test_memo_spares_repeats(void **state)
     sm_json_request_free(&in);
 }
 
+/* A feasibility probe starts where the last one found a flag; its answer
+ * must be the in-order evaluation's, whatever the probes before it: a6
+ * over the whole range in a scrambled order, with swept checks and without. */
+static void test_probe_is_in_order_answer(void **state)
+{
+    (void)state;
+    const char *names[] = {"paper-I-obstacles", "paper-II-bad1", "two-intervals", "both-sides"};
+    for (int c = 0; c < 4; c++)
+        for (int swept = 0; swept < 2; swept++) {
+            sm_json_request in;
+            sm_result res;
+            assert_true(load_case(names[c], &in));
+            in.req.swept_checks = swept;
+            const sm_problem *pb = sm_planner_problem(planner, &in.req, &res);
+            assert_non_null(pb);
+            int disagree = 0, feasible = 0;
+            for (int k = 0; k < 801; k++) {
+                double a6 = -200.0 + 0.5 * (double)((k * 389) % 801); /* each grid point once */
+                int full = sm_trajectory_evaluate(pb, a6, NULL, INT32_MAX, NULL);
+                int probe = sm_trajectory_evaluate(pb, a6, NULL, 0, NULL);
+                disagree += (full == 0) != (probe == 0);
+                feasible += full == 0;
+            }
+            assert_int_equal(disagree, 0);
+            assert_true(feasible > 0 || c == 1); /* bad1 is infeasible throughout */
+            sm_json_request_free(&in);
+        }
+}
+
 /* Sets every obstacle's bit in a mask of pb->mask_words words. */
 static void set_every(const sm_problem *pb, uint64_t *mask)
 {
@@ -349,6 +378,7 @@ int main(void)
         cmocka_unit_test(test_separate_intervals),
         cmocka_unit_test(test_early_exit_changes_nothing),
         cmocka_unit_test(test_memo_spares_repeats),
+        cmocka_unit_test(test_probe_is_in_order_answer),
         cmocka_unit_test(test_culling_is_conservative),
     };
     return cmocka_run_group_tests(tests, setup, teardown);

@@ -343,7 +343,7 @@ int main(int argc, char **argv)
     if (json) {
         cJSON_AddNumberToObject(rep.json, "runs", runs);
     } else {
-        printf("%d runs per row, medians and p90; evals: trajectory evaluations per plan; ns/samp: per\n"
+        printf("%d runs per row, medians and p90; evals: candidates costed per plan; ns/samp: per\n"
                "sample evaluated (ms/plan over evals x samples)\n", runs);
     }
     section(&rep, "plans", "plans in one process");
