@@ -15,13 +15,26 @@ add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wstrict-prototypes -Wmiss
 if(SM_WERROR)
   add_compile_options(-Werror)
 endif()
+# AddressSanitizer and UndefinedBehaviorSanitizer on everything built here
+# (tools/test.sh --sanitize builds build-sanitize/ with it; CI runs both).
+option(SM_SANITIZE "Build with ASan and UBSan; any report aborts" OFF)
+option(SM_FUZZ "Also build the libFuzzer harnesses (clang; implies SM_SANITIZE)" OFF)
+if(SM_FUZZ)
+  set(SM_SANITIZE ON)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+if(SM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+  set(CMAKE_INTERPROCEDURAL_OPTIMIZATION OFF)
+endif()
 # -std=c11 hides clock_gettime and friends.
 add_compile_definitions(_POSIX_C_SOURCE=200809L)
 
 # Whole-program optimisation lets the per-sample loop inline across files.
 include(CheckIPOSupported)
 check_ipo_supported(RESULT SM_IPO)
-if(SM_IPO)
+if(SM_IPO AND NOT SM_SANITIZE)
   set(CMAKE_INTERPROCEDURAL_OPTIMIZATION ON)
 endif()
 

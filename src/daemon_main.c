@@ -626,6 +626,21 @@ static void install_signals(int wake_fd)
     signal(SIGPIPE, SIG_IGN);
 }
 
+/* LCM has no authentication: whoever can reach the group can send requests
+ * and read every reply.  udpm with ttl=0 (LCM's default, and ours) keeps the
+ * packets on this host; a ttl above 0 lets routers carry them further. */
+static void warn_if_exposed(const char *url)
+{
+    const char *q = strchr(url, '?');
+    if (strncmp(url, "udpm://", 7) != 0 || !q)
+        return;
+    for (const char *p = q + 1; p && *p; p = strchr(p, '&') ? strchr(p, '&') + 1 : NULL)
+        if (strncmp(p, "ttl=", 4) == 0 && strtol(p + 4, NULL, 10) > 0)
+            logf_(LOG_WARN, "%s: ttl=%ld sends requests and replies beyond this host, to anyone on the "
+                            "network, and LCM authenticates no one; ttl=0 keeps them here",
+                  url, strtol(p + 4, NULL, 10));
+}
+
 int main(int argc, char **argv)
 {
     static daemon_state d;
@@ -636,6 +651,7 @@ int main(int argc, char **argv)
         return 3;
     }
     install_signals(d.wake[1]);
+    warn_if_exposed(d.opt.url);
     d.lcm = lcm_create(d.opt.url);
     if (!d.lcm) {
         logf_(LOG_ERROR, "cannot open LCM at %s", d.opt.url);

@@ -159,7 +159,7 @@ static void labels_at(const sm_problem *pb, const reorientation *ro, double thet
 
 static void describe_interval(const reorientation *ro, const char *point, char *buf, size_t len)
 {
-    char lo[64], hi[64];
+    char lo[96], hi[96]; /* every flag's name, joined */
     sm_flag_names(ro->cut_lo, lo, sizeof lo);
     sm_flag_names(ro->cut_hi, hi, sizeof hi);
     snprintf(buf, len, "at %s theta_g can turn within [%.6g, %.6g] (%s below, %s above)", point,
@@ -400,14 +400,16 @@ static int attach_segment(sm_result *res, sm_result *seg, int before, int crossi
     if (before) {
         shift_times(seg->samples, n, (m ? old[0].t : 0.0) - seg->samples[n - 1].t);
         memcpy(all, seg->samples, sizeof *all * (size_t)n);
-        memcpy(all + n, old, sizeof *all * (size_t)m);
+        if (m) /* memcpy from NULL is undefined, even for no bytes */
+            memcpy(all + n, old, sizeof *all * (size_t)m);
         junction = &all[n - 1];
         res->pre_samples = all;
         res->num_pre_samples = n + m;
     } else {
         junction = m ? &all[m - 1] : &res->samples[res->num_samples - 1];
         shift_times(seg->samples, n, (m ? old[m - 1] : *junction).t);
-        memcpy(all, old, sizeof *all * (size_t)m);
+        if (m)
+            memcpy(all, old, sizeof *all * (size_t)m);
         memcpy(all + m, seg->samples, sizeof *all * (size_t)n);
         res->post_samples = all;
         res->num_post_samples = n + m;
@@ -578,7 +580,7 @@ static int try_self_motion(attempt *at, sm_result *res)
     int goal_on_branch, ok = 0;
     reorientation *ro = scan_ends(at, &pb, &goal_on_branch);
     search *s = calloc(1, sizeof *s);
-    char detail[320], names[64];
+    char detail[800], names[96];
     if (!ro || !s)
         goto done;
     if (!goal_on_branch) {
@@ -599,7 +601,7 @@ static int try_self_motion(attempt *at, sm_result *res)
     int found = search_ends(at->pl, req, pb, s, &ga_best);
     at->evaluations += s->evaluations;
     if (!found) {
-        char a[160], b[160];
+        char a[320], b[320];
         describe_interval(&ro[0], "B0", a, sizeof a);
         describe_interval(&ro[1], "Bn", b, sizeof b);
         snprintf(detail, sizeof detail,

@@ -171,6 +171,9 @@ static sm_status validate_ga(const sm_ga_params *ga, char *msg, size_t len)
         FAIL("ga.population: must be 2 to 10000, got %d", ga->population);
     if (ga->generations < 1 || ga->generations > 1000000)
         FAIL("ga.generations: must be 1 to 1000000, got %d", ga->generations);
+    if ((double)ga->population * ga->generations > SM_MAX_GA_EVALUATIONS)
+        FAIL("ga.generations: population x generations must be at most %g, got %d x %d",
+             (double)SM_MAX_GA_EVALUATIONS, ga->population, ga->generations);
 
     if (!(ga->selection_rate > 0.0 && ga->selection_rate <= 1.0))
         FAIL("ga.selection_rate: must be in (0, 1], got %g", ga->selection_rate);

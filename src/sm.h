@@ -25,6 +25,7 @@ extern "C" {
 #define SM_MAX_SAMPLES 20000
 #define SM_MAX_OBSTACLES 256
 #define SM_MAX_VERTICES 64
+#define SM_MAX_GA_EVALUATIONS 1000000 /* population x generations */
 #define SM_MESSAGE_LEN 1024
 
 /* Result codes, NLopt style: negative values are errors.  The absolute value

@@ -32,6 +32,15 @@ add_test(NAME daemon_python
   COMMAND ${SM_VENV}/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/test_daemon.py
           $<TARGET_FILE:selfmotiond> $<TARGET_FILE:selfmotion-plan> ${SM_SHARED_DIR}/cases)
 set_tests_properties(daemon daemon_python PROPERTIES TIMEOUT 180)
+# The same C daemon test with every daemon it starts under valgrind's
+# memcheck: an invalid access or a definite or indirect leak is exit code
+# 99, which the test's every stop checks.  Not in the sanitizer build
+# (valgrind and ASan do not mix).
+if(NOT SM_SANITIZE)
+  find_program(SM_VALGRIND valgrind REQUIRED)
+  add_test(NAME daemon_memcheck COMMAND test_daemon)
+  set_tests_properties(daemon_memcheck PROPERTIES ENVIRONMENT SM_MEMCHECK=1 TIMEOUT 900)
+endif()
 
 # The Python tools: figures, and the client against a live daemon.
 add_test(NAME plot
@@ -41,3 +50,37 @@ add_test(NAME client
   COMMAND ${SM_VENV}/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/test_client.py
           $<TARGET_FILE:selfmotiond> $<TARGET_FILE:selfmotion-plan> ${SM_SHARED_DIR}/cases)
 set_tests_properties(plot client PROPERTIES TIMEOUT 180)
+
+# The fuzz harnesses over their seed corpus (and whatever the fuzzers added
+# to it), with any compiler: replay.c stands in for libFuzzer.  In the
+# sanitizer build this replays under ASan and UBSan too.
+foreach(name json lcm)
+  add_executable(fuzz_${name}_replay fuzz/fuzz_${name}.c fuzz/replay.c)
+  target_include_directories(fuzz_${name}_replay PRIVATE fuzz)
+  target_link_libraries(fuzz_${name}_replay PRIVATE selfmotion_json selfmotion_lcm)
+  add_test(NAME fuzz_corpus_${name}
+    COMMAND fuzz_${name}_replay ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${name})
+endforeach()
+
+# libFuzzer builds (clang; tools/fuzz.sh): -DSM_FUZZ=ON.
+if(SM_FUZZ)
+  foreach(name json lcm)
+    add_executable(fuzz_${name} fuzz/fuzz_${name}.c)
+    target_include_directories(fuzz_${name} PRIVATE fuzz)
+    target_compile_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
+    target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
+    target_link_libraries(fuzz_${name} PRIVATE selfmotion_json selfmotion_lcm)
+  endforeach()
+endif()
+
+# Soak (the full run: tools/soak.py DAEMON --requests 20000) and restart.
+# Under ASan, freed memory waits in its quarantine: the resident size says
+# nothing of the daemon's own, so that one check is left out there.
+if(SM_SANITIZE)
+  set(SM_SOAK_RSS --no-rss-check)
+endif()
+add_test(NAME soak COMMAND ${SM_VENV}/bin/python ${PROJECT_SOURCE_DIR}/tools/soak.py
+                           $<TARGET_FILE:selfmotiond> --requests 2000 ${SM_SOAK_RSS})
+add_test(NAME restart COMMAND ${SM_VENV}/bin/python ${PROJECT_SOURCE_DIR}/tools/soak.py
+                              $<TARGET_FILE:selfmotiond> --restart --requests 200)
+set_tests_properties(soak restart PROPERTIES TIMEOUT 300)

@@ -257,6 +257,32 @@ class BadRequests(unittest.TestCase):
             self.assertEqual(rc, 2, args)
             self.assertIn(field, err)
 
+    def test_documented_limits(self):
+        """Each limit of the README's list, one past it: exit 2, the field
+        and the limit named."""
+        base = case("paper-I")
+        square = [[100, 100], [101, 100], [101, 101], [100, 101]]
+        many = [[100 + math.cos(2 * math.pi * k / 65), 100 + math.sin(2 * math.pi * k / 65)] for k in range(65)]
+        over = [({"control_points": [[40, -10]] * 8 + [[60, -10]] * 9}, "control_points", "16"),
+                ({"num_samples": 20001}, "num_samples", "20000"),
+                ({"obstacles": [{"kind": "polygon", "vertices": square}] * 257}, "obstacles", "256"),
+                ({"obstacles": [{"kind": "polygon", "vertices": many}]}, "obstacles[0].vertices", "64"),
+                ({"ga": {"population": 10000, "generations": 101}}, "ga.generations", "1e+06"),
+                ({"links": [30, 0, 20]}, "links[1]", "> 0"),
+                ({"clearance": -1}, "clearance", ">= 0"),
+                ({"duration": 0}, "duration", "1e-6"),
+                ({"obstacles": [{"kind": "polygon", "vertices": [[0, 0], [1, 1], [2, 2]]}]}, "obstacles[0].vertices",
+                 "folds back"),  # degenerate: no area
+                ({"obstacles": [{"kind": "polygon", "vertices": [[0, 0], [1, 0], [1, 1], [0, 0]]}]},
+                 "obstacles[0].vertices", "coincide")]
+        for change, field, limit in over:
+            r = dict(base, **change)
+            rc, out, _ = run(r)
+            self.assertEqual(rc, 2, (field, out))
+            msg = json.loads(out)["message"]
+            self.assertTrue(msg.startswith(field), (field, msg))
+            self.assertIn(limit, msg, field)
+
     def test_check_plans_nothing(self):
         rc, out, _ = run(None, "--check", path=os.path.join(CASES, "paper-I-obstacles.json"))
         self.assertEqual((rc, json.loads(out)), (0, {"status": "ok", "message": "valid"}))

@@ -174,6 +174,15 @@ class Client(unittest.TestCase):
         self.assertEqual(planned, 2, (last.requests_received, last.duplicate_requests))
         self.assertEqual(last.obstacle_sets, 1)
 
+    def test_daemon_warns_when_traffic_can_leave_the_host(self):
+        """ttl above 0 is warned of at start.  The address is not a valid
+        group, so LCM refuses it right after and nothing is ever sent."""
+        for ttl, warned in (("2", True), ("0", False)):
+            p = subprocess.run([DAEMON, "--lcm-url", "udpm://300.1.1.1:7667?recv_buf_size=65536&ttl=" + ttl],
+                               capture_output=True, text=True, timeout=30)
+            self.assertEqual(p.returncode, 3, p.stderr)
+            self.assertEqual("ttl=%s sends requests and replies beyond this host" % ttl in p.stderr, warned, p.stderr)
+
     def test_times_out_without_a_daemon(self):
         start = time.monotonic()
         p = self.client("--timeout", "1.5", case_path("paper-I"), url=QUIET_URL)

@@ -87,7 +87,7 @@ static double now_s(void)
 /* Handles messages until cond(s) holds or timeout seconds pass. */
 static int pump_until(session *s, int (*cond)(session *, const void *), const void *arg, double timeout)
 {
-    double end = now_s() + timeout;
+    double end = now_s() + timeout * (getenv("SM_MEMCHECK") ? 6.0 : 1.0); /* valgrind is slow */
     while (!cond(s, arg)) {
         if (now_s() > end)
             return 0;
@@ -114,15 +114,27 @@ static session *start_daemon(int port_offset, const char *const *extra)
         lcm_subscribe(s->lcm, "SELFMOTION_TRAJECTORY", on_reply, s), MAX_REPLIES);
     lcm_subscribe(s->lcm, "SELFMOTION_STATUS", on_status, s);
     lcm_subscribe(s->lcm, "SELFMOTION_PROGRESS", on_progress, s);
-    const char *argv[32] = {SM_DAEMON, "--lcm-url", s->url, "--log-level", "warn"};
-    int argc = 5;
+    /* SM_MEMCHECK=1 (the daemon_memcheck test): under valgrind, whose
+     * errors and leaks become exit code 99, which every stop checks. */
+    static const char *const memcheck[] = {"valgrind", "-q", "--error-exitcode=99", "--leak-check=full",
+                                           "--errors-for-leak-kinds=definite,indirect",
+                                           "--show-leak-kinds=definite,indirect", NULL};
+    const char *argv[40];
+    int argc = 0;
+    if (getenv("SM_MEMCHECK"))
+        for (int i = 0; memcheck[i]; i++)
+            argv[argc++] = memcheck[i];
+    const char *own[] = {SM_DAEMON, "--lcm-url", s->url, "--log-level", "warn", NULL};
+    for (int i = 0; own[i]; i++)
+        argv[argc++] = own[i];
     for (int i = 0; extra && extra[i]; i++)
         argv[argc++] = extra[i];
+    argv[argc] = NULL;
     s->pid = fork();
     assert_true(s->pid >= 0);
     if (s->pid == 0) {
         prctl(PR_SET_PDEATHSIG, SIGKILL); /* a failed test leaves no daemon behind */
-        execv(SM_DAEMON, (char *const *)argv);
+        execvp(argv[0], (char *const *)argv);
         _exit(127);
     }
     int one = 1;

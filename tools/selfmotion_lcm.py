@@ -262,6 +262,9 @@ def read_log(paths, prefix=""):
 
 # ---- the client's side ----
 
+REPLY_QUEUE = 4096
+
+
 class Client:
     """Publishes requests and collects replies and progress by request_id."""
 
@@ -270,8 +273,10 @@ class Client:
         self.prefix = prefix
         self.replies, self.progress = {}, {}
         self.status, self.status_time = None, 0.0  # the daemon's last heartbeat
-        self.lc.subscribe(prefix + TRAJECTORY, self._on_reply)
-        self.lc.subscribe(prefix + PROGRESS, self._on_progress)
+        # LCM drops what a subscription has queued beyond its capacity (30 by
+        # default) before handle() takes it: a burst of replies needs more.
+        self.lc.subscribe(prefix + TRAJECTORY, self._on_reply).set_queue_capacity(REPLY_QUEUE)
+        self.lc.subscribe(prefix + PROGRESS, self._on_progress).set_queue_capacity(REPLY_QUEUE)
         self.lc.subscribe(prefix + STATUS, self._on_status)
 
     def _on_reply(self, channel, data):

@@ -1,0 +1,28 @@
+/* What the two fuzz harnesses share: the entry point libFuzzer calls (or
+ * replay.c, over a corpus, in CTest) and the small budget they plan with. */
+#ifndef SM_FUZZ_H
+#define SM_FUZZ_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "sm.h"
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
+
+/* Shrinks what a valid request may ask for, so that one input plans in
+ * milliseconds; values that are invalid stay invalid (NaN compares false). */
+static inline void fuzz_small_budget(sm_request *req)
+{
+    if (req->ga.population > 6)
+        req->ga.population = 6;
+    if (req->ga.generations > 3)
+        req->ga.generations = 3;
+    if (req->num_samples > 41)
+        req->num_samples = 41;
+    double range = req->ga.a6_max - req->ga.a6_min;
+    if (range > 0.0 && range < 1e300 && req->scan_resolution < range / 40.0)
+        req->scan_resolution = range / 40.0;
+}
+
+#endif

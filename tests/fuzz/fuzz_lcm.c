@@ -1,0 +1,39 @@
+/* Fuzz harness: the LCM path, as selfmotiond takes it.  An input is an
+ * obstacle_set_t and a path_request_t as raw bytes: two bytes (little-endian)
+ * give the obstacle set's length (0: none), the rest is the request.  Decode
+ * both, plan through sm_lcm_answer (with a small budget), and the reply must
+ * decode again. */
+#include <stdlib.h>
+
+#include "fuzz.h"
+#include "sm_lcm.h"
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
+{
+    static sm_planner *planner;
+    static sm_lcm_path path;
+    if (!planner) {
+        sm_lcm_prepare();
+        if (!(planner = sm_planner_create()))
+            abort();
+    }
+    if (size < 2)
+        return 0;
+    size_t set_len = (size_t)data[0] | (size_t)data[1] << 8;
+    if (set_len > size - 2)
+        set_len = size - 2;
+    sm_lcm_obstacles *set = set_len ? sm_lcm_obstacles_decode(data + 2, (int)set_len) : NULL;
+    const uint8_t *req = data + 2 + set_len;
+    if (sm_lcm_path_decode(req, (int)(size - 2 - set_len), &path)) {
+        fuzz_small_budget(&path.req);
+        sm_lcm_bytes reply;
+        sm_lcm_reply_info info;
+        int status = sm_lcm_answer(planner, &path, set, 1, &reply, NULL);
+        if (!reply.data || !sm_lcm_reply_peek(reply.data, reply.size, &info) ||
+            info.request_id != path.request_id || info.status != status || status == SM_LCM_INTERNAL)
+            abort();
+        sm_lcm_bytes_free(&reply);
+    }
+    sm_lcm_obstacles_release(set);
+    return 0;
+}

@@ -1,0 +1,67 @@
+#!/usr/bin/env python3
+"""Writes the fuzzers' seed corpus, tests/fuzz/corpus/{json,lcm}/, from the
+shared cases and tests/cases: each request as JSON, and as the LCM
+harness's input (two bytes giving the obstacle set's length, the
+obstacle_set_t, then the path_request_t), plus a few requests each limit
+or check refuses.  Run again after a message type changes.
+
+    .venv/bin/python tools/fuzz_seeds.py [../shared/cases]"""
+import glob
+import json
+import os
+import struct
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+import selfmotion_lcm as sml  # noqa: E402
+
+ROOT = os.path.join(HERE, "..")
+
+
+def variants(case):
+    """The case, and versions of it that land on each kind of check."""
+    yield "", case
+    yield "-fixed", dict(case, solver="fixed", a6=75.0)
+    yield "-exact", dict(case, solver="exact")
+    yield "-repair", dict(case, repair=True)
+    yield "-limits", dict(case, joint_limits={"min": [-3, -3, -6], "max": [3, 3, 6]},
+                          velocity_limits=[50, 50, 50], acceleration_limits=[900, 900, 900])
+    yield "-off-path", dict(case, q_initial=[0.0, 0.0, 0.0])
+    yield "-concave", dict(case, obstacles=[{"kind": "polygon", "vertices": [[0, 0], [4, 0], [1, 1], [0, 4]]}])
+
+
+def lcm_input(case, request_id):
+    obstacles = sml.obstacles_from_case(case, 1).encode()
+    return struct.pack("<H", len(obstacles)) + obstacles + sml.request_from_case(case, request_id).encode()
+
+
+def main():
+    shared = sys.argv[1] if len(sys.argv) > 1 else os.path.join(ROOT, "..", "shared", "cases")
+    out = {k: os.path.join(ROOT, "tests", "fuzz", "corpus", k) for k in ("json", "lcm")}
+    for d in out.values():
+        os.makedirs(d, exist_ok=True)
+    paths = sorted(glob.glob(os.path.join(shared, "*.json")) + glob.glob(os.path.join(ROOT, "tests", "cases", "*.json")))
+    n = 0
+    for path in paths:
+        with open(path) as f:
+            base = json.load(f)
+        name = os.path.splitext(os.path.basename(path))[0]
+        for suffix, case in variants(base):
+            with open(os.path.join(out["json"], name + suffix + ".json"), "w") as f:
+                json.dump(case, f)
+            if sml.check_case(case) is None or suffix in ("-off-path", "-concave"):
+                with open(os.path.join(out["lcm"], name + suffix + ".bin"), "wb") as f:
+                    f.write(lcm_input(case, n))
+            n += 1
+    for text_name, text in (("not-json", "{\"control_points\": [[0, 0], "), ("nan", '{"q_initial": [NaN]}'),
+                            ("list", "[1, 2, 3]"), ("unknown-key", '{"colour": 1}')):
+        with open(os.path.join(out["json"], text_name + ".json"), "w") as f:
+            f.write(text)
+    with open(os.path.join(out["lcm"], "garbage.bin"), "wb") as f:
+        f.write(b"\x05\x00garbage and then some more garbage")
+    print("%d JSON and %d LCM seeds" % (len(os.listdir(out["json"])), len(os.listdir(out["lcm"]))))
+
+
+if __name__ == "__main__":
+    main()
