@@ -77,10 +77,14 @@ static int wire_count(wire *w, int element_size, int32_t *n)
 #define POINT2 16
 
 /* path_request_t: utime, request_id, name, fixed fields, num_control_points,
- * the points, and a fixed tail (see path_request_t.lcm).  The decoder does
- * not check that the name ends in a NUL, and leaks what it allocated when the
- * tail is cut short: both are refused here. */
-enum { PATH_TAIL = 3 * 8 + 3 * 8 + 8 + 4 + 8 + 1 + 1 + 4 + 4 + 8 + 8 + 8 + 8 + 8 + 8 + 1 + 1 };
+ * the points, and a fixed tail (see path_request_t.lcm): q_initial,
+ * q_final, pose_tolerance, num_samples, duration, solver, a6, repair,
+ * population, generations, selection_rate, mutation_rate, a6_min, a6_max,
+ * seed, scan_resolution, feasible_intervals, swept_checks.  The decoder
+ * does not check that the name ends in a NUL, and leaks what it allocated
+ * when the tail is cut short: both are refused here (and a decode that
+ * fails anyway is cleaned up; test_lcm_glue cuts every message short). */
+enum { PATH_TAIL = 3 * 8 + 3 * 8 + 8 + 4 + 8 + 1 + 8 + 1 + 4 + 4 + 8 + 8 + 8 + 8 + 8 + 8 + 1 + 1 };
 
 static int path_counts_fit(const void *buf, int size)
 {
@@ -140,6 +144,9 @@ static void convert_obstacle(const selfmotion_obstacle_t *m, int i, sm_obstacle 
 sm_lcm_obstacles *sm_lcm_obstacles_decode(const void *buf, int size)
 {
     selfmotion_obstacle_set_t m;
+    /* Once every count fits, only the fingerprint can fail the decode, and
+     * that before it allocates: a cleanup after a failure here would free
+     * the unset pointers of the obstacles it had not reached. */
     if (!obstacle_counts_fit(buf, size) || selfmotion_obstacle_set_t_decode(buf, 0, size, &m) < 0)
         return NULL;
     sm_lcm_obstacles *set = calloc(1, sizeof *set);
@@ -274,8 +281,13 @@ int sm_lcm_path_decode(const void *buf, int size, sm_lcm_path *out)
 {
     selfmotion_path_request_t m;
     memset(out, 0, sizeof *out);
-    if (!path_counts_fit(buf, size) || selfmotion_path_request_t_decode(buf, 0, size, &m) < 0)
+    memset(&m, 0, sizeof m); /* what a failed decode leaves is then safe to clean up */
+    if (!path_counts_fit(buf, size))
         return 0;
+    if (selfmotion_path_request_t_decode(buf, 0, size, &m) < 0) {
+        selfmotion_path_request_t_decode_cleanup(&m);
+        return 0;
+    }
     out->request_id = m.request_id;
     out->utime = m.utime;
     out->digest = content_digest(buf, size);

@@ -10,6 +10,13 @@ foreach(name kinematics theta bezier collision trajectory cases solvers swept re
   add_test(NAME ${name} COMMAND test_${name})
 endforeach()
 
+add_executable(test_lcm_glue test_lcm_glue.c)
+target_include_directories(test_lcm_glue PRIVATE ${CMOCKA_INCLUDE_DIR})
+target_link_libraries(test_lcm_glue PRIVATE selfmotion_json selfmotion_lcm ${CMOCKA_LIBRARIES})
+target_compile_definitions(test_lcm_glue PRIVATE SM_CASES_DIR="${SM_SHARED_DIR}/cases"
+  SM_TEST_CASES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/cases")
+add_test(NAME lcm_glue COMMAND test_lcm_glue)
+
 add_test(NAME cli
   COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.py
           $<TARGET_FILE:selfmotion-plan> ${SM_SHARED_DIR}/cases)
