@@ -149,7 +149,11 @@ static void labels_at(const sm_problem *pb, const reorientation *ro, double thet
         memcpy(q, ro->q0, sizeof ro->q0);
         return;
     }
-    long k = lround((theta - ro->theta0) / SCAN_STEP);
+    /* The steps from theta0, clamped to the table before any conversion: a
+     * non-finite theta (COBYLA fed a non-finite cost) must not become a
+     * long it cannot hold. */
+    double steps = (theta - ro->theta0) / SCAN_STEP;
+    long k = !(steps > -ro->n_lo) ? -ro->n_lo : steps >= ro->n_hi ? ro->n_hi : lround(steps);
     double q1 = k >= 0 ? ro->q1_hi[k < ro->n_hi ? k : ro->n_hi - 1]
                        : ro->q1_lo[-k < ro->n_lo ? -k : ro->n_lo - 1];
     sm_unwrapper u = {q1, ro->q2_offset};
@@ -223,11 +227,15 @@ static void consider(search *s, const double *x)
     }
 }
 
+static int all_finite(const double *x) { return isfinite(x[0]) && isfinite(x[1]) && isfinite(x[2]); }
+
 static double cobyla_objective(unsigned n, const double *x, double *grad, void *data)
 {
     search *s = data;
     (void)n;
     (void)grad;
+    if (!all_finite(x))
+        return HUGE_VAL;
     set_ends(s, x);
     return total_cost(s, x[2]);
 }
@@ -239,6 +247,8 @@ static double cobyla_violation(unsigned n, const double *x, double *grad, void *
     search *s = data;
     (void)n;
     (void)grad;
+    if (!all_finite(x))
+        return HUGE_VAL;
     set_ends(s, x);
     s->evaluations++;
     double g = sm_trajectory_violation(&s->work, x[2]);
