@@ -105,8 +105,8 @@ static void survivors_add(survivors *s, sm_cost v)
 
 int sm_give_up_after(const sm_cost *bar, double objective)
 {
-    if (!bar)
-        return INT_MAX;
+    if (!bar || !isfinite(objective) || !isfinite(bar->objective))
+        return INT_MAX; /* the order needs comparable costs: count in full */
     /* With a worse objective only fewer flagged samples than the bar's would
      * survive; -1: none can, so the count need not be computed at all. */
     return objective > bar->objective ? bar->violations - 1 : bar->violations;

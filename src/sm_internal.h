@@ -128,8 +128,9 @@ typedef struct {
     uint64_t near_base[SM_MASK_WORDS];
     uint64_t *near_link2, *near_link3, *sweep_link2, *sweep_link3;
     /* Where the last feasibility probe found a flagged sample (the
-     * planner's, so writable through a const problem): the next probe
-     * starts there, where a neighbouring a6 most likely fails too. */
+     * planner's, so writable through a const problem, and so a problem is
+     * one thread's at a time, as its planner is): the next probe starts
+     * there, where a neighbouring a6 most likely fails too. */
     int *probe_start;
 } sm_problem;
 

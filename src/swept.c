@@ -442,7 +442,7 @@ static int swept_probe(const sm_problem *pb, double a6)
 {
     motion m;
     motion_init(&m, pb, a6, 1);
-    int n = pb->num_samples, start = *pb->probe_start > 0 ? *pb->probe_start - 1 : 0;
+    int n = pb->num_samples, start = *pb->probe_start > 0 && *pb->probe_start < n ? *pb->probe_start - 1 : 0;
     int at = probe_run(&m, start, n - 1);
     if (at < 0 && start > 0)
         at = probe_run(&m, 0, start);

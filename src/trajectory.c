@@ -212,13 +212,15 @@ void sm_sample_solve(const sm_problem *pb, const sm_theta_poly *poly, int i, sm_
 
 /* A feasibility probe needs only whether any sample is flagged, and where
  * the last probe found one is where a neighbouring a6 most likely fails
- * too: it starts there.  Without joint limits no sample's flags depend on
- * those before it (the angle labels matter only to limits), so the answer
- * is the in-order one. */
+ * too: it starts there.  The unwrapped angle labels, which depend on the
+ * samples before, feed the joint limits and (through sines of the labels,
+ * to the last bit) the joint rates; without limits or rate limits no
+ * sample's flags depend on the samples before it, so the answer is the
+ * in-order one. */
 static int sample_probe(const sm_problem *pb, double a6)
 {
     sm_theta_poly poly = sm_theta_g_coeffs(a6, pb->theta_i, pb->theta_f);
-    int n = pb->num_samples, start = *pb->probe_start;
+    int n = pb->num_samples, start = *pb->probe_start < n ? *pb->probe_start : 0;
     sm_unwrapper u = {pb->q_initial[0], 0.0}; /* labels unused without limits */
     for (int k = 0; k < n; k++) {
         int i = start + k < n ? start + k : start + k - n;
@@ -234,7 +236,8 @@ static int sample_probe(const sm_problem *pb, double a6)
 
 int sm_probe_applies(const sm_problem *pb, const sm_sample *samples, int give_up_after, const unsigned *flags)
 {
-    return give_up_after == 0 && !samples && !flags && !pb->has_joint_limits && pb->probe_start;
+    return give_up_after == 0 && !samples && !flags && !pb->has_joint_limits && !pb->has_velocity_limits &&
+           !pb->has_acceleration_limits && pb->probe_start;
 }
 
 static int sample_evaluate(const sm_problem *pb, double a6, sm_sample *samples, int give_up_after,

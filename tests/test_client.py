@@ -18,7 +18,7 @@ DAEMON, PLAN, CASES = sys.argv[1:4]
 TOOLS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tools")
 CLIENT = os.path.join(TOOLS, "selfmotion-client")
 sys.path.insert(0, TOOLS)
-PORT = 30000 + 3 * (os.getpid() % 3333)  # three ports of its own: PORT, +1, +2
+PORT = 50000 + 3 * (os.getpid() % 3333)  # three ports of its own: PORT, +1, +2
 URL = "udpm://239.255.76.67:%d?ttl=0&recv_buf_size=4194304" % PORT
 QUIET_URL = "udpm://239.255.76.67:%d?ttl=0" % (PORT + 1)  # nobody listens here
 

@@ -325,6 +325,53 @@ static void test_probe_is_in_order_answer(void **state)
         }
 }
 
+/* Rates come from the unwrapped labels, to the last bit: with start labels
+ * a turn away from (-pi, pi] and a velocity limit bisected onto the
+ * in-order evaluation's threshold at some a6, a probe that visited the
+ * samples in another order could tip the flag.  The answers must agree. */
+static void test_probe_with_rate_limits(void **state)
+{
+    (void)state;
+    for (int swept = 0; swept < 2; swept++)
+        for (int at = 0; at < 2; at++) {
+            sm_json_request in;
+            sm_result res;
+            assert_true(load_case("paper-I", &in));
+            in.req.q_initial[1] += SM_TWO_PI;
+            in.req.q_initial[2] -= SM_TWO_PI;
+            in.req.swept_checks = swept;
+            in.req.has_velocity_limits = 1;
+            in.req.velocity_max[0] = in.req.velocity_max[2] = 1e6;
+            double a6 = at ? 90.0 : -120.0, lo = 0.0, hi = 1e6;
+            const sm_problem *pb = NULL;
+            for (int it = 0; it < 200 && lo < hi; it++) {
+                double mid = 0.5 * (lo + hi);
+                if (mid == lo || mid == hi)
+                    break;
+                in.req.velocity_max[1] = mid;
+                pb = sm_planner_problem(planner, &in.req, &res);
+                assert_non_null(pb);
+                if (sm_trajectory_evaluate(pb, a6, NULL, INT32_MAX, NULL))
+                    lo = mid;
+                else
+                    hi = mid;
+            }
+            for (int side = 0; side < 2; side++) {
+                in.req.velocity_max[1] = side ? hi : lo;
+                pb = sm_planner_problem(planner, &in.req, &res);
+                assert_non_null(pb);
+                for (int k = 0; k < 161; k++) {
+                    double x = -200.0 + 2.5 * (double)((k * 67) % 161);
+                    int full = sm_trajectory_evaluate(pb, x, NULL, INT32_MAX, NULL);
+                    assert_int_equal(full == 0, sm_trajectory_evaluate(pb, x, NULL, 0, NULL) == 0);
+                }
+                int full = sm_trajectory_evaluate(pb, a6, NULL, INT32_MAX, NULL);
+                assert_int_equal(full == 0, sm_trajectory_evaluate(pb, a6, NULL, 0, NULL) == 0);
+            }
+            sm_json_request_free(&in);
+        }
+}
+
 /* Sets every obstacle's bit in a mask of pb->mask_words words. */
 static void set_every(const sm_problem *pb, uint64_t *mask)
 {
@@ -379,6 +426,7 @@ int main(void)
         cmocka_unit_test(test_early_exit_changes_nothing),
         cmocka_unit_test(test_memo_spares_repeats),
         cmocka_unit_test(test_probe_is_in_order_answer),
+        cmocka_unit_test(test_probe_with_rate_limits),
         cmocka_unit_test(test_culling_is_conservative),
     };
     return cmocka_run_group_tests(tests, setup, teardown);

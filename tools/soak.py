@@ -10,12 +10,13 @@ interleaved on SELFMOTION_PATH: undecodable bytes, and a valid message of
 another type.  Checks that every request_id is answered exactly once (ok,
 infeasible or busy), that the daemon's decode_errors is the garbage sent,
 and that its resident memory after the run is within 2 MB of what it was
-after the first 1000 replies.
+after the first 1000 replies, and within 0.5 kB per request since.
 
 Restart: the daemon is killed with SIGKILL mid-stream and started again;
 the client retries every unanswered request with the same request_id and
 bytes.  Each request asks for its own a6 (solver fixed), so a reply that
-belonged to another request would show.  Checks that every request gets a
+belonged to another request would show; the first 20 are sent once more at
+the end, for copies from the new daemon.  Checks that every request gets a
 reply, that every copy of it is the same plan, and that no reply has an
 unknown request_id.
 
@@ -87,8 +88,8 @@ def soak(args, url):
                 junk = other_type if garbage % 2 else bytes(rng.randrange(256) for _ in range(rng.randrange(1, 300)))
                 client.lc.publish(sml.PATH, junk)
                 garbage += 1
-        if client.lc.handle_timeout(200) == 0 and sent == args.requests:
-            break  # nothing for 200 ms after the last request: whatever is missing is lost
+        if client.lc.handle_timeout(2000) == 0 and sent == args.requests:
+            break  # nothing for 2 s after the last request: whatever is missing is lost
         if rss_1000 is None and len(client.replies) >= 1000:
             rss_1000 = daemon.rss_kb()
     seconds = time.monotonic() - start
@@ -113,8 +114,11 @@ def soak(args, url):
     check(status is not None and status.replies_sent == args.requests,
           "replies_sent = requests sent (%s)" % (status.replies_sent if status else "?"), failures)
     if rss_1000 is not None and not args.no_rss_check:
-        check(rss_end - rss_1000 <= 2048, "resident memory grew %+d kB after the first 1000 (<= 2048)" % (
-            rss_end - rss_1000), failures)
+        # 2 MB in all; and at most 0.5 kB a request, so that a short run
+        # still shows a leak of one reply's samples per request.
+        grown, later = rss_end - rss_1000, args.requests - 1000
+        check(grown <= 2048 and grown <= 0.5 * later,
+              "resident memory grew %+d kB over the %d requests after the first 1000" % (grown, later), failures)
     check(daemon.stop() == 0, "exits 0 on SIGTERM", failures)
     return 1 if failures else 0
 
@@ -151,6 +155,13 @@ def restart(args, url):
             daemon = Daemon(args.daemon, url)
             killed = True
             print("restart: SIGKILL after %d replies; a new daemon started" % (len(requests) - len(pending)))
+    # Copies on purpose: the first requests again, which the new daemon
+    # (whose cache is empty) plans afresh; each copy must be the same plan.
+    for i in range(min(20, args.requests)):
+        client.lc.publish(sml.PATH, requests[i])
+    end = time.monotonic() + 10
+    while time.monotonic() < end and any(len(client.replies.get(10_000 + i, [])) < 2 for i in range(min(20, args.requests))):
+        client.lc.handle_timeout(50)
     client.pump(0.5)
     unknown = [rid for rid in client.replies if not 10_000 <= rid < 10_000 + args.requests]
     mismatched, copies = [], 0
@@ -158,12 +169,16 @@ def restart(args, url):
         msgs = client.replies.get(10_000 + i, [])
         copies += max(0, len(msgs) - 1)
         want = a6_of(i)
-        bad = [m for m in msgs if m.a6 != want or m.status not in (0, 1) or m.num_samples != 11]
+        first = msgs[0] if msgs else None
+        bad = [m for m in msgs if m.a6 != want or m.status not in (0, 1) or m.num_samples != 11 or
+               (m.status, m.objective, [tuple(s.q) for s in m.samples]) !=
+               (first.status, first.objective, [tuple(s.q) for s in first.samples])]
         if bad:
             mismatched.append(i)
             print("  request %d (a6 %g): %s" % (i, want, "; ".join("status %d a6 %g: %s" % (m.status, m.a6, m.message)
                                                                    for m in bad)))
-    print("restart: %d requests, %d extra copies of replies (retries)" % (args.requests, copies))
+    print("restart: %d requests, %d extra copies of replies (retries, and 20 sent again)" % (args.requests, copies))
+    check(copies >= min(20, args.requests), "copies came back to compare (%d)" % copies, failures)
     check(killed, "the daemon was killed mid-stream", failures)
     check(not pending, "every request answered (%d not)" % len(pending), failures)
     check(not mismatched, "every reply is its own request's plan, every copy the same (%d not)" % len(mismatched),
@@ -182,7 +197,7 @@ def main():
     ap.add_argument("--restart", action="store_true")
     ap.add_argument("--no-rss-check", action="store_true",
                     help="for a sanitizer build, whose quarantine holds freed memory")
-    ap.add_argument("--port", type=int, default=20000 + os.getpid() % 10000)
+    ap.add_argument("--port", type=int, default=60000 + os.getpid() % 5000)  # a range no other test uses
     args = ap.parse_args()
     url = "udpm://239.255.76.67:%d?ttl=0&recv_buf_size=4194304" % args.port
     if args.restart:
