@@ -227,17 +227,22 @@ static void consider(search *s, const double *x)
     }
 }
 
-static int all_finite(const double *x) { return isfinite(x[0]) && isfinite(x[1]) && isfinite(x[2]); }
+/* set_ends for COBYLA's points, which are not finite once a cost was not:
+ * 0 for such a point, which the callbacks then refuse. */
+static int cobyla_ends(search *s, const double *x)
+{
+    if (!isfinite(x[0]) || !isfinite(x[1]) || !isfinite(x[2]))
+        return 0;
+    set_ends(s, x);
+    return 1;
+}
 
 static double cobyla_objective(unsigned n, const double *x, double *grad, void *data)
 {
     search *s = data;
     (void)n;
     (void)grad;
-    if (!all_finite(x))
-        return HUGE_VAL;
-    set_ends(s, x);
-    return total_cost(s, x[2]);
+    return cobyla_ends(s, x) ? total_cost(s, x[2]) : HUGE_VAL;
 }
 
 /* As in refine.c: a continuous guide for COBYLA, and only points the flag
@@ -247,9 +252,8 @@ static double cobyla_violation(unsigned n, const double *x, double *grad, void *
     search *s = data;
     (void)n;
     (void)grad;
-    if (!all_finite(x))
+    if (!cobyla_ends(s, x))
         return HUGE_VAL;
-    set_ends(s, x);
     s->evaluations++;
     double g = sm_trajectory_violation(&s->work, x[2]);
     if (g <= 0.0)

@@ -18,6 +18,7 @@ DAEMON, PLAN, CASES = sys.argv[1:4]
 TOOLS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tools")
 CLIENT = os.path.join(TOOLS, "selfmotion-client")
 sys.path.insert(0, TOOLS)
+import selfmotion_lcm as sml  # noqa: E402
 PORT = 50000 + 3 * (os.getpid() % 3333)  # three ports of its own: PORT, +1, +2
 URL = "udpm://239.255.76.67:%d?ttl=0&recv_buf_size=4194304" % PORT
 QUIET_URL = "udpm://239.255.76.67:%d?ttl=0" % (PORT + 1)  # nobody listens here
@@ -33,26 +34,6 @@ def plan(path, *args):
     res = json.loads(out)
     res.pop("solve_seconds", None)
     return res
-
-
-class Heartbeats:
-    """The daemon's SELFMOTION_STATUS, as a test's own LCM subscriber."""
-
-    def __init__(self, url):
-        import selfmotion_lcm as sml
-        self.sml = sml
-        self.lc = sml.lcm.LCM(url)
-        self.last = None
-        self.lc.subscribe(sml.STATUS, self._on)
-
-    def _on(self, channel, data):
-        self.last = self.sml.daemon_status_t.decode(data)
-
-    def after(self, when):
-        """The last heartbeat heard by then."""
-        while time.monotonic() < when or self.last is None:
-            self.lc.handle_timeout(50)
-        return self.last
 
 
 def start_daemon(url=URL):
@@ -158,14 +139,16 @@ class Client(unittest.TestCase):
                                   stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         time.sleep(1.0)
         late = start_daemon(url)
-        heartbeats = Heartbeats(url)
+        heartbeats = sml.Client(url)  # its .status: the daemon's last heartbeat
         try:
             stdout, stderr = client.communicate(timeout=60)
-            last = heartbeats.after(time.monotonic() + 1.2)
+            heartbeats.pump(1.2)  # one more heartbeat, after the last request
+            last = heartbeats.status
         finally:
             late.terminate()
             late.wait(timeout=30)
         self.assertEqual(client.returncode, 0, stderr)
+        self.assertIsNotNone(last)
         self.assertIn("reply planned against another obstacle set (utime 0", stderr)
         self.assertEqual(self.saved("late.json"), plan(case_path("paper-I-obstacles")))
         # Planned twice: without obstacles (the first copy that got in), then

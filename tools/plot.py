@@ -97,7 +97,7 @@ def load_inputs(paths, case_path=None, prefix="", request_ids=None):
     for path in paths:
         with open(path, "rb") as f:
             head = f.read(4)
-        if head == b"\xed\xa1\xda\x01":
+        if head == b"\xed\xa1\xda\x01":  # LCM's sync word starts every logged event
             logs.append(path)
             continue
         with open(path) as f:

@@ -203,12 +203,6 @@ def case_from_messages(req, obstacles):
     return case
 
 
-def is_lcm_log(path):
-    """LCM logs start every event with the sync word 0xEDA1DA01."""
-    with open(path, "rb") as f:
-        return f.read(4) == b"\xed\xa1\xda\x01"
-
-
 def _events(paths):
     """The events of the logs merged in time order (ties: the order given,
     so requests logged in one file come before a replay's replies)."""
