@@ -95,7 +95,7 @@ add_jar(selfmotion_lcmtypes_jar SOURCES ${sm_lcm_java_sources} INCLUDE_JARS lcm-
   OUTPUT_NAME selfmotion_lcmtypes OUTPUT_DIR ${SM_LCMTYPES_DIR})
 
 # The LCM glue: the only code that encodes or decodes the types.
-add_library(selfmotion_lcm STATIC src/lcm_glue.c src/replay.c)
+add_library(selfmotion_lcm STATIC src/lcm_glue.c src/replay.c src/outbox.c)
 target_link_libraries(selfmotion_lcm PUBLIC selfmotion selfmotion_lcmtypes)
 
 add_executable(selfmotion-plan src/plan_main.c)

@@ -21,6 +21,7 @@
 #include <lcm/lcm.h>
 
 #include "sm_lcm.h"
+#include "sm_outbox.h"
 
 #define DEFAULT_URL "udpm://239.255.76.67:7667?ttl=0"
 #define PROGRESS_PERIOD 0.05
@@ -104,12 +105,6 @@ typedef struct {
     cache_entry *entry;
 } job;
 
-typedef struct outbox_item {
-    struct outbox_item *next;
-    const char *channel;
-    sm_lcm_bytes bytes;
-    int is_reply;
-} outbox_item;
 
 typedef struct {
     const char *url, *prefix;
@@ -130,7 +125,7 @@ typedef struct {
     int cache_size;
     size_t cache_bytes;
     unsigned long use_clock;
-    outbox_item *out_head, *out_tail;
+    sm_outbox outbox;
     sm_lcm_obstacles *obstacles; /* the newest set; NULL before any */
     unsigned long obstacle_set;  /* how many sets have arrived */
     sm_lcm_counters counters;
@@ -159,20 +154,14 @@ static void wake_lcm_thread(daemon_state *d)
 }
 
 /* Called with the lock held. */
-static void outbox_push(daemon_state *d, const char *channel, sm_lcm_bytes bytes, int is_reply)
+static void outbox_push(daemon_state *d, const char *channel, sm_lcm_bytes bytes, sm_out_kind kind,
+                        int64_t request_id)
 {
-    outbox_item *it = malloc(sizeof *it);
-    if (!it) {
+    int ok = kind == SM_OUT_REPLY ? sm_outbox_push(&d->outbox, channel, bytes, kind, request_id)
+                                  : sm_outbox_push_progress(&d->outbox, channel, bytes, request_id,
+                                                            kind == SM_OUT_PROGRESS_DONE);
+    if (!ok)
         logf_(LOG_ERROR, "out of memory: a message on %s is lost", channel);
-        sm_lcm_bytes_free(&bytes);
-        return;
-    }
-    *it = (outbox_item){NULL, channel, bytes, is_reply};
-    if (d->out_tail)
-        d->out_tail->next = it;
-    else
-        d->out_head = it;
-    d->out_tail = it;
 }
 
 static sm_lcm_bytes copy_bytes(const sm_lcm_bytes *b)
@@ -265,7 +254,7 @@ static void on_progress(void *ctx, const sm_progress *p)
     if (!sm_lcm_encode_progress(pc->request_id, utime_now(), p, 0, &b))
         return;
     pthread_mutex_lock(&pc->d->lock);
-    outbox_push(pc->d, pc->d->ch_progress, b, 0);
+    outbox_push(pc->d, pc->d->ch_progress, b, SM_OUT_PROGRESS, pc->request_id);
     pthread_mutex_unlock(&pc->d->lock);
     wake_lcm_thread(pc->d);
 }
@@ -278,14 +267,14 @@ static void finish_job(daemon_state *d, job *jb, sm_lcm_bytes reply, int status,
         sm_lcm_encode_progress(jb->path.request_id, utime_now(), &pc->last, 1, &done);
     pthread_mutex_lock(&d->lock);
     if (done.data)
-        outbox_push(d, d->ch_progress, done, 0);
+        outbox_push(d, d->ch_progress, done, SM_OUT_PROGRESS_DONE, jb->path.request_id);
     cache_entry *e = jb->entry;
     e->state = ENTRY_DONE;
     e->reply = reply;
     d->cache_bytes += (size_t)reply.size;
     cache_trim(d, e);
     for (int k = 0; k <= e->extra_replies; k++)
-        outbox_push(d, d->ch_trajectory, copy_bytes(&reply), 1);
+        outbox_push(d, d->ch_trajectory, copy_bytes(&reply), SM_OUT_REPLY, jb->path.request_id);
     e->extra_replies = 0;
     d->in_flight--;
     d->plans++;
@@ -445,16 +434,14 @@ static void on_obstacles(const lcm_recv_buf_t *rbuf, const char *channel, void *
 static void publish_outbox(daemon_state *d)
 {
     pthread_mutex_lock(&d->lock);
-    outbox_item *it = d->out_head;
-    d->out_head = d->out_tail = NULL;
+    sm_out_item *it = sm_outbox_take(&d->outbox);
     pthread_mutex_unlock(&d->lock);
     int replies = 0;
     while (it) {
-        outbox_item *next = it->next;
+        sm_out_item *next = it->next;
         publish(d, it->channel, &it->bytes);
-        replies += it->is_reply;
-        sm_lcm_bytes_free(&it->bytes);
-        free(it);
+        replies += it->kind == SM_OUT_REPLY;
+        sm_out_item_free(it);
         it = next;
     }
     pthread_mutex_lock(&d->lock);
@@ -482,7 +469,7 @@ static void publish_status(daemon_state *d, double started)
 static int drained(daemon_state *d)
 {
     pthread_mutex_lock(&d->lock);
-    int done = d->queue_len == 0 && d->in_flight == 0 && d->out_head == NULL;
+    int done = d->queue_len == 0 && d->in_flight == 0 && d->outbox.head == NULL;
     pthread_mutex_unlock(&d->lock);
     return done;
 }

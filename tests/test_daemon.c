@@ -554,8 +554,41 @@ static void test_burst(void **state)
     assert_int_equal(stop_daemon(s), 0);
 }
 
+/* What the test itself published, as lcm-logger recorded it: "O3 P1" is
+ * obstacle set utime 3, then request 1. */
+static void logged_inputs(const char *path, char *out, size_t len)
+{
+    lcm_eventlog_t *log = lcm_eventlog_create(path, "r");
+    assert_non_null(log);
+    size_t n = 0;
+    out[0] = '\0';
+    for (lcm_eventlog_event_t *ev; (ev = lcm_eventlog_read_next_event(log)); lcm_eventlog_free_event(ev)) {
+        int64_t id = -1;
+        char kind = 0;
+        if (strcmp(ev->channel, "SELFMOTION_OBSTACLES") == 0) {
+            selfmotion_obstacle_set_t m;
+            if (selfmotion_obstacle_set_t_decode(ev->data, 0, ev->datalen, &m) > 0) {
+                kind = 'O', id = m.utime;
+                selfmotion_obstacle_set_t_decode_cleanup(&m);
+            }
+        } else if (strcmp(ev->channel, "SELFMOTION_PATH") == 0) {
+            selfmotion_path_request_t m;
+            if (selfmotion_path_request_t_decode(ev->data, 0, ev->datalen, &m) > 0) {
+                kind = 'P', id = m.request_id;
+                selfmotion_path_request_t_decode_cleanup(&m);
+            }
+        }
+        if (kind && n + 24 < len)
+            n += (size_t)snprintf(out + n, len - n, "%s%c%lld", n ? " " : "", kind, (long long)id);
+    }
+    lcm_eventlog_destroy(log);
+}
+
 /* Traffic recorded with lcm-logger, replayed by selfmotion-plan, gives the
- * live daemon's replies (all but utime and solve_seconds). */
+ * live daemon's replies (all but utime and solve_seconds).  lcm-logger keeps
+ * LCM's default queue of 30 messages, so this also fails if the daemon
+ * publishes a burst that overflows it: the outbox must not (under valgrind,
+ * where the LCM thread falls far behind the workers, it used to). */
 static void test_log_replay(void **state)
 {
     (void)state;
@@ -586,6 +619,9 @@ static void test_log_replay(void **state)
     sleep_ms(300);
     kill(logger, SIGINT);
     waitpid(logger, NULL, 0);
+    char inputs[256];
+    logged_inputs(log_in, inputs, sizeof inputs);
+    assert_string_equal(inputs, "O3 P1 O4 P2 P3");
 
     char cmd[1024];
     snprintf(cmd, sizeof cmd, "%s --lcm-log-in %s --lcm-log-out %s", SM_PLAN, log_in, log_out);

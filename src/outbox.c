@@ -1,0 +1,53 @@
+/* The daemon's outbox (see sm_outbox.h). */
+#include <stdlib.h>
+
+#include "sm_outbox.h"
+
+int sm_outbox_push(sm_outbox *o, const char *channel, sm_lcm_bytes bytes, sm_out_kind kind,
+                   int64_t request_id)
+{
+    sm_out_item *it = malloc(sizeof *it);
+    if (!it) {
+        sm_lcm_bytes_free(&bytes);
+        return 0;
+    }
+    *it = (sm_out_item){NULL, channel, bytes, kind, request_id};
+    if (o->tail)
+        o->tail->next = it;
+    else
+        o->head = it;
+    o->tail = it;
+    return 1;
+}
+
+int sm_outbox_push_progress(sm_outbox *o, const char *channel, sm_lcm_bytes bytes, int64_t request_id,
+                            int done)
+{
+    sm_out_kind kind = done ? SM_OUT_PROGRESS_DONE : SM_OUT_PROGRESS;
+    /* Short: besides the replies not yet published, the outbox holds at
+     * most one report per request in flight. */
+    for (sm_out_item *it = o->head; it; it = it->next)
+        if (it->kind == SM_OUT_PROGRESS && it->request_id == request_id) {
+            sm_lcm_bytes_free(&it->bytes);
+            it->bytes = bytes;
+            it->channel = channel;
+            it->kind = kind;
+            return 1;
+        }
+    return sm_outbox_push(o, channel, bytes, kind, request_id);
+}
+
+sm_out_item *sm_outbox_take(sm_outbox *o)
+{
+    sm_out_item *all = o->head;
+    o->head = o->tail = NULL;
+    return all;
+}
+
+void sm_out_item_free(sm_out_item *it)
+{
+    if (!it)
+        return;
+    sm_lcm_bytes_free(&it->bytes);
+    free(it);
+}
