@@ -87,14 +87,16 @@ static int64_t utime_now(void)
 
 enum { ENTRY_EMPTY, ENTRY_IN_FLIGHT, ENTRY_DONE };
 
-/* A request the daemon has taken: its reply once planned, and how many
- * retries arrived while it was in flight (each gets the reply too). */
+/* A request the daemon has taken, and its reply once planned.  A retry that
+ * comes while it is in flight is answered by that reply's one publication
+ * (the bus carries it to every copy's sender); a retry after it was
+ * published gets it again from here, since its sender may have missed it.
+ * So a client retrying in a tight loop never makes the daemon flood. */
 typedef struct {
     int state;
     int64_t request_id;
     uint64_t digest;
     unsigned long obstacle_set; /* which set it was planned against */
-    int extra_replies;
     unsigned long last_use;
     sm_lcm_bytes reply;
 } cache_entry;
@@ -104,7 +106,6 @@ typedef struct {
     sm_lcm_obstacles *obstacles;
     cache_entry *entry;
 } job;
-
 
 typedef struct {
     const char *url, *prefix;
@@ -153,11 +154,11 @@ static void wake_lcm_thread(daemon_state *d)
         logf_(LOG_WARN, "wake-up pipe: %s", strerror(errno));
 }
 
-/* Called with the lock held. */
+/* Called with the lock held.  kind: SM_OUT_REPLY, or a progress report. */
 static void outbox_push(daemon_state *d, const char *channel, sm_lcm_bytes bytes, sm_out_kind kind,
                         int64_t request_id)
 {
-    int ok = kind == SM_OUT_REPLY ? sm_outbox_push(&d->outbox, channel, bytes, kind, request_id)
+    int ok = kind == SM_OUT_REPLY ? sm_outbox_push_reply(&d->outbox, channel, bytes, request_id)
                                   : sm_outbox_push_progress(&d->outbox, channel, bytes, request_id,
                                                             kind == SM_OUT_PROGRESS_DONE);
     if (!ok)
@@ -207,7 +208,7 @@ static cache_entry *cache_claim(daemon_state *d, int64_t id, uint64_t digest)
     }
     d->cache_bytes -= (size_t)victim->reply.size;
     sm_lcm_bytes_free(&victim->reply);
-    *victim = (cache_entry){ENTRY_IN_FLIGHT, id, digest, d->obstacle_set, 0, ++d->use_clock, {NULL, 0}};
+    *victim = (cache_entry){ENTRY_IN_FLIGHT, id, digest, d->obstacle_set, ++d->use_clock, {NULL, 0}};
     return victim;
 }
 
@@ -273,9 +274,7 @@ static void finish_job(daemon_state *d, job *jb, sm_lcm_bytes reply, int status,
     e->reply = reply;
     d->cache_bytes += (size_t)reply.size;
     cache_trim(d, e);
-    for (int k = 0; k <= e->extra_replies; k++)
-        outbox_push(d, d->ch_trajectory, copy_bytes(&reply), SM_OUT_REPLY, jb->path.request_id);
-    e->extra_replies = 0;
+    outbox_push(d, d->ch_trajectory, copy_bytes(&reply), SM_OUT_REPLY, jb->path.request_id);
     d->in_flight--;
     d->plans++;
     d->plan_ms_total += ms;
@@ -328,20 +327,28 @@ static void *worker_main(void *arg)
 
 /* ---- LCM handlers (LCM thread) ---- */
 
-static void publish(daemon_state *d, const char *channel, const sm_lcm_bytes *b)
+/* 1 if the message went out.  No bytes: a copy that ran out of memory. */
+static int publish(daemon_state *d, const char *channel, const sm_lcm_bytes *b)
 {
-    if (b->data && lcm_publish(d->lcm, channel, b->data, (unsigned)b->size) != 0)
+    if (!b->data) {
+        logf_(LOG_ERROR, "out of memory: a message on %s is lost", channel);
+        return 0;
+    }
+    if (lcm_publish(d->lcm, channel, b->data, (unsigned)b->size) != 0) {
         logf_(LOG_WARN, "publish on %s failed", channel);
+        return 0;
+    }
+    return 1;
 }
 
 /* Publishes a reply from the LCM thread, frees it and counts it. */
 static void publish_reply(daemon_state *d, sm_lcm_bytes *b, int busy)
 {
-    publish(d, d->ch_trajectory, b);
+    int sent = publish(d, d->ch_trajectory, b);
     sm_lcm_bytes_free(b);
     pthread_mutex_lock(&d->lock);
-    d->counters.replies_sent++;
-    d->counters.busy_replies += busy;
+    d->counters.replies_sent += sent;
+    d->counters.busy_replies += busy && sent;
     pthread_mutex_unlock(&d->lock);
 }
 
@@ -381,7 +388,7 @@ static void on_path(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
         if (e->state == ENTRY_DONE)
             cached = copy_bytes(&e->reply);
         else
-            e->extra_replies++;
+            d->counters.joined_retries++;
     } else if (d->queue_len == d->opt.queue_capacity) {
         busy = 1;
         obstacles_utime = d->obstacles ? sm_lcm_obstacles_utime(d->obstacles) : 0;
@@ -396,7 +403,7 @@ static void on_path(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
     pthread_mutex_unlock(&d->lock);
     if (e)
         logf_(LOG_DEBUG, "request %lld again: %s", (long long)path.request_id,
-              cached.data ? "cached reply" : "in flight, replied when done");
+              cached.data ? "cached reply" : "in flight, answered by its reply");
     if (cached.data)
         publish_reply(d, &cached, 0);
     if (busy)
@@ -439,8 +446,8 @@ static void publish_outbox(daemon_state *d)
     int replies = 0;
     while (it) {
         sm_out_item *next = it->next;
-        publish(d, it->channel, &it->bytes);
-        replies += it->kind == SM_OUT_REPLY;
+        int sent = publish(d, it->channel, &it->bytes);
+        replies += sent && it->kind == SM_OUT_REPLY;
         sm_out_item_free(it);
         it = next;
     }
@@ -469,7 +476,7 @@ static void publish_status(daemon_state *d, double started)
 static int drained(daemon_state *d)
 {
     pthread_mutex_lock(&d->lock);
-    int done = d->queue_len == 0 && d->in_flight == 0 && d->outbox.head == NULL;
+    int done = d->queue_len == 0 && d->in_flight == 0 && sm_outbox_empty(&d->outbox);
     pthread_mutex_unlock(&d->lock);
     return done;
 }

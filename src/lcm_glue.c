@@ -470,6 +470,7 @@ int sm_lcm_encode_status(int64_t utime, const sm_lcm_counters *c, sm_lcm_bytes *
         .invalid_requests = c->invalid_requests,
         .busy_replies = c->busy_replies,
         .duplicate_requests = c->duplicate_requests,
+        .joined_retries = c->joined_retries,
         .obstacle_sets = c->obstacle_sets,
         .invalid_obstacle_sets = c->invalid_obstacle_sets,
         .queue_depth = c->queue_depth,

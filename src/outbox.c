@@ -3,8 +3,8 @@
 
 #include "sm_outbox.h"
 
-int sm_outbox_push(sm_outbox *o, const char *channel, sm_lcm_bytes bytes, sm_out_kind kind,
-                   int64_t request_id)
+static int append(sm_outbox *o, const char *channel, sm_lcm_bytes bytes, sm_out_kind kind,
+                  int64_t request_id)
 {
     sm_out_item *it = malloc(sizeof *it);
     if (!it) {
@@ -20,12 +20,17 @@ int sm_outbox_push(sm_outbox *o, const char *channel, sm_lcm_bytes bytes, sm_out
     return 1;
 }
 
+int sm_outbox_push_reply(sm_outbox *o, const char *channel, sm_lcm_bytes bytes, int64_t request_id)
+{
+    return append(o, channel, bytes, SM_OUT_REPLY, request_id);
+}
+
 int sm_outbox_push_progress(sm_outbox *o, const char *channel, sm_lcm_bytes bytes, int64_t request_id,
                             int done)
 {
     sm_out_kind kind = done ? SM_OUT_PROGRESS_DONE : SM_OUT_PROGRESS;
-    /* Short: besides the replies not yet published, the outbox holds at
-     * most one report per request in flight. */
+    /* Short: besides the replies and closing reports not yet published, the
+     * outbox holds at most one report per request_id. */
     for (sm_out_item *it = o->head; it; it = it->next)
         if (it->kind == SM_OUT_PROGRESS && it->request_id == request_id) {
             sm_lcm_bytes_free(&it->bytes);
@@ -34,8 +39,10 @@ int sm_outbox_push_progress(sm_outbox *o, const char *channel, sm_lcm_bytes byte
             it->kind = kind;
             return 1;
         }
-    return sm_outbox_push(o, channel, bytes, kind, request_id);
+    return append(o, channel, bytes, kind, request_id);
 }
+
+int sm_outbox_empty(const sm_outbox *o) { return o->head == NULL; }
 
 sm_out_item *sm_outbox_take(sm_outbox *o)
 {

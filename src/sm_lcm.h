@@ -91,7 +91,7 @@ typedef struct {
     const char *version;
     double uptime_seconds;
     int64_t requests_received, replies_sent, decode_errors, invalid_requests, busy_replies,
-        duplicate_requests, obstacle_sets, invalid_obstacle_sets;
+        duplicate_requests, joined_retries, obstacle_sets, invalid_obstacle_sets;
     int32_t queue_depth, queue_capacity, workers, in_flight;
     double mean_plan_ms, max_plan_ms;
 } sm_lcm_counters;

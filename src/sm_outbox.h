@@ -3,11 +3,12 @@
  * its lock around every call.
  *
  * Progress is a latest-value stream, so a report still waiting is replaced,
- * in place, by a newer one for the same request.  When the LCM thread falls
- * behind (a loaded host, valgrind) it then publishes one report per request
- * instead of a burst.  A burst would overflow its subscribers' queues:
- * lcm-logger keeps LCM's default of 30 messages and drops whatever arrives
- * while they are full, including other clients' requests. */
+ * in place, by a newer one for the same request_id.  When the LCM thread
+ * falls behind (a loaded host, valgrind) it then publishes at most one
+ * report per request instead of a burst, which would overflow its
+ * subscribers' queues: lcm-logger keeps LCM's default of 30 messages and
+ * drops whatever arrives while they are full, other clients' requests
+ * too. */
 #ifndef SM_OUTBOX_H
 #define SM_OUTBOX_H
 
@@ -34,11 +35,13 @@ typedef struct {
 } sm_outbox;
 
 /* Both take ownership of bytes and free them if they fail (0: out of
- * memory). */
-int sm_outbox_push(sm_outbox *o, const char *channel, sm_lcm_bytes bytes, sm_out_kind kind,
-                   int64_t request_id);
+ * memory).  A reply is always appended; a progress report takes the place
+ * of the one still waiting for the same request_id, unless that one closed
+ * its request (done). */
+int sm_outbox_push_reply(sm_outbox *o, const char *channel, sm_lcm_bytes bytes, int64_t request_id);
 int sm_outbox_push_progress(sm_outbox *o, const char *channel, sm_lcm_bytes bytes, int64_t request_id,
                             int done);
+int sm_outbox_empty(const sm_outbox *o);
 
 /* Detaches the whole list, oldest first; the caller frees each item with
  * sm_out_item_free. */

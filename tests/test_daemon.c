@@ -72,7 +72,8 @@ static void on_progress(const lcm_recv_buf_t *rb, const char *ch, void *user)
     session *s = user;
     selfmotion_plan_progress_t m;
     if (selfmotion_plan_progress_t_decode(rb->data, 0, (int)rb->data_size, &m) > 0) {
-        s->progress_of = m.request_id;
+        if (!m.done) /* still planning */
+            s->progress_of = m.request_id;
         selfmotion_plan_progress_t_decode_cleanup(&m);
     }
 }
@@ -440,9 +441,10 @@ static int replies_for(session *s, const void *arg)
     return count_replies(s, want[0]) >= want[1];
 }
 
-/* Retries while the original is still planning get the same reply once it
- * is done, without a second plan; a retry after a new obstacle set is
- * planned again, against the new set. */
+/* Retries while the original is still planning are all answered by its one
+ * reply, without a second plan; a retry after that reply gets it again from
+ * the cache; a retry after a new obstacle set is planned again, against the
+ * new set. */
 static void test_retries(void **state)
 {
     (void)state;
@@ -457,33 +459,35 @@ static void test_retries(void **state)
     assert_true(pump_until(s, is_in_flight, &id, 10.0));
     publish_request(s, &in.req, 9);
     publish_request(s, &in.req, 9);
-    int64_t want[2] = {9, 3};
-    assert_true(pump_until(s, replies_for, want, 30.0));
-    const selfmotion_joint_trajectory_t *first = NULL;
-    for (int i = 0; i < s->num_replies; i++) {
-        const selfmotion_joint_trajectory_t *m = &s->replies[i];
-        if (m->request_id != 9)
-            continue;
-        if (!first)
-            first = m;
-        assert_true(m->utime == first->utime);
-        assert_memory_equal(&m->a6, &first->a6, sizeof m->a6);
-        assert_true(m->obstacles_utime == 1);
-    }
+    const selfmotion_joint_trajectory_t *first = wait_reply(s, 9, 30.0);
+    assert_non_null(first);
+    assert_true(first->obstacles_utime == 1);
     int64_t first_utime = first->utime;
+    double first_a6 = first->a6;
+    lcm_handle_timeout(s->lcm, 300); /* a copy per retry would show now */
+    assert_int_equal(count_replies(s, 9), 1);
+
+    publish_request(s, &in.req, 9);
+    int64_t want[2] = {9, 2};
+    assert_true(pump_until(s, replies_for, want, 10.0));
+    const selfmotion_joint_trajectory_t *again = &s->replies[s->num_replies - 1];
+    assert_true(again->request_id == 9 && again->utime == first_utime); /* the cached reply itself */
+    assert_memory_equal(&again->a6, &first_a6, sizeof first_a6);
 
     publish_obstacles(s, in.obstacles, in.req.num_obstacles, 2);
     sleep_ms(50);
     publish_request(s, &in.req, 9);
-    want[1] = 4;
+    want[1] = 3;
     assert_true(pump_until(s, replies_for, want, 30.0));
     const selfmotion_joint_trajectory_t *last = &s->replies[s->num_replies - 1];
     assert_true(last->request_id == 9 && last->obstacles_utime == 2 && last->utime != first_utime);
 
     int after = s->status_count + 2;
     assert_true(pump_until(s, have_status, &after, 5.0));
-    assert_true(s->status.duplicate_requests == 2);
-    assert_true(s->status.replies_sent == 4);
+    assert_true(s->status.requests_received == 5);
+    assert_true(s->status.duplicate_requests == 3);
+    assert_true(s->status.joined_retries == 2);
+    assert_true(s->status.replies_sent == 3);
     sm_json_request_free(&in);
     assert_int_equal(stop_daemon(s), 0);
 }
@@ -585,10 +589,12 @@ static void logged_inputs(const char *path, char *out, size_t len)
 }
 
 /* Traffic recorded with lcm-logger, replayed by selfmotion-plan, gives the
- * live daemon's replies (all but utime and solve_seconds).  lcm-logger keeps
- * LCM's default queue of 30 messages, so this also fails if the daemon
- * publishes a burst that overflows it: the outbox must not (under valgrind,
- * where the LCM thread falls far behind the workers, it used to). */
+ * live daemon's replies (all but utime and solve_seconds).  The log is first
+ * checked to hold what the test published: lcm-logger keeps LCM's default
+ * queue of 30 messages and silently drops what comes while it is full, which
+ * once (on CI, under valgrind, before the outbox coalesced progress) cost
+ * the obstacle set published right after a burst of progress reports.
+ * test_outbox_keeps_the_newest_progress guards the coalescing itself. */
 static void test_log_replay(void **state)
 {
     (void)state;

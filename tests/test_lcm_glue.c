@@ -128,14 +128,13 @@ static void test_outbox_keeps_the_newest_progress(void **state)
             assert_true(sm_outbox_push_progress(&o, progress, progress_bytes(8, g, 0), 8, 0));
     }
     assert_true(sm_outbox_push_progress(&o, progress, progress_bytes(7, 100, 1), 7, 1));
-    assert_true(sm_outbox_push(&o, trajectory, reply_bytes(7), SM_OUT_REPLY, 7));
+    assert_true(sm_outbox_push_reply(&o, trajectory, reply_bytes(7), 7));
     /* The same id again, a new request: its closing report stays. */
     assert_true(sm_outbox_push_progress(&o, progress, progress_bytes(7, 1, 0), 7, 0));
-    assert_true(sm_outbox_push(&o, trajectory, reply_bytes(8), SM_OUT_REPLY, 8));
+    assert_true(sm_outbox_push_reply(&o, trajectory, reply_bytes(8), 8));
 
     sm_out_item *all = sm_outbox_take(&o);
-    assert_null(o.head);
-    assert_null(o.tail);
+    assert_true(sm_outbox_empty(&o) && o.tail == NULL);
     sm_out_item *it = all;
     assert_progress(it, 7, 100, 1);
     assert_progress(it = it->next, 8, 50, 0);
