@@ -25,6 +25,10 @@
 
 #define DEFAULT_URL "udpm://239.255.76.67:7667?ttl=0"
 #define PROGRESS_PERIOD 0.05
+/* A retry sooner than this after its reply went out crossed the reply on the
+ * bus: that reply answers it too.  So a reply goes out again at most twice a
+ * second, however fast a client retries. */
+#define REPLY_AGAIN_AFTER 0.5
 #define LCM_QUEUE_MESSAGES 8192
 
 static const char usage[] =
@@ -88,16 +92,17 @@ static int64_t utime_now(void)
 enum { ENTRY_EMPTY, ENTRY_IN_FLIGHT, ENTRY_DONE };
 
 /* A request the daemon has taken, and its reply once planned.  A retry that
- * comes while it is in flight is answered by that reply's one publication
- * (the bus carries it to every copy's sender); a retry after it was
- * published gets it again from here, since its sender may have missed it.
- * So a client retrying in a tight loop never makes the daemon flood. */
+ * comes while it is queued or planning, or within REPLY_AGAIN_AFTER of the
+ * reply going out, is joined: that reply's one publication answers it (the
+ * bus carries it to every copy's sender).  A later retry gets the reply
+ * again from here, since its sender may have missed it. */
 typedef struct {
     int state;
     int64_t request_id;
     uint64_t digest;
     unsigned long obstacle_set; /* which set it was planned against */
     unsigned long last_use;
+    double last_sent;           /* when the reply last went out (mono_seconds) */
     sm_lcm_bytes reply;
 } cache_entry;
 
@@ -208,7 +213,8 @@ static cache_entry *cache_claim(daemon_state *d, int64_t id, uint64_t digest)
     }
     d->cache_bytes -= (size_t)victim->reply.size;
     sm_lcm_bytes_free(&victim->reply);
-    *victim = (cache_entry){ENTRY_IN_FLIGHT, id, digest, d->obstacle_set, ++d->use_clock, {NULL, 0}};
+    *victim = (cache_entry){.state = ENTRY_IN_FLIGHT, .request_id = id, .digest = digest,
+                            .obstacle_set = d->obstacle_set, .last_use = ++d->use_clock};
     return victim;
 }
 
@@ -271,6 +277,7 @@ static void finish_job(daemon_state *d, job *jb, sm_lcm_bytes reply, int status,
         outbox_push(d, d->ch_progress, done, SM_OUT_PROGRESS_DONE, jb->path.request_id);
     cache_entry *e = jb->entry;
     e->state = ENTRY_DONE;
+    e->last_sent = mono_seconds();
     e->reply = reply;
     d->cache_bytes += (size_t)reply.size;
     cache_trim(d, e);
@@ -385,10 +392,13 @@ static void on_path(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
     cache_entry *e = cache_find(d, path.request_id, path.digest);
     if (e) {
         d->counters.duplicate_requests++;
-        if (e->state == ENTRY_DONE)
+        double now = mono_seconds();
+        if (e->state == ENTRY_DONE && now - e->last_sent >= REPLY_AGAIN_AFTER) {
             cached = copy_bytes(&e->reply);
-        else
+            e->last_sent = now;
+        } else {
             d->counters.joined_retries++;
+        }
     } else if (d->queue_len == d->opt.queue_capacity) {
         busy = 1;
         obstacles_utime = d->obstacles ? sm_lcm_obstacles_utime(d->obstacles) : 0;
@@ -403,7 +413,7 @@ static void on_path(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
     pthread_mutex_unlock(&d->lock);
     if (e)
         logf_(LOG_DEBUG, "request %lld again: %s", (long long)path.request_id,
-              cached.data ? "cached reply" : "in flight, answered by its reply");
+              cached.data ? "cached reply" : "joined to its reply");
     if (cached.data)
         publish_reply(d, &cached, 0);
     if (busy)

@@ -117,7 +117,10 @@ static session *start_daemon(int port_offset, const char *const *extra)
     lcm_subscribe(s->lcm, "SELFMOTION_PROGRESS", on_progress, s);
     /* SM_MEMCHECK=1 (the daemon_memcheck test): under valgrind, whose
      * errors and leaks become exit code 99, which every stop checks. */
-    static const char *const memcheck[] = {"valgrind", "-q", "--error-exitcode=99", "--leak-check=full",
+    /* --fair-sched: valgrind runs one thread at a time, and without it the
+     * LCM thread can wait seconds behind a planning worker. */
+    static const char *const memcheck[] = {"valgrind", "-q", "--fair-sched=yes", "--error-exitcode=99",
+                                           "--leak-check=full",
                                            "--errors-for-leak-kinds=definite,indirect",
                                            "--show-leak-kinds=definite,indirect", NULL};
     const char *argv[40];
@@ -378,6 +381,7 @@ static void test_bad_input_and_retries(void **state)
     assert_non_null(m = wait_reply(s, 4, 5.0));
     assert_int_equal(m->status, SELFMOTION_JOINT_TRAJECTORY_T_STATUS_OK);
     int before = s->num_replies;
+    sleep_ms(600); /* past REPLY_AGAIN_AFTER: a sooner retry crossed the reply and is joined to it */
     publish_request(s, &in.req, 4); /* a client's retry */
     int64_t id = 4;
     double end = now_s() + 5.0;
@@ -441,32 +445,53 @@ static int replies_for(session *s, const void *arg)
     return count_replies(s, want[0]) >= want[1];
 }
 
-/* Retries while the original is still planning are all answered by its one
- * reply, without a second plan; a retry after that reply gets it again from
- * the cache; a retry after a new obstacle set is planned again, against the
- * new set. */
+static int is_idle_after(session *s, const void *arg)
+{
+    return s->status_count && s->status.requests_received >= *(const int *)arg && s->status.in_flight == 0 &&
+           s->status.queue_depth == 0;
+}
+
+/* Handles messages until a heartbeat says the daemon has received `requests`
+ * and has nothing queued or planning.  It publishes in order, so every reply
+ * it sent for them has arrived by then. */
+static void wait_idle(session *s, int requests)
+{
+    int next = s->status_count + 1; /* a heartbeat sent from now on */
+    assert_true(pump_until(s, have_status, &next, 5.0));
+    assert_true(pump_until(s, is_idle_after, &requests, 30.0));
+}
+
+/* Retries while the original is queued or planning are all answered by its
+ * one reply, without a second plan; a retry after that reply gets it again
+ * from the cache; a retry after a new obstacle set is planned again, against
+ * the new set.  Request 9 waits behind a long one on the only worker, so its
+ * retries come while it is queued, however late the daemon reads them. */
 static void test_retries(void **state)
 {
     (void)state;
-    session *s = start_daemon(5, NULL);
+    static const char *const one_worker[] = {"--workers", "1", NULL};
+    session *s = start_daemon(5, one_worker);
     sm_json_request in;
     assert_true(load_case("paper-I-obstacles", &in));
     publish_obstacles(s, NULL, 0, 1);
     sleep_ms(50);
     in.req.ga.generations = 1500;
-    publish_request(s, &in.req, 9);
-    int64_t id = 9;
+    publish_request(s, &in.req, 8);
+    int64_t id = 8;
     assert_true(pump_until(s, is_in_flight, &id, 10.0));
-    publish_request(s, &in.req, 9);
-    publish_request(s, &in.req, 9);
-    const selfmotion_joint_trajectory_t *first = wait_reply(s, 9, 30.0);
-    assert_non_null(first);
-    assert_true(first->obstacles_utime == 1);
+    in.req.ga.generations = 0; /* the default */
+    for (int k = 0; k < 3; k++)
+        publish_request(s, &in.req, 9);
+    wait_idle(s, 4);
+    assert_int_equal(count_replies(s, 8), 1);
+    assert_int_equal(count_replies(s, 9), 1);
+    assert_true(s->status.joined_retries == 2);
+    const selfmotion_joint_trajectory_t *first = wait_reply(s, 9, 0.0);
+    assert_true(first->obstacles_utime == 1 && first->status == SELFMOTION_JOINT_TRAJECTORY_T_STATUS_OK);
     int64_t first_utime = first->utime;
     double first_a6 = first->a6;
-    lcm_handle_timeout(s->lcm, 300); /* a copy per retry would show now */
-    assert_int_equal(count_replies(s, 9), 1);
 
+    sleep_ms(600); /* past REPLY_AGAIN_AFTER */
     publish_request(s, &in.req, 9);
     int64_t want[2] = {9, 2};
     assert_true(pump_until(s, replies_for, want, 10.0));
@@ -482,12 +507,44 @@ static void test_retries(void **state)
     const selfmotion_joint_trajectory_t *last = &s->replies[s->num_replies - 1];
     assert_true(last->request_id == 9 && last->obstacles_utime == 2 && last->utime != first_utime);
 
-    int after = s->status_count + 2;
-    assert_true(pump_until(s, have_status, &after, 5.0));
-    assert_true(s->status.requests_received == 5);
+    wait_idle(s, 6);
     assert_true(s->status.duplicate_requests == 3);
     assert_true(s->status.joined_retries == 2);
-    assert_true(s->status.replies_sent == 3);
+    assert_true(s->status.replies_sent == 4);
+    assert_int_equal(count_replies(s, 9), 3);
+    sm_json_request_free(&in);
+    assert_int_equal(stop_daemon(s), 0);
+}
+
+/* A client retrying every 20 ms for 2 s after its reply: the daemon sends the
+ * reply again at most once per REPLY_AGAIN_AFTER (0.5 s) of the time it took
+ * to read them, not once per copy. */
+static void test_retry_flood(void **state)
+{
+    (void)state;
+    session *s = start_daemon(7, NULL);
+    sm_json_request in;
+    assert_true(load_case("paper-I", &in));
+    publish_obstacles(s, NULL, 0, 1);
+    sleep_ms(50);
+    publish_request(s, &in.req, 5);
+    assert_non_null(wait_reply(s, 5, 10.0));
+    double start = now_s();
+    const int copies = 100;
+    for (int k = 0; k < copies; k++) {
+        publish_request(s, &in.req, 5);
+        double until = now_s() + 0.02;
+        while (now_s() < until)
+            lcm_handle_timeout(s->lcm, 5);
+    }
+    wait_idle(s, 1 + copies);
+    double seconds = now_s() - start;
+    int again = count_replies(s, 5) - 1;
+    assert_true(again >= 1); /* copies came past REPLY_AGAIN_AFTER */
+    if (again > (int)(seconds / 0.5) + 1)
+        fail_msg("%d replies again to %d copies in %.2f s", again, copies, seconds);
+    assert_true(s->status.joined_retries == copies - again);
+    assert_true(s->status.replies_sent == 1 + again);
     sm_json_request_free(&in);
     assert_int_equal(stop_daemon(s), 0);
 }
@@ -670,6 +727,7 @@ int main(void)
         cmocka_unit_test(test_bad_input_and_retries),
         cmocka_unit_test(test_sigterm_finishes_in_flight),
         cmocka_unit_test(test_retries),
+        cmocka_unit_test(test_retry_flood),
         cmocka_unit_test(test_second_signal),
         cmocka_unit_test(test_burst),
         cmocka_unit_test(test_log_replay),

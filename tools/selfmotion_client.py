@@ -127,9 +127,8 @@ class Exchange:
     says it is busy (its queue or workers may hold this request: another
     copy would only queue up behind it); and after a BUSY reply.  A reply
     planned against another obstacle set than ours brings our set and the
-    request again, at most once per --retry-after: the daemon answers every
-    copy of a request that reached it while it was planning, so stale
-    replies come in bursts.  The deadline is --timeout after the last
+    request again, at most once per --retry-after, since several stale
+    replies can be on their way.  The deadline is --timeout after the last
     progress on this request."""
 
     MAX_BACKOFF = 8

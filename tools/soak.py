@@ -156,7 +156,10 @@ def restart(args, url):
             killed = True
             print("restart: SIGKILL after %d replies; a new daemon started" % (len(requests) - len(pending)))
     # Copies on purpose: the first requests again, which the new daemon
-    # (whose cache is empty) plans afresh; each copy must be the same plan.
+    # plans afresh (or, if it answered them, sends from its cache); each copy
+    # must be the same plan.  After a pause, since a retry within 0.5 s of
+    # its reply is joined to it rather than answered again.
+    client.pump(0.6)
     for i in range(min(20, args.requests)):
         client.lc.publish(sml.PATH, requests[i])
     end = time.monotonic() + 10
