@@ -159,15 +159,22 @@ static void wake_lcm_thread(daemon_state *d)
         logf_(LOG_WARN, "wake-up pipe: %s", strerror(errno));
 }
 
-/* Called with the lock held.  kind: SM_OUT_REPLY, or a progress report. */
-static void outbox_push(daemon_state *d, const char *channel, sm_lcm_bytes bytes, sm_out_kind kind,
-                        int64_t request_id)
+static void log_lost(const char *channel)
 {
-    int ok = kind == SM_OUT_REPLY ? sm_outbox_push_reply(&d->outbox, channel, bytes, request_id)
-                                  : sm_outbox_push_progress(&d->outbox, channel, bytes, request_id,
-                                                            kind == SM_OUT_PROGRESS_DONE);
-    if (!ok)
-        logf_(LOG_ERROR, "out of memory: a message on %s is lost", channel);
+    logf_(LOG_ERROR, "out of memory: a message on %s is lost", channel);
+}
+
+/* Both called with the lock held. */
+static void queue_reply(daemon_state *d, sm_lcm_bytes bytes, int64_t request_id)
+{
+    if (!sm_outbox_push_reply(&d->outbox, d->ch_trajectory, bytes, request_id))
+        log_lost(d->ch_trajectory);
+}
+
+static void queue_progress(daemon_state *d, sm_lcm_bytes bytes, int64_t request_id, int done)
+{
+    if (!sm_outbox_push_progress(&d->outbox, d->ch_progress, bytes, request_id, done))
+        log_lost(d->ch_progress);
 }
 
 static sm_lcm_bytes copy_bytes(const sm_lcm_bytes *b)
@@ -261,7 +268,7 @@ static void on_progress(void *ctx, const sm_progress *p)
     if (!sm_lcm_encode_progress(pc->request_id, utime_now(), p, 0, &b))
         return;
     pthread_mutex_lock(&pc->d->lock);
-    outbox_push(pc->d, pc->d->ch_progress, b, SM_OUT_PROGRESS, pc->request_id);
+    queue_progress(pc->d, b, pc->request_id, 0);
     pthread_mutex_unlock(&pc->d->lock);
     wake_lcm_thread(pc->d);
 }
@@ -274,14 +281,14 @@ static void finish_job(daemon_state *d, job *jb, sm_lcm_bytes reply, int status,
         sm_lcm_encode_progress(jb->path.request_id, utime_now(), &pc->last, 1, &done);
     pthread_mutex_lock(&d->lock);
     if (done.data)
-        outbox_push(d, d->ch_progress, done, SM_OUT_PROGRESS_DONE, jb->path.request_id);
+        queue_progress(d, done, jb->path.request_id, 1);
     cache_entry *e = jb->entry;
     e->state = ENTRY_DONE;
     e->last_sent = mono_seconds();
     e->reply = reply;
     d->cache_bytes += (size_t)reply.size;
     cache_trim(d, e);
-    outbox_push(d, d->ch_trajectory, copy_bytes(&reply), SM_OUT_REPLY, jb->path.request_id);
+    queue_reply(d, copy_bytes(&reply), jb->path.request_id);
     d->in_flight--;
     d->plans++;
     d->plan_ms_total += ms;
@@ -338,7 +345,7 @@ static void *worker_main(void *arg)
 static int publish(daemon_state *d, const char *channel, const sm_lcm_bytes *b)
 {
     if (!b->data) {
-        logf_(LOG_ERROR, "out of memory: a message on %s is lost", channel);
+        log_lost(channel);
         return 0;
     }
     if (lcm_publish(d->lcm, channel, b->data, (unsigned)b->size) != 0) {
