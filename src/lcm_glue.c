@@ -397,6 +397,53 @@ int sm_lcm_encode_bare_reply(int64_t request_id, int64_t obstacles_utime, int64_
     return encode_reply(request_id, obstacles_utime, utime, status, &res, out);
 }
 
+/* The core's messages name a field as JSON spells it; a client over LCM
+ * reads the names of its own message.  Where they differ: */
+static const struct {
+    const char *json, *lcm;
+} lcm_field_names[] = {
+    {"links[", "link_length["},
+    {"joint_limits.min", "joint_min"},
+    {"joint_limits.max", "joint_max"},
+    {"velocity_limits", "velocity_max"},
+    {"acceleration_limits", "acceleration_max"},
+    {"ga.", ""}, /* the GA's fields are the request's own */
+};
+
+static int name_char(char c) { return c == '_' || c == '.' || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9'); }
+
+/* The LCM name of the JSON name that starts at c (its length in *skip), or
+ * NULL: none starts there, or c is inside a longer name. */
+static const char *lcm_name_at(const char *msg, const char *c, size_t *skip)
+{
+    if (c > msg && name_char(c[-1]))
+        return NULL;
+    for (size_t k = 0; k < sizeof lcm_field_names / sizeof lcm_field_names[0]; k++) {
+        *skip = strlen(lcm_field_names[k].json);
+        if (strncmp(c, lcm_field_names[k].json, *skip) == 0)
+            return lcm_field_names[k].lcm;
+    }
+    return NULL;
+}
+
+static void name_lcm_fields(char *msg, size_t len)
+{
+    char out[SM_MESSAGE_LEN];
+    size_t o = 0, skip;
+    for (const char *c = msg; *c && o + 1 < sizeof out;) {
+        const char *lcm = lcm_name_at(msg, c, &skip);
+        if (!lcm) {
+            out[o++] = *c++;
+            continue;
+        }
+        for (; *lcm && o + 1 < sizeof out; lcm++)
+            out[o++] = *lcm;
+        c += skip;
+    }
+    out[o] = '\0';
+    snprintf(msg, len, "%s", out);
+}
+
 int sm_lcm_answer(sm_planner *planner, const sm_lcm_path *path, const sm_lcm_obstacles *obstacles,
                   int64_t utime, sm_lcm_bytes *out, sm_progress *final)
 {
@@ -416,6 +463,8 @@ int sm_lcm_answer(sm_planner *planner, const sm_lcm_path *path, const sm_lcm_obs
     req.num_obstacles = obstacles ? obstacles->count : 0;
     sm_result res;
     sm_status st = sm_planner_solve(planner, &req, &res);
+    if (st == SM_INVALID)
+        name_lcm_fields(res.message, sizeof res.message);
     if (final) {
         final->generation = final->generations = req.ga.generations;
         final->best_objective = res.objective;

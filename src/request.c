@@ -179,8 +179,10 @@ static sm_status validate_ga(const sm_ga_params *ga, char *msg, size_t len)
         FAIL("ga.selection_rate: must be in (0, 1], got %g", ga->selection_rate);
     if (!(ga->mutation_rate >= 0.0 && ga->mutation_rate <= 1.0))
         FAIL("ga.mutation_rate: must be in [0, 1], got %g", ga->mutation_rate);
-    if (!within(ga->a6_min, MAX_A6) || !within(ga->a6_max, MAX_A6) || !(ga->a6_min < ga->a6_max))
-        FAIL("ga.a6_min: a6_min < a6_max, both within +-%g", MAX_A6);
+    if (!within(ga->a6_max, MAX_A6) && within(ga->a6_min, MAX_A6))
+        FAIL("ga.a6_max: a6_min < a6_max, both within +-%g, got %g", MAX_A6, ga->a6_max);
+    if (!within(ga->a6_min, MAX_A6) || !(ga->a6_min < ga->a6_max))
+        FAIL("ga.a6_min: a6_min < a6_max, both within +-%g, got %g", MAX_A6, ga->a6_min);
     return SM_OK;
 }
 
@@ -260,12 +262,13 @@ static sm_status validate_arm(const sm_request *req, char *msg, size_t len)
         FAIL("link_radius: must be >= 0 and at most %g, got %g", MAX_LENGTH, req->link_radius);
     if (!within(req->clearance, MAX_LENGTH) || req->clearance < 0.0)
         FAIL("clearance: must be >= 0 and at most %g, got %g", MAX_LENGTH, req->clearance);
-    if (req->has_joint_limits) {
-        if (!all_within(req->joint_min, 3, MAX_ANGLE) || !all_within(req->joint_max, 3, MAX_ANGLE))
-            FAIL("joint_limits: must be finite, within +-%g rad", MAX_ANGLE);
-        for (int j = 0; j < 3; j++)
-            if (!(req->joint_min[j] < req->joint_max[j]))
-                FAIL("joint_limits.min[%d]: must be below joint_limits.max[%d]", j, j);
+    for (int j = 0; j < 3 && req->has_joint_limits; j++) {
+        if (!within(req->joint_min[j], MAX_ANGLE))
+            FAIL("joint_limits.min[%d]: must be finite, within +-%g rad, got %g", j, MAX_ANGLE, req->joint_min[j]);
+        if (!within(req->joint_max[j], MAX_ANGLE))
+            FAIL("joint_limits.max[%d]: must be finite, within +-%g rad, got %g", j, MAX_ANGLE, req->joint_max[j]);
+        if (!(req->joint_min[j] < req->joint_max[j]))
+            FAIL("joint_limits.min[%d]: must be below joint_limits.max[%d]", j, j);
     }
     if (req->has_velocity_limits &&
         validate_rate_limits("velocity_limits", req->velocity_max, msg, len) != SM_OK)
