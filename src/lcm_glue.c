@@ -388,6 +388,12 @@ static int encode_reply(int64_t request_id, int64_t obstacles_utime, int64_t uti
     return status;
 }
 
+int sm_lcm_encode_result(int64_t request_id, int64_t obstacles_utime, int64_t utime, const sm_result *res,
+                         sm_lcm_bytes *out)
+{
+    return encode_reply(request_id, obstacles_utime, utime, lcm_status(res->status), res, out);
+}
+
 int sm_lcm_encode_bare_reply(int64_t request_id, int64_t obstacles_utime, int64_t utime, int status,
                              const char *message, sm_lcm_bytes *out)
 {
@@ -471,7 +477,7 @@ int sm_lcm_answer(sm_planner *planner, const sm_lcm_path *path, const sm_lcm_obs
         final->best_violations = res.violations;
         final->evaluations = res.evaluations;
     }
-    int status = encode_reply(path->request_id, obstacles_utime, utime, lcm_status(st), &res, out);
+    int status = sm_lcm_encode_result(path->request_id, obstacles_utime, utime, &res, out);
     sm_result_free(&res);
     return status;
 }

@@ -67,6 +67,10 @@ void sm_lcm_bytes_free(sm_lcm_bytes *b);
 int sm_lcm_answer(sm_planner *planner, const sm_lcm_path *path, const sm_lcm_obstacles *obstacles,
                   int64_t utime, sm_lcm_bytes *out, sm_progress *final);
 
+/* A plan's reply: what sm_lcm_answer sends for res.  Returns its status. */
+int sm_lcm_encode_result(int64_t request_id, int64_t obstacles_utime, int64_t utime, const sm_result *res,
+                         sm_lcm_bytes *out);
+
 /* A reply without a plan (STATUS_BUSY, STATUS_INTERNAL). */
 int sm_lcm_encode_bare_reply(int64_t request_id, int64_t obstacles_utime, int64_t utime, int status,
                              const char *message, sm_lcm_bytes *out);

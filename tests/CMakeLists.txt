@@ -38,7 +38,13 @@ add_test(NAME daemon COMMAND test_daemon)
 add_test(NAME daemon_python
   COMMAND ${SM_VENV}/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/test_daemon.py
           $<TARGET_FILE:selfmotiond> $<TARGET_FILE:selfmotion-plan> ${SM_SHARED_DIR}/cases)
-set_tests_properties(daemon daemon_python PROPERTIES TIMEOUT 180)
+# The LCM contract: every request field away from its default, over the bus
+# and through the log replay, equal to selfmotion-plan's JSON to the bit;
+# every invalid value refused with the field named.
+add_test(NAME lcm_contract
+  COMMAND ${SM_VENV}/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/test_lcm_contract.py
+          $<TARGET_FILE:selfmotiond> $<TARGET_FILE:selfmotion-plan> ${SM_SHARED_DIR}/cases)
+set_tests_properties(daemon daemon_python lcm_contract PROPERTIES TIMEOUT 180)
 # The same C daemon test with every daemon it starts under valgrind's
 # memcheck: an invalid access or a definite or indirect leak is exit code
 # 99, which the test's every stop checks.  Not in the sanitizer build
@@ -91,3 +97,7 @@ add_test(NAME soak COMMAND ${SM_VENV}/bin/python ${PROJECT_SOURCE_DIR}/tools/soa
 add_test(NAME restart COMMAND ${SM_VENV}/bin/python ${PROJECT_SOURCE_DIR}/tools/soak.py
                               $<TARGET_FILE:selfmotiond> --restart --requests 200)
 set_tests_properties(soak restart PROPERTIES TIMEOUT 300)
+
+# The Python tools take the bindings and selfmotion-plan of this build tree.
+set_tests_properties(daemon_python lcm_contract plot client soak restart
+  PROPERTIES ENVIRONMENT SELFMOTION_BUILD=${CMAKE_BINARY_DIR})

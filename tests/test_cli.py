@@ -9,6 +9,8 @@ import sys
 import tempfile
 import unittest
 
+import invalid_requests
+
 PLAN = sys.argv[1]
 CASES = sys.argv[2]
 RESULT_KEYS = {"status", "message", "flags", "a6", "objective", "theta_g_initial",
@@ -120,60 +122,15 @@ class BadRequests(unittest.TestCase):
         text = json.dumps(case("paper-I"))[:-1] + ', "num_samples": 201, "num_samples": "lots"}'
         self.expect_invalid(text, "num_samples: given twice")
 
-    def test_absurd_magnitudes(self):
+    def test_bad_obstacle_kind(self):
         r = case("paper-I")
-        r["ga"] = {"a6_min": -1e308, "a6_max": 1e308}
-        self.expect_invalid(r, "ga.a6_min")
-        r = case("paper-I")
-        r["links"] = [1e160, 30, 20]
-        self.expect_invalid(r, "links[0]")
-        r = case("paper-I")
-        r["ga"] = {"population": 10000, "generations": 100000}
-        self.expect_invalid(r, "ga.generations")
-
-    def test_non_convex_polygon(self):
-        r = case("paper-I-obstacles")
-        r["obstacles"][0]["vertices"] = [[0, 0], [4, 2], [0, 4], [2, 2]]
-        self.expect_invalid(r, "obstacles[0].vertices")
-
-    def test_start_not_on_path(self):
-        r = case("paper-I")
-        r["q_initial"][0] += 0.1
-        self.expect_invalid(r, "q_initial")
-        r = case("paper-I")
-        r["q_final"][2] += 0.1
-        self.expect_invalid(r, "q_final")
-
-    def test_too_few_samples_and_points(self):
-        r = case("paper-I")
-        r["num_samples"] = 1
-        self.expect_invalid(r, "num_samples")
-        r = case("paper-I")
-        r["control_points"] = r["control_points"][:1]
-        self.expect_invalid(r, "control_points")
-        r = case("paper-I")
-        r["control_points"] = r["control_points"] * 3
-        self.expect_invalid(r, "control_points")
-
-    def test_bad_obstacles_and_ga(self):
-        r = case("paper-I")
-        r["obstacles"] = [{"kind": "circle", "center": [0, 0], "radius": -1}]
-        self.expect_invalid(r, "obstacles[0].radius")
         r["obstacles"] = [{"kind": "square", "center": [0, 0]}]
         self.expect_invalid(r, "obstacles[0].kind")
-        r = case("paper-I")
-        r["ga"] = {"a6_min": 5, "a6_max": -5}
-        self.expect_invalid(r, "ga.a6_min")
-        r["ga"] = {"population": 1}
-        self.expect_invalid(r, "ga.population")
 
     def test_checks_and_rate_limits(self):
         r = case("paper-I")
         r["swept_checks"] = "yes"
         self.expect_invalid(r, "swept_checks")
-        r = case("paper-I")
-        r["velocity_limits"] = [1, -1, 1]
-        self.expect_invalid(r, "velocity_limits[1]")
         r = case("paper-I")
         r["acceleration_limits"] = [1, 1]
         self.expect_invalid(r, "acceleration_limits")
@@ -243,13 +200,6 @@ class BadRequests(unittest.TestCase):
         self.expect_invalid(r, "a6: required")
         r["a6"] = "big"
         self.expect_invalid(r, "a6")
-        r["a6"] = 1e7
-        self.expect_invalid(r, "a6")
-        r["a6"], r["repair"] = 1.0, True
-        self.expect_invalid(r, "repair")
-        r = case("paper-I")
-        r["a6"] = 3.0
-        self.expect_invalid(r, "a6: only with solver")
         path = os.path.join(CASES, "paper-I.json")
         for args, field in ((("--solver", "fixed"), "--solver fixed"), (("--solver", "ga", "--a6", "1"), "--a6"),
                             (("--a6", "x"), "--a6")):
@@ -257,31 +207,22 @@ class BadRequests(unittest.TestCase):
             self.assertEqual(rc, 2, args)
             self.assertIn(field, err)
 
-    def test_documented_limits(self):
-        """Each limit of the README's list, one past it: exit 2, the field
-        and the limit named."""
-        base = case("paper-I")
-        square = [[100, 100], [101, 100], [101, 101], [100, 101]]
-        many = [[100 + math.cos(2 * math.pi * k / 65), 100 + math.sin(2 * math.pi * k / 65)] for k in range(65)]
-        over = [({"control_points": [[40, -10]] * 8 + [[60, -10]] * 9}, "control_points", "16"),
-                ({"num_samples": 20001}, "num_samples", "20000"),
-                ({"obstacles": [{"kind": "polygon", "vertices": square}] * 257}, "obstacles", "256"),
-                ({"obstacles": [{"kind": "polygon", "vertices": many}]}, "obstacles[0].vertices", "64"),
-                ({"ga": {"population": 10000, "generations": 101}}, "ga.generations", "1e+06"),
-                ({"links": [30, 0, 20]}, "links[1]", "> 0"),
-                ({"clearance": -1}, "clearance", ">= 0"),
-                ({"duration": 0}, "duration", "1e-6"),
-                ({"obstacles": [{"kind": "polygon", "vertices": [[0, 0], [1, 1], [2, 2]]}]}, "obstacles[0].vertices",
-                 "folds back"),  # degenerate: no area
-                ({"obstacles": [{"kind": "polygon", "vertices": [[0, 0], [1, 0], [1, 1], [0, 0]]}]},
-                 "obstacles[0].vertices", "coincide")]
-        for change, field, limit in over:
-            r = dict(base, **change)
-            rc, out, _ = run(r)
+    def test_invalid_values(self):
+        """Each request of invalid_requests (one bad value, shared with the
+        LCM test): exit 2, the message starts with the field and holds the
+        limit where the README lists one."""
+        for base, change, field, _, limit in invalid_requests.INVALID:
+            if field is None:
+                continue
+            r = case(base)
+            change(r)
+            rc, out, err = run(r)
             self.assertEqual(rc, 2, (field, out))
             msg = json.loads(out)["message"]
             self.assertTrue(msg.startswith(field), (field, msg))
-            self.assertIn(limit, msg, field)
+            self.assertIn(field, err)
+            if limit:
+                self.assertIn(limit, msg, field)
 
     def test_check_plans_nothing(self):
         rc, out, _ = run(None, "--check", path=os.path.join(CASES, "paper-I-obstacles.json"))

@@ -1,9 +1,12 @@
 /* The LCM glue's decoding of what arrives from the bus: every request and
  * obstacle set encoded from the cases decodes to what was encoded, and every
  * shorter prefix of it is refused, without a leak (the sanitizer build and
- * its leak checker run this too).  And the daemon's outbox, which keeps the
- * order of what it is handed but only the newest progress report of each
- * request. */
+ * its leak checker run this too).  A request with every field away from its
+ * default, a plan's reply, a progress report and a heartbeat each come back
+ * from their bytes field by field, to the bit (LCM's C code puns doubles
+ * through int64_t: built as the daemon is, with LTO, a decoder once read
+ * them back as zeros).  And the daemon's outbox, which keeps the order of
+ * what it is handed but only the newest progress report of each request. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -13,10 +16,13 @@
 
 #include <string.h>
 
+#include "selfmotion_daemon_status_t.h"
+#include "selfmotion_joint_trajectory_t.h"
 #include "selfmotion_plan_progress_t.h"
 #include "sm_lcm.h"
 #include "sm_outbox.h"
 #include "support.h"
+#include "planner_fixture.h"
 
 static const char *const cases[] = {"paper-I", "paper-I-obstacles", "paper-II-bad1", "both-sides",
                                     "repair-self-motion"};
@@ -68,6 +74,194 @@ static void test_obstacle_sets_cut_short_are_refused(void **state)
         sm_lcm_bytes_free(&b);
         sm_json_request_free(&in);
     }
+}
+
+/* Doubles compared as bits: NaN included, no tolerance. */
+static void assert_bits(const double *a, const double *b, int n)
+{
+    assert_memory_equal(a, b, sizeof *a * (size_t)n);
+}
+
+static void assert_same_request(const sm_request *a, const sm_request *b)
+{
+    assert_bits(a->link_length, b->link_length, 3);
+    assert_bits(&a->link_radius, &b->link_radius, 1);
+    assert_bits(&a->clearance, &b->clearance, 1);
+    assert_int_equal(a->has_joint_limits, b->has_joint_limits);
+    assert_bits(a->joint_min, b->joint_min, 3);
+    assert_bits(a->joint_max, b->joint_max, 3);
+    assert_int_equal(a->has_velocity_limits, b->has_velocity_limits);
+    assert_bits(a->velocity_max, b->velocity_max, 3);
+    assert_int_equal(a->has_acceleration_limits, b->has_acceleration_limits);
+    assert_bits(a->acceleration_max, b->acceleration_max, 3);
+    assert_int_equal(a->swept_checks, b->swept_checks);
+    assert_int_equal(a->num_control_points, b->num_control_points);
+    assert_bits(&a->control_points[0].x, &b->control_points[0].x, 2 * a->num_control_points);
+    assert_bits(a->q_initial, b->q_initial, 3);
+    assert_bits(a->q_final, b->q_final, 3);
+    assert_bits(&a->pose_tolerance, &b->pose_tolerance, 1);
+    assert_int_equal(a->num_samples, b->num_samples);
+    assert_bits(&a->duration, &b->duration, 1);
+    assert_int_equal(a->solver, b->solver);
+    assert_bits(&a->a6, &b->a6, 1);
+    assert_int_equal(a->ga.population, b->ga.population);
+    assert_int_equal(a->ga.generations, b->ga.generations);
+    assert_bits(&a->ga.selection_rate, &b->ga.selection_rate, 1);
+    assert_bits(&a->ga.mutation_rate, &b->ga.mutation_rate, 1);
+    assert_bits(&a->ga.a6_min, &b->ga.a6_min, 1);
+    assert_bits(&a->ga.a6_max, &b->ga.a6_max, 1);
+    assert_int_equal(a->ga.seed, b->ga.seed);
+    assert_bits(&a->scan_resolution, &b->scan_resolution, 1);
+    assert_int_equal(a->feasible_intervals, b->feasible_intervals);
+    assert_int_equal(a->repair, b->repair);
+}
+
+/* every-field.json sets every field but these; none is at its default then. */
+static void every_field(sm_json_request *in)
+{
+    assert_true(load_case("every-field", in));
+    in->req.solver = SM_SOLVER_FIXED;
+    in->req.a6 = -140.25;
+    in->req.repair = 1;
+    assert_int_equal(in->req.swept_checks, 0);
+    assert_true(in->req.feasible_intervals && in->req.has_joint_limits && in->req.has_velocity_limits &&
+                in->req.has_acceleration_limits);
+}
+
+static void test_request_keeps_every_field(void **state)
+{
+    (void)state;
+    sm_json_request in;
+    every_field(&in);
+    sm_lcm_bytes b, again;
+    assert_true(sm_lcm_encode_request(4242, 99, "every-field", &in.req, &b));
+    static sm_lcm_path path;
+    assert_int_equal(sm_lcm_path_decode(b.data, b.size, &path), 1);
+    assert_string_equal(path.error, "");
+    assert_int_equal(path.request_id, 4242);
+    assert_int_equal(path.utime, 99);
+    assert_string_equal(path.name, "every-field");
+    assert_same_request(&path.req, &in.req);
+    /* And what the list above might miss: the decoded request encodes to the
+     * very bytes it came from. */
+    assert_true(sm_lcm_encode_request(4242, 99, path.name, &path.req, &again));
+    assert_int_equal(again.size, b.size);
+    assert_memory_equal(again.data, b.data, (size_t)b.size);
+    sm_lcm_bytes_free(&b);
+    sm_lcm_bytes_free(&again);
+    sm_json_request_free(&in);
+}
+
+static void assert_same_samples(const selfmotion_trajectory_sample_t *m, const sm_sample *s, int n)
+{
+    for (int i = 0; i < n; i++) {
+        assert_bits(&m[i].t, &s[i].t, 1);
+        assert_bits(&m[i].r, &s[i].r, 1);
+        assert_bits(&m[i].position.x, &s[i].x, 1);
+        assert_bits(&m[i].position.y, &s[i].y, 1);
+        assert_bits(&m[i].theta_g, &s[i].theta_g, 1);
+        assert_bits(m[i].q, s[i].q, 3);
+        assert_bits(m[i].qd, s[i].qd, 3);
+        assert_bits(m[i].qdd, s[i].qdd, 3);
+        assert_bits(&m[i].position_error, &s[i].position_error, 1);
+        assert_int_equal(m[i].flags, s[i].flags);
+    }
+}
+
+static void assert_reply_is_result(const selfmotion_joint_trajectory_t *m, const sm_result *res)
+{
+    assert_int_equal(m->status, res->status == SM_OK ? SM_LCM_OK : SM_LCM_INFEASIBLE);
+    assert_string_equal(m->message, res->message);
+    assert_int_equal(m->flags, res->flags);
+    assert_int_equal(m->violations, res->violations);
+    assert_int_equal(m->checks, res->checks);
+    assert_int_equal(m->goal, res->goal);
+    assert_bits(&m->a6, &res->a6, 1);
+    assert_bits(&m->objective, &res->objective, 1);
+    assert_bits(&m->theta_g_initial, &res->theta_g_initial, 1);
+    assert_bits(&m->theta_g_final, &res->theta_g_final, 1);
+    assert_bits(m->q_initial, res->q_initial, 3);
+    assert_bits(m->q_final, res->q_final, 3);
+    assert_int_equal(m->evaluations, res->evaluations);
+    assert_bits(&m->solve_seconds, &res->solve_seconds, 1);
+    assert_int_equal(m->solver, res->solver);
+    assert_int_equal(m->num_samples, res->num_samples);
+    assert_same_samples(m->samples, res->samples, res->num_samples);
+    assert_int_equal(m->repaired, res->repaired);
+    assert_int_equal(m->repair, res->repair);
+    assert_int_equal(m->num_pre_samples, res->num_pre_samples);
+    assert_same_samples(m->pre_samples, res->pre_samples, res->num_pre_samples);
+    assert_int_equal(m->num_post_samples, res->num_post_samples);
+    assert_same_samples(m->post_samples, res->post_samples, res->num_post_samples);
+    assert_bits(&m->interval_resolution, &res->interval_resolution, 1);
+    assert_int_equal(m->intervals_truncated, res->intervals_truncated);
+    assert_int_equal(m->num_intervals, res->num_intervals);
+    for (int i = 0; i < res->num_intervals; i++) {
+        assert_bits(&m->feasible_intervals[i].lo, &res->intervals[i].lo, 1);
+        assert_bits(&m->feasible_intervals[i].hi, &res->intervals[i].hi, 1);
+    }
+}
+
+/* every-field's plan (the feasible band, rate checks) and a repair with
+ * pre- and post-samples and the band: every field of the reply is the
+ * result's. */
+static void test_reply_keeps_every_field(void **state)
+{
+    (void)state;
+    static const char *const names[] = {"every-field", "repair-self-motion"};
+    for (size_t c = 0; c < 2; c++) {
+        sm_json_request in;
+        assert_true(load_case(names[c], &in));
+        in.req.feasible_intervals = 1;
+        sm_result res;
+        sm_status st = sm_planner_solve(planner, &in.req, &res);
+        assert_true(st == SM_OK || st == SM_INFEASIBLE);
+        assert_true(res.num_intervals > 0);
+        assert_true(c == 0 || (res.num_pre_samples > 0 && res.num_post_samples > 0));
+        sm_lcm_bytes b;
+        assert_int_equal(sm_lcm_encode_result(31, 17, 23, &res, &b), st == SM_OK ? SM_LCM_OK : SM_LCM_INFEASIBLE);
+        selfmotion_joint_trajectory_t m;
+        assert_int_equal(selfmotion_joint_trajectory_t_decode(b.data, 0, b.size, &m), b.size);
+        assert_true(m.request_id == 31 && m.obstacles_utime == 17 && m.utime == 23);
+        assert_reply_is_result(&m, &res);
+        selfmotion_joint_trajectory_t_decode_cleanup(&m);
+        sm_lcm_bytes_free(&b);
+        sm_result_free(&res);
+        sm_json_request_free(&in);
+    }
+}
+
+static void test_progress_and_status_keep_every_field(void **state)
+{
+    (void)state;
+    sm_progress p = {.generation = 37, .generations = 90, .best_objective = 3.3221141607574447,
+                     .best_violations = 4, .evaluations = 123456789012L};
+    sm_lcm_bytes b;
+    assert_true(sm_lcm_encode_progress(-5, 1234567890123456, &p, 1, &b));
+    selfmotion_plan_progress_t m;
+    assert_int_equal(selfmotion_plan_progress_t_decode(b.data, 0, b.size, &m), b.size);
+    assert_true(m.utime == 1234567890123456 && m.request_id == -5 && m.generation == 37 && m.generations == 90);
+    assert_bits(&m.best_objective, &p.best_objective, 1);
+    assert_true(m.best_feasible == 0 && m.best_violations == 4 && m.evaluations == 123456789012L && m.done == 1);
+    selfmotion_plan_progress_t_decode_cleanup(&m);
+    sm_lcm_bytes_free(&b);
+
+    sm_lcm_counters c = {"9.8.7", 12.75, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 0.625, 1.875};
+    assert_true(sm_lcm_encode_status(77, &c, &b));
+    selfmotion_daemon_status_t s;
+    assert_int_equal(selfmotion_daemon_status_t_decode(b.data, 0, b.size, &s), b.size);
+    assert_string_equal(s.version, "9.8.7");
+    assert_bits(&s.uptime_seconds, &c.uptime_seconds, 1);
+    int64_t got[] = {s.requests_received, s.replies_sent, s.decode_errors, s.invalid_requests, s.busy_replies,
+                     s.duplicate_requests, s.joined_retries, s.obstacle_sets, s.invalid_obstacle_sets,
+                     s.queue_depth, s.queue_capacity, s.workers, s.in_flight};
+    for (int k = 0; k < 13; k++)
+        assert_int_equal(got[k], k + 1);
+    assert_bits(&s.mean_plan_ms, &c.mean_plan_ms, 1);
+    assert_bits(&s.max_plan_ms, &c.max_plan_ms, 1);
+    assert_int_equal(s.utime, 77);
+    selfmotion_daemon_status_t_decode_cleanup(&s);
+    sm_lcm_bytes_free(&b);
 }
 
 static sm_lcm_bytes progress_bytes(int64_t request_id, int generation, int done)
@@ -159,7 +353,10 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_requests_cut_short_are_refused),
         cmocka_unit_test(test_obstacle_sets_cut_short_are_refused),
+        cmocka_unit_test(test_request_keeps_every_field),
+        cmocka_unit_test(test_reply_keeps_every_field),
+        cmocka_unit_test(test_progress_and_status_keep_every_field),
         cmocka_unit_test(test_outbox_keeps_the_newest_progress),
     };
-    return cmocka_run_group_tests(tests, NULL, NULL);
+    return cmocka_run_group_tests(tests, setup, teardown);
 }

@@ -4,7 +4,8 @@ result JSON selfmotion-plan prints, LCM logs read, and a client that
 publishes requests and collects replies and progress by request_id.
 
 Used by tools/selfmotion-client, tools/plot.py (for logs) and the tests.
-The generated bindings come from build/lcmtypes/python."""
+The generated bindings and selfmotion-plan come from the build tree,
+$SELFMOTION_BUILD or else build/ (CTest names its own)."""
 import json
 import math
 import os
@@ -15,13 +16,14 @@ import sys
 import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, os.path.join(HERE, "..", "build", "lcmtypes", "python"))
+BUILD = os.environ.get("SELFMOTION_BUILD") or os.path.join(HERE, "..", "build")
+sys.path.insert(0, os.path.join(BUILD, "lcmtypes", "python"))
 
 import lcm  # noqa: E402
 from selfmotion import (daemon_status_t, joint_trajectory_t, obstacle_set_t,  # noqa: E402
                         obstacle_t, path_request_t, plan_progress_t, point2_t)
 
-PLAN = os.path.join(HERE, "..", "build", "selfmotion-plan")
+PLAN = os.path.join(BUILD, "selfmotion-plan")
 DEFAULT_URL = os.environ.get("LCM_DEFAULT_URL", "udpm://239.255.76.67:7667?ttl=0")
 PATH, OBSTACLES, TRAJECTORY, PROGRESS, STATUS = (
     "SELFMOTION_PATH", "SELFMOTION_OBSTACLES", "SELFMOTION_TRAJECTORY", "SELFMOTION_PROGRESS",

@@ -1,0 +1,91 @@
+"""Requests with one invalid value each, written once for both front ends:
+test_cli.py sends them to selfmotion-plan as JSON, test_lcm_contract.py to
+selfmotiond over LCM, and each must be refused with the field named.
+
+An entry is (base case, change, JSON field, LCM field, limit): the change
+turns a copy of the base case into the bad request, the fields are how each
+front end names what is wrong (None: the value cannot be said that way),
+and the limit, when given, is text the message must hold (the README's
+list of limits)."""
+import math
+
+
+def put(**changes):
+    """Sets top-level keys; "ga" is merged into the case's own."""
+    def change(case):
+        for key, value in changes.items():
+            if key == "ga":
+                case.setdefault("ga", {}).update(value)
+            else:
+                case[key] = value
+    return change
+
+
+def bump(key, index, delta):
+    def change(case):
+        case[key][index] += delta
+    return change
+
+
+def points(count):
+    """The base's path with count control points: its ends, the rest on the line between."""
+    def change(case):
+        a, b = case["control_points"][0], case["control_points"][-1]
+        case["control_points"] = [[a[0] + (b[0] - a[0]) * k / max(count - 1, 1),
+                                   a[1] + (b[1] - a[1]) * k / max(count - 1, 1)] for k in range(count)]
+    return change
+
+
+def polygon(*vertices, copies=1):
+    return put(obstacles=[{"kind": "polygon", "vertices": [list(v) for v in vertices]}] * copies)
+
+
+SQUARE = ((100, 100), (101, 100), (101, 101), (100, 101))
+MANY = tuple((100 + math.cos(2 * math.pi * k / 65), 100 + math.sin(2 * math.pi * k / 65)) for k in range(65))
+
+INVALID = [
+    ("paper-I", bump("q_initial", 0, 0.1), "q_initial", "q_initial", "pose_tolerance"),
+    ("paper-I", bump("q_final", 2, 0.1), "q_final", "q_final", "pose_tolerance"),
+    ("paper-I", put(num_samples=1), "num_samples", "num_samples", None),
+    ("paper-I", put(num_samples=20001), "num_samples", "num_samples", "20000"),
+    ("paper-I", points(1), "control_points", "control_points", None),
+    ("paper-I", points(17), "control_points", "control_points", "16"),
+    ("paper-I", put(links=[1e160, 30, 20]), "links[0]", "link_length[0]", None),
+    ("paper-I", put(links=[30, 0, 20]), "links[1]", "link_length[1]", "> 0"),
+    ("paper-I", put(link_radius=-1), "link_radius", "link_radius", ">= 0"),
+    ("paper-I", put(clearance=-1), "clearance", "clearance", ">= 0"),
+    ("paper-I", put(clearance=-3), "clearance", "clearance", ">= 0"),
+    ("paper-I", put(pose_tolerance=-0.1), "pose_tolerance", "pose_tolerance", "> 0"),
+    ("paper-I", put(duration=0), "duration", None, "1e-6"),  # over LCM 0 is the default
+    ("paper-I", put(duration=1e-7), "duration", "duration", "1e-6"),
+    ("paper-I", put(duration=2e6), "duration", "duration", "1e6"),
+    ("paper-I", put(scan_resolution=-0.5), "scan_resolution", "scan_resolution", "> 0"),
+    ("paper-I", put(joint_limits={"min": [-3, 1, -3], "max": [3, 1, 3]}),
+     "joint_limits.min[1]", "joint_min[1]", "below"),
+    ("paper-I", put(joint_limits={"min": [-3, -3, -3], "max": [3, 3, 2e3]}),
+     "joint_limits.max[2]", "joint_max[2]", "finite"),
+    ("paper-I", put(velocity_limits=[1, -1, 1]), "velocity_limits[1]", "velocity_max[1]", "> 0"),
+    ("paper-I", put(acceleration_limits=[1, 1, 0]), "acceleration_limits[2]", "acceleration_max[2]", "> 0"),
+    ("paper-I", put(obstacles=[{"kind": "circle", "center": [0, 0], "radius": -1}]),
+     "obstacles[0].radius", "obstacles[0].radius", "> 0"),
+    ("paper-I", put(obstacles=[{"kind": "circle", "center": [2e6, 0], "radius": 1}]),
+     "obstacles[0].center", "obstacles[0].center", "finite"),
+    ("paper-I", polygon(*SQUARE, copies=257), "obstacles", "obstacles", "256"),
+    ("paper-I", polygon(*MANY), "obstacles[0].vertices", "obstacles[0].vertices", "64"),
+    ("paper-I", polygon((0, 0), (1, 1), (2, 2)), "obstacles[0].vertices", "obstacles[0].vertices", "folds back"),
+    ("paper-I", polygon((0, 0), (1, 0), (1, 1), (0, 0)), "obstacles[0].vertices", "obstacles[0].vertices",
+     "coincide"),
+    ("paper-I-obstacles", polygon((0, 0), (4, 2), (0, 4), (2, 2)), "obstacles[0].vertices",
+     "obstacles[0].vertices", None),  # not convex
+    ("paper-I", put(ga={"population": 1}), "ga.population", "population", "2 to 10000"),
+    ("paper-I", put(ga={"population": 10000, "generations": 100000}), "ga.generations", "generations", None),
+    ("paper-I", put(ga={"population": 10000, "generations": 101}), "ga.generations", "generations", "1e+06"),
+    ("paper-I", put(ga={"selection_rate": 1.5}), "ga.selection_rate", "selection_rate", "(0, 1]"),
+    ("paper-I", put(ga={"mutation_rate": -0.5}), "ga.mutation_rate", "mutation_rate", "[0, 1]"),
+    ("paper-I", put(ga={"a6_min": 5, "a6_max": -5}), "ga.a6_min", "a6_min", None),
+    ("paper-I", put(ga={"a6_min": -1e308, "a6_max": 1e308}), "ga.a6_min", "a6_min", None),
+    ("paper-I", put(ga={"a6_min": -5, "a6_max": 1e308}), "ga.a6_max", "a6_max", None),
+    ("paper-I", put(solver="fixed", a6=1e7), "a6", "a6", None),
+    ("paper-I", put(solver="fixed", a6=1.0, repair=True), "repair", "repair", None),
+    ("paper-I", put(a6=3.0), "a6: only with", "a6: only with", None),
+]

@@ -1,0 +1,314 @@
+#!/usr/bin/env python3
+"""The LCM contract carries every field, in both directions.
+
+Requests built from tests/cases/every-field.json hold every field of
+path_request_t away from its default, and each such field is shown to
+matter: the request with that one field as it would arrive if it were lost
+on the way (zero, so the default) plans differently as JSON.  Then each
+request, encoded here by PyPI's lcm (not by selfmotion's C), goes to a live
+selfmotiond and through selfmotion-plan --lcm-log-in, and the reply, decoded
+here, must equal selfmotion-plan's JSON for the same request in every field,
+bit for bit.  Every invalid value of tests/invalid_requests.py, and a NaN
+and an infinity in every double of a request and an obstacle set, is
+refused over LCM with STATUS_INVALID and the field named as the message
+names it.
+
+usage: test_lcm_contract.py SELFMOTIOND SELFMOTION-PLAN CASES_DIR"""
+import copy
+import json
+import math
+import os
+import subprocess
+import sys
+import tempfile
+import time
+import unittest
+
+DAEMON, PLAN, CASES = sys.argv[1:4]
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(HERE, "..", "tools"))
+import lcm  # noqa: E402
+import selfmotion_lcm as sml  # noqa: E402
+from selfmotion import joint_trajectory_t, obstacle_t, path_request_t  # noqa: E402
+
+import invalid_requests  # noqa: E402
+
+URL = "udpm://239.255.76.67:%d?ttl=0&recv_buf_size=4194304" % (10000 + os.getpid() % 10000)
+SET_UTIME = 1765800000123456
+
+
+def load(name):
+    for folder in (os.path.join(HERE, "cases"), CASES):
+        path = os.path.join(folder, name + ".json")
+        if os.path.exists(path):
+            with open(path) as f:
+                return json.load(f)
+    raise FileNotFoundError(name)
+
+
+def requests():
+    """every-field and three variants: between them every field of
+    path_request_t is away from its default."""
+    base = load("every-field")
+    exact = dict(copy.deepcopy(base), name="every-field-exact", solver="exact", scan_resolution=0.02,
+                 swept_checks=True, feasible_intervals=False)
+    fixed = dict(copy.deepcopy(base), name="every-field-fixed", solver="fixed", a6=-140.25)
+    # Without joint limits a whole turn of q3 more at the goal is the same
+    # pose: infeasible as asked, repaired by relabelling.
+    repair = dict(copy.deepcopy(base), name="every-field-repair", repair=True)
+    del repair["joint_limits"]
+    repair["q_final"][2] += 2 * math.pi
+    return [base, exact, fixed, repair]
+
+
+def plan(case):
+    """selfmotion-plan's JSON for the case, without its plan time."""
+    p = subprocess.run([PLAN, "--compact", "-"], input=json.dumps(case), capture_output=True, text=True,
+                       timeout=120)
+    out = json.loads(p.stdout)
+    out.pop("solve_seconds", None)
+    return out
+
+
+def drop(*keys):
+    """The case as it reads with keys (paths "ga.seed") absent: their defaults."""
+    def change(case):
+        for key in keys:
+            owner, _, leaf = key.rpartition(".")
+            (case[owner] if owner else case).pop(leaf, None)
+    return change
+
+
+def zero(key, value):
+    def change(case):
+        owner, _, leaf = key.rpartition(".")
+        if owner and owner in case:
+            case[owner][leaf] = value
+        elif not owner:
+            case[leaf] = value
+    return change
+
+
+# Each field of path_request_t as the request reads when that field arrives
+# as zero (what a decoder that loses it gives): a zero means the default
+# where path_request_t.lcm says so, else itself.
+LOST = {
+    "link_length": drop("links"), "link_radius": drop("link_radius"), "clearance": drop("clearance"),
+    "has_joint_limits": drop("joint_limits"), "joint_min": zero("joint_limits.min", [0, 0, 0]),
+    "joint_max": zero("joint_limits.max", [0, 0, 0]),
+    "has_velocity_limits": drop("velocity_limits"), "velocity_max": zero("velocity_limits", [0, 0, 0]),
+    "has_acceleration_limits": drop("acceleration_limits"),
+    "acceleration_max": zero("acceleration_limits", [0, 0, 0]),
+    "num_control_points": zero("control_points", []),
+    "control_points": lambda c: c.update(control_points=[[0, 0]] * len(c["control_points"])),
+    "q_initial": zero("q_initial", [0, 0, 0]), "q_final": zero("q_final", [0, 0, 0]),
+    "pose_tolerance": drop("pose_tolerance"), "num_samples": drop("num_samples"),
+    "duration": drop("duration"), "solver": zero("solver", "ga"), "a6": zero("a6", 0.0),
+    "repair": drop("repair"), "population": drop("ga.population"), "generations": drop("ga.generations"),
+    "selection_rate": drop("ga.selection_rate"), "mutation_rate": drop("ga.mutation_rate"),
+    "a6_min": zero("ga.a6_min", 0.0), "a6_max": zero("ga.a6_max", 0.0), "seed": drop("ga.seed"),
+    "scan_resolution": drop("scan_resolution"), "feasible_intervals": drop("feasible_intervals"),
+    "swept_checks": drop("swept_checks"),
+}
+# Not planning inputs: the reply echoes request_id (checked below); name
+# and utime are the client's own.
+IDENTITY = {"utime", "request_id", "name"}
+
+# The same for the obstacles of an obstacle_set_t.
+LOST_OBSTACLE = {
+    "kind": lambda o: o.update(kind="none"), "center": lambda o: o.update(center=[0, 0]),
+    "radius": lambda o: o.update(radius=0), "num_vertices": lambda o: o.update(vertices=[]),
+    "vertices": lambda o: o.update(vertices=[[0, 0]] * len(o["vertices"])),
+}
+
+
+def nonzero(value):
+    if isinstance(value, (list, tuple)):
+        return any(nonzero(v) for v in value)
+    if hasattr(value, "x"):
+        return value.x != 0 or value.y != 0
+    return bool(value)
+
+
+class Contract(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.cases = requests()
+        cls.want = [plan(c) for c in cls.cases]
+        cls.proc = subprocess.Popen([DAEMON, "--lcm-url", URL, "--log-level", "error"])
+        cls.client = sml.Client(URL)
+        cls.last_set, cls.set_utime, cls.next_id = None, 0, 1000
+        end = time.monotonic() + 10
+        while cls.client.status is None and time.monotonic() < end:
+            cls.client.lc.handle_timeout(50)
+        assert cls.client.status is not None, "the daemon did not start"
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.proc.terminate()
+        assert cls.proc.wait(timeout=30) == 0
+
+    def ask(self, case, request=None, obstacles=None):
+        """The daemon's reply to the case, or to messages made from it: its
+        obstacle set is published first when it differs from the last."""
+        cls = type(self)
+        cls.next_id += 1
+        obstacles = obstacles or sml.obstacles_from_case(case, 0)
+        obstacles.utime = 0
+        if obstacles.encode() != cls.last_set:
+            cls.last_set = obstacles.encode()
+            obstacles.utime = cls.set_utime = SET_UTIME + cls.next_id
+            self.client.publish(sml.OBSTACLES, obstacles)
+        msg = request or sml.request_from_case(case, 0)
+        msg.request_id = cls.next_id
+        self.client.publish(sml.PATH, msg)
+        end = time.monotonic() + 60
+        while msg.request_id not in self.client.replies:
+            self.assertLess(time.monotonic(), end, "no reply to %s" % case.get("name"))
+            self.client.lc.handle_timeout(20)
+        reply = self.client.replies[msg.request_id][0]
+        self.assertEqual(reply.obstacles_utime, cls.set_utime)
+        return reply
+
+    def assert_same(self, reply, case, want):
+        got = sml.result_from_reply(reply, case["name"])
+        got.pop("solve_seconds", None)
+        self.assertEqual(got.keys(), want.keys(), case["name"])
+        for key in want:
+            self.assertEqual(got[key], want[key], (case["name"], key))
+
+    def test_every_field_is_set_and_matters(self):
+        """Each field of path_request_t is away from its default in one of
+        the requests, and there the answer depends on it; the same for the
+        fields of the obstacles."""
+        self.assertEqual(set(LOST) | IDENTITY, set(path_request_t.__slots__))
+        shown = set()
+        for case, want in zip(self.cases, self.want):
+            msg = sml.request_from_case(case, 1)
+            for field, lose in LOST.items():
+                if field in shown or not nonzero(getattr(msg, field)):
+                    continue
+                changed = copy.deepcopy(case)
+                lose(changed)
+                if plan(changed) != want:
+                    shown.add(field)
+        self.assertEqual(set(LOST) - shown, set(), "fields no request shows")
+        kinds = {o["kind"] for o in self.cases[0]["obstacles"]}
+        self.assertEqual(kinds, {"circle", "polygon"})
+        self.assertEqual(set(LOST_OBSTACLE), set(obstacle_t.__slots__))
+        for i, o in enumerate(self.cases[0]["obstacles"]):
+            fields = ("kind", "center", "radius") if o["kind"] == "circle" else ("kind", "num_vertices", "vertices")
+            for field in fields:
+                changed = copy.deepcopy(self.cases[0])
+                LOST_OBSTACLE[field](changed["obstacles"][i])
+                self.assertNotEqual(plan(changed), self.want[0], ("obstacles[%d]" % i, field))
+        changed = dict(copy.deepcopy(self.cases[0]), obstacles=[])
+        self.assertNotEqual(plan(changed), self.want[0], "num_obstacles")
+
+    def test_the_requests_say_something(self):
+        """Each plan is worth comparing: found, with samples; the repair
+        repaired; the feasible band and the rate checks there."""
+        for want in self.want:
+            self.assertEqual(want["status"], "ok", want["name"])
+        base, exact, fixed, repair = self.want
+        self.assertEqual(base["check_names"], "samples|joint_limits|velocity|acceleration")
+        self.assertTrue(base["feasible_intervals"])
+        self.assertIn("swept", exact["check_names"])
+        self.assertEqual((fixed["solver"], fixed["a6"]), ("fixed", -140.25))
+        self.assertEqual((repair["repaired"], repair["repair"]), (True, "labels"))
+
+    def test_daemon_replies_equal_selfmotion_plan(self):
+        for case, want in zip(self.cases, self.want):
+            reply = self.ask(case)
+            self.assertEqual(reply.request_id, type(self).next_id)
+            self.assert_same(reply, case, want)
+
+    def test_log_replay_equals_selfmotion_plan(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            log_in, log_out = os.path.join(tmp, "in.lcmlog"), os.path.join(tmp, "out.lcmlog")
+            log = lcm.EventLog(log_in, "w", overwrite=True)
+            t = 1000
+            for k, case in enumerate(self.cases):
+                log.write_event(t, sml.OBSTACLES, sml.obstacles_from_case(case, SET_UTIME + k).encode())
+                log.write_event(t + 1, sml.PATH, sml.request_from_case(case, 77 + k).encode())
+                t += 1000
+            log.close()
+            p = subprocess.run([PLAN, "--lcm-log-in", log_in, "--lcm-log-out", log_out], capture_output=True,
+                               text=True, timeout=300)
+            self.assertEqual(p.returncode, 0, p.stderr)
+            replies = [joint_trajectory_t.decode(e.data) for e in lcm.EventLog(log_out, "r")]
+        self.assertEqual([r.request_id for r in replies], [77 + k for k in range(len(self.cases))])
+        for k, (reply, case, want) in enumerate(zip(replies, self.cases, self.want)):
+            self.assertEqual(reply.obstacles_utime, SET_UTIME + k)
+            self.assert_same(reply, case, want)
+
+    def expect_invalid(self, case, field, request=None, obstacles=None):
+        reply = self.ask(case, request, obstacles)
+        self.assertEqual((reply.status, reply.num_samples), (joint_trajectory_t.STATUS_INVALID, 0),
+                         (field, reply.message))
+        self.assertTrue(reply.message.startswith(field), (field, reply.message))
+
+    def test_invalid_values_are_refused(self):
+        """invalid_requests over LCM, named as path_request_t names them."""
+        for base, change, _, field, _ in invalid_requests.INVALID:
+            if field is not None:
+                case = load(base)
+                change(case)
+                self.expect_invalid(case, field)
+
+    def test_values_only_lcm_can_carry(self):
+        """Enumerations and integers out of range, which JSON spells as names
+        or cannot hold."""
+        case = load("every-field")
+        for attr, value, field in (("solver", 9, "solver"), ("swept_checks", 7, "swept_checks"),
+                                   ("seed", -1, "seed"), ("seed", 2**53 + 1, "seed")):
+            msg = sml.request_from_case(case, 0)
+            setattr(msg, attr, value)
+            self.expect_invalid(case, field, msg)
+        obstacles = sml.obstacles_from_case(case, 0)
+        obstacles.obstacles[1].kind = 7
+        self.expect_invalid(case, "obstacles[1].kind", obstacles=obstacles)
+
+    def test_not_finite_doubles_are_refused(self):
+        """NaN and infinity in each double of a request and of its obstacle
+        set, which JSON cannot say: refused, the field named."""
+        case = load("every-field")
+        scalars = ("link_radius", "clearance", "pose_tolerance", "duration", "selection_rate", "mutation_rate",
+                   "a6_min", "a6_max", "scan_resolution", "a6")
+        doubles = [(attr, None, attr) for attr in scalars]
+        for attr in ("link_length", "joint_min", "joint_max", "velocity_max", "acceleration_max"):
+            doubles += [(attr, j, "%s[%d]" % (attr, j)) for j in range(3)]
+        for attr in ("q_initial", "q_final"):  # named as a whole
+            doubles += [(attr, j, attr) for j in range(3)]
+        for value in (math.nan, math.inf, -math.inf):
+            for attr, j, field in doubles:
+                msg = sml.request_from_case(case, 0)
+                if j is None:
+                    setattr(msg, attr, value)
+                else:
+                    getattr(msg, attr)[j] = value
+                self.expect_invalid(case, field, msg)
+            for k in range(len(case["control_points"])):
+                for axis in "xy":
+                    msg = sml.request_from_case(case, 0)
+                    setattr(msg.control_points[k], axis, value)
+                    self.expect_invalid(case, "control_points[%d]" % k, msg)
+        for value in (math.nan, math.inf):
+            for i, o in enumerate(case["obstacles"]):
+                targets = ([("center", None), ("radius", None)] if o["kind"] == "circle"
+                           else [("vertices", k) for k in range(len(o["vertices"]))])
+                for attr, k in targets:
+                    bad = copy.deepcopy(case)
+                    ob = bad["obstacles"][i]
+                    if attr == "radius":
+                        ob["radius"] = value
+                    elif attr == "center":
+                        ob["center"] = [value, 0]
+                    else:
+                        ob["vertices"][k] = [0, value]
+                    field = "obstacles[%d].%s" % (i, attr) + ("[%d]" % k if k is not None else "")
+                    self.expect_invalid(bad, field, sml.request_from_case(case, 0))
+
+
+if __name__ == "__main__":
+    unittest.main(argv=[sys.argv[0], "-v"])
