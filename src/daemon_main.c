@@ -455,10 +455,10 @@ static void on_obstacles(const lcm_recv_buf_t *rbuf, const char *channel, void *
 
 /* ---- the LCM thread's loop ---- */
 
-static void publish_outbox(daemon_state *d)
+/* Publishes what the workers handed over; called with the lock held, it
+ * returns with it held, having let it go while publishing. */
+static void publish_items_locked(daemon_state *d, sm_out_item *it)
 {
-    pthread_mutex_lock(&d->lock);
-    sm_out_item *it = sm_outbox_take(&d->outbox);
     pthread_mutex_unlock(&d->lock);
     int replies = 0;
     while (it) {
@@ -470,13 +470,27 @@ static void publish_outbox(daemon_state *d)
     }
     pthread_mutex_lock(&d->lock);
     d->counters.replies_sent += replies;
+}
+
+static void publish_outbox(daemon_state *d)
+{
+    pthread_mutex_lock(&d->lock);
+    publish_items_locked(d, sm_outbox_take(&d->outbox));
     pthread_mutex_unlock(&d->lock);
 }
 
+/* The counters are read with the outbox empty: a worker hands over its
+ * reply and leaves in_flight in one step, so every reply of a request the
+ * heartbeat no longer counts as queued or planning went out before it.  A
+ * client that sees the daemon idle has seen every reply.  One round is the
+ * rule, as workers add at most a progress report per 50 ms each; after
+ * eight the heartbeat goes out anyway rather than wait. */
 static void publish_status(daemon_state *d, double started)
 {
     sm_lcm_counters c;
     pthread_mutex_lock(&d->lock);
+    for (int round = 0; round < 8 && !sm_outbox_empty(&d->outbox); round++)
+        publish_items_locked(d, sm_outbox_take(&d->outbox));
     c = d->counters;
     c.queue_depth = d->queue_len;
     c.in_flight = d->in_flight;

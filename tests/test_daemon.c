@@ -577,40 +577,52 @@ static int all_answered(session *s, const void *arg)
 }
 
 /* 1000 requests at once: 1000 replies, each request_id exactly once, and
- * with a queue of 4 some of them STATUS_BUSY. */
+ * with a queue of 4 some of them STATUS_BUSY.  They come while the only
+ * worker plans a long request, so the queue fills however slowly the daemon
+ * reads them (under valgrind it read as slowly as it planned such small
+ * ones, and none was busy). */
 static void test_burst(void **state)
 {
     (void)state;
-    static const char *const args[] = {"--queue", "4", NULL};
+    static const char *const args[] = {"--queue", "4", "--workers", "1", NULL};
     session *s = start_daemon(3, args);
     sm_json_request in;
     assert_true(load_case("paper-I", &in));
+    in.req.ga.generations = 1500;
+    int64_t long_one = 9999;
+    publish_request(s, &in.req, long_one);
+    assert_true(pump_until(s, is_in_flight, &long_one, 30.0));
     in.req.num_samples = 21;
     in.req.ga.generations = 10;
-    const int n = 1000;
+    const int n = 1000, replies = n + 1;
     for (int i = 0; i < n; i++) {
         publish_request(s, &in.req, 10000 + i);
         while (lcm_handle_timeout(s->lcm, 0) > 0) { /* keep our socket drained */
         }
     }
-    if (!pump_until(s, all_answered, &n, 60.0)) {
+    if (!pump_until(s, all_answered, &replies, 60.0)) {
         int want = s->status_count + 1;
         pump_until(s, have_status, &want, 2.0);
         fail_msg("%d replies; the daemon received %lld requests and sent %lld replies", s->num_replies,
                  (long long)s->status.requests_received, (long long)s->status.replies_sent);
     }
     lcm_handle_timeout(s->lcm, 300); /* anything extra would show now */
-    assert_int_equal(s->num_replies, n);
-    static int seen[1000];
+    assert_int_equal(s->num_replies, replies);
+    static int seen[1001];
     int busy = 0, ok = 0;
     for (int i = 0; i < s->num_replies; i++) {
-        int64_t k = s->replies[i].request_id - 10000;
-        assert_true(k >= 0 && k < n);
+        int64_t k = s->replies[i].request_id == long_one ? n : s->replies[i].request_id - 10000;
+        assert_true(k >= 0 && k <= n);
         assert_int_equal(seen[k]++, 0);
         busy += s->replies[i].status == SELFMOTION_JOINT_TRAJECTORY_T_STATUS_BUSY;
         ok += s->replies[i].status == SELFMOTION_JOINT_TRAJECTORY_T_STATUS_OK;
+        if (s->replies[i].status != SELFMOTION_JOINT_TRAJECTORY_T_STATUS_BUSY &&
+            s->replies[i].status != SELFMOTION_JOINT_TRAJECTORY_T_STATUS_OK)
+            fail_msg("request %lld: status %d, %s", (long long)s->replies[i].request_id, s->replies[i].status,
+                     s->replies[i].message);
     }
-    assert_true(busy > 0 && ok > 0 && busy + ok == n);
+    if (!(busy > 0 && ok > 4 && busy + ok == replies))
+        fail_msg("%d busy and %d ok of %d", busy, ok, replies);
     sm_json_request_free(&in);
     assert_int_equal(stop_daemon(s), 0);
 }
