@@ -573,7 +573,7 @@ static int parse_args(int argc, char **argv, options *o)
 {
     const char *env = getenv("LCM_DEFAULT_URL");
     *o = (options){env && *env ? env : DEFAULT_URL, "", 1, 64, 256, 64};
-    for (int i = 1; i < argc; i++) {
+    for (int i = 1; i < argc; i += 2) { /* every flag but --help and --version takes a value */
         const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
         int ok = v != NULL;
         if (strcmp(a, "--help") == 0) {
@@ -611,7 +611,6 @@ static int parse_args(int argc, char **argv, options *o)
             fprintf(stderr, "selfmotiond: bad argument '%s'%s%s\n%s", a, v ? " " : "", v ? v : "", usage);
             return 0;
         }
-        i++;
     }
     return 1;
 }
