@@ -98,6 +98,11 @@ add_test(NAME restart COMMAND ${SM_VENV}/bin/python ${PROJECT_SOURCE_DIR}/tools/
                               $<TARGET_FILE:selfmotiond> --restart --requests 200)
 set_tests_properties(soak restart PROPERTIES TIMEOUT 300)
 
+# What crosses the LCM boundary, to run again in other builds (tools/test.sh:
+# GCC -O3 -flto, which inlines the generated code where -O2 does not).
+set_tests_properties(lcm_glue cli daemon daemon_python lcm_contract client fuzz_corpus_lcm
+  PROPERTIES LABELS lcm)
+
 # The Python tools take the bindings and selfmotion-plan of this build tree.
 set_tests_properties(daemon_python lcm_contract plot client soak restart
   PROPERTIES ENVIRONMENT SELFMOTION_BUILD=${CMAKE_BINARY_DIR})

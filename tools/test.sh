@@ -1,14 +1,21 @@
 #!/usr/bin/env bash
-# Sets up, builds and runs every test, twice: the normal build (build/), then
-# the whole suite again built with AddressSanitizer and UndefinedBehavior-
-# Sanitizer (build-sanitize/, where any report fails its test).  CI runs
-# exactly this.  --quick runs the normal build only.
+# Sets up, builds and runs every test: the normal build (build/); the tests
+# that cross the LCM boundary again built with GCC -O3 -flto (build-o3/: LCM's
+# C code puns doubles through int64_t, and each optimiser inlines it
+# differently); then the whole suite again built with AddressSanitizer and
+# UndefinedBehaviorSanitizer (build-sanitize/, where any report fails its
+# test).  CI runs exactly this.  --quick runs the normal build only.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 "$root/tools/setup.sh"
 "$root/tools/build.sh"
 (cd "$root/build" && ctest --output-on-failure -j "$(nproc)")
 [ "${1:-}" = --quick ] && exit 0
+echo "test: the LCM tests again, built with -O3 -flto (build-o3/)"
+cmake -S "$root" -B "$root/build-o3" -G Ninja -DSM_WERROR=ON -DCMAKE_BUILD_TYPE=Release \
+  -DCMAKE_C_FLAGS_RELEASE="-O3 -DNDEBUG" >/dev/null
+cmake --build "$root/build-o3"
+(cd "$root/build-o3" && ctest --output-on-failure -j "$(nproc)" -L lcm)
 echo "test: again with ASan and UBSan (build-sanitize/)"
 cmake -S "$root" -B "$root/build-sanitize" -G Ninja -DSM_WERROR=ON -DSM_SANITIZE=ON >/dev/null
 cmake --build "$root/build-sanitize"
