@@ -93,11 +93,11 @@ target_compile_options(selfmotion_lcmtypes PRIVATE -w)
 # left (clearance, link radius, link lengths, duration lost over LCM).  So
 # every translation unit that includes the generated headers is compiled
 # with -fno-strict-aliasing: a PUBLIC option, which follows the headers to
-# every target that links the types (the glue, the replay, the daemon,
-# selfmotion-plan, the bench, the tests, the fuzz harnesses).  It travels
+# every target that links the types or the glue (the replay, the daemon,
+# selfmotion-plan, the bench, the LCM tests, the fuzz harnesses).  It travels
 # with the headers rather than keeping the types out of LTO because the
 # punning sits in static inline functions that compile into whoever
-# includes them (C++'s generated types are headers only), and so the
+# includes them (LCM's C++ types are headers only, all of them), and so the
 # planning core, which never sees an LCM header, keeps strict aliasing and
 # its LTO.  GCC and clang both keep the flag per function across LTO.
 target_compile_options(selfmotion_lcmtypes PUBLIC -fno-strict-aliasing)

@@ -425,8 +425,12 @@ static const char *lcm_name_at(const char *msg, const char *c, size_t *skip)
     if (c > msg && name_char(c[-1]))
         return NULL;
     for (size_t k = 0; k < sizeof lcm_field_names / sizeof lcm_field_names[0]; k++) {
-        *skip = strlen(lcm_field_names[k].json);
-        if (strncmp(c, lcm_field_names[k].json, *skip) == 0)
+        const char *json = lcm_field_names[k].json;
+        *skip = strlen(json);
+        if (strncmp(c, json, *skip) != 0)
+            continue;
+        /* a name ending in '[' or '.' goes on; any other must end here */
+        if (json[*skip - 1] == '[' || json[*skip - 1] == '.' || !name_char(c[*skip]))
             return lcm_field_names[k].lcm;
     }
     return NULL;

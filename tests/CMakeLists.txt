@@ -99,7 +99,7 @@ add_test(NAME restart COMMAND ${SM_VENV}/bin/python ${PROJECT_SOURCE_DIR}/tools/
 set_tests_properties(soak restart PROPERTIES TIMEOUT 300)
 
 # What crosses the LCM boundary, to run again in other builds (tools/test.sh:
-# GCC -O3 -flto, which inlines the generated code where -O2 does not).
+# GCC -O3 -flto, whose inlining of LCM's generated code differs from -O2's).
 set_tests_properties(lcm_glue cli daemon daemon_python lcm_contract client fuzz_corpus_lcm
   PROPERTIES LABELS lcm)
 

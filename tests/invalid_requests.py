@@ -53,7 +53,6 @@ INVALID = [
     ("paper-I", put(links=[1e160, 30, 20]), "links[0]", "link_length[0]", None),
     ("paper-I", put(links=[30, 0, 20]), "links[1]", "link_length[1]", "> 0"),
     ("paper-I", put(link_radius=-1), "link_radius", "link_radius", ">= 0"),
-    ("paper-I", put(clearance=-1), "clearance", "clearance", ">= 0"),
     ("paper-I", put(clearance=-3), "clearance", "clearance", ">= 0"),
     ("paper-I", put(pose_tolerance=-0.1), "pose_tolerance", "pose_tolerance", "> 0"),
     ("paper-I", put(duration=0), "duration", None, "1e-6"),  # over LCM 0 is the default

@@ -578,9 +578,10 @@ static int all_answered(session *s, const void *arg)
 
 /* 1000 requests at once: 1000 replies, each request_id exactly once, and
  * with a queue of 4 some of them STATUS_BUSY.  They come while the only
- * worker plans a long request, so the queue fills however slowly the daemon
- * reads them (under valgrind it read as slowly as it planned such small
- * ones, and none was busy). */
+ * worker plans a long request (some 0.3 s here, tens of times what reading
+ * the burst takes, and as many times under valgrind), so the queue fills
+ * whatever the daemon's pace; without it, under valgrind the daemon read
+ * the small ones as slowly as it planned them, and none was busy. */
 static void test_burst(void **state)
 {
     (void)state;
@@ -588,7 +589,7 @@ static void test_burst(void **state)
     session *s = start_daemon(3, args);
     sm_json_request in;
     assert_true(load_case("paper-I", &in));
-    in.req.ga.generations = 1500;
+    in.req.ga.generations = 3000;
     int64_t long_one = 9999;
     publish_request(s, &in.req, long_one);
     assert_true(pump_until(s, is_in_flight, &long_one, 30.0));

@@ -7,8 +7,10 @@ matter: the request with that one field as it would arrive if it were lost
 on the way (zero, so the default) plans differently as JSON.  Then each
 request, encoded here by PyPI's lcm (not by selfmotion's C), goes to a live
 selfmotiond and through selfmotion-plan --lcm-log-in, and the reply, decoded
-here, must equal selfmotion-plan's JSON for the same request in every field,
-bit for bit.  Every invalid value of tests/invalid_requests.py, and a NaN
+here, must equal selfmotion-plan's JSON for the same request in every field
+(doubles to the bit, the sign of a zero and NaN, which the JSON writes as
+null, included), and between them the replies set every field of
+joint_trajectory_t but one.  Every invalid value of tests/invalid_requests.py, and a NaN
 and an infinity in every double of a request and an obstacle set, is
 refused over LCM with STATUS_INVALID and the field named as the message
 names it.
@@ -18,6 +20,7 @@ import copy
 import json
 import math
 import os
+import struct
 import subprocess
 import sys
 import tempfile
@@ -29,12 +32,14 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", "tools"))
 import lcm  # noqa: E402
 import selfmotion_lcm as sml  # noqa: E402
-from selfmotion import joint_trajectory_t, obstacle_t, path_request_t  # noqa: E402
+from selfmotion import joint_trajectory_t, obstacle_t, path_request_t, trajectory_sample_t  # noqa: E402
 
 import invalid_requests  # noqa: E402
 
 URL = "udpm://239.255.76.67:%d?ttl=0&recv_buf_size=4194304" % (10000 + os.getpid() % 10000)
 SET_UTIME = 1765800000123456
+# request_ids of this run's own, should another run's daemon share the port
+FIRST_ID = (os.getpid() << 24) + 1000
 
 
 def load(name):
@@ -47,8 +52,9 @@ def load(name):
 
 
 def requests():
-    """every-field and three variants: between them every field of
-    path_request_t is away from its default."""
+    """every-field and three variants, between them every field of
+    path_request_t away from its default; and for the replies, an
+    infeasible plan with flagged samples and a repair with self-motions."""
     base = load("every-field")
     exact = dict(copy.deepcopy(base), name="every-field-exact", solver="exact", scan_resolution=0.02,
                  swept_checks=True, feasible_intervals=False)
@@ -58,16 +64,29 @@ def requests():
     repair = dict(copy.deepcopy(base), name="every-field-repair", repair=True)
     del repair["joint_limits"]
     repair["q_final"][2] += 2 * math.pi
-    return [base, exact, fixed, repair]
+    infeasible = dict(load("paper-II-bad1"), num_samples=101, duration=3.0, solver="exact")
+    return [base, exact, fixed, repair, infeasible, load("repair-self-motion")]
 
 
 def plan(case):
-    """selfmotion-plan's JSON for the case, without its plan time."""
+    """selfmotion-plan's JSON for the case, without its plan time; whole
+    numbers read as floats, so that "-0" keeps its sign."""
     p = subprocess.run([PLAN, "--compact", "-"], input=json.dumps(case), capture_output=True, text=True,
                        timeout=120)
-    out = json.loads(p.stdout)
+    out = json.loads(p.stdout, parse_int=float)
     out.pop("solve_seconds", None)
     return out
+
+
+def same(got, want):
+    """Equal, with numbers compared as doubles to the bit."""
+    if isinstance(want, dict):
+        return isinstance(got, dict) and got.keys() == want.keys() and all(same(got[k], want[k]) for k in want)
+    if isinstance(want, list):
+        return isinstance(got, list) and len(got) == len(want) and all(map(same, got, want))
+    if isinstance(want, float) and not isinstance(got, (bool, str)) and got is not None:
+        return struct.pack(">d", float(got)) == struct.pack(">d", want)
+    return got == want
 
 
 def drop(*keys):
@@ -136,17 +155,19 @@ class Contract(unittest.TestCase):
         cls.cases = requests()
         cls.want = [plan(c) for c in cls.cases]
         cls.proc = subprocess.Popen([DAEMON, "--lcm-url", URL, "--log-level", "error"])
+        cls.addClassCleanup(cls.stop_daemon)
         cls.client = sml.Client(URL)
-        cls.last_set, cls.set_utime, cls.next_id = None, 0, 1000
+        cls.last_set, cls.set_utime, cls.next_id = None, 0, FIRST_ID
         end = time.monotonic() + 10
-        while cls.client.status is None and time.monotonic() < end:
+        while cls.client.status is None and time.monotonic() < end and cls.proc.poll() is None:
             cls.client.lc.handle_timeout(50)
         assert cls.client.status is not None, "the daemon did not start"
 
     @classmethod
-    def tearDownClass(cls):
-        cls.proc.terminate()
-        assert cls.proc.wait(timeout=30) == 0
+    def stop_daemon(cls):
+        if cls.proc.poll() is None:
+            cls.proc.terminate()
+        assert cls.proc.wait(timeout=30) == 0, "selfmotiond exited %s" % cls.proc.returncode
 
     def ask(self, case, request=None, obstacles=None):
         """The daemon's reply to the case, or to messages made from it: its
@@ -164,6 +185,7 @@ class Contract(unittest.TestCase):
         self.client.publish(sml.PATH, msg)
         end = time.monotonic() + 60
         while msg.request_id not in self.client.replies:
+            self.assertIsNone(self.proc.poll(), "selfmotiond exited")
             self.assertLess(time.monotonic(), end, "no reply to %s" % case.get("name"))
             self.client.lc.handle_timeout(20)
         reply = self.client.replies[msg.request_id][0]
@@ -175,7 +197,7 @@ class Contract(unittest.TestCase):
         got.pop("solve_seconds", None)
         self.assertEqual(got.keys(), want.keys(), case["name"])
         for key in want:
-            self.assertEqual(got[key], want[key], (case["name"], key))
+            self.assertTrue(same(got[key], want[key]), (case["name"], key, got[key], want[key]))
 
     def test_every_field_is_set_and_matters(self):
         """Each field of path_request_t is away from its default in one of
@@ -208,9 +230,13 @@ class Contract(unittest.TestCase):
     def test_the_requests_say_something(self):
         """Each plan is worth comparing: found, with samples; the repair
         repaired; the feasible band and the rate checks there."""
-        for want in self.want:
+        for want in self.want[:4]:
             self.assertEqual(want["status"], "ok", want["name"])
-        base, exact, fixed, repair = self.want
+        base, exact, fixed, repair, infeasible, self_motion = self.want
+        self.assertEqual(infeasible["status"], "infeasible")
+        self.assertTrue(any(s["flags"] for s in infeasible["samples"]))
+        self.assertEqual(self_motion["repair"], "self_motion")
+        self.assertTrue(self_motion["pre_samples"] and self_motion["post_samples"])
         self.assertEqual(base["check_names"], "samples|joint_limits|velocity|acceleration")
         self.assertTrue(base["feasible_intervals"])
         self.assertIn("swept", exact["check_names"])
@@ -218,10 +244,20 @@ class Contract(unittest.TestCase):
         self.assertEqual((repair["repaired"], repair["repair"]), (True, "labels"))
 
     def test_daemon_replies_equal_selfmotion_plan(self):
+        replies = []
         for case, want in zip(self.cases, self.want):
             reply = self.ask(case)
             self.assertEqual(reply.request_id, type(self).next_id)
             self.assert_same(reply, case, want)
+            replies.append(reply)
+        # What the replies leave at its default a lost field could hide in;
+        # intervals_truncated needs more than 64 feasible intervals, and
+        # test_lcm_glue's round trip sets it.
+        unset = {f for f in joint_trajectory_t.__slots__ if not any(nonzero(getattr(r, f)) for r in replies)}
+        self.assertEqual(unset, {"intervals_truncated"})
+        samples = [s for r in replies for s in r.samples + r.pre_samples + r.post_samples]
+        unset = {f for f in trajectory_sample_t.__slots__ if not any(nonzero(getattr(s, f)) for s in samples)}
+        self.assertEqual(unset, set())
 
     def test_log_replay_equals_selfmotion_plan(self):
         with tempfile.TemporaryDirectory() as tmp:
@@ -247,14 +283,19 @@ class Contract(unittest.TestCase):
         self.assertEqual((reply.status, reply.num_samples), (joint_trajectory_t.STATUS_INVALID, 0),
                          (field, reply.message))
         self.assertTrue(reply.message.startswith(field), (field, reply.message))
+        for json_name in ("links[", "ga.", "joint_limits.", "velocity_limits", "acceleration_limits"):
+            self.assertNotIn(json_name, reply.message)
+        return reply.message
 
     def test_invalid_values_are_refused(self):
         """invalid_requests over LCM, named as path_request_t names them."""
-        for base, change, _, field, _ in invalid_requests.INVALID:
+        for base, change, _, field, limit in invalid_requests.INVALID:
             if field is not None:
                 case = load(base)
                 change(case)
-                self.expect_invalid(case, field)
+                message = self.expect_invalid(case, field)
+                if limit:
+                    self.assertIn(limit, message, field)
 
     def test_values_only_lcm_can_carry(self):
         """Enumerations and integers out of range, which JSON spells as names
@@ -293,21 +334,20 @@ class Contract(unittest.TestCase):
                     msg = sml.request_from_case(case, 0)
                     setattr(msg.control_points[k], axis, value)
                     self.expect_invalid(case, "control_points[%d]" % k, msg)
-        for value in (math.nan, math.inf):
+        for value in (math.nan, math.inf, -math.inf):
             for i, o in enumerate(case["obstacles"]):
-                targets = ([("center", None), ("radius", None)] if o["kind"] == "circle"
-                           else [("vertices", k) for k in range(len(o["vertices"]))])
-                for attr, k in targets:
+                points = [("center", o["center"])] if o["kind"] == "circle" else \
+                         [("vertices[%d]" % k, v) for k, v in enumerate(o["vertices"])]
+                for name, point in points:
+                    for axis in range(2):
+                        saved = point[axis]
+                        point[axis] = value
+                        self.expect_invalid(case, "obstacles[%d].%s" % (i, name), sml.request_from_case(case, 0))
+                        point[axis] = saved
+                if o["kind"] == "circle":
                     bad = copy.deepcopy(case)
-                    ob = bad["obstacles"][i]
-                    if attr == "radius":
-                        ob["radius"] = value
-                    elif attr == "center":
-                        ob["center"] = [value, 0]
-                    else:
-                        ob["vertices"][k] = [0, value]
-                    field = "obstacles[%d].%s" % (i, attr) + ("[%d]" % k if k is not None else "")
-                    self.expect_invalid(bad, field, sml.request_from_case(case, 0))
+                    bad["obstacles"][i]["radius"] = value
+                    self.expect_invalid(bad, "obstacles[%d].radius" % i, sml.request_from_case(case, 0))
 
 
 if __name__ == "__main__":

@@ -2,11 +2,14 @@
  * obstacle set encoded from the cases decodes to what was encoded, and every
  * shorter prefix of it is refused, without a leak (the sanitizer build and
  * its leak checker run this too).  A request with every field away from its
- * default, a plan's reply, a progress report and a heartbeat each come back
- * from their bytes field by field, to the bit (LCM's C code puns doubles
- * through int64_t: built as the daemon is, with LTO, a decoder once read
- * them back as zeros).  And the daemon's outbox, which keeps the order of
- * what it is handed but only the newest progress report of each request. */
+ * default, replies (two plans, and a result with every field set), a
+ * progress report and a heartbeat each come back from their bytes field by
+ * field, to the bit.  LCM's C code puns doubles through int64_t; built
+ * without -fno-strict-aliasing, the default build's glue decoded the
+ * request's doubles as zeros, which the request test caught (at -O3 only
+ * test_lcm_contract.py did).  And the daemon's outbox, which keeps the
+ * order of what it is handed but only the newest progress report of each
+ * request. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -116,7 +119,8 @@ static void assert_same_request(const sm_request *a, const sm_request *b)
     assert_int_equal(a->repair, b->repair);
 }
 
-/* every-field.json sets every field but these; none is at its default then. */
+/* every-field.json sets every field but these (its swept_checks is 0,
+ * off, which is not the default); none is at its default then. */
 static void every_field(sm_json_request *in)
 {
     assert_true(load_case("every-field", in));
@@ -171,6 +175,7 @@ static void assert_same_samples(const selfmotion_trajectory_sample_t *m, const s
 static void assert_reply_is_result(const selfmotion_joint_trajectory_t *m, const sm_result *res)
 {
     assert_int_equal(m->status, res->status == SM_OK ? SM_LCM_OK : SM_LCM_INFEASIBLE);
+    assert_true(res->status == SM_OK || res->status == SM_INFEASIBLE);
     assert_string_equal(m->message, res->message);
     assert_int_equal(m->flags, res->flags);
     assert_int_equal(m->violations, res->violations);
@@ -202,22 +207,21 @@ static void assert_reply_is_result(const selfmotion_joint_trajectory_t *m, const
     }
 }
 
-/* every-field's plan (the feasible band, rate checks) and a repair with
- * pre- and post-samples and the band: every field of the reply is the
- * result's. */
+/* every-field's plan (the feasible band, rate checks), a repair with pre-
+ * and post-samples and the band, and an infeasible plan with flagged
+ * samples: every field of the reply is the result's. */
 static void test_reply_keeps_every_field(void **state)
 {
     (void)state;
-    static const char *const names[] = {"every-field", "repair-self-motion"};
-    for (size_t c = 0; c < 2; c++) {
+    static const char *const names[] = {"every-field", "repair-self-motion", "paper-II-bad1"};
+    for (size_t c = 0; c < 3; c++) {
         sm_json_request in;
         assert_true(load_case(names[c], &in));
         in.req.feasible_intervals = 1;
         sm_result res;
         sm_status st = sm_planner_solve(planner, &in.req, &res);
-        assert_true(st == SM_OK || st == SM_INFEASIBLE);
-        assert_true(res.num_intervals > 0);
-        assert_true(c == 0 || (res.num_pre_samples > 0 && res.num_post_samples > 0));
+        assert_true(c == 2 ? st == SM_INFEASIBLE && res.violations > 0 : st == SM_OK && res.num_intervals > 0);
+        assert_true(c != 1 || (res.num_pre_samples > 0 && res.num_post_samples > 0));
         sm_lcm_bytes b;
         assert_int_equal(sm_lcm_encode_result(31, 17, 23, &res, &b), st == SM_OK ? SM_LCM_OK : SM_LCM_INFEASIBLE);
         selfmotion_joint_trajectory_t m;
@@ -229,6 +233,47 @@ static void test_reply_keeps_every_field(void **state)
         sm_result_free(&res);
         sm_json_request_free(&in);
     }
+}
+
+/* A sample whose every field is its own (k says which), NaN rates included. */
+static sm_sample made_up_sample(int k)
+{
+    sm_sample s = {.t = 0.125 * k - 1.0, .r = 0.01 * k, .x = 3.5 + k, .y = -2.25 - k, .theta_g = 0.3 * k,
+                   .q = {0.1 * k, -0.2 * k, 0.3}, .qd = {NAN, 1.5 * k, -0.0}, .qdd = {2.5, -k, 1e-300},
+                   .position_error = 1e-14 * k, .flags = (unsigned)(1 + k % 127)};
+    return s;
+}
+
+/* A result no plan gives (more than 64 feasible intervals, every flag):
+ * what the encoder writes of it, field by field. */
+static void test_made_up_result_keeps_every_field(void **state)
+{
+    (void)state;
+    sm_sample samples[5], pre[2], post[3];
+    for (int k = 0; k < 5; k++)
+        samples[k] = made_up_sample(k);
+    for (int k = 0; k < 2; k++)
+        pre[k] = made_up_sample(10 + k);
+    for (int k = 0; k < 3; k++)
+        post[k] = made_up_sample(20 + k);
+    sm_result res = {.status = SM_INFEASIBLE, .flags = 127, .checks = 31, .violations = 5, .a6 = -97.5,
+                     .objective = 3.25, .theta_g_initial = 0.004, .theta_g_final = -6.2, .q_initial = {1, 2, 3},
+                     .q_final = {-1, -2, -3.5}, .goal = SM_GOAL_WRAPPED, .solver = SM_SOLVER_EXACT,
+                     .evaluations = 1234567, .solve_seconds = 0.0125, .num_samples = 5, .samples = samples,
+                     .num_intervals = SM_MAX_INTERVALS, .intervals_truncated = 1, .interval_resolution = 0.02,
+                     .repaired = 1, .repair = SM_REPAIR_SELF_MOTION, .num_pre_samples = 2, .num_post_samples = 3,
+                     .pre_samples = pre, .post_samples = post};
+    snprintf(res.message, sizeof res.message, "made up: %s", "every field");
+    for (int i = 0; i < SM_MAX_INTERVALS; i++)
+        res.intervals[i] = (sm_interval){-200.0 + 3.0 * i, -199.0 + 3.0 * i};
+    sm_lcm_bytes b;
+    assert_int_equal(sm_lcm_encode_result(-8, 5, 6, &res, &b), SM_LCM_INFEASIBLE);
+    selfmotion_joint_trajectory_t m;
+    assert_int_equal(selfmotion_joint_trajectory_t_decode(b.data, 0, b.size, &m), b.size);
+    assert_true(m.request_id == -8 && m.obstacles_utime == 5 && m.utime == 6);
+    assert_reply_is_result(&m, &res);
+    selfmotion_joint_trajectory_t_decode_cleanup(&m);
+    sm_lcm_bytes_free(&b);
 }
 
 static void test_progress_and_status_keep_every_field(void **state)
@@ -246,7 +291,11 @@ static void test_progress_and_status_keep_every_field(void **state)
     selfmotion_plan_progress_t_decode_cleanup(&m);
     sm_lcm_bytes_free(&b);
 
-    sm_lcm_counters c = {"9.8.7", 12.75, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 0.625, 1.875};
+    sm_lcm_counters c = {.version = "9.8.7", .uptime_seconds = 12.75, .requests_received = 1, .replies_sent = 2,
+                         .decode_errors = 3, .invalid_requests = 4, .busy_replies = 5, .duplicate_requests = 6,
+                         .joined_retries = 7, .obstacle_sets = 8, .invalid_obstacle_sets = 9, .queue_depth = 10,
+                         .queue_capacity = 11, .workers = 12, .in_flight = 13, .mean_plan_ms = 0.625,
+                         .max_plan_ms = 1.875};
     assert_true(sm_lcm_encode_status(77, &c, &b));
     selfmotion_daemon_status_t s;
     assert_int_equal(selfmotion_daemon_status_t_decode(b.data, 0, b.size, &s), b.size);
@@ -355,6 +404,7 @@ int main(void)
         cmocka_unit_test(test_obstacle_sets_cut_short_are_refused),
         cmocka_unit_test(test_request_keeps_every_field),
         cmocka_unit_test(test_reply_keeps_every_field),
+        cmocka_unit_test(test_made_up_result_keeps_every_field),
         cmocka_unit_test(test_progress_and_status_keep_every_field),
         cmocka_unit_test(test_outbox_keeps_the_newest_progress),
     };

@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
 # Sets up, builds and runs every test: the normal build (build/); the tests
 # that cross the LCM boundary again built with GCC -O3 -flto (build-o3/: LCM's
-# C code puns doubles through int64_t, and each optimiser inlines it
-# differently); then the whole suite again built with AddressSanitizer and
-# UndefinedBehaviorSanitizer (build-sanitize/, where any report fails its
-# test).  CI runs exactly this.  --quick runs the normal build only.
+# C code puns doubles through int64_t, and each optimisation level inlines it
+# differently: built without -fno-strict-aliasing, -O2 lost request fields in
+# test_lcm_glue and test_lcm_contract, -O3 in test_lcm_contract only); then
+# the whole suite again built with AddressSanitizer and UndefinedBehavior-
+# Sanitizer (build-sanitize/, where any report fails its test).  CI runs
+# exactly this.  --quick runs the normal build only.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 "$root/tools/setup.sh"
@@ -12,8 +14,7 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 (cd "$root/build" && ctest --output-on-failure -j "$(nproc)")
 [ "${1:-}" = --quick ] && exit 0
 echo "test: the LCM tests again, built with -O3 -flto (build-o3/)"
-cmake -S "$root" -B "$root/build-o3" -G Ninja -DSM_WERROR=ON -DCMAKE_BUILD_TYPE=Release \
-  -DCMAKE_C_FLAGS_RELEASE="-O3 -DNDEBUG" >/dev/null
+CC=gcc cmake -S "$root" -B "$root/build-o3" -G Ninja -DSM_WERROR=ON -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build "$root/build-o3"
 (cd "$root/build-o3" && ctest --output-on-failure -j "$(nproc)" -L lcm)
 echo "test: again with ASan and UBSan (build-sanitize/)"
