@@ -178,7 +178,8 @@ static void init_ccd(ccd_t *ccd, const sm_capsule *link, const sm_collider *obst
 
 /* Broadphase in two steps against the obstacle's bounding circle: the
  * link's own bounding circle (a few multiplications), then the exact
- * segment-to-centre distance, which is tight for long thin links. */
+ * segment-to-centre distance, which is tight for long thin links and, for
+ * a circle, the answer. */
 int sm_capsule_hits(const sm_capsule *link, const sm_collider *obstacle)
 {
     sm_vec2 mid = {0.5 * (link->a.x + link->b.x), 0.5 * (link->a.y + link->b.y)};
@@ -189,6 +190,8 @@ int sm_capsule_hits(const sm_capsule *link, const sm_collider *obstacle)
         return 0;
     if (segment_point_dist2(link->a, link->b, obstacle->bound_center) > reach * reach)
         return 0;
+    if (obstacle->shape->kind == SM_OBSTACLE_CIRCLE)
+        return 1;
 
     ccd_t ccd;
     init_ccd(&ccd, link, obstacle);
