@@ -182,6 +182,9 @@ static void publish_request(session *s, const sm_request *req, int64_t id)
     memcpy(m.link_length, req->link_length, sizeof m.link_length);
     memcpy(m.q_initial, req->q_initial, sizeof m.q_initial);
     memcpy(m.q_final, req->q_final, sizeof m.q_final);
+    m.has_joint_limits = req->has_joint_limits != 0;
+    memcpy(m.joint_min, req->joint_min, sizeof m.joint_min);
+    memcpy(m.joint_max, req->joint_max, sizeof m.joint_max);
     assert_int_equal(selfmotion_path_request_t_publish(s->lcm, "SELFMOTION_PATH", &m), 0);
 }
 
@@ -405,6 +408,19 @@ static void test_bad_input_and_retries(void **state)
     assert_int_equal(stop_daemon(s), 0);
 }
 
+/* A request that keeps a worker busy: wide joint limits bind nowhere but
+ * keep the plan off the planner's map, on the per-candidate route, where
+ * every generation costs an evaluation of each new candidate. */
+static void make_long(sm_request *req, int generations)
+{
+    req->ga.generations = generations;
+    req->has_joint_limits = 1;
+    for (int j = 0; j < 3; j++) {
+        req->joint_min[j] = -100.0;
+        req->joint_max[j] = 100.0;
+    }
+}
+
 /* SIGTERM while a plan runs: its reply still comes, then exit 0. */
 static void test_sigterm_finishes_in_flight(void **state)
 {
@@ -414,7 +430,7 @@ static void test_sigterm_finishes_in_flight(void **state)
     assert_true(load_case("paper-I-obstacles", &in));
     publish_obstacles(s, in.obstacles, in.req.num_obstacles, 1);
     sleep_ms(50);
-    in.req.ga.generations = 3000; /* long enough to be in flight for a while */
+    make_long(&in.req, 3000); /* in flight for a while */
     publish_request(s, &in.req, 42);
     int64_t id = 42;
     assert_true(pump_until(s, is_in_flight, &id, 10.0)); /* its progress shows it planning */
@@ -475,11 +491,12 @@ static void test_retries(void **state)
     assert_true(load_case("paper-I-obstacles", &in));
     publish_obstacles(s, NULL, 0, 1);
     sleep_ms(50);
-    in.req.ga.generations = 1500;
+    make_long(&in.req, 1500);
     publish_request(s, &in.req, 8);
     int64_t id = 8;
     assert_true(pump_until(s, is_in_flight, &id, 10.0));
     in.req.ga.generations = 0; /* the default */
+    in.req.has_joint_limits = 0;
     for (int k = 0; k < 3; k++)
         publish_request(s, &in.req, 9);
     wait_idle(s, 4);
@@ -556,7 +573,7 @@ static void test_second_signal(void **state)
     session *s = start_daemon(6, NULL);
     sm_json_request in;
     assert_true(load_case("paper-I-obstacles", &in));
-    in.req.ga.generations = 20000;
+    make_long(&in.req, 20000);
     publish_request(s, &in.req, 5);
     int64_t id = 5;
     assert_true(pump_until(s, is_in_flight, &id, 10.0));
@@ -578,7 +595,7 @@ static int all_answered(session *s, const void *arg)
 
 /* 1000 requests at once: 1000 replies, each request_id exactly once, and
  * with a queue of 4 some of them STATUS_BUSY.  They come while the only
- * worker plans a long request (some 0.3 s here, tens of times what reading
+ * worker plans a long request (some half a second here, tens of times what reading
  * the burst takes, and as many times under valgrind), so the queue fills
  * whatever the daemon's pace; without it, under valgrind the daemon read
  * the small ones as slowly as it planned them, and none was busy. */
@@ -589,12 +606,13 @@ static void test_burst(void **state)
     session *s = start_daemon(3, args);
     sm_json_request in;
     assert_true(load_case("paper-I", &in));
-    in.req.ga.generations = 3000;
+    make_long(&in.req, 3000);
     int64_t long_one = 9999;
     publish_request(s, &in.req, long_one);
     assert_true(pump_until(s, is_in_flight, &long_one, 30.0));
     in.req.num_samples = 21;
     in.req.ga.generations = 10;
+    in.req.has_joint_limits = 0;
     const int n = 1000, replies = n + 1;
     for (int i = 0; i < n; i++) {
         publish_request(s, &in.req, 10000 + i);
