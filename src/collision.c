@@ -1,5 +1,6 @@
 /* Link-obstacle collisions: libccd's MPR on thin prisms, behind a
- * bounding-circle broadphase.
+ * bounding-circle broadphase that decides a capsule against a circle by
+ * itself; and the planar distances the map's ball proofs are guided by.
  *
  * libccd works in 3-D, so every planar shape becomes a prism of the same
  * half-height: two prisms overlap exactly when their sections do.  A zero
@@ -275,6 +276,74 @@ int sm_sweep_hits(const sm_sweep *sweep, const sm_collider *obstacle)
     ccd_t ccd;
     init_mpr(&ccd, sweep_support, sweep_center, 2.0 * sweep->half_length + e + sweep->radius + obstacle->bound_radius);
     return ccdMPRIntersect(sweep, obstacle, &ccd);
+}
+
+/* Squared distance between segments a-b and c-d: 0 when they cross, else
+ * the nearest of their ends to the other segment. */
+static double segment_segment_dist2(sm_vec2 a, sm_vec2 b, sm_vec2 c, sm_vec2 d)
+{
+    double o1 = orient(a, b, c), o2 = orient(a, b, d), o3 = orient(c, d, a), o4 = orient(c, d, b);
+    if (((o1 > 0.0) != (o2 > 0.0)) && ((o3 > 0.0) != (o4 > 0.0)))
+        return 0.0;
+    double d2 = segment_point_dist2(a, b, c), e2;
+    if ((e2 = segment_point_dist2(a, b, d)) < d2)
+        d2 = e2;
+    if ((e2 = segment_point_dist2(c, d, a)) < d2)
+        d2 = e2;
+    if ((e2 = segment_point_dist2(c, d, b)) < d2)
+        d2 = e2;
+    return d2;
+}
+
+/* How deep p lies inside the convex polygon: its distance to the nearest
+ * edge's line, negative outside. */
+static double inside_depth(const sm_obstacle *o, sm_vec2 p)
+{
+    double depth = INFINITY, sign = 0.0;
+    for (int i = 0; i < o->num_vertices && sign == 0.0; i++) {
+        double c = cross(sub(o->vertices[(i + 1) % o->num_vertices], o->vertices[i]),
+                         sub(o->vertices[(i + 2) % o->num_vertices], o->vertices[(i + 1) % o->num_vertices]));
+        sign = c > 0.0 ? 1.0 : c < 0.0 ? -1.0 : 0.0; /* the polygon's orientation */
+    }
+    for (int i = 0; i < o->num_vertices; i++) {
+        sm_vec2 a = o->vertices[i], e = sub(o->vertices[(i + 1) % o->num_vertices], a);
+        double len = sqrt(dot(e, e));
+        depth = fmin(depth, sign * cross(e, sub(p, a)) / len);
+    }
+    return depth;
+}
+
+/* A lower bound on how far every point of the link may move and still
+ * overlap the obstacle: for a circle, how much nearer its centre the
+ * segment is than the two radii together; for a polygon, the capsule's
+ * radius less the segment's distance to it, or, where the segment enters
+ * it, plus the depth of the deepest of its ends and middle. */
+double sm_capsule_depth(const sm_capsule *link, const sm_collider *obstacle)
+{
+    const sm_obstacle *o = obstacle->shape;
+    if (o->kind == SM_OBSTACLE_CIRCLE)
+        return fmax(0.0, o->radius + link->radius - sqrt(segment_point_dist2(link->a, link->b, o->center)));
+    sm_vec2 mid = {0.5 * (link->a.x + link->b.x), 0.5 * (link->a.y + link->b.y)};
+    double inside = fmax(inside_depth(o, link->a), fmax(inside_depth(o, link->b), inside_depth(o, mid)));
+    if (inside >= 0.0)
+        return link->radius + inside;
+    double d2 = INFINITY;
+    for (int i = 0; i < o->num_vertices; i++)
+        d2 = fmin(d2, segment_segment_dist2(link->a, link->b, o->vertices[i], o->vertices[(i + 1) % o->num_vertices]));
+    return d2 == 0.0 ? link->radius : fmax(0.0, link->radius - sqrt(d2));
+}
+
+double sm_capsule_clearance(const sm_capsule *link, const sm_collider *obstacle)
+{
+    const sm_obstacle *o = obstacle->shape;
+    if (o->kind == SM_OBSTACLE_CIRCLE)
+        return sqrt(segment_point_dist2(link->a, link->b, o->center)) - o->radius - link->radius;
+    if (inside_depth(o, link->a) >= 0.0)
+        return -link->radius;
+    double d2 = INFINITY;
+    for (int i = 0; i < o->num_vertices; i++)
+        d2 = fmin(d2, segment_segment_dist2(link->a, link->b, o->vertices[i], o->vertices[(i + 1) % o->num_vertices]));
+    return sqrt(d2) - link->radius;
 }
 
 /* In the prisms' 3-D the shallowest way out may be through a face, so the

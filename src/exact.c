@@ -14,8 +14,7 @@
 
 int sm_feasible(const sm_problem *pb, double a6, long *evaluations)
 {
-    (*evaluations)++;
-    return sm_trajectory_evaluate(pb, a6, NULL, 0, NULL) == 0;
+    return sm_map_feasible(pb, a6, evaluations);
 }
 
 double sm_bisect_boundary(const sm_problem *pb, double good, double bad, long *evaluations)
@@ -32,29 +31,9 @@ double sm_bisect_boundary(const sm_problem *pb, double good, double bad, long *e
     return good;
 }
 
-/* One direction of the outward search: grid points start + dir k step,
- * the last one clamped to the limit. */
-typedef struct {
-    double start, limit, dir, step, prev;
-    long k;
-    int open;
-} side;
-
-static side make_side(double start, double limit, double step)
-{
-    side s = {start, limit, limit > start ? 1.0 : -1.0, step, start, 0, limit != start};
-    return s;
-}
-
-static double next_point(const side *s)
-{
-    double x = s->start + s->dir * s->step * (double)(s->k + 1);
-    return s->dir > 0 ? fmin(x, s->limit) : fmax(x, s->limit);
-}
-
-/* Both sides advance together, always the one whose last infeasible point
- * has the lower objective.  Since the objective grows outward on each side,
- * a side's boundary, wherever it lies beyond that point, cannot beat a
+/* Both sides walk outward together, always the one whose next point has
+ * the lower objective.  Since the objective grows outward on each side, a
+ * side's boundary, wherever it lies beyond that point, cannot beat a
  * boundary already found once that point's objective does not: the side is
  * then closed. */
 void sm_exact_minimize(const sm_problem *pb, double lo, double hi, double resolution,
@@ -64,63 +43,80 @@ void sm_exact_minimize(const sm_problem *pb, double lo, double hi, double resolu
     double best = sm_theta_g_best_a6(pb->theta_i, pb->theta_f, lo, hi);
     out->unconstrained = best;
     out->a6 = best;
-    out->feasible = sm_feasible(pb, best, &out->evaluations);
+    out->feasible = sm_map_test(pb, best, &out->evaluations); /* no region: nothing else is asked */
     if (out->feasible)
         return;
-    side sides[2] = {make_side(best, lo, resolution), make_side(best, hi, resolution)};
-    double found_f = INFINITY, frontier[2] = {sm_objective(pb, best), sm_objective(pb, best)};
+    sm_cursor sides[2];
+    sm_cursor_init(&sides[0], best, lo);
+    sm_cursor_init(&sides[1], best, hi);
+    sm_cursor_skip(pb, &sides[0], resolution); /* best is infeasible: start one step out */
+    sm_cursor_skip(pb, &sides[1], resolution);
+    double found_f = INFINITY;
     for (;;) {
-        for (int k = 0; k < 2; k++)
-            if (frontier[k] >= found_f)
-                sides[k].open = 0;
-        if (!sides[0].open && !sides[1].open)
-            return;
-        int k = !sides[0].open || (sides[1].open && frontier[1] < frontier[0]);
-        side *s = &sides[k];
-        double x = next_point(s);
-        s->k++;
-        if (sm_feasible(pb, x, &out->evaluations)) {
-            double b = sm_bisect_boundary(pb, x, s->prev, &out->evaluations), fb = sm_objective(pb, b);
-            if (fb < found_f) {
-                found_f = fb;
-                out->a6 = b;
+        double frontier[2];
+        for (int k = 0; k < 2; k++) {
+            frontier[k] = sm_objective(pb, sides[k].x);
+            if (sides[k].found && sm_objective(pb, sides[k].boundary) < found_f) {
+                found_f = sm_objective(pb, sides[k].boundary);
+                out->a6 = sides[k].boundary;
                 out->feasible = 1;
             }
-            s->open = 0;
-        } else {
-            s->prev = x;
-            frontier[k] = sm_objective(pb, x);
-            s->open = x != s->limit;
+            if (sides[k].found || frontier[k] >= found_f)
+                sides[k].done = 1;
         }
+        if (sides[0].done && sides[1].done)
+            return;
+        int k = sides[0].done || (!sides[1].done && frontier[1] < frontier[0]);
+        sm_cursor_step(pb, &sides[k], resolution, &out->evaluations);
     }
 }
 
-/* Grid points lo, lo + step, ..., hi; every run of feasible ones becomes an
- * interval whose ends are bisected against their infeasible neighbours. */
+/* The end of the feasible run that x starts (x feasible): its region's far
+ * end, touching regions joined; without the map, grid points of the given
+ * resolution while feasible, the last gap bisected. */
+static double run_end(const sm_problem *pb, double x, double hi, double resolution, long *evaluations)
+{
+    int feasible;
+    double end = sm_map_run_end(pb, x);
+    if (end > x || end == hi)
+        return end;
+    for (;;) {
+        double next = fmin(hi, x + resolution);
+        if (next == x)
+            return x;
+        if (!sm_feasible(pb, next, evaluations))
+            return sm_bisect_boundary(pb, x, next, evaluations);
+        x = next;
+        if (pb->map && sm_map_knows(pb, x, &feasible))
+            return run_end(pb, x, hi, resolution, evaluations);
+    }
+}
+
+/* Walks lo to hi: each feasible run starts at the feasible a6 nearest the
+ * last infeasible one (a cursor), ends where run_end says, and the walk
+ * goes on just past it. */
 int sm_feasible_band(const sm_problem *pb, double lo, double hi, double resolution,
                      sm_interval *intervals, int max_intervals, long *evaluations, int *truncated)
 {
-    long steps = (long)ceil((hi - lo) / resolution);
-    int count = 0, in_run = 0;
-    double prev = lo;
+    int count = 0;
+    double x = lo;
     *truncated = 0;
-    for (long k = 0; k <= steps; k++) {
-        double x = k == steps ? hi : lo + resolution * (double)k;
-        int ok = sm_feasible(pb, x, evaluations);
-        if (ok && !in_run) {
-            if (count == max_intervals) {
-                *truncated = 1;
-                break;
-            }
-            intervals[count].lo = k == 0 ? x : sm_bisect_boundary(pb, x, prev, evaluations);
-            in_run = 1;
-        } else if (!ok && in_run) {
-            intervals[count++].hi = sm_bisect_boundary(pb, prev, x, evaluations);
-            in_run = 0;
+    for (;;) {
+        sm_cursor cur;
+        sm_cursor_init(&cur, x, hi);
+        while (!cur.done)
+            sm_cursor_step(pb, &cur, resolution, evaluations);
+        if (!cur.found)
+            return count;
+        if (count == max_intervals) {
+            *truncated = 1;
+            return count;
         }
-        prev = x;
+        intervals[count].lo = cur.boundary;
+        intervals[count].hi = run_end(pb, cur.x, hi, resolution, evaluations);
+        x = intervals[count++].hi;
+        if (x >= hi)
+            return count;
+        x = fmin(hi, x + (pb->map ? SM_BOUNDARY_TOL : resolution));
     }
-    if (in_run)
-        intervals[count++].hi = hi;
-    return count;
 }

@@ -14,9 +14,14 @@ struct sm_planner {
     int probe_start;
     void *sample_block; /* every per-sample array of prob, in one allocation */
     int sample_capacity, mask_capacity, obstacle_capacity;
+    sm_map map;
+    int map_off; /* the per-candidate route only (the tests' reference) */
     sm_progress_fn progress;
     void *progress_ctx;
 };
+
+void sm_planner_set_map(sm_planner *pl, int on) { pl->map_off = !on; }
+const sm_map *sm_planner_map(const sm_planner *pl) { return pl->prob.map; }
 
 void sm_planner_set_progress(sm_planner *pl, sm_progress_fn fn, void *ctx)
 {
@@ -32,6 +37,7 @@ void sm_planner_destroy(sm_planner *pl)
         return;
     free(pl->sample_block);
     free(pl->prob.obstacles);
+    free(pl->map.regions);
     free(pl);
 }
 
@@ -47,7 +53,8 @@ static int reserve(sm_planner *pl, int samples, int obstacles)
          * the element types are 8-byte aligned */
         size_t n = (size_t)(samples > pl->sample_capacity ? samples : pl->sample_capacity);
         size_t w = words > (size_t)pl->mask_capacity ? words : (size_t)pl->mask_capacity;
-        char *block = malloc(n * (sizeof *pb->r + 3 * sizeof *pb->p + 4 * w * sizeof *pb->near_link2));
+        char *block = malloc(n * (sizeof *pb->r + 3 * sizeof *pb->p + 4 * w * sizeof *pb->near_link2 +
+                                  4 * sizeof *pl->map.radius + sizeof *pl->map.heap));
         if (!block)
             return 0;
         free(pl->sample_block);
@@ -60,6 +67,11 @@ static int reserve(sm_planner *pl, int samples, int obstacles)
         pb->near_link3 = pb->near_link2 + n * w;
         pb->sweep_link2 = pb->near_link3 + n * w;
         pb->sweep_link3 = pb->sweep_link2 + n * w;
+        pl->map.cover_lo = (double *)(pb->sweep_link3 + n * w);
+        pl->map.cover_hi = pl->map.cover_lo + n;
+        pl->map.radius = pl->map.cover_hi + n;
+        pl->map.seed_radius = pl->map.radius + n;
+        pl->map.heap = (int *)(pl->map.seed_radius + n);
         pl->sample_capacity = (int)n;
         pl->mask_capacity = (int)w;
     }
@@ -189,6 +201,9 @@ static sm_status setup(sm_planner *pl, const sm_request *req, sm_result *res)
     for (int j = 0; j < req->num_obstacles; j++)
         sm_collider_init(&pb->obstacles[j], &req->obstacles[j]);
     cull_obstacles(pb);
+    pb->map = NULL;
+    if (!pl->map_off && sm_map_reset(&pl->map, pb, req->ga.a6_min, req->ga.a6_max, req->scan_resolution))
+        pb->map = &pl->map;
     return SM_OK;
 }
 
@@ -197,12 +212,26 @@ const sm_problem *sm_planner_problem(sm_planner *pl, const sm_request *req, sm_r
     return setup(pl, req, res) == SM_OK ? &pl->prob : NULL;
 }
 
+/* A candidate the map proves feasible costs no evaluation; one found
+ * feasible otherwise grows the map about it.  With the map, an infeasible
+ * candidate is ranked by its flagged samples alone, a tenth of the cost of
+ * checking the motion between them too, which only a candidate whose
+ * samples are all clear needs. */
 static void a6_cost(void *ctx, const double *a6, const sm_cost *bar, sm_cost *cost)
 {
     const sm_problem *pb = ctx;
     cost->objective = sm_objective(pb, a6[0]);
     int give_up_after = sm_give_up_after(bar, cost->objective);
-    cost->violations = give_up_after < 0 ? 0 : sm_trajectory_evaluate(pb, a6[0], NULL, give_up_after, NULL);
+    long unused = 0;
+    cost->violations = 0;
+    if (give_up_after < 0 || sm_map_count(pb, a6[0], &cost->violations))
+        return;
+    cost->violations = pb->map && pb->swept ? sm_sample_count(pb, a6[0], give_up_after) : 0;
+    if (cost->violations == 0) {
+        cost->violations = sm_trajectory_evaluate(pb, a6[0], NULL, give_up_after, NULL);
+    }
+    if (cost->violations == 0)
+        sm_map_note_feasible(pb, a6[0], &unused);
 }
 
 sm_goal_match sm_goal_of(int sigma, const double q_end[3], const double q_final[3], int turns[3])

@@ -52,10 +52,12 @@ static double objective(unsigned n, const double *x, double *grad, void *data)
 static double violation(unsigned n, const double *x, double *grad, void *data)
 {
     refine_ctx *c = data;
+    double g;
     (void)n;
     (void)grad; /* COBYLA asks for none */
     c->evaluations++;
-    double g = sm_trajectory_violation(c->pb, x[0]);
+    if (!sm_map_violation(c->pb, x[0], &g)) /* in a region only its edge checks' samples count */
+        g = sm_trajectory_violation(c->pb, x[0]);
     if (g <= 0.0)
         consider(c, x[0]);
     return g;

@@ -351,6 +351,7 @@ static int search_ends(sm_planner *pl, const sm_request *req, const sm_problem *
     sm_rng_seed(&seeds, req->ga.seed);
     s->pb = pb;
     s->work = *pb;
+    s->work.map = NULL; /* what pb's map proves holds for pb's own ends only */
     s->a6_lo = req->ga.a6_min;
     s->a6_hi = req->ga.a6_max;
     ga_best->violations = INT32_MAX;

@@ -44,6 +44,12 @@ typedef struct {
 int sm_sweep_hits(const sm_sweep *sweep, const sm_collider *obstacle);
 /* How deep they overlap (0 when they do not), at most the prism height. */
 double sm_capsule_penetration(const sm_capsule *link, const sm_collider *obstacle);
+/* A lower bound on how far every point of the link can move and the two
+ * still overlap (0 when they do not). */
+double sm_capsule_depth(const sm_capsule *link, const sm_collider *obstacle);
+/* The gap between them, at most 0 when they overlap (a guide, not a
+ * proof: libccd decides overlaps). */
+double sm_capsule_clearance(const sm_capsule *link, const sm_collider *obstacle);
 
 /* ---- ga.c ---- */
 
@@ -93,6 +99,8 @@ sm_status sm_ga_minimize(const sm_ga_params *params, const sm_ga_space *space, s
 
 #define SM_MASK_WORDS (SM_MAX_OBSTACLES / 64)
 
+typedef struct sm_map sm_map;
+
 /* Everything about a request that does not depend on a6, computed once. */
 typedef struct {
     sm_arm arm;
@@ -132,6 +140,9 @@ typedef struct {
      * one thread's at a time, as its planner is): the next probe starts
      * there, where a neighbouring a6 most likely fails too. */
     int *probe_start;
+    /* What is proven about a6 so far (map.c; the planner's, writable like
+     * probe_start); NULL when the map does not apply. */
+    sm_map *map;
 } sm_problem;
 
 /* The part of a sample the flags need: no atan2, since the elbow point
@@ -179,6 +190,39 @@ typedef struct {
 void sm_sample_solve(const sm_problem *prob, const sm_theta_poly *poly, int i, sm_unwrapper *u,
                      sm_sample *fill, sm_sample_state *st);
 
+/* ---- balls of a6 (trajectory.c, swept.c; the map's proofs) ----
+ *
+ * θg(r; a6) = θi + D (10r^3 - 15r^4 + 6r^5) + a6 ψ(r), ψ(r) = r^3 (r - 1)^3:
+ * within rho of a6, θg at r moves by |ψ(r)| rho at most.  A ball proof says
+ * that a check holds for every a6 of [a6 - rho, a6 + rho]; rho = 0 is the
+ * per-candidate test of that check at a6 itself. */
+
+/* Relative slack on the bounds a ball proof derives, and the absolute
+ * margin (times the arm's reach) by which its capsules grow: above MPR's
+ * boundary tolerance, so that a proven ball never contains an a6 whose own
+ * per-candidate test flags the check. */
+#define SM_BALL_SLACK (1.0 + 1e-9)
+#define SM_BALL_MARGIN 1e-10
+
+double sm_psi(double r);
+/* How far each link's points can move (spread) when θg moves by up to
+ * dtheta at the path point p from the pose ws; 0 when the move can leave
+ * the reach band. */
+int sm_pose_spread(const sm_problem *prob, const sm_wrist *ws, sm_vec2 p, double dtheta, double spread[3]);
+/* Sample i (reach, singularity, collisions) over the ball. */
+int sm_sample_ball(const sm_problem *prob, int i, double a6, double rho);
+/* The largest proven ball of sample i about a6, at most rho_max, from what
+ * its clearances allow, halving; 0 when none (as sm_span_radius). */
+double sm_sample_radius(const sm_problem *prob, int i, double a6, double rho_max);
+/* A radius within which sample i is flagged for every a6 (0: none proven;
+ * INFINITY at the ends, where θg does not depend on a6). */
+double sm_sample_blocked(const sm_problem *prob, int i, double a6);
+/* The motion from sample i to i + 1, both ends included, over the ball. */
+int sm_span_ball(const sm_problem *prob, int i, double a6, double rho);
+/* The largest proven ball of that motion about a6, at most rho_max, from
+ * what the ends' clearances allow, halving; 0 below SM_BOUNDARY_TOL. */
+double sm_span_radius(const sm_problem *prob, int i, double a6, double rho_max);
+
 /* The arc length of θg for a6: the objective. */
 double sm_objective(const sm_problem *prob, double a6);
 
@@ -189,11 +233,18 @@ double sm_objective(const sm_problem *prob, double a6);
 int sm_trajectory_evaluate(const sm_problem *prob, double a6, sm_sample *samples,
                            int give_up_after, unsigned *flags);
 
+/* The flagged samples of a6, the motion between them not checked (as
+ * sm_trajectory_evaluate without swept checks). */
+int sm_sample_count(const sm_problem *prob, double a6, int give_up_after);
+
 /* A continuous measure of how far a6 is from feasible: the largest, over
  * the samples, of how far the wrist is out of reach, how deep a link is in an
  * obstacle, and how far (times the arm's reach) an angle is past its limit.
  * Zero exactly where no sample is flagged (SINGULAR aside). */
 double sm_trajectory_violation(const sm_problem *prob, double a6);
+/* Its terms for sample i alone (reach and collisions: the map's, which
+ * runs without limits). */
+double sm_sample_violation(const sm_problem *prob, int i, double a6);
 
 /* ---- swept.c ---- */
 
@@ -204,11 +255,84 @@ int sm_probe_applies(const sm_problem *prob, const sm_sample *samples, int give_
 int sm_swept_evaluate(const sm_problem *prob, double a6, sm_sample *samples, int give_up_after,
                       unsigned *flags);
 
+/* ---- map.c ---- */
+
+/* The most checks a region's edge tests itself (map.c). */
+#define SM_MAP_EDGE_CHECKS 4
+
+/* An interval of a6 on which every check is proven (the core); on each
+ * side, up to reach, every check but the edge_checks is proven and those
+ * are tested at the candidate: first feasible up to end, the boundary
+ * found, then not (the shadow). */
+typedef struct {
+    double core[2], end[2], reach[2];
+    int num_edge[2];
+    int edge_checks[2][SM_MAP_EDGE_CHECKS];
+} sm_map_region;
+
+/* What is proven about a6 for one request: its regions, sorted, and the
+ * per-check scratch of growing one (the planner's, reused). */
+struct sm_map {
+    int checks;
+    double lo, hi; /* the a6 range */
+    double resolution; /* the request's scan resolution */
+    sm_map_region *regions;
+    int num_regions, region_capacity;
+    double *cover_lo, *cover_hi, *radius, *seed_radius; /* per check */
+    int *heap;
+    long balls; /* ball proofs tried */
+};
+
+/* Checks the map proves: spans with swept checks, else samples. */
+int sm_map_check_count(const sm_problem *prob);
+/* Empties the map for a problem over [lo, hi]; 0 when the map does not
+ * apply (joint or rate limits). */
+int sm_map_reset(sm_map *map, const sm_problem *prob, double lo, double hi, double resolution);
+/* Whether a6 lies in a region; *feasible then says whether it is. */
+int sm_map_knows(const sm_problem *prob, double a6, int *feasible);
+/* sm_feasible through the map: known, else evaluated, and a feasible a6
+ * outside the regions grows one. */
+int sm_map_feasible(const sm_problem *prob, double a6, long *evaluations);
+/* Whether a6 lies in a region; *violations then is the candidate's count
+ * as the GA takes it (its flagged samples, or without any with swept
+ * checks the failing spans). */
+int sm_map_count(const sm_problem *prob, double a6, int *violations);
+/* Whether a6 lies in a region; *violation then is sm_trajectory_violation
+ * there, which only the edge checks' samples can make non-zero. */
+int sm_map_violation(const sm_problem *prob, double a6, double *violation);
+/* sm_map_feasible without growing a region. */
+int sm_map_test(const sm_problem *prob, double a6, long *evaluations);
+/* Grows a region about a6, found feasible by other means, unless known. */
+void sm_map_note_feasible(const sm_problem *prob, double a6, long *evaluations);
+
+/* A walk from start toward limit to the nearest feasible a6. */
+typedef struct {
+    double x, start, limit, dir, prev;
+    int found, done;
+    double boundary; /* when found */
+} sm_cursor;
+
+void sm_cursor_init(sm_cursor *cur, double start, double limit);
+/* Tests x: feasible, the cursor is done and boundary is the feasible a6
+ * nearest start; else x moves past what is proven infeasible about it, at
+ * least resolution, at most to limit (then done). */
+void sm_cursor_step(const sm_problem *prob, sm_cursor *cur, double resolution, long *evaluations);
+/* Moves an x known to be infeasible (from the last probe) on, as step does. */
+void sm_cursor_skip(const sm_problem *prob, sm_cursor *cur, double resolution);
+/* The far end of the regions, touching ones joined, that hold a6 (a6 when
+ * none does). */
+double sm_map_run_end(const sm_problem *prob, double a6);
+
 /* ---- planner.c ---- */
 
 /* Validates req and sets up the planner's problem for it (NULL, with
  * res->message, when invalid): for tools that probe a6 directly. */
 const sm_problem *sm_planner_problem(sm_planner *planner, const sm_request *req, sm_result *res);
+/* Whether solves use the map (the default) or the per-candidate route
+ * alone, the tests' reference. */
+void sm_planner_set_map(sm_planner *planner, int on);
+/* The map of the planner's last problem, NULL when off. */
+const sm_map *sm_planner_map(const sm_planner *planner);
 /* The progress callback set on the planner (NULL for none). */
 void sm_planner_progress(const sm_planner *planner, sm_progress_fn *fn, void **ctx);
 /* How a plan ending at q_end on elbow branch sigma compares with q_final;

@@ -32,6 +32,11 @@
 
 #define SPLIT_DEPTH 30
 #define SPLIT_BUDGET 512
+#define BALL_SPLIT_DEPTH 12
+#define BALL_SPLIT_BUDGET 48
+/* Radii a search tries, halving: a span that needs more is next to its
+ * boundary, which its own test then finds faster. */
+#define BALL_TRIES 4
 
 /* Rounding slack on derived bounds: they must not come out a hair small. */
 #define BOUND_SLACK (1.0 + 1e-9)
@@ -42,6 +47,8 @@ typedef struct {
     double inv_l1, inv_l2, inv_2l1l2;
     int first_only; /* a search: the first flag found in a span will do */
     int budget;     /* poses the current span may still solve */
+    double ball;    /* > 0: prove the motion of every a6 within this of the polynomial's */
+    int max_depth;  /* halvings allowed */
 } motion;
 
 /* One end of a span. */
@@ -83,6 +90,8 @@ static void motion_init(motion *m, const sm_problem *pb, double a6, int first_on
     m->inv_l2 = 1.0 / pb->arm.l2;
     m->inv_2l1l2 = 0.5 * m->inv_l1 * m->inv_l2;
     m->first_only = first_only;
+    m->ball = 0.0;
+    m->max_depth = SPLIT_DEPTH;
 }
 
 /* The wrist's rate and, with joint limits, the joint rates: the Jacobian's
@@ -191,8 +200,18 @@ static void span_bounds_of(const motion *m, const pose *a, const pose *b, int ne
     double g_lo, g_hi;
     taylor_range(a->g, a->g_d, b->g, b->g_d, BOUND_SLACK * 2.0 * (w_d * w_d + d_max * w_dd), h, &g_lo, &g_hi);
     double dev_w = w_dd * h2_8;
-    sb->inflate[2] = max_of(dev_w, p_dd * h2_8);
-    sb->reach_ok = g_lo >= pb->reach_g_lo && g_hi <= pb->reach_g_hi;
+    /* A ball's motions differ from this one by dθ in θg at each r at most:
+     * |W|^2 by 2 l3 |P| dθ and the last link's points by l3 dθ (sm_pose_spread) */
+    double dtheta = m->ball * max_of(fabs(sm_psi(a->r)), max_of(fabs(sm_psi(b->r)), a->r < 0.5 && b->r > 0.5 ? 1.0 / 64.0 : 0.0));
+    double dg = 0.0, move = 0.0, margin = 0.0;
+    if (dtheta > 0.0) {
+        double p_max = max_of(sqrt(dot(a->p, a->p)), sqrt(dot(b->p, b->p))) + 0.5 * pb->dp_bound * h;
+        dg = SM_BALL_SLACK * 2.0 * arm->l3 * p_max * dtheta;
+        move = SM_BALL_SLACK * arm->l3 * dtheta;
+        margin = SM_BALL_MARGIN * (arm->l1 + arm->l2 + arm->l3);
+    }
+    sb->inflate[2] = max_of(dev_w, p_dd * h2_8) + move + margin;
+    sb->reach_ok = g_lo - dg >= pb->reach_g_lo && g_hi + dg <= pb->reach_g_hi;
     if (!sb->reach_ok || !need_arm) {
         sb->inflate[0] = sb->inflate[1] = INFINITY;
         return;
@@ -208,8 +227,13 @@ static void span_bounds_of(const motion *m, const pose *a, const pose *b, int ne
     sb->q_dd[1] = w_hi * rhs * m->inv_l1 * m->inv_l2;
     sb->q_dd[2] = BOUND_SLACK * (th_dd + rhs * m->inv_l2);
     double dev_e = BOUND_SLACK * l1 * (sb->q_dd[0] + q1_d * q1_d) * h2_8; /* E = l1 e(q1) */
-    sb->inflate[0] = dev_e;
-    sb->inflate[1] = max_of(dev_e, dev_w);
+    double spread = 0.0; /* the elbow moves l3 / |s2| per radian of θg */
+    if (dtheta > 0.0) {
+        double cb_lo = (g_lo - dg - base) * m->inv_2l1l2, cb_hi = (g_hi + dg - base) * m->inv_2l1l2;
+        spread = move * BOUND_SLACK / sqrt(1.0 - max_of(cb_lo * cb_lo, cb_hi * cb_hi)) + margin;
+    }
+    sb->inflate[0] = dev_e + spread;
+    sb->inflate[1] = max_of(dev_e, dev_w) + spread;
 }
 
 static int limits_hold(const sm_problem *pb, const pose *a, const pose *b, const span_bounds *sb)
@@ -344,7 +368,7 @@ static unsigned unproven(const sm_problem *pb, const todo *t)
 static unsigned split(motion *m, const pose *a, const pose *b, todo t, int depth)
 {
     const sm_problem *pb = m->pb;
-    if (depth == SPLIT_DEPTH || m->budget-- <= 0)
+    if (depth == m->max_depth || m->budget-- <= 0)
         return unproven(pb, &t);
     pose mid;
     pose_between(m, 0.5 * (a->r + b->r), a, &mid);
@@ -405,6 +429,115 @@ static void check_span(motion *m, int i, int test_a, const pose *a, const pose *
         return;
     m->budget = SPLIT_BUDGET;
     *fa |= split(m, a, b, t, 0);
+}
+
+/* The capsules of pose s, each spread[k] fatter, against the pairs in mask. */
+static int spread_pose_hits(const sm_problem *pb, const pose *s, const double spread[3],
+                            uint64_t mask[3][SM_MASK_WORDS])
+{
+    sm_capsule links[3];
+    sm_link_capsules(pb, s->elbow, s->ws.wrist, s->p, links);
+    for (int k = 0; k < 3; k++) {
+        links[k].radius += spread[k];
+        if (sm_link_hits(pb, &links[k], mask[k]))
+            return 1;
+    }
+    return 0;
+}
+
+/* The proof of the span from i for the ball of radius rho about the
+ * motion's a6, its end poses a and b given: as check_span proves a span
+ * for one a6, with every bound widened to hold for the ball's motions
+ * (span_bounds_of) and the ends' capsules grown by how far they can move. */
+static int prove_ball(motion *m, int i, const pose *a, const pose *b, double rho)
+{
+    const sm_problem *pb = m->pb;
+    double spread_a[3] = {0.0, 0.0, 0.0}, spread_b[3] = {0.0, 0.0, 0.0};
+    m->ball = rho;
+    if (rho > 0.0 && (!sm_pose_spread(pb, &a->ws, a->p, fabs(sm_psi(a->r)) * rho, spread_a) ||
+                      !sm_pose_spread(pb, &b->ws, b->p, fabs(sm_psi(b->r)) * rho, spread_b)))
+        return 0;
+    size_t row = (size_t)i * (size_t)pb->mask_words, bytes = sizeof(uint64_t) * (size_t)pb->mask_words;
+    todo t = {1, 0, {{0}}};
+    memcpy(t.pairs[0], pb->near_base, bytes);
+    memcpy(t.pairs[1], pb->sweep_link2 + row, bytes);
+    memcpy(t.pairs[2], pb->sweep_link3 + row, bytes);
+    if (!resolve(m, a, b, &t))
+        return 1;
+    /* t.pairs now holds the pairs whose hull hit */
+    if (spread_pose_hits(pb, a, spread_a, t.pairs) || spread_pose_hits(pb, b, spread_b, t.pairs))
+        return 0;
+    /* a ball that needs more halvings than these is better made smaller */
+    m->max_depth = rho > 0.0 ? BALL_SPLIT_DEPTH : SPLIT_DEPTH;
+    m->budget = rho > 0.0 ? BALL_SPLIT_BUDGET : SPLIT_BUDGET;
+    return split(m, a, b, t, 0) == 0;
+}
+
+/* The motion from sample i at a6 and its end poses; 0 when an end is
+ * flagged. */
+static int span_ends(motion *m, const sm_problem *pb, int i, double a6, pose *a, pose *b)
+{
+    sm_sample_state st;
+    sm_unwrapper u; /* labels unused: the map runs without joint limits */
+    motion_init(m, pb, a6, 1);
+    for (int k = 0; k < 2; k++) {
+        sm_sample_solve(pb, &m->poly, i + k, &u, NULL, &st);
+        if (st.flags)
+            return 0;
+        sample_pose(m, i + k, &st, k ? b : a);
+    }
+    return 1;
+}
+
+int sm_span_ball(const sm_problem *pb, int i, double a6, double rho)
+{
+    motion m;
+    pose a, b;
+    return span_ends(&m, pb, i, a6, &a, &b) && prove_ball(&m, i, &a, &b, rho);
+}
+
+/* The radius an end's clearances allow a ball: each link may move by its
+ * gap to the nearest obstacle it could reach (the elbow l3 / |s2| per
+ * radian of θg, the wrist l3), the wrist's |W|^2 by its distance to the
+ * reach band's edges (2 l3 |P| per radian). */
+static double end_radius(const sm_problem *pb, const pose *s, int i, double rho)
+{
+    double psi = fabs(sm_psi(s->r)), l3 = pb->arm.l3;
+    if (psi == 0.0)
+        return rho;
+    double band = min_of(s->g - pb->reach_g_lo, pb->reach_g_hi - s->g);
+    rho = min_of(rho, band / (2.0 * l3 * sqrt(dot(s->p, s->p)) * psi));
+    size_t row = (size_t)i * (size_t)pb->mask_words;
+    const uint64_t *masks[3] = {pb->near_base, pb->sweep_link2 + row, pb->sweep_link3 + row};
+    sm_capsule links[3];
+    sm_link_capsules(pb, s->elbow, s->ws.wrist, s->p, links);
+    for (int k = 0; k < 3; k++) {
+        double per_a6 = l3 * psi / (k < 2 ? fabs(s->ws.s2) : 1.0);
+        sm_vec2 mid = {0.5 * (links[k].a.x + links[k].b.x), 0.5 * (links[k].a.y + links[k].b.y)};
+        for (int w = 0; w < pb->mask_words; w++)
+            for (uint64_t bits = masks[k][w]; bits; bits &= bits - 1) {
+                const sm_collider *o = &pb->obstacles[64 * w + __builtin_ctzll(bits)];
+                /* bounding circles first: most obstacles are too far to matter */
+                double reach = rho * per_a6 + links[k].half_length + links[k].radius + o->bound_radius;
+                sm_vec2 gap = sub(o->bound_center, mid);
+                if (dot(gap, gap) < reach * reach)
+                    rho = min_of(rho, sm_capsule_clearance(&links[k], o) / per_a6);
+            }
+    }
+    return rho;
+}
+
+double sm_span_radius(const sm_problem *pb, int i, double a6, double rho_max)
+{
+    motion m;
+    pose a, b;
+    if (!span_ends(&m, pb, i, a6, &a, &b))
+        return 0.0;
+    double rho = 0.5 * end_radius(pb, &b, i, end_radius(pb, &a, i, rho_max / 0.5));
+    for (int tries = 0; tries < BALL_TRIES && rho >= SM_BOUNDARY_TOL; tries++, rho *= 0.5)
+        if (prove_ball(&m, i, &a, &b, rho))
+            return rho;
+    return 0.0;
 }
 
 /* Samples first..last and the spans between them, as in order, until one

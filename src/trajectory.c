@@ -69,7 +69,9 @@ int sm_mask_any(const sm_problem *pb, const uint64_t *mask)
     return any != 0;
 }
 
-static unsigned collision_flags(const sm_problem *pb, int i, const sm_wrist *ws)
+/* Sample i's links, each spread[k] (NULL: 0) fatter than the capsule
+ * radius, against the obstacles they could reach. */
+static unsigned spread_collision_flags(const sm_problem *pb, int i, const sm_wrist *ws, const double *spread)
 {
     if (pb->num_obstacles == 0 || (ws->flags & SM_FLAG_UNREACHABLE))
         return 0;
@@ -78,10 +80,135 @@ static unsigned collision_flags(const sm_problem *pb, int i, const sm_wrist *ws)
         return 0;
     sm_capsule links[3];
     sm_link_capsules(pb, sm_elbow_point(pb, ws), ws->wrist, pb->p[i], links);
-    for (int k = 0; k < 3; k++)
+    for (int k = 0; k < 3; k++) {
+        links[k].radius += spread ? spread[k] : 0.0;
         if (sm_link_hits(pb, &links[k], near[k]))
             return SM_FLAG_COLLISION;
+    }
     return 0;
+}
+
+static unsigned collision_flags(const sm_problem *pb, int i, const sm_wrist *ws)
+{
+    return spread_collision_flags(pb, i, ws, NULL);
+}
+
+double sm_psi(double r)
+{
+    double u = r * (r - 1.0);
+    return u * u * u;
+}
+
+/* 1 / |s2| at its least over wrists whose |W|^2 lies in [g_lo, g_hi] (|c2|
+ * is largest at one end). */
+static double inverse_s2_bound(const sm_problem *pb, double g_lo, double g_hi)
+{
+    double l1 = pb->arm.l1, l2 = pb->arm.l2, base = l1 * l1 + l2 * l2, k = 0.5 / (l1 * l2);
+    double c_lo = (g_lo - base) * k, c_hi = (g_hi - base) * k, c2 = fmax(c_lo * c_lo, c_hi * c_hi);
+    return c2 < 1.0 ? 1.0 / sqrt(1.0 - c2) : INFINITY;
+}
+
+int sm_pose_spread(const sm_problem *pb, const sm_wrist *ws, sm_vec2 p, double dtheta, double spread[3])
+{
+    double l3 = pb->arm.l3, g = ws->wrist.x * ws->wrist.x + ws->wrist.y * ws->wrist.y;
+    double dg = SM_BALL_SLACK * 2.0 * l3 * hypot(p.x, p.y) * dtheta;
+    if (!(g - dg >= pb->reach_g_lo * SM_BALL_SLACK && (g + dg) * SM_BALL_SLACK <= pb->reach_g_hi))
+        return 0;
+    double move = SM_BALL_SLACK * l3 * dtheta, margin = SM_BALL_MARGIN * (pb->arm.l1 + pb->arm.l2 + l3);
+    spread[2] = move + margin;
+    spread[0] = spread[1] = move * inverse_s2_bound(pb, g - dg, g + dg) + margin;
+    return isfinite(spread[0]);
+}
+
+int sm_sample_ball(const sm_problem *pb, int i, double a6, double rho)
+{
+    sm_theta_poly poly = sm_theta_g_coeffs(a6, pb->theta_i, pb->theta_f);
+    sm_wrist ws = sm_solve_wrist(pb, pb->p[i], sm_theta_g_eval(&poly, pb->r[i], NULL, NULL));
+    double spread[3] = {0.0, 0.0, 0.0};
+    if (ws.flags || (rho > 0.0 && !sm_pose_spread(pb, &ws, pb->p[i], fabs(sm_psi(pb->r[i])) * rho, spread)))
+        return 0;
+    return !spread_collision_flags(pb, i, &ws, spread);
+}
+
+double sm_sample_radius(const sm_problem *pb, int i, double a6, double rho_max)
+{
+    sm_theta_poly poly = sm_theta_g_coeffs(a6, pb->theta_i, pb->theta_f);
+    sm_wrist ws = sm_solve_wrist(pb, pb->p[i], sm_theta_g_eval(&poly, pb->r[i], NULL, NULL));
+    double psi = fabs(sm_psi(pb->r[i])), l3 = pb->arm.l3, rho = 2.0 * rho_max;
+    if (ws.flags)
+        return 0.0;
+    if (psi == 0.0) /* the ends: θg does not depend on a6 */
+        return spread_collision_flags(pb, i, &ws, NULL) ? 0.0 : rho_max;
+    /* half what the clearances allow (as sm_span_radius), then halvings */
+    double g = ws.wrist.x * ws.wrist.x + ws.wrist.y * ws.wrist.y;
+    rho = fmin(rho, fmin(g - pb->reach_g_lo, pb->reach_g_hi - g) / (2.0 * l3 * hypot(pb->p[i].x, pb->p[i].y) * psi));
+    sm_capsule links[3];
+    sm_link_capsules(pb, sm_elbow_point(pb, &ws), ws.wrist, pb->p[i], links);
+    for (int k = 0; k < 3; k++) {
+        const uint64_t *near = near_mask(pb, i, k);
+        double per_a6 = l3 * psi / (k < 2 ? fabs(ws.s2) : 1.0);
+        for (int w = 0; w < pb->mask_words; w++)
+            for (uint64_t m = near[w]; m; m &= m - 1)
+                rho = fmin(rho, sm_capsule_clearance(&links[k], &pb->obstacles[64 * w + __builtin_ctzll(m)]) / per_a6);
+    }
+    rho *= 0.5;
+    for (int tries = 0; tries < 4 && rho >= SM_BOUNDARY_TOL; tries++, rho *= 0.5) {
+        double spread[3];
+        if (sm_pose_spread(pb, &ws, pb->p[i], psi * rho, spread) && !spread_collision_flags(pb, i, &ws, spread))
+            return rho;
+    }
+    return 0.0;
+}
+
+/* The deepest overlap of sample i's links with an obstacle: how far every
+ * point of the arm may move and the sample still collide (0: it does not). */
+static double collision_depth_lower(const sm_problem *pb, int i, const sm_wrist *ws)
+{
+    double depth = 0.0;
+    if (pb->num_obstacles == 0 || (ws->flags & SM_FLAG_UNREACHABLE))
+        return 0.0;
+    sm_capsule links[3];
+    sm_link_capsules(pb, sm_elbow_point(pb, ws), ws->wrist, pb->p[i], links);
+    for (int k = 0; k < 3; k++) {
+        const uint64_t *near = near_mask(pb, i, k);
+        for (int w = 0; w < pb->mask_words; w++)
+            for (uint64_t m = near[w]; m; m &= m - 1)
+                depth = fmax(depth, sm_capsule_depth(&links[k], &pb->obstacles[64 * w + __builtin_ctzll(m)]));
+    }
+    return depth;
+}
+
+/* A ball of a6 moves sample i by up to |ψ(r_i)| rho in θg, its wrist's
+ * |W|^2 by 2 l3 |P| per radian: out of the reach band by more than that, it
+ * stays out; inside, a collision deeper than the farthest any point of the
+ * arm can move (l3 / |s2| per radian, |s2| bounded over the move) stays. */
+double sm_sample_blocked(const sm_problem *pb, int i, double a6)
+{
+    sm_theta_poly poly = sm_theta_g_coeffs(a6, pb->theta_i, pb->theta_f);
+    sm_wrist ws = sm_solve_wrist(pb, pb->p[i], sm_theta_g_eval(&poly, pb->r[i], NULL, NULL));
+    double psi = fabs(sm_psi(pb->r[i])), l3 = pb->arm.l3;
+    double g = ws.wrist.x * ws.wrist.x + ws.wrist.y * ws.wrist.y;
+    double per_a6 = SM_BALL_SLACK * 2.0 * l3 * hypot(pb->p[i].x, pb->p[i].y) * psi; /* |W|^2 per unit a6 */
+    double out = fmax(pb->reach_g_lo - g * SM_BALL_SLACK, g - pb->reach_g_hi * SM_BALL_SLACK);
+    if (out > 0.0)
+        return per_a6 > 0.0 ? out / per_a6 : INFINITY;
+    if (ws.flags) /* within rounding of the band */
+        return 0.0;
+    double depth = collision_depth_lower(pb, i, &ws) - SM_BALL_MARGIN * (pb->arm.l1 + pb->arm.l2 + l3);
+    if (depth <= 0.0)
+        return 0.0;
+    if (psi == 0.0) /* the ends: θg does not depend on a6 */
+        return INFINITY;
+    /* the move's own reach shrinks |s2|: a few rounds settle the radius */
+    double rho = depth * sqrt(1.0 - fmin(1.0, ws.c2 * ws.c2)) / (SM_BALL_SLACK * l3 * psi);
+    for (int round = 0; round < 4; round++) {
+        double dg = per_a6 * rho, inv_s = inverse_s2_bound(pb, g - dg, g + dg);
+        double fits = depth / (SM_BALL_SLACK * l3 * psi * inv_s);
+        if (fits >= rho)
+            return rho;
+        rho = fits;
+    }
+    return 0.0;
 }
 
 double sm_nearest_turn(double target, double angle)
@@ -265,6 +392,11 @@ static int sample_evaluate(const sm_problem *pb, double a6, sm_sample *samples, 
     return violations;
 }
 
+int sm_sample_count(const sm_problem *pb, double a6, int give_up_after)
+{
+    return sample_evaluate(pb, a6, NULL, give_up_after, NULL);
+}
+
 int sm_trajectory_evaluate(const sm_problem *pb, double a6, sm_sample *samples, int give_up_after,
                            unsigned *flags)
 {
@@ -314,6 +446,13 @@ static double rate_excess(const sm_problem *pb, const sm_sample *s)
             excess = fmax(excess, fabs(s->qdd[j]) / pb->acceleration_max[j] - 1.0);
     }
     return excess;
+}
+
+double sm_sample_violation(const sm_problem *pb, int i, double a6)
+{
+    sm_theta_poly poly = sm_theta_g_coeffs(a6, pb->theta_i, pb->theta_f);
+    sm_wrist ws = sm_solve_wrist(pb, pb->p[i], sm_theta_g_eval(&poly, pb->r[i], NULL, NULL));
+    return fmax(reach_miss(pb, &ws), collision_depth(pb, i, &ws));
 }
 
 /* The swept checks add no term: a violation between samples only, where

@@ -1,0 +1,523 @@
+/* The map: what is proven about a6 for one request, built as the solvers ask.
+ *
+ * θg depends on a6 linearly (θg = b(r) + a6 ψ(r)), so a check proven at one
+ * a6 with its bounds widened by how far θg moves within rho holds for every
+ * a6 of that ball (sm_sample_ball, sm_span_ball).  A check is a sample, or
+ * with swept checks the motion from one sample to the next, both included.
+ *
+ * A region is an interval of a6 on which every check is covered by balls
+ * (its core), so a candidate there is feasible without an evaluation.  It
+ * grows from a feasible a6 outward, each check advancing ball by ball, the
+ * least advanced first (a heap).  Where a check can no longer be proven
+ * (SM_BOUNDARY_TOL, or a few halvings from what its clearances allow), its
+ * own per-candidate test is galloped then bisected for the boundary: the
+ * region's end.  Every other check advances to that end and, in the shadow
+ * beyond it, a little further: there (the edge) only the stalled checks
+ * can fail, and they alone are tested, which also gives the GA's count.
+ *
+ * Outside regions the per-candidate evaluation runs as before.  A cursor
+ * crosses infeasible stretches for exact and the band: by the radius within
+ * which the flagged sample stays flagged (sm_sample_blocked), or by the scan
+ * resolution where that radius is smaller, which is where a feasible
+ * stretch narrower than the resolution can be missed.  exact needs no
+ * region: the boundary it finds is bisected on the check that flags it.
+ *
+ * Joint limits act on unwrapped angles and rate limits on derivatives, not
+ * on (r, θg) alone: with either, the map is off and every candidate is
+ * evaluated in full, as before.
+ */#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "sm_internal.h"
+
+/* How far beyond a region's end, as a share of the a6 range, the checks
+ * that did not stall there are proven too. */
+#define SHADOW 0.0025
+/* The first ball a check tries moves θg by this much (radians). */
+#define FIRST_SWING 0.25
+
+int sm_map_check_count(const sm_problem *pb)
+{
+    return pb->swept ? pb->num_samples - 1 : pb->num_samples;
+}
+
+static int check_ball(const sm_problem *pb, int c, double a6, double rho)
+{
+    pb->map->balls++;
+    return pb->swept ? sm_span_ball(pb, c, a6, rho) : sm_sample_ball(pb, c, a6, rho);
+}
+
+static int check_holds(const sm_problem *pb, int c, double a6) { return check_ball(pb, c, a6, 0.0); }
+
+/* |ψ| at its largest over the check. */
+static double check_psi(const sm_problem *pb, int c)
+{
+    double a = pb->r[c], b = pb->swept ? pb->r[c + 1] : a;
+    return a <= 0.5 && b >= 0.5 ? 1.0 / 64.0 : fmax(fabs(sm_psi(a)), fabs(sm_psi(b)));
+}
+
+/* The largest ball about a6, at most guess, down to SM_BOUNDARY_TOL: its
+ * radius, or 0. */
+static double largest_ball(const sm_problem *pb, int c, double a6, double guess)
+{
+    pb->map->balls++;
+    return pb->swept ? sm_span_radius(pb, c, a6, guess) : sm_sample_radius(pb, c, a6, guess);
+}
+
+static double first_guess(const sm_problem *pb, int c)
+{
+    double psi = check_psi(pb, c), span = pb->map->hi - pb->map->lo;
+    return psi > 0.0 ? fmin(span, FIRST_SWING / psi) : span;
+}
+
+/* ---- regions ---- */
+
+static sm_map_region *region_at(const sm_map *map, double a6)
+{
+    int lo = 0, hi = map->num_regions - 1;
+    while (lo <= hi) {
+        int mid = (lo + hi) / 2;
+        sm_map_region *r = &map->regions[mid];
+        if (a6 < r->reach[0])
+            hi = mid - 1;
+        else if (a6 > r->reach[1])
+            lo = mid + 1;
+        else
+            return r;
+    }
+    return NULL;
+}
+
+/* Whether a6, inside region r, is feasible: in the core, or at an edge
+ * where the checks that stalled hold. */
+static int region_holds(const sm_problem *pb, const sm_map_region *r, double a6)
+{
+    if (a6 >= r->core[0] && a6 <= r->core[1])
+        return 1;
+    int side = a6 > r->core[1];
+    for (int k = 0; k < r->num_edge[side]; k++)
+        if (!check_holds(pb, r->edge_checks[side][k], a6))
+            return 0;
+    return 1;
+}
+
+int sm_map_knows(const sm_problem *pb, double a6, int *feasible)
+{
+    const sm_map_region *r = pb->map ? region_at(pb->map, a6) : NULL;
+    if (!r)
+        return 0;
+    *feasible = region_holds(pb, r, a6);
+    return 1;
+}
+
+int sm_map_violation(const sm_problem *pb, double a6, double *violation)
+{
+    const sm_map_region *r = pb->map ? region_at(pb->map, a6) : NULL;
+    if (!r)
+        return 0;
+    *violation = 0.0;
+    if (a6 >= r->core[0] && a6 <= r->core[1])
+        return 1;
+    int side = a6 > r->core[1];
+    for (int k = 0; k < r->num_edge[side]; k++)
+        for (int e = 0; e <= pb->swept; e++)
+            *violation = fmax(*violation, sm_sample_violation(pb, r->edge_checks[side][k] + e, a6));
+    return 1;
+}
+
+/* In a region, only the edge checks can fail: the flagged samples are
+ * theirs (with swept checks, a span's ends), and without one, the spans
+ * that fail flag their first samples, one each. */
+int sm_map_count(const sm_problem *pb, double a6, int *violations)
+{
+    const sm_map_region *r = pb->map ? region_at(pb->map, a6) : NULL;
+    if (!r)
+        return 0;
+    *violations = 0;
+    if (a6 >= r->core[0] && a6 <= r->core[1])
+        return 1;
+    int side = a6 > r->core[1], n = r->num_edge[side], flagged[2 * SM_MAP_EDGE_CHECKS], count = 0;
+    for (int k = 0; k < n; k++)
+        for (int e = 0; e <= pb->swept; e++) {
+            int i = r->edge_checks[side][k] + e, seen = 0;
+            for (int j = 0; j < count; j++)
+                seen |= flagged[j] == i;
+            if (!seen && !sm_sample_ball(pb, i, a6, 0.0))
+                flagged[count++] = i;
+        }
+    if (count || !pb->swept) {
+        *violations = count;
+        return 1;
+    }
+    for (int k = 0; k < n; k++)
+        *violations += !check_holds(pb, r->edge_checks[side][k], a6);
+    return 1;
+}
+
+static sm_map_region *insert_region(sm_map *map, const sm_map_region *r)
+{
+    if (map->num_regions == map->region_capacity) {
+        int cap = map->region_capacity ? 2 * map->region_capacity : 16;
+        sm_map_region *grown = realloc(map->regions, sizeof *grown * (size_t)cap);
+        if (!grown)
+            return NULL;
+        map->regions = grown;
+        map->region_capacity = cap;
+    }
+    int at = 0;
+    while (at < map->num_regions && map->regions[at].reach[0] < r->reach[0])
+        at++;
+    memmove(&map->regions[at + 1], &map->regions[at], sizeof *r * (size_t)(map->num_regions - at));
+    map->regions[at] = *r;
+    map->num_regions++;
+    return &map->regions[at];
+}
+
+/* ---- growing a region ---- */
+
+/* A min-heap of checks by how far they have advanced (dir * cover). */
+typedef struct {
+    int *at, count;
+    const double *cover;
+    double dir;
+} check_heap;
+
+static int heap_less(const check_heap *h, int i, int j)
+{
+    return h->dir * h->cover[h->at[i]] < h->dir * h->cover[h->at[j]];
+}
+
+static void heap_down(check_heap *h, int i)
+{
+    for (;;) {
+        int c = 2 * i + 1;
+        if (c >= h->count)
+            return;
+        if (c + 1 < h->count && heap_less(h, c + 1, c))
+            c++;
+        if (!heap_less(h, c, i))
+            return;
+        int t = h->at[i];
+        h->at[i] = h->at[c];
+        h->at[c] = t;
+        i = c;
+    }
+}
+
+static void heap_pop(check_heap *h)
+{
+    h->at[0] = h->at[--h->count];
+    heap_down(h, 0);
+}
+
+/* Where check c, holding at `from`, first fails going dir (not past
+ * limit): the last a6 at which it holds, to SM_BOUNDARY_TOL.  Its own test
+ * at points step (its last ball's radius), twice that, ... on, at most the
+ * scan resolution apart, then bisected: a failing stretch narrower than
+ * the resolution can be stepped over, as the per-candidate search could. */
+static double check_boundary(const sm_problem *pb, int c, double from, double dir, double limit, double step,
+                             long *evaluations)
+{
+    double good = from;
+    step = fmin(fmax(step, SM_BOUNDARY_TOL), pb->map->resolution);
+    for (;;) {
+        double y = good + dir * step;
+        if (dir * (y - limit) >= 0.0)
+            y = limit;
+        (*evaluations)++;
+        if (!check_holds(pb, c, y)) {
+            while (fabs(y - good) > SM_BOUNDARY_TOL) {
+                double mid = 0.5 * (good + y);
+                if (mid == good || mid == y)
+                    break;
+                (*evaluations)++;
+                if (check_holds(pb, c, mid))
+                    good = mid;
+                else
+                    y = mid;
+            }
+            return good;
+        }
+        good = y;
+        if (y == limit)
+            return good;
+        step = fmin(2.0 * step, pb->map->resolution);
+    }
+}
+
+/* The region's end on that side moves back to end: the stalled checks that
+ * cover it are no longer tested at the edge. */
+static double cut_edge(sm_map_region *r, int side, const double *cover, double dir, double end)
+{
+    int kept = 0;
+    for (int k = 0; k < r->num_edge[side]; k++)
+        if (dir * (cover[r->edge_checks[side][k]] - end) < 0.0)
+            r->edge_checks[side][kept++] = r->edge_checks[side][k];
+    r->num_edge[side] = kept;
+    return end;
+}
+
+/* Advances the checks in the heap until they cover target, or one stalls
+ * first: where they all reach then. */
+static double advance(const sm_problem *pb, check_heap *h, double target)
+{
+    sm_map *map = pb->map;
+    double dir = h->dir, *cover = (double *)h->cover;
+    while (h->count && dir * (cover[h->at[0]] - target) < 0.0) {
+        int c = h->at[0];
+        double rho = largest_ball(pb, c, cover[c], fmin(2.0 * map->radius[c], fabs(target - cover[c]) + SM_BOUNDARY_TOL));
+        if (rho > 0.0) {
+            cover[c] += dir * rho;
+            map->radius[c] = rho;
+            heap_down(h, 0);
+        } else {
+            return cover[c];
+        }
+    }
+    return target;
+}
+
+/* Advances every check from its cover in direction side (0: down, 1: up)
+ * until all of them reach the region's end, which is the limit or the
+ * boundary of a check that stalls; then, in the region's shadow beyond
+ * that end, those that did not stall a little further (SHADOW of the
+ * range), so that there the stalled checks alone settle a candidate; fills
+ * that side of r. */
+static void grow_side(const sm_problem *pb, sm_map_region *r, int side, double limit, long *evaluations)
+{
+    sm_map *map = pb->map;
+    double dir = side ? 1.0 : -1.0, *cover = side ? map->cover_hi : map->cover_lo;
+    check_heap h = {map->heap, map->checks, cover, dir};
+    for (int c = 0; c < map->checks; c++)
+        h.at[c] = c;
+    for (int i = h.count / 2 - 1; i >= 0; i--)
+        heap_down(&h, i);
+    double end = limit;
+    r->num_edge[side] = 0;
+    while (h.count && dir * (cover[h.at[0]] - end) < 0.0) {
+        int c = h.at[0];
+        double rho = largest_ball(pb, c, cover[c], fmin(2.0 * map->radius[c], fabs(end - cover[c]) + SM_BOUNDARY_TOL));
+        if (rho > 0.0) {
+            cover[c] += dir * rho;
+            map->radius[c] = rho;
+            heap_down(&h, 0);
+            continue;
+        }
+        heap_pop(&h);
+        double b = check_boundary(pb, c, cover[c], dir, end, map->radius[c], evaluations);
+        if (dir * (b - end) < 0.0)
+            end = cut_edge(r, side, cover, dir, b);
+        if (dir * (cover[c] - end) < 0.0) { /* c is tested itself beyond its cover */
+            if (r->num_edge[side] == SM_MAP_EDGE_CHECKS)
+                end = cut_edge(r, side, cover, dir, cover[c]);
+            else
+                r->edge_checks[side][r->num_edge[side]++] = c;
+        }
+    }
+    double core = end;
+    for (int c = 0; c < map->checks; c++)
+        if (dir * (cover[c] - core) < 0.0)
+            core = cover[c];
+    r->core[side] = core;
+    r->end[side] = end;
+    r->reach[side] = end;
+    if (r->num_edge[side] > 0) {
+        double shadow = end + dir * SHADOW * (map->hi - map->lo);
+        r->reach[side] = advance(pb, &h, dir * (shadow - limit) > 0.0 ? limit : shadow);
+    }
+}
+
+/* The region about a feasible a6 (NULL when out of memory), grown on the
+ * sides in the mask (1: down, 2: up; an end not grown is where a6's own
+ * balls reach). */
+static const sm_map_region *grow(const sm_problem *pb, double a6, int sides, const double bounds[2],
+                                  long *evaluations)
+{
+    sm_map *map = pb->map;
+    /* up to the bounds, the neighbouring regions, the range */
+    double limit[2] = {fmax(map->lo, bounds[0]), fmin(map->hi, bounds[1])};
+    for (int k = 0; k < map->num_regions; k++) {
+        const sm_map_region *n = &map->regions[k];
+        if (n->reach[1] < a6)
+            limit[0] = fmax(limit[0], n->reach[1]);
+        else if (n->reach[0] > a6)
+            limit[1] = fmin(limit[1], n->reach[0]);
+    }
+    double extent = 0.0; /* what the balls need reach */
+    for (int side = 0; side < 2; side++)
+        if (sides & (1 << side))
+            extent = fmax(extent, fabs(limit[side] - a6));
+    for (int c = 0; c < map->checks; c++) { /* one that cannot be proven at a6 stalls at once */
+        double rho = largest_ball(pb, c, a6, fmin(first_guess(pb, c), extent + SM_BOUNDARY_TOL));
+        map->radius[c] = rho;
+        map->cover_lo[c] = a6 - rho;
+        map->cover_hi[c] = a6 + rho;
+    }
+    sm_map_region r;
+    memset(&r, 0, sizeof r);
+    memcpy(map->seed_radius, map->radius, sizeof(double) * (size_t)map->checks);
+    for (int side = 0; side < 2; side++) {
+        if (!(sides & (1 << side)))
+            limit[side] = a6;
+        memcpy(map->radius, map->seed_radius, sizeof(double) * (size_t)map->checks);
+        grow_side(pb, &r, side, limit[side], evaluations);
+    }
+    return insert_region(map, &r);
+}
+
+/* ---- what the solvers call ---- */
+
+static const double everywhere[2] = {-INFINITY, INFINITY};
+
+int sm_map_feasible(const sm_problem *pb, double a6, long *evaluations)
+{
+    int feasible;
+    (*evaluations)++;
+    if (sm_map_knows(pb, a6, &feasible))
+        return feasible;
+    if (sm_trajectory_evaluate(pb, a6, NULL, 0, NULL) != 0)
+        return 0;
+    if (pb->map)
+        grow(pb, a6, 3, everywhere, evaluations);
+    return 1;
+}
+
+int sm_map_test(const sm_problem *pb, double a6, long *evaluations)
+{
+    int feasible;
+    (*evaluations)++;
+    if (sm_map_knows(pb, a6, &feasible))
+        return feasible;
+    return sm_trajectory_evaluate(pb, a6, NULL, 0, NULL) == 0;
+}
+
+void sm_map_note_feasible(const sm_problem *pb, double a6, long *evaluations)
+{
+    int known;
+    if (pb->map && !sm_map_knows(pb, a6, &known))
+        grow(pb, a6, 3, everywhere, evaluations);
+}
+
+/* The largest radius within which what flags a6 near sample i stays: the
+ * samples of the flagged check and its neighbours. */
+static double blocked_radius(const sm_problem *pb, double a6)
+{
+    int n = pb->num_samples, at = *pb->probe_start;
+    double rho = 0.0;
+    for (int i = at - 1; i <= at + 2; i++)
+        if (i >= 0 && i < n)
+            rho = fmax(rho, sm_sample_blocked(pb, i, a6));
+    return rho;
+}
+
+void sm_cursor_init(sm_cursor *cur, double start, double limit)
+{
+    cur->x = start;
+    cur->start = start;
+    cur->limit = limit;
+    cur->dir = limit >= start ? 1.0 : -1.0;
+    cur->prev = start;
+    cur->found = cur->done = 0;
+}
+
+/* The check that flags a6, which the per-candidate probe just found
+ * infeasible (its flagged sample is in probe_start): -1 if none does. */
+static int flagged_check(const sm_problem *pb, double a6)
+{
+    int at = *pb->probe_start, last = sm_map_check_count(pb) - 1;
+    for (int c = at; c >= at - 1 && c >= 0; c--) /* a sample's own flags are both its spans' */
+        if (c <= last && !check_holds(pb, c, a6))
+            return c;
+    return -1;
+}
+
+/* The feasible a6 nearest bad, good being feasible and bad not: the
+ * check that flags bad is bisected alone to where it holds, and that point
+ * tested in full; if another check flags it, that one next, and so on. */
+static double nearest_feasible(const sm_problem *pb, double good, double bad, long *evaluations)
+{
+    for (int c; (c = flagged_check(pb, bad)) >= 0;) {
+        double holds = good;
+        while (fabs(holds - bad) > SM_BOUNDARY_TOL) {
+            double mid = 0.5 * (holds + bad);
+            if (mid == holds || mid == bad)
+                break;
+            (*evaluations)++;
+            if (check_holds(pb, c, mid))
+                holds = mid;
+            else
+                bad = mid;
+        }
+        (*evaluations)++;
+        if (sm_trajectory_evaluate(pb, holds, NULL, 0, NULL) == 0)
+            return holds;
+        bad = holds;
+    }
+    return sm_bisect_boundary(pb, good, bad, evaluations);
+}
+
+/* The feasible a6 nearest the cursor's start, x being feasible and the
+ * cursor's last point not: the end of x's region toward that point when x
+ * lies in one, else the nearest feasible a6 after that point. */
+static double near_end(const sm_problem *pb, sm_cursor *cur, long *evaluations)
+{
+    if (cur->x == cur->start)
+        return cur->x;
+    const sm_map_region *r = pb->map ? region_at(pb->map, cur->x) : NULL;
+    double end = r ? r->end[cur->dir > 0 ? 0 : 1] : cur->x;
+    if (r && cur->dir * (end - cur->prev) > 0.0)
+        return end;
+    if (!pb->map)
+        return sm_bisect_boundary(pb, cur->x, cur->prev, evaluations);
+    sm_trajectory_evaluate(pb, cur->prev, NULL, 0, NULL); /* for its flagged sample */
+    return nearest_feasible(pb, cur->x, cur->prev, evaluations);
+}
+
+void sm_cursor_skip(const sm_problem *pb, sm_cursor *cur, double resolution)
+{
+    if (cur->x == cur->limit) {
+        cur->done = 1;
+        return;
+    }
+    double step = pb->map ? fmax(resolution, blocked_radius(pb, cur->x)) : resolution;
+    cur->prev = cur->x;
+    cur->x += cur->dir * step;
+    if (cur->dir * (cur->x - cur->limit) > 0.0)
+        cur->x = cur->limit;
+}
+
+void sm_cursor_step(const sm_problem *pb, sm_cursor *cur, double resolution, long *evaluations)
+{
+    if (cur->done)
+        return;
+    if (sm_map_test(pb, cur->x, evaluations)) {
+        cur->boundary = near_end(pb, cur, evaluations);
+        cur->found = cur->done = 1;
+        return;
+    }
+    sm_cursor_skip(pb, cur, resolution);
+}
+
+double sm_map_run_end(const sm_problem *pb, double a6)
+{
+    const sm_map *map = pb->map;
+    const sm_map_region *r = map ? region_at(map, a6) : NULL;
+    if (!r)
+        return a6;
+    int k = (int)(r - map->regions);
+    while (k + 1 < map->num_regions && map->regions[k + 1].end[0] <= map->regions[k].end[1])
+        k++;
+    return map->regions[k].end[1];
+}
+
+int sm_map_reset(sm_map *map, const sm_problem *pb, double lo, double hi, double resolution)
+{
+    map->resolution = resolution;
+    map->num_regions = 0;
+    map->balls = 0;
+    map->lo = lo;
+    map->hi = hi;
+    map->checks = sm_map_check_count(pb);
+    return !pb->has_joint_limits && !pb->has_velocity_limits && !pb->has_acceleration_limits;
+}
