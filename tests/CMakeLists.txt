@@ -1,7 +1,7 @@
 find_package(cmocka REQUIRED)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 
-foreach(name kinematics theta bezier collision trajectory cases solvers swept repair)
+foreach(name kinematics theta bezier collision trajectory cases solvers swept repair map)
   add_executable(test_${name} test_${name}.c)
   target_include_directories(test_${name} PRIVATE ${CMOCKA_INCLUDE_DIR})
   target_link_libraries(test_${name} PRIVATE selfmotion_json selfmotion_problems ${CMOCKA_LIBRARIES})
