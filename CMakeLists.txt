@@ -120,7 +120,7 @@ add_executable(selfmotiond src/daemon_main.c)
 target_link_libraries(selfmotiond PRIVATE selfmotion_lcm Threads::Threads)
 
 add_executable(selfmotion-bench tools/bench.c tools/bench_daemon.c)
-target_link_libraries(selfmotion-bench PRIVATE selfmotion_json selfmotion_lcm cjson)
+target_link_libraries(selfmotion-bench PRIVATE selfmotion_json selfmotion_lcm cjson Threads::Threads)
 target_compile_definitions(selfmotion-bench PRIVATE SM_CASES_DIR="${SM_SHARED_DIR}/cases")
 
 # Random problems, for the quality benchmark and the tests.

@@ -6,6 +6,7 @@
  * --json.  A benchmark, not a test: the figures depend on the machine and
  * its load.  BENCHMARKS.md has a run and the command. */
 #include <dirent.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -109,13 +110,13 @@ static double ns_per_sample(const plan_row *r)
 
 static void print_header(const char *title)
 {
-    printf("\n%s\n%-20s %-9s %-8s %-10s %5s %4s %6s %9s %9s %8s\n", title, "case", "solver", "checks",
+    printf("\n%s\n%-20s %-10s %-8s %-10s %5s %4s %6s %9s %9s %8s\n", title, "case", "solver", "checks",
            "status", "samp", "obst", "evals", "ms/plan", "p90 ms", "ns/samp");
 }
 
 static void print_row(const plan_row *r)
 {
-    printf("%-20s %-9s %-8s %-10s %5d %4d %6ld %9.3f %9.3f %8.1f\n", r->name, r->solver, r->checks,
+    printf("%-20s %-10s %-8s %-10s %5d %4d %6ld %9.3f %9.3f %8.1f\n", r->name, r->solver, r->checks,
            sm_status_name(r->status), r->samples, r->obstacles, r->evals, r->median_ms, r->p90_ms,
            ns_per_sample(r));
 }
@@ -160,7 +161,8 @@ static void emit(report *rep, const plan_row *r)
     }
 }
 
-/* Each solver, with swept checks (the default) and with samples only. */
+/* Each solver, with swept checks (the default) and with samples only; and
+ * exact with the feasible band. */
 static int bench_case(const char *path, int runs, sm_planner *pl, report *rep)
 {
     static const sm_solver solvers[] = {SM_SOLVER_GA, SM_SOLVER_GA_NLOPT, SM_SOLVER_EXACT};
@@ -174,6 +176,11 @@ static int bench_case(const char *path, int runs, sm_planner *pl, report *rep)
             plan_row r = time_plans(&in, runs, pl);
             emit(rep, &r);
         }
+    in.req.feasible_intervals = 1; /* exact with the band: the band's cost is the difference */
+    in.req.swept_checks = 1;
+    plan_row r = time_plans(&in, runs, pl);
+    r.solver = "exact+band";
+    emit(rep, &r);
     sm_json_request_free(&in);
     return 1;
 }
@@ -182,9 +189,11 @@ static int bench_case(const char *path, int runs, sm_planner *pl, report *rep)
 
 #define FAR_OBSTACLES 64
 
-/* paper-I-obstacles's GA with num_samples from 101 to 3201, then paper-I
- * with 0 to 64 small circles where the arm never goes (x < -10), as in a
- * scene whose obstacles are mostly elsewhere: what the broadphase costs. */
+/* paper-I-obstacles's GA with num_samples from 101 to 3201; then paper-I
+ * with 0 to 64 small circles off its motion at the paper's a6 (x < -10,
+ * which the arm reaches only at other a6), and again out of the arm's
+ * reach altogether (x < -50: the culling masks drop them): what the
+ * broadphase costs; then with circles in reach, along the path. */
 static int bench_scaling(int runs, sm_planner *pl, report *rep)
 {
     sm_json_request in;
@@ -201,13 +210,37 @@ static int bench_scaling(int runs, sm_planner *pl, report *rep)
     if (!load(SM_CASES_DIR "/paper-I.json", &in))
         return 0;
     static sm_obstacle far[FAR_OBSTACLES];
-    for (int k = 0; k < FAR_OBSTACLES; k++)
-        far[k] = (sm_obstacle){.kind = SM_OBSTACLE_CIRCLE, .center = {-15.0 - 5.0 * (k % 8), -35.0 + 10.0 * (k / 8)},
-                               .radius = 1.5};
     in.req.solver = SM_SOLVER_GA;
     in.req.obstacles = far;
-    section(rep, "scaling_obstacles", "scaling: plan time against obstacles away from the arm (ga, swept)");
-    for (int count = 0; count <= FAR_OBSTACLES; count = count ? 2 * count : 1) {
+    static const struct {
+        double x;
+        const char *key, *title;
+    } sets[] = {{-15.0, "scaling_obstacles", "scaling: plan time against obstacles off the paper's motion (ga, swept)"},
+                {-55.0, "scaling_unreachable", "scaling: plan time against obstacles out of the arm's reach (ga, swept)"}};
+    for (size_t set = 0; set < 2; set++) {
+        for (int k = 0; k < FAR_OBSTACLES; k++)
+            far[k] = (sm_obstacle){.kind = SM_OBSTACLE_CIRCLE,
+                                   .center = {sets[set].x - 5.0 * (k % 8), -35.0 + 10.0 * (k / 8)}, .radius = 1.5};
+        section(rep, sets[set].key, sets[set].title);
+        for (int count = 0; count <= FAR_OBSTACLES; count = count ? 2 * count : 1) {
+            in.req.num_obstacles = count;
+            plan_row r = time_plans(&in, runs, pl);
+            emit(rep, &r);
+        }
+    }
+    /* and 4 to 64 circles of radius 0.5 along the path, just past the arm's
+     * reach of 80 from the base (the path crosses itself: nearer, some
+     * would be on it): within the links' culling reach of the path, so
+     * tested, never hit */
+    static sm_obstacle near[FAR_OBSTACLES];
+    section(rep, "scaling_near", "scaling: plan time against obstacles along the path (ga, swept)");
+    for (int count = 4; count <= FAR_OBSTACLES; count *= 4) {
+        for (int k = 0; k < count; k++) {
+            double angle = -0.3 + 1.7 * (k + 0.5) / count; /* the path's directions from the base */
+            near[k] = (sm_obstacle){.kind = SM_OBSTACLE_CIRCLE, .center = {82.0 * cos(angle), 82.0 * sin(angle)},
+                                    .radius = 0.5};
+        }
+        in.req.obstacles = near;
         in.req.num_obstacles = count;
         plan_row r = time_plans(&in, runs, pl);
         emit(rep, &r);
@@ -245,6 +278,8 @@ static int bench_daemon(const char *daemon, const char *case_path, int requests,
     for (int w = 0; w < 2; w++)
         t[w].plans_per_second = bench_quantile(rate[w], THROUGHPUT_ROUNDS, 0.5);
     ok &= bench_daemon_latency(daemon, &in, runs, &lat);
+    bench_wake wake;
+    ok &= bench_wake_floor(2000, &wake);
     if (!ok) {
         fprintf(stderr, "selfmotion-bench: the daemon did not answer every request\n");
         sm_json_request_free(&in);
@@ -266,6 +301,8 @@ static int bench_daemon(const char *daemon, const char *case_path, int requests,
         cJSON_AddNumberToObject(d, "plan_p99_ms", lat.plan_p99_ms);
         cJSON_AddNumberToObject(d, "overhead_median_ms", lat.overhead_median_ms);
         cJSON_AddNumberToObject(d, "overhead_p99_ms", lat.overhead_p99_ms);
+        cJSON_AddNumberToObject(d, "wake_median_us", wake.median_us);
+        cJSON_AddNumberToObject(d, "wake_p99_us", wake.p99_us);
         sm_json_request_free(&in);
         return 1;
     }
@@ -278,6 +315,8 @@ static int bench_daemon(const char *daemon, const char *case_path, int requests,
     printf("  latency            median %8.3f ms   p99 %8.3f ms\n", lat.median_ms, lat.p99_ms);
     printf("  plan in the daemon median %8.3f ms   p99 %8.3f ms\n", lat.plan_median_ms, lat.plan_p99_ms);
     printf("  latency - its plan median %8.3f ms   p99 %8.3f ms\n", lat.overhead_median_ms, lat.overhead_p99_ms);
+    printf("the floor: a worker waking the LCM thread as the daemon's do (%d wakes)\n", wake.wakes);
+    printf("  hand-over          median %8.3f ms   p99 %8.3f ms\n", 1e-3 * wake.median_us, 1e-3 * wake.p99_us);
     sm_json_request_free(&in);
     return 1;
 }

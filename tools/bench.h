@@ -28,4 +28,14 @@ int bench_daemon_throughput(const char *daemon, const sm_json_request *in, int w
 /* runs requests one at a time, after a few untimed ones. */
 int bench_daemon_latency(const char *daemon, const sm_json_request *in, int runs, bench_latency *out);
 
+/* The floor under a reply's latency: a hand-over from one thread to
+ * another as the daemon's worker and LCM thread do it (a mutex, a byte
+ * down a pipe, poll), wakes times, in microseconds. */
+typedef struct {
+    int wakes;
+    double median_us, p99_us;
+} bench_wake;
+
+int bench_wake_floor(int wakes, bench_wake *out);
+
 #endif

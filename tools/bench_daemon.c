@@ -1,5 +1,7 @@
 /* selfmotion-bench through the daemon: plans per second with one or more
  * workers, and request-to-reply latency over LCM loopback. */
+#include <poll.h>
+#include <pthread.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -188,4 +190,64 @@ int bench_daemon_latency(const char *daemon, const sm_json_request *in, int runs
     free(over);
     session_stop(&s);
     return ok && got == runs;
+}
+
+/* ---- the floor: one thread waking another as selfmotiond's do ---- */
+
+typedef struct {
+    int pipe[2];
+    pthread_mutex_t lock;
+    double sent;
+    double *us;
+    int count;
+    lcm_t *lcm;
+} waker;
+
+/* As the daemon's LCM thread: poll on its LCM socket and the wake-up pipe,
+ * drain the pipe, take what was handed over under the lock. */
+static void *wake_listener(void *arg)
+{
+    waker *w = arg;
+    int lcm_fd = lcm_get_fileno(w->lcm);
+    char drain[64];
+    for (int i = 0; i < w->count; i++) {
+        struct pollfd fds[2] = {{lcm_fd, POLLIN, 0}, {w->pipe[0], POLLIN, 0}};
+        if (poll(fds, 2, 1000) <= 0 || !(fds[1].revents & POLLIN) || read(w->pipe[0], drain, sizeof drain) <= 0)
+            continue;
+        double now = bench_now();
+        pthread_mutex_lock(&w->lock);
+        w->us[i] = 1e6 * (now - w->sent);
+        pthread_mutex_unlock(&w->lock);
+    }
+    return NULL;
+}
+
+int bench_wake_floor(int wakes, bench_wake *out)
+{
+    waker w = {.count = wakes};
+    w.us = calloc((size_t)wakes, sizeof *w.us);
+    w.lcm = lcm_create("udpm://239.255.76.67:39999?ttl=0");
+    pthread_t listener;
+    int ok = w.us && w.lcm && pipe(w.pipe) == 0 && pthread_mutex_init(&w.lock, NULL) == 0 &&
+             pthread_create(&listener, NULL, wake_listener, &w) == 0;
+    if (ok) {
+        struct timespec pause = {0, 200000}; /* the listener is asleep in poll by then */
+        for (int i = 0; i < wakes; i++) {
+            nanosleep(&pause, NULL);
+            pthread_mutex_lock(&w.lock);
+            w.sent = bench_now();
+            pthread_mutex_unlock(&w.lock);
+            ok &= write(w.pipe[1], "w", 1) == 1;
+        }
+        pthread_join(listener, NULL);
+        out->wakes = wakes;
+        out->median_us = bench_quantile(w.us, wakes, 0.5);
+        out->p99_us = bench_quantile(w.us, wakes, 0.99);
+        close(w.pipe[0]);
+        close(w.pipe[1]);
+    }
+    if (w.lcm)
+        lcm_destroy(w.lcm);
+    free(w.us);
+    return ok;
 }
