@@ -38,8 +38,8 @@ static const double gl_w[4] = {0.3626837833783620, 0.3137066458778873, 0.2223810
  * ∂θ'/∂a6 = 3 r^2 (r - 1)^2 (2 r - 1). */
 static void integrand(const sm_theta_poly *p, double r, double w, int derivs, double acc[3])
 {
-    double u;
-    sm_theta_g_eval(p, r, &u, NULL);
+    /* θ' alone, as sm_theta_g_eval computes it (the same bits) */
+    double u = r * r * (3.0 * p->a3 + r * (4.0 * p->a4 + r * (5.0 * p->a5 + r * 6.0 * p->a6)));
     double s = sqrt(1.0 + u * u);
     acc[0] += w * s;
     if (derivs) {
