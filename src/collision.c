@@ -1,10 +1,13 @@
-/* Link-obstacle collisions: libccd's MPR on thin prisms, behind a
- * bounding-circle broadphase that decides a capsule against a circle by
- * itself; and the planar distances the map's ball proofs are guided by.
+/* Link-obstacle collisions: a link's capsule and its swept hull decided in
+ * the plane (a bounding-circle broadphase, then exact distances); how deep
+ * a link is in an obstacle by libccd's MPR on thin prisms; and the planar
+ * distances the map's ball proofs are guided by.
  *
  * libccd works in 3-D, so every planar shape becomes a prism of the same
  * half-height: two prisms overlap exactly when their sections do.  A zero
- * height makes MPR miss real overlaps (BUILD-NOTES), hence PRISM_HALF_HEIGHT. */
+ * height makes MPR miss real overlaps (BUILD-NOTES), hence PRISM_HALF_HEIGHT.
+ * Its yes/no answer rounds at about 1e-2 of a gap on thin links, too coarse
+ * for a feasibility boundary, so only the depth comes from it. */
 #include <math.h>
 #include <stdio.h>
 
@@ -146,6 +149,8 @@ static void obstacle_center(const void *obj, ccd_vec3_t *out)
     ccdVec3Set(out, c->bound_center.x, c->bound_center.y, 0.0);
 }
 
+static double orient(sm_vec2 a, sm_vec2 b, sm_vec2 c) { return cross(sub(b, a), sub(c, a)); }
+
 /* Squared distance from point c to segment a-b. */
 static double segment_point_dist2(sm_vec2 a, sm_vec2 b, sm_vec2 c)
 {
@@ -175,107 +180,6 @@ static void init_mpr(ccd_t *ccd, ccd_support_fn support1, ccd_center_fn center1,
 static void init_ccd(ccd_t *ccd, const sm_capsule *link, const sm_collider *obstacle)
 {
     init_mpr(ccd, capsule_support, capsule_center, 2.0 * link->half_length + link->radius + obstacle->bound_radius);
-}
-
-/* Broadphase in two steps against the obstacle's bounding circle: the
- * link's own bounding circle (a few multiplications), then the exact
- * segment-to-centre distance, which is tight for long thin links and, for
- * a circle, the answer. */
-int sm_capsule_hits(const sm_capsule *link, const sm_collider *obstacle)
-{
-    sm_vec2 mid = {0.5 * (link->a.x + link->b.x), 0.5 * (link->a.y + link->b.y)};
-    sm_vec2 gap = sub(obstacle->bound_center, mid);
-    double reach = link->radius + obstacle->bound_radius;
-    double loose = reach + link->half_length;
-    if (dot(gap, gap) > loose * loose)
-        return 0;
-    if (segment_point_dist2(link->a, link->b, obstacle->bound_center) > reach * reach)
-        return 0;
-    if (obstacle->shape->kind == SM_OBSTACLE_CIRCLE)
-        return 1;
-
-    ccd_t ccd;
-    init_ccd(&ccd, link, obstacle);
-    return ccdMPRIntersect(link, obstacle, &ccd);
-}
-
-/* The hull of the two segments' four ends, inflated: the farther of the two
- * capsules' support points. */
-static void sweep_support(const void *obj, const ccd_vec3_t *dir, ccd_vec3_t *out)
-{
-    const sm_sweep *s = obj;
-    sm_vec2 d = {ccdVec3X(dir), ccdVec3Y(dir)}, best = s->a0;
-    const sm_vec2 ends[3] = {s->b0, s->a1, s->b1};
-    double best_dot = dot(best, d);
-    for (int k = 0; k < 3; k++)
-        if (dot(ends[k], d) > best_dot) {
-            best_dot = dot(ends[k], d);
-            best = ends[k];
-        }
-    prism_point(inflate(best, s->radius, dir), dir, out);
-}
-
-static void sweep_center(const void *obj, ccd_vec3_t *out)
-{
-    const sm_sweep *s = obj;
-    ccdVec3Set(out, 0.25 * (s->a0.x + s->b0.x + s->a1.x + s->b1.x),
-               0.25 * (s->a0.y + s->b0.y + s->a1.y + s->b1.y), 0.0);
-}
-
-static double orient(sm_vec2 a, sm_vec2 b, sm_vec2 c) { return cross(sub(b, a), sub(c, a)); }
-
-/* Inside or on the triangle; a degenerate triangle errs towards inside. */
-static int in_triangle(sm_vec2 a, sm_vec2 b, sm_vec2 c, sm_vec2 p)
-{
-    double o1 = orient(a, b, p), o2 = orient(b, c, p), o3 = orient(c, a, p);
-    return (o1 >= 0.0 && o2 >= 0.0 && o3 >= 0.0) || (o1 <= 0.0 && o2 <= 0.0 && o3 <= 0.0);
-}
-
-/* Squared distance from c to the hull of the sweep's four ends: 0 inside,
- * else the nearest of the six segments between them (the hull's edges are
- * among them, and all of them lie in the hull). */
-static double hull_point_dist2(const sm_sweep *s, sm_vec2 c)
-{
-    const sm_vec2 p[4] = {s->a0, s->b0, s->a1, s->b1};
-    if (in_triangle(p[0], p[1], p[2], c) || in_triangle(p[0], p[1], p[3], c) ||
-        in_triangle(p[0], p[2], p[3], c) || in_triangle(p[1], p[2], p[3], c))
-        return 0.0;
-    double d2 = INFINITY;
-    for (int i = 0; i < 4; i++)
-        for (int j = i + 1; j < 4; j++) {
-            double dij = segment_point_dist2(p[i], p[j], c);
-            d2 = dij < d2 ? dij : d2;
-        }
-    return d2;
-}
-
-/* Broadphase: the hull lies within e of the first segment, e being how far
- * the second segment's ends moved (distance to a segment is convex, so no
- * point of the hull is farther), so the capsule around the first segment
- * with radius + e bounds it: its bounding circle first, then the
- * segment-to-centre distance.  Against the obstacle's bounding circle the
- * hull's own distance is exact: conclusive for a circle, a last cheap
- * rejection for a polygon, which MPR then decides. */
-int sm_sweep_hits(const sm_sweep *sweep, const sm_collider *obstacle)
-{
-    sm_vec2 da = sub(sweep->a1, sweep->a0), db = sub(sweep->b1, sweep->b0);
-    double e2a = dot(da, da), e2b = dot(db, db), e = sqrt(e2a > e2b ? e2a : e2b);
-    double tight = sweep->radius + obstacle->bound_radius, reach = tight + e;
-    double loose = reach + sweep->half_length;
-    sm_vec2 mid = {0.5 * (sweep->a0.x + sweep->b0.x), 0.5 * (sweep->a0.y + sweep->b0.y)};
-    sm_vec2 gap = sub(obstacle->bound_center, mid);
-    if (dot(gap, gap) > loose * loose)
-        return 0;
-    if (segment_point_dist2(sweep->a0, sweep->b0, obstacle->bound_center) > reach * reach)
-        return 0;
-    if (hull_point_dist2(sweep, obstacle->bound_center) > tight * tight)
-        return 0;
-    if (obstacle->shape->kind == SM_OBSTACLE_CIRCLE)
-        return 1;
-
-    ccd_t ccd;
-    init_mpr(&ccd, sweep_support, sweep_center, 2.0 * sweep->half_length + e + sweep->radius + obstacle->bound_radius);
-    return ccdMPRIntersect(sweep, obstacle, &ccd);
 }
 
 /* Squared distance between segments a-b and c-d: 0 when they cross, else
@@ -313,6 +217,113 @@ static double inside_depth(const sm_obstacle *o, sm_vec2 p)
     return depth;
 }
 
+/* A capsule overlaps a convex polygon when its segment starts inside it or
+ * comes within the radius of an edge (crossing one included). */
+static int capsule_polygon_overlap(const sm_capsule *link, const sm_obstacle *o)
+{
+    if (inside_depth(o, link->a) >= 0.0)
+        return 1;
+    double r2 = link->radius * link->radius;
+    for (int i = 0; i < o->num_vertices; i++)
+        if (segment_segment_dist2(link->a, link->b, o->vertices[i], o->vertices[(i + 1) % o->num_vertices]) <= r2)
+            return 1;
+    return 0;
+}
+
+/* Broadphase in two steps against the obstacle's bounding circle: the
+ * link's own bounding circle (a few multiplications), then the exact
+ * segment-to-centre distance, which is tight for long thin links and, for
+ * a circle, the answer.  A polygon is decided in the plane too: on a link
+ * of zero radius, a flat prism, MPR reported hits at gaps up to 2e-2. */
+int sm_capsule_hits(const sm_capsule *link, const sm_collider *obstacle)
+{
+    sm_vec2 mid = {0.5 * (link->a.x + link->b.x), 0.5 * (link->a.y + link->b.y)};
+    sm_vec2 gap = sub(obstacle->bound_center, mid);
+    double reach = link->radius + obstacle->bound_radius;
+    double loose = reach + link->half_length;
+    if (dot(gap, gap) > loose * loose)
+        return 0;
+    if (segment_point_dist2(link->a, link->b, obstacle->bound_center) > reach * reach)
+        return 0;
+    return obstacle->shape->kind == SM_OBSTACLE_CIRCLE || capsule_polygon_overlap(link, obstacle->shape);
+}
+
+/* Inside or on the triangle; a degenerate triangle errs towards inside. */
+static int in_triangle(sm_vec2 a, sm_vec2 b, sm_vec2 c, sm_vec2 p)
+{
+    double o1 = orient(a, b, p), o2 = orient(b, c, p), o3 = orient(c, a, p);
+    return (o1 >= 0.0 && o2 >= 0.0 && o3 >= 0.0) || (o1 <= 0.0 && o2 <= 0.0 && o3 <= 0.0);
+}
+
+static int in_hull(const sm_vec2 p[4], sm_vec2 c)
+{
+    return in_triangle(p[0], p[1], p[2], c) || in_triangle(p[0], p[1], p[3], c) || in_triangle(p[0], p[2], p[3], c) ||
+           in_triangle(p[1], p[2], p[3], c);
+}
+
+/* Squared distance from c to the hull of the sweep's four ends: 0 inside,
+ * else the nearest of the six segments between them (the hull's edges are
+ * among them, and all of them lie in the hull). */
+static double hull_point_dist2(const sm_sweep *s, sm_vec2 c)
+{
+    const sm_vec2 p[4] = {s->a0, s->b0, s->a1, s->b1};
+    if (in_hull(p, c))
+        return 0.0;
+    double d2 = INFINITY;
+    for (int i = 0; i < 4; i++)
+        for (int j = i + 1; j < 4; j++) {
+            double dij = segment_point_dist2(p[i], p[j], c);
+            d2 = dij < d2 ? dij : d2;
+        }
+    return d2;
+}
+
+/* The hull of the sweep's four ends, inflated, against a convex polygon: a
+ * polygon vertex inside the hull, a hull end inside the polygon, or one of
+ * the six segments between the ends (the hull's edges among them) within
+ * the radius of an edge.  In the plane, as for a capsule: MPR on a hull
+ * that is nearly a segment (a link that hardly moves) reported false hits. */
+static int hull_polygon_overlap(const sm_sweep *s, const sm_obstacle *o)
+{
+    const sm_vec2 p[4] = {s->a0, s->b0, s->a1, s->b1};
+    if (inside_depth(o, p[0]) >= 0.0)
+        return 1;
+    for (int k = 0; k < o->num_vertices; k++)
+        if (in_hull(p, o->vertices[k]))
+            return 1;
+    double r2 = s->radius * s->radius;
+    for (int i = 0; i < 4; i++)
+        for (int j = i + 1; j < 4; j++)
+            for (int k = 0; k < o->num_vertices; k++)
+                if (segment_segment_dist2(p[i], p[j], o->vertices[k], o->vertices[(k + 1) % o->num_vertices]) <= r2)
+                    return 1;
+    return 0;
+}
+
+/* Broadphase: the hull lies within e of the first segment, e being how far
+ * the second segment's ends moved (distance to a segment is convex, so no
+ * point of the hull is farther), so the capsule around the first segment
+ * with radius + e bounds it: its bounding circle first, then the
+ * segment-to-centre distance.  Against the obstacle's bounding circle the
+ * hull's own distance is exact: conclusive for a circle, a last cheap
+ * rejection for a polygon, which hull_polygon_overlap then decides. */
+int sm_sweep_hits(const sm_sweep *sweep, const sm_collider *obstacle)
+{
+    sm_vec2 da = sub(sweep->a1, sweep->a0), db = sub(sweep->b1, sweep->b0);
+    double e2a = dot(da, da), e2b = dot(db, db), e = sqrt(e2a > e2b ? e2a : e2b);
+    double tight = sweep->radius + obstacle->bound_radius, reach = tight + e;
+    double loose = reach + sweep->half_length;
+    sm_vec2 mid = {0.5 * (sweep->a0.x + sweep->b0.x), 0.5 * (sweep->a0.y + sweep->b0.y)};
+    sm_vec2 gap = sub(obstacle->bound_center, mid);
+    if (dot(gap, gap) > loose * loose)
+        return 0;
+    if (segment_point_dist2(sweep->a0, sweep->b0, obstacle->bound_center) > reach * reach)
+        return 0;
+    if (hull_point_dist2(sweep, obstacle->bound_center) > tight * tight)
+        return 0;
+    return obstacle->shape->kind == SM_OBSTACLE_CIRCLE || hull_polygon_overlap(sweep, obstacle->shape);
+}
+
 /* A lower bound on how far every point of the link may move and still
  * overlap the obstacle: for a circle, how much nearer its centre the
  * segment is than the two radii together; for a polygon, the capsule's
@@ -348,7 +359,8 @@ double sm_capsule_clearance(const sm_capsule *link, const sm_collider *obstacle)
 
 /* In the prisms' 3-D the shallowest way out may be through a face, so the
  * depth is at most the prism height: a measure of violation, not a
- * distance. */
+ * distance.  Where MPR misses a grazing hit the planar lower bound stands
+ * in. */
 double sm_capsule_penetration(const sm_capsule *link, const sm_collider *obstacle)
 {
     if (!sm_capsule_hits(link, obstacle))
@@ -358,6 +370,6 @@ double sm_capsule_penetration(const sm_capsule *link, const sm_collider *obstacl
     ccd_vec3_t dir, pos;
     init_ccd(&ccd, link, obstacle);
     if (ccdMPRPenetration(link, obstacle, &ccd, &depth, &dir, &pos) != 0)
-        return 0.0;
+        return sm_capsule_depth(link, obstacle);
     return depth;
 }

@@ -198,9 +198,9 @@ void sm_sample_solve(const sm_problem *prob, const sm_theta_poly *poly, int i, s
  * per-candidate test of that check at a6 itself. */
 
 /* Relative slack on the bounds a ball proof derives, and the absolute
- * margin (times the arm's reach) by which its capsules grow: above MPR's
- * boundary tolerance, so that a proven ball never contains an a6 whose own
- * per-candidate test flags the check. */
+ * margin (times the arm's reach) by which its capsules grow: above the
+ * rounding of the planar tests, so that a proven ball never contains an a6
+ * whose own per-candidate test flags the check. */
 #define SM_BALL_SLACK (1.0 + 1e-9)
 #define SM_BALL_MARGIN 1e-10
 

@@ -1,5 +1,5 @@
-/* libccd collisions against plain segment geometry, and polygon
- * validation. */
+/* Link and swept-hull collisions against plain segment geometry (support.h),
+ * near contact too, and polygon validation. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -137,6 +137,95 @@ static void test_thin_shapes(void **state)
     assert_true(sm_capsule_hits(&beside, &col));
 }
 
+/* A zero-radius link passing a polygon's vertex at gaps from 1e-9 to 1e-2,
+ * and crossing it by as much: MPR on such a flat prism once reported hits
+ * at gaps of 2e-2. */
+static void test_grazing_a_vertex(void **state)
+{
+    (void)state;
+    srand(43);
+    int checked = 0;
+    for (int k = 0; k < 4000; k++) {
+        sm_obstacle o = random_polygon();
+        if (!convex(o.vertices, o.num_vertices))
+            continue;
+        sm_collider col;
+        sm_collider_init(&col, &o);
+        sm_vec2 v = o.vertices[rand() % o.num_vertices], m = col.bound_center;
+        double out = hypot(v.x - m.x, v.y - m.y), gap = pow(10.0, -uniform(2, 9)), dir = uniform(-1.2, 1.2);
+        sm_vec2 n = {(v.x - m.x) / out, (v.y - m.y) / out}, t = {-n.y, n.x};
+        for (int side = -1; side <= 1; side += 2) { /* past the vertex by gap, then into it by gap */
+            double d = out + side * gap;
+            sm_vec2 c = {m.x + d * n.x, m.y + d * n.y};
+            sm_vec2 e = {cos(dir) * t.x + sin(dir) * n.x, cos(dir) * t.y + sin(dir) * n.y};
+            sm_capsule link = {{c.x - 10 * e.x, c.y - 10 * e.y}, {c.x + 10 * e.x, c.y + 10 * e.y}, 0.0, 10.0};
+            double dist = seg_obstacle_dist(link.a, link.b, &o); /* negative: they cross */
+            if (fabs(dist) < 1e-12)
+                continue; /* too close to call in doubles */
+            assert_int_equal(sm_capsule_hits(&link, &col) != 0, dist < 0.0);
+            checked++;
+        }
+    }
+    assert_true(checked > 4000);
+}
+
+/* The hull of two poses of a link, inflated, against an obstacle: the
+ * nearest of the six segments between the four ends (the hull's edges are
+ * among them) unless the obstacle lies inside the hull, a vertex or the
+ * centre of it inside one of the four triangles. */
+static int in_hull_triangles(const sm_sweep *s, sm_vec2 x)
+{
+    const sm_vec2 p[4] = {s->a0, s->b0, s->a1, s->b1};
+    for (int t = 0; t < 4; t++) {
+        sm_vec2 tri[3] = {p[t], p[(t + 1) % 4], p[(t + 2) % 4]};
+        if (inside_convex(tri, 3, x))
+            return 1;
+    }
+    return 0;
+}
+
+static double hull_gap(const sm_sweep *s, const sm_obstacle *o)
+{
+    const sm_vec2 p[4] = {s->a0, s->b0, s->a1, s->b1};
+    sm_vec2 inner = o->kind == SM_OBSTACLE_CIRCLE ? o->center : o->vertices[0];
+    if (in_hull_triangles(s, inner))
+        return -1.0;
+    double gap = INFINITY;
+    for (int i = 0; i < 4; i++)
+        for (int j = i + 1; j < 4; j++)
+            gap = fmin(gap, seg_obstacle_dist(p[i], p[j], o));
+    return gap - s->radius;
+}
+
+static void test_sweeps(void **state)
+{
+    (void)state;
+    srand(44);
+    int hits = 0, misses = 0;
+    for (int k = 0; k < 3000; k++) {
+        sm_obstacle o = k % 2 ? random_polygon() : random_circle();
+        if (o.kind == SM_OBSTACLE_POLYGON && !convex(o.vertices, o.num_vertices))
+            continue;
+        sm_sweep s;
+        s.a0 = (sm_vec2){uniform(-20, 20), uniform(-20, 20)};
+        double len = uniform(0.5, 20), dir = uniform(0, SM_TWO_PI), turn = uniform(-0.5, 0.5);
+        s.b0 = (sm_vec2){s.a0.x + len * cos(dir), s.a0.y + len * sin(dir)};
+        s.a1 = (sm_vec2){s.a0.x + uniform(-2, 2), s.a0.y + uniform(-2, 2)};
+        s.b1 = (sm_vec2){s.a1.x + len * cos(dir + turn), s.a1.y + len * sin(dir + turn)};
+        s.radius = k % 3 ? uniform(0, 2) : 0.0;
+        s.half_length = 0.5 * len;
+        double gap = hull_gap(&s, &o);
+        if (fabs(gap) < 1e-3 * (1.0 + len))
+            continue;
+        sm_collider col;
+        sm_collider_init(&col, &o);
+        assert_int_equal(sm_sweep_hits(&s, &col) != 0, gap < 0.0);
+        hits += gap < 0.0;
+        misses += gap >= 0.0;
+    }
+    assert_true(hits > 300 && misses > 300);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -144,6 +233,8 @@ int main(void)
         cmocka_unit_test(test_capsule_circle),
         cmocka_unit_test(test_capsule_polygon),
         cmocka_unit_test(test_thin_shapes),
+        cmocka_unit_test(test_grazing_a_vertex),
+        cmocka_unit_test(test_sweeps),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
