@@ -153,6 +153,9 @@ static void reach_band(sm_problem *pb)
     double l1 = pb->arm.l1, l2 = pb->arm.l2, c2 = sqrt(1.0 - SM_SINGULAR_S2 * SM_SINGULAR_S2);
     pb->reach_g_lo = l1 * l1 + l2 * l2 - 2.0 * l1 * l2 * c2;
     pb->reach_g_hi = l1 * l1 + l2 * l2 + 2.0 * l1 * l2 * c2;
+    double eps = 1e-12 * (l1 + l2) * (l1 + l2);
+    pb->ball_g_lo = pb->reach_g_lo * SM_BALL_SLACK + eps;
+    pb->ball_g_hi = pb->reach_g_hi / SM_BALL_SLACK - eps;
 }
 
 /* Everything that does not depend on a6: the path is sampled once. */

@@ -120,6 +120,10 @@ typedef struct {
     /* |W|^2 of a wrist point W with |s2| >= SM_SINGULAR_S2: the band the
      * swept checks keep the wrist in. */
     double reach_g_lo, reach_g_hi;
+    /* The band a ball proof keeps to: narrower by a relative and an
+     * absolute slack, since with l1 = l2 the inner edge is near 0, where a
+     * relative one alone is below c2's rounding. */
+    double ball_g_lo, ball_g_hi;
     int num_samples;
     double *r;          /* sample parameters */
     sm_vec2 *p, *dp, *ddp; /* path and its r-derivatives at r */

@@ -211,7 +211,10 @@ static void span_bounds_of(const motion *m, const pose *a, const pose *b, int ne
         margin = SM_BALL_MARGIN * (arm->l1 + arm->l2 + arm->l3);
     }
     sb->inflate[2] = max_of(dev_w, p_dd * h2_8) + move + margin;
-    sb->reach_ok = g_lo - dg >= pb->reach_g_lo && g_hi + dg <= pb->reach_g_hi;
+    if (dtheta > 0.0)
+        sb->reach_ok = g_lo - dg >= pb->ball_g_lo && g_hi + dg <= pb->ball_g_hi;
+    else
+        sb->reach_ok = g_lo >= pb->reach_g_lo && g_hi <= pb->reach_g_hi;
     if (!sb->reach_ok || !need_arm) {
         sb->inflate[0] = sb->inflate[1] = INFINITY;
         return;
@@ -505,7 +508,7 @@ static double end_radius(const sm_problem *pb, const pose *s, int i, double rho)
     double psi = fabs(sm_psi(s->r)), l3 = pb->arm.l3;
     if (psi == 0.0)
         return rho;
-    double band = min_of(s->g - pb->reach_g_lo, pb->reach_g_hi - s->g);
+    double band = min_of(s->g - pb->ball_g_lo, pb->ball_g_hi - s->g);
     rho = min_of(rho, band / (2.0 * l3 * sqrt(dot(s->p, s->p)) * psi));
     size_t row = (size_t)i * (size_t)pb->mask_words;
     const uint64_t *masks[3] = {pb->near_base, pb->sweep_link2 + row, pb->sweep_link3 + row};
@@ -533,7 +536,7 @@ double sm_span_radius(const sm_problem *pb, int i, double a6, double rho_max)
     pose a, b;
     if (!span_ends(&m, pb, i, a6, &a, &b))
         return 0.0;
-    double rho = 0.5 * end_radius(pb, &b, i, end_radius(pb, &a, i, rho_max / 0.5));
+    double rho = 0.5 * end_radius(pb, &b, i, end_radius(pb, &a, i, 2.0 * rho_max));
     for (int tries = 0; tries < BALL_TRIES && rho >= SM_BOUNDARY_TOL; tries++, rho *= 0.5)
         if (prove_ball(&m, i, &a, &b, rho))
             return rho;

@@ -112,7 +112,7 @@ int sm_pose_spread(const sm_problem *pb, const sm_wrist *ws, sm_vec2 p, double d
 {
     double l3 = pb->arm.l3, g = ws->wrist.x * ws->wrist.x + ws->wrist.y * ws->wrist.y;
     double dg = SM_BALL_SLACK * 2.0 * l3 * hypot(p.x, p.y) * dtheta;
-    if (!(g - dg >= pb->reach_g_lo * SM_BALL_SLACK && (g + dg) * SM_BALL_SLACK <= pb->reach_g_hi))
+    if (!(g - dg >= pb->ball_g_lo && g + dg <= pb->ball_g_hi))
         return 0;
     double move = SM_BALL_SLACK * l3 * dtheta, margin = SM_BALL_MARGIN * (pb->arm.l1 + pb->arm.l2 + l3);
     spread[2] = move + margin;
@@ -141,7 +141,7 @@ double sm_sample_radius(const sm_problem *pb, int i, double a6, double rho_max)
         return spread_collision_flags(pb, i, &ws, NULL) ? 0.0 : rho_max;
     /* half what the clearances allow (as sm_span_radius), then halvings */
     double g = ws.wrist.x * ws.wrist.x + ws.wrist.y * ws.wrist.y;
-    rho = fmin(rho, fmin(g - pb->reach_g_lo, pb->reach_g_hi - g) / (2.0 * l3 * hypot(pb->p[i].x, pb->p[i].y) * psi));
+    rho = fmin(rho, fmin(g - pb->ball_g_lo, pb->ball_g_hi - g) / (2.0 * l3 * hypot(pb->p[i].x, pb->p[i].y) * psi));
     sm_capsule links[3];
     sm_link_capsules(pb, sm_elbow_point(pb, &ws), ws.wrist, pb->p[i], links);
     for (int k = 0; k < 3; k++) {
