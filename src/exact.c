@@ -3,11 +3,12 @@
  * else the feasible point nearest a* on one side or the other, which is a
  * boundary of the feasible set.
  *
- * Where to look: outward from a*, on a grid of the request's scan
- * resolution, then bisection of each boundary to SM_BOUNDARY_TOL.  A feasible
- * interval narrower than the resolution can fall between two grid points and
- * be missed; that is the price of a bounded number of evaluations, and the
- * resolution is the caller's to set. */
+ * Where to look: outward from a*, each step past what the map proves
+ * infeasible and at least the request's scan resolution (map.c's cursor),
+ * then bisection of the boundary to SM_BOUNDARY_TOL.  A feasible interval
+ * narrower than the resolution, where the map proves nothing, can fall
+ * between two steps and be missed; that is the price of a bounded number
+ * of evaluations, and the resolution is the caller's to set. */
 #include <math.h>
 
 #include "sm_internal.h"
@@ -55,7 +56,9 @@ void sm_exact_minimize(const sm_problem *pb, double lo, double hi, double resolu
     for (;;) {
         double frontier[2];
         for (int k = 0; k < 2; k++) {
-            frontier[k] = sm_objective(pb, sides[k].x);
+            /* the last point found infeasible: a boundary beyond it, before
+             * the next point, may still win */
+            frontier[k] = sm_objective(pb, sides[k].prev);
             if (sides[k].found && sm_objective(pb, sides[k].boundary) < found_f) {
                 found_f = sm_objective(pb, sides[k].boundary);
                 out->a6 = sides[k].boundary;
@@ -72,29 +75,30 @@ void sm_exact_minimize(const sm_problem *pb, double lo, double hi, double resolu
 }
 
 /* The end of the feasible run that x starts (x feasible): its region's far
- * end, touching regions joined; without the map, grid points of the given
- * resolution while feasible, the last gap bisected. */
+ * end when that is a boundary; else grid points of the given resolution on
+ * from the last a6 known feasible, while feasible, the last gap bisected. */
 static double run_end(const sm_problem *pb, double x, double hi, double resolution, long *evaluations)
 {
-    int feasible;
-    double end = sm_map_run_end(pb, x);
-    if (end > x || end == hi)
-        return end;
     for (;;) {
+        double end;
+        int known = sm_map_run_end(pb, x, &end);
+        if (known > 0)
+            return end;
+        if (known < 0)
+            x = end;
         double next = fmin(hi, x + resolution);
         if (next == x)
             return x;
         if (!sm_feasible(pb, next, evaluations))
             return sm_bisect_boundary(pb, x, next, evaluations);
         x = next;
-        if (pb->map && sm_map_knows(pb, x, &feasible))
-            return run_end(pb, x, hi, resolution, evaluations);
     }
 }
 
 /* Walks lo to hi: each feasible run starts at the feasible a6 nearest the
  * last infeasible one (a cursor), ends where run_end says, and the walk
- * goes on just past it. */
+ * goes on just past it; a run that starts where the last one ended, to
+ * the bisection's tolerance, continues it. */
 int sm_feasible_band(const sm_problem *pb, double lo, double hi, double resolution,
                      sm_interval *intervals, int max_intervals, long *evaluations, int *truncated)
 {
@@ -108,15 +112,17 @@ int sm_feasible_band(const sm_problem *pb, double lo, double hi, double resoluti
             sm_cursor_step(pb, &cur, resolution, evaluations);
         if (!cur.found)
             return count;
-        if (count == max_intervals) {
+        double start = cur.boundary, end = run_end(pb, cur.x, hi, resolution, evaluations);
+        if (count && start - intervals[count - 1].hi <= 2.0 * SM_BOUNDARY_TOL) {
+            intervals[count - 1].hi = end;
+        } else if (count == max_intervals) {
             *truncated = 1;
             return count;
+        } else {
+            intervals[count++] = (sm_interval){start, end};
         }
-        intervals[count].lo = cur.boundary;
-        intervals[count].hi = run_end(pb, cur.x, hi, resolution, evaluations);
-        x = intervals[count++].hi;
-        if (x >= hi)
+        if (end >= hi)
             return count;
-        x = fmin(hi, x + (pb->map ? SM_BOUNDARY_TOL : resolution));
+        x = fmin(hi, end + (pb->map ? SM_BOUNDARY_TOL : resolution));
     }
 }

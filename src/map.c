@@ -25,7 +25,8 @@
  * Joint limits act on unwrapped angles and rate limits on derivatives, not
  * on (r, θg) alone: with either, the map is off and every candidate is
  * evaluated in full, as before.
- */#include <math.h>
+ */
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -44,7 +45,6 @@ int sm_map_check_count(const sm_problem *pb)
 
 static int check_ball(const sm_problem *pb, int c, double a6, double rho)
 {
-    pb->map->balls++;
     return pb->swept ? sm_span_ball(pb, c, a6, rho) : sm_sample_ball(pb, c, a6, rho);
 }
 
@@ -61,7 +61,6 @@ static double check_psi(const sm_problem *pb, int c)
  * radius, or 0. */
 static double largest_ball(const sm_problem *pb, int c, double a6, double guess)
 {
-    pb->map->balls++;
     return pb->swept ? sm_span_radius(pb, c, a6, guess) : sm_sample_radius(pb, c, a6, guess);
 }
 
@@ -179,7 +178,7 @@ static sm_map_region *insert_region(sm_map *map, const sm_map_region *r)
 /* A min-heap of checks by how far they have advanced (dir * cover). */
 typedef struct {
     int *at, count;
-    const double *cover;
+    double *cover;
     double dir;
 } check_heap;
 
@@ -212,15 +211,17 @@ static void heap_pop(check_heap *h)
 }
 
 /* Where check c, holding at `from`, first fails going dir (not past
- * limit): the last a6 at which it holds, to SM_BOUNDARY_TOL.  Its own test
- * at points step (its last ball's radius), twice that, ... on, at most the
- * scan resolution apart, then bisected: a failing stretch narrower than
- * the resolution can be stepped over, as the per-candidate search could. */
+ * limit): the last a6 at which it holds, to SM_BOUNDARY_TOL, and *failed
+ * set when it does fail before limit.  Its own test at points step (its
+ * last ball's radius), twice that, ... on, at most the scan resolution
+ * apart, then bisected: a failing stretch narrower than the resolution can
+ * be stepped over, as the per-candidate search could. */
 static double check_boundary(const sm_problem *pb, int c, double from, double dir, double limit, double step,
-                             long *evaluations)
+                             int *failed, long *evaluations)
 {
     double good = from;
     step = fmin(fmax(step, SM_BOUNDARY_TOL), pb->map->resolution);
+    *failed = 0;
     for (;;) {
         double y = good + dir * step;
         if (dir * (y - limit) >= 0.0)
@@ -237,6 +238,7 @@ static double check_boundary(const sm_problem *pb, int c, double from, double di
                 else
                     y = mid;
             }
+            *failed = 1;
             return good;
         }
         good = y;
@@ -246,44 +248,57 @@ static double check_boundary(const sm_problem *pb, int c, double from, double di
     }
 }
 
-/* The region's end on that side moves back to end: the stalled checks that
- * cover it are no longer tested at the edge. */
-static double cut_edge(sm_map_region *r, int side, const double *cover, double dir, double end)
-{
-    int kept = 0;
-    for (int k = 0; k < r->num_edge[side]; k++)
-        if (dir * (cover[r->edge_checks[side][k]] - end) < 0.0)
-            r->edge_checks[side][kept++] = r->edge_checks[side][k];
-    r->num_edge[side] = kept;
-    return end;
-}
-
-/* Advances the checks in the heap until they cover target, or one stalls
- * first: where they all reach then. */
-static double advance(const sm_problem *pb, check_heap *h, double target)
+/* Advances the checks in the heap until they all cover target, or one
+ * stalls: it is popped, and returned (-1 when none stalled). */
+static int advance(const sm_problem *pb, check_heap *h, double target)
 {
     sm_map *map = pb->map;
-    double dir = h->dir, *cover = (double *)h->cover;
-    while (h->count && dir * (cover[h->at[0]] - target) < 0.0) {
+    while (h->count && h->dir * (h->cover[h->at[0]] - target) < 0.0) {
         int c = h->at[0];
-        double rho = largest_ball(pb, c, cover[c], fmin(2.0 * map->radius[c], fabs(target - cover[c]) + SM_BOUNDARY_TOL));
-        if (rho > 0.0) {
-            cover[c] += dir * rho;
-            map->radius[c] = rho;
-            heap_down(h, 0);
-        } else {
-            return cover[c];
+        double rho = largest_ball(pb, c, h->cover[c],
+                                  fmin(2.0 * map->radius[c], fabs(target - h->cover[c]) + SM_BOUNDARY_TOL));
+        if (rho == 0.0) {
+            heap_pop(h);
+            return c;
         }
+        h->cover[c] += h->dir * rho;
+        map->radius[c] = rho;
+        heap_down(h, 0);
     }
-    return target;
+    return -1;
+}
+
+/* A stalled check on that side is tested at the edge, if it has to be
+ * (its cover short of end) and there is room; else end moves back to its
+ * cover.  Returns end. */
+static double keep_at_edge(sm_map_region *r, int side, const double *cover, double dir, int c, double end)
+{
+    if (dir * (cover[c] - end) >= 0.0)
+        return end;
+    if (r->num_edge[side] < SM_MAP_EDGE_CHECKS) {
+        r->edge_checks[side][r->num_edge[side]++] = c;
+        return end;
+    }
+    r->bounded[side] = 0;
+    return cover[c];
+}
+
+/* Whether every edge check of that side holds at a6. */
+static int edge_holds(const sm_problem *pb, const sm_map_region *r, int side, double a6)
+{
+    for (int k = 0; k < r->num_edge[side]; k++)
+        if (!check_holds(pb, r->edge_checks[side][k], a6))
+            return 0;
+    return 1;
 }
 
 /* Advances every check from its cover in direction side (0: down, 1: up)
- * until all of them reach the region's end, which is the limit or the
- * boundary of a check that stalls; then, in the region's shadow beyond
- * that end, those that did not stall a little further (SHADOW of the
- * range), so that there the stalled checks alone settle a candidate; fills
- * that side of r. */
+ * until all of them reach the region's end: the limit, or the boundary of
+ * a check that stalls (bounded then, if every edge check holds there).
+ * Then, in the shadow beyond the end, those that did not stall a little
+ * further (SHADOW of the range), so that there the edge checks alone
+ * settle a candidate; the shadow stops short of the cover of any stalled
+ * check that is not among them.  Fills that side of r. */
 static void grow_side(const sm_problem *pb, sm_map_region *r, int side, double limit, long *evaluations)
 {
     sm_map *map = pb->map;
@@ -294,49 +309,43 @@ static void grow_side(const sm_problem *pb, sm_map_region *r, int side, double l
     for (int i = h.count / 2 - 1; i >= 0; i--)
         heap_down(&h, i);
     double end = limit;
+    int stalled = 0, failed;
     r->num_edge[side] = 0;
-    while (h.count && dir * (cover[h.at[0]] - end) < 0.0) {
-        int c = h.at[0];
-        double rho = largest_ball(pb, c, cover[c], fmin(2.0 * map->radius[c], fabs(end - cover[c]) + SM_BOUNDARY_TOL));
-        if (rho > 0.0) {
-            cover[c] += dir * rho;
-            map->radius[c] = rho;
-            heap_down(&h, 0);
-            continue;
+    r->bounded[side] = 0;
+    for (int c; (c = advance(pb, &h, end)) >= 0;) {
+        map->stalled[stalled++] = c;
+        double b = check_boundary(pb, c, cover[c], dir, end, map->radius[c], &failed, evaluations);
+        if (dir * (b - end) < 0.0) {
+            end = b;
+            r->bounded[side] = failed;
         }
-        heap_pop(&h);
-        double b = check_boundary(pb, c, cover[c], dir, end, map->radius[c], evaluations);
-        if (dir * (b - end) < 0.0)
-            end = cut_edge(r, side, cover, dir, b);
-        if (dir * (cover[c] - end) < 0.0) { /* c is tested itself beyond its cover */
-            if (r->num_edge[side] == SM_MAP_EDGE_CHECKS)
-                end = cut_edge(r, side, cover, dir, cover[c]);
-            else
-                r->edge_checks[side][r->num_edge[side]++] = c;
-        }
+        end = keep_at_edge(r, side, cover, dir, c, end);
     }
-    double core = end;
+    r->bounded[side] &= edge_holds(pb, r, side, end); /* an end that moved back, tested at its new place */
+    double core = end, shadow = end + dir * SHADOW * (map->hi - map->lo);
     for (int c = 0; c < map->checks; c++)
-        if (dir * (cover[c] - core) < 0.0)
-            core = cover[c];
+        core = dir * (cover[c] - core) < 0.0 ? cover[c] : core;
+    if (dir * (shadow - limit) > 0.0 || r->num_edge[side] == 0)
+        shadow = r->num_edge[side] ? limit : end;
+    for (int k = 0; k < stalled; k++) { /* proven no further than their covers */
+        int c = map->stalled[k], edge = 0;
+        for (int e = 0; e < r->num_edge[side]; e++)
+            edge |= r->edge_checks[side][e] == c;
+        if (!edge && dir * (cover[c] - shadow) < 0.0)
+            shadow = cover[c];
+    }
+    int c = advance(pb, &h, shadow);
     r->core[side] = core;
     r->end[side] = end;
-    r->reach[side] = end;
-    if (r->num_edge[side] > 0) {
-        double shadow = end + dir * SHADOW * (map->hi - map->lo);
-        r->reach[side] = advance(pb, &h, dir * (shadow - limit) > 0.0 ? limit : shadow);
-    }
+    r->reach[side] = c >= 0 && dir * (cover[c] - shadow) < 0.0 ? cover[c] : shadow;
 }
 
-/* The region about a feasible a6 (NULL when out of memory), grown on the
- * sides in the mask (1: down, 2: up; an end not grown is where a6's own
- * balls reach). */
-static const sm_map_region *grow(const sm_problem *pb, double a6, int sides, const double bounds[2],
-                                  long *evaluations)
+/* The region about a feasible a6 (NULL when out of memory), up to its
+ * neighbours and the range. */
+static const sm_map_region *grow(const sm_problem *pb, double a6, long *evaluations)
 {
     sm_map *map = pb->map;
-    /* up to the bounds, the neighbouring regions, the range */
-    double limit[2] = {fmax(map->lo, bounds[0]), fmin(map->hi, bounds[1])};
+    double limit[2] = {map->lo, map->hi};
     for (int k = 0; k < map->num_regions; k++) {
         const sm_map_region *n = &map->regions[k];
         if (n->reach[1] < a6)
@@ -344,12 +353,8 @@ static const sm_map_region *grow(const sm_problem *pb, double a6, int sides, con
         else if (n->reach[0] > a6)
             limit[1] = fmin(limit[1], n->reach[0]);
     }
-    double extent = 0.0; /* what the balls need reach */
-    for (int side = 0; side < 2; side++)
-        if (sides & (1 << side))
-            extent = fmax(extent, fabs(limit[side] - a6));
     for (int c = 0; c < map->checks; c++) { /* one that cannot be proven at a6 stalls at once */
-        double rho = largest_ball(pb, c, a6, fmin(first_guess(pb, c), extent + SM_BOUNDARY_TOL));
+        double rho = largest_ball(pb, c, a6, first_guess(pb, c));
         map->radius[c] = rho;
         map->cover_lo[c] = a6 - rho;
         map->cover_hi[c] = a6 + rho;
@@ -358,8 +363,6 @@ static const sm_map_region *grow(const sm_problem *pb, double a6, int sides, con
     memset(&r, 0, sizeof r);
     memcpy(map->seed_radius, map->radius, sizeof(double) * (size_t)map->checks);
     for (int side = 0; side < 2; side++) {
-        if (!(sides & (1 << side)))
-            limit[side] = a6;
         memcpy(map->radius, map->seed_radius, sizeof(double) * (size_t)map->checks);
         grow_side(pb, &r, side, limit[side], evaluations);
     }
@@ -367,8 +370,6 @@ static const sm_map_region *grow(const sm_problem *pb, double a6, int sides, con
 }
 
 /* ---- what the solvers call ---- */
-
-static const double everywhere[2] = {-INFINITY, INFINITY};
 
 int sm_map_feasible(const sm_problem *pb, double a6, long *evaluations)
 {
@@ -379,7 +380,7 @@ int sm_map_feasible(const sm_problem *pb, double a6, long *evaluations)
     if (sm_trajectory_evaluate(pb, a6, NULL, 0, NULL) != 0)
         return 0;
     if (pb->map)
-        grow(pb, a6, 3, everywhere, evaluations);
+        grow(pb, a6, evaluations);
     return 1;
 }
 
@@ -392,11 +393,12 @@ int sm_map_test(const sm_problem *pb, double a6, long *evaluations)
     return sm_trajectory_evaluate(pb, a6, NULL, 0, NULL) == 0;
 }
 
-void sm_map_note_feasible(const sm_problem *pb, double a6, long *evaluations)
+void sm_map_note_feasible(const sm_problem *pb, double a6)
 {
     int known;
+    long evaluations = 0; /* the GA counts its candidates itself */
     if (pb->map && !sm_map_knows(pb, a6, &known))
-        grow(pb, a6, 3, everywhere, evaluations);
+        grow(pb, a6, &evaluations);
 }
 
 /* The largest radius within which what flags a6 near sample i stays: the
@@ -457,17 +459,25 @@ static double nearest_feasible(const sm_problem *pb, double good, double bad, lo
     return sm_bisect_boundary(pb, good, bad, evaluations);
 }
 
+/* The region in whose feasible part [end[0], end[1]] a6 lies, if any. */
+static const sm_map_region *run_at(const sm_problem *pb, double a6)
+{
+    const sm_map_region *r = pb->map ? region_at(pb->map, a6) : NULL;
+    return r && a6 >= r->end[0] && a6 <= r->end[1] ? r : NULL;
+}
+
 /* The feasible a6 nearest the cursor's start, x being feasible and the
- * cursor's last point not: the end of x's region toward that point when x
- * lies in one, else the nearest feasible a6 after that point. */
+ * cursor's last point not: the end of x's region toward that point when
+ * that end is a boundary between the two, else the nearest feasible a6
+ * after that point. */
 static double near_end(const sm_problem *pb, sm_cursor *cur, long *evaluations)
 {
     if (cur->x == cur->start)
         return cur->x;
-    const sm_map_region *r = pb->map ? region_at(pb->map, cur->x) : NULL;
-    double end = r ? r->end[cur->dir > 0 ? 0 : 1] : cur->x;
-    if (r && cur->dir * (end - cur->prev) > 0.0)
-        return end;
+    const sm_map_region *r = run_at(pb, cur->x);
+    int side = cur->dir > 0 ? 0 : 1;
+    if (r && r->bounded[side] && cur->dir * (r->end[side] - cur->prev) > 0.0)
+        return r->end[side];
     if (!pb->map)
         return sm_bisect_boundary(pb, cur->x, cur->prev, evaluations);
     sm_trajectory_evaluate(pb, cur->prev, NULL, 0, NULL); /* for its flagged sample */
@@ -499,23 +509,19 @@ void sm_cursor_step(const sm_problem *pb, sm_cursor *cur, double resolution, lon
     sm_cursor_skip(pb, cur, resolution);
 }
 
-double sm_map_run_end(const sm_problem *pb, double a6)
+int sm_map_run_end(const sm_problem *pb, double a6, double *end)
 {
-    const sm_map *map = pb->map;
-    const sm_map_region *r = map ? region_at(map, a6) : NULL;
+    const sm_map_region *r = run_at(pb, a6);
     if (!r)
-        return a6;
-    int k = (int)(r - map->regions);
-    while (k + 1 < map->num_regions && map->regions[k + 1].end[0] <= map->regions[k].end[1])
-        k++;
-    return map->regions[k].end[1];
+        return 0;
+    *end = r->end[1];
+    return r->bounded[1] || r->end[1] == pb->map->hi ? 1 : -1;
 }
 
 int sm_map_reset(sm_map *map, const sm_problem *pb, double lo, double hi, double resolution)
 {
     map->resolution = resolution;
     map->num_regions = 0;
-    map->balls = 0;
     map->lo = lo;
     map->hi = hi;
     map->checks = sm_map_check_count(pb);

@@ -22,6 +22,7 @@ struct sm_planner {
 
 void sm_planner_set_map(sm_planner *pl, int on) { pl->map_off = !on; }
 const sm_map *sm_planner_map(const sm_planner *pl) { return pl->prob.map; }
+const sm_problem *sm_planner_last_problem(const sm_planner *pl) { return &pl->prob; }
 
 void sm_planner_set_progress(sm_planner *pl, sm_progress_fn fn, void *ctx)
 {
@@ -54,7 +55,7 @@ static int reserve(sm_planner *pl, int samples, int obstacles)
         size_t n = (size_t)(samples > pl->sample_capacity ? samples : pl->sample_capacity);
         size_t w = words > (size_t)pl->mask_capacity ? words : (size_t)pl->mask_capacity;
         char *block = malloc(n * (sizeof *pb->r + 3 * sizeof *pb->p + 4 * w * sizeof *pb->near_link2 +
-                                  4 * sizeof *pl->map.radius + sizeof *pl->map.heap));
+                                  4 * sizeof *pl->map.radius + 2 * sizeof *pl->map.heap));
         if (!block)
             return 0;
         free(pl->sample_block);
@@ -72,6 +73,7 @@ static int reserve(sm_planner *pl, int samples, int obstacles)
         pl->map.radius = pl->map.cover_hi + n;
         pl->map.seed_radius = pl->map.radius + n;
         pl->map.heap = (int *)(pl->map.seed_radius + n);
+        pl->map.stalled = pl->map.heap + n;
         pl->sample_capacity = (int)n;
         pl->mask_capacity = (int)w;
     }
@@ -225,16 +227,15 @@ static void a6_cost(void *ctx, const double *a6, const sm_cost *bar, sm_cost *co
     const sm_problem *pb = ctx;
     cost->objective = sm_objective(pb, a6[0]);
     int give_up_after = sm_give_up_after(bar, cost->objective);
-    long unused = 0;
     cost->violations = 0;
     if (give_up_after < 0 || sm_map_count(pb, a6[0], &cost->violations))
         return;
-    cost->violations = pb->map && pb->swept ? sm_sample_count(pb, a6[0], give_up_after) : 0;
-    if (cost->violations == 0) {
-        cost->violations = sm_trajectory_evaluate(pb, a6[0], NULL, give_up_after, NULL);
-    }
+    if (pb->map && pb->swept)
+        cost->violations = sm_sample_count(pb, a6[0], give_up_after);
     if (cost->violations == 0)
-        sm_map_note_feasible(pb, a6[0], &unused);
+        cost->violations = sm_trajectory_evaluate(pb, a6[0], NULL, give_up_after, NULL);
+    if (cost->violations == 0)
+        sm_map_note_feasible(pb, a6[0]);
 }
 
 sm_goal_match sm_goal_of(int sigma, const double q_end[3], const double q_final[3], int turns[3])

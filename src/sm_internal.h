@@ -270,6 +270,7 @@ int sm_swept_evaluate(const sm_problem *prob, double a6, sm_sample *samples, int
  * found, then not (the shadow). */
 typedef struct {
     double core[2], end[2], reach[2];
+    int bounded[2]; /* end is a boundary: an edge check fails just beyond it */
     int num_edge[2];
     int edge_checks[2][SM_MAP_EDGE_CHECKS];
 } sm_map_region;
@@ -283,8 +284,7 @@ struct sm_map {
     sm_map_region *regions;
     int num_regions, region_capacity;
     double *cover_lo, *cover_hi, *radius, *seed_radius; /* per check */
-    int *heap;
-    long balls; /* ball proofs tried */
+    int *heap, *stalled;
 };
 
 /* Checks the map proves: spans with swept checks, else samples. */
@@ -307,7 +307,7 @@ int sm_map_violation(const sm_problem *prob, double a6, double *violation);
 /* sm_map_feasible without growing a region. */
 int sm_map_test(const sm_problem *prob, double a6, long *evaluations);
 /* Grows a region about a6, found feasible by other means, unless known. */
-void sm_map_note_feasible(const sm_problem *prob, double a6, long *evaluations);
+void sm_map_note_feasible(const sm_problem *prob, double a6);
 
 /* A walk from start toward limit to the nearest feasible a6. */
 typedef struct {
@@ -323,9 +323,10 @@ void sm_cursor_init(sm_cursor *cur, double start, double limit);
 void sm_cursor_step(const sm_problem *prob, sm_cursor *cur, double resolution, long *evaluations);
 /* Moves an x known to be infeasible (from the last probe) on, as step does. */
 void sm_cursor_skip(const sm_problem *prob, sm_cursor *cur, double resolution);
-/* The far end of the regions, touching ones joined, that hold a6 (a6 when
- * none does). */
-double sm_map_run_end(const sm_problem *prob, double a6);
+/* Whether a6 lies in the feasible part of a region: 1 when *end, its far
+ * end, is a boundary or the range's end, -1 when it is only as far as the
+ * region could be proven (feasible there), 0 outside. */
+int sm_map_run_end(const sm_problem *prob, double a6, double *end);
 
 /* ---- planner.c ---- */
 
@@ -337,6 +338,8 @@ const sm_problem *sm_planner_problem(sm_planner *planner, const sm_request *req,
 void sm_planner_set_map(sm_planner *planner, int on);
 /* The map of the planner's last problem, NULL when off. */
 const sm_map *sm_planner_map(const sm_planner *planner);
+/* The planner's last problem, as its last solve left it (its map grown). */
+const sm_problem *sm_planner_last_problem(const sm_planner *planner);
 /* The progress callback set on the planner (NULL for none). */
 void sm_planner_progress(const sm_planner *planner, sm_progress_fn *fn, void **ctx);
 /* How a plan ending at q_end on elbow branch sigma compares with q_final;

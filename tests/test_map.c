@@ -65,6 +65,16 @@ static void problem(int p, sm_rng *rng, sm_random_problem_t *pr)
         for (int j = 0; j < 3; j++)
             req->velocity_max[j] = 40.0;
     }
+    if (p % 7 == 5) /* small obstacles: thin feasible islands, grazing contacts */
+        for (int j = 0; j < req->num_obstacles; j++) {
+            sm_obstacle *o = &pr->obstacles[j];
+            o->radius *= 0.1;
+            sm_vec2 c = {0.0, 0.0};
+            for (int k = 0; k < o->num_vertices; k++)
+                c.x += o->vertices[k].x / o->num_vertices, c.y += o->vertices[k].y / o->num_vertices;
+            for (int k = 0; k < o->num_vertices; k++)
+                o->vertices[k] = (sm_vec2){c.x + 0.1 * (o->vertices[k].x - c.x), c.y + 0.1 * (o->vertices[k].y - c.y)};
+        }
 }
 
 static int per_candidate_feasible(const sm_request *req, double a6)
@@ -79,86 +89,33 @@ static int per_candidate_feasible(const sm_request *req, double a6)
     return st == SM_OK;
 }
 
-/* Every region of the planner's map, at its ends, by them and at points
- * between, is feasible by the reference; returns the points checked. */
+/* Every region of the planner's map, across all it claims to know (its
+ * shadows included), says at each point what the reference says: at its
+ * ends, by them and between; returns the points checked. */
 static int check_regions(const sm_request *req)
 {
     const sm_map *map = sm_planner_map(planner);
+    const sm_problem *pb = sm_planner_last_problem(planner);
     int checked = 0;
     for (int k = 0; map && k < map->num_regions; k++) {
         const sm_map_region *r = &map->regions[k];
-        double width = r->end[1] - r->end[0];
         const double at[] = {0.0, 1e-9, 1e-6, 0.1, 0.3, 0.5, 0.7, 0.9, 1.0 - 1e-6, 1.0 - 1e-9, 1.0};
-        for (size_t i = 0; i < sizeof at / sizeof at[0]; i++) {
-            double a6 = at[i] == 1.0 ? r->end[1] : r->end[0] + width * at[i];
-            if (!per_candidate_feasible(req, a6))
-                fail_msg("region [%.12g, %.12g] (core [%.12g, %.12g]): a6 = %.12g is infeasible", r->end[0],
-                         r->end[1], r->core[0], r->core[1], a6);
-            checked++;
+        for (int part = 0; part < 3; part++) { /* the lower shadow, the feasible part, the upper shadow */
+            double lo = part == 0 ? r->reach[0] : part == 1 ? r->end[0] : r->end[1];
+            double hi = part == 0 ? r->end[0] : part == 1 ? r->end[1] : r->reach[1];
+            for (size_t i = 0; i < sizeof at / sizeof at[0]; i++) {
+                double a6 = at[i] == 1.0 ? hi : lo + (hi - lo) * at[i];
+                int says;
+                assert_true(sm_map_knows(pb, a6, &says));
+                if (says != per_candidate_feasible(req, a6))
+                    fail_msg("region [%.12g, %.12g] (core [%.12g, %.12g], reach [%.12g, %.12g]): at %.12g the map "
+                             "says %s", r->end[0], r->end[1], r->core[0], r->core[1], r->reach[0], r->reach[1], a6,
+                             says ? "feasible" : "infeasible");
+                checked++;
+            }
         }
     }
     return checked;
-}
-
-static void test_regions_hold(void **state)
-{
-    (void)state;
-    sm_rng rng;
-    sm_rng_seed(&rng, 20261215);
-    int points = 0, regions = 0;
-    for (int p = 0; p < PROBLEMS; p++) {
-        sm_random_problem_t pr;
-        problem(p, &rng, &pr);
-        sm_result res;
-        pr.req.solver = SM_SOLVER_GA;
-        pr.req.feasible_intervals = 1; /* the band grows a region over every feasible stretch */
-        sm_planner_solve(planner, &pr.req, &res);
-        sm_result_free(&res);
-        const sm_map *map = sm_planner_map(planner);
-        regions += map ? map->num_regions : 0;
-        assert_true(!map == (pr.req.has_joint_limits || pr.req.has_velocity_limits));
-        points += check_regions(&pr.req);
-    }
-    print_message("%d regions, %d points of them re-checked\n", regions, points);
-    assert_true(regions >= 50);
-}
-
-/* A few a6 of each problem: every check's largest ball, its per-candidate
- * test at points across the ball; every sample's blocked radius, the
- * sample flagged across it. */
-static void test_balls_hold(void **state)
-{
-    (void)state;
-    sm_rng rng;
-    sm_rng_seed(&rng, 20261216);
-    long balls = 0, blocked = 0;
-    for (int p = 0; p < 60; p++) {
-        sm_random_problem_t pr;
-        problem(p, &rng, &pr);
-        pr.req.has_joint_limits = pr.req.has_velocity_limits = 0;
-        sm_result scratch;
-        const sm_problem *pb = sm_planner_problem(planner, &pr.req, &scratch);
-        assert_non_null(pb);
-        for (int t = 0; t < 5; t++) {
-            double a6 = -200.0 + 400.0 * sm_rng_uniform(&rng);
-            for (int c = 0; c < sm_map_check_count(pb); c++) {
-                double rho = pb->swept ? sm_span_radius(pb, c, a6, 50.0) : 0.0;
-                for (double u = -1.0; rho > 0.0 && u <= 1.0; u += 0.25) {
-                    assert_true(sm_span_ball(pb, c, a6 + u * rho, 0.0));
-                    balls++;
-                }
-            }
-            for (int i = 0; i < pb->num_samples; i++) {
-                double rho = fmin(sm_sample_blocked(pb, i, a6), 400.0);
-                for (double u = -1.0; rho > 0.0 && u <= 1.0; u += 0.25) {
-                    assert_false(sm_sample_ball(pb, i, a6 + u * rho * (1.0 - 1e-12), 0.0));
-                    blocked++;
-                }
-            }
-        }
-    }
-    print_message("%ld points in balls, %ld in blocked radii\n", balls, blocked);
-    assert_true(balls > 1000 && blocked > 1000);
 }
 
 static void solve_both(sm_request *req, sm_solver solver, sm_result *with, sm_result *without)
@@ -215,6 +172,69 @@ static int assert_same_band(const sm_request *req, int p, const sm_result *with,
             fail_msg("problem %d: the map's band has a gap at %.15g, which is feasible", p, gap);
     }
     return missed;
+}
+
+static void test_regions_hold(void **state)
+{
+    (void)state;
+    sm_rng rng;
+    sm_rng_seed(&rng, 20261215);
+    int points = 0, regions = 0;
+    for (int p = 0; p < PROBLEMS; p++) {
+        sm_random_problem_t pr;
+        problem(p, &rng, &pr);
+        pr.req.feasible_intervals = 1; /* the band grows a region over every feasible stretch */
+        pr.req.scan_resolution = 0.2;
+        sm_result with, without;
+        solve_both(&pr.req, SM_SOLVER_GA, &with, &without); /* the GA's regions, then the band's */
+        assert_same_band(&pr.req, p, &with, &without);
+        const sm_map *map = sm_planner_map(planner);
+        regions += map ? map->num_regions : 0;
+        assert_true(!map == (pr.req.has_joint_limits || pr.req.has_velocity_limits));
+        points += check_regions(&pr.req);
+        sm_result_free(&with);
+        sm_result_free(&without);
+    }
+    print_message("%d regions, %d points of them re-checked\n", regions, points);
+    assert_true(regions >= 50);
+}
+
+/* A few a6 of each problem: every check's largest ball (a span's with
+ * swept checks, else a sample's), its per-candidate test at points across
+ * the ball; every sample's blocked radius, the sample flagged across it. */
+static void test_balls_hold(void **state)
+{
+    (void)state;
+    sm_rng rng;
+    sm_rng_seed(&rng, 20261216);
+    long balls = 0, blocked = 0;
+    for (int p = 0; p < 60; p++) {
+        sm_random_problem_t pr;
+        problem(p, &rng, &pr);
+        pr.req.has_joint_limits = pr.req.has_velocity_limits = 0;
+        sm_result scratch;
+        const sm_problem *pb = sm_planner_problem(planner, &pr.req, &scratch);
+        assert_non_null(pb);
+        for (int t = 0; t < 5; t++) {
+            double a6 = -200.0 + 400.0 * sm_rng_uniform(&rng);
+            for (int c = 0; c < sm_map_check_count(pb); c++) {
+                double rho = pb->swept ? sm_span_radius(pb, c, a6, 50.0) : sm_sample_radius(pb, c, a6, 50.0);
+                for (double u = -1.0; rho > 0.0 && u <= 1.0; u += 0.25) {
+                    assert_true(pb->swept ? sm_span_ball(pb, c, a6 + u * rho, 0.0) : sm_sample_ball(pb, c, a6 + u * rho, 0.0));
+                    balls++;
+                }
+            }
+            for (int i = 0; i < pb->num_samples; i++) {
+                double rho = fmin(sm_sample_blocked(pb, i, a6), 400.0);
+                for (double u = -1.0; rho > 0.0 && u <= 1.0; u += 0.25) {
+                    assert_false(sm_sample_ball(pb, i, a6 + u * rho * (1.0 - 1e-12), 0.0));
+                    blocked++;
+                }
+            }
+        }
+    }
+    print_message("%ld points in balls, %ld in blocked radii\n", balls, blocked);
+    assert_true(balls > 1000 && blocked > 1000);
 }
 
 static void test_exact_and_band_agree(void **state)
