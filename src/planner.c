@@ -94,11 +94,36 @@ static int within_reach(sm_vec2 from, const sm_collider *c, double reach)
     return dx * dx + dy * dy <= reach * reach;
 }
 
-/* Sets in mask the obstacles within reach of from. */
-static void mask_within(const sm_problem *pb, sm_vec2 from, double reach, uint64_t *mask)
+/* The obstacles within reach of the box about the path's samples: the
+ * only ones any sample's mask can hold, so that obstacles far from the
+ * path cost the masks nothing per sample. */
+static int near_path(const sm_problem *pb, double reach, int *near)
 {
-    for (int j = 0; j < pb->num_obstacles; j++)
+    double lo_x = INFINITY, lo_y = INFINITY, hi_x = -INFINITY, hi_y = -INFINITY;
+    for (int i = 0; i < pb->num_samples; i++) {
+        lo_x = fmin(lo_x, pb->p[i].x), hi_x = fmax(hi_x, pb->p[i].x);
+        lo_y = fmin(lo_y, pb->p[i].y), hi_y = fmax(hi_y, pb->p[i].y);
+    }
+    int count = 0;
+    for (int j = 0; j < pb->num_obstacles; j++) {
+        const sm_collider *c = &pb->obstacles[j];
+        double dx = fmax(0.0, fmax(lo_x - c->bound_center.x, c->bound_center.x - hi_x));
+        double dy = fmax(0.0, fmax(lo_y - c->bound_center.y, c->bound_center.y - hi_y));
+        double d = reach + c->bound_radius;
+        if (dx * dx + dy * dy <= d * d)
+            near[count++] = j;
+    }
+    return count;
+}
+
+/* Sets in mask the obstacles of the list within reach of from. */
+static void mask_within(const sm_problem *pb, const int *list, int count, sm_vec2 from, double reach,
+                        uint64_t *mask)
+{
+    for (int k = 0; k < count; k++) {
+        int j = list[k];
         mask[j / 64] |= (uint64_t)within_reach(from, &pb->obstacles[j], reach) << (j % 64);
+    }
 }
 
 /* The a6-independent culling masks of sm_problem; a slack of 1e-9 of the
@@ -108,23 +133,25 @@ static void cull_obstacles(sm_problem *pb)
     const sm_arm *a = &pb->arm;
     double slack = 1e-9 * (a->l1 + a->l2 + a->l3), r = pb->capsule_radius + slack;
     size_t w = (size_t)pb->mask_words, n = (size_t)pb->num_samples;
+    /* a span's mask is its two ends' masks widened by the travel */
+    double travel = 0.5 * pb->dp_bound / (double)(n - 1);
     sm_vec2 base = {0.0, 0.0};
+    int all[SM_MAX_OBSTACLES], near[SM_MAX_OBSTACLES];
+    for (int j = 0; j < pb->num_obstacles; j++)
+        all[j] = j;
+    int count = near_path(pb, a->l2 + a->l3 + r + travel, near);
     memset(pb->near_base, 0, sizeof pb->near_base);
     uint64_t *masks[4] = {pb->near_link2, pb->near_link3, pb->sweep_link2, pb->sweep_link3};
     for (int k = 0; k < 4; k++)
         memset(masks[k], 0, n * w * sizeof *masks[k]);
-    mask_within(pb, base, a->l1 + r, pb->near_base);
+    mask_within(pb, all, pb->num_obstacles, base, a->l1 + r, pb->near_base);
     for (size_t i = 0; i < n; i++) {
-        mask_within(pb, pb->p[i], a->l2 + a->l3 + r, pb->near_link2 + i * w);
-        mask_within(pb, pb->p[i], a->l3 + r, pb->near_link3 + i * w);
+        mask_within(pb, near, count, pb->p[i], a->l2 + a->l3 + r, pb->near_link2 + i * w);
+        mask_within(pb, near, count, pb->p[i], a->l3 + r, pb->near_link3 + i * w);
+        mask_within(pb, near, count, pb->p[i], a->l2 + a->l3 + r + travel, pb->sweep_link2 + i * w);
+        mask_within(pb, near, count, pb->p[i], a->l3 + r + travel, pb->sweep_link3 + i * w);
     }
-    /* a span's mask is its two ends' masks widened by the travel; the
-     * samples are evenly spaced, so each end's is computed once */
-    double travel = 0.5 * pb->dp_bound / (double)(n - 1);
-    for (size_t i = 0; i < n; i++) {
-        mask_within(pb, pb->p[i], a->l2 + a->l3 + r + travel, pb->sweep_link2 + i * w);
-        mask_within(pb, pb->p[i], a->l3 + r + travel, pb->sweep_link3 + i * w);
-    }
+    /* the samples are evenly spaced, so each end's is computed once */
     for (size_t i = 0; i + 1 < n; i++)
         for (size_t k = 0; k < w; k++) {
             pb->sweep_link2[i * w + k] |= pb->sweep_link2[(i + 1) * w + k];
