@@ -54,13 +54,14 @@ static int reserve(sm_planner *pl, int samples, int obstacles)
          * the element types are 8-byte aligned */
         size_t n = (size_t)(samples > pl->sample_capacity ? samples : pl->sample_capacity);
         size_t w = words > (size_t)pl->mask_capacity ? words : (size_t)pl->mask_capacity;
-        char *block = malloc(n * (sizeof *pb->r + 3 * sizeof *pb->p + 4 * w * sizeof *pb->near_link2 +
+        char *block = malloc(n * (2 * sizeof *pb->r + 3 * sizeof *pb->p + 4 * w * sizeof *pb->near_link2 +
                                   4 * sizeof *pl->map.radius + 2 * sizeof *pl->map.heap));
         if (!block)
             return 0;
         free(pl->sample_block);
         pl->sample_block = block;
-        pb->r = (double *)block;
+        pb->tau = (double *)block;
+        pb->r = pb->tau + n;
         pb->p = (sm_vec2 *)(pb->r + n);
         pb->dp = pb->p + n;
         pb->ddp = pb->dp + n;
@@ -133,8 +134,12 @@ static void cull_obstacles(sm_problem *pb)
     const sm_arm *a = &pb->arm;
     double slack = 1e-9 * (a->l1 + a->l2 + a->l3), r = pb->capsule_radius + slack;
     size_t w = (size_t)pb->mask_words, n = (size_t)pb->num_samples;
-    /* a span's mask is its two ends' masks widened by the travel */
-    double travel = 0.5 * pb->dp_bound / (double)(n - 1);
+    /* a span's mask is its two ends' masks widened by the travel, here
+     * that of the longest span */
+    double span = 0.0;
+    for (size_t i = 0; i + 1 < n; i++)
+        span = fmax(span, pb->r[i + 1] - pb->r[i]);
+    double travel = 0.5 * pb->dp_bound * span;
     sm_vec2 base = {0.0, 0.0};
     int all[SM_MAX_OBSTACLES], near[SM_MAX_OBSTACLES];
     for (int j = 0; j < pb->num_obstacles; j++)
@@ -151,7 +156,7 @@ static void cull_obstacles(sm_problem *pb)
         mask_within(pb, near, count, pb->p[i], a->l2 + a->l3 + r + travel, pb->sweep_link2 + i * w);
         mask_within(pb, near, count, pb->p[i], a->l3 + r + travel, pb->sweep_link3 + i * w);
     }
-    /* the samples are evenly spaced, so each end's is computed once */
+    /* one travel for every span, so each end's is computed once */
     for (size_t i = 0; i + 1 < n; i++)
         for (size_t k = 0; k < w; k++) {
             pb->sweep_link2[i * w + k] |= pb->sweep_link2[(i + 1) * w + k];
@@ -205,14 +210,18 @@ static sm_status setup(sm_planner *pl, const sm_request *req, sm_result *res)
     pb->sigma = sin(req->q_initial[1]) < 0.0 ? -1 : 1;
     pb->theta_i = req->q_initial[0] + req->q_initial[1] + req->q_initial[2];
     pb->theta_f = req->q_final[0] + req->q_final[1] + req->q_final[2];
-    pb->duration = req->duration;
+    pb->duration = req->auto_duration ? 1.0 : req->duration;
+    pb->timing = req->timing;
+    pb->rates_proven = 0;
     memcpy(pb->q_initial, req->q_initial, sizeof pb->q_initial);
     pb->capsule_radius = req->link_radius + req->clearance;
     pb->has_joint_limits = req->has_joint_limits;
     memcpy(pb->joint_min, req->joint_min, sizeof pb->joint_min);
     memcpy(pb->joint_max, req->joint_max, sizeof pb->joint_max);
-    pb->has_velocity_limits = req->has_velocity_limits;
-    pb->has_acceleration_limits = req->has_acceleration_limits;
+    /* the shortest duration takes every a6 within the rate limits: they
+     * bind only the final plan (finish) */
+    pb->has_velocity_limits = req->has_velocity_limits && !req->auto_duration;
+    pb->has_acceleration_limits = req->has_acceleration_limits && !req->auto_duration;
     memcpy(pb->velocity_max, req->velocity_max, sizeof pb->velocity_max);
     memcpy(pb->acceleration_max, req->acceleration_max, sizeof pb->acceleration_max);
     pb->swept = req->swept_checks != 0;
@@ -222,7 +231,10 @@ static sm_status setup(sm_planner *pl, const sm_request *req, sm_result *res)
     reach_band(pb);
     pb->num_samples = req->num_samples;
     for (int i = 0; i < req->num_samples; i++) {
-        pb->r[i] = (double)i / (req->num_samples - 1);
+        double s[4];
+        pb->tau[i] = (double)i / (req->num_samples - 1);
+        sm_time_scaling(req->timing, pb->tau[i], s);
+        pb->r[i] = s[0];
         sm_bezier_eval(req->control_points, req->num_control_points, pb->r[i], &pb->p[i],
                        &pb->dp[i], &pb->ddp[i]);
     }
@@ -327,10 +339,44 @@ static void summarise(const sm_problem *pb, const sm_request *req, int searched,
     }
 }
 
+/* With auto_duration: the rate limits, left out of the search, now bind
+ * at the shortest duration they allow the chosen a6, which is proven for
+ * the whole motion. */
+static void shortest_duration(sm_problem *pb, const sm_request *req, double a6, sm_result *res)
+{
+    double duration;
+    pb->has_velocity_limits = req->has_velocity_limits;
+    pb->has_acceleration_limits = req->has_acceleration_limits;
+    pb->rates_proven = sm_shortest_duration(pb, a6, &duration, &res->duration_joint, &res->duration_limit);
+    pb->duration = fmax(duration, 1e-6);
+}
+
+/* Back to the search's problem (the band reads it after finish). */
+static void search_problem(sm_problem *pb, const sm_request *req)
+{
+    pb->has_velocity_limits = pb->has_acceleration_limits = 0;
+    pb->rates_proven = 0;
+    pb->duration = req->auto_duration ? 1.0 : req->duration;
+}
+
+static unsigned checks_of(const sm_problem *pb)
+{
+    int rates = pb->has_velocity_limits || pb->has_acceleration_limits;
+    return SM_CHECK_SAMPLES | (pb->has_joint_limits ? SM_CHECK_JOINT_LIMITS : 0u) |
+           (pb->swept ? SM_CHECK_SWEPT : 0u) | (pb->has_velocity_limits ? SM_CHECK_VELOCITY : 0u) |
+           (pb->has_acceleration_limits ? SM_CHECK_ACCELERATION : 0u) |
+           (rates && (pb->swept || pb->rates_proven) ? SM_CHECK_SWEPT_RATES : 0u);
+}
+
 static sm_status finish(sm_planner *pl, const sm_request *req, double a6, int searched,
                         sm_result *res)
 {
-    const sm_problem *pb = &pl->prob;
+    sm_problem *pb = &pl->prob;
+    res->duration_joint = -1;
+    if (req->auto_duration)
+        shortest_duration(pb, req, a6, res);
+    res->duration = pb->duration;
+    res->timing = pb->timing;
     res->samples = calloc((size_t)pb->num_samples, sizeof *res->samples);
     if (!res->samples) {
         snprintf(res->message, sizeof res->message, "out of memory");
@@ -340,9 +386,9 @@ static sm_status finish(sm_planner *pl, const sm_request *req, double a6, int se
     res->a6 = a6;
     res->violations = sm_trajectory_evaluate(pb, a6, res->samples, INT_MAX, &res->flags);
     res->objective = sm_objective(pb, a6);
-    res->checks = SM_CHECK_SAMPLES | (pb->has_joint_limits ? SM_CHECK_JOINT_LIMITS : 0u) |
-                  (pb->swept ? SM_CHECK_SWEPT : 0u) | (pb->has_velocity_limits ? SM_CHECK_VELOCITY : 0u) |
-                  (pb->has_acceleration_limits ? SM_CHECK_ACCELERATION : 0u);
+    res->checks = checks_of(pb);
+    if (req->auto_duration)
+        search_problem(pb, req);
     res->theta_g_initial = pb->theta_i;
     res->theta_g_final = pb->theta_f;
     memcpy(res->q_initial, res->samples[0].q, sizeof res->q_initial);

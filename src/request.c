@@ -57,7 +57,7 @@ void sm_flag_names(unsigned flags, char *buf, size_t len)
 
 void sm_check_names(unsigned checks, char *buf, size_t len)
 {
-    static const char *const names[] = {"samples", "joint_limits", "swept", "velocity", "acceleration"};
+    static const char *const names[] = {"samples", "joint_limits", "swept", "velocity", "acceleration", "swept_rates"};
     bit_names(checks, names, sizeof names / sizeof names[0], buf, len);
 }
 
@@ -298,7 +298,11 @@ sm_status sm_request_validate(const sm_request *req, char *msg, size_t len)
         FAIL("pose_tolerance: must be > 0 and at most %g, got %g", MAX_LENGTH, req->pose_tolerance);
     if (req->num_samples < 2 || req->num_samples > SM_MAX_SAMPLES)
         FAIL("num_samples: must be 2 to %d, got %d", SM_MAX_SAMPLES, req->num_samples);
-    if (!(req->duration >= 1e-6 && req->duration <= 1e6))
+    if (req->timing != SM_TIMING_REST_TO_REST && req->timing != SM_TIMING_LINEAR)
+        FAIL("timing: must be rest_to_rest or linear, got %d", (int)req->timing);
+    if (req->auto_duration && !req->has_velocity_limits && !req->has_acceleration_limits)
+        FAIL("duration: \"auto\" needs velocity_limits or acceleration_limits to bound it");
+    if (!req->auto_duration && !(req->duration >= 1e-6 && req->duration <= 1e6))
         FAIL("duration: must be 1e-6 to 1e6 s, got %g", req->duration);
     if ((st = sm_obstacles_validate(req->obstacles, req->num_obstacles, msg, len)) != SM_OK)
         return st;

@@ -59,7 +59,8 @@ enum {
     SM_CHECK_JOINT_LIMITS = 2, /* joint limits at the samples */
     SM_CHECK_SWEPT = 4,        /* all of the above between the samples too */
     SM_CHECK_VELOCITY = 8,     /* velocity limits at the samples */
-    SM_CHECK_ACCELERATION = 16 /* acceleration limits at the samples */
+    SM_CHECK_ACCELERATION = 16, /* acceleration limits at the samples */
+    SM_CHECK_SWEPT_RATES = 32  /* the velocity and acceleration limits between samples too */
 };
 
 /* Writes the names of the set checks ("samples|swept") into buf. */
@@ -104,6 +105,18 @@ typedef struct {
     uint64_t seed;
 } sm_ga_params;
 
+/* How the path parameter r runs in time (SPEC §4a).  The values match
+ * path_request_t.TIMING_*. */
+typedef enum {
+    /* r = s(t/T), s(τ) = 10τ³ − 15τ⁴ + 6τ⁵: the joints start and stop at
+     * rest (q̇ = q̈ = 0 at both ends), as a controller needs. */
+    SM_TIMING_REST_TO_REST = 0,
+    SM_TIMING_LINEAR = 1 /* r = t/T, the paper's: full speed at t = 0 */
+} sm_timing;
+
+const char *sm_timing_name(sm_timing timing); /* "rest_to_rest", "linear" */
+int sm_timing_from_name(const char *name, sm_timing *out); /* 0 if unknown */
+
 typedef struct {
     double link_length[3];
     double link_radius; /* capsule radius of every link */
@@ -111,7 +124,7 @@ typedef struct {
     int has_joint_limits;
     double joint_min[3], joint_max[3]; /* on the unwrapped angles */
     int has_velocity_limits, has_acceleration_limits;
-    double velocity_max[3];     /* |qd| per joint, rad/s, for the given duration */
+    double velocity_max[3];     /* |qd| per joint, rad/s */
     double acceleration_max[3]; /* |qdd| per joint, rad/s^2 */
     /* Non-zero (the default): the motion between samples is checked too,
      * for reach, collision and joint limits.  Zero checks the samples only,
@@ -122,7 +135,12 @@ typedef struct {
     double q_initial[3], q_final[3];
     double pose_tolerance; /* how far FK(q_initial) may lie from B0 */
     int num_samples;       /* 2..SM_MAX_SAMPLES */
-    double duration;       /* T, seconds: t = r T */
+    double duration;       /* T, seconds */
+    sm_timing timing;      /* how r runs over [0, T] */
+    /* Non-zero: duration is the shortest under the velocity and
+     * acceleration limits (at least one must be set), proven for the whole
+     * motion; the request's duration is ignored. */
+    int auto_duration;
     int num_obstacles;
     const sm_obstacle *obstacles; /* caller-owned */
     sm_solver solver;
@@ -147,7 +165,7 @@ sm_status sm_request_validate(const sm_request *req, char *msg, size_t len);
 sm_status sm_obstacles_validate(const sm_obstacle *obstacles, int count, char *msg, size_t len);
 
 typedef struct {
-    double t, r;
+    double t, r; /* r = t / T (linear) or s(t / T) (rest to rest) */
     double x, y;  /* the path point P(r) */
     double theta_g;
     double q[3], qd[3], qdd[3]; /* in time; NaN where undefined */
@@ -186,6 +204,12 @@ typedef struct {
     sm_solver solver;
     long evaluations;
     double solve_seconds;
+    double duration; /* T of the samples: the request's, or the shortest */
+    sm_timing timing;
+    /* With auto_duration: the joint (0..2) and limit (SM_FLAG_VELOCITY_LIMIT
+     * or SM_FLAG_ACCEL_LIMIT) that bind at that T; else -1 and 0. */
+    int duration_joint;
+    unsigned duration_limit;
     int num_samples;
     sm_sample *samples; /* owned by the result: sm_result_free */
     /* The feasible band, when the request asked for it. */

@@ -11,6 +11,32 @@
  * l1 l2 s2, so joint rates grow as 1/s2 there. */
 #define SM_SINGULAR_S2 1e-6
 
+/* Rounding slack on derived bounds: they must not come out a hair small. */
+#define SM_BOUND_SLACK (1.0 + 1e-9)
+
+/* ---- timing.c ---- */
+
+/* s(τ) and its first three derivatives. */
+void sm_time_scaling(sm_timing timing, double tau, double s[4]);
+/* Bounds on |s′|, |s″|, |s‴| over [tau_a, tau_b]. */
+void sm_time_scaling_bounds(sm_timing timing, double tau_a, double tau_b, double sup[3]);
+/* q̇ and q̈ from the r-derivatives q_d, q_dd, where s = sm_time_scaling(τ). */
+void sm_rates_in_time(const double s[4], double duration, const double q_d[3], const double q_dd[3],
+                      double qd[3], double qdd[3]);
+
+/* One end of a stretch of motion: its τ and the joints' r-derivatives. */
+typedef struct {
+    double tau;
+    double q_d[3], q_dd[3];
+} sm_rate_end;
+
+/* Bounds over [a.tau, b.tau] on |q̇| and |q̈| times T and T² (so for a
+ * duration of 1), given bounds on |q_j'|, |q_j''| and |q_j'''| (in r)
+ * across the stretch. */
+void sm_span_rate_bounds(sm_timing timing, const sm_rate_end *a, const sm_rate_end *b,
+                         const double sup_d[3], const double sup_dd[3],
+                         const double sup_ddd[3], double vel[3], double acc[3]);
+
 /* ---- collision.c ---- */
 
 /* A link: the segment a-b inflated by radius; half_length = |b - a| / 2
@@ -107,6 +133,10 @@ typedef struct {
     int sigma; /* elbow branch of the start configuration */
     double theta_i, theta_f;
     double duration;
+    sm_timing timing;
+    /* The rate limits between samples are proven already (by the shortest
+     * duration's own search), so the swept checks leave them out. */
+    int rates_proven;
     double q_initial[3];
     double capsule_radius;
     int has_joint_limits;
@@ -125,7 +155,7 @@ typedef struct {
      * relative one alone is below c2's rounding. */
     double ball_g_lo, ball_g_hi;
     int num_samples;
-    double *r;          /* sample parameters */
+    double *tau, *r;    /* sample i at t = tau[i] T, r = s(tau[i]) */
     sm_vec2 *p, *dp, *ddp; /* path and its r-derivatives at r */
     int num_obstacles;
     sm_collider *obstacles;
@@ -180,6 +210,10 @@ void sm_unwrap_angles(const sm_problem *prob, sm_unwrapper *u, int first, const 
 /* The multiple of 2 pi that carries angle nearest to target. */
 double sm_nearest_turn(double target, double angle);
 unsigned sm_limit_flags(const sm_problem *prob, const double q[3]);
+/* The joints' first and second r-derivatives at a pose, from the path's
+ * (dp, ddp) and θg's (th_d, th_dd); 0 (NaN) where they are undefined. */
+int sm_joint_derivs(const sm_problem *prob, const sm_wrist *ws, sm_vec2 elbow, sm_vec2 dp, sm_vec2 ddp,
+                    double th_d, double th_dd, double q_d[3], double q_dd[3]);
 
 /* Sample i's own angles and the flags that need no collision test (reach,
  * singularity, joint, velocity and acceleration limits); fills *fill (flags
@@ -258,6 +292,12 @@ double sm_sample_violation(const sm_problem *prob, int i, double a6);
 int sm_probe_applies(const sm_problem *prob, const sm_sample *samples, int give_up_after, const unsigned *flags);
 int sm_swept_evaluate(const sm_problem *prob, double a6, sm_sample *samples, int give_up_after,
                       unsigned *flags);
+
+/* The shortest duration under the problem's rate limits for a6, proven for
+ * the whole motion (returns 1), with the joint and limit (SM_FLAG_*) that
+ * bind; 0 when a pose is unreachable or singular, and then only the
+ * samples' need is in *duration. */
+int sm_shortest_duration(const sm_problem *prob, double a6, double *duration, int *joint, unsigned *limit);
 
 /* ---- map.c ---- */
 

@@ -38,8 +38,7 @@
  * boundary, which its own test then finds faster. */
 #define BALL_TRIES 4
 
-/* Rounding slack on derived bounds: they must not come out a hair small. */
-#define BOUND_SLACK (1.0 + 1e-9)
+#define BOUND_SLACK SM_BOUND_SLACK
 
 typedef struct {
     const sm_problem *pb;
@@ -49,30 +48,34 @@ typedef struct {
     int budget;     /* poses the current span may still solve */
     double ball;    /* > 0: prove the motion of every a6 within this of the polynomial's */
     int max_depth;  /* halvings allowed */
+    int rates;      /* the poses need the joints' r-derivatives (rate limits) */
 } motion;
 
 /* One end of a span. */
 typedef struct {
-    double r;
-    sm_vec2 p, dp; /* P and dP/dr */
-    double theta_d;
+    double tau, r;
+    sm_vec2 p, dp, ddp; /* P and its r-derivatives */
+    double theta_d, theta_dd;
     sm_wrist ws;
     sm_vec2 elbow, wrist_d; /* E and dW/dr */
     double g, g_d;          /* |W|^2 and its r-derivative */
     double dist, speed, ddp_norm; /* |W|, |dW/dr|, |P''| */
-    double q[3], q_d[3];    /* unwrapped angles and their r-derivatives (joint limits only) */
+    double q[3];            /* unwrapped angles (joint limits only) */
+    sm_rate_end rate;       /* τ and the joints' r-derivatives (joint or rate limits) */
 } pose;
 
 /* What is still to prove about a span. */
 typedef struct {
-    int reach, limits;
+    int reach, limits, rates;
     uint64_t pairs[3][SM_MASK_WORDS]; /* link k against obstacle 64 w + bit */
 } todo;
 
 typedef struct {
     int reach_ok;
     double inflate[3]; /* how far each link may stray outside its hull; INFINITY: unknown */
-    double q_dd[3];    /* |q_j''| on the span, when reach_ok */
+    /* |q_j'|, |q_j''|, |q_j'''| on the span when reach_ok: the second
+     * always, the first and third for the rate limits */
+    double sup_q[3][3];
 } span_bounds;
 
 /* fmax and fmin are library calls here (NaN rules); these are not. */
@@ -92,6 +95,7 @@ static void motion_init(motion *m, const sm_problem *pb, double a6, int first_on
     m->first_only = first_only;
     m->ball = 0.0;
     m->max_depth = SPLIT_DEPTH;
+    m->rates = (pb->has_velocity_limits || pb->has_acceleration_limits) && !pb->rates_proven;
 }
 
 /* The wrist's rate and, with joint limits, the joint rates: the Jacobian's
@@ -102,46 +106,48 @@ static void pose_finish(const motion *m, pose *s)
     const sm_problem *pb = m->pb;
     double l3 = pb->arm.l3;
     sm_vec2 w = s->ws.wrist;
-    if (pb->num_obstacles > 0 || pb->has_joint_limits)
+    if (pb->num_obstacles > 0 || pb->has_joint_limits || m->rates)
         s->elbow = sm_elbow_point(pb, &s->ws);
     s->wrist_d = (sm_vec2){s->dp.x + l3 * s->theta_d * s->ws.st, s->dp.y - l3 * s->theta_d * s->ws.ct};
     s->g = dot(w, w);
     s->g_d = 2.0 * dot(w, s->wrist_d);
     s->dist = sqrt(s->g);
     s->speed = sqrt(dot(s->wrist_d, s->wrist_d));
-    if (pb->has_joint_limits && !s->ws.flags) {
-        double det = pb->arm.l1 * pb->arm.l2 * s->ws.s2;
-        s->q_d[0] = dot(sub(w, s->elbow), s->wrist_d) / det;
-        s->q_d[1] = -dot(w, s->wrist_d) / det;
-        s->q_d[2] = s->theta_d - s->q_d[0] - s->q_d[1];
-    }
+    if ((pb->has_joint_limits || m->rates) && !s->ws.flags)
+        sm_joint_derivs(pb, &s->ws, s->elbow, s->dp, s->ddp, s->theta_d, m->rates ? s->theta_dd : 0.0,
+                        s->rate.q_d, s->rate.q_dd);
 }
 
 static void sample_pose(const motion *m, int i, const sm_sample_state *st, pose *s)
 {
+    s->rate.tau = s->tau = m->pb->tau[i];
     s->r = m->pb->r[i];
     s->p = m->pb->p[i];
     s->dp = m->pb->dp[i];
-    s->ddp_norm = sqrt(dot(m->pb->ddp[i], m->pb->ddp[i]));
+    s->ddp = m->pb->ddp[i];
+    s->ddp_norm = sqrt(dot(s->ddp, s->ddp));
     s->theta_d = st->theta_d;
+    s->theta_dd = m->rates ? st->theta_dd : 0.0;
     s->ws = st->ws;
     if (m->pb->has_joint_limits)
         memcpy(s->q, st->q, sizeof s->q);
     pose_finish(m, s);
 }
 
-/* The pose at r, its angles carried onto the labels of a nearby pose. */
-static void pose_between(const motion *m, double r, const pose *near, pose *s)
+/* The pose at τ, its angles carried onto the labels of a nearby pose. */
+static void pose_between(const motion *m, double tau, const pose *near, pose *s)
 {
     const sm_problem *pb = m->pb;
-    sm_vec2 ddp;
-    s->r = r;
-    sm_bezier_eval(pb->control_points, pb->num_control_points, r, &s->p, &s->dp, &ddp);
-    s->ddp_norm = sqrt(dot(ddp, ddp));
-    s->ws = sm_solve_wrist(pb, s->p, sm_theta_g_eval(&m->poly, r, &s->theta_d, NULL));
+    double sc[4];
+    sm_time_scaling(pb->timing, tau, sc);
+    s->rate.tau = s->tau = tau;
+    s->r = sc[0];
+    sm_bezier_eval(pb->control_points, pb->num_control_points, s->r, &s->p, &s->dp, &s->ddp);
+    s->ddp_norm = sqrt(dot(s->ddp, s->ddp));
+    s->ws = sm_solve_wrist(pb, s->p, sm_theta_g_eval(&m->poly, s->r, &s->theta_d, &s->theta_dd));
     if (s->ws.flags)
         return;
-    if (pb->has_joint_limits) {
+    if (pb->has_joint_limits && near) { /* the duration's search needs no angles */
         const sm_wrist *ws = &s->ws;
         double q1 = atan2(ws->k1 * ws->wrist.y - ws->k2 * ws->wrist.x, ws->k1 * ws->wrist.x + ws->k2 * ws->wrist.y);
         double q2 = atan2(ws->s2, ws->c2);
@@ -163,9 +169,10 @@ static void taylor_range(double fa, double fa_d, double fb, double fb_d, double 
     *hi = min_of(max_of(fa, fa + fa_d * h + quad), max_of(fb, fb - fb_d * h + quad));
 }
 
-/* |θg'| and |θg''| within rho of c, by Taylor's expansion about c, which is
- * exact for a polynomial. */
-static void theta_bounds(const sm_theta_poly *p, double c, double rho, double *th_d, double *th_dd)
+/* |θg'|, |θg''| and |θg'''| within rho of c, by Taylor's expansion about
+ * c, which is exact for a polynomial. */
+static void theta_bounds(const sm_theta_poly *p, double c, double rho, double *th_d, double *th_dd,
+                         double *th_ddd)
 {
     double d[7];
     d[1] = c * c * (3 * p->a3 + c * (4 * p->a4 + c * (5 * p->a5 + c * 6 * p->a6)));
@@ -174,15 +181,37 @@ static void theta_bounds(const sm_theta_poly *p, double c, double rho, double *t
     d[4] = 24 * p->a4 + c * (120 * p->a5 + c * 360 * p->a6);
     d[5] = 120 * p->a5 + c * 720 * p->a6;
     d[6] = 720 * p->a6;
-    double r1 = 0.0, r2 = 0.0, term = 1.0;
+    double r1 = 0.0, r2 = 0.0, r3 = 0.0, term = 1.0;
     for (int k = 0; k <= 5; k++) { /* term = rho^k / k! */
         r1 += fabs(d[1 + k]) * term;
         if (k <= 4)
             r2 += fabs(d[2 + k]) * term;
+        if (k <= 3)
+            r3 += fabs(d[3 + k]) * term;
         term *= rho / (k + 1);
     }
     *th_d = BOUND_SLACK * r1;
     *th_dd = BOUND_SLACK * r2;
+    *th_ddd = BOUND_SLACK * r3;
+}
+
+/* The rate limits' part of a span's bounds: |q'| from its ends and |q''|,
+ * and |q'''| from J q''' = W''' + 3 l1 q1' q1'' e(q1) + l1 q1'^3 e'(q1) +
+ * (the same for q12 = q1 + q2), W''' = P''' + l3 (θ''' e' + 3 θ' θ'' e'' +
+ * θ'^3 e''') with e = (cos θ, sin θ): every term by its bound. */
+static void rate_sups(const motion *m, const pose *a, const pose *b, double inv_s, double w_hi,
+                      const double th[3], double q1_d, double q12_d, double q12_dd, span_bounds *sb)
+{
+    const sm_arm *arm = &m->pb->arm;
+    double h = b->r - a->r, q1_dd = sb->sup_q[1][0];
+    for (int j = 0; j < 3; j++)
+        sb->sup_q[0][j] = BOUND_SLACK * 0.5 * (fabs(a->rate.q_d[j]) + fabs(b->rate.q_d[j]) + sb->sup_q[1][j] * h);
+    double w3 = m->pb->dddp_bound + arm->l3 * (th[2] + 3.0 * th[0] * th[1] + th[0] * th[0] * th[0]);
+    double rhs = BOUND_SLACK * inv_s *
+                 (w3 + arm->l1 * q1_d * (3.0 * q1_dd + q1_d * q1_d) + arm->l2 * q12_d * (3.0 * q12_dd + q12_d * q12_d));
+    sb->sup_q[2][0] = rhs * m->inv_l1;
+    sb->sup_q[2][1] = w_hi * rhs * m->inv_l1 * m->inv_l2;
+    sb->sup_q[2][2] = BOUND_SLACK * (th[2] + rhs * m->inv_l2);
 }
 
 /* The bounds on [a, b]; those through the Jacobian only when need_arm. */
@@ -191,8 +220,8 @@ static void span_bounds_of(const motion *m, const pose *a, const pose *b, int ne
     const sm_problem *pb = m->pb;
     const sm_arm *arm = &pb->arm;
     double h = b->r - a->r, h2_8 = 0.125 * h * h;
-    double th_d, th_dd;
-    theta_bounds(&m->poly, 0.5 * (a->r + b->r), 0.5 * h, &th_d, &th_dd);
+    double th_d, th_dd, th_ddd;
+    theta_bounds(&m->poly, 0.5 * (a->r + b->r), 0.5 * h, &th_d, &th_dd, &th_ddd);
     double p_dd = max_of(a->ddp_norm, b->ddp_norm) + 0.5 * pb->dddp_bound * h;
     double w_dd = BOUND_SLACK * (p_dd + arm->l3 * (th_dd + th_d * th_d));
     double w_d = max_of(a->speed, b->speed) + 0.5 * w_dd * h;
@@ -226,10 +255,12 @@ static void span_bounds_of(const motion *m, const pose *a, const pose *b, int ne
     double q1_d = w_d * inv_s * m->inv_l1, q12_d = w_d * inv_s * m->inv_l2;
     /* J q'' = W'' + l1 q1'^2 e(q1) + l2 q12'^2 e(q12) */
     double rhs = (w_dd + l1 * q1_d * q1_d + l2 * q12_d * q12_d) * inv_s * BOUND_SLACK;
-    sb->q_dd[0] = rhs * m->inv_l1;
-    sb->q_dd[1] = w_hi * rhs * m->inv_l1 * m->inv_l2;
-    sb->q_dd[2] = BOUND_SLACK * (th_dd + rhs * m->inv_l2);
-    double dev_e = BOUND_SLACK * l1 * (sb->q_dd[0] + q1_d * q1_d) * h2_8; /* E = l1 e(q1) */
+    sb->sup_q[1][0] = rhs * m->inv_l1;
+    sb->sup_q[1][1] = w_hi * rhs * m->inv_l1 * m->inv_l2;
+    sb->sup_q[1][2] = BOUND_SLACK * (th_dd + rhs * m->inv_l2);
+    if (m->rates)
+        rate_sups(m, a, b, inv_s, w_hi, (const double[3]){th_d, th_dd, th_ddd}, q1_d, q12_d, rhs * m->inv_l2, sb);
+    double dev_e = BOUND_SLACK * l1 * (sb->sup_q[1][0] + q1_d * q1_d) * h2_8; /* E = l1 e(q1) */
     double spread = 0.0; /* the elbow moves l3 / |s2| per radian of θg */
     if (dtheta > 0.0) {
         double cb_lo = (g_lo - dg - base) * m->inv_2l1l2, cb_hi = (g_hi + dg - base) * m->inv_2l1l2;
@@ -243,10 +274,38 @@ static int limits_hold(const sm_problem *pb, const pose *a, const pose *b, const
 {
     double h = b->r - a->r, lo, hi;
     for (int j = 0; j < 3; j++) {
-        taylor_range(a->q[j], a->q_d[j], b->q[j], b->q_d[j], sb->q_dd[j], h, &lo, &hi);
+        taylor_range(a->q[j], a->rate.q_d[j], b->q[j], b->rate.q_d[j], sb->sup_q[1][j], h, &lo, &hi);
         if (lo < pb->joint_min[j] || hi > pb->joint_max[j])
             return 0;
     }
+    return 1;
+}
+
+/* The rate limits' flags at a pose, from its exact rates. */
+static unsigned pose_rate_flags(const sm_problem *pb, const pose *s)
+{
+    double sc[4], qd[3], qdd[3];
+    unsigned f = 0;
+    sm_time_scaling(pb->timing, s->tau, sc);
+    sm_rates_in_time(sc, pb->duration, s->rate.q_d, s->rate.q_dd, qd, qdd);
+    for (int j = 0; j < 3; j++) {
+        if (pb->has_velocity_limits && fabs(qd[j]) > pb->velocity_max[j])
+            f |= SM_FLAG_VELOCITY_LIMIT;
+        if (pb->has_acceleration_limits && fabs(qdd[j]) > pb->acceleration_max[j])
+            f |= SM_FLAG_ACCEL_LIMIT;
+    }
+    return f;
+}
+
+/* Whether the rate limits hold over the span at the problem's duration. */
+static int rates_hold(const sm_problem *pb, const pose *a, const pose *b, const span_bounds *sb)
+{
+    double vel[3], acc[3], t = pb->duration;
+    sm_span_rate_bounds(pb->timing, &a->rate, &b->rate, sb->sup_q[0], sb->sup_q[1], sb->sup_q[2], vel, acc);
+    for (int j = 0; j < 3; j++)
+        if ((pb->has_velocity_limits && vel[j] > pb->velocity_max[j] * t) ||
+            (pb->has_acceleration_limits && acc[j] > pb->acceleration_max[j] * t * t))
+            return 0;
     return 1;
 }
 
@@ -318,14 +377,16 @@ static int resolve(const motion *m, const pose *a, const pose *b, todo *t)
 {
     const sm_problem *pb = m->pb;
     span_bounds sb;
-    int need_arm = t->limits || sm_mask_any(pb, t->pairs[0]) || sm_mask_any(pb, t->pairs[1]);
+    int need_arm = t->limits || t->rates || sm_mask_any(pb, t->pairs[0]) || sm_mask_any(pb, t->pairs[1]);
     span_bounds_of(m, a, b, need_arm, &sb);
     if (sb.reach_ok) {
         t->reach = 0;
         if (t->limits && limits_hold(pb, a, b, &sb))
             t->limits = 0;
+        if (t->rates && rates_hold(pb, a, b, &sb))
+            t->rates = 0;
     }
-    int left = t->reach || t->limits;
+    int left = t->reach || t->limits || t->rates;
     for (int k = 0; k < 3; k++) {
         if (isfinite(sb.inflate[k]) && sm_mask_any(pb, t->pairs[k]))
             clear_missed(pb, a, b, k, sb.inflate[k], t->pairs[k]);
@@ -361,6 +422,9 @@ static unsigned unproven(const sm_problem *pb, const todo *t)
     if (t->reach)
         return SM_FLAG_SINGULAR; /* within rounding of the singular band */
     unsigned f = t->limits ? SM_FLAG_JOINT_LIMIT : 0u;
+    if (t->rates)
+        f |= (pb->has_velocity_limits ? SM_FLAG_VELOCITY_LIMIT : 0u) |
+             (pb->has_acceleration_limits ? SM_FLAG_ACCEL_LIMIT : 0u);
     for (int k = 0; k < 3; k++)
         if (sm_mask_any(pb, t->pairs[k]))
             f |= SM_FLAG_SWEPT_COLLISION;
@@ -374,13 +438,18 @@ static unsigned split(motion *m, const pose *a, const pose *b, todo t, int depth
     if (depth == m->max_depth || m->budget-- <= 0)
         return unproven(pb, &t);
     pose mid;
-    pose_between(m, 0.5 * (a->r + b->r), a, &mid);
+    pose_between(m, 0.5 * (a->tau + b->tau), a, &mid);
     if (mid.ws.flags)
         return mid.ws.flags; /* the motion leaves the reach band: nothing further holds */
     unsigned found = 0;
     if (t.limits && sm_limit_flags(pb, mid.q)) {
         found |= SM_FLAG_JOINT_LIMIT;
         t.limits = 0;
+    }
+    unsigned rate_flags = t.rates ? pose_rate_flags(pb, &mid) : 0u;
+    if (rate_flags) {
+        found |= rate_flags;
+        t.rates = 0;
     }
     if (pose_hits(pb, &mid, t.pairs, NULL, 1)) {
         found |= SM_FLAG_SWEPT_COLLISION;
@@ -395,6 +464,8 @@ static unsigned split(motion *m, const pose *a, const pose *b, todo t, int depth
         return found;
     if (found & SM_FLAG_JOINT_LIMIT)
         right.limits = 0;
+    if (found & (SM_FLAG_VELOCITY_LIMIT | SM_FLAG_ACCEL_LIMIT))
+        right.rates = 0;
     if (found & SM_FLAG_SWEPT_COLLISION)
         memset(right.pairs, 0, sizeof right.pairs);
     if (resolve(m, &mid, b, &right))
@@ -411,7 +482,7 @@ static void check_span(motion *m, int i, int test_a, const pose *a, const pose *
     const sm_problem *pb = m->pb;
     size_t row = (size_t)i * (size_t)pb->mask_words, bytes = sizeof(uint64_t) * (size_t)pb->mask_words;
     int sweep = !(a->ws.flags | b->ws.flags) && !(*fa && m->first_only);
-    todo t = {sweep, sweep && pb->has_joint_limits, {{0}}};
+    todo t = {sweep, sweep && pb->has_joint_limits, sweep && m->rates, {{0}}};
     memcpy(t.pairs[0], pb->near_base, bytes);
     memcpy(t.pairs[1], pb->sweep_link2 + row, bytes);
     memcpy(t.pairs[2], pb->sweep_link3 + row, bytes);
@@ -427,7 +498,7 @@ static void check_span(motion *m, int i, int test_a, const pose *a, const pose *
     for (int k = 0; k < 3; k++)
         for (int w = 0; w < pb->mask_words; w++)
             t.pairs[k][w] &= ~(hits_a[k][w] | hits_b[k][w]);
-    if (!t.reach && !t.limits && !sm_mask_any(pb, t.pairs[0]) && !sm_mask_any(pb, t.pairs[1]) &&
+    if (!t.reach && !t.limits && !t.rates && !sm_mask_any(pb, t.pairs[0]) && !sm_mask_any(pb, t.pairs[1]) &&
         !sm_mask_any(pb, t.pairs[2]))
         return;
     m->budget = SPLIT_BUDGET;
@@ -461,7 +532,7 @@ static int prove_ball(motion *m, int i, const pose *a, const pose *b, double rho
                       !sm_pose_spread(pb, &b->ws, b->p, fabs(sm_psi(b->r)) * rho, spread_b)))
         return 0;
     size_t row = (size_t)i * (size_t)pb->mask_words, bytes = sizeof(uint64_t) * (size_t)pb->mask_words;
-    todo t = {1, 0, {{0}}};
+    todo t = {1, 0, 0, {{0}}};
     memcpy(t.pairs[0], pb->near_base, bytes);
     memcpy(t.pairs[1], pb->sweep_link2 + row, bytes);
     memcpy(t.pairs[2], pb->sweep_link3 + row, bytes);
@@ -625,4 +696,102 @@ int sm_swept_evaluate(const sm_problem *pb, double a6, sm_sample *samples, int g
     if (flags)
         *flags = all;
     return violations;
+}
+
+/* ---- the shortest duration ----
+ *
+ * Rates scale as 1/T and 1/T², so the shortest T under the limits is the
+ * largest, over the motion and the joints, of |q̇| / v_max and √(|q̈| / a_max)
+ * at T = 1.  The samples give a lower bound on it; each span's bounds then
+ * prove that nothing between its ends needs more than that lower bound
+ * (within DURATION_TOL), or the span is halved and its middle raises the
+ * bound.  What cannot be proven that way keeps its span's bound: the answer
+ * is always one the whole motion keeps to. */
+#define DURATION_TOL 1e-7
+#define DURATION_DEPTH 40
+#define DURATION_BUDGET 200000 /* poses over the whole search */
+
+typedef struct {
+    double need; /* the largest duration a pose needs so far */
+    int joint;
+    unsigned limit;
+    int budget;
+} duration_search;
+
+static void need_at(const sm_problem *pb, const pose *s, duration_search *d)
+{
+    double sc[4], qd[3], qdd[3];
+    sm_time_scaling(pb->timing, s->tau, sc);
+    sm_rates_in_time(sc, 1.0, s->rate.q_d, s->rate.q_dd, qd, qdd);
+    for (int j = 0; j < 3; j++) {
+        double v = pb->has_velocity_limits ? fabs(qd[j]) / pb->velocity_max[j] : 0.0;
+        double a = pb->has_acceleration_limits ? sqrt(fabs(qdd[j]) / pb->acceleration_max[j]) : 0.0;
+        if (v > d->need)
+            d->need = v, d->joint = j, d->limit = SM_FLAG_VELOCITY_LIMIT;
+        if (a > d->need)
+            d->need = a, d->joint = j, d->limit = SM_FLAG_ACCEL_LIMIT;
+    }
+}
+
+/* The most any pose of the span can need, by its bounds. */
+static double span_need(const motion *m, const pose *a, const pose *b)
+{
+    const sm_problem *pb = m->pb;
+    span_bounds sb;
+    double vel[3], acc[3], need = 0.0;
+    span_bounds_of(m, a, b, 1, &sb);
+    if (!sb.reach_ok)
+        return INFINITY;
+    sm_span_rate_bounds(pb->timing, &a->rate, &b->rate, sb.sup_q[0], sb.sup_q[1], sb.sup_q[2], vel, acc);
+    for (int j = 0; j < 3; j++) {
+        if (pb->has_velocity_limits)
+            need = max_of(need, vel[j] / pb->velocity_max[j]);
+        if (pb->has_acceleration_limits)
+            need = max_of(need, sqrt(acc[j] / pb->acceleration_max[j]));
+    }
+    return need;
+}
+
+/* 0 when the span needs no more than the search's need (within the
+ * tolerance), else the most it may need. */
+static double refine_span(const motion *m, const pose *a, const pose *b, int depth, duration_search *d)
+{
+    double need = span_need(m, a, b);
+    if (need <= d->need * (1.0 + DURATION_TOL))
+        return 0.0;
+    if (depth == DURATION_DEPTH || d->budget-- <= 0)
+        return need;
+    pose mid;
+    pose_between(m, 0.5 * (a->tau + b->tau), NULL, &mid);
+    if (mid.ws.flags)
+        return INFINITY;
+    need_at(m->pb, &mid, d);
+    return max_of(refine_span(m, a, &mid, depth + 1, d), refine_span(m, &mid, b, depth + 1, d));
+}
+
+int sm_shortest_duration(const sm_problem *pb, double a6, double *duration, int *joint, unsigned *limit)
+{
+    motion m;
+    motion_init(&m, pb, a6, 0);
+    m.rates = 1;
+    duration_search d = {0.0, 0, SM_FLAG_VELOCITY_LIMIT, DURATION_BUDGET};
+    pose ends[2];
+    int reachable = 1, n = pb->num_samples;
+    for (int i = 0; i < n; i++) { /* the samples first: the bound the spans are held to */
+        pose_between(&m, pb->tau[i], NULL, &ends[0]);
+        if (ends[0].ws.flags)
+            reachable = 0;
+        else
+            need_at(pb, &ends[0], &d);
+    }
+    double unproven = reachable ? 0.0 : INFINITY;
+    for (int i = 0; reachable && i + 1 < n; i++) {
+        pose_between(&m, pb->tau[i], NULL, &ends[i & 1]);
+        pose_between(&m, pb->tau[i + 1], NULL, &ends[!(i & 1)]);
+        unproven = max_of(unproven, refine_span(&m, &ends[i & 1], &ends[!(i & 1)], 0, &d));
+    }
+    *joint = d.joint;
+    *limit = d.limit;
+    *duration = max_of(d.need * (1.0 + DURATION_TOL), isfinite(unproven) ? unproven : 0.0);
+    return isfinite(unproven);
 }

@@ -242,52 +242,57 @@ unsigned sm_limit_flags(const sm_problem *pb, const double q[3])
     return 0;
 }
 
-/* Joint rates through the 2R Jacobian of the wrist, whose determinant is
- * l1 l2 sin q2: w' = J(q1, q2) (q1', q2'), and w'' = J q'' + (the terms in
- * q'^2), with w's derivatives from those of P and θg. */
-static void joint_rates(const sm_problem *pb, const sm_wrist *ws, int i, double th_d,
-                        double th_dd, sm_sample *s)
+/* The joints' r-derivatives through the 2R Jacobian of the wrist W, whose
+ * determinant is l1 l2 s2: W' = q1' W⊥ + q2' (W - E)⊥, and W'' the same in
+ * q'' plus q1'^2 E + q12'^2 (W - E), with W's derivatives from those of P
+ * and θg.  Returns 0 (q_d, q_dd NaN) where s2 is 0 or the pose unreachable. */
+int sm_joint_derivs(const sm_problem *pb, const sm_wrist *ws, sm_vec2 elbow, sm_vec2 dp, sm_vec2 ddp,
+                    double th_d, double th_dd, double q_d[3], double q_dd[3])
 {
-    const sm_arm *arm = &pb->arm;
-    double det = arm->l1 * arm->l2 * sin(s->q[1]);
+    double det = pb->arm.l1 * pb->arm.l2 * ws->s2, l3 = pb->arm.l3;
     if ((ws->flags & SM_FLAG_UNREACHABLE) || det == 0.0) {
+        for (int j = 0; j < 3; j++)
+            q_d[j] = q_dd[j] = NAN;
+        return 0;
+    }
+    sm_vec2 w = ws->wrist, fore = {w.x - elbow.x, w.y - elbow.y};
+    sm_vec2 wd = {dp.x + l3 * th_d * ws->st, dp.y - l3 * th_d * ws->ct};
+    q_d[0] = (fore.x * wd.x + fore.y * wd.y) / det;
+    q_d[1] = -(w.x * wd.x + w.y * wd.y) / det;
+    q_d[2] = th_d - q_d[0] - q_d[1];
+    double q1d2 = q_d[0] * q_d[0], q12d2 = (q_d[0] + q_d[1]) * (q_d[0] + q_d[1]);
+    sm_vec2 b = {ddp.x + l3 * (th_dd * ws->st + th_d * th_d * ws->ct) + q1d2 * elbow.x + q12d2 * fore.x,
+                 ddp.y + l3 * (-th_dd * ws->ct + th_d * th_d * ws->st) + q1d2 * elbow.y + q12d2 * fore.y};
+    q_dd[0] = (fore.x * b.x + fore.y * b.y) / det;
+    q_dd[1] = -(w.x * b.x + w.y * b.y) / det;
+    q_dd[2] = th_dd - q_dd[0] - q_dd[1];
+    return 1;
+}
+
+/* The sample's rates in time from its r-derivatives. */
+static void joint_rates(const sm_problem *pb, const sm_wrist *ws, int i, double th_d, double th_dd, sm_sample *s)
+{
+    double q_d[3], q_dd[3], sc[4];
+    if (!sm_joint_derivs(pb, ws, sm_elbow_point(pb, ws), pb->dp[i], pb->ddp[i], th_d, th_dd, q_d, q_dd)) {
         for (int j = 0; j < 3; j++)
             s->qd[j] = s->qdd[j] = NAN;
         return;
     }
-    double inv_t = 1.0 / pb->duration;
-    double c1 = cos(s->q[0]), s1 = sin(s->q[0]);
-    double c12 = cos(s->q[0] + s->q[1]), s12 = sin(s->q[0] + s->q[1]);
-    sm_vec2 wd = {pb->dp[i].x * inv_t + arm->l3 * th_d * ws->st,
-                  pb->dp[i].y * inv_t - arm->l3 * th_d * ws->ct};
-    double q1d = (arm->l2 * c12 * wd.x + arm->l2 * s12 * wd.y) / det;
-    double q2d = (-(arm->l1 * c1 + arm->l2 * c12) * wd.x - (arm->l1 * s1 + arm->l2 * s12) * wd.y) / det;
-    double q12d = q1d + q2d;
-    sm_vec2 b = {pb->ddp[i].x * inv_t * inv_t + arm->l3 * (th_dd * ws->st + th_d * th_d * ws->ct) +
-                     arm->l1 * q1d * q1d * c1 + arm->l2 * q12d * q12d * c12,
-                 pb->ddp[i].y * inv_t * inv_t + arm->l3 * (-th_dd * ws->ct + th_d * th_d * ws->st) +
-                     arm->l1 * q1d * q1d * s1 + arm->l2 * q12d * q12d * s12};
-    double q1dd = (arm->l2 * c12 * b.x + arm->l2 * s12 * b.y) / det;
-    double q2dd = (-(arm->l1 * c1 + arm->l2 * c12) * b.x - (arm->l1 * s1 + arm->l2 * s12) * b.y) / det;
-    s->qd[0] = q1d;
-    s->qd[1] = q2d;
-    s->qd[2] = th_d - q12d;
-    s->qdd[0] = q1dd;
-    s->qdd[1] = q2dd;
-    s->qdd[2] = th_dd - q1dd - q2dd;
+    sm_time_scaling(pb->timing, pb->tau[i], sc);
+    sm_rates_in_time(sc, pb->duration, q_d, q_dd, s->qd, s->qdd);
 }
 
 static void fill_sample(const sm_problem *pb, const sm_wrist *ws, int i, double th_d,
                         double th_dd, const double q[3], sm_sample *s)
 {
     s->r = pb->r[i];
-    s->t = pb->r[i] * pb->duration;
+    s->t = pb->tau[i] * pb->duration;
     s->x = pb->p[i].x;
     s->y = pb->p[i].y;
     s->theta_g = ws->theta;
     for (int j = 0; j < 3; j++)
         s->q[j] = q[j];
-    joint_rates(pb, ws, i, th_d / pb->duration, th_dd / (pb->duration * pb->duration), s);
+    joint_rates(pb, ws, i, th_d, th_dd, s);
     sm_vec2 end = sm_fk(&pb->arm, q, NULL);
     s->position_error = hypot(end.x - pb->p[i].x, end.y - pb->p[i].y);
 }
@@ -326,14 +331,10 @@ void sm_sample_solve(const sm_problem *pb, const sm_theta_poly *poly, int i, sm_
     if (!rates)
         return;
     sm_sample scratch, *s = fill ? fill : &scratch;
-    double inv_t = 1.0 / pb->duration;
-    if (fill) {
+    if (fill)
         fill_sample(pb, &st->ws, i, st->theta_d, st->theta_dd, st->q, fill);
-    } else {
-        for (int j = 0; j < 3; j++)
-            scratch.q[j] = st->q[j];
-        joint_rates(pb, &st->ws, i, st->theta_d * inv_t, st->theta_dd * inv_t * inv_t, &scratch);
-    }
+    else
+        joint_rates(pb, &st->ws, i, st->theta_d, st->theta_dd, &scratch);
     st->flags |= rate_flags(pb, s);
 }
 

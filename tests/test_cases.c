@@ -92,6 +92,7 @@ static void test_grazing_contact_is_a_collision(void **state)
     sm_json_request in;
     sm_result res;
     assert_true(load_case("paper-I-obstacles", &in));
+    in.req.timing = SM_TIMING_LINEAR; /* the paper's samples, one of which grazes */
     assert_int_equal(sm_planner_evaluate(planner, &in.req, -97.8845, &res), SM_INFEASIBLE);
     sm_arm arm = {in.req.link_length[0], in.req.link_length[1], in.req.link_length[2]};
     int grazing = 0;

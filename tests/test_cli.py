@@ -134,7 +134,7 @@ class BadRequests(unittest.TestCase):
         r = case("paper-I")
         r["acceleration_limits"] = [1, 1]
         self.expect_invalid(r, "acceleration_limits")
-        for swept, names in ((True, "samples|swept|velocity"), (False, "samples|velocity")):
+        for swept, names in ((True, "samples|swept|velocity|swept_rates"), (False, "samples|velocity")):
             r = case("paper-I")
             r["swept_checks"] = swept
             r["velocity_limits"] = [100, 100, 100]

@@ -34,6 +34,7 @@ static void straight_request(sm_request *req, double l1, double l2, double l3, s
     sm_ik(&arm, from, theta, 1, req->q_initial);
     sm_ik(&arm, to, theta, 1, req->q_final);
     req->num_samples = samples;
+    req->timing = SM_TIMING_LINEAR; /* evenly spaced in r, where the geometry is laid out */
 }
 
 static sm_status evaluate(sm_request *req, int swept, double a6, sm_result *res)
@@ -215,6 +216,8 @@ static void test_velocity_limits(void **state)
     sm_result res;
     assert_true(load_case("paper-I", &in));
     sm_request *req = &in.req;
+    req->timing = SM_TIMING_LINEAR; /* q̇ = q' / T */
+    req->swept_checks = 0;          /* the samples' own flags */
     int sigma = sin(req->q_initial[1]) < 0.0 ? -1 : 1;
     double a6 = 40.0, eps = 1e-6, qd[201], top = 0.0;
     assert_int_equal(sm_planner_evaluate(planner, req, a6, &res), SM_OK);

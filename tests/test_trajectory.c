@@ -39,18 +39,26 @@ static void ik_at(const sm_request *req, double a6, double r, const double near[
         q[j] += SM_TWO_PI * nearbyint((near[j] - q[j]) / SM_TWO_PI);
 }
 
+/* r at time t, written out here from SPEC §4a rather than taken from the
+ * code: t / T, or s(t / T) with s(τ) = 10τ³ − 15τ⁴ + 6τ⁵. */
+static double r_at(const sm_request *req, double t)
+{
+    double tau = t / req->duration;
+    return req->timing == SM_TIMING_LINEAR ? tau : tau * tau * tau * (10 - 15 * tau + 6 * tau * tau);
+}
+
 /* Central differences of q(t) at steps h and h/2, combined by Richardson
  * extrapolation so that the truncation error (O(h^4)) stays far below the
- * tolerance even where the jerk is large, near r = 0 and 1. */
-static void differences(const sm_request *req, double a6, const sm_sample *s, double dr,
+ * tolerance even where the jerk is large, near the ends. */
+static void differences(const sm_request *req, double a6, double t, const double near[3], double dtau,
                         double qd[3], double qdd[3])
 {
-    double T = req->duration, d1[2][3], d2[2][3];
+    double d1[2][3], d2[2][3];
     for (int k = 0; k < 2; k++) {
-        double h = dr / (1 << k), dt = h * T, up[3], mid[3], dn[3];
-        ik_at(req, a6, s->r + h, s->q, up);
-        ik_at(req, a6, s->r, s->q, mid);
-        ik_at(req, a6, s->r - h, s->q, dn);
+        double dt = dtau / (1 << k) * req->duration, up[3], mid[3], dn[3];
+        ik_at(req, a6, r_at(req, t + dt), near, up);
+        ik_at(req, a6, r_at(req, t), near, mid);
+        ik_at(req, a6, r_at(req, t - dt), near, dn);
         for (int j = 0; j < 3; j++) {
             d1[k][j] = (up[j] - dn[j]) / (2 * dt);
             d2[k][j] = (up[j] - 2 * mid[j] + dn[j]) / (dt * dt);
@@ -62,32 +70,199 @@ static void differences(const sm_request *req, double a6, const sm_sample *s, do
     }
 }
 
+/* Under both timings the reported rates are the derivatives in time of
+ * the reported angles, which are the IK's at r(t). */
 static void test_rates_match_differences(void **state)
+{
+    (void)state;
+    static const sm_timing timings[] = {SM_TIMING_REST_TO_REST, SM_TIMING_LINEAR};
+    for (int m = 0; m < 2; m++) {
+        sm_json_request in;
+        sm_result res;
+        assert_true(load_case("paper-I", &in));
+        in.req.duration = 2.5;
+        in.req.num_samples = 1001;
+        in.req.timing = timings[m];
+        assert_int_equal(evaluate(&in.req, 30.0, &res), SM_OK);
+        assert_int_equal(res.timing, timings[m]);
+        for (int i = 1; i < res.num_samples - 1; i += 7) {
+            const sm_sample *s = &res.samples[i];
+            double qd[3], qdd[3], q[3];
+            assert_true(fabs(s->t - 2.5 * i / (res.num_samples - 1)) < 1e-14);
+            assert_true(fabs(s->r - r_at(&in.req, s->t)) < 1e-14);
+            differences(&in.req, 30.0, s->t, s->q, 1e-3, qd, qdd);
+            ik_at(&in.req, 30.0, s->r, s->q, q);
+            for (int j = 0; j < 3; j++) {
+                assert_true(fabs(q[j] - s->q[j]) < 1e-10);
+                assert_true(fabs(qd[j] - s->qd[j]) < 1e-7 * (1 + fabs(s->qd[j])));
+                assert_true(fabs(qdd[j] - s->qdd[j]) < 1e-6 * (1 + fabs(s->qdd[j])));
+            }
+        }
+        sm_result_free(&res);
+        sm_json_request_free(&in);
+    }
+}
+
+/* Rest to rest (the default): every a6's joints start and stop at rest;
+ * the paper's linear timing starts paper-I at about 15 rad/s. */
+static void test_rest_to_rest_starts_and_stops_at_rest(void **state)
 {
     (void)state;
     sm_json_request in;
     sm_result res;
     assert_true(load_case("paper-I", &in));
-    in.req.duration = 2.5;
-    in.req.num_samples = 1001;
-    assert_int_equal(evaluate(&in.req, 30.0, &res), SM_OK);
-    for (int i = 1; i < res.num_samples - 1; i += 7) {
-        const sm_sample *s = &res.samples[i];
-        double qd[3], qdd[3], q[3];
-        differences(&in.req, 30.0, s, 1e-3, qd, qdd);
-        ik_at(&in.req, 30.0, s->r, s->q, q);
+    assert_int_equal(in.req.timing, SM_TIMING_REST_TO_REST);
+    for (double a6 = -150.0; a6 <= 150.0; a6 += 75.0) {
+        assert_true(evaluate(&in.req, a6, &res) >= SM_OK);
+        const sm_sample *ends[2] = {&res.samples[0], &res.samples[res.num_samples - 1]};
+        for (int e = 0; e < 2; e++)
+            for (int j = 0; j < 3; j++)
+                assert_true(ends[e]->qd[j] == 0.0 && ends[e]->qdd[j] == 0.0);
+        sm_result_free(&res);
+    }
+    in.req.timing = SM_TIMING_LINEAR;
+    assert_int_equal(evaluate(&in.req, 0.0, &res), SM_OK);
+    assert_true(fabs(res.samples[0].qd[0]) > 10.0);
+    sm_result_free(&res);
+    sm_json_request_free(&in);
+}
+
+/* The duration a6's motion needs under the request's limits, from a dense
+ * sampling of its exact rates at T = 1: rates scale as 1/T and 1/T². */
+static double dense_need(const sm_request *req, double a6, int *joint, unsigned *limit)
+{
+    sm_request d = *req;
+    sm_result res;
+    d.auto_duration = 0;
+    d.duration = 1.0;
+    d.num_samples = SM_MAX_SAMPLES;
+    d.has_velocity_limits = d.has_acceleration_limits = 0;
+    d.swept_checks = 0;
+    assert_true(evaluate(&d, a6, &res) >= SM_OK);
+    double need = 0.0;
+    for (int i = 0; i < res.num_samples; i++)
         for (int j = 0; j < 3; j++) {
-            assert_true(fabs(q[j] - s->q[j]) < 1e-10);
-            assert_true(fabs(qd[j] - s->qd[j]) < 1e-7 * (1 + fabs(s->qd[j])));
-            assert_true(fabs(qdd[j] - s->qdd[j]) < 1e-6 * (1 + fabs(s->qdd[j])));
+            double v = req->has_velocity_limits ? fabs(res.samples[i].qd[j]) / req->velocity_max[j] : 0.0;
+            double a = req->has_acceleration_limits ? sqrt(fabs(res.samples[i].qdd[j]) / req->acceleration_max[j]) : 0.0;
+            if (v > need)
+                need = v, *joint = j, *limit = SM_FLAG_VELOCITY_LIMIT;
+            if (a > need)
+                need = a, *joint = j, *limit = SM_FLAG_ACCEL_LIMIT;
+        }
+    sm_result_free(&res);
+    return need;
+}
+
+/* Every joint within its limits at T, by differences of the IK at 4000
+ * times (to their own accuracy). */
+static void assert_within_limits(const sm_request *req, const sm_result *res)
+{
+    double q[3];
+    memcpy(q, res->samples[0].q, sizeof q);
+    for (int k = 1; k < 4000; k++) {
+        double t = res->duration * k / 4000.0, qd[3], qdd[3];
+        ik_at(req, res->a6, r_at(req, t), q, q);
+        differences(req, res->a6, t, q, 1e-3, qd, qdd);
+        for (int j = 0; j < 3; j++) {
+            if (req->has_velocity_limits)
+                assert_true(fabs(qd[j]) <= req->velocity_max[j] * (1 + 1e-6));
+            if (req->has_acceleration_limits)
+                assert_true(fabs(qdd[j]) <= req->acceleration_max[j] * (1 + 1e-5));
         }
     }
+}
+
+/* duration "auto": the shortest T, proven for the whole motion, within
+ * 1e-6 of what a dense scan finds; 0.99 T breaks a limit. */
+static void test_shortest_duration(void **state)
+{
+    (void)state;
+    static const struct {
+        const char *name;
+        sm_timing timing;
+        int vel, acc, samples;
+    } cases[] = {{"paper-I", SM_TIMING_REST_TO_REST, 1, 1, 201}, {"paper-I-obstacles", SM_TIMING_REST_TO_REST, 1, 0, 51},
+                 {"paper-II", SM_TIMING_LINEAR, 0, 1, 201}, {"paper-II", SM_TIMING_REST_TO_REST, 1, 1, 21}};
+    for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+        sm_json_request in;
+        sm_result res, slow;
+        assert_true(load_case(cases[c].name, &in));
+        sm_request *req = &in.req;
+        req->timing = cases[c].timing;
+        req->num_samples = cases[c].samples;
+        req->auto_duration = 1;
+        req->duration = 123.0; /* ignored */
+        req->solver = SM_SOLVER_EXACT;
+        req->has_velocity_limits = cases[c].vel;
+        req->has_acceleration_limits = cases[c].acc;
+        double v[3] = {2.0, 3.5, 5.0}, acc[3] = {9.0, 30.0, 14.0};
+        memcpy(req->velocity_max, v, sizeof v);
+        memcpy(req->acceleration_max, acc, sizeof acc);
+        sm_planner *pl = sm_planner_create();
+        assert_int_equal(sm_planner_solve(pl, req, &res), SM_OK);
+        sm_planner_destroy(pl);
+        assert_true(res.checks & SM_CHECK_SWEPT_RATES);
+        int joint = -1;
+        unsigned limit = 0;
+        double need = dense_need(req, res.a6, &joint, &limit);
+        print_message("%s %s: T %.9g, dense %.9g (joint %d, %s)\n", cases[c].name, sm_timing_name(req->timing),
+                      res.duration, need, joint, limit == SM_FLAG_VELOCITY_LIMIT ? "velocity" : "acceleration");
+        assert_true(res.duration >= need && res.duration <= need * (1 + 1e-6));
+        assert_int_equal(res.duration_joint, joint);
+        assert_int_equal(res.duration_limit, limit);
+        assert_within_limits(req, &res);
+        req->auto_duration = 0;
+        req->duration = 0.99 * res.duration;
+        assert_int_equal(evaluate(req, res.a6, &slow), SM_INFEASIBLE);
+        assert_true(slow.flags & limit);
+        sm_result_free(&slow);
+        sm_result_free(&res);
+        sm_json_request_free(&in);
+    }
+}
+
+/* With a fixed duration, a rate limit broken only between samples is
+ * flagged by the swept checks, and missed without them. */
+static void test_rate_limits_between_samples(void **state)
+{
+    (void)state;
+    sm_json_request in;
+    sm_result res;
+    assert_true(load_case("paper-I", &in));
+    sm_request *req = &in.req;
+    req->num_samples = 11;
+    req->swept_checks = 0;
+    assert_int_equal(evaluate(req, 40.0, &res), SM_OK);
+    double at_samples = 0.0;
+    for (int i = 0; i < res.num_samples; i++)
+        at_samples = fmax(at_samples, fabs(res.samples[i].qd[1]));
+    sm_result_free(&res);
+    req->has_velocity_limits = 1;
+    req->velocity_max[0] = req->velocity_max[2] = 1e6;
+    req->velocity_max[1] = 1.0;
+    int joint;
+    unsigned limit;
+    double peak = dense_need(req, 40.0, &joint, &limit);
+    print_message("joint 1: %.6g rad/s at the samples, %.6g between\n", at_samples, peak);
+    assert_int_equal(joint, 1);
+    assert_true(peak > 1.01 * at_samples); /* the peak lies between samples */
+    req->velocity_max[1] = 0.5 * (peak + at_samples);
+    assert_int_equal(evaluate(req, 40.0, &res), SM_OK);
+    assert_int_equal(res.checks & SM_CHECK_SWEPT_RATES, 0);
+    sm_result_free(&res);
+    req->swept_checks = 1;
+    assert_int_equal(evaluate(req, 40.0, &res), SM_INFEASIBLE);
+    assert_true(res.checks & SM_CHECK_SWEPT_RATES);
+    assert_int_equal(res.flags, SM_FLAG_VELOCITY_LIMIT);
+    sm_result_free(&res);
+    req->velocity_max[1] = 1.01 * peak;
+    assert_int_equal(evaluate(req, 40.0, &res), SM_OK);
     sm_result_free(&res);
     sm_json_request_free(&in);
 }
 
 /* Every reachable sample is an exact pose on the path with Σq = θg, the
- * angles are continuous, and t = r T. */
+ * angles are continuous, and the samples are even in time. */
 static void test_samples_are_poses_on_path(void **state)
 {
     (void)state;
@@ -104,8 +279,8 @@ static void test_samples_are_poses_on_path(void **state)
         assert_true(hypot(end.x - want.x, end.y - want.y) < 1e-9);
         assert_true(fabs(s->x - want.x) < 1e-12 && fabs(s->y - want.y) < 1e-12);
         assert_true(fabs(s->q[0] + s->q[1] + s->q[2] - s->theta_g) < 1e-12);
-        assert_true(fabs(s->r - (double)i / (res.num_samples - 1)) < 1e-15);
-        assert_true(fabs(s->t - 3.0 * s->r) < 1e-14);
+        assert_true(fabs(s->t - 3.0 * i / (res.num_samples - 1)) < 1e-14);
+        assert_true(fabs(s->r - r_at(&in.req, s->t)) < 1e-14);
         assert_true(s->position_error < 1e-9);
         if (i > 0)
             for (int j = 0; j < 3; j++)
@@ -235,6 +410,9 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_rates_match_differences),
+        cmocka_unit_test(test_rest_to_rest_starts_and_stops_at_rest),
+        cmocka_unit_test(test_shortest_duration),
+        cmocka_unit_test(test_rate_limits_between_samples),
         cmocka_unit_test(test_samples_are_poses_on_path),
         cmocka_unit_test(test_start_configuration_kept),
         cmocka_unit_test(test_goal_mismatch_reported),
