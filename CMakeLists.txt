@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(selfmotion VERSION 0.2.0 DESCRIPTION "Self-motion path planning for a planar 3R arm" LANGUAGES C)
+project(selfmotion VERSION 0.3.0 DESCRIPTION "Self-motion path planning for a planar 3R arm" LANGUAGES C)
 
 set(CMAKE_C_STANDARD 11)
 set(CMAKE_C_STANDARD_REQUIRED ON)

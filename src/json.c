@@ -224,6 +224,24 @@ static int read_solver(const cJSON *item, sm_request *req, errbuf *e)
     FAIL(e, "solver: must be \"ga\", \"ga+nlopt\", \"exact\" or \"fixed\"");
 }
 
+static int read_timing(const cJSON *item, sm_request *req, errbuf *e)
+{
+    if (sm_timing_from_name(cJSON_GetStringValue(item), &req->timing))
+        return 1;
+    FAIL(e, "timing: must be \"rest_to_rest\" or \"linear\"");
+}
+
+/* A duration in seconds, or "auto": the shortest the rate limits allow. */
+static int read_duration(const cJSON *item, sm_request *req, errbuf *e)
+{
+    const char *text = cJSON_GetStringValue(item);
+    if (text && !strcmp(text, "auto"))
+        return req->auto_duration = 1;
+    if (text)
+        FAIL(e, "duration: must be a number of seconds or \"auto\"");
+    return read_number(item, "duration", &req->duration, e);
+}
+
 /* a6 is what solver "fixed" evaluates: one without the other is a mistake. */
 static int read_fixed_a6(const cJSON *root, sm_request *req, errbuf *e)
 {
@@ -241,7 +259,8 @@ static int read_root(const cJSON *root, sm_json_request *out, errbuf *e)
                                        "num_samples", "duration", "link_radius", "clearance",
                                        "pose_tolerance", "obstacles", "joint_limits", "solver", "ga",
                                        "scan_resolution", "feasible_intervals", "swept_checks",
-                                       "velocity_limits", "acceleration_limits", "repair", "a6", NULL};
+                                       "velocity_limits", "acceleration_limits", "repair", "a6", "timing",
+                                       NULL};
     sm_request *req = &out->req;
     const cJSON *it;
     long long v;
@@ -273,8 +292,7 @@ static int read_root(const cJSON *root, sm_json_request *out, errbuf *e)
     struct {
         const char *key;
         double *dst;
-    } reals[] = {{"duration", &req->duration},
-                 {"link_radius", &req->link_radius},
+    } reals[] = {{"link_radius", &req->link_radius},
                  {"clearance", &req->clearance},
                  {"pose_tolerance", &req->pose_tolerance},
                  {"scan_resolution", &req->scan_resolution}};
@@ -282,6 +300,10 @@ static int read_root(const cJSON *root, sm_json_request *out, errbuf *e)
         if ((it = cJSON_GetObjectItemCaseSensitive(root, reals[k].key)) &&
             !read_number(it, reals[k].key, reals[k].dst, e))
             return 0;
+    if ((it = cJSON_GetObjectItemCaseSensitive(root, "duration")) && !read_duration(it, req, e))
+        return 0;
+    if ((it = cJSON_GetObjectItemCaseSensitive(root, "timing")) && !read_timing(it, req, e))
+        return 0;
     if ((it = cJSON_GetObjectItemCaseSensitive(root, "obstacles")) && !read_obstacles(it, out, e))
         return 0;
     if ((it = cJSON_GetObjectItemCaseSensitive(root, "joint_limits")) &&
@@ -417,6 +439,14 @@ static void add_intervals(cJSON *o, const sm_result *res)
     cJSON_AddBoolToObject(o, "intervals_truncated", res->intervals_truncated);
 }
 
+/* Which limit sets the shortest duration. */
+static void add_binding(cJSON *o, const sm_result *res)
+{
+    cJSON *b = cJSON_AddObjectToObject(o, "duration_binding");
+    cJSON_AddItemToObject(b, "joint", number(res->duration_joint));
+    cJSON_AddStringToObject(b, "limit", res->duration_limit == SM_FLAG_ACCEL_LIMIT ? "acceleration" : "velocity");
+}
+
 static const char *goal_name(sm_goal_match g)
 {
     return g == SM_GOAL_REACHED ? "reached" : g == SM_GOAL_WRAPPED ? "wrapped" : "other_branch";
@@ -450,6 +480,10 @@ char *sm_json_write_result(const sm_result *res, const char *name, int compact)
         cJSON_AddStringToObject(o, "solver", sm_solver_name(res->solver));
         cJSON_AddItemToObject(o, "evaluations", number((double)res->evaluations));
         cJSON_AddItemToObject(o, "solve_seconds", number(res->solve_seconds));
+        cJSON_AddItemToObject(o, "duration", number(res->duration));
+        cJSON_AddStringToObject(o, "timing", sm_timing_name(res->timing));
+        if (res->duration_joint >= 0)
+            add_binding(o, res);
         if (res->interval_resolution > 0.0)
             add_intervals(o, res);
         cJSON_AddBoolToObject(o, "repaired", res->repaired);

@@ -266,10 +266,15 @@ static void convert_path(const selfmotion_path_request_t *m, sm_lcm_path *out)
     req->pose_tolerance = or_default(m->pose_tolerance, req->pose_tolerance);
     req->num_samples = m->num_samples ? m->num_samples : req->num_samples;
     req->duration = or_default(m->duration, req->duration);
+    req->auto_duration = m->duration_auto || (m->duration < 0.0 && isfinite(m->duration));
+    req->timing = (sm_timing)m->timing;
     req->scan_resolution = or_default(m->scan_resolution, req->scan_resolution);
     req->feasible_intervals = m->feasible_intervals;
     req->swept_checks = m->swept_checks != SELFMOTION_PATH_REQUEST_T_SWEPT_OFF;
     convert_solver(m, req, out->error, sizeof out->error);
+    if (!out->error[0] && m->timing != SELFMOTION_PATH_REQUEST_T_TIMING_REST_TO_REST &&
+        m->timing != SELFMOTION_PATH_REQUEST_T_TIMING_LINEAR)
+        snprintf(out->error, sizeof out->error, "timing: unknown value %d", m->timing);
     if (!out->error[0] && (m->swept_checks < SELFMOTION_PATH_REQUEST_T_SWEPT_DEFAULT ||
                            m->swept_checks > SELFMOTION_PATH_REQUEST_T_SWEPT_OFF))
         snprintf(out->error, sizeof out->error, "swept_checks: unknown value %d", m->swept_checks);
@@ -358,6 +363,10 @@ static int encode_reply(int64_t request_id, int64_t obstacles_utime, int64_t uti
     m.evaluations = res->evaluations;
     m.solve_seconds = res->solve_seconds;
     m.solver = (int8_t)res->solver;
+    m.duration = res->duration;
+    m.timing = (int8_t)res->timing; /* the enum values are the message's */
+    m.duration_joint = (int8_t)res->duration_joint;
+    m.duration_limit = (int32_t)res->duration_limit;
     selfmotion_a6_interval_t intervals[SM_MAX_INTERVALS];
     for (int i = 0; i < res->num_intervals; i++)
         intervals[i] = (selfmotion_a6_interval_t){res->intervals[i].lo, res->intervals[i].hi};
@@ -567,6 +576,8 @@ int sm_lcm_encode_request(int64_t request_id, int64_t utime, const char *name, c
         .pose_tolerance = req->pose_tolerance,
         .num_samples = req->num_samples,
         .duration = req->duration,
+        .duration_auto = req->auto_duration != 0,
+        .timing = (int8_t)req->timing,
         .solver = (int8_t)req->solver,
         .a6 = req->a6,
         .repair = req->repair != 0,

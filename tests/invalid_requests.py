@@ -58,6 +58,9 @@ INVALID = [
     ("paper-I", put(duration=0), "duration", None, "1e-6"),  # over LCM 0 is the default
     ("paper-I", put(duration=1e-7), "duration", "duration", "1e-6"),
     ("paper-I", put(duration=2e6), "duration", "duration", "1e6"),
+    ("paper-I", put(duration="auto"), "duration", "duration", "acceleration"),
+    ("paper-I", put(duration="soon"), "duration", None, "auto"),
+    ("paper-I", put(timing="fast"), "timing", None, "rest_to_rest"),
     ("paper-I", put(scan_resolution=-0.5), "scan_resolution", "scan_resolution", "> 0"),
     ("paper-I", put(joint_limits={"min": [-3, 1, -3], "max": [3, 1, 3]}),
      "joint_limits.min[1]", "joint_min[1]", "below"),

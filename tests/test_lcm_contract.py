@@ -64,8 +64,10 @@ def requests():
     repair = dict(copy.deepcopy(base), name="every-field-repair", repair=True)
     del repair["joint_limits"]
     repair["q_final"][2] += 2 * math.pi
+    # the paper's timing, and the shortest duration its limits allow
+    shortest = dict(copy.deepcopy(base), name="every-field-shortest", duration="auto", timing="linear")
     infeasible = dict(load("paper-II-bad1"), num_samples=101, duration=3.0, solver="exact")
-    return [base, exact, fixed, repair, infeasible, load("repair-self-motion")]
+    return [base, exact, fixed, repair, shortest, infeasible, load("repair-self-motion")]
 
 
 def plan(case):
@@ -127,7 +129,7 @@ LOST = {
     "selection_rate": drop("ga.selection_rate"), "mutation_rate": drop("ga.mutation_rate"),
     "a6_min": zero("ga.a6_min", 0.0), "a6_max": zero("ga.a6_max", 0.0), "seed": drop("ga.seed"),
     "scan_resolution": drop("scan_resolution"), "feasible_intervals": drop("feasible_intervals"),
-    "swept_checks": drop("swept_checks"),
+    "swept_checks": drop("swept_checks"), "timing": drop("timing"), "duration_auto": drop("duration"),
 }
 # Not planning inputs: the reply echoes request_id (checked below); name
 # and utime are the client's own.
@@ -230,9 +232,13 @@ class Contract(unittest.TestCase):
     def test_the_requests_say_something(self):
         """Each plan is worth comparing: found, with samples; the repair
         repaired; the feasible band and the rate checks there."""
-        for want in self.want[:4]:
+        for want in self.want[:5]:
             self.assertEqual(want["status"], "ok", want["name"])
-        base, exact, fixed, repair, infeasible, self_motion = self.want
+        base, exact, fixed, repair, shortest, infeasible, self_motion = self.want
+        self.assertEqual((shortest["timing"], shortest["check_names"]),
+                         ("linear", "samples|joint_limits|velocity|acceleration|swept_rates"))
+        self.assertIn("duration_binding", shortest)
+        self.assertNotEqual(shortest["duration"], base["duration"])
         self.assertEqual(infeasible["status"], "infeasible")
         self.assertTrue(any(s["flags"] for s in infeasible["samples"]))
         self.assertEqual(self_motion["repair"], "self_motion")
@@ -301,7 +307,7 @@ class Contract(unittest.TestCase):
         """Enumerations and integers out of range, which JSON spells as names
         or cannot hold."""
         case = load("every-field")
-        for attr, value, field in (("solver", 9, "solver"), ("swept_checks", 7, "swept_checks"),
+        for attr, value, field in (("solver", 9, "solver"), ("swept_checks", 7, "swept_checks"), ("timing", 2, "timing"),
                                    ("seed", -1, "seed"), ("seed", 2**53 + 1, "seed")):
             msg = sml.request_from_case(case, 0)
             setattr(msg, attr, value)

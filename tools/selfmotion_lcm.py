@@ -32,6 +32,8 @@ PATH, OBSTACLES, TRAJECTORY, PROGRESS, STATUS = (
 SOLVERS = {"ga": path_request_t.SOLVER_GA, "ga+nlopt": path_request_t.SOLVER_GA_NLOPT,
            "exact": path_request_t.SOLVER_EXACT, "fixed": path_request_t.SOLVER_FIXED}
 SOLVER_NAMES = {v: k for k, v in SOLVERS.items()}
+TIMINGS = {"rest_to_rest": path_request_t.TIMING_REST_TO_REST, "linear": path_request_t.TIMING_LINEAR}
+TIMING_NAMES = {v: k for k, v in TIMINGS.items()}
 STATUS_NAMES = {joint_trajectory_t.STATUS_OK: "ok", joint_trajectory_t.STATUS_INFEASIBLE: "infeasible",
                 joint_trajectory_t.STATUS_INVALID: "invalid", joint_trajectory_t.STATUS_BUSY: "busy",
                 joint_trajectory_t.STATUS_INTERNAL: "internal"}
@@ -128,7 +130,11 @@ def request_from_case(case, request_id):
     r.q_final = [float(v) for v in case["q_final"]]
     r.pose_tolerance = float(case.get("pose_tolerance", 0))
     r.num_samples = int(case.get("num_samples", 0))
-    r.duration = float(case.get("duration", 0))
+    if case.get("duration") == "auto":
+        r.duration_auto = True
+    else:
+        r.duration = float(case.get("duration", 0))
+    r.timing = TIMINGS[case.get("timing", "rest_to_rest")]
     ga = case.get("ga", {})
     r.population = int(ga.get("population", 0))
     r.generations = int(ga.get("generations", 0))
@@ -176,7 +182,12 @@ def result_from_reply(m, name=""):
                 "theta_g_final": m.theta_g_final, "q_initial": list(m.q_initial),
                 "q_final": list(m.q_final), "goal": GOAL_NAMES.get(m.goal, str(m.goal)),
                 "solver": SOLVER_NAMES.get(m.solver, str(m.solver)), "evaluations": m.evaluations,
-                "solve_seconds": m.solve_seconds})
+                "solve_seconds": m.solve_seconds, "duration": m.duration,
+                "timing": TIMING_NAMES.get(m.timing, str(m.timing))})
+    if m.duration_joint >= 0:
+        out["duration_binding"] = {"joint": m.duration_joint,
+                                   "limit": "acceleration" if m.duration_limit == joint_trajectory_t.FLAG_ACCEL_LIMIT
+                                   else "velocity"}
     if m.interval_resolution > 0:
         out["feasible_intervals"] = [[i.lo, i.hi] for i in m.feasible_intervals]
         out["interval_resolution"] = m.interval_resolution
@@ -189,13 +200,18 @@ def result_from_reply(m, name=""):
 
 
 def case_from_messages(req, obstacles):
-    """The geometry of a logged request (links, path, obstacles) as a JSON
-    request, enough to draw it: link lengths 0 are the default."""
+    """The geometry of a logged request (links, path, obstacles, rate
+    limits) as a JSON request, enough to draw it: link lengths 0 are the
+    default."""
     links = list(req.link_length) if any(req.link_length) else [30.0, 30.0, 20.0]
     case = {"name": req.name, "links": links,
             "control_points": [[p.x, p.y] for p in req.control_points],
             "q_initial": list(req.q_initial), "q_final": list(req.q_final),
             "link_radius": req.link_radius, "clearance": req.clearance, "obstacles": []}
+    if req.has_velocity_limits:
+        case["velocity_limits"] = list(req.velocity_max)
+    if req.has_acceleration_limits:
+        case["acceleration_limits"] = list(req.acceleration_max)
     for o in (obstacles.obstacles if obstacles else []):
         if o.kind == obstacle_t.CIRCLE:
             case["obstacles"].append({"kind": "circle", "center": [o.center.x, o.center.y],
