@@ -70,7 +70,8 @@ class Client(unittest.TestCase):
             self.assertEqual(self.saved(name + ".json"), plan(case_path(name)), name)
             self.assertIn(name + ": " + ("ok" if code == 0 else "infeasible"), p.stdout)
             self.assertRegex(p.stderr, r"\[#{30}\] 100/100 .* done")  # progress to the end
-        self.assertIn("r 0.165 to 0.38 (samples 33-76): UNREACHABLE, position error up to", p.stdout)
+        self.assertIn("r 0.5654 to 0.7801 (samples 107-132): UNREACHABLE, position error up to", p.stdout)
+        self.assertIn("duration 1 s (rest_to_rest)   peak |qd|", p.stdout)
 
     def test_several_cases_and_fixed_a6(self):
         """paper-II's feasible a6 end near 56 (SPEC), so at 75 it is

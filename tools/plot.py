@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Figures of selfmotion plans, as in the paper: the motion envelope (the arm
 drawn along the path, obstacles filled, start and goal postures emphasised,
-flagged samples in red), the joint angles and theta_g against time, and the
+flagged samples in red), the joint angles, theta_g and the joint rates
+(velocity and acceleration, with the request's limits dashed) against time, and the
 position error against r with the UNREACHABLE stretches shaded.
 
     tools/plot.py [--case CASE.json] [--overlay] [--out-dir DIR] [--name NAME]
@@ -130,9 +131,10 @@ def _fmt(v, spec):
 
 
 def _title(result):
-    return "%s: %s, a6 = %s, arc length of θg %s" % (
+    timing = ", T = %s s %s" % (_fmt(result["duration"], "%.4g"), result.get("timing", "")) if "duration" in result else ""
+    return "%s: %s, a6 = %s, arc length of θg %s%s" % (
         result.get("name", "plan"), result["status"], _fmt(result.get("a6"), "%.6g"),
-        _fmt(result.get("objective"), "%.5f"))
+        _fmt(result.get("objective"), "%.5f"), timing)
 
 
 def _label(result):
@@ -201,9 +203,45 @@ def _shade_self_motion(axes, result):
                 ax.axvspan(seg[0]["t"], seg[-1]["t"], color=SELF_MOTION, zorder=0)
 
 
+def _rates(s, key):
+    return [math.nan if v is None else v for v in s[key]]
+
+
+def _limits(ax, case, key, overlay):
+    """The request's rate limits, +- each joint's, dashed in its colour."""
+    limits = (case or {}).get(key)
+    if not limits:
+        return
+    for j, v in enumerate(limits):
+        colour = "grey" if overlay else PLAN_COLOURS[j]
+        for sign in (1, -1):
+            ax.axhline(sign * v, color=colour, ls="--", lw=1, alpha=0.8,
+                       label=("limit q%d" % (j + 1)) if sign > 0 and not overlay else None)
+
+
+def rates(axes, pairs):
+    """q̇ and q̈ against t, with the limits when the request sets them."""
+    overlay = len(pairs) > 1
+    for k, (result, _) in enumerate(pairs):
+        samples = all_samples(result)
+        t = [s["t"] for s in samples]
+        for ax, key in zip(axes, ("qd", "qdd")):
+            v = np.array([_rates(s, key) for s in samples])
+            for j in range(3):
+                colour = PLAN_COLOURS[k % len(PLAN_COLOURS)] if overlay else PLAN_COLOURS[j]
+                style = ("-", "--", ":")[j] if overlay else "-"
+                ax.plot(t, v[:, j], style, color=colour, lw=1.5,
+                        label=("q%d" % (j + 1)) if not overlay else (_label(result) if j == 0 else None))
+    for ax, key, limits, unit in zip(axes, ("qd", "qdd"), ("velocity_limits", "acceleration_limits"),
+                                     ("rad/s", "rad/s²")):
+        _limits(ax, pairs[0][1], limits, overlay)
+        ax.set_ylabel("%s (%s)" % ("q̇" if key == "qd" else "q̈", unit))
+
+
 def joints(axes, pairs):
     overlay = len(pairs) > 1
-    top, bottom = axes
+    top, bottom = axes[:2]
+    rates(axes[2:], pairs)
     for k, (result, _) in enumerate(pairs):
         samples = all_samples(result)
         t = [s["t"] for s in samples]
@@ -223,7 +261,7 @@ def joints(axes, pairs):
                         label="flagged samples" if k == 0 else None)
     top.set_ylabel("joint angle (rad)" + (": q1 solid, q2 dashed, q3 dotted" if overlay else ""))
     bottom.set_ylabel("θg (rad)")
-    bottom.set_xlabel("t (s)")
+    axes[-1].set_xlabel("t (s)")
     for ax in axes:
         ax.grid(True, alpha=0.3)
         ax.legend(loc="best", fontsize="small")
@@ -276,7 +314,7 @@ def write_figures(pairs, prefix, fmt="png", size=(1200, 900), every=None):
     out = []
     for kind in ("envelope", "joints", "error"):
         if kind == "joints":
-            fig, axes = plt.subplots(2, 1, figsize=figsize, dpi=DPI, sharex=True)
+            fig, axes = plt.subplots(4, 1, figsize=figsize, dpi=DPI, sharex=True)
             joints(axes, pairs)
         else:
             fig, ax = plt.subplots(figsize=figsize, dpi=DPI)

@@ -212,7 +212,25 @@ def problem_runs(result, limit=6):
     return lines
 
 
-def summary(result, reply_seconds, request_id):
+def timing_lines(result, case):
+    """The duration, and each rate's peak against its limit."""
+    b = result.get("duration_binding")
+    how = ", the shortest: joint %d's %s limit binds" % (b["joint"], b["limit"]) if b else ""
+    out = ["duration %.6g s (%s%s)" % (result["duration"], result["timing"], how)]
+    for key, name, unit, limits in (("qd", "|qd|", "rad/s", "velocity_limits"),
+                                    ("qdd", "|qdd|", "rad/s^2", "acceleration_limits")):
+        peaks = [max((abs(s[key][j]) for s in result["samples"] if s[key][j] is not None), default=0.0)
+                 for j in range(3)]
+        if limits in case:
+            j = max(range(3), key=lambda j: peaks[j] / case[limits][j])
+            out.append("peak %s %.4g of its limit %.4g %s (joint %d)" % (name, peaks[j], case[limits][j], unit, j))
+        else:
+            j = max(range(3), key=lambda j: peaks[j])
+            out.append("peak %s %.4g %s (joint %d, no limit)" % (name, peaks[j], unit, j))
+    return ["   ".join(out)]
+
+
+def summary(result, reply_seconds, request_id, case=None):
     out = ["%s: %s   (request %d, plan %.1f ms, reply %.1f ms)" % (
         result.get("name", "plan"), result["status"], request_id, 1e3 * result.get("solve_seconds", 0.0),
         1e3 * reply_seconds)]
@@ -225,7 +243,7 @@ def summary(result, reply_seconds, request_id):
         if result.get("feasible_intervals") is not None:
             out.append("  feasible a6: %s" % (", ".join("[%.6g, %.6g]" % tuple(i) for i in result["feasible_intervals"])
                                                or "none"))
-        for line in problem_runs(result):
+        for line in timing_lines(result, case or {}) + problem_runs(result):
             out.append("  " + line)
     out.append("  " + result["message"])
     return "\n".join(out)
@@ -378,7 +396,7 @@ def run(args, cases):
         written += len(figures)
         if args.quiet:
             continue
-        print(table_row(result, seconds) if several else summary(result, seconds, request_id))
+        print(table_row(result, seconds) if several else summary(result, seconds, request_id, case))
         if several and (result["status"] != "ok" or result.get("repair", "none") != "none"):
             print("  " + result["message"])
         for path in [] if several else figures:
