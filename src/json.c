@@ -224,6 +224,37 @@ static int read_solver(const cJSON *item, sm_request *req, errbuf *e)
     FAIL(e, "solver: must be \"ga\", \"ga+nlopt\", \"exact\" or \"fixed\"");
 }
 
+/* "path": {"kind": "bezier", "control_points": [...]} or {"kind":
+ * "spline", "points": [...]}; control_points alone is the Bézier's short
+ * form. */
+static int read_path(const cJSON *root, sm_request *req, errbuf *e)
+{
+    static const char *const bezier_keys[] = {"kind", "control_points", NULL};
+    static const char *const spline_keys[] = {"kind", "points", NULL};
+    const cJSON *path = cJSON_GetObjectItemCaseSensitive(root, "path"), *it;
+    if (path && cJSON_GetObjectItemCaseSensitive(root, "control_points"))
+        FAIL(e, "path: give path or control_points, not both");
+    if (!path)
+        return (it = need(root, "control_points", "", e)) &&
+               read_points(it, "control_points", SM_MAX_CONTROL_POINTS, req->control_points,
+                           &req->num_control_points, e);
+    const char *kind = cJSON_GetStringValue(cJSON_GetObjectItemCaseSensitive(path, "kind"));
+    if (!cJSON_IsObject(path) || !kind)
+        FAIL(e, "path: must be an object with a kind, \"bezier\" or \"spline\"");
+    if (!strcmp(kind, "bezier")) {
+        req->path_kind = SM_PATH_BEZIER;
+        return check_keys(path, "path", bezier_keys, e) && (it = need(path, "control_points", "path", e)) &&
+               read_points(it, "path.control_points", SM_MAX_CONTROL_POINTS, req->control_points,
+                           &req->num_control_points, e);
+    }
+    if (!strcmp(kind, "spline")) {
+        req->path_kind = SM_PATH_SPLINE;
+        return check_keys(path, "path", spline_keys, e) && (it = need(path, "points", "path", e)) &&
+               read_points(it, "path.points", SM_MAX_WAYPOINTS, req->waypoints, &req->num_waypoints, e);
+    }
+    FAIL(e, "path.kind: must be \"bezier\" or \"spline\"");
+}
+
 static int read_timing(const cJSON *item, sm_request *req, errbuf *e)
 {
     if (sm_timing_from_name(cJSON_GetStringValue(item), &req->timing))
@@ -255,7 +286,7 @@ static int read_fixed_a6(const cJSON *root, sm_request *req, errbuf *e)
 
 static int read_root(const cJSON *root, sm_json_request *out, errbuf *e)
 {
-    static const char *const keys[] = {"name", "links", "control_points", "q_initial", "q_final",
+    static const char *const keys[] = {"name", "links", "control_points", "path", "q_initial", "q_final",
                                        "num_samples", "duration", "link_radius", "clearance",
                                        "pose_tolerance", "obstacles", "joint_limits", "solver", "ga",
                                        "scan_resolution", "feasible_intervals", "swept_checks",
@@ -273,9 +304,7 @@ static int read_root(const cJSON *root, sm_json_request *out, errbuf *e)
             FAIL(e, "name: must be a string");
         snprintf(out->name, sizeof out->name, "%s", it->valuestring);
     }
-    if (!(it = need(root, "control_points", "", e)) ||
-        !read_points(it, "control_points", SM_MAX_CONTROL_POINTS, req->control_points,
-                     &req->num_control_points, e))
+    if (!read_path(root, req, e))
         return 0;
     if (!(it = need(root, "q_initial", "", e)) || !read_numbers(it, "q_initial", req->q_initial, 3, e))
         return 0;

@@ -164,23 +164,6 @@ static void cull_obstacles(sm_problem *pb)
         }
 }
 
-/* Bounds over [0, 1] on |P'| and |P'''| from the hodographs' control points
- * (a Bézier curve stays in their convex hull), with a little slack for
- * rounding. */
-static void path_bounds(const sm_request *req, double *dp_bound, double *dddp_bound)
-{
-    const sm_vec2 *b = req->control_points;
-    int n = req->num_control_points - 1;
-    double d1 = 0.0, d3 = 0.0;
-    for (int k = 0; k < n; k++)
-        d1 = fmax(d1, hypot(b[k + 1].x - b[k].x, b[k + 1].y - b[k].y));
-    for (int k = 0; k + 2 < n; k++)
-        d3 = fmax(d3, hypot(b[k + 3].x - 3.0 * b[k + 2].x + 3.0 * b[k + 1].x - b[k].x,
-                            b[k + 3].y - 3.0 * b[k + 2].y + 3.0 * b[k + 1].y - b[k].y));
-    *dp_bound = (1.0 + 1e-9) * n * d1;
-    *dddp_bound = (1.0 + 1e-9) * n * (n - 1) * (n - 2) * d3;
-}
-
 /* The wrist's |W|^2 where |s2| = SM_SINGULAR_S2 on either side. */
 static void reach_band(sm_problem *pb)
 {
@@ -225,9 +208,8 @@ static sm_status setup(sm_planner *pl, const sm_request *req, sm_result *res)
     memcpy(pb->velocity_max, req->velocity_max, sizeof pb->velocity_max);
     memcpy(pb->acceleration_max, req->acceleration_max, sizeof pb->acceleration_max);
     pb->swept = req->swept_checks != 0;
-    pb->num_control_points = req->num_control_points;
-    memcpy(pb->control_points, req->control_points, sizeof pb->control_points);
-    path_bounds(req, &pb->dp_bound, &pb->dddp_bound);
+    sm_path_init(&pb->path, req);
+    sm_path_bounds(&pb->path, &pb->dp_bound, &pb->dddp_bound);
     reach_band(pb);
     pb->num_samples = req->num_samples;
     for (int i = 0; i < req->num_samples; i++) {
@@ -235,8 +217,7 @@ static sm_status setup(sm_planner *pl, const sm_request *req, sm_result *res)
         pb->tau[i] = (double)i / (req->num_samples - 1);
         sm_time_scaling(req->timing, pb->tau[i], s);
         pb->r[i] = s[0];
-        sm_bezier_eval(req->control_points, req->num_control_points, pb->r[i], &pb->p[i],
-                       &pb->dp[i], &pb->ddp[i]);
+        sm_path_eval(&pb->path, pb->r[i], &pb->p[i], &pb->dp[i], &pb->ddp[i]);
     }
     pb->num_obstacles = req->num_obstacles;
     pb->mask_words = mask_words(req->num_obstacles);

@@ -380,6 +380,7 @@ static sm_status plan_segment(sm_planner *pl, const sm_request *base, sm_vec2 at
 {
     sm_request r = *base;
     double turn = fabs(angle_sum(q_to) - angle_sum(q_from));
+    r.path_kind = SM_PATH_BEZIER;
     r.num_control_points = 2;
     r.control_points[0] = r.control_points[1] = at;
     memcpy(r.q_initial, q_from, sizeof r.q_initial);
@@ -456,7 +457,7 @@ static int add_segment(sm_planner *pl, const sm_request *req, sm_vec2 at, const 
     return ok;
 }
 
-static sm_vec2 last_point(const sm_request *req) { return req->control_points[req->num_control_points - 1]; }
+static sm_vec2 last_point(const sm_request *req) { return sm_path_end(req); }
 
 /* The plan for ends x of s, with its self-motions; status from all three. */
 static void plan_repaired(sm_planner *pl, const sm_request *req, search *s, const double *x, sm_result *out)
@@ -469,7 +470,7 @@ static void plan_repaired(sm_planner *pl, const sm_request *req, search *s, cons
     if (out->status < 0 || out->num_samples == 0)
         return;
     if (x[0] != s->start->theta0 &&
-        !add_segment(pl, req, req->control_points[0], req->q_initial, out->samples[0].q, 1, 0, out))
+        !add_segment(pl, req, sm_path_start(req), req->q_initial, out->samples[0].q, 1, 0, out))
         return;
     if (x[1] != s->goal->theta0 &&
         !add_segment(pl, req, last_point(req), out->samples[out->num_samples - 1].q, req->q_final, 0, 0, out))
@@ -581,7 +582,7 @@ static reorientation *scan_ends(attempt *at, const sm_problem **pb, int *goal_on
     reorientation *ro;
     if (!(*pb = sm_planner_problem(at->pl, req, &scratch)) || !(ro = malloc(2 * sizeof *ro)))
         return NULL;
-    scan_reorientation(*pb, req->control_points[0], req->q_initial, &ro[0]);
+    scan_reorientation(*pb, sm_path_start(req), req->q_initial, &ro[0]);
     *goal_on_branch = branch_of(req->q_final) == (*pb)->sigma;
     if (*goal_on_branch)
         scan_reorientation(*pb, last_point(req), req->q_final, &ro[1]);
@@ -723,7 +724,7 @@ static int try_other_branch(attempt *at, sm_result *res)
         return 0;
     }
     free(ro);
-    if (!add_segment(at->pl, req, req->control_points[0], req->q_initial, q_in, 1, 1, &plan) ||
+    if (!add_segment(at->pl, req, sm_path_start(req), req->q_initial, q_in, 1, 1, &plan) ||
         (goal_switch && !add_segment(at->pl, req, last_point(req), q_out, req->q_final, 0, 1, &plan))) {
         sm_result_free(res);
         *res = plan;

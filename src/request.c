@@ -231,7 +231,43 @@ static sm_status validate_work(const sm_request *req, char *msg, size_t len)
          scans * req->num_samples > work / 2 ? "scan_resolution" : "ga.generations", work, MAX_WORK);
 }
 
-/* The start (goal) configuration must put the end effector on B0 (Bn). */
+sm_vec2 sm_path_start(const sm_request *req)
+{
+    return req->path_kind == SM_PATH_SPLINE ? req->waypoints[0] : req->control_points[0];
+}
+
+sm_vec2 sm_path_end(const sm_request *req)
+{
+    return req->path_kind == SM_PATH_SPLINE ? req->waypoints[req->num_waypoints - 1]
+                                            : req->control_points[req->num_control_points - 1];
+}
+
+const char *sm_path_kind_name(sm_path_kind kind) { return kind == SM_PATH_SPLINE ? "spline" : "bezier"; }
+
+static sm_status validate_path(const sm_request *req, char *msg, size_t len)
+{
+    char why[128];
+    if (req->path_kind == SM_PATH_SPLINE) {
+        int bad = sm_waypoints_check(req->waypoints, req->num_waypoints, why, sizeof why);
+        if (bad == -1)
+            FAIL("path.points: %s", why);
+        if (bad >= 0)
+            FAIL("path.points[%d]: %s", bad, why);
+        return SM_OK;
+    }
+    if (req->path_kind != SM_PATH_BEZIER)
+        FAIL("path.kind: must be bezier or spline, got %d", (int)req->path_kind);
+    if (req->num_control_points < 2 || req->num_control_points > SM_MAX_CONTROL_POINTS)
+        FAIL("control_points: need 2 to %d points (degree 1 to %d), got %d", SM_MAX_CONTROL_POINTS,
+             SM_MAX_CONTROL_POINTS - 1, req->num_control_points);
+    for (int k = 0; k < req->num_control_points; k++)
+        if (!point_within(req->control_points[k]))
+            FAIL("control_points[%d]: must be finite, at most %g in size", k, MAX_LENGTH);
+    return SM_OK;
+}
+
+/* The start (goal) configuration must put the end effector on the path's
+ * first (last) point. */
 static sm_status validate_pose(const sm_request *req, const double q[3], sm_vec2 target,
                                const char *field, const char *point, char *msg, size_t len)
 {
@@ -284,12 +320,8 @@ sm_status sm_request_validate(const sm_request *req, char *msg, size_t len)
     sm_status st;
     if ((st = validate_arm(req, msg, len)) != SM_OK)
         return st;
-    if (req->num_control_points < 2 || req->num_control_points > SM_MAX_CONTROL_POINTS)
-        FAIL("control_points: need 2 to %d points (degree 1 to %d), got %d", SM_MAX_CONTROL_POINTS,
-             SM_MAX_CONTROL_POINTS - 1, req->num_control_points);
-    for (int k = 0; k < req->num_control_points; k++)
-        if (!point_within(req->control_points[k]))
-            FAIL("control_points[%d]: must be finite, at most %g in size", k, MAX_LENGTH);
+    if ((st = validate_path(req, msg, len)) != SM_OK)
+        return st;
     if (!all_within(req->q_initial, 3, MAX_ANGLE))
         FAIL("q_initial: must be finite, within +-%g rad", MAX_ANGLE);
     if (!all_within(req->q_final, 3, MAX_ANGLE))
@@ -314,11 +346,12 @@ sm_status sm_request_validate(const sm_request *req, char *msg, size_t len)
         FAIL("scan_resolution: must be > 0, got %g", req->scan_resolution);
     if ((st = validate_work(req, msg, len)) != SM_OK)
         return st;
-    if ((st = validate_pose(req, req->q_initial, req->control_points[0], "q_initial", "B0", msg,
-                            len)) != SM_OK)
+    int spline = req->path_kind == SM_PATH_SPLINE;
+    if ((st = validate_pose(req, req->q_initial, sm_path_start(req), "q_initial", spline ? "path.points[0]" : "B0",
+                            msg, len)) != SM_OK)
         return st;
-    char bn[16];
-    snprintf(bn, sizeof bn, "B%d", req->num_control_points - 1);
-    return validate_pose(req, req->q_final, req->control_points[req->num_control_points - 1],
-                         "q_final", bn, msg, len);
+    char end[32];
+    snprintf(end, sizeof end, spline ? "path.points[%d]" : "B%d",
+             (spline ? req->num_waypoints : req->num_control_points) - 1);
+    return validate_pose(req, req->q_final, sm_path_end(req), "q_final", end, msg, len);
 }

@@ -22,6 +22,7 @@ extern "C" {
 
 /* Input limits, the same for every front end. */
 #define SM_MAX_CONTROL_POINTS 16
+#define SM_MAX_WAYPOINTS 256
 #define SM_MAX_SAMPLES 20000
 #define SM_MAX_OBSTACLES 256
 #define SM_MAX_VERTICES 64
@@ -105,6 +106,16 @@ typedef struct {
     uint64_t seed;
 } sm_ga_params;
 
+/* The path's form.  The values match path_request_t.PATH_*. */
+typedef enum {
+    SM_PATH_BEZIER = 0, /* control_points: a Bézier curve of degree n - 1 */
+    /* waypoints: the C² cubic spline through them, knots at the normalised
+     * cumulative chord lengths, natural ends (SPEC §4a) */
+    SM_PATH_SPLINE = 1
+} sm_path_kind;
+
+const char *sm_path_kind_name(sm_path_kind kind); /* "bezier", "spline" */
+
 /* How the path parameter r runs in time (SPEC §4a).  The values match
  * path_request_t.TIMING_*. */
 typedef enum {
@@ -130,10 +141,13 @@ typedef struct {
      * for reach, collision and joint limits.  Zero checks the samples only,
      * which is faster and can miss a thin obstacle between two of them. */
     int swept_checks;
-    int num_control_points;            /* 2..SM_MAX_CONTROL_POINTS */
+    sm_path_kind path_kind;
+    int num_control_points;            /* 2..SM_MAX_CONTROL_POINTS (Bézier) */
     sm_vec2 control_points[SM_MAX_CONTROL_POINTS];
+    int num_waypoints;                 /* 2..SM_MAX_WAYPOINTS (spline) */
+    sm_vec2 waypoints[SM_MAX_WAYPOINTS];
     double q_initial[3], q_final[3];
-    double pose_tolerance; /* how far FK(q_initial) may lie from B0 */
+    double pose_tolerance; /* how far FK(q_initial) may lie from the path's start */
     int num_samples;       /* 2..SM_MAX_SAMPLES */
     double duration;       /* T, seconds */
     sm_timing timing;      /* how r runs over [0, T] */
@@ -157,6 +171,9 @@ typedef struct {
 
 /* Fills every field with its default (the paper's GA, 201 samples, 1 s). */
 void sm_request_init(sm_request *req);
+/* The path's first and last points (B0 and Bn, or the first and last waypoint). */
+sm_vec2 sm_path_start(const sm_request *req);
+sm_vec2 sm_path_end(const sm_request *req);
 
 /* Checks a request; on failure writes a message that starts with the field's
  * name ("q_initial: ...") and returns SM_INVALID. */

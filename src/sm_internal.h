@@ -37,6 +37,37 @@ void sm_span_rate_bounds(sm_timing timing, const sm_rate_end *a, const sm_rate_e
                          const double sup_d[3], const double sup_dd[3],
                          const double sup_ddd[3], double vel[3], double acc[3]);
 
+/* ---- path.c ---- */
+
+/* The natural cubic spline through waypoints, piece j on [knot[j],
+ * knot[j+1]] as coeff[j][0] + coeff[j][1] d + coeff[j][2] d^2 + coeff[j][3] d^3,
+ * d = r - knot[j]. */
+typedef struct {
+    int pieces;
+    double knot[SM_MAX_WAYPOINTS];
+    sm_vec2 coeff[SM_MAX_WAYPOINTS - 1][4];
+} sm_spline;
+
+typedef struct {
+    sm_path_kind kind;
+    int num_control_points; /* Bézier */
+    sm_vec2 control_points[SM_MAX_CONTROL_POINTS];
+    sm_spline spline;
+} sm_path;
+
+/* Which waypoint is bad (-1: the count; -2: none), why in why. */
+int sm_waypoints_check(const sm_vec2 *w, int count, char *why, size_t len);
+/* The spline through count checked waypoints. */
+void sm_spline_build(const sm_vec2 *w, int count, sm_spline *s);
+void sm_spline_eval(const sm_spline *s, double r, sm_vec2 *p, sm_vec2 *d1, sm_vec2 *d2);
+void sm_path_init(sm_path *path, const sm_request *req);
+/* P(r) and its first two r-derivatives (d1, d2 may be NULL). */
+void sm_path_eval(const sm_path *path, double r, sm_vec2 *p, sm_vec2 *d1, sm_vec2 *d2);
+/* Bounds over [0, 1] on |P'| and |P'''|. */
+void sm_path_bounds(const sm_path *path, double *dp_bound, double *dddp_bound);
+/* A bound on |P'''| over [a, b]: the spline's pieces there, else global. */
+double sm_path_dddp_over(const sm_path *path, double global, double a, double b);
+
 /* ---- collision.c ---- */
 
 /* A link: the segment a-b inflated by radius; half_length = |b - a| / 2
@@ -144,8 +175,7 @@ typedef struct {
     int has_velocity_limits, has_acceleration_limits;
     double velocity_max[3], acceleration_max[3];
     int swept; /* check the motion between samples too */
-    int num_control_points;
-    sm_vec2 control_points[SM_MAX_CONTROL_POINTS];
+    sm_path path;
     double dp_bound, dddp_bound; /* |P'| and |P'''| over [0, 1] */
     /* |W|^2 of a wrist point W with |s2| >= SM_SINGULAR_S2: the band the
      * swept checks keep the wrist in. */

@@ -142,7 +142,7 @@ static void pose_between(const motion *m, double tau, const pose *near, pose *s)
     sm_time_scaling(pb->timing, tau, sc);
     s->rate.tau = s->tau = tau;
     s->r = sc[0];
-    sm_bezier_eval(pb->control_points, pb->num_control_points, s->r, &s->p, &s->dp, &s->ddp);
+    sm_path_eval(&pb->path, s->r, &s->p, &s->dp, &s->ddp);
     s->ddp_norm = sqrt(dot(s->ddp, s->ddp));
     s->ws = sm_solve_wrist(pb, s->p, sm_theta_g_eval(&m->poly, s->r, &s->theta_d, &s->theta_dd));
     if (s->ws.flags)
@@ -198,15 +198,16 @@ static void theta_bounds(const sm_theta_poly *p, double c, double rho, double *t
 /* The rate limits' part of a span's bounds: |q'| from its ends and |q''|,
  * and |q'''| from J q''' = W''' + 3 l1 q1' q1'' e(q1) + l1 q1'^3 e'(q1) +
  * (the same for q12 = q1 + q2), W''' = P''' + l3 (θ''' e' + 3 θ' θ'' e'' +
- * θ'^3 e''') with e = (cos θ, sin θ): every term by its bound. */
+ * θ'^3 e''') with e = (cos θ, sin θ): every term by its bound (th: |θ'|,
+ * |θ''|, |θ'''| and |P'''| on the span). */
 static void rate_sups(const motion *m, const pose *a, const pose *b, double inv_s, double w_hi,
-                      const double th[3], double q1_d, double q12_d, double q12_dd, span_bounds *sb)
+                      const double th[4], double q1_d, double q12_d, double q12_dd, span_bounds *sb)
 {
     const sm_arm *arm = &m->pb->arm;
     double h = b->r - a->r, q1_dd = sb->sup_q[1][0];
     for (int j = 0; j < 3; j++)
         sb->sup_q[0][j] = BOUND_SLACK * 0.5 * (fabs(a->rate.q_d[j]) + fabs(b->rate.q_d[j]) + sb->sup_q[1][j] * h);
-    double w3 = m->pb->dddp_bound + arm->l3 * (th[2] + 3.0 * th[0] * th[1] + th[0] * th[0] * th[0]);
+    double w3 = th[3] + arm->l3 * (th[2] + 3.0 * th[0] * th[1] + th[0] * th[0] * th[0]);
     double rhs = BOUND_SLACK * inv_s *
                  (w3 + arm->l1 * q1_d * (3.0 * q1_dd + q1_d * q1_d) + arm->l2 * q12_d * (3.0 * q12_dd + q12_d * q12_d));
     sb->sup_q[2][0] = rhs * m->inv_l1;
@@ -222,7 +223,8 @@ static void span_bounds_of(const motion *m, const pose *a, const pose *b, int ne
     double h = b->r - a->r, h2_8 = 0.125 * h * h;
     double th_d, th_dd, th_ddd;
     theta_bounds(&m->poly, 0.5 * (a->r + b->r), 0.5 * h, &th_d, &th_dd, &th_ddd);
-    double p_dd = max_of(a->ddp_norm, b->ddp_norm) + 0.5 * pb->dddp_bound * h;
+    double p_ddd = sm_path_dddp_over(&pb->path, pb->dddp_bound, a->r, b->r);
+    double p_dd = max_of(a->ddp_norm, b->ddp_norm) + 0.5 * p_ddd * h;
     double w_dd = BOUND_SLACK * (p_dd + arm->l3 * (th_dd + th_d * th_d));
     double w_d = max_of(a->speed, b->speed) + 0.5 * w_dd * h;
     double d_max = max_of(a->dist, b->dist) + 0.5 * w_d * h;
@@ -259,7 +261,7 @@ static void span_bounds_of(const motion *m, const pose *a, const pose *b, int ne
     sb->sup_q[1][1] = w_hi * rhs * m->inv_l1 * m->inv_l2;
     sb->sup_q[1][2] = BOUND_SLACK * (th_dd + rhs * m->inv_l2);
     if (m->rates)
-        rate_sups(m, a, b, inv_s, w_hi, (const double[3]){th_d, th_dd, th_ddd}, q1_d, q12_d, rhs * m->inv_l2, sb);
+        rate_sups(m, a, b, inv_s, w_hi, (const double[4]){th_d, th_dd, th_ddd, p_ddd}, q1_d, q12_d, rhs * m->inv_l2, sb);
     double dev_e = BOUND_SLACK * l1 * (sb->sup_q[1][0] + q1_d * q1_d) * h2_8; /* E = l1 e(q1) */
     double spread = 0.0; /* the elbow moves l3 / |s2| per radian of θg */
     if (dtheta > 0.0) {

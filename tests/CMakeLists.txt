@@ -62,7 +62,10 @@ add_test(NAME plot
 add_test(NAME client
   COMMAND ${SM_VENV}/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/test_client.py
           $<TARGET_FILE:selfmotiond> $<TARGET_FILE:selfmotion-plan> ${SM_SHARED_DIR}/cases)
-set_tests_properties(plot client PROPERTIES TIMEOUT 180)
+add_test(NAME spline
+  COMMAND ${SM_VENV}/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/test_spline.py
+          $<TARGET_FILE:selfmotion-plan> ${SM_SHARED_DIR}/cases)
+set_tests_properties(plot client spline PROPERTIES TIMEOUT 180)
 
 # The fuzz harnesses over their seed corpus (and whatever the fuzzers added
 # to it), with any compiler: replay.c stands in for libFuzzer.  In the

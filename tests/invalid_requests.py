@@ -36,6 +36,26 @@ def points(count):
     return change
 
 
+def spline(*changes):
+    """The base's path as the spline through its control points, then each
+    change (index, point) applied: a point of None drops it, "repeat" makes
+    it the point before."""
+    def change(case):
+        pts = [list(p) for p in case.pop("control_points")]
+        for k, p in changes:
+            pts[k] = list(pts[k - 1]) if p == "repeat" else p
+        case["path"] = {"kind": "spline", "points": [p for p in pts if p is not None]}
+    return change
+
+
+def path_of(**path):
+    """The path given as path, the short form control_points dropped."""
+    def change(case):
+        del case["control_points"]
+        case["path"] = path
+    return change
+
+
 def polygon(*vertices, copies=1):
     return put(obstacles=[{"kind": "polygon", "vertices": [list(v) for v in vertices]}] * copies)
 
@@ -61,6 +81,12 @@ INVALID = [
     ("paper-I", put(duration="auto"), "duration", "duration", "acceleration"),
     ("paper-I", put(duration="soon"), "duration", None, "auto"),
     ("paper-I", put(timing="fast"), "timing", None, "rest_to_rest"),
+    ("paper-I", spline((2, "repeat")), "path.points[2]", "waypoints[2]", "repeats"),
+    ("paper-I", spline((1, [1e7, 0.0])), "path.points[1]", "waypoints[1]", "1e+06"),
+    ("paper-I", spline(*[(k, None) for k in range(1, 6)]), "path.points", "waypoints", "2 to 256"),
+    ("paper-I", path_of(kind="nurbs", points=[[0, 0], [1, 1]]), "path.kind", None, "spline"),
+    ("paper-I", path_of(kind="spline", control_points=[[0, 0], [1, 1]]), "path.control_points", None, "unknown key"),
+    ("paper-I", put(path={"kind": "bezier", "control_points": [[0, 0], [1, 1]]}), "path", None, "not both"),
     ("paper-I", put(scan_resolution=-0.5), "scan_resolution", "scan_resolution", "> 0"),
     ("paper-I", put(joint_limits={"min": [-3, 1, -3], "max": [3, 1, 3]}),
      "joint_limits.min[1]", "joint_min[1]", "below"),

@@ -333,7 +333,7 @@ def load_cases(ap, args):
                 case = json.load(f)
         except (OSError, json.JSONDecodeError) as e:
             ap.error("%s: %s" % (path, e))
-        if not isinstance(case, dict) or "control_points" not in case:
+        if not isinstance(case, dict) or ("control_points" not in case and "path" not in case):
             ap.error("%s: not a selfmotion request" % path)
         case.setdefault("name", os.path.splitext(os.path.basename(path))[0])
         cases.append(case)

@@ -25,8 +25,9 @@ if ((${#missing[@]})); then
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 fi
 
-# Pinned so every machine runs the same tools.
-pips=(lcm==1.5.3 numpy==2.4.6 matplotlib==3.11.2)
+# Pinned so every machine runs the same tools (scipy: the tests' reference
+# spline only).
+pips=(lcm==1.5.3 numpy==2.4.6 matplotlib==3.11.2 scipy==1.17.1)
 venv=$root/.venv
 [ -x "$venv/bin/python" ] || python3 -m venv "$venv"
 if ! "$venv/bin/python" - "${pips[@]}" <<'PY' 2>/dev/null
