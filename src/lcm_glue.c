@@ -77,14 +77,15 @@ static int wire_count(wire *w, int element_size, int32_t *n)
 #define POINT2 16
 
 /* path_request_t: utime, request_id, name, fixed fields, num_control_points,
- * the points, and a fixed tail (see path_request_t.lcm): q_initial,
- * q_final, pose_tolerance, num_samples, duration, solver, a6, repair,
- * population, generations, selection_rate, mutation_rate, a6_min, a6_max,
- * seed, scan_resolution, feasible_intervals, swept_checks.  The decoder
+ * the points, a fixed tail (see path_request_t.lcm): q_initial, q_final,
+ * pose_tolerance, num_samples, duration, duration_auto, timing, solver,
+ * a6, repair, population, generations, selection_rate, mutation_rate,
+ * a6_min, a6_max, seed, scan_resolution, feasible_intervals,
+ * swept_checks, path_kind; then num_waypoints and the points.  The decoder
  * does not check that the name ends in a NUL, and leaks what it allocated
  * when the tail is cut short: both are refused here (and a decode that
  * fails anyway is cleaned up; test_lcm_glue cuts every message short). */
-enum { PATH_TAIL = 3 * 8 + 3 * 8 + 8 + 4 + 8 + 1 + 8 + 1 + 4 + 4 + 8 + 8 + 8 + 8 + 8 + 8 + 1 + 1 };
+enum { PATH_TAIL = 3 * 8 + 3 * 8 + 8 + 4 + 8 + 1 + 1 + 1 + 8 + 1 + 4 + 4 + 8 + 8 + 8 + 8 + 8 + 8 + 1 + 1 + 1 };
 
 static int path_counts_fit(const void *buf, int size)
 {
@@ -94,7 +95,8 @@ static int path_counts_fit(const void *buf, int size)
         !wire_skip(&w, name_len) || w.p[w.pos - 1] != 0)
         return 0;
     return wire_skip(&w, 3 * 8 + 8 + 8 + 1 + 3 * 8 + 3 * 8 + 1 + 3 * 8 + 1 + 3 * 8) && wire_count(&w, POINT2, &n) &&
-           wire_skip(&w, (int64_t)POINT2 * n) && w.size - w.pos >= PATH_TAIL;
+           wire_skip(&w, (int64_t)POINT2 * n) && wire_skip(&w, PATH_TAIL) && wire_count(&w, POINT2, &n) &&
+           wire_skip(&w, (int64_t)POINT2 * n);
 }
 
 /* obstacle_set_t: utime, num_obstacles, then each obstacle_t: kind,
@@ -256,10 +258,16 @@ static void convert_path(const selfmotion_path_request_t *m, sm_lcm_path *out)
     req->has_acceleration_limits = m->has_acceleration_limits;
     memcpy(req->acceleration_max, m->acceleration_max, sizeof req->acceleration_max);
     /* More than the limit is copied no further; validation rejects it. */
+    req->path_kind = (sm_path_kind)m->path_kind;
     req->num_control_points = m->num_control_points;
     for (int k = 0; k < m->num_control_points && k < SM_MAX_CONTROL_POINTS; k++) {
         req->control_points[k].x = m->control_points[k].x;
         req->control_points[k].y = m->control_points[k].y;
+    }
+    req->num_waypoints = m->num_waypoints;
+    for (int k = 0; k < m->num_waypoints && k < SM_MAX_WAYPOINTS; k++) {
+        req->waypoints[k].x = m->waypoints[k].x;
+        req->waypoints[k].y = m->waypoints[k].y;
     }
     memcpy(req->q_initial, m->q_initial, sizeof req->q_initial);
     memcpy(req->q_final, m->q_final, sizeof req->q_final);
@@ -272,6 +280,13 @@ static void convert_path(const selfmotion_path_request_t *m, sm_lcm_path *out)
     req->feasible_intervals = m->feasible_intervals;
     req->swept_checks = m->swept_checks != SELFMOTION_PATH_REQUEST_T_SWEPT_OFF;
     convert_solver(m, req, out->error, sizeof out->error);
+    if (!out->error[0] && m->path_kind == SELFMOTION_PATH_REQUEST_T_PATH_SPLINE && m->num_control_points)
+        snprintf(out->error, sizeof out->error, "control_points: must be empty with PATH_SPLINE (the path is the waypoints)");
+    if (!out->error[0] && m->path_kind != SELFMOTION_PATH_REQUEST_T_PATH_SPLINE && m->num_waypoints)
+        snprintf(out->error, sizeof out->error, "waypoints: only with PATH_SPLINE");
+    if (!out->error[0] && m->path_kind != SELFMOTION_PATH_REQUEST_T_PATH_BEZIER &&
+        m->path_kind != SELFMOTION_PATH_REQUEST_T_PATH_SPLINE)
+        snprintf(out->error, sizeof out->error, "path_kind: unknown value %d", m->path_kind);
     if (!out->error[0] && m->timing != SELFMOTION_PATH_REQUEST_T_TIMING_REST_TO_REST &&
         m->timing != SELFMOTION_PATH_REQUEST_T_TIMING_LINEAR)
         snprintf(out->error, sizeof out->error, "timing: unknown value %d", m->timing);
@@ -422,6 +437,8 @@ static const struct {
     {"joint_limits.max", "joint_max"},
     {"velocity_limits", "velocity_max"},
     {"acceleration_limits", "acceleration_max"},
+    {"path.points", "waypoints"},
+    {"path.kind", "path_kind"},
     {"ga.", ""}, /* the GA's fields are the request's own */
 };
 
@@ -557,10 +574,14 @@ int sm_lcm_encode_status(int64_t utime, const sm_lcm_counters *c, sm_lcm_bytes *
 int sm_lcm_encode_request(int64_t request_id, int64_t utime, const char *name, const sm_request *req,
                           sm_lcm_bytes *out)
 {
-    selfmotion_point2_t pts[SM_MAX_CONTROL_POINTS];
-    int n = req->num_control_points < SM_MAX_CONTROL_POINTS ? req->num_control_points : SM_MAX_CONTROL_POINTS;
+    selfmotion_point2_t pts[SM_MAX_CONTROL_POINTS], way[SM_MAX_WAYPOINTS];
+    int spline = req->path_kind == SM_PATH_SPLINE;
+    int n = spline ? 0 : req->num_control_points < SM_MAX_CONTROL_POINTS ? req->num_control_points : SM_MAX_CONTROL_POINTS;
+    int nw = !spline ? 0 : req->num_waypoints < SM_MAX_WAYPOINTS ? req->num_waypoints : SM_MAX_WAYPOINTS;
     for (int k = 0; k < n; k++)
         pts[k] = (selfmotion_point2_t){req->control_points[k].x, req->control_points[k].y};
+    for (int k = 0; k < nw; k++)
+        way[k] = (selfmotion_point2_t){req->waypoints[k].x, req->waypoints[k].y};
     selfmotion_path_request_t m = {
         .utime = utime,
         .request_id = request_id,
@@ -573,6 +594,9 @@ int sm_lcm_encode_request(int64_t request_id, int64_t utime, const char *name, c
         .swept_checks = req->swept_checks ? SELFMOTION_PATH_REQUEST_T_SWEPT_ON : SELFMOTION_PATH_REQUEST_T_SWEPT_OFF,
         .num_control_points = n,
         .control_points = pts,
+        .path_kind = spline ? SELFMOTION_PATH_REQUEST_T_PATH_SPLINE : SELFMOTION_PATH_REQUEST_T_PATH_BEZIER,
+        .num_waypoints = nw,
+        .waypoints = way,
         .pose_tolerance = req->pose_tolerance,
         .num_samples = req->num_samples,
         .duration = req->duration,

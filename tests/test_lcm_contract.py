@@ -51,6 +51,11 @@ def load(name):
     raise FileNotFoundError(name)
 
 
+def bezier(control, r):
+    n = len(control) - 1
+    return [sum(math.comb(n, k) * (1 - r) ** (n - k) * r ** k * p[i] for k, p in enumerate(control)) for i in (0, 1)]
+
+
 def requests():
     """every-field and three variants, between them every field of
     path_request_t away from its default; and for the replies, an
@@ -66,8 +71,12 @@ def requests():
     repair["q_final"][2] += 2 * math.pi
     # the paper's timing, and the shortest duration its limits allow
     shortest = dict(copy.deepcopy(base), name="every-field-shortest", duration="auto", timing="linear")
+    # the spline through seven points of the Bezier curve
+    spline = dict(copy.deepcopy(base), name="every-field-spline")
+    control = spline.pop("control_points")
+    spline["path"] = {"kind": "spline", "points": [bezier(control, k / 6) for k in range(7)]}
     infeasible = dict(load("paper-II-bad1"), num_samples=101, duration=3.0, solver="exact")
-    return [base, exact, fixed, repair, shortest, infeasible, load("repair-self-motion")]
+    return [base, exact, fixed, repair, shortest, spline, infeasible, load("repair-self-motion")]
 
 
 def plan(case):
@@ -110,6 +119,12 @@ def zero(key, value):
     return change
 
 
+def drop_path(case):
+    """A spline whose kind is lost reads as a Bezier without control points."""
+    del case["path"]
+    case["control_points"] = []
+
+
 # Each field of path_request_t as the request reads when that field arrives
 # as zero (what a decoder that loses it gives): a zero means the default
 # where path_request_t.lcm says so, else itself.
@@ -130,6 +145,8 @@ LOST = {
     "a6_min": zero("ga.a6_min", 0.0), "a6_max": zero("ga.a6_max", 0.0), "seed": drop("ga.seed"),
     "scan_resolution": drop("scan_resolution"), "feasible_intervals": drop("feasible_intervals"),
     "swept_checks": drop("swept_checks"), "timing": drop("timing"), "duration_auto": drop("duration"),
+    "path_kind": drop_path, "num_waypoints": lambda c: c["path"].update(points=[]),
+    "waypoints": lambda c: c["path"].update(points=[[0, 0]] * len(c["path"]["points"])),
 }
 # Not planning inputs: the reply echoes request_id (checked below); name
 # and utime are the client's own.
@@ -232,9 +249,9 @@ class Contract(unittest.TestCase):
     def test_the_requests_say_something(self):
         """Each plan is worth comparing: found, with samples; the repair
         repaired; the feasible band and the rate checks there."""
-        for want in self.want[:5]:
+        for want in self.want[:6]:
             self.assertEqual(want["status"], "ok", want["name"])
-        base, exact, fixed, repair, shortest, infeasible, self_motion = self.want
+        base, exact, fixed, repair, shortest, spline, infeasible, self_motion = self.want
         self.assertEqual((shortest["timing"], shortest["check_names"]),
                          ("linear", "samples|joint_limits|velocity|acceleration|swept_rates"))
         self.assertIn("duration_binding", shortest)

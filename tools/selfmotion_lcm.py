@@ -124,8 +124,14 @@ def request_from_case(case, request_id):
     if "acceleration_limits" in case:
         r.has_acceleration_limits = True
         r.acceleration_max = [float(v) for v in case["acceleration_limits"]]
-    r.control_points = [point(p) for p in case["control_points"]]
-    r.num_control_points = len(r.control_points)
+    path = case.get("path", {"kind": "bezier", "control_points": case.get("control_points")})
+    if path.get("kind") == "spline":
+        r.path_kind = path_request_t.PATH_SPLINE
+        r.waypoints = [point(p) for p in path["points"]]
+        r.num_waypoints = len(r.waypoints)
+    else:
+        r.control_points = [point(p) for p in path["control_points"]]
+        r.num_control_points = len(r.control_points)
     r.q_initial = [float(v) for v in case["q_initial"]]
     r.q_final = [float(v) for v in case["q_final"]]
     r.pose_tolerance = float(case.get("pose_tolerance", 0))
@@ -208,6 +214,9 @@ def case_from_messages(req, obstacles):
             "control_points": [[p.x, p.y] for p in req.control_points],
             "q_initial": list(req.q_initial), "q_final": list(req.q_final),
             "link_radius": req.link_radius, "clearance": req.clearance, "obstacles": []}
+    if req.path_kind == path_request_t.PATH_SPLINE:
+        del case["control_points"]
+        case["path"] = {"kind": "spline", "points": [[p.x, p.y] for p in req.waypoints]}
     if req.has_velocity_limits:
         case["velocity_limits"] = list(req.velocity_max)
     if req.has_acceleration_limits:
