@@ -98,13 +98,18 @@ static void assert_same_request(const sm_request *a, const sm_request *b)
     assert_int_equal(a->has_acceleration_limits, b->has_acceleration_limits);
     assert_bits(a->acceleration_max, b->acceleration_max, 3);
     assert_int_equal(a->swept_checks, b->swept_checks);
+    assert_int_equal(a->path_kind, b->path_kind);
     assert_int_equal(a->num_control_points, b->num_control_points);
     assert_bits(&a->control_points[0].x, &b->control_points[0].x, 2 * a->num_control_points);
+    assert_int_equal(a->num_waypoints, b->num_waypoints);
+    assert_bits(&a->waypoints[0].x, &b->waypoints[0].x, 2 * a->num_waypoints);
     assert_bits(a->q_initial, b->q_initial, 3);
     assert_bits(a->q_final, b->q_final, 3);
     assert_bits(&a->pose_tolerance, &b->pose_tolerance, 1);
     assert_int_equal(a->num_samples, b->num_samples);
     assert_bits(&a->duration, &b->duration, 1);
+    assert_int_equal(a->auto_duration, b->auto_duration);
+    assert_int_equal(a->timing, b->timing);
     assert_int_equal(a->solver, b->solver);
     assert_bits(&a->a6, &b->a6, 1);
     assert_int_equal(a->ga.population, b->ga.population);
@@ -156,6 +161,33 @@ static void test_request_keeps_every_field(void **state)
     sm_json_request_free(&in);
 }
 
+/* The fields every-field leaves at their defaults: a spline path through
+ * 200 waypoints, the linear timing and the shortest duration. */
+static void test_spline_request_keeps_every_field(void **state)
+{
+    (void)state;
+    sm_json_request in;
+    every_field(&in);
+    sm_request *req = &in.req;
+    req->path_kind = SM_PATH_SPLINE;
+    req->num_waypoints = 200;
+    for (int k = 0; k < req->num_waypoints; k++)
+        req->waypoints[k] = (sm_vec2){40.0 + 0.1 * k, -10.0 + 0.05 * k * (k % 3)};
+    req->timing = SM_TIMING_LINEAR;
+    req->auto_duration = 1;
+    sm_lcm_bytes b;
+    assert_true(sm_lcm_encode_request(7, 8, "spline", req, &b));
+    static sm_lcm_path path;
+    for (int k = 0; k < b.size; k++) /* cut short anywhere, the waypoints too */
+        assert_int_equal(sm_lcm_path_decode(b.data, k, &path), 0);
+    assert_int_equal(sm_lcm_path_decode(b.data, b.size, &path), 1);
+    assert_string_equal(path.error, "");
+    req->num_control_points = 0; /* a spline's request carries none */
+    assert_same_request(&path.req, req);
+    sm_lcm_bytes_free(&b);
+    sm_json_request_free(&in);
+}
+
 static void assert_same_samples(const selfmotion_trajectory_sample_t *m, const sm_sample *s, int n)
 {
     for (int i = 0; i < n; i++) {
@@ -190,6 +222,10 @@ static void assert_reply_is_result(const selfmotion_joint_trajectory_t *m, const
     assert_int_equal(m->evaluations, res->evaluations);
     assert_bits(&m->solve_seconds, &res->solve_seconds, 1);
     assert_int_equal(m->solver, res->solver);
+    assert_bits(&m->duration, &res->duration, 1);
+    assert_int_equal(m->timing, res->timing);
+    assert_int_equal(m->duration_joint, res->duration_joint);
+    assert_int_equal(m->duration_limit, res->duration_limit);
     assert_int_equal(m->num_samples, res->num_samples);
     assert_same_samples(m->samples, res->samples, res->num_samples);
     assert_int_equal(m->repaired, res->repaired);
@@ -256,10 +292,12 @@ static void test_made_up_result_keeps_every_field(void **state)
         pre[k] = made_up_sample(10 + k);
     for (int k = 0; k < 3; k++)
         post[k] = made_up_sample(20 + k);
-    sm_result res = {.status = SM_INFEASIBLE, .flags = 127, .checks = 31, .violations = 5, .a6 = -97.5,
+    sm_result res = {.status = SM_INFEASIBLE, .flags = 127, .checks = 63, .violations = 5, .a6 = -97.5,
                      .objective = 3.25, .theta_g_initial = 0.004, .theta_g_final = -6.2, .q_initial = {1, 2, 3},
                      .q_final = {-1, -2, -3.5}, .goal = SM_GOAL_WRAPPED, .solver = SM_SOLVER_EXACT,
-                     .evaluations = 1234567, .solve_seconds = 0.0125, .num_samples = 5, .samples = samples,
+                     .evaluations = 1234567, .solve_seconds = 0.0125, .duration = 2.75,
+                     .timing = SM_TIMING_LINEAR, .duration_joint = 2, .duration_limit = SM_FLAG_ACCEL_LIMIT,
+                     .num_samples = 5, .samples = samples,
                      .num_intervals = SM_MAX_INTERVALS, .intervals_truncated = 1, .interval_resolution = 0.02,
                      .repaired = 1, .repair = SM_REPAIR_SELF_MOTION, .num_pre_samples = 2, .num_post_samples = 3,
                      .pre_samples = pre, .post_samples = post};
@@ -403,6 +441,7 @@ int main(void)
         cmocka_unit_test(test_requests_cut_short_are_refused),
         cmocka_unit_test(test_obstacle_sets_cut_short_are_refused),
         cmocka_unit_test(test_request_keeps_every_field),
+        cmocka_unit_test(test_spline_request_keeps_every_field),
         cmocka_unit_test(test_reply_keeps_every_field),
         cmocka_unit_test(test_made_up_result_keeps_every_field),
         cmocka_unit_test(test_progress_and_status_keep_every_field),
