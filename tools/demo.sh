@@ -1,10 +1,14 @@
 #!/usr/bin/env bash
 # Sets up, builds, starts selfmotiond on LCM's own multicast URL with ttl=0
 # (nothing leaves the host) and sends it, through tools/selfmotion-client, the
-# shared cases plus a6 = +-75 for paper-I (solver fixed) and the bad cases of
-# paper-II repaired.  Prints the table, writes each plan's reply (out/results)
-# and figures (out/NAME-envelope.png, -joints.png, -error.png) and the
-# overlay of paper-I's optimum with a6 = +-75, then stops the daemon.
+# shared cases plus a6 = +-75 for paper-I (solver fixed), the bad cases of
+# paper-II repaired, paper-I under the paper's linear timing, and a spline
+# through waypoints at the shortest duration its rate limits allow
+# (tests/cases/waypoints-shortest.json).  Prints the table, writes each
+# plan's reply (out/results) and figures (out/NAME-envelope.png, -joints.png
+# with the joint rates, -error.png), the overlay of paper-I's optimum with
+# a6 = +-75, and paper-I under both timings side by side, then stops the
+# daemon.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 "$root/tools/setup.sh"
@@ -29,7 +33,9 @@ for a6 in (75, -75):
     variant("paper-I", "paper-I-a6%+d" % a6, solver="fixed", a6=a6)
 for bad in ("paper-II-bad1", "paper-II-bad2"):
     variant(bad, bad + "-repaired", repair=True)
+variant("paper-I", "paper-I-linear", timing="linear")
 PY
+cp "$root/tests/cases/waypoints-shortest.json" "$out/cases/"
 
 "$root/build/selfmotiond" --lcm-url "$url" --log-level warn &
 daemon=$!
@@ -44,4 +50,7 @@ trap - EXIT
 ((rc <= 1)) || exit "$rc"
 "$py" "$root/tools/plot.py" --overlay --case "$cases/paper-I.json" --out-dir "$out" --name paper-I-a6-overlay \
   "$out/results/paper-I.json" "$out/results/paper-I-a6+75.json" "$out/results/paper-I-a6-75.json" >/dev/null
+# The same plan under both timings: rest to rest starts and stops at rest.
+"$py" "$root/tools/plot.py" --overlay --case "$cases/paper-I.json" --out-dir "$out" --name paper-I-timings \
+  "$out/results/paper-I.json" "$out/results/paper-I-linear.json" >/dev/null
 echo "figures: $out/*.png ($(ls "$out"/*.png | wc -l) files), replies: $out/results/"

@@ -138,8 +138,9 @@ def _title(result):
 
 
 def _label(result):
-    return "a6 = %s (arc length %s, %s)" % (_fmt(result.get("a6"), "%.6g"), _fmt(result.get("objective"), "%.4f"),
-                                            result["status"])
+    timing = ", %s" % result["timing"] if "timing" in result else ""
+    return "a6 = %s (arc length %s, %s%s)" % (_fmt(result.get("a6"), "%.6g"), _fmt(result.get("objective"), "%.4f"),
+                                              result["status"], timing)
 
 
 def _draw_obstacles(ax, case):
@@ -259,13 +260,13 @@ def joints(axes, pairs):
         if bad:
             bottom.plot([s["t"] for s in bad], [s["theta_g"] for s in bad], ".", color=FLAGGED, ms=5,
                         label="flagged samples" if k == 0 else None)
-    top.set_ylabel("joint angle (rad)" + (": q1 solid, q2 dashed, q3 dotted" if overlay else ""))
+    top.set_ylabel("joint angle (rad)")
     bottom.set_ylabel("θg (rad)")
     axes[-1].set_xlabel("t (s)")
     for ax in axes:
         ax.grid(True, alpha=0.3)
         ax.legend(loc="best", fontsize="small")
-    top.set_title("joint angles and θg" if overlay else _title(pairs[0][0]))
+    top.set_title("joint angles, θg and rates: q1 solid, q2 dashed, q3 dotted" if overlay else _title(pairs[0][0]))
 
 
 def _runs(samples, bit):
