@@ -121,7 +121,8 @@ target_link_libraries(selfmotiond PRIVATE selfmotion_lcm Threads::Threads)
 
 add_executable(selfmotion-bench tools/bench.c tools/bench_daemon.c)
 target_link_libraries(selfmotion-bench PRIVATE selfmotion_json selfmotion_lcm cjson Threads::Threads)
-target_compile_definitions(selfmotion-bench PRIVATE SM_CASES_DIR="${SM_SHARED_DIR}/cases")
+target_compile_definitions(selfmotion-bench PRIVATE SM_CASES_DIR="${SM_SHARED_DIR}/cases"
+  SM_TEST_CASES_DIR="${PROJECT_SOURCE_DIR}/tests/cases")
 
 # Random problems, for the quality benchmark and the tests.
 add_library(selfmotion_problems STATIC tools/random_problem.c)

@@ -185,6 +185,43 @@ static int bench_case(const char *path, int runs, sm_planner *pl, report *rep)
     return 1;
 }
 
+/* ---- timing ---- */
+
+/* What timing costs: paper-I-obstacles under the paper's linear timing
+ * (against the default rows above), and with the shortest duration under
+ * rate limits (its proof over every span); the spline case of the tests,
+ * whose duration is the shortest too. */
+static int bench_timing(int runs, sm_planner *pl, report *rep)
+{
+    static const sm_solver solvers[] = {SM_SOLVER_GA, SM_SOLVER_EXACT};
+    sm_json_request in, spline;
+    if (!load(SM_CASES_DIR "/paper-I-obstacles.json", &in) || !load(SM_TEST_CASES_DIR "/waypoints-shortest.json", &spline))
+        return 0;
+    section(rep, "timing", "timing: linear, the shortest duration (v 2, 3, 2.5 rad/s; a 8, 12, 10 rad/s^2), a spline");
+    for (size_t s = 0; s < sizeof solvers / sizeof solvers[0]; s++) {
+        in.req.solver = solvers[s];
+        in.req.timing = SM_TIMING_LINEAR;
+        plan_row r = time_plans(&in, runs, pl);
+        r.checks = "linear";
+        emit(rep, &r);
+        in.req.timing = SM_TIMING_REST_TO_REST;
+        in.req.auto_duration = in.req.has_velocity_limits = in.req.has_acceleration_limits = 1;
+        memcpy(in.req.velocity_max, (double[3]){2.0, 3.0, 2.5}, sizeof in.req.velocity_max);
+        memcpy(in.req.acceleration_max, (double[3]){8.0, 12.0, 10.0}, sizeof in.req.acceleration_max);
+        r = time_plans(&in, runs, pl);
+        r.checks = "shortest";
+        emit(rep, &r);
+        in.req.auto_duration = in.req.has_velocity_limits = in.req.has_acceleration_limits = 0;
+        spline.req.solver = solvers[s];
+        r = time_plans(&spline, runs, pl);
+        r.checks = "shortest";
+        emit(rep, &r);
+    }
+    sm_json_request_free(&in);
+    sm_json_request_free(&spline);
+    return 1;
+}
+
 /* ---- scaling ---- */
 
 #define FAR_OBSTACLES 64
@@ -390,7 +427,7 @@ int main(int argc, char **argv)
     for (int i = 0; i < n; i++)
         ok &= bench_case(paths[i], runs, pl, &rep);
     if (scaling)
-        ok &= bench_scaling(runs, pl, &rep);
+        ok &= bench_timing(runs, pl, &rep) & bench_scaling(runs, pl, &rep);
     if (daemon)
         ok &= bench_daemon(daemon, daemon_case, requests, 4 * runs, &rep);
     if (json) {
