@@ -18,6 +18,8 @@ const char *sm_timing_name(sm_timing timing) { return timing == SM_TIMING_LINEAR
 
 int sm_timing_from_name(const char *name, sm_timing *out)
 {
+    if (!name)
+        return 0;
     if (!strcmp(name, "rest_to_rest"))
         *out = SM_TIMING_REST_TO_REST;
     else if (!strcmp(name, "linear"))

@@ -81,6 +81,7 @@ INVALID = [
     ("paper-I", put(duration="auto"), "duration", "duration", "acceleration"),
     ("paper-I", put(duration="soon"), "duration", None, "auto"),
     ("paper-I", put(timing="fast"), "timing", None, "rest_to_rest"),
+    ("paper-I", put(timing=1), "timing", None, "rest_to_rest"),
     ("paper-I", spline((2, "repeat")), "path.points[2]", "waypoints[2]", "repeats"),
     ("paper-I", spline((1, [1e7, 0.0])), "path.points[1]", "waypoints[1]", "1e+06"),
     ("paper-I", spline(*[(k, None) for k in range(1, 6)]), "path.points", "waypoints", "2 to 256"),
