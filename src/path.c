@@ -133,9 +133,9 @@ static double piece_speed_bound(const sm_vec2 *c, double h)
 /* Bounds over [0, 1] on |P'| and |P'''|: for a Bézier curve from the
  * hodographs' control points (it stays in their convex hull), for the
  * spline piece by piece; a little slack for rounding. */
-void sm_path_bounds(const sm_path *path, double *dp_bound, double *dddp_bound)
+void sm_path_bounds(const sm_path *path, double *dp_bound, double *dddp_bound, double *d4p_bound)
 {
-    double d1 = 0.0, d3 = 0.0;
+    double d1 = 0.0, d3 = 0.0, d4 = 0.0;
     if (path->kind == SM_PATH_SPLINE) {
         const sm_spline *s = &path->spline;
         for (int j = 0; j < s->pieces; j++) {
@@ -144,6 +144,7 @@ void sm_path_bounds(const sm_path *path, double *dp_bound, double *dddp_bound)
         }
         *dp_bound = SM_BOUND_SLACK * d1;
         *dddp_bound = SM_BOUND_SLACK * d3;
+        *d4p_bound = 0.0; /* within a piece; sm_path_d4_over says where that holds */
         return;
     }
     const sm_vec2 *b = path->control_points;
@@ -153,8 +154,20 @@ void sm_path_bounds(const sm_path *path, double *dp_bound, double *dddp_bound)
     for (int k = 0; k + 2 < n; k++)
         d3 = fmax(d3, hypot(b[k + 3].x - 3.0 * b[k + 2].x + 3.0 * b[k + 1].x - b[k].x,
                             b[k + 3].y - 3.0 * b[k + 2].y + 3.0 * b[k + 1].y - b[k].y));
+    for (int k = 0; k + 3 < n; k++) /* the fourth differences: 1, -4, 6, -4, 1 */
+        d4 = fmax(d4, hypot(b[k + 4].x - 4.0 * b[k + 3].x + 6.0 * b[k + 2].x - 4.0 * b[k + 1].x + b[k].x,
+                            b[k + 4].y - 4.0 * b[k + 3].y + 6.0 * b[k + 2].y - 4.0 * b[k + 1].y + b[k].y));
     *dp_bound = SM_BOUND_SLACK * n * d1;
     *dddp_bound = SM_BOUND_SLACK * n * (n - 1) * (n - 2) * d3;
+    *d4p_bound = SM_BOUND_SLACK * n * (n - 1) * (n - 2) * (n - 3) * d4;
+}
+
+double sm_path_d4_over(const sm_path *path, double global, double a, double b)
+{
+    if (path->kind != SM_PATH_SPLINE)
+        return global;
+    int j = piece_of(&path->spline, a);
+    return j + 1 >= path->spline.pieces || b <= path->spline.knot[j + 1] ? 0.0 : INFINITY;
 }
 
 double sm_path_dddp_over(const sm_path *path, double global, double a, double b)

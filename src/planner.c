@@ -209,7 +209,7 @@ static sm_status setup(sm_planner *pl, const sm_request *req, sm_result *res)
     memcpy(pb->acceleration_max, req->acceleration_max, sizeof pb->acceleration_max);
     pb->swept = req->swept_checks != 0;
     sm_path_init(&pb->path, req);
-    sm_path_bounds(&pb->path, &pb->dp_bound, &pb->dddp_bound);
+    sm_path_bounds(&pb->path, &pb->dp_bound, &pb->dddp_bound, &pb->d4p_bound);
     reach_band(pb);
     pb->num_samples = req->num_samples;
     for (int i = 0; i < req->num_samples; i++) {
@@ -323,13 +323,34 @@ static void summarise(const sm_problem *pb, const sm_request *req, int searched,
 /* With auto_duration: the rate limits, left out of the search, now bind
  * at the shortest duration they allow the chosen a6, which is proven for
  * the whole motion. */
-static void shortest_duration(sm_problem *pb, const sm_request *req, double a6, sm_result *res)
+static int shortest_duration(sm_problem *pb, const sm_request *req, double a6, sm_result *res, double *lower)
 {
     double duration;
     pb->has_velocity_limits = req->has_velocity_limits;
     pb->has_acceleration_limits = req->has_acceleration_limits;
-    pb->rates_proven = sm_shortest_duration(pb, a6, &duration, &res->duration_joint, &res->duration_limit);
+    pb->rates_proven = sm_shortest_duration(pb, a6, &duration, lower, &res->duration_joint, &res->duration_limit);
     pb->duration = fmax(duration, 1e-6);
+    return pb->rates_proven;
+}
+
+/* The proof holds, but could not close on what the poses need: say so. */
+static void duration_loose(sm_result *res, double lower)
+{
+    snprintf(res->message, sizeof res->message,
+             "ok; duration %.6g s is proven, but the poses found need only %.6g s: between samples the motion "
+             "passes near a singular pose, where the proof's bounds on the rates are loose",
+             res->duration, lower);
+}
+
+/* A plan whose samples pass but whose shortest duration has no proof is
+ * not one a controller can run at any duration the planner can vouch for. */
+static void duration_unproven(sm_result *res)
+{
+    res->status = SM_INFEASIBLE;
+    snprintf(res->message, sizeof res->message,
+             "duration: no shortest duration is proven: between two samples the motion passes too near a "
+             "singular pose (|s2| below %g) or out of reach to bound its rates; %.6g s is what the samples "
+             "alone need", SM_SINGULAR_S2, res->duration);
 }
 
 /* Back to the search's problem (the band reads it after finish). */
@@ -354,12 +375,14 @@ static sm_status finish(sm_planner *pl, const sm_request *req, double a6, int se
 {
     sm_problem *pb = &pl->prob;
     res->duration_joint = -1;
-    if (req->auto_duration)
-        shortest_duration(pb, req, a6, res);
+    double lower = 0.0;
+    int unproven = req->auto_duration && !shortest_duration(pb, req, a6, res, &lower);
     res->duration = pb->duration;
     res->timing = pb->timing;
     res->samples = calloc((size_t)pb->num_samples, sizeof *res->samples);
     if (!res->samples) {
+        if (req->auto_duration)
+            search_problem(pb, req);
         snprintf(res->message, sizeof res->message, "out of memory");
         return res->status = SM_INTERNAL;
     }
@@ -379,6 +402,10 @@ static sm_status finish(sm_planner *pl, const sm_request *req, double a6, int se
         return res->status = SM_INTERNAL;
     }
     summarise(pb, req, searched, res);
+    if (unproven && res->status == SM_OK)
+        duration_unproven(res);
+    else if (req->auto_duration && res->status == SM_OK && res->duration > lower * (1.0 + 1e-6) && res->duration > 1e-6)
+        duration_loose(res, lower);
     return res->status;
 }
 

@@ -18,8 +18,8 @@
 
 /* s(τ) and its first three derivatives. */
 void sm_time_scaling(sm_timing timing, double tau, double s[4]);
-/* Bounds on |s′|, |s″|, |s‴| over [tau_a, tau_b]. */
-void sm_time_scaling_bounds(sm_timing timing, double tau_a, double tau_b, double sup[3]);
+/* Bounds on |s′|, |s″|, |s‴|, |s⁗| over [tau_a, tau_b]. */
+void sm_time_scaling_bounds(sm_timing timing, double tau_a, double tau_b, double sup[4]);
 /* q̇ and q̈ from the r-derivatives q_d, q_dd, where s = sm_time_scaling(τ). */
 void sm_rates_in_time(const double s[4], double duration, const double q_d[3], const double q_dd[3],
                       double qd[3], double qdd[3]);
@@ -31,11 +31,10 @@ typedef struct {
 } sm_rate_end;
 
 /* Bounds over [a.tau, b.tau] on |q̇| and |q̈| times T and T² (so for a
- * duration of 1), given bounds on |q_j'|, |q_j''| and |q_j'''| (in r)
- * across the stretch. */
-void sm_span_rate_bounds(sm_timing timing, const sm_rate_end *a, const sm_rate_end *b,
-                         const double sup_d[3], const double sup_dd[3],
-                         const double sup_ddd[3], double vel[3], double acc[3]);
+ * duration of 1), given sup_q[k][j], bounds on the (k+1)-th r-derivative
+ * of q_j across the stretch (sup_q[3]: INFINITY where unknown). */
+void sm_span_rate_bounds(sm_timing timing, const sm_rate_end *a, const sm_rate_end *b, const double sup_q[4][3],
+                         double vel[3], double acc[3]);
 
 /* ---- path.c ---- */
 
@@ -63,10 +62,13 @@ void sm_spline_eval(const sm_spline *s, double r, sm_vec2 *p, sm_vec2 *d1, sm_ve
 void sm_path_init(sm_path *path, const sm_request *req);
 /* P(r) and its first two r-derivatives (d1, d2 may be NULL). */
 void sm_path_eval(const sm_path *path, double r, sm_vec2 *p, sm_vec2 *d1, sm_vec2 *d2);
-/* Bounds over [0, 1] on |P'| and |P'''|. */
-void sm_path_bounds(const sm_path *path, double *dp_bound, double *dddp_bound);
+/* Bounds over [0, 1] on |P'|, |P'''| and |P''''|. */
+void sm_path_bounds(const sm_path *path, double *dp_bound, double *dddp_bound, double *d4p_bound);
 /* A bound on |P'''| over [a, b]: the spline's pieces there, else global. */
 double sm_path_dddp_over(const sm_path *path, double global, double a, double b);
+/* A bound on |P''''| over [a, b]: global for a Bézier, 0 within one spline
+ * piece, INFINITY across a knot (where P''' jumps). */
+double sm_path_d4_over(const sm_path *path, double global, double a, double b);
 
 /* ---- collision.c ---- */
 
@@ -176,7 +178,7 @@ typedef struct {
     double velocity_max[3], acceleration_max[3];
     int swept; /* check the motion between samples too */
     sm_path path;
-    double dp_bound, dddp_bound; /* |P'| and |P'''| over [0, 1] */
+    double dp_bound, dddp_bound, d4p_bound; /* |P'|, |P'''|, |P''''| over [0, 1] */
     /* |W|^2 of a wrist point W with |s2| >= SM_SINGULAR_S2: the band the
      * swept checks keep the wrist in. */
     double reach_g_lo, reach_g_hi;
@@ -325,9 +327,13 @@ int sm_swept_evaluate(const sm_problem *prob, double a6, sm_sample *samples, int
 
 /* The shortest duration under the problem's rate limits for a6, proven for
  * the whole motion (returns 1), with the joint and limit (SM_FLAG_*) that
- * bind; 0 when a pose is unreachable or singular, and then only the
- * samples' need is in *duration. */
-int sm_shortest_duration(const sm_problem *prob, double a6, double *duration, int *joint, unsigned *limit);
+ * bind; 0 when the motion is unreachable somewhere or passes too near a
+ * singular pose for its rates to be bounded, and then only the samples'
+ * need is in *duration.  *lower is what the poses found need: the proof
+ * closes on it within 1e-7, unless its bounds are loose (near a singular
+ * pose) or its budget runs out. */
+int sm_shortest_duration(const sm_problem *prob, double a6, double *duration, double *lower, int *joint,
+                         unsigned *limit);
 
 /* ---- map.c ---- */
 

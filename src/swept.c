@@ -26,6 +26,7 @@
  * testing only against the obstacles whose hull hit on the span before it
  * (or, for sample 0, after it): a hull that misses proves both ends clear. */
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "sm_internal.h"
@@ -73,9 +74,9 @@ typedef struct {
 typedef struct {
     int reach_ok;
     double inflate[3]; /* how far each link may stray outside its hull; INFINITY: unknown */
-    /* |q_j'|, |q_j''|, |q_j'''| on the span when reach_ok: the second
-     * always, the first and third for the rate limits */
-    double sup_q[3][3];
+    /* |q_j'| to |q_j''''| on the span when reach_ok: the second always, the
+     * others for the rate limits */
+    double sup_q[4][3];
 } span_bounds;
 
 /* fmax and fmin are library calls here (NaN rules); these are not. */
@@ -169,10 +170,9 @@ static void taylor_range(double fa, double fa_d, double fb, double fb_d, double 
     *hi = min_of(max_of(fa, fa + fa_d * h + quad), max_of(fb, fb - fb_d * h + quad));
 }
 
-/* |θg'|, |θg''| and |θg'''| within rho of c, by Taylor's expansion about
- * c, which is exact for a polynomial. */
-static void theta_bounds(const sm_theta_poly *p, double c, double rho, double *th_d, double *th_dd,
-                         double *th_ddd)
+/* |θg'|, |θg''|, |θg'''| and |θg''''| within rho of c (th[0] to th[3]), by
+ * Taylor's expansion about c, which is exact for a polynomial. */
+static void theta_bounds(const sm_theta_poly *p, double c, double rho, double th[4])
 {
     double d[7];
     d[1] = c * c * (3 * p->a3 + c * (4 * p->a4 + c * (5 * p->a5 + c * 6 * p->a6)));
@@ -181,38 +181,47 @@ static void theta_bounds(const sm_theta_poly *p, double c, double rho, double *t
     d[4] = 24 * p->a4 + c * (120 * p->a5 + c * 360 * p->a6);
     d[5] = 120 * p->a5 + c * 720 * p->a6;
     d[6] = 720 * p->a6;
-    double r1 = 0.0, r2 = 0.0, r3 = 0.0, term = 1.0;
+    double sum[4] = {0.0, 0.0, 0.0, 0.0}, term = 1.0;
     for (int k = 0; k <= 5; k++) { /* term = rho^k / k! */
-        r1 += fabs(d[1 + k]) * term;
-        if (k <= 4)
-            r2 += fabs(d[2 + k]) * term;
-        if (k <= 3)
-            r3 += fabs(d[3 + k]) * term;
+        for (int n = 0; n < 4 && n + k <= 5; n++)
+            sum[n] += fabs(d[1 + n + k]) * term;
         term *= rho / (k + 1);
     }
-    *th_d = BOUND_SLACK * r1;
-    *th_dd = BOUND_SLACK * r2;
-    *th_ddd = BOUND_SLACK * r3;
+    for (int n = 0; n < 4; n++)
+        th[n] = BOUND_SLACK * sum[n];
 }
 
 /* The rate limits' part of a span's bounds: |q'| from its ends and |q''|,
- * and |q'''| from J q''' = W''' + 3 l1 q1' q1'' e(q1) + l1 q1'^3 e'(q1) +
- * (the same for q12 = q1 + q2), W''' = P''' + l3 (θ''' e' + 3 θ' θ'' e'' +
- * θ'^3 e''') with e = (cos θ, sin θ): every term by its bound (th: |θ'|,
- * |θ''|, |θ'''| and |P'''| on the span). */
-static void rate_sups(const motion *m, const pose *a, const pose *b, double inv_s, double w_hi,
-                      const double th[4], double q1_d, double q12_d, double q12_dd, span_bounds *sb)
+ * then |q'''| and |q''''| by the chain rule through the 2R arm.  With e the
+ * unit vector at angle φ and e' = de/dφ, a link l e(φ) has third and fourth
+ * derivatives l (φ''' e' - 3 φ' φ'' e - φ'^3 e') and l (φ'''' e' -
+ * (4 φ' φ''' + 3 φ''^2) e - 6 φ'^2 φ'' e' + φ'^4 e), so J (q1, q12)^(k) is
+ * W^(k) plus those terms of the links (φ = q1, q12), and W = P - l3 e(θ)
+ * likewise; every term by its bound.  th: |θ'| to |θ''''|; p: |P'''| and
+ * |P''''| on the span (INFINITY where a spline's P''' jumps). */
+static void rate_sups(const motion *m, const pose *a, const pose *b, double inv_s, double w_hi, const double th[4],
+                      const double p[2], double q1_d, double q12_d, double q12_dd, span_bounds *sb)
 {
     const sm_arm *arm = &m->pb->arm;
-    double h = b->r - a->r, q1_dd = sb->sup_q[1][0];
+    double h = b->r - a->r, q1_dd = sb->sup_q[1][0], l1 = arm->l1, l2 = arm->l2, l3 = arm->l3;
     for (int j = 0; j < 3; j++)
         sb->sup_q[0][j] = BOUND_SLACK * 0.5 * (fabs(a->rate.q_d[j]) + fabs(b->rate.q_d[j]) + sb->sup_q[1][j] * h);
-    double w3 = th[3] + arm->l3 * (th[2] + 3.0 * th[0] * th[1] + th[0] * th[0] * th[0]);
-    double rhs = BOUND_SLACK * inv_s *
-                 (w3 + arm->l1 * q1_d * (3.0 * q1_dd + q1_d * q1_d) + arm->l2 * q12_d * (3.0 * q12_dd + q12_d * q12_d));
-    sb->sup_q[2][0] = rhs * m->inv_l1;
-    sb->sup_q[2][1] = w_hi * rhs * m->inv_l1 * m->inv_l2;
-    sb->sup_q[2][2] = BOUND_SLACK * (th[2] + rhs * m->inv_l2);
+    double t1 = th[0], t2 = th[1], t3 = th[2], t4 = th[3];
+    double w3 = p[0] + l3 * (t3 + 3.0 * t1 * t2 + t1 * t1 * t1);
+    double rhs3 = BOUND_SLACK * inv_s *
+                  (w3 + l1 * q1_d * (3.0 * q1_dd + q1_d * q1_d) + l2 * q12_d * (3.0 * q12_dd + q12_d * q12_d));
+    sb->sup_q[2][0] = rhs3 * m->inv_l1;
+    sb->sup_q[2][1] = w_hi * rhs3 * m->inv_l1 * m->inv_l2;
+    sb->sup_q[2][2] = BOUND_SLACK * (t3 + rhs3 * m->inv_l2);
+    double q1_3 = sb->sup_q[2][0], q12_3 = rhs3 * m->inv_l2;
+    double w4 = p[1] + l3 * (t4 + 4.0 * t1 * t3 + 3.0 * t2 * t2 + 6.0 * t1 * t1 * t2 + t1 * t1 * t1 * t1);
+    double link1 = 4.0 * q1_d * q1_3 + 3.0 * q1_dd * q1_dd + 6.0 * q1_d * q1_d * q1_dd + q1_d * q1_d * q1_d * q1_d;
+    double link2 = 4.0 * q12_d * q12_3 + 3.0 * q12_dd * q12_dd + 6.0 * q12_d * q12_d * q12_dd +
+                   q12_d * q12_d * q12_d * q12_d;
+    double rhs4 = BOUND_SLACK * inv_s * (w4 + l1 * link1 + l2 * link2);
+    sb->sup_q[3][0] = rhs4 * m->inv_l1;
+    sb->sup_q[3][1] = w_hi * rhs4 * m->inv_l1 * m->inv_l2;
+    sb->sup_q[3][2] = BOUND_SLACK * (t4 + rhs4 * m->inv_l2);
 }
 
 /* The bounds on [a, b]; those through the Jacobian only when need_arm. */
@@ -221,8 +230,9 @@ static void span_bounds_of(const motion *m, const pose *a, const pose *b, int ne
     const sm_problem *pb = m->pb;
     const sm_arm *arm = &pb->arm;
     double h = b->r - a->r, h2_8 = 0.125 * h * h;
-    double th_d, th_dd, th_ddd;
-    theta_bounds(&m->poly, 0.5 * (a->r + b->r), 0.5 * h, &th_d, &th_dd, &th_ddd);
+    double th[4];
+    theta_bounds(&m->poly, 0.5 * (a->r + b->r), 0.5 * h, th);
+    double th_d = th[0], th_dd = th[1];
     double p_ddd = sm_path_dddp_over(&pb->path, pb->dddp_bound, a->r, b->r);
     double p_dd = max_of(a->ddp_norm, b->ddp_norm) + 0.5 * p_ddd * h;
     double w_dd = BOUND_SLACK * (p_dd + arm->l3 * (th_dd + th_d * th_d));
@@ -261,7 +271,8 @@ static void span_bounds_of(const motion *m, const pose *a, const pose *b, int ne
     sb->sup_q[1][1] = w_hi * rhs * m->inv_l1 * m->inv_l2;
     sb->sup_q[1][2] = BOUND_SLACK * (th_dd + rhs * m->inv_l2);
     if (m->rates)
-        rate_sups(m, a, b, inv_s, w_hi, (const double[4]){th_d, th_dd, th_ddd, p_ddd}, q1_d, q12_d, rhs * m->inv_l2, sb);
+        rate_sups(m, a, b, inv_s, w_hi, th, (const double[2]){p_ddd, sm_path_d4_over(&pb->path, pb->d4p_bound, a->r, b->r)},
+                  q1_d, q12_d, rhs * m->inv_l2, sb);
     double dev_e = BOUND_SLACK * l1 * (sb->sup_q[1][0] + q1_d * q1_d) * h2_8; /* E = l1 e(q1) */
     double spread = 0.0; /* the elbow moves l3 / |s2| per radian of θg */
     if (dtheta > 0.0) {
@@ -303,7 +314,7 @@ static unsigned pose_rate_flags(const sm_problem *pb, const pose *s)
 static int rates_hold(const sm_problem *pb, const pose *a, const pose *b, const span_bounds *sb)
 {
     double vel[3], acc[3], t = pb->duration;
-    sm_span_rate_bounds(pb->timing, &a->rate, &b->rate, sb->sup_q[0], sb->sup_q[1], sb->sup_q[2], vel, acc);
+    sm_span_rate_bounds(pb->timing, &a->rate, &b->rate, (const double (*)[3])sb->sup_q, vel, acc);
     for (int j = 0; j < 3; j++)
         if ((pb->has_velocity_limits && vel[j] > pb->velocity_max[j] * t) ||
             (pb->has_acceleration_limits && acc[j] > pb->acceleration_max[j] * t * t))
@@ -704,20 +715,28 @@ int sm_swept_evaluate(const sm_problem *pb, double a6, sm_sample *samples, int g
  *
  * Rates scale as 1/T and 1/T², so the shortest T under the limits is the
  * largest, over the motion and the joints, of |q̇| / v_max and √(|q̈| / a_max)
- * at T = 1.  The samples give a lower bound on it; each span's bounds then
- * prove that nothing between its ends needs more than that lower bound
- * (within DURATION_TOL), or the span is halved and its middle raises the
- * bound.  What cannot be proven that way keeps its span's bound: the answer
- * is always one the whole motion keeps to. */
+ * at T = 1.  The samples give a lower bound on it.  A span's bounds give
+ * the most any of its poses can need; the span that may need the most is
+ * halved first, its middle raising the lower bound, until no span may need
+ * more than the lower bound (within DURATION_TOL).  Should the budget run
+ * out first, the answer is the largest bound left: too long then, never
+ * too short.  A span whose reach cannot be bounded after DURATION_DEPTH
+ * halvings passes too near a singular pose for its rates to have a bound. */
 #define DURATION_TOL 1e-7
 #define DURATION_DEPTH 40
-#define DURATION_BUDGET 200000 /* poses over the whole search */
+#define DURATION_BUDGET 100000 /* halvings over the whole search */
+
+typedef struct {
+    double tau_a, tau_b, need; /* need: the most the span's poses may need */
+    int depth;
+} duration_span;
 
 typedef struct {
     double need; /* the largest duration a pose needs so far */
     int joint;
     unsigned limit;
-    int budget;
+    duration_span *heap; /* a max-heap on need */
+    int count, capacity;
 } duration_search;
 
 static void need_at(const sm_problem *pb, const pose *s, duration_search *d)
@@ -744,7 +763,7 @@ static double span_need(const motion *m, const pose *a, const pose *b)
     span_bounds_of(m, a, b, 1, &sb);
     if (!sb.reach_ok)
         return INFINITY;
-    sm_span_rate_bounds(pb->timing, &a->rate, &b->rate, sb.sup_q[0], sb.sup_q[1], sb.sup_q[2], vel, acc);
+    sm_span_rate_bounds(pb->timing, &a->rate, &b->rate, (const double (*)[3])sb.sup_q, vel, acc);
     for (int j = 0; j < 3; j++) {
         if (pb->has_velocity_limits)
             need = max_of(need, vel[j] / pb->velocity_max[j]);
@@ -754,46 +773,94 @@ static double span_need(const motion *m, const pose *a, const pose *b)
     return need;
 }
 
-/* 0 when the span needs no more than the search's need (within the
- * tolerance), else the most it may need. */
-static double refine_span(const motion *m, const pose *a, const pose *b, int depth, duration_search *d)
+static int heap_push(duration_search *d, duration_span s)
+{
+    if (d->count == d->capacity) {
+        int cap = d->capacity ? 2 * d->capacity : 256;
+        duration_span *h = realloc(d->heap, sizeof *h * (size_t)cap);
+        if (!h)
+            return 0;
+        d->heap = h, d->capacity = cap;
+    }
+    int i = d->count++;
+    for (; i > 0 && d->heap[(i - 1) / 2].need < s.need; i = (i - 1) / 2)
+        d->heap[i] = d->heap[(i - 1) / 2];
+    d->heap[i] = s;
+    return 1;
+}
+
+static duration_span heap_pop(duration_search *d)
+{
+    duration_span top = d->heap[0], last = d->heap[--d->count];
+    int i = 0;
+    for (int c; (c = 2 * i + 1) < d->count; i = c) {
+        if (c + 1 < d->count && d->heap[c + 1].need > d->heap[c].need)
+            c++;
+        if (d->heap[c].need <= last.need)
+            break;
+        d->heap[i] = d->heap[c];
+    }
+    if (d->count > 0)
+        d->heap[i] = last;
+    return top;
+}
+
+/* Keeps the span for halving unless its bound settles it already; a span
+ * that may not be halved again keeps its bound in *left. */
+static int consider(duration_search *d, const motion *m, const pose *a, const pose *b, int depth, double *left)
 {
     double need = span_need(m, a, b);
     if (need <= d->need * (1.0 + DURATION_TOL))
-        return 0.0;
-    if (depth == DURATION_DEPTH || d->budget-- <= 0)
-        return need;
-    pose mid;
-    pose_between(m, 0.5 * (a->tau + b->tau), NULL, &mid);
-    if (mid.ws.flags)
-        return INFINITY;
-    need_at(m->pb, &mid, d);
-    return max_of(refine_span(m, a, &mid, depth + 1, d), refine_span(m, &mid, b, depth + 1, d));
+        return 1;
+    if (depth == DURATION_DEPTH) {
+        *left = max_of(*left, need);
+        return 1;
+    }
+    return heap_push(d, (duration_span){a->tau, b->tau, need, depth});
 }
 
-int sm_shortest_duration(const sm_problem *pb, double a6, double *duration, int *joint, unsigned *limit)
+int sm_shortest_duration(const sm_problem *pb, double a6, double *duration, double *lower, int *joint, unsigned *limit)
 {
     motion m;
     motion_init(&m, pb, a6, 0);
     m.rates = 1;
-    duration_search d = {0.0, 0, SM_FLAG_VELOCITY_LIMIT, DURATION_BUDGET};
-    pose ends[2];
-    int reachable = 1, n = pb->num_samples;
+    duration_search d = {0.0, 0, SM_FLAG_VELOCITY_LIMIT, NULL, 0, 0};
+    pose ends[2], mid;
+    int ok = 1, n = pb->num_samples;
+    double left = 0.0;
     for (int i = 0; i < n; i++) { /* the samples first: the bound the spans are held to */
         pose_between(&m, pb->tau[i], NULL, &ends[0]);
         if (ends[0].ws.flags)
-            reachable = 0;
+            left = INFINITY;
         else
             need_at(pb, &ends[0], &d);
     }
-    double unproven = reachable ? 0.0 : INFINITY;
-    for (int i = 0; reachable && i + 1 < n; i++) {
-        pose_between(&m, pb->tau[i], NULL, &ends[i & 1]);
-        pose_between(&m, pb->tau[i + 1], NULL, &ends[!(i & 1)]);
-        unproven = max_of(unproven, refine_span(&m, &ends[i & 1], &ends[!(i & 1)], 0, &d));
+    for (int i = 0; isfinite(left) && ok && i + 1 < n; i++) {
+        pose_between(&m, pb->tau[i], NULL, &ends[0]);
+        pose_between(&m, pb->tau[i + 1], NULL, &ends[1]);
+        ok = consider(&d, &m, &ends[0], &ends[1], 0, &left);
     }
+    for (int budget = DURATION_BUDGET; ok && isfinite(left) && d.count > 0 && budget > 0; budget--) {
+        if (d.heap[0].need <= d.need * (1.0 + DURATION_TOL)) /* and so is every other span */
+            break;
+        duration_span s = heap_pop(&d);
+        pose_between(&m, s.tau_a, NULL, &ends[0]);
+        pose_between(&m, s.tau_b, NULL, &ends[1]);
+        pose_between(&m, 0.5 * (s.tau_a + s.tau_b), NULL, &mid);
+        if (mid.ws.flags) {
+            left = INFINITY;
+            break;
+        }
+        need_at(pb, &mid, &d);
+        ok = consider(&d, &m, &ends[0], &mid, s.depth + 1, &left) && consider(&d, &m, &mid, &ends[1], s.depth + 1, &left);
+    }
+    for (int k = 0; k < d.count; k++)
+        left = max_of(left, d.heap[k].need);
+    free(d.heap);
     *joint = d.joint;
     *limit = d.limit;
-    *duration = max_of(d.need * (1.0 + DURATION_TOL), isfinite(unproven) ? unproven : 0.0);
-    return isfinite(unproven);
+    *lower = d.need;
+    ok = ok && isfinite(left);
+    *duration = ok ? max_of(d.need * (1.0 + DURATION_TOL), left) : d.need * (1.0 + DURATION_TOL);
+    return ok;
 }

@@ -153,23 +153,28 @@ static double dense_need(const sm_request *req, double a6, int *joint, unsigned 
     return need;
 }
 
-/* Every joint within its limits at T, by differences of the IK at 4000
- * times (to their own accuracy). */
-static void assert_within_limits(const sm_request *req, const sm_result *res)
+/* At the result's duration, by differences of the IK alone at 4001 times:
+ * every joint within its limits (to the differences' accuracy), and one
+ * at its limit (to what 4001 times resolve), or T could be shorter. */
+static void assert_at_limits(const sm_request *req, const sm_result *res)
 {
-    double q[3];
+    sm_request at = *req;
+    double q[3], worst = 0.0;
+    at.duration = res->duration;
     memcpy(q, res->samples[0].q, sizeof q);
-    for (int k = 1; k < 4000; k++) {
-        double t = res->duration * k / 4000.0, qd[3], qdd[3];
-        ik_at(req, res->a6, r_at(req, t), q, q);
-        differences(req, res->a6, t, q, 1e-3, qd, qdd);
+    for (int k = 0; k <= 4000; k++) { /* the ends too: linear timing's rates peak there */
+        double t = at.duration * k / 4000.0, qd[3], qdd[3];
+        ik_at(&at, res->a6, r_at(&at, t), q, q);
+        differences(&at, res->a6, t, q, 1e-3, qd, qdd);
         for (int j = 0; j < 3; j++) {
-            if (req->has_velocity_limits)
-                assert_true(fabs(qd[j]) <= req->velocity_max[j] * (1 + 1e-6));
-            if (req->has_acceleration_limits)
-                assert_true(fabs(qdd[j]) <= req->acceleration_max[j] * (1 + 1e-5));
+            if (at.has_velocity_limits)
+                worst = fmax(worst, fabs(qd[j]) / at.velocity_max[j]);
+            if (at.has_acceleration_limits)
+                worst = fmax(worst, sqrt(fabs(qdd[j]) / at.acceleration_max[j]));
         }
     }
+    print_message("  by differences at T: %.9f of the limits\n", worst);
+    assert_true(worst <= 1.0 + 1e-6 && worst >= 1.0 - 1e-4);
 }
 
 /* duration "auto": the shortest T, proven for the whole motion, within
@@ -210,7 +215,7 @@ static void test_shortest_duration(void **state)
         assert_true(res.duration >= need && res.duration <= need * (1 + 1e-6));
         assert_int_equal(res.duration_joint, joint);
         assert_int_equal(res.duration_limit, limit);
-        assert_within_limits(req, &res);
+        assert_at_limits(req, &res);
         req->auto_duration = 0;
         req->duration = 0.99 * res.duration;
         assert_int_equal(evaluate(req, res.a6, &slow), SM_INFEASIBLE);
@@ -218,6 +223,56 @@ static void test_shortest_duration(void **state)
         sm_result_free(&slow);
         sm_result_free(&res);
         sm_json_request_free(&in);
+    }
+}
+
+/* Requests where a first version of the search gave a duration far too
+ * short (few samples, a span whose reach it could not bound within its
+ * budget: 0.79 s for 6.04) or far too long (a smooth acceleration peak
+ * its budget could not close on: 2.51 s for 0.555). */
+static void test_shortest_duration_hard_cases(void **state)
+{
+    (void)state;
+    static const struct {
+        sm_vec2 path[6];
+        double q_initial[3], q_final[3], velocity[3], acceleration[3], a6;
+        int samples, swept, velocity_limits;
+        sm_solver solver;
+    } cases[] = {
+        {{{-15.541, 12.647}, {-20.8, 7.95}, {-20.9, 15.8}, {-24.8, 9.27}, {-22.8, 23.5}, {-24.826, 31.006}},
+         {0.2845, 2.384, 0.9648}, {0.8219, 1.804, 0.8079}, {9, 18, 18}, {270, 75, 390}, 106.6, 4, 0, 1,
+         SM_SOLVER_FIXED},
+        {{{-40.147, -25.034}, {-29.6, -23.6}, {-33.9, -25.4}, {-40.1, 10.3}, {-43.2, 4.51}, {-25.635, 10.871}},
+         {-2.037, -0.4589, -2.081}, {-2.799, -1.31, -2.363}, {0, 0, 0}, {155, 266, 333}, 0.0, 51, 1, 0,
+         SM_SOLVER_EXACT},
+    };
+    for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+        sm_request req;
+        sm_request_init(&req);
+        req.num_control_points = 6;
+        memcpy(req.control_points, cases[c].path, sizeof cases[c].path);
+        memcpy(req.q_initial, cases[c].q_initial, sizeof req.q_initial);
+        memcpy(req.q_final, cases[c].q_final, sizeof req.q_final);
+        req.num_samples = cases[c].samples;
+        req.swept_checks = cases[c].swept;
+        req.has_velocity_limits = cases[c].velocity_limits;
+        memcpy(req.velocity_max, cases[c].velocity, sizeof req.velocity_max);
+        req.has_acceleration_limits = 1;
+        memcpy(req.acceleration_max, cases[c].acceleration, sizeof req.acceleration_max);
+        req.solver = cases[c].solver;
+        req.a6 = cases[c].a6;
+        req.auto_duration = 1;
+        sm_planner *pl = sm_planner_create();
+        sm_result res;
+        assert_int_equal(sm_planner_solve(pl, &req, &res), SM_OK);
+        sm_planner_destroy(pl);
+        int joint;
+        unsigned limit;
+        double need = dense_need(&req, res.a6, &joint, &limit);
+        print_message("hard case %zu: T %.9g, dense %.9g\n", c, res.duration, need);
+        assert_true(res.duration >= need && res.duration <= need * (1 + 1e-6));
+        assert_at_limits(&req, &res);
+        sm_result_free(&res);
     }
 }
 
@@ -412,6 +467,7 @@ int main(void)
         cmocka_unit_test(test_rates_match_differences),
         cmocka_unit_test(test_rest_to_rest_starts_and_stops_at_rest),
         cmocka_unit_test(test_shortest_duration),
+        cmocka_unit_test(test_shortest_duration_hard_cases),
         cmocka_unit_test(test_rate_limits_between_samples),
         cmocka_unit_test(test_samples_are_poses_on_path),
         cmocka_unit_test(test_start_configuration_kept),
