@@ -16,8 +16,24 @@ static sm_vec2 sub(sm_vec2 a, sm_vec2 b) { return (sm_vec2){a.x - b.x, a.y - b.y
 static sm_vec2 scale(sm_vec2 a, double s) { return (sm_vec2){a.x * s, a.y * s}; }
 static sm_vec2 add(sm_vec2 a, sm_vec2 b) { return (sm_vec2){a.x + b.x, a.y + b.y}; }
 
+/* The knots: cumulative chord lengths over the total, the last exactly 1. */
+static void chord_knots(const sm_vec2 *w, int count, double *knot)
+{
+    int m = count - 1;
+    double total = 0.0;
+    knot[0] = 0.0;
+    for (int j = 1; j <= m; j++) {
+        total += hypot(w[j].x - w[j - 1].x, w[j].y - w[j - 1].y);
+        knot[j] = total;
+    }
+    for (int j = 1; j < m; j++)
+        knot[j] /= total;
+    knot[m] = 1.0;
+}
+
 int sm_waypoints_check(const sm_vec2 *w, int count, char *why, size_t len)
 {
+    double knot[SM_MAX_WAYPOINTS];
     if (count < 2 || count > SM_MAX_WAYPOINTS)
         return snprintf(why, len, "need 2 to %d points, got %d", SM_MAX_WAYPOINTS, count), -1;
     for (int k = 0; k < count; k++) {
@@ -26,6 +42,13 @@ int sm_waypoints_check(const sm_vec2 *w, int count, char *why, size_t len)
         if (k > 0 && w[k].x == w[k - 1].x && w[k].y == w[k - 1].y)
             return snprintf(why, len, "repeats the point before it (the chord-length knots need distinct points)"), k;
     }
+    /* a chord below the rounding of the running total leaves two knots
+     * equal, and a piece of length 0 */
+    chord_knots(w, count, knot);
+    for (int k = 1; k < count; k++)
+        if (!(knot[k] > knot[k - 1]))
+            return snprintf(why, len, "too close to the point before it: its chord-length knot rounds to the one "
+                                      "before (%.17g)", knot[k - 1]), k;
     return -2;
 }
 
@@ -55,17 +78,9 @@ static void natural_moments(const sm_vec2 *w, const double *u, int m, sm_vec2 *m
 void sm_spline_build(const sm_vec2 *w, int count, sm_spline *s)
 {
     int m = count - 1;
-    double total = 0.0;
     sm_vec2 moment[SM_MAX_WAYPOINTS];
     s->pieces = m;
-    s->knot[0] = 0.0;
-    for (int j = 1; j <= m; j++) {
-        total += hypot(w[j].x - w[j - 1].x, w[j].y - w[j - 1].y);
-        s->knot[j] = total;
-    }
-    for (int j = 1; j < m; j++)
-        s->knot[j] /= total;
-    s->knot[m] = 1.0;
+    chord_knots(w, count, s->knot);
     natural_moments(w, s->knot, m, moment);
     for (int j = 0; j < m; j++) { /* P = c0 + c1 d + c2 d^2 + c3 d^3, d = r - knot[j] */
         double h = s->knot[j + 1] - s->knot[j];

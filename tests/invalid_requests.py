@@ -83,6 +83,10 @@ INVALID = [
     ("paper-I", put(timing="fast"), "timing", None, "rest_to_rest"),
     ("paper-I", put(timing=1), "timing", None, "rest_to_rest"),
     ("paper-I", spline((2, "repeat")), "path.points[2]", "waypoints[2]", "repeats"),
+    # one ulp from the point before: a chord below the rounding of the total, so two knots are equal
+    ("paper-I", path_of(kind="spline", points=[[55, 0], [0, 55], [0, math.nextafter(55, 100)], [-55, 0]]),
+     "path.points[2]", "waypoints[2]", "too close"),
+    ("paper-I", path_of(kind=3, points=[[0, 0], [1, 1]]), "path.kind", None, "spline"),
     ("paper-I", spline((1, [1e7, 0.0])), "path.points[1]", "waypoints[1]", "1e+06"),
     ("paper-I", spline(*[(k, None) for k in range(1, 6)]), "path.points", "waypoints", "2 to 256"),
     ("paper-I", path_of(kind="nurbs", points=[[0, 0], [1, 1]]), "path.kind", None, "spline"),
