@@ -238,9 +238,11 @@ static int read_path(const cJSON *root, sm_request *req, errbuf *e)
         return (it = need(root, "control_points", "", e)) &&
                read_points(it, "control_points", SM_MAX_CONTROL_POINTS, req->control_points,
                            &req->num_control_points, e);
-    const char *kind = cJSON_GetStringValue(cJSON_GetObjectItemCaseSensitive(path, "kind"));
-    if (!cJSON_IsObject(path) || !kind)
+    if (!cJSON_IsObject(path))
         FAIL(e, "path: must be an object with a kind, \"bezier\" or \"spline\"");
+    const char *kind = cJSON_GetStringValue(need(path, "kind", "path", e));
+    if (!kind)
+        FAIL(e, "path.kind: must be \"bezier\" or \"spline\"");
     if (!strcmp(kind, "bezier")) {
         req->path_kind = SM_PATH_BEZIER;
         return check_keys(path, "path", bezier_keys, e) && (it = need(path, "control_points", "path", e)) &&

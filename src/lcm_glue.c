@@ -280,13 +280,13 @@ static void convert_path(const selfmotion_path_request_t *m, sm_lcm_path *out)
     req->feasible_intervals = m->feasible_intervals;
     req->swept_checks = m->swept_checks != SELFMOTION_PATH_REQUEST_T_SWEPT_OFF;
     convert_solver(m, req, out->error, sizeof out->error);
+    if (!out->error[0] && m->path_kind != SELFMOTION_PATH_REQUEST_T_PATH_BEZIER &&
+        m->path_kind != SELFMOTION_PATH_REQUEST_T_PATH_SPLINE)
+        snprintf(out->error, sizeof out->error, "path_kind: unknown value %d", m->path_kind);
     if (!out->error[0] && m->path_kind == SELFMOTION_PATH_REQUEST_T_PATH_SPLINE && m->num_control_points)
         snprintf(out->error, sizeof out->error, "control_points: must be empty with PATH_SPLINE (the path is the waypoints)");
     if (!out->error[0] && m->path_kind != SELFMOTION_PATH_REQUEST_T_PATH_SPLINE && m->num_waypoints)
         snprintf(out->error, sizeof out->error, "waypoints: only with PATH_SPLINE");
-    if (!out->error[0] && m->path_kind != SELFMOTION_PATH_REQUEST_T_PATH_BEZIER &&
-        m->path_kind != SELFMOTION_PATH_REQUEST_T_PATH_SPLINE)
-        snprintf(out->error, sizeof out->error, "path_kind: unknown value %d", m->path_kind);
     if (!out->error[0] && m->timing != SELFMOTION_PATH_REQUEST_T_TIMING_REST_TO_REST &&
         m->timing != SELFMOTION_PATH_REQUEST_T_TIMING_LINEAR)
         snprintf(out->error, sizeof out->error, "timing: unknown value %d", m->timing);

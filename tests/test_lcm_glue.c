@@ -180,6 +180,15 @@ static void test_spline_request_keeps_every_field(void **state)
     static sm_lcm_path path;
     for (int k = 0; k < b.size; k++) /* cut short anywhere, the waypoints too */
         assert_int_equal(sm_lcm_path_decode(b.data, k, &path), 0);
+    /* A count past what the bytes hold is refused before the decoder
+     * allocates for it (under ASan, an allocation of 32 GiB aborts). */
+    unsigned char *bytes = b.data;
+    size_t at = (size_t)b.size - 16u * (size_t)req->num_waypoints - 4u;
+    unsigned char saved[4];
+    memcpy(saved, bytes + at, 4);
+    memcpy(bytes + at, (const unsigned char[4]){0x7f, 0xff, 0xff, 0xff}, 4);
+    assert_int_equal(sm_lcm_path_decode(b.data, b.size, &path), 0);
+    memcpy(bytes + at, saved, 4);
     assert_int_equal(sm_lcm_path_decode(b.data, b.size, &path), 1);
     assert_string_equal(path.error, "");
     req->num_control_points = 0; /* a spline's request carries none */
