@@ -142,6 +142,20 @@ class BadRequests(unittest.TestCase):
             res = json.loads(out)
             self.assertEqual((rc, res["check_names"]), (0, names))
 
+    def test_shortest_duration_needs_a_bounded_motion(self):
+        """Two samples, both reachable, and between them the path bulges out
+        of reach: the samples alone pass, but no duration can be proven, so
+        duration "auto" makes the plan infeasible and says why."""
+        r = {"control_points": [[60, 0], [160, 40], [0, 60]], "num_samples": 2, "swept_checks": False,
+             "q_initial": [-0.9547279, 1.622379, -0.367651], "q_final": [0.6355722, 1.6471117, -0.4826839],
+             "solver": "fixed", "a6": 0, "velocity_limits": [2, 2, 2]}
+        rc, out, _ = run(json.dumps(dict(r, duration=1.0)))
+        self.assertEqual((rc, json.loads(out)["status"]), (0, "ok"))
+        rc, out, _ = run(json.dumps(dict(r, duration="auto")))
+        res = json.loads(out)
+        self.assertEqual((rc, res["status"]), (1, "infeasible"))
+        self.assertTrue(res["message"].startswith("duration: no shortest duration is proven"), res["message"])
+
     def test_repair(self):
         r = case("paper-II-bad2")
         r["repair"] = "yes"
