@@ -242,7 +242,6 @@ sm_vec2 sm_path_end(const sm_request *req)
                                             : req->control_points[req->num_control_points - 1];
 }
 
-const char *sm_path_kind_name(sm_path_kind kind) { return kind == SM_PATH_SPLINE ? "spline" : "bezier"; }
 
 static sm_status validate_path(const sm_request *req, char *msg, size_t len)
 {

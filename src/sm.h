@@ -114,8 +114,6 @@ typedef enum {
     SM_PATH_SPLINE = 1
 } sm_path_kind;
 
-const char *sm_path_kind_name(sm_path_kind kind); /* "bezier", "spline" */
-
 /* How the path parameter r runs in time (SPEC §4a).  The values match
  * path_request_t.TIMING_*. */
 typedef enum {
