@@ -242,6 +242,8 @@ void sm_unwrap_angles(const sm_problem *prob, sm_unwrapper *u, int first, const 
 /* The multiple of 2 pi that carries angle nearest to target. */
 double sm_nearest_turn(double target, double angle);
 unsigned sm_limit_flags(const sm_problem *prob, const double q[3]);
+/* VELOCITY_LIMIT and ACCEL_LIMIT of rates in time against the limits. */
+unsigned sm_rate_flags(const sm_problem *prob, const double qd[3], const double qdd[3]);
 /* The joints' first and second r-derivatives at a pose, from the path's
  * (dp, ddp) and θg's (th_d, th_dd); 0 (NaN) where they are undefined. */
 int sm_joint_derivs(const sm_problem *prob, const sm_wrist *ws, sm_vec2 elbow, sm_vec2 dp, sm_vec2 ddp,

@@ -298,16 +298,9 @@ static int limits_hold(const sm_problem *pb, const pose *a, const pose *b, const
 static unsigned pose_rate_flags(const sm_problem *pb, const pose *s)
 {
     double sc[4], qd[3], qdd[3];
-    unsigned f = 0;
     sm_time_scaling(pb->timing, s->tau, sc);
     sm_rates_in_time(sc, pb->duration, s->rate.q_d, s->rate.q_dd, qd, qdd);
-    for (int j = 0; j < 3; j++) {
-        if (pb->has_velocity_limits && fabs(qd[j]) > pb->velocity_max[j])
-            f |= SM_FLAG_VELOCITY_LIMIT;
-        if (pb->has_acceleration_limits && fabs(qdd[j]) > pb->acceleration_max[j])
-            f |= SM_FLAG_ACCEL_LIMIT;
-    }
-    return f;
+    return sm_rate_flags(pb, qd, qdd);
 }
 
 /* Whether the rate limits hold over the span at the problem's duration. */

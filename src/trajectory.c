@@ -303,13 +303,13 @@ double sm_objective(const sm_problem *pb, double a6)
     return sm_theta_g_arc_length(&poly);
 }
 
-static unsigned rate_flags(const sm_problem *pb, const sm_sample *s)
+unsigned sm_rate_flags(const sm_problem *pb, const double qd[3], const double qdd[3])
 {
     unsigned f = 0;
     for (int j = 0; j < 3; j++) { /* NaN rates belong to samples flagged already */
-        if (pb->has_velocity_limits && fabs(s->qd[j]) > pb->velocity_max[j])
+        if (pb->has_velocity_limits && fabs(qd[j]) > pb->velocity_max[j])
             f |= SM_FLAG_VELOCITY_LIMIT;
-        if (pb->has_acceleration_limits && fabs(s->qdd[j]) > pb->acceleration_max[j])
+        if (pb->has_acceleration_limits && fabs(qdd[j]) > pb->acceleration_max[j])
             f |= SM_FLAG_ACCEL_LIMIT;
     }
     return f;
@@ -335,7 +335,7 @@ void sm_sample_solve(const sm_problem *pb, const sm_theta_poly *poly, int i, sm_
         fill_sample(pb, &st->ws, i, st->theta_d, st->theta_dd, st->q, fill);
     else
         joint_rates(pb, &st->ws, i, st->theta_d, st->theta_dd, &scratch);
-    st->flags |= rate_flags(pb, s);
+    st->flags |= sm_rate_flags(pb, s->qd, s->qdd);
 }
 
 /* A feasibility probe needs only whether any sample is flagged, and where
