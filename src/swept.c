@@ -828,10 +828,11 @@ int sm_shortest_duration(const sm_problem *pb, double a6, double *duration, doub
         else
             need_at(pb, &ends[0], &d);
     }
-    for (int i = 0; isfinite(left) && ok && i + 1 < n; i++) {
-        pose_between(&m, pb->tau[i], NULL, &ends[0]);
-        pose_between(&m, pb->tau[i + 1], NULL, &ends[1]);
-        ok = consider(&d, &m, &ends[0], &ends[1], 0, &left);
+    if (isfinite(left))
+        pose_between(&m, pb->tau[0], NULL, &ends[0]);
+    for (int i = 0; isfinite(left) && ok && i + 1 < n; i++) { /* each end solved once, as a span's end */
+        pose_between(&m, pb->tau[i + 1], NULL, &ends[!(i & 1)]);
+        ok = consider(&d, &m, &ends[i & 1], &ends[!(i & 1)], 0, &left);
     }
     for (int budget = DURATION_BUDGET; ok && isfinite(left) && d.count > 0 && budget > 0; budget--) {
         if (d.heap[0].need <= d.need * (1.0 + DURATION_TOL)) /* and so is every other span */
