@@ -69,8 +69,7 @@ def distance_to_curve(control, x, r0):
 
 
 def bezier(control, r):
-    n = len(control) - 1
-    return [sum(math.comb(n, k) * (1 - r) ** (n - k) * r ** k * p[i] for k, p in enumerate(control)) for i in (0, 1)]
+    return list(bernstein(np.array(control, dtype=float), r))
 
 
 def through_bezier(name, count):
