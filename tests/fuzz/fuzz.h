@@ -3,6 +3,8 @@
 #ifndef SM_FUZZ_H
 #define SM_FUZZ_H
 
+#include <stdio.h>
+#include <stdlib.h>
 #include <stddef.h>
 #include <stdint.h>
 
@@ -23,6 +25,23 @@ static inline void fuzz_small_budget(sm_request *req)
     double range = req->ga.a6_max - req->ga.a6_min;
     if (range > 0.0 && range < 1e300 && req->scan_resolution < range / 40.0)
         req->scan_resolution = range / 40.0;
+}
+
+/* With SM_FUZZ_ECHO set, each input's output goes to standard output, one
+ * line each: tests/answers.py compares them across a refactoring. */
+static inline int fuzz_echo_on(void)
+{
+    static int on = -1;
+    if (on < 0)
+        on = getenv("SM_FUZZ_ECHO") != NULL;
+    return on;
+}
+
+static inline void fuzz_echo_bytes(const uint8_t *data, size_t size)
+{
+    for (size_t i = 0; i < size; i++)
+        printf("%02x", data[i]);
+    putchar('\n');
 }
 
 #endif

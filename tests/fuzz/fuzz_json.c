@@ -21,12 +21,18 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         fuzz_small_budget(&in.req);
         sm_result res;
         sm_status st = sm_planner_solve(planner, &in.req, &res);
+        if (fuzz_echo_on())
+            res.solve_seconds = 0.0; /* the one field that is not a function of the input */
         char *out = sm_json_write_result(&res, in.name, 1);
+        if (out && fuzz_echo_on())
+            puts(out);
         if (!out || (st != SM_OK && st != SM_INFEASIBLE && st != SM_INVALID))
             abort(); /* a valid-looking request must plan, or be refused */
         free(out);
         sm_result_free(&res);
         sm_json_request_free(&in);
+    } else if (fuzz_echo_on()) {
+        printf("invalid: %s\n", msg);
     }
     free(text);
     return 0;

@@ -32,7 +32,11 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         if (!reply.data || !sm_lcm_reply_peek(reply.data, reply.size, &info) ||
             info.request_id != path.request_id || info.status != status || status == SM_LCM_INTERNAL)
             abort();
+        if (fuzz_echo_on())
+            fuzz_echo_bytes(reply.data, reply.size);
         sm_lcm_bytes_free(&reply);
+    } else if (fuzz_echo_on()) {
+        puts("not a request");
     }
     sm_lcm_obstacles_release(set);
     return 0;
