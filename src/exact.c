@@ -13,25 +13,6 @@
 
 #include "sm_internal.h"
 
-int sm_feasible(const sm_problem *pb, double a6, long *evaluations)
-{
-    return sm_map_feasible(pb, a6, evaluations);
-}
-
-double sm_bisect_boundary(const sm_problem *pb, double good, double bad, long *evaluations)
-{
-    while (fabs(good - bad) > SM_BOUNDARY_TOL) {
-        double mid = 0.5 * (good + bad);
-        if (mid == good || mid == bad)
-            break;
-        if (sm_feasible(pb, mid, evaluations))
-            good = mid;
-        else
-            bad = mid;
-    }
-    return good;
-}
-
 /* Both sides walk outward together, always the one whose next point has
  * the lower objective.  Since the objective grows outward on each side, a
  * side's boundary, wherever it lies beyond that point, cannot beat a

@@ -527,3 +527,31 @@ int sm_map_reset(sm_map *map, const sm_problem *pb, double lo, double hi, double
     map->checks = sm_map_check_count(pb);
     return !pb->has_joint_limits && !pb->has_velocity_limits && !pb->has_acceleration_limits;
 }
+
+/* ---- feasibility of one a6, through the map ---- */
+
+int sm_feasible(const sm_problem *pb, double a6, long *evaluations)
+{
+    return sm_map_feasible(pb, a6, evaluations);
+}
+
+double sm_bisect_boundary(const sm_problem *pb, double good, double bad, long *evaluations)
+{
+    while (fabs(good - bad) > SM_BOUNDARY_TOL) {
+        double mid = 0.5 * (good + bad);
+        if (mid == good || mid == bad)
+            break;
+        if (sm_feasible(pb, mid, evaluations))
+            good = mid;
+        else
+            bad = mid;
+    }
+    return good;
+}
+
+double sm_feasible_toward(const sm_problem *pb, double from, double target, long *evaluations)
+{
+    if (sm_feasible(pb, target, evaluations))
+        return target;
+    return sm_bisect_boundary(pb, from, target, evaluations);
+}

@@ -251,7 +251,7 @@ static void a6_cost(void *ctx, const double *a6, const sm_cost *bar, sm_cost *co
     if (give_up_after < 0 || sm_map_count(pb, a6[0], &cost->violations))
         return;
     if (pb->map && pb->swept)
-        cost->violations = sm_sample_count(pb, a6[0], give_up_after);
+        cost->violations = sm_samples_evaluate(pb, a6[0], NULL, give_up_after, NULL);
     if (cost->violations == 0)
         cost->violations = sm_trajectory_evaluate(pb, a6[0], NULL, give_up_after, NULL);
     if (cost->violations == 0)

@@ -298,16 +298,13 @@ double sm_span_radius(const sm_problem *prob, int i, double a6, double rho_max);
 /* The arc length of θg for a6: the objective. */
 double sm_objective(const sm_problem *prob, double a6);
 
-/* Evaluates a6 at every sample and returns the number of flagged samples.
- * With samples non-NULL it also fills them (angles unwrapped, rates in
- * time); without, it computes only what the flags need, and stops once more
- * than give_up_after samples are flagged. */
-int sm_trajectory_evaluate(const sm_problem *prob, double a6, sm_sample *samples,
-                           int give_up_after, unsigned *flags);
-
-/* The flagged samples of a6, the motion between them not checked (as
- * sm_trajectory_evaluate without swept checks). */
-int sm_sample_count(const sm_problem *prob, double a6, int give_up_after);
+/* sm_trajectory_evaluate at the samples alone, the motion between them
+ * not checked. */
+int sm_samples_evaluate(const sm_problem *prob, double a6, sm_sample *samples, int give_up_after,
+                        unsigned *flags);
+/* Whether an evaluation is a feasibility probe (only 0 or not wanted: no
+ * output, give_up_after 0) that may visit the samples in another order. */
+int sm_probe_applies(const sm_problem *prob, const sm_sample *samples, int give_up_after, const unsigned *flags);
 
 /* A continuous measure of how far a6 is from feasible: the largest, over
  * the samples, of how far the wrist is out of reach, how deep a link is in an
@@ -320,12 +317,13 @@ double sm_sample_violation(const sm_problem *prob, int i, double a6);
 
 /* ---- swept.c ---- */
 
-/* sm_trajectory_evaluate with the motion between samples checked too. */
-/* Whether an evaluation is a feasibility probe (only 0 or not wanted: no
- * output, give_up_after 0) that may visit the samples in another order. */
-int sm_probe_applies(const sm_problem *prob, const sm_sample *samples, int give_up_after, const unsigned *flags);
-int sm_swept_evaluate(const sm_problem *prob, double a6, sm_sample *samples, int give_up_after,
-                      unsigned *flags);
+/* Evaluates a6 at every sample, and with prob->swept the motion between
+ * them too, and returns the number of flagged samples.  With samples
+ * non-NULL it also fills them (angles unwrapped, rates in time); without,
+ * it computes only what the flags need, and stops once more than
+ * give_up_after samples are flagged. */
+int sm_trajectory_evaluate(const sm_problem *prob, double a6, sm_sample *samples,
+                           int give_up_after, unsigned *flags);
 
 /* The shortest duration under the problem's rate limits for a6, proven for
  * the whole motion (returns 1), with the joint and limit (SM_FLAG_*) that
@@ -338,6 +336,17 @@ int sm_shortest_duration(const sm_problem *prob, double a6, double *duration, do
                          unsigned *limit);
 
 /* ---- map.c ---- */
+
+/* Boundaries of the feasible set are bisected to this width in a6. */
+#define SM_BOUNDARY_TOL 1e-9
+
+/* Whether a6 has no flagged sample (stops at the first); counts the call. */
+int sm_feasible(const sm_problem *prob, double a6, long *evaluations);
+/* The feasible end of [good, bad] narrowed to SM_BOUNDARY_TOL. */
+double sm_bisect_boundary(const sm_problem *prob, double good, double bad, long *evaluations);
+/* From a feasible a6 toward target: target itself when feasible, else the
+ * boundary bisected between them (the objective being convex, never worse). */
+double sm_feasible_toward(const sm_problem *prob, double from, double target, long *evaluations);
 
 /* The most checks a region's edge tests itself (map.c). */
 #define SM_MAP_EDGE_CHECKS 4
@@ -434,13 +443,6 @@ sm_status sm_repair_solve(sm_planner *planner, const sm_request *req, sm_result 
 
 /* ---- exact.c ---- */
 
-/* Boundaries of the feasible set are bisected to this width in a6. */
-#define SM_BOUNDARY_TOL 1e-9
-
-/* Whether a6 has no flagged sample (stops at the first); counts the call. */
-int sm_feasible(const sm_problem *prob, double a6, long *evaluations);
-/* The feasible end of [good, bad] narrowed to SM_BOUNDARY_TOL. */
-double sm_bisect_boundary(const sm_problem *prob, double good, double bad, long *evaluations);
 
 typedef struct {
     double a6, unconstrained;

@@ -664,8 +664,8 @@ static int swept_probe(const sm_problem *pb, double a6)
     return at >= 0;
 }
 
-int sm_swept_evaluate(const sm_problem *pb, double a6, sm_sample *samples, int give_up_after,
-                      unsigned *flags)
+static int swept_evaluate(const sm_problem *pb, double a6, sm_sample *samples, int give_up_after,
+                          unsigned *flags)
 {
     if (sm_probe_applies(pb, samples, give_up_after, flags))
         return swept_probe(pb, a6);
@@ -702,6 +702,14 @@ int sm_swept_evaluate(const sm_problem *pb, double a6, sm_sample *samples, int g
     if (flags)
         *flags = all;
     return violations;
+}
+
+int sm_trajectory_evaluate(const sm_problem *pb, double a6, sm_sample *samples, int give_up_after,
+                           unsigned *flags)
+{
+    if (pb->swept)
+        return swept_evaluate(pb, a6, samples, give_up_after, flags);
+    return sm_samples_evaluate(pb, a6, samples, give_up_after, flags);
 }
 
 /* ---- the shortest duration ----

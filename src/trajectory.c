@@ -368,8 +368,8 @@ int sm_probe_applies(const sm_problem *pb, const sm_sample *samples, int give_up
            !pb->has_acceleration_limits && pb->probe_start;
 }
 
-static int sample_evaluate(const sm_problem *pb, double a6, sm_sample *samples, int give_up_after,
-                           unsigned *flags)
+int sm_samples_evaluate(const sm_problem *pb, double a6, sm_sample *samples, int give_up_after,
+                        unsigned *flags)
 {
     if (sm_probe_applies(pb, samples, give_up_after, flags))
         return sample_probe(pb, a6);
@@ -393,18 +393,7 @@ static int sample_evaluate(const sm_problem *pb, double a6, sm_sample *samples, 
     return violations;
 }
 
-int sm_sample_count(const sm_problem *pb, double a6, int give_up_after)
-{
-    return sample_evaluate(pb, a6, NULL, give_up_after, NULL);
-}
 
-int sm_trajectory_evaluate(const sm_problem *pb, double a6, sm_sample *samples, int give_up_after,
-                           unsigned *flags)
-{
-    if (pb->swept)
-        return sm_swept_evaluate(pb, a6, samples, give_up_after, flags);
-    return sample_evaluate(pb, a6, samples, give_up_after, flags);
-}
 
 static double collision_depth(const sm_problem *pb, int i, const sm_wrist *ws)
 {
