@@ -190,7 +190,7 @@ static sm_status setup(sm_planner *pl, const sm_request *req, sm_result *res)
     pb->arm.l1 = req->link_length[0];
     pb->arm.l2 = req->link_length[1];
     pb->arm.l3 = req->link_length[2];
-    pb->sigma = sin(req->q_initial[1]) < 0.0 ? -1 : 1;
+    pb->sigma = sm_elbow_branch(req->q_initial);
     pb->theta_i = req->q_initial[0] + req->q_initial[1] + req->q_initial[2];
     pb->theta_f = req->q_final[0] + req->q_final[1] + req->q_final[2];
     pb->duration = req->auto_duration ? 1.0 : req->duration;
@@ -262,7 +262,7 @@ sm_goal_match sm_goal_of(int sigma, const double q_end[3], const double q_final[
 {
     for (int j = 0; j < 3; j++) /* |q| <= 1e3 after validation, so this fits */
         turns[j] = (int)nearbyint((q_end[j] - q_final[j]) / SM_TWO_PI);
-    if ((sin(q_final[1]) < 0.0 ? -1 : 1) != sigma)
+    if (sm_elbow_branch(q_final) != sigma)
         return SM_GOAL_OTHER_BRANCH;
     return (turns[0] || turns[1] || turns[2]) ? SM_GOAL_WRAPPED : SM_GOAL_REACHED;
 }

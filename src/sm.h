@@ -272,6 +272,10 @@ sm_status sm_planner_solve(sm_planner *planner, const sm_request *req, sm_result
 sm_status sm_planner_evaluate(sm_planner *planner, const sm_request *req, double a6,
                               sm_result *res);
 
+/* CLOCK_MONOTONIC in seconds: the clock of solve_seconds, for the front
+ * ends' and tools' own timing. */
+double sm_seconds_now(void);
+
 /* ---- building blocks, exposed for tests and tools ---- */
 
 /* Bézier curve of degree n = count - 1 at r: position and first two
@@ -303,6 +307,9 @@ sm_vec2 sm_fk(const sm_arm *arm, const double q[3], double *theta_g);
 /* Joint positions: base, elbow, wrist, end effector. */
 void sm_fk_points(const sm_arm *arm, const double q[3], sm_vec2 pts[4]);
 
+/* The elbow branch of a configuration, the sign of sin q2: +1 (also at
+ * q2 = 0 or pi) or -1.  A plan keeps its start's branch. */
+int sm_elbow_branch(const double q[3]);
 /* Closed-form IK for point p and orientation theta_g on elbow branch sigma
  * (+1 or -1).  Angles in (-pi, pi].  Returns c2 before clamping: |c2| > 1
  * means unreachable, and q is then the clamped (stretched or folded) pose. */
