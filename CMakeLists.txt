@@ -66,7 +66,7 @@ add_compile_definitions(SM_VERSION="${PROJECT_VERSION}")
 # The planning core: no JSON, no LCM.
 add_library(selfmotion STATIC
   src/bezier.c src/path.c src/theta.c src/timing.c src/kinematics.c src/collision.c src/rng.c src/ga.c
-  src/trajectory.c src/swept.c src/map.c src/exact.c src/refine.c src/repair.c src/request.c src/planner.c)
+  src/trajectory.c src/swept.c src/map.c src/exact.c src/refine.c src/reorient.c src/repair.c src/request.c src/planner.c src/solve.c)
 target_include_directories(selfmotion PUBLIC src)
 target_link_libraries(selfmotion PRIVATE ccd NLopt::nlopt PUBLIC m)
 

@@ -451,12 +451,10 @@ void sm_planner_progress(const sm_planner *pl, sm_progress_fn *fn, void **ctx)
     *ctx = pl->progress_ctx;
 }
 
-sm_status sm_planner_solve(sm_planner *pl, const sm_request *req, sm_result *res)
+sm_status sm_planner_solve_plain(sm_planner *pl, const sm_request *req, sm_result *res)
 {
     double start = sm_seconds_now(), a6 = 0.0;
     long evaluations = 0;
-    if (req->repair)
-        return sm_repair_solve(pl, req, res);
     if (setup(pl, req, res) != SM_OK)
         return res->status;
     if (req->solver == SM_SOLVER_FIXED) {

@@ -1,15 +1,17 @@
-/* Local refinement of the GA's answer with NLopt, then a bisection polish.
+/* Local refinement with NLopt: one engine over one or several genes, used
+ * by solver ga+nlopt (a6 alone) and by repair (θi, θf and a6).
  *
- * COBYLA minimises the arc length subject to the continuous violation
- * measure being <= 0; a 0/1 penalty would give it nothing to follow.  NLopt
- * 2.7's COBYLA returns the last point it evaluated, not the best, so the
- * best feasible point is kept here, and only points the flag check confirms
- * are feasible count.  Last, since the objective is convex, moving from that
- * point toward the unconstrained minimiser a* can only improve it: a* itself
- * if feasible, else the feasibility boundary bisected between them; and the
- * same from the best feasible GA finalist on a*'s other side, since the
- * optimum may be the boundary on either side. */
+ * COBYLA minimises the cost subject to a continuous violation measure being
+ * <= 0; a 0/1 penalty would give it nothing to follow.  NLopt 2.7's COBYLA
+ * returns the last point it evaluated, not the best, so the engine keeps
+ * the best feasible point itself, and only points the flag check confirms
+ * are feasible count.  Last, for a6, since the objective is convex, moving
+ * from that point toward the unconstrained minimiser a* can only improve it:
+ * a* itself if feasible, else the feasibility boundary bisected between
+ * them; and the same from the best feasible GA finalist on a*'s other side,
+ * since the optimum may be the boundary on either side. */
 #include <math.h>
+#include <string.h>
 
 #include <nlopt.h>
 
@@ -20,77 +22,96 @@
  * seed must give the same bits.  Validation bounds each evaluation's cost. */
 #define REFINE_MAXEVAL 200
 
-typedef struct {
-    const sm_problem *pb;
-    double best_x, best_f;
-    int have_best;
-    long evaluations;
-} refine_ctx;
-
-static void consider(refine_ctx *c, double x)
+static int finite_point(const sm_refiner *r, const double *x)
 {
-    double f = sm_objective(c->pb, x);
-    if ((!c->have_best || f < c->best_f) && sm_feasible(c->pb, x, &c->evaluations)) {
-        c->best_x = x;
-        c->best_f = f;
-        c->have_best = 1;
+    for (int g = 0; g < r->space.genes; g++)
+        if (!isfinite(x[g]))
+            return 0;
+    return 1;
+}
+
+void sm_refiner_consider(sm_refiner *r, const double *x)
+{
+    double f = r->cost(r->ctx, x);
+    if ((!r->have_best || f < r->best_f) && r->feasible(r->ctx, x, &r->evaluations)) {
+        memcpy(r->best_x, x, sizeof *x * (size_t)r->space.genes);
+        r->best_f = f;
+        r->have_best = 1;
     }
 }
 
-static double objective(unsigned n, const double *x, double *grad, void *data)
+/* COBYLA's points are not finite once a cost was not: such a point is
+ * refused, uncounted. */
+static double cobyla_cost(unsigned n, const double *x, double *grad, void *data)
 {
-    const refine_ctx *c = data;
-    (void)n;
-    sm_theta_poly p = sm_theta_g_coeffs(x[0], c->pb->theta_i, c->pb->theta_f);
-    double f, df, d2f;
-    sm_theta_g_arc_length_derivs(&p, &f, &df, &d2f);
-    if (grad)
-        grad[0] = df;
-    return f;
-}
-
-static double violation(unsigned n, const double *x, double *grad, void *data)
-{
-    refine_ctx *c = data;
-    double g;
+    const sm_refiner *r = data;
     (void)n;
     (void)grad; /* COBYLA asks for none */
-    c->evaluations++;
-    if (!sm_map_violation(c->pb, x[0], &g)) /* in a region only its edge checks' samples count */
-        g = sm_trajectory_violation(c->pb, x[0]);
+    return finite_point(r, x) ? r->cost(r->ctx, x) : HUGE_VAL;
+}
+
+static double cobyla_violation(unsigned n, const double *x, double *grad, void *data)
+{
+    sm_refiner *r = data;
+    (void)n;
+    (void)grad;
+    if (!finite_point(r, x))
+        return HUGE_VAL;
+    r->evaluations++;
+    double g = r->violation(r->ctx, x);
     if (g <= 0.0)
-        consider(c, x[0]);
+        sm_refiner_consider(r, x);
     return g;
 }
 
-static int run_cobyla(refine_ctx *c, double lo, double hi, double start)
+int sm_refiner_cobyla(sm_refiner *r, const double *from)
 {
-    nlopt_opt opt = nlopt_create(NLOPT_LN_COBYLA, 1);
+    int n = r->space.genes;
+    nlopt_opt opt = nlopt_create(NLOPT_LN_COBYLA, (unsigned)n);
     if (!opt)
         return 0;
-    double x = fmin(hi, fmax(lo, start)), fval, step = fmax(1e-3 * (hi - lo), 1e-9);
-    nlopt_set_lower_bounds1(opt, lo);
-    nlopt_set_upper_bounds1(opt, hi);
-    nlopt_set_min_objective(opt, objective, c);
-    nlopt_add_inequality_constraint(opt, violation, c, 0.0);
+    double x[SM_GA_MAX_GENES], step[SM_GA_MAX_GENES], fval;
+    for (int g = 0; g < n; g++) {
+        x[g] = fmin(r->space.hi[g], fmax(r->space.lo[g], from[g]));
+        step[g] = fmax(1e-3 * (r->space.hi[g] - r->space.lo[g]), 1e-9);
+    }
+    nlopt_set_lower_bounds(opt, r->space.lo);
+    nlopt_set_upper_bounds(opt, r->space.hi);
+    nlopt_set_min_objective(opt, cobyla_cost, r);
+    nlopt_add_inequality_constraint(opt, cobyla_violation, r, 0.0);
     nlopt_set_xtol_abs1(opt, SM_BOUNDARY_TOL);
-    nlopt_set_initial_step1(opt, step);
-    nlopt_set_maxeval(opt, REFINE_MAXEVAL);
-    nlopt_result r = nlopt_optimize(opt, &x, &fval);
+    nlopt_set_initial_step(opt, step);
+    nlopt_set_maxeval(opt, r->maxeval);
+    nlopt_result res = nlopt_optimize(opt, x, &fval);
     nlopt_destroy(opt);
-    return r > 0 || r == NLOPT_ROUNDOFF_LIMITED;
+    return res > 0 || res == NLOPT_ROUNDOFF_LIMITED;
 }
 
-/* From a feasible point, toward the unconstrained optimum: the optimum
- * itself if feasible, else the boundary bisected between them. */
-static void polish_toward(refine_ctx *c, double from, double target)
+/* ---- a6 alone: solver ga+nlopt ---- */
+
+static double a6_cost(void *ctx, const double *x) { return sm_objective(ctx, x[0]); }
+
+/* In a region of the map only its edge checks' samples count. */
+static double a6_violation(void *ctx, const double *x)
 {
-    if (from == target)
-        return;
-    if (sm_feasible(c->pb, target, &c->evaluations))
-        consider(c, target);
-    else
-        consider(c, sm_bisect_boundary(c->pb, from, target, &c->evaluations));
+    double g;
+    if (!sm_map_violation(ctx, x[0], &g))
+        g = sm_trajectory_violation(ctx, x[0]);
+    return g;
+}
+
+static int a6_feasible(void *ctx, const double *x, long *evaluations)
+{
+    return sm_feasible(ctx, x[0], evaluations);
+}
+
+/* From a feasible a6, toward the unconstrained optimum. */
+static void polish_toward(sm_refiner *r, double from, double target)
+{
+    if (from != target) {
+        double x = sm_feasible_toward(r->ctx, from, target, &r->evaluations);
+        sm_refiner_consider(r, &x);
+    }
 }
 
 /* The feasible finalist with the least objective on the other side of
@@ -115,15 +136,18 @@ static int other_side(const sm_problem *pb, const sm_ga_outcome *ga, double targ
 void sm_refine(const sm_problem *pb, double lo, double hi, const sm_ga_outcome *ga, sm_refine_outcome *out)
 {
     double start = ga->best_x[0], other;
-    refine_ctx c = {pb, start, sm_objective(pb, start), ga->best.violations == 0, 0};
-    out->nlopt_ok = run_cobyla(&c, lo, hi, start);
-    if (c.have_best) {
-        double target = sm_theta_g_best_a6(pb->theta_i, pb->theta_f, lo, hi), from = c.best_x;
-        polish_toward(&c, from, target);
+    sm_refiner r = {.space = {1, {lo}, {hi}}, .cost = a6_cost, .violation = a6_violation,
+                    .feasible = a6_feasible, .ctx = (void *)pb, .maxeval = REFINE_MAXEVAL,
+                    .have_best = ga->best.violations == 0, .best_x = {start},
+                    .best_f = sm_objective(pb, start)};
+    out->nlopt_ok = sm_refiner_cobyla(&r, &start);
+    if (r.have_best) {
+        double target = sm_theta_g_best_a6(pb->theta_i, pb->theta_f, lo, hi), from = r.best_x[0];
+        polish_toward(&r, from, target);
         if (other_side(pb, ga, target, from, &other))
-            polish_toward(&c, other, target);
+            polish_toward(&r, other, target);
     }
-    out->feasible = c.have_best;
-    out->a6 = c.have_best ? c.best_x : start;
-    out->evaluations = c.evaluations;
+    out->feasible = r.have_best;
+    out->a6 = r.have_best ? r.best_x[0] : start;
+    out->evaluations = r.evaluations;
 }

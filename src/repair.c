@@ -17,178 +17,47 @@
  *    the path is feasible on the other branch from there, that plan is
  *    reported with the crossing flagged SINGULAR, and not applied.
  *
- * The planning core does the work: every plan here is an sm_planner_solve
- * or sm_planner_evaluate of a request derived from the caller's. */
+ * The planning core does the work: every plan here is an
+ * sm_planner_solve_plain or sm_planner_evaluate of a request derived from
+ * the caller's, on the caller's planner.  What the scans and the search read
+ * (the request's problem: arm, branch, obstacles) is set up once on a
+ * planner of repair's own, which nothing re-solves, so no plan made along
+ * the way can change it. */
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include <nlopt.h>
-
 #include "sm_internal.h"
 
-#define SCAN_STEPS 720 /* scan points per turn of θg, each way from the start */
-#define SCAN_STEP (SM_TWO_PI / SCAN_STEPS)
-#define ANGLE_TOL 1e-9     /* an interval's ends are bisected to this */
 #define SNAP_SLACK 1e-9    /* an end that need not move is not moved */
-#define REFINE_MAXEVAL 300 /* COBYLA over three variables, per start */
+#define REFINE_MAXEVAL 300 /* COBYLA over three genes, per start: more than a6 alone needs */
 #define REFINE_STARTS 4
 #define SEARCH_RUNS 3 /* GA runs over (θi, θf, a6): one finds the feasible set too rarely */
 #define MIN_SEGMENT_SHARE 0.1
 #define MIN_SEGMENT_SAMPLES 11
 
-/* The θg interval [lo, hi] around theta0 that the arm can turn through
- * while holding `at`, and the q1 labels met on the way (q2's offset is fixed
- * on one branch, q3 follows from θg), so that a pose inside it gets the
- * labels the self-motion arrives with. */
-typedef struct {
-    sm_vec2 at;
-    uint64_t all[SM_MASK_WORDS]; /* every obstacle */
-    double q0[3], theta0, lo, hi;
-    unsigned flags0;         /* non-zero: the configuration itself is flagged */
-    unsigned cut_lo, cut_hi; /* flags past each end; 0: a whole turn, no cut */
-    double q2_offset;
-    int n_lo, n_hi;
-    double q1_lo[SCAN_STEPS + 1], q1_hi[SCAN_STEPS + 1]; /* at theta0 -/+ k SCAN_STEP */
-} reorientation;
-
-static int branch_of(const double q[3]) { return sin(q[1]) < 0.0 ? -1 : 1; }
-
 static double angle_sum(const double q[3]) { return q[0] + q[1] + q[2]; }
-
-/* The flags of the arm holding ro's point at orientation theta, its angles
- * carried on from u (which moves on to them); every obstacle is tested. */
-static unsigned pose_flags(const sm_problem *pb, const reorientation *ro, double theta, sm_unwrapper *u,
-                           double q[3])
-{
-    sm_wrist ws = sm_solve_wrist(pb, ro->at, theta);
-    if (ws.flags)
-        return ws.flags;
-    sm_unwrap_angles(pb, u, 0, &ws, q);
-    unsigned f = pb->has_joint_limits ? sm_limit_flags(pb, q) : 0u;
-    sm_capsule links[3];
-    sm_link_capsules(pb, sm_elbow_point(pb, &ws), ws.wrist, ro->at, links);
-    for (int k = 0; k < 3 && !(f & SM_FLAG_COLLISION); k++)
-        if (sm_link_hits(pb, &links[k], ro->all))
-            f |= SM_FLAG_COLLISION;
-    return f;
-}
-
-/* One way from theta0 until the first flagged scan point, whose boundary is
- * then bisected; u holds theta0's labels. */
-static void scan_side(const sm_problem *pb, reorientation *ro, sm_unwrapper u, int dir)
-{
-    double *table = dir > 0 ? ro->q1_hi : ro->q1_lo, good = ro->theta0, q[3];
-    unsigned cut = 0;
-    int k;
-    table[0] = u.q1_prev;
-    for (k = 1; k <= SCAN_STEPS; k++) {
-        double theta = ro->theta0 + dir * k * SCAN_STEP;
-        sm_unwrapper v = u;
-        if ((cut = pose_flags(pb, ro, theta, &v, q)) != 0) {
-            double bad = theta;
-            while (fabs(bad - good) > ANGLE_TOL) {
-                double mid = 0.5 * (good + bad);
-                sm_unwrapper w = u;
-                unsigned f = pose_flags(pb, ro, mid, &w, q);
-                if (mid == good || mid == bad)
-                    break;
-                if (f) {
-                    bad = mid;
-                    cut = f;
-                } else {
-                    good = mid;
-                }
-            }
-            break;
-        }
-        u = v;
-        table[k] = u.q1_prev;
-        good = theta;
-    }
-    if (dir > 0) {
-        ro->hi = good;
-        ro->cut_hi = cut;
-        ro->n_hi = k;
-    } else {
-        ro->lo = good;
-        ro->cut_lo = cut;
-        ro->n_lo = k;
-    }
-}
-
-/* The configuration q must be on the problem's elbow branch. */
-static void scan_reorientation(const sm_problem *pb, sm_vec2 at, const double q[3], reorientation *ro)
-{
-    double q_here[3];
-    memcpy(ro->q0, q, sizeof ro->q0);
-    ro->at = at;
-    memset(ro->all, 0, sizeof ro->all);
-    for (int j = 0; j < pb->num_obstacles; j++)
-        ro->all[j / 64] |= (uint64_t)1 << (j % 64);
-    ro->theta0 = ro->lo = ro->hi = angle_sum(q);
-    ro->n_lo = ro->n_hi = 1;
-    ro->q1_lo[0] = ro->q1_hi[0] = q[0];
-    sm_wrist ws = sm_solve_wrist(pb, at, ro->theta0);
-    sm_unwrapper u = {q[0], sm_nearest_turn(q[1], atan2(ws.s2, ws.c2))};
-    ro->q2_offset = u.q2_offset;
-    ro->flags0 = ro->cut_lo = ro->cut_hi = pose_flags(pb, ro, ro->theta0, &u, q_here);
-    if (ro->flags0)
-        return;
-    scan_side(pb, ro, u, 1);
-    scan_side(pb, ro, u, -1);
-}
-
-/* The pose at theta inside the interval, with the labels the self-motion
- * from q0 arrives with; q0 itself at theta0. */
-static void labels_at(const sm_problem *pb, const reorientation *ro, double theta, double q[3])
-{
-    if (theta == ro->theta0) {
-        memcpy(q, ro->q0, sizeof ro->q0);
-        return;
-    }
-    /* The steps from theta0, clamped to the table before any conversion: a
-     * non-finite theta (COBYLA fed a non-finite cost) must not become a
-     * long it cannot hold. */
-    double steps = (theta - ro->theta0) / SCAN_STEP;
-    long k = !(steps > -ro->n_lo) ? -ro->n_lo : steps >= ro->n_hi ? ro->n_hi : lround(steps);
-    double q1 = k >= 0 ? ro->q1_hi[k < ro->n_hi ? k : ro->n_hi - 1]
-                       : ro->q1_lo[-k < ro->n_lo ? -k : ro->n_lo - 1];
-    sm_unwrapper u = {q1, ro->q2_offset};
-    sm_wrist ws = sm_solve_wrist(pb, ro->at, theta);
-    sm_unwrap_angles(pb, &u, 0, &ws, q);
-}
-
-static void describe_interval(const reorientation *ro, const char *point, char *buf, size_t len)
-{
-    char lo[96], hi[96]; /* every flag's name, joined */
-    sm_flag_names(ro->cut_lo, lo, sizeof lo);
-    sm_flag_names(ro->cut_hi, hi, sizeof hi);
-    snprintf(buf, len, "at %s theta_g can turn within [%.6g, %.6g] (%s below, %s above)", point,
-             ro->lo, ro->hi, ro->cut_lo ? lo : "a whole turn", ro->cut_hi ? hi : "a whole turn");
-}
 
 /* ---- the search over (θi, θf, a6) ---- */
 
 typedef struct {
     const sm_problem *pb;
     sm_problem work; /* pb with the candidate's ends */
-    const reorientation *start, *goal;
+    const sm_reorientation *start, *goal;
     double q_start[3], q_goal[3];
     double a6_lo, a6_hi;
-    long evaluations;
-    int have_best;
-    double best_x[3], best_f;
+    long evaluations; /* the GA's and the polish's; ref counts its own */
+    sm_refiner ref;   /* and holds the best feasible (θi, θf, a6) */
 } search;
 
 /* x = (θi, θf, a6).  θi and θf are taken as the sums of the labels, as
  * the planner takes them from a request, so the final plan's bits match. */
 static void set_ends(search *s, const double *x)
 {
-    labels_at(s->pb, s->start, x[0], s->q_start);
-    labels_at(s->pb, s->goal, x[1], s->q_goal);
+    sm_reorientation_labels(s->pb, s->start, x[0], s->q_start);
+    sm_reorientation_labels(s->pb, s->goal, x[1], s->q_goal);
     memcpy(s->work.q_initial, s->q_start, sizeof s->q_start);
     s->work.theta_i = angle_sum(s->q_start);
     s->work.theta_f = angle_sum(s->q_goal);
@@ -210,76 +79,26 @@ static void search_cost(void *ctx, const double *x, const sm_cost *bar, sm_cost 
     cost->violations = give_up_after < 0 ? 0 : sm_trajectory_evaluate(&s->work, x[2], NULL, give_up_after, NULL);
 }
 
-static int feasible(search *s, const double *x)
+/* The refinement engine's three callbacks. */
+static double ends_cost(void *ctx, const double *x)
 {
+    search *s = ctx;
     set_ends(s, x);
-    return sm_feasible(&s->work, x[2], &s->evaluations);
+    return total_cost(s, x[2]);
 }
 
-static void consider(search *s, const double *x)
+static double ends_violation(void *ctx, const double *x)
 {
+    search *s = ctx;
     set_ends(s, x);
-    double f = total_cost(s, x[2]);
-    if ((!s->have_best || f < s->best_f) && sm_feasible(&s->work, x[2], &s->evaluations)) {
-        memcpy(s->best_x, x, sizeof s->best_x);
-        s->best_f = f;
-        s->have_best = 1;
-    }
+    return sm_trajectory_violation(&s->work, x[2]);
 }
 
-/* set_ends for COBYLA's points, which are not finite once a cost was not:
- * 0 for such a point, which the callbacks then refuse. */
-static int cobyla_ends(search *s, const double *x)
+static int ends_feasible(void *ctx, const double *x, long *evaluations)
 {
-    if (!isfinite(x[0]) || !isfinite(x[1]) || !isfinite(x[2]))
-        return 0;
+    search *s = ctx;
     set_ends(s, x);
-    return 1;
-}
-
-static double cobyla_objective(unsigned n, const double *x, double *grad, void *data)
-{
-    search *s = data;
-    (void)n;
-    (void)grad;
-    return cobyla_ends(s, x) ? total_cost(s, x[2]) : HUGE_VAL;
-}
-
-/* As in refine.c: a continuous guide for COBYLA, and only points the flag
- * check confirms count. */
-static double cobyla_violation(unsigned n, const double *x, double *grad, void *data)
-{
-    search *s = data;
-    (void)n;
-    (void)grad;
-    if (!cobyla_ends(s, x))
-        return HUGE_VAL;
-    s->evaluations++;
-    double g = sm_trajectory_violation(&s->work, x[2]);
-    if (g <= 0.0)
-        consider(s, x);
-    return g;
-}
-
-static void refine(search *s, const sm_ga_space *sp, const double *from)
-{
-    nlopt_opt opt = nlopt_create(NLOPT_LN_COBYLA, 3);
-    if (!opt)
-        return;
-    double x[3], step[3], fval;
-    for (int g = 0; g < 3; g++) {
-        x[g] = fmin(sp->hi[g], fmax(sp->lo[g], from[g]));
-        step[g] = fmax(1e-3 * (sp->hi[g] - sp->lo[g]), 1e-9);
-    }
-    nlopt_set_lower_bounds(opt, sp->lo);
-    nlopt_set_upper_bounds(opt, sp->hi);
-    nlopt_set_min_objective(opt, cobyla_objective, s);
-    nlopt_add_inequality_constraint(opt, cobyla_violation, s, 0.0);
-    nlopt_set_xtol_abs1(opt, SM_BOUNDARY_TOL);
-    nlopt_set_initial_step(opt, step);
-    nlopt_set_maxeval(opt, REFINE_MAXEVAL);
-    nlopt_optimize(opt, x, &fval);
-    nlopt_destroy(opt);
+    return sm_feasible(&s->work, x[2], evaluations);
 }
 
 /* For fixed ends the cost is convex in a6: from a feasible x, toward the
@@ -288,12 +107,8 @@ static void polish_a6(search *s, double *x)
 {
     set_ends(s, x);
     double target = sm_theta_g_best_a6(s->work.theta_i, s->work.theta_f, s->a6_lo, s->a6_hi);
-    if (target == x[2])
-        return;
-    if (sm_feasible(&s->work, target, &s->evaluations))
-        x[2] = target;
-    else
-        x[2] = sm_bisect_boundary(&s->work, x[2], target, &s->evaluations);
+    if (target != x[2])
+        x[2] = sm_feasible_toward(&s->work, x[2], target, &s->evaluations);
 }
 
 /* An end that has moved a hair is put back when that costs nothing: no
@@ -302,30 +117,28 @@ static void snap_ends(search *s)
 {
     for (int e = 0; e < 2; e++) {
         double x[3];
-        memcpy(x, s->best_x, sizeof x);
+        memcpy(x, s->ref.best_x, sizeof x);
         x[e] = e ? s->goal->theta0 : s->start->theta0;
-        if (x[e] == s->best_x[e] || !feasible(s, x))
+        if (x[e] == s->ref.best_x[e] || !ends_feasible(s, x, &s->evaluations))
             continue;
         polish_a6(s, x);
-        set_ends(s, x);
-        double f = total_cost(s, x[2]);
-        if (f <= s->best_f + SNAP_SLACK) {
-            memcpy(s->best_x, x, sizeof x);
-            s->best_f = f;
+        double f = ends_cost(s, x);
+        if (f <= s->ref.best_f + SNAP_SLACK) {
+            memcpy(s->ref.best_x, x, sizeof x);
+            s->ref.best_f = f;
         }
     }
 }
 
 /* One GA run over the space, then COBYLA from each of its best few
  * finalists: the feasible set is rarely convex here. */
-static void search_run(sm_planner *pl, const sm_ga_params *params, const sm_ga_space *sp, search *s,
-                       sm_cost *ga_best)
+static void search_run(sm_planner *pl, const sm_ga_params *params, search *s, sm_cost *ga_best)
 {
     sm_ga_outcome ga;
     sm_progress_fn progress;
     void *progress_ctx;
     sm_planner_progress(pl, &progress, &progress_ctx);
-    if (sm_ga_minimize(params, sp, search_cost, s, progress, progress_ctx, &ga) != SM_OK)
+    if (sm_ga_minimize(params, &s->ref.space, search_cost, s, progress, progress_ctx, &ga) != SM_OK)
         return;
     s->evaluations += ga.evaluations;
     if (sm_cost_better(&ga.best, ga_best))
@@ -334,8 +147,8 @@ static void search_run(sm_planner *pl, const sm_ga_params *params, const sm_ga_s
         if (i > 0 && ga.finalist_violations[i] != 0)
             continue;
         if (ga.finalist_violations[i] == 0)
-            consider(s, ga.finalist_x[i]);
-        refine(s, sp, ga.finalist_x[i]);
+            sm_refiner_consider(&s->ref, ga.finalist_x[i]);
+        sm_refiner_cobyla(&s->ref, ga.finalist_x[i]);
         starts++;
     }
 }
@@ -354,17 +167,18 @@ static int search_ends(sm_planner *pl, const sm_request *req, const sm_problem *
     s->work.map = NULL; /* what pb's map proves holds for pb's own ends only */
     s->a6_lo = req->ga.a6_min;
     s->a6_hi = req->ga.a6_max;
+    s->ref = (sm_refiner){.space = sp, .cost = ends_cost, .violation = ends_violation,
+                          .feasible = ends_feasible, .ctx = s, .maxeval = REFINE_MAXEVAL};
     ga_best->violations = INT32_MAX;
     ga_best->objective = INFINITY;
     for (int run = 0; run < SEARCH_RUNS; run++) {
         params.seed = run == 0 ? req->ga.seed : sm_rng_next(&seeds) >> 11;
-        search_run(pl, &params, &sp, s, ga_best);
+        search_run(pl, &params, s, ga_best);
     }
-    if (!s->have_best)
+    if (!s->ref.have_best)
         return 0;
-    polish_a6(s, s->best_x);
-    set_ends(s, s->best_x);
-    s->best_f = total_cost(s, s->best_x[2]);
+    polish_a6(s, s->ref.best_x);
+    s->ref.best_f = ends_cost(s, s->ref.best_x);
     snap_ends(s);
     return 1;
 }
@@ -477,7 +291,7 @@ static void plan_repaired(sm_planner *pl, const sm_request *req, search *s, cons
         return;
     const double *end = out->num_post_samples ? out->post_samples[out->num_post_samples - 1].q : out->q_final;
     int turns[3];
-    out->goal = sm_goal_of(branch_of(req->q_initial), end, req->q_final, turns);
+    out->goal = sm_goal_of(sm_elbow_branch(req->q_initial), end, req->q_final, turns);
     out->status = out->violations || out->goal == SM_GOAL_OTHER_BRANCH ? SM_INFEASIBLE : SM_OK;
 }
 
@@ -504,8 +318,10 @@ static void describe_self_motion(const sm_result *res, char *buf, size_t len)
 /* ---- the three repairs ---- */
 
 typedef struct {
-    sm_planner *pl;
+    sm_planner *pl;        /* the caller's: every plan */
+    sm_planner *own;       /* repair's: the request's problem, for the scans */
     const sm_request *req; /* the caller's, with repair off */
+    int sigma;             /* q_initial's elbow branch */
     long evaluations;
     char why[SM_MESSAGE_LEN];
 } attempt;
@@ -543,7 +359,7 @@ static int try_labels(attempt *at, sm_result *res)
         else
             r.q_initial[2] -= turn;
         r.feasible_intervals = 0;
-        sm_status st = sm_planner_solve(at->pl, &r, &t);
+        sm_status st = sm_planner_solve_plain(at->pl, &r, &t);
         at->evaluations += t.evaluations;
         if (st == SM_OK && req->feasible_intervals) {
             double a6 = t.a6;
@@ -556,7 +372,7 @@ static int try_labels(attempt *at, sm_result *res)
             int k3[3];
             sm_result_free(res);
             *res = t;
-            res->goal = sm_goal_of(branch_of(req->q_initial), res->q_final, req->q_final, k3);
+            res->goal = sm_goal_of(sm_elbow_branch(req->q_initial), res->q_final, req->q_final, k3);
             res->repaired = 1;
             res->repair = SM_REPAIR_LABELS;
             snprintf(res->message, sizeof res->message,
@@ -575,17 +391,17 @@ static int try_labels(attempt *at, sm_result *res)
 /* Sets up the request's problem and scans the reorientation at B0, and at
  * Bn when q_final is on q_initial's branch (*goal_on_branch).  NULL when out
  * of memory. */
-static reorientation *scan_ends(attempt *at, const sm_problem **pb, int *goal_on_branch)
+static sm_reorientation *scan_ends(attempt *at, const sm_problem **pb, int *goal_on_branch)
 {
     const sm_request *req = at->req;
     sm_result scratch;
-    reorientation *ro;
-    if (!(*pb = sm_planner_problem(at->pl, req, &scratch)) || !(ro = malloc(2 * sizeof *ro)))
+    sm_reorientation *ro;
+    if (!(*pb = sm_planner_problem(at->own, req, &scratch)) || !(ro = malloc(2 * sizeof *ro)))
         return NULL;
-    scan_reorientation(*pb, sm_path_start(req), req->q_initial, &ro[0]);
-    *goal_on_branch = branch_of(req->q_final) == (*pb)->sigma;
+    sm_reorientation_scan(*pb, sm_path_start(req), req->q_initial, &ro[0]);
+    *goal_on_branch = sm_elbow_branch(req->q_final) == at->sigma;
     if (*goal_on_branch)
-        scan_reorientation(*pb, last_point(req), req->q_final, &ro[1]);
+        sm_reorientation_scan(*pb, last_point(req), req->q_final, &ro[1]);
     return ro;
 }
 
@@ -594,7 +410,7 @@ static int try_self_motion(attempt *at, sm_result *res)
     const sm_request *req = at->req;
     const sm_problem *pb;
     int goal_on_branch, ok = 0;
-    reorientation *ro = scan_ends(at, &pb, &goal_on_branch);
+    sm_reorientation *ro = scan_ends(at, &pb, &goal_on_branch);
     search *s = calloc(1, sizeof *s);
     char detail[800], names[96];
     if (!ro || !s)
@@ -615,11 +431,11 @@ static int try_self_motion(attempt *at, sm_result *res)
     s->goal = &ro[1];
     sm_cost ga_best;
     int found = search_ends(at->pl, req, pb, s, &ga_best);
-    at->evaluations += s->evaluations;
+    at->evaluations += s->evaluations + s->ref.evaluations;
     if (!found) {
         char a[320], b[320];
-        describe_interval(&ro[0], "B0", a, sizeof a);
-        describe_interval(&ro[1], "Bn", b, sizeof b);
+        sm_reorientation_describe(&ro[0], "B0", a, sizeof a);
+        sm_reorientation_describe(&ro[1], "Bn", b, sizeof b);
         snprintf(detail, sizeof detail,
                  "self-motion: %s, %s, and no theta_i, theta_f, a6 there is feasible (the best has %d "
                  "flagged samples); ", a, b, ga_best.violations);
@@ -627,7 +443,7 @@ static int try_self_motion(attempt *at, sm_result *res)
         goto done;
     }
     sm_result t;
-    plan_repaired(at->pl, req, s, s->best_x, &t);
+    plan_repaired(at->pl, req, s, s->ref.best_x, &t);
     at->evaluations += t.evaluations;
     if (t.status == SM_INTERNAL) { /* out of memory: nothing more to try */
         sm_result_free(res);
@@ -658,38 +474,17 @@ done:
 
 /* ---- the other elbow branch ---- */
 
-#define REACH_FLAGS (SM_FLAG_UNREACHABLE | SM_FLAG_SINGULAR)
-#define BRANCH_MARGIN 1e-4 /* rad of θg inside the reach limit, so s2 is clearly signed */
-
-/* Where the configuration's branch meets the other one: the end of its
- * reorientation nearest theta0 that reach cuts; the pose just inside it on
- * both branches, with matching labels.  0 when reach cuts neither end. */
-static int branch_crossing(const sm_problem *pb, const reorientation *ro, double q_this[3],
-                           double q_other[3], double *c2)
-{
-    int lo = (ro->cut_lo & REACH_FLAGS) != 0, hi = (ro->cut_hi & REACH_FLAGS) != 0;
-    if (!lo && !hi)
-        return 0;
-    int use_hi = hi && (!lo || ro->hi - ro->theta0 <= ro->theta0 - ro->lo);
-    double end = use_hi ? ro->hi : ro->lo, inside = end + (use_hi ? -BRANCH_MARGIN : BRANCH_MARGIN);
-    double theta = (inside - ro->theta0) * (end - ro->theta0) > 0.0 ? inside : ro->theta0;
-    labels_at(pb, ro, theta, q_this);
-    *c2 = sm_ik(&pb->arm, ro->at, theta, -pb->sigma, q_other);
-    q_other[0] += sm_nearest_turn(q_this[0], q_other[0]);
-    q_other[1] += sm_nearest_turn(q_this[1], q_other[1]);
-    q_other[2] = theta - q_other[0] - q_other[1];
-    return 1;
-}
-
-/* The request's plan, repaired on its own branch if need be. */
+/* The request's plan, repaired on its own branch if need be (with a
+ * planner of its own for the scans, so the caller's problem stays put). */
 static int plan_or_repair(sm_planner *pl, const sm_request *req, sm_result *res, long *evaluations)
 {
-    sm_status st = sm_planner_solve(pl, req, res);
+    sm_status st = sm_planner_solve_plain(pl, req, res);
     *evaluations += res->evaluations;
     if (st != SM_INFEASIBLE)
         return st == SM_OK;
-    attempt at = {pl, req, 0, ""};
-    int ok = try_labels(&at, res) || try_self_motion(&at, res);
+    attempt at = {pl, sm_planner_create(), req, sm_elbow_branch(req->q_initial), 0, ""};
+    int ok = at.own && (try_labels(&at, res) || try_self_motion(&at, res));
+    sm_planner_destroy(at.own);
     *evaluations += at.evaluations;
     return ok;
 }
@@ -701,14 +496,14 @@ static int try_other_branch(attempt *at, sm_result *res)
     const sm_request *req = at->req;
     const sm_problem *pb;
     int goal_switch;
-    reorientation *ro = scan_ends(at, &pb, &goal_switch);
+    sm_reorientation *ro = scan_ends(at, &pb, &goal_switch);
     double q_in[3], q_alt_i[3], q_out[3], q_alt_f[3], c2_in = 0.0, c2_out = 0.0;
     sm_request alt = *req;
     sm_result plan;
     if (!ro)
         return 0;
-    if (ro[0].flags0 || !branch_crossing(pb, &ro[0], q_in, q_alt_i, &c2_in) ||
-        (goal_switch && (ro[1].flags0 || !branch_crossing(pb, &ro[1], q_out, q_alt_f, &c2_out)))) {
+    if (ro[0].flags0 || !sm_reorientation_crossing(pb, &ro[0], q_in, q_alt_i, &c2_in) ||
+        (goal_switch && (ro[1].flags0 || !sm_reorientation_crossing(pb, &ro[1], q_out, q_alt_f, &c2_out)))) {
         note_why(at, "other branch: reach cuts neither end of the reorientation at B0 or at Bn, "
                      "so the elbow cannot pass straight or folded there; ");
         free(ro);
@@ -732,7 +527,7 @@ static int try_other_branch(attempt *at, sm_result *res)
     }
     int turns[3];
     const double *end = plan.num_post_samples ? plan.post_samples[plan.num_post_samples - 1].q : plan.q_final;
-    plan.goal = sm_goal_of(pb->sigma, end, req->q_final, turns);
+    plan.goal = sm_goal_of(at->sigma, end, req->q_final, turns);
     plan.status = SM_INFEASIBLE;
     plan.repaired = 0;
     plan.repair = SM_REPAIR_OTHER_BRANCH;
@@ -756,9 +551,15 @@ sm_status sm_repair_solve(sm_planner *pl, const sm_request *req, sm_result *res)
     memset(res, 0, sizeof *res);
     if ((res->status = sm_request_validate(req, res->message, sizeof res->message)) != SM_OK)
         return res->status;
-    if (sm_planner_solve(pl, &plain, res) != SM_INFEASIBLE)
+    if (sm_planner_solve_plain(pl, &plain, res) != SM_INFEASIBLE)
         return res->status;
-    attempt at = {pl, &plain, res->evaluations, ""};
+    attempt at = {pl, sm_planner_create(), &plain, sm_elbow_branch(req->q_initial), res->evaluations, ""};
+    if (!at.own) {
+        sm_result_free(res);
+        memset(res, 0, sizeof *res);
+        snprintf(res->message, sizeof res->message, "out of memory");
+        return res->status = SM_INTERNAL;
+    }
     if (!try_labels(&at, res) && !try_self_motion(&at, res) && !try_other_branch(&at, res)) {
         size_t used = strlen(res->message), why = strlen(at.why);
         if (why >= 2)
@@ -766,6 +567,7 @@ sm_status sm_repair_solve(sm_planner *pl, const sm_request *req, sm_result *res)
         if (used + 2 < sizeof res->message)
             snprintf(res->message + used, sizeof res->message - used, "; no repair found: %s", at.why);
     }
+    sm_planner_destroy(at.own);
     res->evaluations = at.evaluations;
     res->solve_seconds = sm_seconds_now() - start;
     return res->status;

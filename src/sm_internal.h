@@ -417,6 +417,10 @@ int sm_map_run_end(const sm_problem *prob, double a6, double *end);
 
 /* ---- planner.c ---- */
 
+/* sm_planner_solve without repair, whatever req->repair says: the plan
+ * for the request as given. */
+sm_status sm_planner_solve_plain(sm_planner *planner, const sm_request *req, sm_result *res);
+
 /* Validates req and sets up the planner's problem for it (NULL, with
  * res->message, when invalid): for tools that probe a6 directly. */
 const sm_problem *sm_planner_problem(sm_planner *planner, const sm_request *req, sm_result *res);
@@ -432,13 +436,46 @@ void sm_planner_progress(const sm_planner *planner, sm_progress_fn *fn, void **c
 /* How a plan ending at q_end on elbow branch sigma compares with q_final;
  * turns gets q_end - q_final in whole turns. */
 sm_goal_match sm_goal_of(int sigma, const double q_end[3], const double q_final[3], int turns[3]);
-/* CLOCK_MONOTONIC, in seconds. */
-double sm_seconds_now(void);
+
+/* ---- reorient.c ---- */
+
+#define SM_REORIENT_STEPS 720 /* scan points per turn of θg, each way from the start */
+#define SM_REORIENT_STEP (SM_TWO_PI / SM_REORIENT_STEPS)
+
+/* The θg interval [lo, hi] around theta0 that the arm can turn through
+ * while holding `at`, and the q1 labels met on the way (q2's offset is fixed
+ * on one branch, q3 follows from θg), so that a pose inside it gets the
+ * labels the self-motion arrives with. */
+typedef struct {
+    sm_vec2 at;
+    uint64_t all[SM_MASK_WORDS]; /* every obstacle */
+    double q0[3], theta0, lo, hi;
+    unsigned flags0;         /* non-zero: the configuration itself is flagged */
+    unsigned cut_lo, cut_hi; /* flags past each end; 0: a whole turn, no cut */
+    double q2_offset;
+    int n_lo, n_hi;
+    double q1_lo[SM_REORIENT_STEPS + 1], q1_hi[SM_REORIENT_STEPS + 1]; /* at theta0 -/+ k steps */
+} sm_reorientation;
+
+/* Scans the interval about q, holding at; q must be on the problem's
+ * elbow branch. */
+void sm_reorientation_scan(const sm_problem *prob, sm_vec2 at, const double q[3], sm_reorientation *ro);
+/* The pose at theta inside the interval, with the labels the self-motion
+ * from q0 arrives with; q0 itself at theta0. */
+void sm_reorientation_labels(const sm_problem *prob, const sm_reorientation *ro, double theta, double q[3]);
+/* "at POINT theta_g can turn within [lo, hi] (what cuts each end)". */
+void sm_reorientation_describe(const sm_reorientation *ro, const char *point, char *buf, size_t len);
+/* Where the branch meets the other one: the end nearest theta0 that reach
+ * cuts; the pose just inside it on both branches, with matching labels, and
+ * c2 there.  0 when reach cuts neither end. */
+int sm_reorientation_crossing(const sm_problem *prob, const sm_reorientation *ro, double q_this[3],
+                              double q_other[3], double *c2);
 
 /* ---- repair.c ---- */
 
 /* sm_planner_solve for a request with repair set: the plain plan, and when
- * that is infeasible the repairs of sm_repair_kind in turn. */
+ * that is infeasible the repairs of sm_repair_kind in turn.  It plans only
+ * through sm_planner_solve_plain and sm_planner_evaluate. */
 sm_status sm_repair_solve(sm_planner *planner, const sm_request *req, sm_result *res);
 
 /* ---- exact.c ---- */
@@ -459,6 +496,30 @@ int sm_feasible_band(const sm_problem *prob, double lo, double hi, double resolu
                      sm_interval *intervals, int max, long *evaluations, int *truncated);
 
 /* ---- refine.c ---- */
+
+/* The refinement engine: COBYLA over space from given points, keeping the
+ * best point the flag check confirms.  cost is what is minimised;
+ * violation is continuous, <= 0 where feasible (a guide: feasible decides,
+ * counting its checks in *evaluations).  A plain struct: fill the first
+ * six fields and the best so far (have_best 0: none), then consider and
+ * run COBYLA as often as wanted; evaluations counts COBYLA's and
+ * consider's. */
+typedef struct {
+    sm_ga_space space;
+    double (*cost)(void *ctx, const double *x);
+    double (*violation)(void *ctx, const double *x);
+    int (*feasible)(void *ctx, const double *x, long *evaluations);
+    void *ctx;
+    int maxeval; /* per COBYLA run */
+    int have_best;
+    double best_x[SM_GA_MAX_GENES], best_f;
+    long evaluations;
+} sm_refiner;
+
+/* x becomes the best when it costs less and is feasible. */
+void sm_refiner_consider(sm_refiner *refiner, const double *x);
+/* One COBYLA run from `from` (clamped to the space); 0 when NLopt failed. */
+int sm_refiner_cobyla(sm_refiner *refiner, const double *from);
 
 typedef struct {
     double a6;
