@@ -63,74 +63,16 @@ include(${LCM_USE_FILE})
 message(STATUS "LCM ${LCM_VERSION} from ${lcm_DIR}")
 add_compile_definitions(SM_VERSION="${PROJECT_VERSION}")
 
-# The planning core: no JSON, no LCM.
-add_library(selfmotion STATIC
-  src/bezier.c src/path.c src/theta.c src/timing.c src/kinematics.c src/collision.c src/rng.c src/ga.c
-  src/trajectory.c src/swept.c src/map.c src/exact.c src/refine.c src/reorient.c src/repair.c src/request.c src/planner.c src/solve.c)
-target_include_directories(selfmotion PUBLIC src)
-target_link_libraries(selfmotion PRIVATE ccd NLopt::nlopt PUBLIC m)
-
-# The JSON front end, shared by the CLI and the tests.
-add_library(selfmotion_json STATIC src/json.c)
-target_link_libraries(selfmotion_json PUBLIC selfmotion PRIVATE cjson)
-
-# LCM types: C for the daemon, Java for lcm-spy, Python for clients; all
-# generated at build time into build/lcmtypes/.
-file(GLOB SM_LCM_TYPES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/lcmtypes/*.lcm)
-set(SM_LCMTYPES_DIR ${CMAKE_BINARY_DIR}/lcmtypes)
-lcm_wrap_types(C_SOURCES sm_lcm_c_sources C_HEADERS sm_lcm_c_headers
-  DESTINATION ${SM_LCMTYPES_DIR}/c ${SM_LCM_TYPES})
-lcm_wrap_types(PYTHON_SOURCES sm_lcm_py_sources DESTINATION ${SM_LCMTYPES_DIR}/python ${SM_LCM_TYPES})
-lcm_wrap_types(JAVA_SOURCES sm_lcm_java_sources DESTINATION ${SM_LCMTYPES_DIR}/java ${SM_LCM_TYPES})
-
-add_library(selfmotion_lcmtypes STATIC ${sm_lcm_c_sources})
-target_include_directories(selfmotion_lcmtypes SYSTEM PUBLIC ${SM_LCMTYPES_DIR}/c)
-target_compile_options(selfmotion_lcmtypes PRIVATE -w)
-# LCM's lcm_coretypes.h encodes and decodes a double through an int64_t
-# pointer (and a float through an int32_t one): type punning that C's
-# aliasing rules leave undefined.  With LTO, GCC inlined the generated
-# decoder into the glue and read the doubles back as the zeros a memset had
-# left (clearance, link radius, link lengths, duration lost over LCM).  So
-# every translation unit that includes the generated headers is compiled
-# with -fno-strict-aliasing: a PUBLIC option, which follows the headers to
-# every target that links the types or the glue (the replay, the daemon,
-# selfmotion-plan, the bench, the LCM tests, the fuzz harnesses).  It travels
-# with the headers rather than keeping the types out of LTO because the
-# punning sits in static inline functions that compile into whoever
-# includes them (LCM's C++ types are headers only, all of them), and so the
-# planning core, which never sees an LCM header, keeps strict aliasing and
-# its LTO.  GCC and clang both keep the flag per function across LTO.
-target_compile_options(selfmotion_lcmtypes PUBLIC -fno-strict-aliasing)
-target_link_libraries(selfmotion_lcmtypes PUBLIC lcm)
-add_custom_target(selfmotion_lcmtypes_python ALL DEPENDS ${sm_lcm_py_sources})
-
-find_package(Java 11 REQUIRED COMPONENTS Development)
-include(UseJava)
-add_jar(selfmotion_lcmtypes_jar SOURCES ${sm_lcm_java_sources} INCLUDE_JARS lcm-java
-  OUTPUT_NAME selfmotion_lcmtypes OUTPUT_DIR ${SM_LCMTYPES_DIR})
-
-# The LCM glue: the only code that encodes or decodes the types.
-add_library(selfmotion_lcm STATIC src/lcm_glue.c src/replay.c src/outbox.c)
-target_link_libraries(selfmotion_lcm PUBLIC selfmotion selfmotion_lcmtypes)
-
-add_executable(selfmotion-plan src/plan_main.c)
-target_link_libraries(selfmotion-plan PRIVATE selfmotion_json selfmotion_lcm)
-
-add_executable(selfmotiond src/daemon_main.c)
-target_link_libraries(selfmotiond PRIVATE selfmotion_lcm Threads::Threads)
-
-add_executable(selfmotion-bench tools/bench.c tools/bench_daemon.c)
-target_link_libraries(selfmotion-bench PRIVATE selfmotion_json selfmotion_lcm cjson Threads::Threads)
-target_compile_definitions(selfmotion-bench PRIVATE SM_CASES_DIR="${SM_SHARED_DIR}/cases"
-  SM_TEST_CASES_DIR="${PROJECT_SOURCE_DIR}/tests/cases")
-
-# Random problems, for the quality benchmark and the tests.
-add_library(selfmotion_problems STATIC tools/random_problem.c)
-target_include_directories(selfmotion_problems PUBLIC tools)
-target_link_libraries(selfmotion_problems PUBLIC selfmotion)
-
-add_executable(selfmotion-quality tools/quality.c)
-target_link_libraries(selfmotion-quality PRIVATE selfmotion_problems)
+# The layers, bottom up; each folder owns its targets, and each target
+# has a selfmotion:: alias, the name its users link.
+add_subdirectory(src/core)     # selfmotion::core: the planner, no JSON, no LCM
+add_subdirectory(src/json)     # selfmotion::json: JSON requests and results
+add_subdirectory(lcmtypes)     # selfmotion::lcmtypes: the generated C, Java and Python types
+add_subdirectory(src/lcm)      # selfmotion::lcm: encode, decode, answer, replay
+add_subdirectory(src/daemon)   # selfmotion::daemon: the daemon's cache, queue and outbox
+add_subdirectory(src/programs) # selfmotiond, selfmotion-plan
+add_subdirectory(tests/support) # random problems, for the tests and the quality benchmark
+add_subdirectory(tools)        # selfmotion-bench, selfmotion-quality
 
 include(CTest)
 if(BUILD_TESTING)

@@ -11,8 +11,7 @@ import unittest
 
 import invalid_requests
 
-PLAN = sys.argv[1]
-CASES = sys.argv[2]
+from sm_build import CASES, PLAN
 RESULT_KEYS = {"status", "message", "flags", "a6", "objective", "theta_g_initial",
                "theta_g_final", "q_initial", "q_final", "evaluations", "solve_seconds", "samples"}
 SAMPLE_KEYS = {"t", "r", "x", "y", "theta_g", "q", "qd", "qdd", "position_error", "flags"}

@@ -5,7 +5,7 @@ selfmotion-plan's, a case given on the command line is the same case, a
 request sent before the daemon is up is retried and planned against the
 client's own obstacles, and with no daemon the client times out with code 4.
 
-usage: test_client.py SELFMOTIOND SELFMOTION-PLAN CASES_DIR"""
+CTest runs it; the build's programs come from sm_build."""
 import json
 import os
 import subprocess
@@ -14,11 +14,10 @@ import tempfile
 import time
 import unittest
 
-DAEMON, PLAN, CASES = sys.argv[1:4]
-TOOLS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tools")
+import selfmotion_lcm as sml
+from sm_build import CASES, DAEMON, PLAN, TOOLS
+
 CLIENT = os.path.join(TOOLS, "selfmotion-client")
-sys.path.insert(0, TOOLS)
-import selfmotion_lcm as sml  # noqa: E402
 PORT = 50000 + 3 * (os.getpid() % 3333)  # three ports of its own: PORT, +1, +2
 URL = "udpm://239.255.76.67:%d?ttl=0&recv_buf_size=4194304" % PORT
 QUIET_URL = "udpm://239.255.76.67:%d?ttl=0" % (PORT + 1)  # nobody listens here

@@ -3,7 +3,7 @@
 shared cases over LCM give the very numbers selfmotion-plan prints as JSON,
 progress ends with done, and the heartbeat reports the counters.
 
-usage: test_daemon.py SELFMOTIOND SELFMOTION-PLAN CASES_DIR"""
+CTest runs it; the build's programs come from sm_build."""
 import json
 import math
 import os
@@ -12,12 +12,9 @@ import sys
 import time
 import unittest
 
-DAEMON, PLAN, CASES = sys.argv[1:4]
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tools"))
-import selfmotion_lcm  # noqa: E402
-from selfmotion import daemon_status_t, joint_trajectory_t  # noqa: E402
-
-TEST_CASES = os.path.join(os.path.dirname(os.path.abspath(__file__)), "cases")
+import selfmotion_lcm
+from selfmotion import daemon_status_t, joint_trajectory_t
+from sm_build import CASES, DAEMON, PLAN, TEST_CASES
 REPAIRS = {"none": joint_trajectory_t.REPAIR_NONE, "labels": joint_trajectory_t.REPAIR_LABELS,
            "self_motion": joint_trajectory_t.REPAIR_SELF_MOTION,
            "other_branch": joint_trajectory_t.REPAIR_OTHER_BRANCH}

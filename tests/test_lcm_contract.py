@@ -15,7 +15,7 @@ and an infinity in every double of a request and an obstacle set, is
 refused over LCM with STATUS_INVALID and the field named as the message
 names it.
 
-usage: test_lcm_contract.py SELFMOTIOND SELFMOTION-PLAN CASES_DIR"""
+CTest runs it; the build's programs come from sm_build."""
 import copy
 import json
 import math
@@ -27,12 +27,10 @@ import tempfile
 import time
 import unittest
 
-DAEMON, PLAN, CASES = sys.argv[1:4]
-HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, os.path.join(HERE, "..", "tools"))
-import lcm  # noqa: E402
-import selfmotion_lcm as sml  # noqa: E402
-from selfmotion import joint_trajectory_t, obstacle_t, path_request_t, trajectory_sample_t  # noqa: E402
+import lcm
+import selfmotion_lcm as sml
+from selfmotion import joint_trajectory_t, obstacle_t, path_request_t, trajectory_sample_t
+from sm_build import CASES, DAEMON, PLAN, TEST_CASES
 
 import invalid_requests  # noqa: E402
 
@@ -43,7 +41,7 @@ FIRST_ID = (os.getpid() << 24) + 1000
 
 
 def load(name):
-    for folder in (os.path.join(HERE, "cases"), CASES):
+    for folder in (TEST_CASES, CASES):
         path = os.path.join(folder, name + ".json")
         if os.path.exists(path):
             with open(path) as f:

@@ -22,8 +22,8 @@
 #include "selfmotion_daemon_status_t.h"
 #include "selfmotion_joint_trajectory_t.h"
 #include "selfmotion_plan_progress_t.h"
-#include "sm_lcm.h"
-#include "sm_outbox.h"
+#include <selfmotion/lcm.h>
+#include "outbox.h"
 #include "support.h"
 #include "planner_fixture.h"
 

@@ -4,7 +4,7 @@ asked for; the arm it draws is the planner's (forward kinematics lands on
 the samples' path points); flagged samples, and only they, are red; overlays,
 SVG and LCM logs (requests in one log, replies in another) work.
 
-usage: test_plot.py SELFMOTION-PLAN CASES_DIR"""
+CTest runs it; the build's programs come from sm_build."""
 import json
 import os
 import struct
@@ -16,11 +16,8 @@ import unittest
 
 import numpy as np
 
-PLAN, CASES = sys.argv[1:3]
-TEST_CASES = os.path.join(os.path.dirname(os.path.abspath(__file__)), "cases")
-TOOLS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tools")
-sys.path.insert(0, TOOLS)
-import plot  # noqa: E402
+import plot
+from sm_build import CASES, PLAN, TEST_CASES, TOOLS
 
 PLOT = [sys.executable, os.path.join(TOOLS, "plot.py")]
 RED = np.array([0xd6, 0x27, 0x28]) / 255.0

@@ -13,8 +13,7 @@ import unittest
 import numpy as np
 from scipy.interpolate import CubicSpline
 
-PLAN = sys.argv[1]
-CASES = sys.argv[2]
+from sm_build import CASES, PLAN
 LINKS = (30.0, 30.0, 20.0)
 
 

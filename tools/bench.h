@@ -2,7 +2,7 @@
 #ifndef SM_BENCH_H
 #define SM_BENCH_H
 
-#include "sm_json.h"
+#include <selfmotion/json.h>
 
 double bench_now(void);
 /* The q-quantile of v[0..n) (sorts v). */

@@ -13,7 +13,7 @@
 #include <lcm/lcm.h>
 
 #include "bench.h"
-#include "sm_lcm.h"
+#include <selfmotion/lcm.h>
 
 #define WARMUP 5
 

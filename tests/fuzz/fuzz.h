@@ -8,7 +8,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "sm.h"
+#include <selfmotion/selfmotion.h>
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 

@@ -4,7 +4,7 @@
 #include <string.h>
 
 #include "fuzz.h"
-#include "sm_json.h"
+#include <selfmotion/json.h>
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {

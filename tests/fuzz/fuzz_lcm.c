@@ -6,7 +6,7 @@
 #include <stdlib.h>
 
 #include "fuzz.h"
-#include "sm_lcm.h"
+#include <selfmotion/lcm.h>
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {

@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """Soak and restart runs against a selfmotiond of their own on a private URL.
 
-    .venv/bin/python tools/soak.py DAEMON [--requests 20000] [--garbage-every 50]
-    .venv/bin/python tools/soak.py DAEMON --restart [--requests 300]
+    .venv/bin/python tests/soak.py DAEMON [--requests 20000] [--garbage-every 50]
+    .venv/bin/python tests/soak.py DAEMON --restart [--requests 300]
 
 Soak: requests as fast as this client can send them (a window far larger
 than the daemon's bounded queue, so many are answered BUSY), with garbage
@@ -29,8 +29,8 @@ import subprocess
 import sys
 import time
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, HERE)
+# Under CTest PYTHONPATH names the tools; by hand they are beside tests/.
+sys.path.append(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tools"))
 import selfmotion_lcm as sml  # noqa: E402
 
 # A small, quick plan: paper-I's path, few samples.

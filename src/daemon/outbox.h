@@ -14,7 +14,7 @@
 
 #include <stdint.h>
 
-#include "sm_lcm.h"
+#include <selfmotion/lcm.h>
 
 typedef enum {
     SM_OUT_REPLY,

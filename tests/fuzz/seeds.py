@@ -5,7 +5,7 @@ harness's input (two bytes giving the obstacle set's length, the
 obstacle_set_t, then the path_request_t), plus a few requests each limit
 or check refuses.  Run again after a message type changes.
 
-    .venv/bin/python tools/fuzz_seeds.py [../shared/cases]"""
+    .venv/bin/python tests/fuzz/seeds.py [../shared/cases]"""
 import glob
 import json
 import os
@@ -13,10 +13,9 @@ import struct
 import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, HERE)
+ROOT = os.path.join(HERE, "..", "..")
+sys.path.insert(0, os.path.join(ROOT, "tools"))
 import selfmotion_lcm as sml  # noqa: E402
-
-ROOT = os.path.join(HERE, "..")
 
 
 def variants(case):

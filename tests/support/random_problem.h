@@ -2,7 +2,7 @@
 #ifndef SM_RANDOM_PROBLEM_H
 #define SM_RANDOM_PROBLEM_H
 
-#include "sm.h"
+#include "sm_internal.h"
 
 typedef struct {
     sm_request req; /* its obstacles point into obstacles[] */

@@ -2,7 +2,40 @@
 #ifndef SM_INTERNAL_H
 #define SM_INTERNAL_H
 
-#include "sm.h"
+#include <selfmotion/selfmotion.h>
+
+/* ---- bezier.c, theta.c ---- */
+
+/* Bézier curve of degree n = count - 1 at r: position and first two
+ * derivatives with respect to r (any of d1, d2 may be NULL). */
+void sm_bezier_eval(const sm_vec2 *control, int count, double r, sm_vec2 *p, sm_vec2 *d1,
+                    sm_vec2 *d2);
+
+/* θg(r) = a6 r^6 + a5 r^5 + a4 r^4 + a3 r^3 + a0 */
+typedef struct {
+    double a0, a3, a4, a5, a6;
+} sm_theta_poly;
+
+sm_theta_poly sm_theta_g_coeffs(double a6, double theta_i, double theta_f);
+/* Value and derivatives with respect to r (d1, d2 may be NULL). */
+double sm_theta_g_eval(const sm_theta_poly *p, double r, double *d1, double *d2);
+/* Arc length ∫0..1 sqrt(1 + θg'(r)^2) dr, by Gauss–Legendre quadrature. */
+double sm_theta_g_arc_length(const sm_theta_poly *p);
+/* The arc length and its first two derivatives with respect to a6. */
+void sm_theta_g_arc_length_derivs(const sm_theta_poly *p, double *f, double *df, double *d2f);
+/* The a6 in [lo, hi] of least arc length (the objective is convex in a6). */
+double sm_theta_g_best_a6(double theta_i, double theta_f, double lo, double hi);
+
+/* ---- rng.c ---- */
+
+/* The seeded generator behind the GA: xoshiro256** seeded by splitmix64. */
+typedef struct {
+    uint64_t s[4];
+} sm_rng;
+
+void sm_rng_seed(sm_rng *rng, uint64_t seed);
+uint64_t sm_rng_next(sm_rng *rng);
+double sm_rng_uniform(sm_rng *rng); /* [0, 1) with 53 random bits */
 
 #define SM_PI 3.14159265358979323846
 #define SM_TWO_PI (2.0 * SM_PI)

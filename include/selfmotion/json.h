@@ -2,7 +2,7 @@
 #ifndef SM_JSON_H
 #define SM_JSON_H
 
-#include "sm.h"
+#include <selfmotion/selfmotion.h>
 
 #define SM_NAME_LEN 128
 

@@ -5,8 +5,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "sm_json.h"
-#include "sm_replay.h"
+#include <selfmotion/json.h>
+#include <selfmotion/lcm.h>
 
 static const char usage[] =
     "usage: selfmotion-plan [--solver ga|ga+nlopt|exact|fixed] [--a6 V] [--seed N] [--samples N]\n"

@@ -11,7 +11,7 @@
 #include "selfmotion_obstacle_set_t.h"
 #include "selfmotion_path_request_t.h"
 #include "selfmotion_plan_progress_t.h"
-#include "sm_lcm.h"
+#include <selfmotion/lcm.h>
 
 struct sm_lcm_obstacles {
     atomic_int refs;

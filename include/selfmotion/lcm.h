@@ -6,7 +6,7 @@
 
 #include <stdint.h>
 
-#include "sm.h"
+#include <selfmotion/selfmotion.h>
 
 #define SM_LCM_CHANNEL_PATH "SELFMOTION_PATH"
 #define SM_LCM_CHANNEL_OBSTACLES "SELFMOTION_OBSTACLES"
@@ -101,5 +101,17 @@ typedef struct {
 } sm_lcm_counters;
 
 int sm_lcm_encode_status(int64_t utime, const sm_lcm_counters *c, sm_lcm_bytes *out);
+
+/* ---- the LCM log replay (selfmotion-plan --lcm-log-in) ---- */
+
+typedef struct {
+    long requests, replies, decode_errors;
+} sm_replay_stats;
+
+/* Answers every path request of the log at in_path (with the obstacle set
+ * current at that point of the log) and writes the replies to out_path.
+ * Returns 0 with a message when a log cannot be opened. */
+int sm_replay_log(const char *in_path, const char *out_path, const char *prefix,
+                  sm_replay_stats *stats, char *msg, size_t len);
 
 #endif /* SM_LCM_H */

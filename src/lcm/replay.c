@@ -5,7 +5,7 @@
 
 #include <lcm/eventlog.h>
 
-#include "sm_replay.h"
+#include <selfmotion/lcm.h>
 
 typedef struct {
     char path[256], obstacles[256], trajectory[256];

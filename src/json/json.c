@@ -8,7 +8,7 @@
 
 #include <cjson/cJSON.h>
 
-#include "sm_json.h"
+#include <selfmotion/json.h>
 
 typedef struct {
     char *msg;

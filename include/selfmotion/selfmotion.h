@@ -276,27 +276,7 @@ sm_status sm_planner_evaluate(sm_planner *planner, const sm_request *req, double
  * ends' and tools' own timing. */
 double sm_seconds_now(void);
 
-/* ---- building blocks, exposed for tests and tools ---- */
-
-/* Bézier curve of degree n = count - 1 at r: position and first two
- * derivatives with respect to r (any of d1, d2 may be NULL). */
-void sm_bezier_eval(const sm_vec2 *control, int count, double r, sm_vec2 *p, sm_vec2 *d1,
-                    sm_vec2 *d2);
-
-/* θg(r) = a6 r^6 + a5 r^5 + a4 r^4 + a3 r^3 + a0 */
-typedef struct {
-    double a0, a3, a4, a5, a6;
-} sm_theta_poly;
-
-sm_theta_poly sm_theta_g_coeffs(double a6, double theta_i, double theta_f);
-/* Value and derivatives with respect to r (d1, d2 may be NULL). */
-double sm_theta_g_eval(const sm_theta_poly *p, double r, double *d1, double *d2);
-/* Arc length ∫0..1 sqrt(1 + θg'(r)^2) dr, by Gauss–Legendre quadrature. */
-double sm_theta_g_arc_length(const sm_theta_poly *p);
-/* The arc length and its first two derivatives with respect to a6. */
-void sm_theta_g_arc_length_derivs(const sm_theta_poly *p, double *f, double *df, double *d2f);
-/* The a6 in [lo, hi] of least arc length (the objective is convex in a6). */
-double sm_theta_g_best_a6(double theta_i, double theta_f, double lo, double hi);
+/* ---- kinematics, for callers that draw or check a plan ---- */
 
 typedef struct {
     double l1, l2, l3;
@@ -314,15 +294,6 @@ int sm_elbow_branch(const double q[3]);
  * (+1 or -1).  Angles in (-pi, pi].  Returns c2 before clamping: |c2| > 1
  * means unreachable, and q is then the clamped (stretched or folded) pose. */
 double sm_ik(const sm_arm *arm, sm_vec2 p, double theta_g, int sigma, double q[3]);
-
-/* The seeded generator behind the GA: xoshiro256** seeded by splitmix64. */
-typedef struct {
-    uint64_t s[4];
-} sm_rng;
-
-void sm_rng_seed(sm_rng *rng, uint64_t seed);
-uint64_t sm_rng_next(sm_rng *rng);
-double sm_rng_uniform(sm_rng *rng); /* [0, 1) with 53 random bits */
 
 #ifdef __cplusplus
 }

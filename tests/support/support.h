@@ -7,7 +7,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 
-#include "sm_json.h"
+#include <selfmotion/json.h>
+
+#include "sm_internal.h"
 
 /* A case from ../shared/cases, or else from tests/cases. */
 static inline int load_case(const char *name, sm_json_request *out)

@@ -3,7 +3,7 @@
 #ifndef SM_TEST_PLANNER_FIXTURE_H
 #define SM_TEST_PLANNER_FIXTURE_H
 
-#include "sm.h"
+#include <selfmotion/selfmotion.h>
 
 static sm_planner *planner;
 

@@ -1,7 +1,7 @@
 /* The daemon's outbox (see sm_outbox.h). */
 #include <stdlib.h>
 
-#include "sm_outbox.h"
+#include "outbox.h"
 
 static int append(sm_outbox *o, const char *channel, sm_lcm_bytes bytes, sm_out_kind kind,
                   int64_t request_id)

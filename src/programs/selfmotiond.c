@@ -20,8 +20,8 @@
 
 #include <lcm/lcm.h>
 
-#include "sm_lcm.h"
-#include "sm_outbox.h"
+#include <selfmotion/lcm.h>
+#include "outbox.h"
 
 #define DEFAULT_URL "udpm://239.255.76.67:7667?ttl=0"
 #define PROGRESS_PERIOD 0.05

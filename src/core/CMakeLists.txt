@@ -1,0 +1,16 @@
+# The planning core: no JSON, no LCM.  Its public header is
+# include/selfmotion/selfmotion.h; sm_internal.h is private to it, and
+# selfmotion::internal hands it to the tests and tools that probe the core's
+# building blocks, and to nothing else.
+add_library(selfmotion STATIC
+  bezier.c path.c theta.c timing.c kinematics.c collision.c rng.c ga.c
+  trajectory.c swept.c map.c exact.c refine.c reorient.c repair.c request.c planner.c solve.c)
+target_include_directories(selfmotion PUBLIC ${PROJECT_SOURCE_DIR}/include
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(selfmotion PRIVATE ccd NLopt::nlopt PUBLIC m)
+add_library(selfmotion::core ALIAS selfmotion)
+
+add_library(selfmotion_internal INTERFACE)
+target_include_directories(selfmotion_internal INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(selfmotion_internal INTERFACE selfmotion)
+add_library(selfmotion::internal ALIAS selfmotion_internal)
