@@ -17,8 +17,12 @@ foreach(name kinematics theta bezier collision trajectory cases solvers swept re
 endforeach()
 
 add_executable(test_lcm_glue test_lcm_glue.c)
-target_link_libraries(test_lcm_glue PRIVATE selfmotion_test_support selfmotion_daemon)
+target_link_libraries(test_lcm_glue PRIVATE selfmotion_test_support selfmotion_lcm)
 add_test(NAME lcm_glue COMMAND test_lcm_glue)
+
+add_executable(test_daemon_parts test_daemon_parts.c)
+target_link_libraries(test_daemon_parts PRIVATE selfmotion_test_support selfmotion_daemon)
+add_test(NAME daemon_parts COMMAND test_daemon_parts)
 
 # The Python tests take this build's programs, bindings and cases from
 # sm_build, a module generated into the build tree, and the tools' modules

@@ -21,7 +21,9 @@
 #include <lcm/lcm.h>
 
 #include <selfmotion/lcm.h>
+#include "cache.h"
 #include "outbox.h"
+#include "queue.h"
 
 #define DEFAULT_URL "udpm://239.255.76.67:7667?ttl=0"
 #define PROGRESS_PERIOD 0.05
@@ -73,13 +75,6 @@ static void logf_(int level, const char *fmt, ...)
             names[level], text);
 }
 
-static double mono_seconds(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
-
 static int64_t utime_now(void)
 {
     struct timespec ts;
@@ -88,29 +83,6 @@ static int64_t utime_now(void)
 }
 
 /* ---- state ---- */
-
-enum { ENTRY_EMPTY, ENTRY_IN_FLIGHT, ENTRY_DONE };
-
-/* A request the daemon has taken, and its reply once planned.  A retry that
- * comes while it is queued or planning, or within REPLY_AGAIN_AFTER of the
- * reply going out, is joined: that reply's one publication answers it (the
- * bus carries it to every copy's sender).  A later retry gets the reply
- * again from here, since its sender may have missed it. */
-typedef struct {
-    int state;
-    int64_t request_id;
-    uint64_t digest;
-    unsigned long obstacle_set; /* which set it was planned against */
-    unsigned long last_use;
-    double last_sent;           /* when the reply last went out (mono_seconds) */
-    sm_lcm_bytes reply;
-} cache_entry;
-
-typedef struct {
-    sm_lcm_path path;
-    sm_lcm_obstacles *obstacles;
-    cache_entry *entry;
-} job;
 
 typedef struct {
     const char *url, *prefix;
@@ -125,12 +97,9 @@ typedef struct {
 
     pthread_mutex_t lock; /* everything below */
     pthread_cond_t work;
-    job *queue;
-    int queue_head, queue_len, in_flight, shutting_down;
-    cache_entry *cache;
-    int cache_size;
-    size_t cache_bytes;
-    unsigned long use_clock;
+    sm_job_queue queue;
+    int in_flight, shutting_down;
+    sm_reply_cache cache;
     sm_outbox outbox;
     sm_lcm_obstacles *obstacles; /* the newest set; NULL before any */
     unsigned long obstacle_set;  /* how many sets have arrived */
@@ -177,74 +146,6 @@ static void queue_progress(daemon_state *d, sm_lcm_bytes bytes, int64_t request_
         log_lost(d->ch_progress);
 }
 
-static sm_lcm_bytes copy_bytes(const sm_lcm_bytes *b)
-{
-    sm_lcm_bytes c = {malloc((size_t)b->size), b->size};
-    if (c.data)
-        memcpy(c.data, b->data, (size_t)b->size);
-    else
-        c.size = 0;
-    return c;
-}
-
-/* ---- the reply cache (lock held) ----
- * A retry is the same request_id with the same content under the same
- * obstacle set: after a new set, the same request is planned anew. */
-
-static cache_entry *cache_find(daemon_state *d, int64_t id, uint64_t digest)
-{
-    for (int i = 0; i < d->cache_size; i++) {
-        cache_entry *e = &d->cache[i];
-        if (e->state != ENTRY_EMPTY && e->request_id == id && e->digest == digest &&
-            e->obstacle_set == d->obstacle_set) {
-            e->last_use = ++d->use_clock;
-            return e;
-        }
-    }
-    return NULL;
-}
-
-/* The cache has room for every request that can be in flight plus
- * cache_capacity done ones, so an empty or a done entry always exists. */
-static cache_entry *cache_claim(daemon_state *d, int64_t id, uint64_t digest)
-{
-    cache_entry *victim = NULL;
-    for (int i = 0; i < d->cache_size; i++) {
-        cache_entry *e = &d->cache[i];
-        if (e->state == ENTRY_EMPTY) {
-            victim = e;
-            break;
-        }
-        if (e->state == ENTRY_DONE && (!victim || e->last_use < victim->last_use))
-            victim = e;
-    }
-    d->cache_bytes -= (size_t)victim->reply.size;
-    sm_lcm_bytes_free(&victim->reply);
-    *victim = (cache_entry){.state = ENTRY_IN_FLIGHT, .request_id = id, .digest = digest,
-                            .obstacle_set = d->obstacle_set, .last_use = ++d->use_clock};
-    return victim;
-}
-
-/* Drops the least recently used done replies, other than keep, while the
- * cache holds more than its byte budget. */
-static void cache_trim(daemon_state *d, const cache_entry *keep)
-{
-    size_t budget = (size_t)d->opt.cache_mb << 20;
-    while (d->cache_bytes > budget) {
-        cache_entry *victim = NULL;
-        for (int i = 0; i < d->cache_size; i++) {
-            cache_entry *e = &d->cache[i];
-            if (e->state == ENTRY_DONE && e != keep && (!victim || e->last_use < victim->last_use))
-                victim = e;
-        }
-        if (!victim)
-            return;
-        d->cache_bytes -= (size_t)victim->reply.size;
-        sm_lcm_bytes_free(&victim->reply);
-        victim->state = ENTRY_EMPTY;
-    }
-}
-
 /* ---- workers ---- */
 
 typedef struct {
@@ -260,7 +161,7 @@ static void on_progress(void *ctx, const sm_progress *p)
     progress_ctx *pc = ctx;
     pc->last = *p;
     pc->reported = 1;
-    double now = mono_seconds();
+    double now = sm_seconds_now();
     if (now - pc->last_sent < PROGRESS_PERIOD)
         return;
     pc->last_sent = now;
@@ -273,7 +174,7 @@ static void on_progress(void *ctx, const sm_progress *p)
     wake_lcm_thread(pc->d);
 }
 
-static void finish_job(daemon_state *d, job *jb, sm_lcm_bytes reply, int status, double ms,
+static void finish_job(daemon_state *d, sm_job *jb, sm_lcm_bytes reply, int status, double ms,
                        progress_ctx *pc)
 {
     sm_lcm_bytes done = {NULL, 0};
@@ -282,13 +183,8 @@ static void finish_job(daemon_state *d, job *jb, sm_lcm_bytes reply, int status,
     pthread_mutex_lock(&d->lock);
     if (done.data)
         queue_progress(d, done, jb->path.request_id, 1);
-    cache_entry *e = jb->entry;
-    e->state = ENTRY_DONE;
-    e->last_sent = mono_seconds();
-    e->reply = reply;
-    d->cache_bytes += (size_t)reply.size;
-    cache_trim(d, e);
-    queue_reply(d, copy_bytes(&reply), jb->path.request_id);
+    sm_cache_done(&d->cache, jb->entry, reply, sm_seconds_now());
+    queue_reply(d, sm_bytes_copy(&reply), jb->path.request_id);
     d->in_flight--;
     d->plans++;
     d->plan_ms_total += ms;
@@ -309,24 +205,22 @@ static void *worker_main(void *arg)
     }
     for (;;) {
         pthread_mutex_lock(&d->lock);
-        while (d->queue_len == 0 && !d->shutting_down)
+        while (d->queue.len == 0 && !d->shutting_down)
             pthread_cond_wait(&d->work, &d->lock);
-        if (d->queue_len == 0) {
+        sm_job jb;
+        if (!sm_queue_pop(&d->queue, &jb)) {
             pthread_mutex_unlock(&d->lock);
             break;
         }
-        job jb = d->queue[d->queue_head];
-        d->queue_head = (d->queue_head + 1) % d->opt.queue_capacity;
-        d->queue_len--;
         d->in_flight++;
         pthread_mutex_unlock(&d->lock);
 
-        progress_ctx pc = {d, jb.path.request_id, mono_seconds(), {0}, 0};
+        progress_ctx pc = {d, jb.path.request_id, sm_seconds_now(), {0}, 0};
         sm_planner_set_progress(planner, on_progress, &pc);
-        double t0 = mono_seconds();
+        double t0 = sm_seconds_now();
         sm_lcm_bytes reply;
         int status = sm_lcm_answer(planner, &jb.path, jb.obstacles, utime_now(), &reply, &pc.last);
-        double ms = 1e3 * (mono_seconds() - t0);
+        double ms = 1e3 * (sm_seconds_now() - t0);
         if (!reply.data)
             status = sm_lcm_encode_bare_reply(jb.path.request_id, 0, utime_now(), SM_LCM_INTERNAL,
                                               "out of memory", &reply);
@@ -396,25 +290,18 @@ static void on_path(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
     int64_t obstacles_utime = 0;
     pthread_mutex_lock(&d->lock);
     d->counters.requests_received++;
-    cache_entry *e = cache_find(d, path.request_id, path.digest);
+    sm_cache_entry *e = sm_cache_find(&d->cache, path.request_id, path.digest, d->obstacle_set);
+    sm_job *jb = e ? NULL : sm_queue_push(&d->queue);
     if (e) {
         d->counters.duplicate_requests++;
-        double now = mono_seconds();
-        if (e->state == ENTRY_DONE && now - e->last_sent >= REPLY_AGAIN_AFTER) {
-            cached = copy_bytes(&e->reply);
-            e->last_sent = now;
-        } else {
-            d->counters.joined_retries++;
-        }
-    } else if (d->queue_len == d->opt.queue_capacity) {
+        d->counters.joined_retries += sm_cache_retry(&d->cache, e, sm_seconds_now(), &cached) == SM_RETRY_JOINED;
+    } else if (!jb) {
         busy = 1;
         obstacles_utime = d->obstacles ? sm_lcm_obstacles_utime(d->obstacles) : 0;
     } else {
-        job *jb = &d->queue[(d->queue_head + d->queue_len) % d->opt.queue_capacity];
         jb->path = path;
         jb->obstacles = sm_lcm_obstacles_retain(d->obstacles);
-        jb->entry = cache_claim(d, path.request_id, path.digest);
-        d->queue_len++;
+        jb->entry = sm_cache_claim(&d->cache, path.request_id, path.digest, d->obstacle_set);
         pthread_cond_signal(&d->work);
     }
     pthread_mutex_unlock(&d->lock);
@@ -492,11 +379,11 @@ static void publish_status(daemon_state *d, double started)
     for (int round = 0; round < 8 && !sm_outbox_empty(&d->outbox); round++)
         publish_items_locked(d, sm_outbox_take(&d->outbox));
     c = d->counters;
-    c.queue_depth = d->queue_len;
+    c.queue_depth = d->queue.len;
     c.in_flight = d->in_flight;
     c.mean_plan_ms = d->plans ? d->plan_ms_total / (double)d->plans : 0.0;
     pthread_mutex_unlock(&d->lock);
-    c.uptime_seconds = mono_seconds() - started;
+    c.uptime_seconds = sm_seconds_now() - started;
     sm_lcm_bytes b;
     if (sm_lcm_encode_status(utime_now(), &c, &b)) {
         publish(d, d->ch_status, &b);
@@ -507,7 +394,7 @@ static void publish_status(daemon_state *d, double started)
 static int drained(daemon_state *d)
 {
     pthread_mutex_lock(&d->lock);
-    int done = d->queue_len == 0 && d->in_flight == 0 && sm_outbox_empty(&d->outbox);
+    int done = d->queue.len == 0 && d->in_flight == 0 && sm_outbox_empty(&d->outbox);
     pthread_mutex_unlock(&d->lock);
     return done;
 }
@@ -521,10 +408,10 @@ static void drain_pipe(int fd)
 
 static int run_loop(daemon_state *d, lcm_subscription_t *subs[2])
 {
-    double started = mono_seconds(), next_status = started;
+    double started = sm_seconds_now(), next_status = started;
     int lcm_fd = lcm_get_fileno(d->lcm), stopping = 0;
     for (;;) {
-        double now = mono_seconds();
+        double now = sm_seconds_now();
         if (now >= next_status) {
             publish_status(d, started);
             next_status = now + 1.0;
@@ -625,13 +512,13 @@ static int init_state(daemon_state *d)
     snprintf(d->ch_status, sizeof d->ch_status, "%s%s", p, SM_LCM_CHANNEL_STATUS);
     pthread_mutex_init(&d->lock, NULL);
     pthread_cond_init(&d->work, NULL);
-    d->cache_size = d->opt.cache_capacity + d->opt.queue_capacity + d->opt.workers;
-    d->queue = calloc((size_t)d->opt.queue_capacity, sizeof *d->queue);
-    d->cache = calloc((size_t)d->cache_size, sizeof *d->cache);
+    int queued = sm_queue_init(&d->queue, d->opt.queue_capacity);
+    int cached = sm_cache_init(&d->cache, d->opt.cache_capacity, d->opt.queue_capacity + d->opt.workers,
+                               (size_t)d->opt.cache_mb << 20, REPLY_AGAIN_AFTER);
     d->counters.version = SM_VERSION;
     d->counters.queue_capacity = d->opt.queue_capacity;
     d->counters.workers = d->opt.workers;
-    if (!d->queue || !d->cache || pipe(d->wake) != 0)
+    if (!queued || !cached || pipe(d->wake) != 0)
         return 0;
     fcntl(d->wake[0], F_SETFL, O_NONBLOCK);
     fcntl(d->wake[1], F_SETFL, O_NONBLOCK);
