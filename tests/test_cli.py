@@ -73,6 +73,16 @@ class SharedCases(unittest.TestCase):
         self.assertEqual(p.returncode, 0)
         self.assertEqual(json.loads(p.stdout)["status"], "ok")
 
+    def test_a_request_of_several_megabytes_is_read_whole(self):
+        """Its name comes last, after 3 MiB of spaces: a reader that stops
+        early would lose it, or fail on the cut JSON."""
+        req = case("paper-I")
+        req.pop("name", None)
+        text = json.dumps(req)[:-1] + "," + " " * (3 << 20) + '"name": "at the end"}'
+        rc, out, err = run(text, "--compact", "--samples", "21")
+        self.assertEqual(rc, 0, err)
+        self.assertEqual(json.loads(out)["name"], "at the end")
+
 
 class BadRequests(unittest.TestCase):
     def expect_invalid(self, request, field):

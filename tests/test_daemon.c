@@ -78,19 +78,12 @@ static void on_progress(const lcm_recv_buf_t *rb, const char *ch, void *user)
     }
 }
 
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
-
 /* Handles messages until cond(s) holds or timeout seconds pass. */
 static int pump_until(session *s, int (*cond)(session *, const void *), const void *arg, double timeout)
 {
-    double end = now_s() + timeout * (getenv("SM_MEMCHECK") ? 6.0 : 1.0); /* valgrind is slow */
+    double end = sm_seconds_now() + timeout * (getenv("SM_MEMCHECK") ? 6.0 : 1.0); /* valgrind is slow */
     while (!cond(s, arg)) {
-        if (now_s() > end)
+        if (sm_seconds_now() > end)
             return 0;
         lcm_handle_timeout(s->lcm, 20);
     }
@@ -387,8 +380,8 @@ static void test_bad_input_and_retries(void **state)
     sleep_ms(600); /* past REPLY_AGAIN_AFTER: a sooner retry crossed the reply and is joined to it */
     publish_request(s, &in.req, 4); /* a client's retry */
     int64_t id = 4;
-    double end = now_s() + 5.0;
-    while (s->num_replies == before && now_s() < end)
+    double end = sm_seconds_now() + 5.0;
+    while (s->num_replies == before && sm_seconds_now() < end)
         lcm_handle_timeout(s->lcm, 20);
     assert_int_equal(s->num_replies, before + 1);
     const selfmotion_joint_trajectory_t *again = &s->replies[before];
@@ -546,16 +539,16 @@ static void test_retry_flood(void **state)
     sleep_ms(50);
     publish_request(s, &in.req, 5);
     assert_non_null(wait_reply(s, 5, 10.0));
-    double start = now_s();
+    double start = sm_seconds_now();
     const int copies = 100;
     for (int k = 0; k < copies; k++) {
         publish_request(s, &in.req, 5);
-        double until = now_s() + 0.02;
-        while (now_s() < until)
+        double until = sm_seconds_now() + 0.02;
+        while (sm_seconds_now() < until)
             lcm_handle_timeout(s->lcm, 5);
     }
     wait_idle(s, 1 + copies);
-    double seconds = now_s() - start;
+    double seconds = sm_seconds_now() - start;
     int again = count_replies(s, 5) - 1;
     assert_true(again >= 1); /* copies came past REPLY_AGAIN_AFTER */
     if (again > (int)(seconds / 0.5) + 1)

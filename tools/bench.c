@@ -10,20 +10,12 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include <cjson/cJSON.h>
 
 #include "bench.h"
 
 #define MAX_CASES 64
-
-double bench_now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
 
 static int by_value(const void *a, const void *b)
 {
@@ -37,31 +29,12 @@ double bench_quantile(double *v, int n, double q)
     return v[(int)(q * (n - 1) + 0.5)];
 }
 
-static char *slurp(const char *path)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return NULL;
-    fseek(f, 0, SEEK_END);
-    long n = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    char *buf = malloc((size_t)n + 1);
-    if (buf && fread(buf, 1, (size_t)n, f) == (size_t)n)
-        buf[n] = '\0';
-    else {
-        free(buf);
-        buf = NULL;
-    }
-    fclose(f);
-    return buf;
-}
-
 static int load(const char *path, sm_json_request *in)
 {
     char msg[SM_MESSAGE_LEN];
-    char *text = slurp(path);
+    char *text = sm_json_read_file(path, NULL, msg, sizeof msg);
     if (!text || sm_json_read_request(text, in, msg, sizeof msg) != SM_OK) {
-        fprintf(stderr, "%s: %s\n", path, text ? msg : "cannot read");
+        fprintf(stderr, "%s%s%s\n", text ? path : "", text ? ": " : "", msg);
         free(text);
         return 0;
     }
@@ -89,9 +62,9 @@ static plan_row time_plans(const sm_json_request *in, int runs, sm_planner *pl)
     sm_planner_solve(pl, &in->req, &res);
     sm_result_free(&res);
     for (int k = 0; k < runs && ms; k++) {
-        double t0 = bench_now();
+        double t0 = sm_seconds_now();
         row.status = sm_planner_solve(pl, &in->req, &res);
-        ms[k] = 1e3 * (bench_now() - t0);
+        ms[k] = 1e3 * (sm_seconds_now() - t0);
         row.evals = res.evaluations;
         sm_result_free(&res);
     }

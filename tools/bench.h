@@ -4,7 +4,6 @@
 
 #include <selfmotion/json.h>
 
-double bench_now(void);
 /* The q-quantile of v[0..n) (sorts v). */
 double bench_quantile(double *v, int n, double q);
 

@@ -40,7 +40,7 @@ static void on_reply(const lcm_recv_buf_t *rb, const char *ch, void *user)
         return;
     s->seen[k] = 1;
     s->answered++;
-    s->last_reply = bench_now();
+    s->last_reply = sm_seconds_now();
     s->solve_ms = 1e3 * info.solve_seconds;
 }
 
@@ -72,7 +72,7 @@ static int session_start(session *s, const char *daemon, int workers, int queue)
     }
     lcm_subscribe(s->lcm, SM_LCM_CHANNEL_TRAJECTORY, on_reply, s);
     lcm_subscribe(s->lcm, SM_LCM_CHANNEL_STATUS, on_status, s);
-    for (double end = bench_now() + 10; !s->up && bench_now() < end;)
+    for (double end = sm_seconds_now() + 10; !s->up && sm_seconds_now() < end;)
         lcm_handle_timeout(s->lcm, 50);
     if (!s->up)
         fprintf(stderr, "selfmotion-bench: %s did not start on %s\n", daemon, url);
@@ -122,7 +122,7 @@ static void send_request(session *s, const sm_json_request *in, int64_t id)
 
 static void wait_replies(session *s, double timeout)
 {
-    for (double end = bench_now() + timeout; s->answered < s->count && bench_now() < end;)
+    for (double end = sm_seconds_now() + timeout; s->answered < s->count && sm_seconds_now() < end;)
         lcm_handle_timeout(s->lcm, 50);
 }
 
@@ -142,8 +142,8 @@ int bench_daemon_throughput(const char *daemon, const sm_json_request *in, int w
          * socket buffers (which would lose them). */
         expect(&s, 1000, requests);
         int sent = 0, window = 2 * workers + 1;
-        double t0 = bench_now(), end = t0 + 120;
-        while (s.answered < requests && bench_now() < end) {
+        double t0 = sm_seconds_now(), end = t0 + 120;
+        while (s.answered < requests && sm_seconds_now() < end) {
             while (sent < requests && sent - s.answered < window)
                 send_request(&s, in, 1000 + sent++);
             lcm_handle_timeout(s.lcm, 50);
@@ -165,7 +165,7 @@ int bench_daemon_latency(const char *daemon, const sm_json_request *in, int runs
         send_obstacles(&s, in);
         for (int k = 0; k < runs + WARMUP; k++) {
             expect(&s, 1 + k, 1);
-            double t0 = bench_now();
+            double t0 = sm_seconds_now();
             send_request(&s, in, 1 + k);
             wait_replies(&s, 30);
             if (s.answered && k >= WARMUP) {
@@ -214,7 +214,7 @@ static void *wake_listener(void *arg)
         struct pollfd fds[2] = {{lcm_fd, POLLIN, 0}, {w->pipe[0], POLLIN, 0}};
         if (poll(fds, 2, 1000) <= 0 || !(fds[1].revents & POLLIN) || read(w->pipe[0], drain, sizeof drain) <= 0)
             continue;
-        double now = bench_now();
+        double now = sm_seconds_now();
         pthread_mutex_lock(&w->lock);
         w->us[i] = 1e6 * (now - w->sent);
         pthread_mutex_unlock(&w->lock);
@@ -235,7 +235,7 @@ int bench_wake_floor(int wakes, bench_wake *out)
         for (int i = 0; i < wakes; i++) {
             nanosleep(&pause, NULL);
             pthread_mutex_lock(&w.lock);
-            w.sent = bench_now();
+            w.sent = sm_seconds_now();
             pthread_mutex_unlock(&w.lock);
             ok &= write(w.pipe[1], "w", 1) == 1;
         }

@@ -11,19 +11,11 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "random_problem.h"
 #include "sm_internal.h"
 
 #define REFERENCE_STEP (SM_DEFAULT_SCAN_RESOLUTION / 5)
-
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
 
 /* The slow dense reference: 0 when nothing is feasible. */
 static int reference(const sm_problem *pb, double *a6, double *f)
@@ -135,10 +127,10 @@ int main(int argc, char **argv)
         binding += ref_ok && ref_a6 != sm_theta_g_best_a6(pb->theta_i, pb->theta_f, -200, 200);
         for (int s = 0; s < 3; s++) {
             pr.req.solver = solvers[s];
-            double t0 = now();
+            double t0 = sm_seconds_now();
             sm_status st = sm_planner_solve(pl, &pr.req, &res);
             tally *ty = &t[s];
-            ty->ms[ty->n] = 1e3 * (now() - t0);
+            ty->ms[ty->n] = 1e3 * (sm_seconds_now() - t0);
             ty->evals[ty->n] = (double)res.evaluations;
             int ok = st == SM_OK;
             ty->agree += ok == ref_ok;

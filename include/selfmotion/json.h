@@ -19,6 +19,11 @@ typedef struct {
 sm_status sm_json_read_request(const char *text, sm_json_request *out, char *msg, size_t len);
 void sm_json_request_free(sm_json_request *r);
 
+/* The whole of a file ("-": standard input), NUL-terminated, malloc'd;
+ * *size (when not NULL) gets its length.  NULL, with why in msg, when it
+ * cannot be read or out of memory: never a part of it. */
+char *sm_json_read_file(const char *path, size_t *size, char *msg, size_t len);
+
 /* The result as JSON text (malloc'd, caller frees); NULL when out of memory.
  * Non-finite numbers (undefined joint rates) are written as null. */
 char *sm_json_write_result(const sm_result *res, const char *name, int compact);

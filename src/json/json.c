@@ -1,6 +1,7 @@
 /* Request parsing and result writing over cJSON.  Strict: an unknown key or
  * a value of the wrong type is an error naming the key, so a typo is never
  * silently ignored. */
+#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -405,6 +406,51 @@ void sm_json_request_free(sm_json_request *r)
     r->obstacles = NULL;
     r->req.obstacles = NULL;
     r->req.num_obstacles = 0;
+}
+
+/* ---- reading a file ---- */
+
+static char *read_stream(FILE *f, size_t *size)
+{
+    size_t cap = 1 << 16, used = 0;
+    char *buf = malloc(cap);
+    while (buf) {
+        used += fread(buf + used, 1, cap - used - 1, f);
+        if (used < cap - 1)
+            break;
+        char *bigger = realloc(buf, cap *= 2);
+        if (!bigger)
+            free(buf);
+        buf = bigger;
+    }
+    if (buf && ferror(f)) {
+        free(buf);
+        return NULL;
+    }
+    if (buf) {
+        buf[used] = '\0';
+        *size = used;
+    }
+    return buf;
+}
+
+char *sm_json_read_file(const char *path, size_t *size, char *msg, size_t len)
+{
+    size_t n = 0;
+    FILE *f = strcmp(path, "-") == 0 ? stdin : fopen(path, "rb");
+    if (!f) {
+        snprintf(msg, len, "%s: %s", path, strerror(errno));
+        return NULL;
+    }
+    errno = 0;
+    char *text = read_stream(f, &n);
+    if (!text)
+        snprintf(msg, len, "%s: %s", path, errno ? strerror(errno) : "cannot be read");
+    if (f != stdin)
+        fclose(f);
+    if (size)
+        *size = n;
+    return text;
 }
 
 /* ---- writing ---- */

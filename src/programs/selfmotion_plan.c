@@ -22,28 +22,6 @@ typedef struct {
     int compact, check;
 } options;
 
-static char *read_all(FILE *f)
-{
-    size_t cap = 1 << 16, used = 0;
-    char *buf = malloc(cap);
-    while (buf) {
-        used += fread(buf + used, 1, cap - used - 1, f);
-        if (used < cap - 1)
-            break;
-        char *bigger = realloc(buf, cap *= 2);
-        if (!bigger)
-            free(buf);
-        buf = bigger;
-    }
-    if (buf)
-        buf[used] = '\0';
-    if (buf && ferror(f)) {
-        free(buf);
-        return NULL;
-    }
-    return buf;
-}
-
 /* Prints a result that has no trajectory (invalid or internal) and returns
  * the exit code. */
 static int fail(sm_status status, const char *name, const char *message)
@@ -160,16 +138,9 @@ int main(int argc, char **argv)
     }
     if (opt.log_in)
         return replay(&opt);
-    FILE *f = strcmp(opt.path, "-") == 0 ? stdin : fopen(opt.path, "rb");
-    if (!f) {
-        snprintf(msg, sizeof msg, "%s: %s", opt.path, strerror(errno));
-        return fail(SM_INVALID, NULL, msg);
-    }
-    char *text = read_all(f);
-    if (f != stdin)
-        fclose(f);
+    char *text = sm_json_read_file(opt.path, NULL, msg, sizeof msg);
     if (!text)
-        return fail(SM_INTERNAL, NULL, "cannot read the request");
+        return fail(SM_INVALID, NULL, msg);
 
     sm_json_request in;
     sm_status st = sm_json_read_request(text, &in, msg, sizeof msg);

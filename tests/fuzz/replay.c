@@ -6,23 +6,26 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include <selfmotion/json.h>
+
 #include "fuzz.h"
 
 static int run_file(const char *path)
 {
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return perror(path), 0;
-    fseek(f, 0, SEEK_END);
-    long n = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    uint8_t *buf = malloc(n > 0 ? (size_t)n : 1);
-    size_t got = buf ? fread(buf, 1, (size_t)n, f) : 0;
-    fclose(f);
-    if (!buf || got != (size_t)n)
-        return free(buf), fprintf(stderr, "%s: cannot read\n", path), 0;
-    LLVMFuzzerTestOneInput(buf, (size_t)n);
+    char msg[512];
+    size_t n;
+    char *buf = sm_json_read_file(path, &n, msg, sizeof msg);
+    if (!buf)
+        return fprintf(stderr, "%s\n", msg), 0;
+    /* exactly n bytes, as libFuzzer hands them, so that ASan sees any read
+     * past the input's end */
+    uint8_t *input = malloc(n ? n : 1);
+    if (!input)
+        return free(buf), fprintf(stderr, "%s: out of memory\n", path), 0;
+    memcpy(input, buf, n);
     free(buf);
+    LLVMFuzzerTestOneInput(input, n);
+    free(input);
     return 1;
 }
 

@@ -16,22 +16,16 @@ static inline int load_case(const char *name, sm_json_request *out)
 {
     char path[512], msg[SM_MESSAGE_LEN];
     snprintf(path, sizeof path, "%s/%s.json", SM_CASES_DIR, name);
-    FILE *f = fopen(path, "rb");
-    if (!f) {
+    char *text = sm_json_read_file(path, NULL, msg, sizeof msg);
+    if (!text) {
         snprintf(path, sizeof path, "%s/%s.json", SM_TEST_CASES_DIR, name);
-        f = fopen(path, "rb");
+        text = sm_json_read_file(path, NULL, msg, sizeof msg);
     }
-    if (!f)
-        return 0;
-    static char text[1 << 20];
-    size_t n = fread(text, 1, sizeof text - 1, f);
-    fclose(f);
-    text[n] = '\0';
-    if (sm_json_read_request(text, out, msg, sizeof msg) != SM_OK) {
-        fprintf(stderr, "%s: %s\n", path, msg);
-        return 0;
-    }
-    return 1;
+    int ok = text && sm_json_read_request(text, out, msg, sizeof msg) == SM_OK;
+    if (!ok)
+        fprintf(stderr, "%s: %s\n", name, msg);
+    free(text);
+    return ok;
 }
 
 static inline double seg_point_dist(sm_vec2 a, sm_vec2 b, sm_vec2 p)
