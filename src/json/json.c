@@ -3,6 +3,7 @@
  * silently ignored. */
 #include <errno.h>
 #include <math.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -156,58 +157,38 @@ static int read_obstacles(const cJSON *arr, sm_json_request *out, errbuf *e)
     return 1;
 }
 
-static int read_ga(const cJSON *obj, sm_ga_params *ga, errbuf *e)
+/* A member of sm_request, for the readers of plain numbers and flags. */
+#define AT(member) offsetof(sm_json_request, req.member)
+
+/* One key of an object: its reader, given the item (NULL when absent) and
+ * where the value goes.  A table of these is the only list of an object's
+ * keys: check_keys takes the names from it, and the reading walks it in
+ * order (so a key may rely on those before it, as a6 on solver). */
+typedef struct field {
+    const char *key, *path; /* path: the key as messages name it */
+    int (*read)(const struct field *f, const cJSON *root, const cJSON *item, sm_json_request *out, errbuf *e);
+    size_t at; /* offset in sm_json_request, for the plain readers */
+    long long max; /* whole numbers: the largest allowed */
+} field;
+
+static void *member(sm_json_request *out, const field *f) { return (char *)out + f->at; }
+
+static int plain_number(const field *f, const cJSON *root, const cJSON *item, sm_json_request *out, errbuf *e)
 {
-    static const char *const keys[] = {"population", "generations", "selection_rate",
-                                       "mutation_rate", "a6_min", "a6_max", "seed", NULL};
-    const cJSON *it;
-    long long v;
-    if (!cJSON_IsObject(obj))
-        FAIL(e, "ga: must be an object");
-    if (!check_keys(obj, "ga", keys, e))
-        return 0;
-    if ((it = cJSON_GetObjectItemCaseSensitive(obj, "population"))) {
-        if (!read_int(it, "ga.population", 0, 1 << 30, &v, e))
-            return 0;
-        ga->population = (int)v;
-    }
-    if ((it = cJSON_GetObjectItemCaseSensitive(obj, "generations"))) {
-        if (!read_int(it, "ga.generations", 0, 1 << 30, &v, e))
-            return 0;
-        ga->generations = (int)v;
-    }
-    if ((it = cJSON_GetObjectItemCaseSensitive(obj, "seed"))) {
-        /* Doubles hold integers exactly only up to 2^53. */
-        if (!read_int(it, "ga.seed", 0, 9007199254740992LL, &v, e))
-            return 0;
-        ga->seed = (uint64_t)v;
-    }
-    struct {
-        const char *key, *path;
-        double *dst;
-    } reals[] = {{"selection_rate", "ga.selection_rate", &ga->selection_rate},
-                 {"mutation_rate", "ga.mutation_rate", &ga->mutation_rate},
-                 {"a6_min", "ga.a6_min", &ga->a6_min},
-                 {"a6_max", "ga.a6_max", &ga->a6_max}};
-    for (size_t k = 0; k < sizeof reals / sizeof reals[0]; k++)
-        if ((it = cJSON_GetObjectItemCaseSensitive(obj, reals[k].key)) &&
-            !read_number(it, reals[k].path, reals[k].dst, e))
-            return 0;
-    return 1;
+    (void)root;
+    return !item || read_number(item, f->path, member(out, f), e);
 }
 
-static int read_joint_limits(const cJSON *obj, sm_request *req, errbuf *e)
+static int plain_int(const field *f, const cJSON *root, const cJSON *item, sm_json_request *out, errbuf *e)
 {
-    static const char *const keys[] = {"min", "max", NULL};
-    const cJSON *lo, *hi;
-    if (!cJSON_IsObject(obj))
-        FAIL(e, "joint_limits: must be an object {min, max}");
-    if (!check_keys(obj, "joint_limits", keys, e) || !(lo = need(obj, "min", "joint_limits", e)) ||
-        !(hi = need(obj, "max", "joint_limits", e)))
+    long long v;
+    (void)root;
+    if (!item)
+        return 1;
+    if (!read_int(item, f->path, 0, f->max, &v, e))
         return 0;
-    req->has_joint_limits = 1;
-    return read_numbers(lo, "joint_limits.min", req->joint_min, 3, e) &&
-           read_numbers(hi, "joint_limits.max", req->joint_max, 3, e);
+    *(int *)member(out, f) = (int)v;
+    return 1;
 }
 
 static int read_bool(const cJSON *item, const char *path, int *out, errbuf *e)
@@ -218,21 +199,82 @@ static int read_bool(const cJSON *item, const char *path, int *out, errbuf *e)
     return 1;
 }
 
-static int read_solver(const cJSON *item, sm_request *req, errbuf *e)
+static int plain_bool(const field *f, const cJSON *root, const cJSON *item, sm_json_request *out, errbuf *e)
 {
-    if (sm_solver_from_name(cJSON_GetStringValue(item), &req->solver))
+    (void)root;
+    return !item || read_bool(item, f->path, member(out, f), e);
+}
+
+/* Doubles hold integers exactly only up to 2^53. */
+static int ga_seed(const field *f, const cJSON *root, const cJSON *item, sm_json_request *out, errbuf *e)
+{
+    long long v;
+    (void)root;
+    if (item && !read_int(item, f->path, 0, 9007199254740992LL, &v, e))
+        return 0;
+    if (item)
+        out->req.ga.seed = (uint64_t)v;
+    return 1;
+}
+
+/* Checks obj's keys against the table (NULL-key ended), then reads them. */
+static int read_fields(const cJSON *obj, const char *path, const field *fields, sm_json_request *out, errbuf *e)
+{
+    const char *keys[64];
+    int n = 0;
+    for (const field *f = fields; f->key && n < 63; f++)
+        keys[n++] = f->key;
+    keys[n] = NULL;
+    if (!check_keys(obj, path, keys, e))
+        return 0;
+    for (const field *f = fields; f->key; f++)
+        if (f->read && !f->read(f, obj, cJSON_GetObjectItemCaseSensitive(obj, f->key), out, e))
+            return 0;
+    return 1;
+}
+
+static const field ga_fields[] = {
+    {"population", "ga.population", plain_int, AT(ga.population), 1 << 30},
+    {"generations", "ga.generations", plain_int, AT(ga.generations), 1 << 30},
+    {"seed", "ga.seed", ga_seed, 0, 0},
+    {"selection_rate", "ga.selection_rate", plain_number, AT(ga.selection_rate), 0},
+    {"mutation_rate", "ga.mutation_rate", plain_number, AT(ga.mutation_rate), 0},
+    {"a6_min", "ga.a6_min", plain_number, AT(ga.a6_min), 0},
+    {"a6_max", "ga.a6_max", plain_number, AT(ga.a6_max), 0},
+    {NULL, NULL, NULL, 0, 0}};
+
+static int read_ga(const field *f, const cJSON *root, const cJSON *item, sm_json_request *out, errbuf *e)
+{
+    (void)f;
+    (void)root;
+    if (!item)
         return 1;
-    FAIL(e, "solver: must be \"ga\", \"ga+nlopt\", \"exact\" or \"fixed\"");
+    if (!cJSON_IsObject(item))
+        FAIL(e, "ga: must be an object");
+    return read_fields(item, "ga", ga_fields, out, e);
+}
+
+static int read_name(const field *f, const cJSON *root, const cJSON *item, sm_json_request *out, errbuf *e)
+{
+    (void)f;
+    (void)root;
+    if (item && !cJSON_IsString(item))
+        FAIL(e, "name: must be a string");
+    if (item)
+        snprintf(out->name, sizeof out->name, "%s", item->valuestring);
+    return 1;
 }
 
 /* "path": {"kind": "bezier", "control_points": [...]} or {"kind":
  * "spline", "points": [...]}; control_points alone is the Bézier's short
  * form. */
-static int read_path(const cJSON *root, sm_request *req, errbuf *e)
+static int read_path(const field *f, const cJSON *root, const cJSON *path, sm_json_request *out, errbuf *e)
 {
     static const char *const bezier_keys[] = {"kind", "control_points", NULL};
     static const char *const spline_keys[] = {"kind", "points", NULL};
-    const cJSON *path = cJSON_GetObjectItemCaseSensitive(root, "path"), *it;
+    sm_request *req = &out->req;
+    const cJSON *it;
+    (void)f;
     if (path && cJSON_GetObjectItemCaseSensitive(root, "control_points"))
         FAIL(e, "path: give path or control_points, not both");
     if (!path)
@@ -258,115 +300,125 @@ static int read_path(const cJSON *root, sm_request *req, errbuf *e)
     FAIL(e, "path.kind: must be \"bezier\" or \"spline\"");
 }
 
-static int read_timing(const cJSON *item, sm_request *req, errbuf *e)
+/* Three numbers, when given. */
+static int three_numbers(const field *f, const cJSON *root, const cJSON *item, sm_json_request *out, errbuf *e)
 {
-    if (sm_timing_from_name(cJSON_GetStringValue(item), &req->timing))
+    (void)root;
+    return !item || read_numbers(item, f->key, member(out, f), 3, e);
+}
+
+static int required_three(const field *f, const cJSON *root, const cJSON *item, sm_json_request *out, errbuf *e)
+{
+    if (!item)
+        FAIL(e, "%s: missing", f->key);
+    return three_numbers(f, root, item, out, e);
+}
+
+static int rate_limits(const field *f, const cJSON *root, const cJSON *item, sm_json_request *out, errbuf *e)
+{
+    if (!item)
+        return 1;
+    int *has = f->at == AT(velocity_max) ? &out->req.has_velocity_limits : &out->req.has_acceleration_limits;
+    return (*has = three_numbers(f, root, item, out, e));
+}
+
+/* A duration in seconds, or "auto": the shortest the rate limits allow. */
+static int read_duration(const field *f, const cJSON *root, const cJSON *item, sm_json_request *out, errbuf *e)
+{
+    const char *text = cJSON_GetStringValue(item);
+    if (text && !strcmp(text, "auto"))
+        return out->req.auto_duration = 1;
+    if (text)
+        FAIL(e, "duration: must be a number of seconds or \"auto\"");
+    return plain_number(f, root, item, out, e);
+}
+
+static int read_timing(const field *f, const cJSON *root, const cJSON *item, sm_json_request *out, errbuf *e)
+{
+    (void)f;
+    (void)root;
+    if (!item || sm_timing_from_name(cJSON_GetStringValue(item), &out->req.timing))
         return 1;
     FAIL(e, "timing: must be \"rest_to_rest\" or \"linear\"");
 }
 
-/* A duration in seconds, or "auto": the shortest the rate limits allow. */
-static int read_duration(const cJSON *item, sm_request *req, errbuf *e)
+static int obstacles(const field *f, const cJSON *root, const cJSON *item, sm_json_request *out, errbuf *e)
 {
-    const char *text = cJSON_GetStringValue(item);
-    if (text && !strcmp(text, "auto"))
-        return req->auto_duration = 1;
-    if (text)
-        FAIL(e, "duration: must be a number of seconds or \"auto\"");
-    return read_number(item, "duration", &req->duration, e);
+    (void)f;
+    (void)root;
+    return !item || read_obstacles(item, out, e);
+}
+
+static int read_joint_limits(const field *f, const cJSON *root, const cJSON *obj, sm_json_request *out, errbuf *e)
+{
+    static const char *const keys[] = {"min", "max", NULL};
+    const cJSON *lo, *hi;
+    sm_request *req = &out->req;
+    (void)f;
+    (void)root;
+    if (!obj)
+        return 1;
+    if (!cJSON_IsObject(obj))
+        FAIL(e, "joint_limits: must be an object {min, max}");
+    if (!check_keys(obj, "joint_limits", keys, e) || !(lo = need(obj, "min", "joint_limits", e)) ||
+        !(hi = need(obj, "max", "joint_limits", e)))
+        return 0;
+    req->has_joint_limits = 1;
+    return read_numbers(lo, "joint_limits.min", req->joint_min, 3, e) &&
+           read_numbers(hi, "joint_limits.max", req->joint_max, 3, e);
+}
+
+static int read_solver(const field *f, const cJSON *root, const cJSON *item, sm_json_request *out, errbuf *e)
+{
+    (void)f;
+    (void)root;
+    if (!item || sm_solver_from_name(cJSON_GetStringValue(item), &out->req.solver))
+        return 1;
+    FAIL(e, "solver: must be \"ga\", \"ga+nlopt\", \"exact\" or \"fixed\"");
 }
 
 /* a6 is what solver "fixed" evaluates: one without the other is a mistake. */
-static int read_fixed_a6(const cJSON *root, sm_request *req, errbuf *e)
+static int read_fixed_a6(const field *f, const cJSON *root, const cJSON *item, sm_json_request *out, errbuf *e)
 {
-    const cJSON *it = cJSON_GetObjectItemCaseSensitive(root, "a6");
-    if (it && req->solver != SM_SOLVER_FIXED)
+    if (item && out->req.solver != SM_SOLVER_FIXED)
         FAIL(e, "a6: only with solver \"fixed\" (the other solvers choose a6)");
-    if (!it && req->solver == SM_SOLVER_FIXED)
+    if (!item && out->req.solver == SM_SOLVER_FIXED)
         FAIL(e, "a6: required with solver \"fixed\"");
-    return !it || read_number(it, "a6", &req->a6, e);
+    return plain_number(f, root, item, out, e);
 }
+
+/* The request's keys, in the order they are read. */
+static const field root_fields[] = {
+    {"name", "name", read_name, 0, 0},
+    {"path", "path", read_path, 0, 0},
+    {"control_points", "control_points", NULL, 0, 0}, /* read with path */
+    {"q_initial", "q_initial", required_three, AT(q_initial), 0},
+    {"q_final", "q_final", required_three, AT(q_final), 0},
+    {"links", "links", three_numbers, AT(link_length), 0},
+    {"num_samples", "num_samples", plain_int, AT(num_samples), 1 << 30},
+    {"link_radius", "link_radius", plain_number, AT(link_radius), 0},
+    {"clearance", "clearance", plain_number, AT(clearance), 0},
+    {"pose_tolerance", "pose_tolerance", plain_number, AT(pose_tolerance), 0},
+    {"scan_resolution", "scan_resolution", plain_number, AT(scan_resolution), 0},
+    {"duration", "duration", read_duration, AT(duration), 0},
+    {"timing", "timing", read_timing, 0, 0},
+    {"obstacles", "obstacles", obstacles, 0, 0},
+    {"joint_limits", "joint_limits", read_joint_limits, 0, 0},
+    {"velocity_limits", "velocity_limits", rate_limits, AT(velocity_max), 0},
+    {"acceleration_limits", "acceleration_limits", rate_limits, AT(acceleration_max), 0},
+    {"solver", "solver", read_solver, 0, 0},
+    {"a6", "a6", read_fixed_a6, AT(a6), 0},
+    {"feasible_intervals", "feasible_intervals", plain_bool, AT(feasible_intervals), 0},
+    {"swept_checks", "swept_checks", plain_bool, AT(swept_checks), 0},
+    {"repair", "repair", plain_bool, AT(repair), 0},
+    {"ga", "ga", read_ga, 0, 0},
+    {NULL, NULL, NULL, 0, 0}};
 
 static int read_root(const cJSON *root, sm_json_request *out, errbuf *e)
 {
-    static const char *const keys[] = {"name", "links", "control_points", "path", "q_initial", "q_final",
-                                       "num_samples", "duration", "link_radius", "clearance",
-                                       "pose_tolerance", "obstacles", "joint_limits", "solver", "ga",
-                                       "scan_resolution", "feasible_intervals", "swept_checks",
-                                       "velocity_limits", "acceleration_limits", "repair", "a6", "timing",
-                                       NULL};
-    sm_request *req = &out->req;
-    const cJSON *it;
-    long long v;
     if (!cJSON_IsObject(root))
         FAIL(e, "request: must be a JSON object");
-    if (!check_keys(root, "", keys, e))
-        return 0;
-    if ((it = cJSON_GetObjectItemCaseSensitive(root, "name"))) {
-        if (!cJSON_IsString(it))
-            FAIL(e, "name: must be a string");
-        snprintf(out->name, sizeof out->name, "%s", it->valuestring);
-    }
-    if (!read_path(root, req, e))
-        return 0;
-    if (!(it = need(root, "q_initial", "", e)) || !read_numbers(it, "q_initial", req->q_initial, 3, e))
-        return 0;
-    if (!(it = need(root, "q_final", "", e)) || !read_numbers(it, "q_final", req->q_final, 3, e))
-        return 0;
-    if ((it = cJSON_GetObjectItemCaseSensitive(root, "links")) &&
-        !read_numbers(it, "links", req->link_length, 3, e))
-        return 0;
-    if ((it = cJSON_GetObjectItemCaseSensitive(root, "num_samples"))) {
-        if (!read_int(it, "num_samples", 0, 1 << 30, &v, e))
-            return 0;
-        req->num_samples = (int)v;
-    }
-    struct {
-        const char *key;
-        double *dst;
-    } reals[] = {{"link_radius", &req->link_radius},
-                 {"clearance", &req->clearance},
-                 {"pose_tolerance", &req->pose_tolerance},
-                 {"scan_resolution", &req->scan_resolution}};
-    for (size_t k = 0; k < sizeof reals / sizeof reals[0]; k++)
-        if ((it = cJSON_GetObjectItemCaseSensitive(root, reals[k].key)) &&
-            !read_number(it, reals[k].key, reals[k].dst, e))
-            return 0;
-    if ((it = cJSON_GetObjectItemCaseSensitive(root, "duration")) && !read_duration(it, req, e))
-        return 0;
-    if ((it = cJSON_GetObjectItemCaseSensitive(root, "timing")) && !read_timing(it, req, e))
-        return 0;
-    if ((it = cJSON_GetObjectItemCaseSensitive(root, "obstacles")) && !read_obstacles(it, out, e))
-        return 0;
-    if ((it = cJSON_GetObjectItemCaseSensitive(root, "joint_limits")) &&
-        !read_joint_limits(it, req, e))
-        return 0;
-    if ((it = cJSON_GetObjectItemCaseSensitive(root, "velocity_limits"))) {
-        if (!read_numbers(it, "velocity_limits", req->velocity_max, 3, e))
-            return 0;
-        req->has_velocity_limits = 1;
-    }
-    if ((it = cJSON_GetObjectItemCaseSensitive(root, "acceleration_limits"))) {
-        if (!read_numbers(it, "acceleration_limits", req->acceleration_max, 3, e))
-            return 0;
-        req->has_acceleration_limits = 1;
-    }
-    if ((it = cJSON_GetObjectItemCaseSensitive(root, "solver")) && !read_solver(it, req, e))
-        return 0;
-    if (!read_fixed_a6(root, req, e))
-        return 0;
-    if ((it = cJSON_GetObjectItemCaseSensitive(root, "feasible_intervals")) &&
-        !read_bool(it, "feasible_intervals", &req->feasible_intervals, e))
-        return 0;
-    if ((it = cJSON_GetObjectItemCaseSensitive(root, "swept_checks")) &&
-        !read_bool(it, "swept_checks", &req->swept_checks, e))
-        return 0;
-    if ((it = cJSON_GetObjectItemCaseSensitive(root, "repair")) &&
-        !read_bool(it, "repair", &req->repair, e))
-        return 0;
-    if ((it = cJSON_GetObjectItemCaseSensitive(root, "ga")) && !read_ga(it, &req->ga, e))
-        return 0;
-    return 1;
+    return read_fields(root, "", root_fields, out, e);
 }
 
 static void syntax_error(const char *text, errbuf *e)
