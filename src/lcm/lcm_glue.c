@@ -1,6 +1,7 @@
 /* LCM glue: selfmotion's LCM types to and from the core's structs.  Nothing
  * else encodes or decodes them. */
 #include <math.h>
+#include <pthread.h>
 #include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -21,8 +22,11 @@ struct sm_lcm_obstacles {
     char error[SM_MESSAGE_LEN];
 };
 
+static void measure_layout_once(void);
+
 void sm_lcm_prepare(void)
 {
+    measure_layout_once();
     (void)__selfmotion_path_request_t_get_hash();
     (void)__selfmotion_obstacle_set_t_get_hash();
     (void)__selfmotion_joint_trajectory_t_get_hash();
@@ -73,45 +77,155 @@ static int wire_count(wire *w, int element_size, int32_t *n)
     return wire_int32(w, n) && *n >= 0 && *n <= (w->size - w->pos) / element_size;
 }
 
-#define FINGERPRINT 8
-#define POINT2 16
+/* Where the counts sit is measured from the generated encoders, so that
+ * it follows the .lcm files: encode two messages that differ only in one
+ * count (0 and 1, big-endian: the first byte that differs is the count's
+ * last) or in the name's length, and the offsets and element sizes fall
+ * out.  A message is then a run of stretches: a fixed head, a count (or
+ * the name's length) and its elements. */
+typedef struct {
+    int head;    /* bytes before the count: fixed fields */
+    int element; /* bytes per element (1 for the name) */
+} stretch;
 
-/* path_request_t: utime, request_id, name, fixed fields, num_control_points,
- * the points, a fixed tail (see path_request_t.lcm): q_initial, q_final,
- * pose_tolerance, num_samples, duration, duration_auto, timing, solver,
- * a6, repair, population, generations, selection_rate, mutation_rate,
- * a6_min, a6_max, seed, scan_resolution, feasible_intervals,
- * swept_checks, path_kind; then num_waypoints and the points.  The decoder
- * does not check that the name ends in a NUL, and leaks what it allocated
- * when the tail is cut short: both are refused here (and a decode that
- * fails anyway is cleaned up; test_lcm_glue cuts every message short). */
-enum { PATH_TAIL = 3 * 8 + 3 * 8 + 8 + 4 + 8 + 1 + 1 + 1 + 8 + 1 + 4 + 4 + 8 + 8 + 8 + 8 + 8 + 8 + 1 + 1 + 1 };
+/* path_request_t: the name, the control points, the waypoints, then a
+ * fixed tail.  obstacle_set_t: the obstacles, each an obstacle_t of a
+ * fixed head, its vertices and a fixed tail. */
+static struct {
+    stretch path[3];
+    int path_tail;
+    stretch set, obstacle;
+    int set_tail, obstacle_tail;
+} layout;
 
+/* The first byte at which a and b differ, of n. */
+static int first_difference(const unsigned char *a, const unsigned char *b, int n)
+{
+    int i = 0;
+    while (i < n && a[i] == b[i])
+        i++;
+    return i;
+}
+
+typedef struct {
+    unsigned char bytes[512];
+    int size;
+} probe;
+
+static void encode_path(const selfmotion_path_request_t *m, probe *out)
+{
+    out->size = selfmotion_path_request_t_encoded_size(m);
+    if (out->size > (int)sizeof out->bytes || selfmotion_path_request_t_encode(out->bytes, 0, out->size, m) < 0)
+        abort(); /* the types changed beyond this probe's room: make it larger */
+}
+
+static void encode_set(const selfmotion_obstacle_set_t *m, probe *out)
+{
+    out->size = selfmotion_obstacle_set_t_encoded_size(m);
+    if (out->size > (int)sizeof out->bytes || selfmotion_obstacle_set_t_encode(out->bytes, 0, out->size, m) < 0)
+        abort();
+}
+
+/* The offset of the count in which b differs from a (a: 0, b: 1). */
+static int count_at(const probe *a, const probe *b)
+{
+    return first_difference(a->bytes, b->bytes, a->size < b->size ? a->size : b->size) - 3;
+}
+
+static void measure_path(void)
+{
+    selfmotion_point2_t pt = {0.0, 0.0};
+    selfmotion_path_request_t m;
+    memset(&m, 0, sizeof m);
+    probe base, named, one_point, one_waypoint;
+    m.name = "";
+    encode_path(&m, &base);
+    m.name = "x";
+    encode_path(&m, &named);
+    m.name = "";
+    m.num_control_points = 1;
+    m.control_points = &pt;
+    encode_path(&m, &one_point);
+    m.num_control_points = 0;
+    m.num_waypoints = 1;
+    m.waypoints = &pt;
+    encode_path(&m, &one_waypoint);
+    int name_at = count_at(&base, &named), points_at = count_at(&base, &one_point),
+        waypoints_at = count_at(&base, &one_waypoint);
+    int empty_name = 4 + 1; /* its length and the NUL */
+    layout.path[0] = (stretch){name_at, 1};
+    layout.path[1] = (stretch){points_at - (name_at + empty_name), one_point.size - base.size};
+    layout.path[2] = (stretch){waypoints_at - (points_at + 4), one_waypoint.size - base.size};
+    layout.path_tail = base.size - (waypoints_at + 4);
+}
+
+static void measure_set(void)
+{
+    selfmotion_point2_t pt = {0.0, 0.0};
+    selfmotion_obstacle_t o;
+    selfmotion_obstacle_set_t m;
+    memset(&o, 0, sizeof o);
+    memset(&m, 0, sizeof m);
+    probe none, one, one_vertex;
+    encode_set(&m, &none);
+    m.num_obstacles = 1;
+    m.obstacles = &o;
+    encode_set(&m, &one);
+    o.num_vertices = 1;
+    o.vertices = &pt;
+    encode_set(&m, &one_vertex);
+    int obstacles_at = count_at(&none, &one), vertices_at = count_at(&one, &one_vertex);
+    layout.set = (stretch){obstacles_at, one.size - none.size};
+    layout.set_tail = none.size - (obstacles_at + 4);
+    layout.obstacle = (stretch){vertices_at - (obstacles_at + 4), one_vertex.size - one.size};
+    layout.obstacle_tail = one.size - (vertices_at + 4);
+}
+
+static pthread_once_t layout_once = PTHREAD_ONCE_INIT;
+
+static void measure_layout(void)
+{
+    measure_path();
+    measure_set();
+}
+
+static void measure_layout_once(void) { pthread_once(&layout_once, measure_layout); }
+
+/* A stretch: its head, a count of elements that fit in what is left (at
+ * least min_element bytes each), and with skip_elements their bytes. */
+static int wire_stretch(wire *w, const stretch *s, int min_element, int skip_elements, int32_t *n)
+{
+    return wire_skip(w, s->head) && wire_count(w, min_element, n) &&
+           (!skip_elements || wire_skip(w, (int64_t)s->element * *n));
+}
+
+/* The decoder does not check that the name ends in a NUL, and leaks what
+ * it allocated when the tail is cut short: both are refused here (and a
+ * decode that fails anyway is cleaned up; test_lcm_glue cuts every message
+ * short). */
 static int path_counts_fit(const void *buf, int size)
 {
     wire w = {buf, size, 0};
-    int32_t name_len, n;
-    if (!wire_skip(&w, FINGERPRINT + 8 + 8) || !wire_int32(&w, &name_len) || name_len < 1 ||
-        !wire_skip(&w, name_len) || w.p[w.pos - 1] != 0)
+    int32_t n;
+    measure_layout_once();
+    if (!wire_stretch(&w, &layout.path[0], 1, 1, &n) || n < 1 || w.p[w.pos - 1] != 0)
         return 0;
-    return wire_skip(&w, 3 * 8 + 8 + 8 + 1 + 3 * 8 + 3 * 8 + 1 + 3 * 8 + 1 + 3 * 8) && wire_count(&w, POINT2, &n) &&
-           wire_skip(&w, (int64_t)POINT2 * n) && wire_skip(&w, PATH_TAIL) && wire_count(&w, POINT2, &n) &&
-           wire_skip(&w, (int64_t)POINT2 * n);
+    return wire_stretch(&w, &layout.path[1], layout.path[1].element, 1, &n) &&
+           wire_stretch(&w, &layout.path[2], layout.path[2].element, 1, &n) && wire_skip(&w, layout.path_tail);
 }
 
-/* obstacle_set_t: utime, num_obstacles, then each obstacle_t: kind,
- * center, radius, num_vertices, vertices. */
 static int obstacle_counts_fit(const void *buf, int size)
 {
-    enum { OBSTACLE_HEAD = 1 + POINT2 + 8 };
     wire w = {buf, size, 0};
     int32_t n, v;
-    if (!wire_skip(&w, FINGERPRINT + 8) || !wire_count(&w, OBSTACLE_HEAD + 4, &n))
+    measure_layout_once();
+    if (!wire_stretch(&w, &layout.set, layout.set.element, 0, &n))
         return 0;
     for (int32_t i = 0; i < n; i++)
-        if (!wire_skip(&w, OBSTACLE_HEAD) || !wire_count(&w, POINT2, &v) || !wire_skip(&w, (int64_t)POINT2 * v))
+        if (!wire_stretch(&w, &layout.obstacle, layout.obstacle.element, 1, &v) ||
+            !wire_skip(&w, layout.obstacle_tail))
             return 0;
-    return 1;
+    return wire_skip(&w, layout.set_tail);
 }
 
 /* ---- obstacle sets ---- */
