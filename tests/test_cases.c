@@ -108,6 +108,22 @@ static void test_grazing_contact_is_a_collision(void **state)
     sm_json_request_free(&in);
 }
 
+/* ∫0..1 sqrt(1 + θg'(r)^2) dr by Simpson's rule on 20000 panels, with
+ * θg' = D (30 r^2 - 60 r^3 + 30 r^4) + a6 (3 r^2 (r - 1)^3 + 3 r^3 (r - 1)^2),
+ * D = θf - θi (SPEC §2). */
+static double simpson_arc_length(const sm_result *res)
+{
+    const int n = 20000;
+    double d = res->theta_g_final - res->theta_g_initial, a6 = res->a6, sum = 0.0;
+    for (int k = 0; k <= n; k++) {
+        double r = (double)k / n, u = r - 1.0;
+        double slope = d * (30 * r * r - 60 * r * r * r + 30 * r * r * r * r) +
+                       a6 * (3 * r * r * u * u * u + 3 * r * r * r * u * u);
+        sum += (k == 0 || k == n ? 1 : k % 2 ? 4 : 2) * sqrt(1.0 + slope * slope);
+    }
+    return sum / (3.0 * n);
+}
+
 static void test_paper_II(void **state)
 {
     (void)state;
@@ -115,7 +131,11 @@ static void test_paper_II(void **state)
     sm_result res;
     assert_int_equal(solve("paper-II", &in, &res), SM_OK);
     assert_true(fabs(res.a6) < 0.05);
-    assert_true(fabs(res.objective - 1.000001) < 1e-5);
+    /* The arc length exceeds 1 by about 1e-6 (SPEC): that excess is what
+     * is checked, against Simpson's rule on theta_g's own derivative. */
+    double excess = res.objective - 1.0, simpson = simpson_arc_length(&res) - 1.0;
+    assert_true(excess > 0.9e-6 && excess < 1.1e-6);
+    assert_true(fabs(excess - simpson) < 1e-12);
     /* SPEC: the feasible range is about [-102, 56]. */
     double lo = bisect(&in.req, 0.0, -150.0), hi = bisect(&in.req, 0.0, 150.0);
     assert_true(fabs(lo - (-102)) < 1.5 && fabs(hi - 56) < 1.5);
@@ -161,7 +181,9 @@ static void test_paper_II_bad2(void **state)
     check_bad_case("paper-II-bad2", 2, 1, 1.0465);
 }
 
-/* Same request and seed, same bits; another seed, another search. */
+/* Same request and seed, same bits, from another planner too.  Another
+ * seed is another search; it must still find the same optimum, to the
+ * boundary's bisection tolerance (its bits may or may not differ). */
 static void test_determinism(void **state)
 {
     (void)state;
@@ -175,9 +197,8 @@ static void test_determinism(void **state)
     assert_int_equal(a.evaluations, b.evaluations);
     assert_memory_equal(a.samples, b.samples, sizeof *a.samples * (size_t)a.num_samples);
     in.req.ga.seed = 12345;
-    sm_planner_solve(planner, &in.req, &c);
-    assert_true(memcmp(&a.a6, &c.a6, sizeof a.a6) != 0);
-    assert_int_equal(c.status, SM_OK);
+    assert_int_equal(sm_planner_solve(planner, &in.req, &c), SM_OK);
+    assert_true(fabs(c.a6 - a.a6) < 1e-7 && fabs(c.objective - a.objective) < 1e-9);
     sm_result_free(&a);
     sm_result_free(&b);
     sm_result_free(&c);

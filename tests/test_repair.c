@@ -106,9 +106,12 @@ static void test_joint_limits_keep_labels(void **state)
         in.req.joint_min[j] = -7.0;
         in.req.joint_max[j] = 7.0;
     }
-    sm_planner_solve(planner, &in.req, &res);
-    assert_int_not_equal(res.repair, SM_REPAIR_LABELS);
-    assert_non_null(strstr(res.message, "label is physical"));
+    /* Relabelling would repair it (test_bad_cases_relabelled): with limits nothing does. */
+    assert_int_equal(sm_planner_solve(planner, &in.req, &res), SM_INFEASIBLE);
+    assert_false(res.repaired);
+    assert_int_equal(res.repair, SM_REPAIR_NONE);
+    assert_true(res.flags & SM_FLAG_UNREACHABLE);
+    assert_non_null(strstr(res.message, "no repair found: labels: with joint limits each angle's label is physical"));
     sm_result_free(&res);
     sm_json_request_free(&in);
 }
@@ -163,10 +166,17 @@ static void test_repair_deterministic(void **state)
     sm_result a, b;
     sm_planner *other = sm_planner_create();
     assert_true(load_case("repair-self-motion", &in));
-    sm_planner_solve(planner, &in.req, &a);
-    sm_planner_solve(other, &in.req, &b);
+    assert_int_equal(sm_planner_solve(planner, &in.req, &a), SM_OK);
+    assert_int_equal(sm_planner_solve(other, &in.req, &b), SM_OK);
+    assert_int_equal(a.repair, SM_REPAIR_SELF_MOTION); /* a repair, not the plain plan */
+    assert_int_equal(b.repair, SM_REPAIR_SELF_MOTION);
+    assert_true(a.num_pre_samples > 0 && a.num_post_samples > 0);
     assert_memory_equal(&a.a6, &b.a6, sizeof a.a6);
+    assert_int_equal(a.evaluations, b.evaluations);
+    assert_string_equal(a.message, b.message);
+    assert_memory_equal(a.samples, b.samples, sizeof *a.samples * (size_t)a.num_samples);
     assert_int_equal(a.num_pre_samples, b.num_pre_samples);
+    assert_int_equal(a.num_post_samples, b.num_post_samples);
     assert_memory_equal(a.pre_samples, b.pre_samples, sizeof *a.pre_samples * (size_t)a.num_pre_samples);
     assert_memory_equal(a.post_samples, b.post_samples, sizeof *a.post_samples * (size_t)a.num_post_samples);
     sm_result_free(&a);

@@ -106,21 +106,35 @@ static void test_refinement_never_worse(void **state)
 {
     (void)state;
     const char *names[] = {"paper-I", "paper-I-obstacles", "paper-II", "two-intervals", "both-sides"};
+    int ga_infeasible = 0;
     for (int c = 0; c < 5; c++)
-        for (uint64_t seed = 0; seed < 8; seed++) {
-            sm_json_request in;
-            sm_result ga, refined;
-            assert_true(load_case(names[c], &in));
-            sm_status st = solve_with(&in, SM_SOLVER_GA, seed, &ga);
-            sm_status st2 = solve_with(&in, SM_SOLVER_GA_NLOPT, seed, &refined);
-            if (st == SM_OK) {
-                assert_int_equal(st2, SM_OK);
-                assert_true(refined.objective <= ga.objective);
+        for (uint64_t seed = 0; seed < 8; seed++)
+            for (int tiny = 0; tiny < 2; tiny++) {
+                sm_json_request in;
+                sm_result ga, refined;
+                assert_true(load_case(names[c], &in));
+                if (tiny) { /* a GA too small to find the feasible set, often */
+                    in.req.ga.population = 4;
+                    in.req.ga.generations = 2;
+                }
+                sm_status st = solve_with(&in, SM_SOLVER_GA, seed, &ga);
+                sm_status st2 = solve_with(&in, SM_SOLVER_GA_NLOPT, seed, &refined);
+                if (st == SM_OK) {
+                    assert_int_equal(st2, SM_OK);
+                    assert_true(refined.objective <= ga.objective);
+                } else if (st2 != SM_OK) { /* nothing feasible found: the GA's own answer */
+                    ga_infeasible++;
+                    assert_memory_equal(&refined.a6, &ga.a6, sizeof ga.a6);
+                    assert_int_equal(refined.violations, ga.violations);
+                } else {
+                    ga_infeasible++; /* refinement found a feasible a6: better by the GA's own order */
+                    assert_int_equal(refined.violations, 0);
+                }
+                sm_result_free(&ga);
+                sm_result_free(&refined);
+                sm_json_request_free(&in);
             }
-            sm_result_free(&ga);
-            sm_result_free(&refined);
-            sm_json_request_free(&in);
-        }
+    assert_true(ga_infeasible > 0); /* the infeasible branch was reached */
 }
 
 /* The band of paper-II is about [-102, 56] (SPEC §5), its ends bisected:
