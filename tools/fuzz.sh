@@ -16,7 +16,10 @@ for a in "$@"; do
     *) seconds=$a ;;
   esac
 done
+# libFuzzer's runtime is not in Debian's clang package but in
+# libclang-rt-N-dev, N clang's major version.
 "$root/tools/setup.sh" clang
+"$root/tools/setup.sh" "libclang-rt-$(clang -dumpversion | cut -d. -f1)-dev"
 CC=clang cmake -S "$root" -B "$root/build-fuzz" -G Ninja -DSM_FUZZ=ON >/dev/null
 cmake --build "$root/build-fuzz" --target fuzz_json fuzz_lcm
 status=0
