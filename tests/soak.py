@@ -200,9 +200,10 @@ def main():
     ap.add_argument("--restart", action="store_true")
     ap.add_argument("--no-rss-check", action="store_true",
                     help="for a sanitizer build, whose quarantine holds freed memory")
-    ap.add_argument("--port", type=int, default=60000 + os.getpid() % 5000)  # a range no other test uses
+    ap.add_argument("--port", type=int)  # default: soak's range, or restart's (CONTRIBUTING.md)
     args = ap.parse_args()
-    url = "udpm://239.255.76.67:%d?ttl=0&recv_buf_size=4194304" % args.port
+    port = args.port or (30000 if args.restart else 29000) + os.getpid() % 1000
+    url = "udpm://239.255.76.67:%d?ttl=0&recv_buf_size=4194304" % port
     if args.restart:
         args.requests = args.requests or 300
         args.window = args.window or 32

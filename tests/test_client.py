@@ -18,7 +18,7 @@ import selfmotion_lcm as sml
 from sm_build import CASES, DAEMON, PLAN, TOOLS
 
 CLIENT = os.path.join(TOOLS, "selfmotion-client")
-PORT = 50000 + 3 * (os.getpid() % 3333)  # three ports of its own: PORT, +1, +2
+PORT = 27000 + 3 * (os.getpid() % 666)  # three ports of its own: PORT, +1, +2 (CONTRIBUTING.md)
 URL = "udpm://239.255.76.67:%d?ttl=0&recv_buf_size=4194304" % PORT
 QUIET_URL = "udpm://239.255.76.67:%d?ttl=0" % (PORT + 1)  # nobody listens here
 

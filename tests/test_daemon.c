@@ -745,7 +745,10 @@ static void test_log_replay(void **state)
 
 int main(void)
 {
-    port_base = 20000 + (int)(getpid() % 2000) * 10;
+    /* Its own range, below Linux's ephemeral ports (32768-60999), and
+     * another under valgrind, so that daemon and daemon_memcheck never
+     * share a port under ctest -j (CONTRIBUTING.md lists every range). */
+    port_base = (getenv("SM_MEMCHECK") ? 20000 : 15000) + (int)(getpid() % 250) * 20;
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_shared_cases),
         cmocka_unit_test(test_bad_input_and_retries),

@@ -19,7 +19,7 @@ REPAIRS = {"none": joint_trajectory_t.REPAIR_NONE, "labels": joint_trajectory_t.
            "self_motion": joint_trajectory_t.REPAIR_SELF_MOTION,
            "other_branch": joint_trajectory_t.REPAIR_OTHER_BRANCH}
 
-URL = "udpm://239.255.76.67:%d?ttl=0&recv_buf_size=4194304" % (40000 + os.getpid() % 10000)
+URL = "udpm://239.255.76.67:%d?ttl=0&recv_buf_size=4194304" % (25000 + os.getpid() % 2000)  # CONTRIBUTING.md: the ranges
 STATUS = {"ok": 0, "infeasible": 1, "invalid": 2, "internal": 4}
 
 

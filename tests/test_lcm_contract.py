@@ -34,7 +34,7 @@ from sm_build import CASES, DAEMON, PLAN, TEST_CASES
 
 import invalid_requests  # noqa: E402
 
-URL = "udpm://239.255.76.67:%d?ttl=0&recv_buf_size=4194304" % (10000 + os.getpid() % 10000)
+URL = "udpm://239.255.76.67:%d?ttl=0&recv_buf_size=4194304" % (10000 + os.getpid() % 5000)  # CONTRIBUTING.md: the ranges
 SET_UTIME = 1765800000123456
 # request_ids of this run's own, should another run's daemon share the port
 FIRST_ID = (os.getpid() << 24) + 1000
