@@ -75,6 +75,7 @@ INVALID = [
     ("paper-I", put(link_radius=-1), "link_radius", "link_radius", ">= 0"),
     ("paper-I", put(clearance=-3), "clearance", "clearance", ">= 0"),
     ("paper-I", put(pose_tolerance=-0.1), "pose_tolerance", "pose_tolerance", "> 0"),
+    ("paper-I", put(pose_tolerance=0), "pose_tolerance", None, "> 0"),  # over LCM 0 is the default
     ("paper-I", put(duration=0), "duration", None, "1e-6"),  # over LCM 0 is the default
     ("paper-I", put(duration=1e-7), "duration", "duration", "1e-6"),
     ("paper-I", put(duration=2e6), "duration", "duration", "1e6"),
@@ -95,6 +96,8 @@ INVALID = [
     ("paper-I", put(scan_resolution=-0.5), "scan_resolution", "scan_resolution", "> 0"),
     ("paper-I", put(joint_limits={"min": [-3, 1, -3], "max": [3, 1, 3]}),
      "joint_limits.min[1]", "joint_min[1]", "below"),
+    ("paper-I", put(joint_limits={"min": [-3, -3, 2], "max": [3, 3, 1]}),
+     "joint_limits.min[2]", "joint_min[2]", "below"),
     ("paper-I", put(joint_limits={"min": [-3, -3, -3], "max": [3, 3, 2e3]}),
      "joint_limits.max[2]", "joint_max[2]", "finite"),
     ("paper-I", put(velocity_limits=[1, -1, 1]), "velocity_limits[1]", "velocity_max[1]", "> 0"),
@@ -114,7 +117,13 @@ INVALID = [
     ("paper-I", put(ga={"population": 10000, "generations": 100000}), "ga.generations", "generations", None),
     ("paper-I", put(ga={"population": 10000, "generations": 101}), "ga.generations", "generations", "1e+06"),
     ("paper-I", put(ga={"selection_rate": 1.5}), "ga.selection_rate", "selection_rate", "(0, 1]"),
+    ("paper-I", put(ga={"selection_rate": 0}), "ga.selection_rate", None, "(0, 1]"),  # over LCM 0 is the default
     ("paper-I", put(ga={"mutation_rate": -0.5}), "ga.mutation_rate", "mutation_rate", "[0, 1]"),
+    ("paper-I", put(ga={"mutation_rate": 1.01}), "ga.mutation_rate", "mutation_rate", "[0, 1]"),
+    # the work bound, 3e9 weighted sample evaluations: (100 x 1498 + 300) x 20000 is just over it
+    # (test_cli: one generation fewer is just under)
+    ("paper-I", put(num_samples=20000, ga={"population": 100, "generations": 1498}), "ga.generations",
+     "generations", "more than 3e+09"),
     ("paper-I", put(ga={"a6_min": 5, "a6_max": -5}), "ga.a6_min", "a6_min", None),
     ("paper-I", put(ga={"a6_min": -1e308, "a6_max": 1e308}), "ga.a6_min", "a6_min", None),
     ("paper-I", put(ga={"a6_min": -5, "a6_max": 1e308}), "ga.a6_max", "a6_max", None),

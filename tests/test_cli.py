@@ -247,6 +247,40 @@ class BadRequests(unittest.TestCase):
             if limit:
                 self.assertIn(limit, msg, field)
 
+    def test_joint_limits_flag_exactly_the_samples_outside(self):
+        """As test_trajectory's test_joint_limits, through the JSON: a limit
+        0.05 below q1's highest value flags the samples above it, no
+        other, and only JOINT_LIMIT."""
+        r = case("paper-I")
+        r.update(solver="fixed", a6=40.0, swept_checks=False)
+        rc, out, _ = run(r, "--compact")
+        self.assertEqual(rc, 0)
+        free = json.loads(out)["samples"]
+        top = max(s["q"][0] for s in free)
+        r["joint_limits"] = {"min": [-10, -10, -10], "max": [top - 0.05, 10, 10]}
+        rc, out, _ = run(r, "--compact")
+        self.assertEqual(rc, 1)
+        res = json.loads(out)
+        outside = [s["q"][0] > top - 0.05 for s in free]
+        self.assertEqual([s["flags"] for s in res["samples"]], [4 if o else 0 for o in outside])
+        self.assertEqual(res["violations"], sum(outside))
+        self.assertGreater(sum(outside), 0)
+        self.assertIn("joint_limits", res["check_names"])
+
+    def test_work_bound(self):
+        """(100 x 1497 + 300) x 20000 = 3e9 weighted sample evaluations is
+        the most a request may ask for; one generation more is refused
+        (invalid_requests.py), and so is the same work with an obstacle,
+        which doubles the cost of each swept sample."""
+        r = case("paper-I")
+        r.update(num_samples=20000, ga={"population": 100, "generations": 1497})
+        rc, out, err = run(r, "--check")
+        self.assertEqual((rc, json.loads(out)["status"]), (0, "ok"), err)
+        r["obstacles"] = [{"kind": "circle", "center": [200, 200], "radius": 1}]
+        rc, out, err = run(r, "--check")
+        self.assertEqual(rc, 2, out)
+        self.assertIn("ga.generations: the request would take some 9e+09", json.loads(out)["message"])
+
     def test_check_plans_nothing(self):
         rc, out, _ = run(None, "--check", path=os.path.join(CASES, "paper-I-obstacles.json"))
         self.assertEqual((rc, json.loads(out)), (0, {"status": "ok", "message": "valid"}))

@@ -247,6 +247,49 @@ static void test_velocity_limits(void **state)
     sm_json_request_free(&in);
 }
 
+/* Acceleration limits flag the samples whose |qdd|, by second differences
+ * of the independent IK, is above the limit (the paper's linear timing,
+ * where qdd = q'' / T^2). */
+static void test_acceleration_limits(void **state)
+{
+    (void)state;
+    sm_json_request in;
+    sm_result res;
+    assert_true(load_case("paper-I", &in));
+    sm_request *req = &in.req;
+    req->timing = SM_TIMING_LINEAR;
+    req->swept_checks = 0;
+    req->duration = 2.0;
+    int sigma = sm_elbow_branch(req->q_initial);
+    double a6 = 40.0, eps = 1e-4, qdd[201], top = 0.0;
+    assert_int_equal(sm_planner_evaluate(planner, req, a6, &res), SM_OK);
+    for (int i = 1; i + 1 < res.num_samples; i++) {
+        double qa[3], qm[3], qb[3], r = res.samples[i].r;
+        assert_true(dense_pose(req, a6, sigma, r - eps, res.samples[i].q, qa));
+        assert_true(dense_pose(req, a6, sigma, r, res.samples[i].q, qm));
+        assert_true(dense_pose(req, a6, sigma, r + eps, res.samples[i].q, qb));
+        qdd[i] = (qb[1] - 2.0 * qm[1] + qa[1]) / (eps * eps * req->duration * req->duration);
+        top = fmax(top, fabs(qdd[i]));
+    }
+    sm_result_free(&res);
+    req->has_acceleration_limits = 1;
+    req->acceleration_max[1] = 0.6 * top;
+    req->acceleration_max[0] = req->acceleration_max[2] = 1e6; /* the most allowed */
+    assert_int_equal(sm_planner_evaluate(planner, req, a6, &res), SM_INFEASIBLE);
+    assert_true(res.checks & SM_CHECK_ACCELERATION);
+    int flagged = 0;
+    for (int i = 1; i + 1 < res.num_samples; i++) {
+        if (fabs(fabs(qdd[i]) - req->acceleration_max[1]) < 1e-4 * top)
+            continue; /* too close to call by differences */
+        int over = fabs(qdd[i]) > req->acceleration_max[1];
+        assert_int_equal(res.samples[i].flags, over ? SM_FLAG_ACCEL_LIMIT : 0u);
+        flagged += over;
+    }
+    assert_true(flagged > 0 && flagged < res.num_samples / 2);
+    sm_result_free(&res);
+    sm_json_request_free(&in);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -256,6 +299,7 @@ int main(void)
         cmocka_unit_test(test_shared_cases_hold_throughout),
         cmocka_unit_test(test_random_problems_hold_throughout),
         cmocka_unit_test(test_velocity_limits),
+        cmocka_unit_test(test_acceleration_limits),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }
