@@ -125,7 +125,8 @@ class Exchange:
     request, no reply) of `wait` seconds, which doubles with each resend up
     to MAX_BACKOFF times --retry-after, unless the daemon's last heartbeat
     says it is busy (its queue or workers may hold this request: another
-    copy would only queue up behind it); and after a BUSY reply.  A reply
+    copy would only queue up behind it); and a quarter of a second after a
+    BUSY reply (the daemon did not take it), whatever the heartbeat says.  A reply
     planned against another obstacle set than ours brings our set and the
     request again, at most once per --retry-after, since several stale
     replies can be on their way.  The deadline is --timeout after the last
@@ -158,7 +159,7 @@ class Exchange:
         """The reply, or None; and the seconds from first send."""
         args, start = self.args, time.monotonic()
         self.send(True)
-        wait, last_progress, seen = args.retry_after, start, 0
+        wait, last_progress, seen, busy_at = args.retry_after, start, 0, None
         while time.monotonic() < last_progress + args.timeout:
             self.client.lc.handle_timeout(20)
             now = time.monotonic()
@@ -166,10 +167,10 @@ class Exchange:
             if len(updates) > seen:
                 seen, last_progress = len(updates), now
                 self.progress.show(updates[-1], now - start)
-            busy = False
             for m in self.client.replies.pop(self.id, []):
                 if m.status == sml.joint_trajectory_t.STATUS_BUSY:
-                    busy, self.why = True, "the daemon stayed busy"
+                    # not taken: worth another try soon, whatever the heartbeat says
+                    busy_at, self.why = now, "the daemon stayed busy"
                 elif args.bus_obstacles or m.obstacles_utime == self.set_utime:
                     return m, now - start
                 elif now - self.set_sent >= args.retry_after:
@@ -177,7 +178,9 @@ class Exchange:
                                        "sending ours again" % (m.obstacles_utime, self.set_utime))
                     self.send(True)
             quiet = now - max(self.last_send, last_progress)
-            if (busy and quiet >= min(wait, 0.25)) or (quiet >= wait and not self.daemon_busy(now)):
+            if (busy_at is not None and now - busy_at >= min(wait, 0.25)) or \
+                    (quiet >= wait and not self.daemon_busy(now)):
+                busy_at = None
                 self.send(False)
                 wait = min(2 * wait, self.MAX_BACKOFF * args.retry_after)
         return None, time.monotonic() - start
