@@ -105,7 +105,7 @@ if(SM_SANITIZE)
   set(SM_SOAK_RSS --no-rss-check)
 endif()
 add_test(NAME soak COMMAND ${SM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/soak.py
-                           $<TARGET_FILE:selfmotiond> --requests 2000 ${SM_SOAK_RSS})
+                           $<TARGET_FILE:selfmotiond> --requests 3000 ${SM_SOAK_RSS})
 add_test(NAME restart COMMAND ${SM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/soak.py
                               $<TARGET_FILE:selfmotiond> --restart --requests 200)
 set_tests_properties(soak restart PROPERTIES TIMEOUT 300)

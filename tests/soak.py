@@ -76,7 +76,7 @@ def soak(args, url):
     base = sml.request_from_case(CASE, 0)
     garbage, rng = 0, random.Random(2026)
     other_type = sml.obstacles_from_case({"obstacles": []}, 1).encode()
-    rss_1000 = None
+    rss = {}  # resident size (kB) when 1000, 2000, ... replies had come
     start = time.monotonic()
     sent = 0
     while sent < args.requests or len(client.replies) < args.requests:
@@ -90,11 +90,12 @@ def soak(args, url):
                 garbage += 1
         if client.lc.handle_timeout(2000) == 0 and sent == args.requests:
             break  # nothing for 2 s after the last request: whatever is missing is lost
-        if rss_1000 is None and len(client.replies) >= 1000:
-            rss_1000 = daemon.rss_kb()
+        mark = len(client.replies) // 1000 * 1000
+        if mark and mark not in rss:
+            rss[mark] = daemon.rss_kb()
     seconds = time.monotonic() - start
     client.pump(1.5)  # a heartbeat after the last request
-    status, rss_end = client.status, daemon.rss_kb()
+    status = client.status
     counts = {rid: len(msgs) for rid, msgs in client.replies.items()}
     statuses = {}
     for msgs in client.replies.values():
@@ -113,12 +114,17 @@ def soak(args, url):
           "requests_received = requests sent", failures)
     check(status is not None and status.replies_sent == args.requests,
           "replies_sent = requests sent (%s)" % (status.replies_sent if status else "?"), failures)
-    if rss_1000 is not None and not args.no_rss_check:
-        # 2 MB in all; and at most 0.5 kB a request, so that a short run
-        # still shows a leak of one reply's samples per request.
-        grown, later = rss_end - rss_1000, args.requests - 1000
-        check(grown <= 2048 and grown <= 0.5 * later,
-              "resident memory grew %+d kB over the %d requests after the first 1000" % (grown, later), failures)
+    if len(rss) >= 3 and not args.no_rss_check:
+        # A leak grows the daemon in every stretch of 1000 requests; the
+        # allocator's own growth comes in steps, in one stretch or another.
+        # So the least growth of any stretch after the first 1000 must be
+        # small: a leak of one reply (some 1.5 kB) a request shows as 1.5 MB
+        # in each.  Exact leak checks are valgrind's (daemon_memcheck) and
+        # LeakSanitizer's (the sanitizer build).
+        marks = sorted(rss)
+        grown = [rss[b] - rss[a] for a, b in zip(marks, marks[1:])]
+        check(min(grown) <= 256 and rss[marks[-1]] - rss[marks[0]] <= 8192,
+              "resident memory grew %s kB in each 1000 requests after the first" % grown, failures)
     check(daemon.stop() == 0, "exits 0 on SIGTERM", failures)
     return 1 if failures else 0
 

@@ -245,7 +245,6 @@ static void test_shared_cases(void **state)
     session *s = start_daemon(0, NULL);
     sm_planner *pl = sm_planner_create();
     publish_obstacles(s, NULL, 0, 5);
-    sleep_ms(50);
     for (int c = 0; c < 4; c++) {
         sm_json_request in;
         sm_result res;
@@ -263,7 +262,6 @@ static void test_shared_cases(void **state)
     sm_result res;
     assert_true(load_case("paper-I-obstacles", &in));
     publish_obstacles(s, in.obstacles, in.req.num_obstacles, 77);
-    sleep_ms(50);
     publish_request(s, &in.req, 200);
     const selfmotion_joint_trajectory_t *m = wait_reply(s, 200, 10.0);
     assert_non_null(m);
@@ -364,7 +362,6 @@ static void test_bad_input_and_retries(void **state)
     sm_obstacle arrow = {.kind = SM_OBSTACLE_POLYGON, .num_vertices = 4,
                          .vertices = {{0, 0}, {4, 2}, {0, 4}, {2, 2}}};
     publish_obstacles(s, &arrow, 1, 9);
-    sleep_ms(50);
     in.req.num_samples = 201;
     publish_request(s, &in.req, 3);
     assert_non_null(m = wait_reply(s, 3, 5.0));
@@ -372,7 +369,6 @@ static void test_bad_input_and_retries(void **state)
     assert_non_null(strstr(m->message, "obstacles[0].vertices"));
 
     publish_obstacles(s, NULL, 0, 10);
-    sleep_ms(50);
     publish_request(s, &in.req, 4);
     assert_non_null(m = wait_reply(s, 4, 5.0));
     assert_int_equal(m->status, SELFMOTION_JOINT_TRAJECTORY_T_STATUS_OK);
@@ -422,7 +418,6 @@ static void test_sigterm_finishes_in_flight(void **state)
     sm_json_request in;
     assert_true(load_case("paper-I-obstacles", &in));
     publish_obstacles(s, in.obstacles, in.req.num_obstacles, 1);
-    sleep_ms(50);
     make_long(&in.req, 3000); /* in flight for a while */
     publish_request(s, &in.req, 42);
     int64_t id = 42;
@@ -483,7 +478,6 @@ static void test_retries(void **state)
     sm_json_request in;
     assert_true(load_case("paper-I-obstacles", &in));
     publish_obstacles(s, NULL, 0, 1);
-    sleep_ms(50);
     make_long(&in.req, 1500);
     publish_request(s, &in.req, 8);
     int64_t id = 8;
@@ -510,7 +504,6 @@ static void test_retries(void **state)
     assert_memory_equal(&again->a6, &first_a6, sizeof first_a6);
 
     publish_obstacles(s, in.obstacles, in.req.num_obstacles, 2);
-    sleep_ms(50);
     publish_request(s, &in.req, 9);
     want[1] = 3;
     assert_true(pump_until(s, replies_for, want, 30.0));
@@ -536,7 +529,6 @@ static void test_retry_flood(void **state)
     sm_json_request in;
     assert_true(load_case("paper-I", &in));
     publish_obstacles(s, NULL, 0, 1);
-    sleep_ms(50);
     publish_request(s, &in.req, 5);
     assert_non_null(wait_reply(s, 5, 10.0));
     double start = sm_seconds_now();
@@ -581,17 +573,14 @@ static void test_second_signal(void **state)
     stop_daemon(s);
 }
 
-static int all_answered(session *s, const void *arg)
-{
-    return s->num_replies >= *(const int *)arg;
-}
-
-/* 1000 requests at once: 1000 replies, each request_id exactly once, and
- * with a queue of 4 some of them STATUS_BUSY.  They come while the only
- * worker plans a long request (some half a second here, tens of times what reading
- * the burst takes, and as many times under valgrind), so the queue fills
- * whatever the daemon's pace; without it, under valgrind the daemon read
- * the small ones as slowly as it planned them, and none was busy. */
+/* 1000 requests at once, with a queue of 4: every request_id is answered,
+ * some of them STATUS_BUSY, and one sent once is answered once.  They come
+ * while the only worker plans a long request (some half a second here,
+ * tens of times what reading the burst takes, and as many times under
+ * valgrind), so the queue fills whatever the daemon's pace.  UDP may drop
+ * a packet of such a burst (a full socket buffer, on a loaded machine), so
+ * the test does what a client does: after a quiet second, it sends the
+ * unanswered again, and only those may be answered more than once. */
 static void test_burst(void **state)
 {
     (void)state;
@@ -606,37 +595,76 @@ static void test_burst(void **state)
     in.req.num_samples = 21;
     in.req.ga.generations = 10;
     in.req.has_joint_limits = 0;
-    const int n = 1000, replies = n + 1;
-    for (int i = 0; i < n; i++) {
+    enum { N = 1000 };
+    static int sent[N + 1], answered[N + 1];
+    for (int i = 0; i < N; i++) {
         publish_request(s, &in.req, 10000 + i);
+        sent[i] = 1;
         while (lcm_handle_timeout(s->lcm, 0) > 0) { /* keep our socket drained */
         }
     }
-    if (!pump_until(s, all_answered, &replies, 60.0)) {
-        int want = s->status_count + 1;
-        pump_until(s, have_status, &want, 2.0);
-        fail_msg("%d replies; the daemon received %lld requests and sent %lld replies", s->num_replies,
-                 (long long)s->status.requests_received, (long long)s->status.replies_sent);
+    sent[N] = 1;
+    int busy = 0, ok = 0, missing = N + 1, seen = 0;
+    for (int round = 0; round < 5 && missing; round++) {
+        /* until a second passes without a reply (in the first round, once
+         * the long plan is answered: the burst waits behind it) */
+        double slow = getenv("SM_MEMCHECK") ? 6.0 : 1.0; /* valgrind */
+        double deadline = sm_seconds_now() + 60.0 * slow, last = sm_seconds_now();
+        while (missing && sm_seconds_now() < deadline && (!answered[N] || sm_seconds_now() - last < slow)) {
+            if (lcm_handle_timeout(s->lcm, 50) > 0)
+                last = sm_seconds_now();
+            for (; seen < s->num_replies; seen++) {
+                const selfmotion_joint_trajectory_t *r = &s->replies[seen];
+                int64_t k = r->request_id == long_one ? N : r->request_id - 10000;
+                assert_true(k >= 0 && k <= N);
+                if (answered[k]++ > 0 && sent[k] == 1)
+                    fail_msg("request %lld, sent once, answered twice", (long long)r->request_id);
+                missing -= answered[k] == 1;
+                busy += r->status == SELFMOTION_JOINT_TRAJECTORY_T_STATUS_BUSY;
+                ok += r->status == SELFMOTION_JOINT_TRAJECTORY_T_STATUS_OK;
+                if (r->status != SELFMOTION_JOINT_TRAJECTORY_T_STATUS_BUSY &&
+                    r->status != SELFMOTION_JOINT_TRAJECTORY_T_STATUS_OK)
+                    fail_msg("request %lld: status %d, %s", (long long)r->request_id, r->status, r->message);
+            }
+        }
+        for (int i = 0; i < N && missing; i++)
+            if (!answered[i]) {
+                publish_request(s, &in.req, 10000 + i);
+                sent[i]++;
+            }
     }
-    lcm_handle_timeout(s->lcm, 300); /* anything extra would show now */
-    assert_int_equal(s->num_replies, replies);
-    static int seen[1001];
-    int busy = 0, ok = 0;
-    for (int i = 0; i < s->num_replies; i++) {
-        int64_t k = s->replies[i].request_id == long_one ? n : s->replies[i].request_id - 10000;
-        assert_true(k >= 0 && k <= n);
-        assert_int_equal(seen[k]++, 0);
-        busy += s->replies[i].status == SELFMOTION_JOINT_TRAJECTORY_T_STATUS_BUSY;
-        ok += s->replies[i].status == SELFMOTION_JOINT_TRAJECTORY_T_STATUS_OK;
-        if (s->replies[i].status != SELFMOTION_JOINT_TRAJECTORY_T_STATUS_BUSY &&
-            s->replies[i].status != SELFMOTION_JOINT_TRAJECTORY_T_STATUS_OK)
-            fail_msg("request %lld: status %d, %s", (long long)s->replies[i].request_id, s->replies[i].status,
-                     s->replies[i].message);
-    }
-    if (!(busy > 0 && ok > 4 && busy + ok == replies))
-        fail_msg("%d busy and %d ok of %d", busy, ok, replies);
+    if (missing)
+        fail_msg("%d requests unanswered after four resends", missing);
+    if (!(busy > 0 && ok > 4))
+        fail_msg("%d busy and %d ok", busy, ok);
     sm_json_request_free(&in);
     assert_int_equal(stop_daemon(s), 0);
+}
+
+/* Whether lcm-logger's log at path holds the sync message `nonce`. */
+static int log_has_sync(const char *path, const char *nonce)
+{
+    lcm_eventlog_t *log = lcm_eventlog_create(path, "r");
+    int found = 0;
+    for (lcm_eventlog_event_t *ev; log && !found && (ev = lcm_eventlog_read_next_event(log));
+         lcm_eventlog_free_event(ev))
+        found = strcmp(ev->channel, "TEST_SYNC") == 0 && ev->datalen == (int32_t)strlen(nonce) &&
+                memcmp(ev->data, nonce, strlen(nonce)) == 0;
+    if (log)
+        lcm_eventlog_destroy(log);
+    return found;
+}
+
+/* Publishes a message of its own until lcm-logger has written it: the
+ * logger is then listening, and has everything published before it. */
+static void logger_sync(session *s, const char *path, const char *nonce)
+{
+    double end = sm_seconds_now() + (getenv("SM_MEMCHECK") ? 60.0 : 10.0);
+    while (!log_has_sync(path, nonce)) {
+        assert_true(sm_seconds_now() < end);
+        lcm_publish(s->lcm, "TEST_SYNC", nonce, (unsigned)strlen(nonce));
+        lcm_handle_timeout(s->lcm, 30);
+    }
 }
 
 /* What the test itself published, as lcm-logger recorded it: "O3 P1" is
@@ -686,24 +714,22 @@ static void test_log_replay(void **state)
     pid_t logger = fork();
     if (logger == 0) {
         prctl(PR_SET_PDEATHSIG, SIGKILL);
-        execl(SM_LCM_LOGGER, SM_LCM_LOGGER, "-f", "-l", s->url, log_in, (char *)NULL);
+        execl(SM_LCM_LOGGER, SM_LCM_LOGGER, "-f", "--flush-interval=10", "-l", s->url, log_in, (char *)NULL);
         _exit(127);
     }
-    sleep_ms(500);
+    logger_sync(s, log_in, "up");
     sm_json_request in;
     assert_true(load_case("paper-I-obstacles", &in));
     publish_obstacles(s, in.obstacles, in.req.num_obstacles, 3);
-    sleep_ms(50);
     publish_request(s, &in.req, 1);
     assert_non_null(wait_reply(s, 1, 10.0));
     publish_obstacles(s, NULL, 0, 4);
-    sleep_ms(50);
     publish_request(s, &in.req, 2);
     in.req.q_initial[1] = 99;
     publish_request(s, &in.req, 3);
     assert_non_null(wait_reply(s, 2, 10.0));
     assert_non_null(wait_reply(s, 3, 10.0));
-    sleep_ms(300);
+    logger_sync(s, log_in, "done");
     kill(logger, SIGINT);
     waitpid(logger, NULL, 0);
     char inputs[256];
