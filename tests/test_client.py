@@ -14,11 +14,12 @@ import tempfile
 import time
 import unittest
 
+import lcm
 import selfmotion_lcm as sml
 from sm_build import CASES, DAEMON, PLAN, TOOLS
 
 CLIENT = os.path.join(TOOLS, "selfmotion-client")
-PORT = 27000 + 3 * (os.getpid() % 666)  # three ports of its own: PORT, +1, +2 (CONTRIBUTING.md)
+PORT = 27000 + 4 * (os.getpid() % 500)  # four ports of its own: PORT to PORT + 3 (CONTRIBUTING.md)
 URL = "udpm://239.255.76.67:%d?ttl=0&recv_buf_size=4194304" % PORT
 QUIET_URL = "udpm://239.255.76.67:%d?ttl=0" % (PORT + 1)  # nobody listens here
 
@@ -172,6 +173,115 @@ class Client(unittest.TestCase):
         self.assertEqual(p.returncode, 4)
         self.assertIn("no plan: no reply within 1.5 s", p.stderr)
         self.assertLess(time.monotonic() - start, 5)  # the client's own start-up included
+
+
+def long_case(generations):
+    """paper-I-obstacles kept off the planner's map (wide joint limits bind
+    nowhere), so that each generation costs: about 0.45 ms here."""
+    with open(case_path("paper-I-obstacles")) as f:
+        case = json.load(f)
+    case.update(solver="ga", joint_limits={"min": [-100] * 3, "max": [100] * 3})
+    case.setdefault("ga", {})["generations"] = generations
+    return case
+
+
+class Resends(unittest.TestCase):
+    """How the client resends: the same bytes each time, the silence before
+    a resend doubling up to 8 x --retry-after, a quick resend after BUSY,
+    and exit code 4 when the daemon stays busy."""
+
+    BUSY_URL = "udpm://239.255.76.67:%d?ttl=0&recv_buf_size=4194304" % (PORT + 3)
+
+    def listen(self, url):
+        """The client's requests on url, as (time, bytes)."""
+        lc, sent = lcm.LCM(url), []
+        lc.subscribe(sml.PATH, lambda channel, data: sent.append((time.monotonic(), data)))
+        return lc, sent
+
+    def run_client(self, lc, *args):
+        p = subprocess.Popen([CLIENT, *args], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        while p.poll() is None:
+            lc.handle_timeout(20)
+        out, err = p.communicate()
+        return p.returncode, err
+
+    def test_backoff_doubles_up_to_eight_times(self):
+        lc, sent = self.listen(QUIET_URL)
+        rc, err = self.run_client(lc, "--lcm-url", QUIET_URL, "--retry-after", "0.2", "--timeout", "5",
+                                  case_path("paper-I"))
+        self.assertEqual(rc, 4, err)
+        self.assertIn("no plan: no reply within 5 s", err)
+        gaps = [b[0] - a[0] for a, b in zip(sent, sent[1:])]
+        want = [0.2, 0.4, 0.8, 1.6, 1.6]  # 8 x 0.2 at most; the next would come after 5 s
+        self.assertEqual(len(gaps), len(want), gaps)
+        for got, w in zip(gaps, want):
+            self.assertGreaterEqual(got, w - 0.01, gaps)
+            self.assertLess(got, w + 0.3, gaps)
+        self.assertEqual(len({data for _, data in sent}), 1)  # the same bytes each time
+
+    def busy_daemon(self, generations):
+        """A daemon with one worker and a queue of one, both taken by long
+        plans: the first shown planning by its progress, the second queued,
+        as a probe answered BUSY right behind it shows (one sender's
+        messages arrive in order)."""
+        daemon = subprocess.Popen([DAEMON, "--lcm-url", self.BUSY_URL, "--log-level", "warn", "--queue", "1",
+                                   "--workers", "1"])
+        self.addCleanup(lambda: (daemon.terminate(), daemon.wait(timeout=120)))
+        watch = sml.Client(self.BUSY_URL)
+        deadline = time.monotonic() + 30
+        while watch.status is None:
+            self.assertLess(time.monotonic(), deadline, "the daemon did not start")
+            watch.pump(0.1)
+        case = long_case(generations)
+        watch.publish(sml.OBSTACLES, sml.obstacles_from_case(case, 1))
+        watch.publish(sml.PATH, sml.request_from_case(case, 1))
+        while not watch.progress.get(1):
+            self.assertLess(time.monotonic(), deadline, "the first long plan is not planning")
+            watch.pump(0.05)
+        watch.publish(sml.PATH, sml.request_from_case(case, 2))
+        with open(case_path("paper-I")) as f:
+            watch.publish(sml.PATH, sml.request_from_case(json.load(f), 3))
+        while not watch.replies.get(3):
+            self.assertLess(time.monotonic(), deadline, "no answer to the probe")
+            watch.pump(0.05)
+        self.assertEqual(watch.replies[3][0].status, sml.joint_trajectory_t.STATUS_BUSY)
+        self.assertFalse(watch.replies.get(1))  # still planning: the queue is full
+        return watch
+
+    def client_replies(self, lc):
+        replies = []
+        lc.subscribe(sml.TRAJECTORY,
+                     lambda channel, data: replies.append((time.monotonic(), sml.joint_trajectory_t.decode(data))))
+        return replies
+
+    def test_resends_after_busy_until_planned(self):
+        self.busy_daemon(4000)  # some 2 s each
+        lc, sent = self.listen(self.BUSY_URL)
+        replies = self.client_replies(lc)
+        rc, err = self.run_client(lc, "--lcm-url", self.BUSY_URL, "--retry-after", "5", "--timeout", "60",
+                                  "--quiet", case_path("paper-I"))
+        self.assertEqual(rc, 0, err)
+        mine = [sml.path_request_t.decode(data).request_id for _, data in sent]
+        ids = set(mine) - {1, 2}
+        self.assertEqual(len(ids), 1)
+        (me,) = ids
+        answers = [(t, m.status) for t, m in replies if m.request_id == me]
+        self.assertEqual(answers[-1][1], sml.joint_trajectory_t.STATUS_OK)
+        busy = [t for t, status in answers if status == sml.joint_trajectory_t.STATUS_BUSY]
+        self.assertGreaterEqual(len(busy), 1)
+        # each BUSY brought a resend after a quarter of a second of quiet,
+        # not the 5 s of --retry-after
+        sends = [t for t, data in sent if sml.path_request_t.decode(data).request_id == me]
+        for t in busy:
+            self.assertTrue(any(0.2 <= u - t < 1.0 for u in sends), (t, sends))
+
+    def test_exit_4_while_the_daemon_stays_busy(self):
+        self.busy_daemon(6000)  # some 3 s each: past the client's timeout
+        lc, sent = self.listen(self.BUSY_URL)
+        rc, err = self.run_client(lc, "--lcm-url", self.BUSY_URL, "--retry-after", "0.2", "--timeout", "1.5",
+                                  case_path("paper-I"))
+        self.assertEqual(rc, 4, err)
+        self.assertIn("no plan: the daemon stayed busy within 1.5 s", err)
 
 
 if __name__ == "__main__":

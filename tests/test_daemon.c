@@ -9,6 +9,7 @@
 #include <cmocka.h>
 
 #include <errno.h>
+#include <fcntl.h>
 #include <signal.h>
 #include <string.h>
 #include <sys/prctl.h>
@@ -27,16 +28,20 @@
 #include "support.h"
 
 #define MAX_REPLIES 4096
+#define MAX_PROGRESS 4096
 
 typedef struct {
     pid_t pid;
     char url[128];
+    char prefix[32]; /* the daemon's --channel-prefix */
     lcm_t *lcm;
     selfmotion_joint_trajectory_t replies[MAX_REPLIES];
     int num_replies;
     selfmotion_daemon_status_t status;
     int status_count;
     int64_t progress_of; /* request_id of the newest plan_progress_t */
+    selfmotion_plan_progress_t progress[MAX_PROGRESS]; /* every report, in order */
+    int num_progress;
 } session;
 
 static int port_base;
@@ -74,7 +79,8 @@ static void on_progress(const lcm_recv_buf_t *rb, const char *ch, void *user)
     if (selfmotion_plan_progress_t_decode(rb->data, 0, (int)rb->data_size, &m) > 0) {
         if (!m.done) /* still planning */
             s->progress_of = m.request_id;
-        selfmotion_plan_progress_t_decode_cleanup(&m);
+        if (s->num_progress < MAX_PROGRESS)
+            s->progress[s->num_progress++] = m; /* no strings or arrays: nothing to clean up */
     }
 }
 
@@ -95,9 +101,20 @@ static int have_status(session *s, const void *arg)
     return s->status_count >= *(const int *)arg;
 }
 
-static session *start_daemon(int port_offset, const char *const *extra)
+/* The channel as the daemon of s names it. */
+static const char *channel(const session *s, const char *name)
+{
+    static char names[4][96];
+    static int next;
+    char *out = names[next++ % 4];
+    snprintf(out, sizeof names[0], "%s%s", s->prefix, name);
+    return out;
+}
+
+static session *start_daemon_on(int port_offset, const char *prefix, const char *const *extra)
 {
     session *s = calloc(1, sizeof *s);
+    snprintf(s->prefix, sizeof s->prefix, "%s", prefix);
     /* Everyone on the group receives all its traffic, so both ends ask for a
      * receive buffer that holds a burst (the kernel caps it at rmem_max). */
     snprintf(s->url, sizeof s->url, "udpm://239.255.76.67:%d?ttl=0&recv_buf_size=4194304",
@@ -105,9 +122,10 @@ static session *start_daemon(int port_offset, const char *const *extra)
     s->lcm = lcm_create(s->url);
     assert_non_null(s->lcm);
     lcm_subscription_set_queue_capacity(
-        lcm_subscribe(s->lcm, "SELFMOTION_TRAJECTORY", on_reply, s), MAX_REPLIES);
-    lcm_subscribe(s->lcm, "SELFMOTION_STATUS", on_status, s);
-    lcm_subscribe(s->lcm, "SELFMOTION_PROGRESS", on_progress, s);
+        lcm_subscribe(s->lcm, channel(s, "SELFMOTION_TRAJECTORY"), on_reply, s), MAX_REPLIES);
+    lcm_subscribe(s->lcm, channel(s, "SELFMOTION_STATUS"), on_status, s);
+    lcm_subscription_set_queue_capacity(
+        lcm_subscribe(s->lcm, channel(s, "SELFMOTION_PROGRESS"), on_progress, s), MAX_PROGRESS);
     /* SM_MEMCHECK=1 (the daemon_memcheck test): under valgrind, whose
      * errors and leaks become exit code 99, which every stop checks. */
     /* --fair-sched: valgrind runs one thread at a time, and without it the
@@ -121,7 +139,7 @@ static session *start_daemon(int port_offset, const char *const *extra)
     if (getenv("SM_MEMCHECK"))
         for (int i = 0; memcheck[i]; i++)
             argv[argc++] = memcheck[i];
-    const char *own[] = {SM_DAEMON, "--lcm-url", s->url, "--log-level", "warn", NULL};
+    const char *own[] = {SM_DAEMON, "--lcm-url", s->url, "--log-level", "warn", "--channel-prefix", s->prefix, NULL};
     for (int i = 0; own[i]; i++)
         argv[argc++] = own[i];
     for (int i = 0; extra && extra[i]; i++)
@@ -137,6 +155,11 @@ static session *start_daemon(int port_offset, const char *const *extra)
     int one = 1;
     assert_true(pump_until(s, have_status, &one, 10.0)); /* the daemon is up */
     return s;
+}
+
+static session *start_daemon(int port_offset, const char *const *extra)
+{
+    return start_daemon_on(port_offset, "", extra);
 }
 
 static int stop_daemon(session *s)
@@ -178,7 +201,7 @@ static void publish_request(session *s, const sm_request *req, int64_t id)
     m.has_joint_limits = req->has_joint_limits != 0;
     memcpy(m.joint_min, req->joint_min, sizeof m.joint_min);
     memcpy(m.joint_max, req->joint_max, sizeof m.joint_max);
-    assert_int_equal(selfmotion_path_request_t_publish(s->lcm, "SELFMOTION_PATH", &m), 0);
+    assert_int_equal(selfmotion_path_request_t_publish(s->lcm, channel(s, "SELFMOTION_PATH"), &m), 0);
 }
 
 static void publish_obstacles(session *s, const sm_obstacle *obs, int n, int64_t utime)
@@ -195,7 +218,7 @@ static void publish_obstacles(session *s, const sm_obstacle *obs, int n, int64_t
             verts[i][k] = (selfmotion_point2_t){o->vertices[k].x, o->vertices[k].y};
     }
     selfmotion_obstacle_set_t m = {.utime = utime, .num_obstacles = n, .obstacles = items};
-    assert_int_equal(selfmotion_obstacle_set_t_publish(s->lcm, "SELFMOTION_OBSTACLES", &m), 0);
+    assert_int_equal(selfmotion_obstacle_set_t_publish(s->lcm, channel(s, "SELFMOTION_OBSTACLES"), &m), 0);
 }
 
 static int is_in_flight(session *s, const void *arg)
@@ -769,6 +792,224 @@ static void test_log_replay(void **state)
     assert_int_equal(stop_daemon(s), 0);
 }
 
+/* ---- promises of the README, one test each ---- */
+
+static int status_received(session *s, const void *arg)
+{
+    return s->status_count && s->status.requests_received >= *(const int *)arg;
+}
+
+/* Progress comes at most every 50 ms while a plan runs (by the daemon's
+ * own utime), and its closing report, done, agrees with the reply: the
+ * GA's last generation, its best objective to the bit (solver ga, no
+ * refinement), its evaluations and violations. */
+static void test_progress_spacing(void **state)
+{
+    (void)state;
+    session *s = start_daemon(8, NULL);
+    sm_json_request in;
+    assert_true(load_case("paper-I-obstacles", &in));
+    publish_obstacles(s, in.obstacles, in.req.num_obstacles, 1);
+    make_long(&in.req, 400);
+    in.req.solver = SM_SOLVER_GA;
+    publish_request(s, &in.req, 31);
+    const selfmotion_joint_trajectory_t *m = wait_reply(s, 31, 60.0);
+    assert_non_null(m);
+    assert_int_equal(m->status, SELFMOTION_JOINT_TRAJECTORY_T_STATUS_OK);
+    const selfmotion_plan_progress_t *last = NULL, *prev = NULL;
+    int reports = 0;
+    lcm_handle_timeout(s->lcm, 200); /* the closing report may trail the reply */
+    for (int i = 0; i < s->num_progress; i++) {
+        const selfmotion_plan_progress_t *p = &s->progress[i];
+        if (p->request_id != 31)
+            continue;
+        assert_null(last); /* nothing after the closing report */
+        if (p->done) {
+            last = p;
+            continue;
+        }
+        if (prev && p->utime - prev->utime < 49000) /* 1 ms for the clocks' rounding */
+            fail_msg("reports %lld us apart", (long long)(p->utime - prev->utime));
+        prev = p;
+        reports++;
+    }
+    assert_true(reports >= 2);
+    assert_non_null(last);
+    assert_int_equal(last->generation, last->generations);
+    assert_int_equal(last->generations, 400);
+    assert_memory_equal(&last->best_objective, &m->objective, sizeof m->objective);
+    assert_int_equal(last->evaluations, m->evaluations);
+    assert_int_equal(last->best_violations, m->violations);
+    assert_true(last->best_feasible);
+    sm_json_request_free(&in);
+    assert_int_equal(stop_daemon(s), 0);
+}
+
+/* SIGTERM with two plans queued behind the one in flight: all three are
+ * answered, a request sent after the signal gets nothing, and the daemon
+ * exits 0. */
+static void test_sigterm_answers_what_it_took(void **state)
+{
+    (void)state;
+    static const char *const one_worker[] = {"--workers", "1", NULL};
+    session *s = start_daemon(9, one_worker);
+    sm_json_request in;
+    assert_true(load_case("paper-I-obstacles", &in));
+    publish_obstacles(s, in.obstacles, in.req.num_obstacles, 1);
+    make_long(&in.req, 3000); /* some seconds: past the heartbeat below */
+    publish_request(s, &in.req, 1);
+    int64_t id = 1;
+    assert_true(pump_until(s, is_in_flight, &id, 10.0));
+    in.req.has_joint_limits = 0;
+    in.req.ga.generations = 0;
+    publish_request(s, &in.req, 2);
+    publish_request(s, &in.req, 3);
+    int three = 3;
+    assert_true(pump_until(s, status_received, &three, 10.0));
+    assert_int_equal(s->status.in_flight + s->status.queue_depth, 3); /* none answered yet */
+    kill(s->pid, SIGTERM);
+    assert_non_null(wait_reply(s, 1, 60.0)); /* long after the signal was taken */
+    publish_request(s, &in.req, 4);
+    assert_non_null(wait_reply(s, 2, 30.0));
+    assert_non_null(wait_reply(s, 3, 30.0));
+    int status;
+    assert_int_equal(waitpid(s->pid, &status, 0), s->pid);
+    assert_true(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+    s->pid = -1;
+    lcm_handle_timeout(s->lcm, 100);
+    assert_int_equal(count_replies(s, 4), 0);
+    assert_int_equal(count_replies(s, 1) + count_replies(s, 2) + count_replies(s, 3), 3);
+    assert_true(s->status.requests_received == 3); /* its last heartbeat, as it stopped */
+    sm_json_request_free(&in);
+    stop_daemon(s);
+}
+
+/* With --channel-prefix the daemon hears and speaks only the prefixed
+ * channels; feasible_intervals comes back over LCM as the core computes it. */
+static void test_channel_prefix_and_intervals(void **state)
+{
+    (void)state;
+    session *s = start_daemon_on(10, "ROBOT1_", NULL);
+    sm_json_request in;
+    sm_result res;
+    assert_true(load_case("two-intervals", &in));
+    in.req.feasible_intervals = 1;
+    in.req.solver = SM_SOLVER_EXACT;
+    publish_obstacles(s, in.obstacles, in.req.num_obstacles, 6);
+    snprintf(s->prefix, sizeof s->prefix, "%s", ""); /* the unprefixed channel: nobody listens */
+    publish_request(s, &in.req, 1);
+    snprintf(s->prefix, sizeof s->prefix, "%s", "ROBOT1_");
+    publish_request(s, &in.req, 2);
+    const selfmotion_joint_trajectory_t *m = wait_reply(s, 2, 30.0);
+    assert_non_null(m);
+    sm_planner *pl = sm_planner_create();
+    assert_int_equal(sm_planner_solve(pl, &in.req, &res), SM_OK);
+    assert_same_plan(m, &res);
+    assert_true(res.num_intervals >= 2); /* the case's point */
+    assert_int_equal(m->num_intervals, res.num_intervals);
+    assert_int_equal(m->intervals_truncated, res.intervals_truncated);
+    assert_memory_equal(&m->interval_resolution, &res.interval_resolution, sizeof(double));
+    for (int i = 0; i < res.num_intervals; i++) {
+        assert_memory_equal(&m->feasible_intervals[i].lo, &res.intervals[i].lo, sizeof(double));
+        assert_memory_equal(&m->feasible_intervals[i].hi, &res.intervals[i].hi, sizeof(double));
+    }
+    wait_idle(s, 1);
+    assert_int_equal(count_replies(s, 1), 0);
+    assert_true(s->status.requests_received == 1);
+    sm_result_free(&res);
+    sm_planner_destroy(pl);
+    sm_json_request_free(&in);
+    assert_int_equal(stop_daemon(s), 0);
+}
+
+/* The reply cache's promises, through the daemon: the same request_id
+ * with other content, and a request after its obstacle set is published
+ * again with the same bytes, are planned anew; under --cache 1
+ * --cache-mb 0, A, then B, then A again 0.6 s later is planned anew while
+ * B's retry, right behind it, comes from the cache; then A, the newest
+ * reply, stays over the budget and B is gone. */
+static int64_t reply_utime(session *s, int64_t id, int nth)
+{
+    int64_t want[2] = {id, nth};
+    assert_true(pump_until(s, replies_for, want, 30.0));
+    for (int i = 0, k = 0; i < s->num_replies; i++)
+        if (s->replies[i].request_id == id && ++k == nth)
+            return s->replies[i].utime;
+    return 0;
+}
+
+static void test_cache_promises(void **state)
+{
+    (void)state;
+    static const char *const tiny_cache[] = {"--cache", "1", "--cache-mb", "0", "--workers", "1", NULL};
+    session *s = start_daemon(11, tiny_cache);
+    sm_json_request in;
+    assert_true(load_case("paper-I", &in));
+    publish_obstacles(s, NULL, 0, 1);
+    publish_request(s, &in.req, 1);
+    reply_utime(s, 1, 1);
+    in.req.num_samples = 51; /* the same request_id, other content */
+    publish_request(s, &in.req, 1);
+    reply_utime(s, 1, 2);
+    assert_int_equal(s->replies[s->num_replies - 1].num_samples, 51);
+
+    publish_obstacles(s, NULL, 0, 1); /* the same bytes again */
+    publish_request(s, &in.req, 1);
+    reply_utime(s, 1, 3);
+    wait_idle(s, 3);
+    assert_true(s->status.duplicate_requests == 0);
+
+    in.req.num_samples = 201;
+    make_long(&in.req, 300); /* A plans long enough for B's retry to come first */
+    publish_request(s, &in.req, 10);
+    int64_t a_first = reply_utime(s, 10, 1);
+    in.req.has_joint_limits = 0;
+    in.req.ga.generations = 0;
+    publish_request(s, &in.req, 11);
+    int64_t b_first = reply_utime(s, 11, 1);
+    sleep_ms(600); /* past REPLY_AGAIN_AFTER: a retry now gets a reply */
+    make_long(&in.req, 300);
+    publish_request(s, &in.req, 10);
+    in.req.has_joint_limits = 0;
+    in.req.ga.generations = 0;
+    publish_request(s, &in.req, 11);
+    assert_true(reply_utime(s, 11, 2) == b_first); /* from the cache */
+    assert_true(reply_utime(s, 10, 2) != a_first); /* planned anew: evicted by B */
+    wait_idle(s, 7);
+    assert_true(s->status.duplicate_requests == 1);
+    sleep_ms(600);
+    publish_request(s, &in.req, 11); /* B went when A's new reply came */
+    reply_utime(s, 11, 3);
+    wait_idle(s, 8);
+    assert_true(s->status.duplicate_requests == 1);
+    sm_json_request_free(&in);
+    assert_int_equal(stop_daemon(s), 0);
+}
+
+/* A bad command line: exit code 2 and the usage, before any LCM. */
+static void test_bad_flags(void **state)
+{
+    (void)state;
+    static const char *const bad[][3] = {{"--workers", "0", NULL},   {"--queue", "x", NULL},
+                                         {"--frobnicate", "1", NULL}, {"--channel-prefix", "a b", NULL},
+                                         {"--cache-mb", "-1", NULL},  {"--log-level", "loud", NULL},
+                                         {"--workers", NULL, NULL}};
+    for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
+        pid_t pid = fork();
+        if (pid == 0) {
+            int null = open("/dev/null", O_WRONLY);
+            dup2(null, 2);
+            execl(SM_DAEMON, SM_DAEMON, "--lcm-url", "udpm://239.255.76.67:1?ttl=0", bad[k][0], bad[k][1],
+                  (char *)NULL);
+            _exit(127);
+        }
+        int status;
+        assert_int_equal(waitpid(pid, &status, 0), pid);
+        if (!WIFEXITED(status) || WEXITSTATUS(status) != 2)
+            fail_msg("%s %s: exit status %d", bad[k][0], bad[k][1] ? bad[k][1] : "", status);
+    }
+}
+
 int main(void)
 {
     /* Its own range, below Linux's ephemeral ports (32768-60999), and
@@ -784,6 +1025,11 @@ int main(void)
         cmocka_unit_test(test_second_signal),
         cmocka_unit_test(test_burst),
         cmocka_unit_test(test_log_replay),
+        cmocka_unit_test(test_progress_spacing),
+        cmocka_unit_test(test_sigterm_answers_what_it_took),
+        cmocka_unit_test(test_channel_prefix_and_intervals),
+        cmocka_unit_test(test_cache_promises),
+        cmocka_unit_test(test_bad_flags),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
