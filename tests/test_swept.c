@@ -218,7 +218,7 @@ static void test_velocity_limits(void **state)
     sm_request *req = &in.req;
     req->timing = SM_TIMING_LINEAR; /* q̇ = q' / T */
     req->swept_checks = 0;          /* the samples' own flags */
-    int sigma = sin(req->q_initial[1]) < 0.0 ? -1 : 1;
+    int sigma = sm_elbow_branch(req->q_initial);
     double a6 = 40.0, eps = 1e-6, qd[201], top = 0.0;
     assert_int_equal(sm_planner_evaluate(planner, req, a6, &res), SM_OK);
     for (int i = 1; i + 1 < res.num_samples; i++) {

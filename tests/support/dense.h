@@ -69,7 +69,7 @@ static inline dense_check recheck_samples(const sm_request *req, double a6, cons
 {
     dense_check c = {INFINITY, 0, 0, 0};
     sm_arm arm = {req->link_length[0], req->link_length[1], req->link_length[2]};
-    int sigma = sin(samples[0].q[1]) < 0.0 ? -1 : 1;
+    int sigma = sm_elbow_branch(samples[0].q);
     for (int i = 0; i + 1 < n; i++) {
         double q_prev[3], q[3];
         memcpy(q_prev, samples[i].q, sizeof q_prev);
