@@ -6,22 +6,22 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_library(selfmotion_test_support INTERFACE)
 target_include_directories(selfmotion_test_support INTERFACE ${CMOCKA_INCLUDE_DIR}
   ${CMAKE_CURRENT_SOURCE_DIR}/support)
-target_link_libraries(selfmotion_test_support INTERFACE selfmotion_json selfmotion_internal ${CMOCKA_LIBRARIES})
+target_link_libraries(selfmotion_test_support INTERFACE selfmotion::json selfmotion::internal ${CMOCKA_LIBRARIES})
 target_compile_definitions(selfmotion_test_support INTERFACE SM_CASES_DIR="${SM_SHARED_DIR}/cases"
   SM_TEST_CASES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/cases")
 
 foreach(name kinematics theta bezier collision trajectory cases solvers swept repair map)
   add_executable(test_${name} test_${name}.c)
-  target_link_libraries(test_${name} PRIVATE selfmotion_test_support selfmotion_problems)
+  target_link_libraries(test_${name} PRIVATE selfmotion_test_support selfmotion::problems)
   add_test(NAME ${name} COMMAND test_${name})
 endforeach()
 
 add_executable(test_lcm_glue test_lcm_glue.c)
-target_link_libraries(test_lcm_glue PRIVATE selfmotion_test_support selfmotion_lcm)
+target_link_libraries(test_lcm_glue PRIVATE selfmotion_test_support selfmotion::lcm)
 add_test(NAME lcm_glue COMMAND test_lcm_glue)
 
 add_executable(test_daemon_parts test_daemon_parts.c)
-target_link_libraries(test_daemon_parts PRIVATE selfmotion_test_support selfmotion_daemon)
+target_link_libraries(test_daemon_parts PRIVATE selfmotion_test_support selfmotion::daemon)
 add_test(NAME daemon_parts COMMAND test_daemon_parts)
 
 # The Python tests take this build's programs, bindings and cases from
@@ -46,7 +46,7 @@ add_test(NAME cli COMMAND ${SM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.py)
 # The daemon over real LCM, from a C client and from Python.
 find_program(SM_LCM_LOGGER lcm-logger PATHS ${SM_LCM_PREFIX}/bin NO_DEFAULT_PATH REQUIRED)
 add_executable(test_daemon test_daemon.c)
-target_link_libraries(test_daemon PRIVATE selfmotion_test_support selfmotion_lcmtypes)
+target_link_libraries(test_daemon PRIVATE selfmotion_test_support selfmotion::lcmtypes)
 target_compile_definitions(test_daemon PRIVATE
   SM_DAEMON="$<TARGET_FILE:selfmotiond>"
   SM_PLAN="$<TARGET_FILE:selfmotion-plan>"
@@ -82,7 +82,7 @@ set_tests_properties(plot client spline PROPERTIES TIMEOUT 180)
 foreach(name json lcm)
   add_executable(fuzz_${name}_replay fuzz/fuzz_${name}.c fuzz/replay.c)
   target_include_directories(fuzz_${name}_replay PRIVATE fuzz)
-  target_link_libraries(fuzz_${name}_replay PRIVATE selfmotion_json selfmotion_lcm)
+  target_link_libraries(fuzz_${name}_replay PRIVATE selfmotion::json selfmotion::lcm)
   add_test(NAME fuzz_corpus_${name}
     COMMAND fuzz_${name}_replay ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${name})
 endforeach()
@@ -94,7 +94,7 @@ if(SM_FUZZ)
     target_include_directories(fuzz_${name} PRIVATE fuzz)
     target_compile_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
     target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
-    target_link_libraries(fuzz_${name} PRIVATE selfmotion_json selfmotion_lcm)
+    target_link_libraries(fuzz_${name} PRIVATE selfmotion::json selfmotion::lcm)
   endforeach()
 endif()
 

@@ -12,5 +12,5 @@ add_library(selfmotion::core ALIAS selfmotion)
 
 add_library(selfmotion_internal INTERFACE)
 target_include_directories(selfmotion_internal INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(selfmotion_internal INTERFACE selfmotion)
+target_link_libraries(selfmotion_internal INTERFACE selfmotion::core)
 add_library(selfmotion::internal ALIAS selfmotion_internal)

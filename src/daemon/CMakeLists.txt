@@ -4,5 +4,5 @@
 # and its tests.
 add_library(selfmotion_daemon STATIC cache.c queue.c outbox.c)
 target_include_directories(selfmotion_daemon PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(selfmotion_daemon PUBLIC selfmotion_lcm)
+target_link_libraries(selfmotion_daemon PUBLIC selfmotion::lcm)
 add_library(selfmotion::daemon ALIAS selfmotion_daemon)

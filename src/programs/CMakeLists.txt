@@ -1,6 +1,6 @@
 # The two programs: thin layers over the front ends.
 add_executable(selfmotion-plan selfmotion_plan.c)
-target_link_libraries(selfmotion-plan PRIVATE selfmotion_json selfmotion_lcm)
+target_link_libraries(selfmotion-plan PRIVATE selfmotion::json selfmotion::lcm)
 
 add_executable(selfmotiond selfmotiond.c)
-target_link_libraries(selfmotiond PRIVATE selfmotion_daemon Threads::Threads)
+target_link_libraries(selfmotiond PRIVATE selfmotion::daemon Threads::Threads)
