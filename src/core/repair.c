@@ -322,9 +322,28 @@ typedef struct {
     sm_planner *own;       /* repair's: the request's problem, for the scans */
     const sm_request *req; /* the caller's, with repair off */
     int sigma;             /* q_initial's elbow branch */
+    /* Once scanned (scan_ends): the request's problem, on own; the
+     * reorientations at B0 and, when the goal is on q_initial's branch, Bn. */
+    const sm_problem *pb;
+    sm_reorientation *ro;
+    int goal_on_branch;
     long evaluations;
     char why[SM_MESSAGE_LEN];
 } attempt;
+
+/* 0 when out of memory. */
+static int attempt_start(attempt *at, sm_planner *pl, const sm_request *req, long evaluations)
+{
+    *at = (attempt){.pl = pl, .own = sm_planner_create(), .req = req, .sigma = sm_elbow_branch(req->q_initial),
+                    .evaluations = evaluations};
+    return at->own != NULL;
+}
+
+static void attempt_end(attempt *at)
+{
+    free(at->ro);
+    sm_planner_destroy(at->own);
+}
 
 static void note_why(attempt *at, const char *reason)
 {
@@ -372,7 +391,7 @@ static int try_labels(attempt *at, sm_result *res)
             int k3[3];
             sm_result_free(res);
             *res = t;
-            res->goal = sm_goal_of(sm_elbow_branch(req->q_initial), res->q_final, req->q_final, k3);
+            res->goal = sm_goal_of(at->sigma, res->q_final, req->q_final, k3);
             res->repaired = 1;
             res->repair = SM_REPAIR_LABELS;
             snprintf(res->message, sizeof res->message,
@@ -389,33 +408,34 @@ static int try_labels(attempt *at, sm_result *res)
 }
 
 /* Sets up the request's problem and scans the reorientation at B0, and at
- * Bn when q_final is on q_initial's branch (*goal_on_branch).  NULL when out
- * of memory. */
-static sm_reorientation *scan_ends(attempt *at, const sm_problem **pb, int *goal_on_branch)
+ * Bn when q_final is on q_initial's branch, the first time it is asked:
+ * both repairs that need them read the same.  NULL when out of memory. */
+static const sm_reorientation *scan_ends(attempt *at)
 {
     const sm_request *req = at->req;
     sm_result scratch;
-    sm_reorientation *ro;
-    if (!(*pb = sm_planner_problem(at->own, req, &scratch)) || !(ro = malloc(2 * sizeof *ro)))
+    if (at->ro)
+        return at->ro;
+    if (!(at->pb = sm_planner_problem(at->own, req, &scratch)) || !(at->ro = malloc(2 * sizeof *at->ro)))
         return NULL;
-    sm_reorientation_scan(*pb, sm_path_start(req), req->q_initial, &ro[0]);
-    *goal_on_branch = sm_elbow_branch(req->q_final) == at->sigma;
-    if (*goal_on_branch)
-        sm_reorientation_scan(*pb, last_point(req), req->q_final, &ro[1]);
-    return ro;
+    sm_reorientation_scan(at->pb, sm_path_start(req), req->q_initial, &at->ro[0]);
+    at->goal_on_branch = sm_elbow_branch(req->q_final) == at->sigma;
+    if (at->goal_on_branch)
+        sm_reorientation_scan(at->pb, last_point(req), req->q_final, &at->ro[1]);
+    return at->ro;
 }
 
 static int try_self_motion(attempt *at, sm_result *res)
 {
     const sm_request *req = at->req;
-    const sm_problem *pb;
-    int goal_on_branch, ok = 0;
-    sm_reorientation *ro = scan_ends(at, &pb, &goal_on_branch);
+    int ok = 0;
+    const sm_reorientation *ro = scan_ends(at);
+    const sm_problem *pb = at->pb;
     search *s = calloc(1, sizeof *s);
     char detail[800], names[96];
     if (!ro || !s)
         goto done;
-    if (!goal_on_branch) {
+    if (!at->goal_on_branch) {
         note_why(at, "self-motion: q_final is on the other elbow branch; ");
         goto done;
     }
@@ -467,7 +487,6 @@ static int try_self_motion(attempt *at, sm_result *res)
     describe_self_motion(res, res->message, sizeof res->message);
     ok = 1;
 done:
-    free(ro);
     free(s);
     return ok;
 }
@@ -482,21 +501,30 @@ static int plan_or_repair(sm_planner *pl, const sm_request *req, sm_result *res,
     *evaluations += res->evaluations;
     if (st != SM_INFEASIBLE)
         return st == SM_OK;
-    attempt at = {pl, sm_planner_create(), req, sm_elbow_branch(req->q_initial), 0, ""};
-    int ok = at.own && (try_labels(&at, res) || try_self_motion(&at, res));
-    sm_planner_destroy(at.own);
+    attempt at;
+    int ok = attempt_start(&at, pl, req, 0) && (try_labels(&at, res) || try_self_motion(&at, res));
+    attempt_end(&at);
     *evaluations += at.evaluations;
     return ok;
 }
 
 static const char *elbow_word(double c2) { return c2 > 0.0 ? "straight" : "folded"; }
 
+/* Appends text to the message in buf, cut where buf ends: the reasons,
+ * which come last, may not all fit. */
+static void append_cut(char *buf, size_t len, const char *text)
+{
+    size_t used = strlen(buf);
+    if (used + 1 < len)
+        snprintf(buf + used, len - used, "%s", text);
+}
+
 static int try_other_branch(attempt *at, sm_result *res)
 {
     const sm_request *req = at->req;
-    const sm_problem *pb;
-    int goal_switch;
-    sm_reorientation *ro = scan_ends(at, &pb, &goal_switch);
+    const sm_reorientation *ro = scan_ends(at);
+    const sm_problem *pb = at->pb;
+    int goal_switch = at->goal_on_branch; /* the goal's branch changes too */
     double q_in[3], q_alt_i[3], q_out[3], q_alt_f[3], c2_in = 0.0, c2_out = 0.0;
     sm_request alt = *req;
     sm_result plan;
@@ -506,7 +534,6 @@ static int try_other_branch(attempt *at, sm_result *res)
         (goal_switch && (ro[1].flags0 || !sm_reorientation_crossing(pb, &ro[1], q_out, q_alt_f, &c2_out)))) {
         note_why(at, "other branch: reach cuts neither end of the reorientation at B0 or at Bn, "
                      "so the elbow cannot pass straight or folded there; ");
-        free(ro);
         return 0;
     }
     memcpy(alt.q_initial, q_alt_i, sizeof alt.q_initial);
@@ -515,10 +542,8 @@ static int try_other_branch(attempt *at, sm_result *res)
     if (!plan_or_repair(at->pl, &alt, &plan, &at->evaluations)) {
         note_why(at, "other branch: not feasible either; ");
         sm_result_free(&plan);
-        free(ro);
         return 0;
     }
-    free(ro);
     if (!add_segment(at->pl, req, sm_path_start(req), req->q_initial, q_in, 1, 1, &plan) ||
         (goal_switch && !add_segment(at->pl, req, last_point(req), q_out, req->q_final, 0, 1, &plan))) {
         sm_result_free(res);
@@ -534,9 +559,10 @@ static int try_other_branch(attempt *at, sm_result *res)
     snprintf(plan.message, sizeof plan.message,
              "not applied: on the other elbow branch the path is feasible (a6 = %.9g, arc length %.7g); "
              "the samples show it, the branch changed at B0 with the elbow %s (theta_g %.6g)%s%s, a "
-             "singular pose, flagged SINGULAR; on q_initial's branch: %s",
+             "singular pose, flagged SINGULAR; on q_initial's branch: ",
              plan.a6, plan.objective, elbow_word(c2_in), angle_sum(q_in), goal_switch ? " and back at Bn with it " : "",
-             goal_switch ? elbow_word(c2_out) : "", at->why);
+             goal_switch ? elbow_word(c2_out) : "");
+    append_cut(plan.message, sizeof plan.message, at->why);
     sm_result_free(res);
     *res = plan;
     return 1;
@@ -553,8 +579,9 @@ sm_status sm_repair_solve(sm_planner *pl, const sm_request *req, sm_result *res)
         return res->status;
     if (sm_planner_solve_plain(pl, &plain, res) != SM_INFEASIBLE)
         return res->status;
-    attempt at = {pl, sm_planner_create(), &plain, sm_elbow_branch(req->q_initial), res->evaluations, ""};
-    if (!at.own) {
+    attempt at;
+    if (!attempt_start(&at, pl, &plain, res->evaluations)) {
+        attempt_end(&at);
         sm_result_free(res);
         memset(res, 0, sizeof *res);
         snprintf(res->message, sizeof res->message, "out of memory");
@@ -567,7 +594,7 @@ sm_status sm_repair_solve(sm_planner *pl, const sm_request *req, sm_result *res)
         if (used + 2 < sizeof res->message)
             snprintf(res->message + used, sizeof res->message - used, "; no repair found: %s", at.why);
     }
-    sm_planner_destroy(at.own);
+    attempt_end(&at);
     res->evaluations = at.evaluations;
     res->solve_seconds = sm_seconds_now() - start;
     return res->status;
