@@ -160,34 +160,40 @@ static int read_obstacles(const cJSON *arr, sm_json_request *out, errbuf *e)
 /* A member of sm_request, for the readers of plain numbers and flags. */
 #define AT(member) offsetof(sm_json_request, req.member)
 
-/* One key of an object: its reader, given the item (NULL when absent) and
- * where the value goes.  A table of these is the only list of an object's
- * keys: check_keys takes the names from it, and the reading walks it in
- * order (so a key may rely on those before it, as a6 on solver). */
+/* What a key's reader is given besides its item (NULL when absent). */
+typedef struct {
+    const cJSON *obj; /* the object the key is read from */
+    const char *path; /* the key as messages name it: "num_samples", "ga.seed" */
+    sm_json_request *out;
+    errbuf *e;
+} reading;
+
+/* One key of an object: its reader, and where its value goes.  A table of
+ * these is the only list of an object's keys: check_keys takes the names
+ * from it, and the reading walks it in order (so a key may rely on those
+ * before it, as a6 on solver). */
 typedef struct field {
-    const char *key, *path; /* path: the key as messages name it */
-    int (*read)(const struct field *f, const cJSON *root, const cJSON *item, sm_json_request *out, errbuf *e);
-    size_t at; /* offset in sm_json_request, for the plain readers */
+    const char *key;
+    int (*read)(const struct field *f, const cJSON *item, const reading *r);
+    size_t at;     /* offset in sm_json_request, for the plain readers */
     long long max; /* whole numbers: the largest allowed */
 } field;
 
-static void *member(sm_json_request *out, const field *f) { return (char *)out + f->at; }
+static void *member(const reading *r, const field *f) { return (char *)r->out + f->at; }
 
-static int plain_number(const field *f, const cJSON *root, const cJSON *item, sm_json_request *out, errbuf *e)
+static int plain_number(const field *f, const cJSON *item, const reading *r)
 {
-    (void)root;
-    return !item || read_number(item, f->path, member(out, f), e);
+    return !item || read_number(item, r->path, member(r, f), r->e);
 }
 
-static int plain_int(const field *f, const cJSON *root, const cJSON *item, sm_json_request *out, errbuf *e)
+static int plain_int(const field *f, const cJSON *item, const reading *r)
 {
     long long v;
-    (void)root;
     if (!item)
         return 1;
-    if (!read_int(item, f->path, 0, f->max, &v, e))
+    if (!read_int(item, r->path, 0, f->max, &v, r->e))
         return 0;
-    *(int *)member(out, f) = (int)v;
+    *(int *)member(r, f) = (int)v;
     return 1;
 }
 
@@ -199,25 +205,25 @@ static int read_bool(const cJSON *item, const char *path, int *out, errbuf *e)
     return 1;
 }
 
-static int plain_bool(const field *f, const cJSON *root, const cJSON *item, sm_json_request *out, errbuf *e)
+static int plain_bool(const field *f, const cJSON *item, const reading *r)
 {
-    (void)root;
-    return !item || read_bool(item, f->path, member(out, f), e);
+    return !item || read_bool(item, r->path, member(r, f), r->e);
 }
 
 /* Doubles hold integers exactly only up to 2^53. */
-static int ga_seed(const field *f, const cJSON *root, const cJSON *item, sm_json_request *out, errbuf *e)
+static int ga_seed(const field *f, const cJSON *item, const reading *r)
 {
     long long v;
-    (void)root;
-    if (item && !read_int(item, f->path, 0, 9007199254740992LL, &v, e))
+    (void)f;
+    if (item && !read_int(item, r->path, 0, 9007199254740992LL, &v, r->e))
         return 0;
     if (item)
-        out->req.ga.seed = (uint64_t)v;
+        r->out->req.ga.seed = (uint64_t)v;
     return 1;
 }
 
-/* Checks obj's keys against the table (NULL-key ended), then reads them. */
+/* Checks obj's keys against the table (NULL-key ended), then reads them;
+ * path is obj's own ("" for the request). */
 static int read_fields(const cJSON *obj, const char *path, const field *fields, sm_json_request *out, errbuf *e)
 {
     const char *keys[64];
@@ -227,58 +233,61 @@ static int read_fields(const cJSON *obj, const char *path, const field *fields, 
     keys[n] = NULL;
     if (!check_keys(obj, path, keys, e))
         return 0;
-    for (const field *f = fields; f->key; f++)
-        if (f->read && !f->read(f, obj, cJSON_GetObjectItemCaseSensitive(obj, f->key), out, e))
+    char sub[96];
+    reading r = {obj, sub, out, e};
+    for (const field *f = fields; f->key; f++) {
+        snprintf(sub, sizeof sub, "%s%s%s", path, *path ? "." : "", f->key);
+        if (f->read && !f->read(f, cJSON_GetObjectItemCaseSensitive(obj, f->key), &r))
             return 0;
+    }
     return 1;
 }
 
 static const field ga_fields[] = {
-    {"population", "ga.population", plain_int, AT(ga.population), 1 << 30},
-    {"generations", "ga.generations", plain_int, AT(ga.generations), 1 << 30},
-    {"seed", "ga.seed", ga_seed, 0, 0},
-    {"selection_rate", "ga.selection_rate", plain_number, AT(ga.selection_rate), 0},
-    {"mutation_rate", "ga.mutation_rate", plain_number, AT(ga.mutation_rate), 0},
-    {"a6_min", "ga.a6_min", plain_number, AT(ga.a6_min), 0},
-    {"a6_max", "ga.a6_max", plain_number, AT(ga.a6_max), 0},
-    {NULL, NULL, NULL, 0, 0}};
+    {"population", plain_int, AT(ga.population), 1 << 30},
+    {"generations", plain_int, AT(ga.generations), 1 << 30},
+    {"seed", ga_seed, 0, 0},
+    {"selection_rate", plain_number, AT(ga.selection_rate), 0},
+    {"mutation_rate", plain_number, AT(ga.mutation_rate), 0},
+    {"a6_min", plain_number, AT(ga.a6_min), 0},
+    {"a6_max", plain_number, AT(ga.a6_max), 0},
+    {NULL, NULL, 0, 0}};
 
-static int read_ga(const field *f, const cJSON *root, const cJSON *item, sm_json_request *out, errbuf *e)
+static int read_ga(const field *f, const cJSON *item, const reading *r)
 {
     (void)f;
-    (void)root;
     if (!item)
         return 1;
     if (!cJSON_IsObject(item))
-        FAIL(e, "ga: must be an object");
-    return read_fields(item, "ga", ga_fields, out, e);
+        FAIL(r->e, "ga: must be an object");
+    return read_fields(item, "ga", ga_fields, r->out, r->e);
 }
 
-static int read_name(const field *f, const cJSON *root, const cJSON *item, sm_json_request *out, errbuf *e)
+static int read_name(const field *f, const cJSON *item, const reading *r)
 {
     (void)f;
-    (void)root;
     if (item && !cJSON_IsString(item))
-        FAIL(e, "name: must be a string");
+        FAIL(r->e, "name: must be a string");
     if (item)
-        snprintf(out->name, sizeof out->name, "%s", item->valuestring);
+        snprintf(r->out->name, sizeof r->out->name, "%s", item->valuestring);
     return 1;
 }
 
 /* "path": {"kind": "bezier", "control_points": [...]} or {"kind":
  * "spline", "points": [...]}; control_points alone is the Bézier's short
  * form. */
-static int read_path(const field *f, const cJSON *root, const cJSON *path, sm_json_request *out, errbuf *e)
+static int read_path(const field *f, const cJSON *path, const reading *r)
 {
     static const char *const bezier_keys[] = {"kind", "control_points", NULL};
     static const char *const spline_keys[] = {"kind", "points", NULL};
-    sm_request *req = &out->req;
+    sm_request *req = &r->out->req;
+    errbuf *e = r->e;
     const cJSON *it;
     (void)f;
-    if (path && cJSON_GetObjectItemCaseSensitive(root, "control_points"))
+    if (path && cJSON_GetObjectItemCaseSensitive(r->obj, "control_points"))
         FAIL(e, "path: give path or control_points, not both");
     if (!path)
-        return (it = need(root, "control_points", "", e)) &&
+        return (it = need(r->obj, "control_points", "", e)) &&
                read_points(it, "control_points", SM_MAX_CONTROL_POINTS, req->control_points,
                            &req->num_control_points, e);
     if (!cJSON_IsObject(path))
@@ -301,61 +310,59 @@ static int read_path(const field *f, const cJSON *root, const cJSON *path, sm_js
 }
 
 /* Three numbers, when given. */
-static int three_numbers(const field *f, const cJSON *root, const cJSON *item, sm_json_request *out, errbuf *e)
+static int three_numbers(const field *f, const cJSON *item, const reading *r)
 {
-    (void)root;
-    return !item || read_numbers(item, f->key, member(out, f), 3, e);
+    return !item || read_numbers(item, r->path, member(r, f), 3, r->e);
 }
 
-static int required_three(const field *f, const cJSON *root, const cJSON *item, sm_json_request *out, errbuf *e)
+static int required_three(const field *f, const cJSON *item, const reading *r)
 {
     if (!item)
-        FAIL(e, "%s: missing", f->key);
-    return three_numbers(f, root, item, out, e);
+        FAIL(r->e, "%s: missing", r->path);
+    return three_numbers(f, item, r);
 }
 
-static int rate_limits(const field *f, const cJSON *root, const cJSON *item, sm_json_request *out, errbuf *e)
+static int rate_limits(const field *f, const cJSON *item, const reading *r)
 {
     if (!item)
         return 1;
-    int *has = f->at == AT(velocity_max) ? &out->req.has_velocity_limits : &out->req.has_acceleration_limits;
-    return (*has = three_numbers(f, root, item, out, e));
+    sm_request *req = &r->out->req;
+    int *has = f->at == AT(velocity_max) ? &req->has_velocity_limits : &req->has_acceleration_limits;
+    return (*has = three_numbers(f, item, r));
 }
 
 /* A duration in seconds, or "auto": the shortest the rate limits allow. */
-static int read_duration(const field *f, const cJSON *root, const cJSON *item, sm_json_request *out, errbuf *e)
+static int read_duration(const field *f, const cJSON *item, const reading *r)
 {
     const char *text = cJSON_GetStringValue(item);
     if (text && !strcmp(text, "auto"))
-        return out->req.auto_duration = 1;
+        return r->out->req.auto_duration = 1;
     if (text)
-        FAIL(e, "duration: must be a number of seconds or \"auto\"");
-    return plain_number(f, root, item, out, e);
+        FAIL(r->e, "duration: must be a number of seconds or \"auto\"");
+    return plain_number(f, item, r);
 }
 
-static int read_timing(const field *f, const cJSON *root, const cJSON *item, sm_json_request *out, errbuf *e)
+static int read_timing(const field *f, const cJSON *item, const reading *r)
 {
     (void)f;
-    (void)root;
-    if (!item || sm_timing_from_name(cJSON_GetStringValue(item), &out->req.timing))
+    if (!item || sm_timing_from_name(cJSON_GetStringValue(item), &r->out->req.timing))
         return 1;
-    FAIL(e, "timing: must be \"rest_to_rest\" or \"linear\"");
+    FAIL(r->e, "timing: must be \"rest_to_rest\" or \"linear\"");
 }
 
-static int obstacles(const field *f, const cJSON *root, const cJSON *item, sm_json_request *out, errbuf *e)
+static int obstacles(const field *f, const cJSON *item, const reading *r)
 {
     (void)f;
-    (void)root;
-    return !item || read_obstacles(item, out, e);
+    return !item || read_obstacles(item, r->out, r->e);
 }
 
-static int read_joint_limits(const field *f, const cJSON *root, const cJSON *obj, sm_json_request *out, errbuf *e)
+static int read_joint_limits(const field *f, const cJSON *obj, const reading *r)
 {
     static const char *const keys[] = {"min", "max", NULL};
     const cJSON *lo, *hi;
-    sm_request *req = &out->req;
+    sm_request *req = &r->out->req;
+    errbuf *e = r->e;
     (void)f;
-    (void)root;
     if (!obj)
         return 1;
     if (!cJSON_IsObject(obj))
@@ -368,51 +375,50 @@ static int read_joint_limits(const field *f, const cJSON *root, const cJSON *obj
            read_numbers(hi, "joint_limits.max", req->joint_max, 3, e);
 }
 
-static int read_solver(const field *f, const cJSON *root, const cJSON *item, sm_json_request *out, errbuf *e)
+static int read_solver(const field *f, const cJSON *item, const reading *r)
 {
     (void)f;
-    (void)root;
-    if (!item || sm_solver_from_name(cJSON_GetStringValue(item), &out->req.solver))
+    if (!item || sm_solver_from_name(cJSON_GetStringValue(item), &r->out->req.solver))
         return 1;
-    FAIL(e, "solver: must be \"ga\", \"ga+nlopt\", \"exact\" or \"fixed\"");
+    FAIL(r->e, "solver: must be \"ga\", \"ga+nlopt\", \"exact\" or \"fixed\"");
 }
 
 /* a6 is what solver "fixed" evaluates: one without the other is a mistake. */
-static int read_fixed_a6(const field *f, const cJSON *root, const cJSON *item, sm_json_request *out, errbuf *e)
+static int read_fixed_a6(const field *f, const cJSON *item, const reading *r)
 {
-    if (item && out->req.solver != SM_SOLVER_FIXED)
-        FAIL(e, "a6: only with solver \"fixed\" (the other solvers choose a6)");
-    if (!item && out->req.solver == SM_SOLVER_FIXED)
-        FAIL(e, "a6: required with solver \"fixed\"");
-    return plain_number(f, root, item, out, e);
+    if (item && r->out->req.solver != SM_SOLVER_FIXED)
+        FAIL(r->e, "a6: only with solver \"fixed\" (the other solvers choose a6)");
+    if (!item && r->out->req.solver == SM_SOLVER_FIXED)
+        FAIL(r->e, "a6: required with solver \"fixed\"");
+    return plain_number(f, item, r);
 }
 
 /* The request's keys, in the order they are read. */
 static const field root_fields[] = {
-    {"name", "name", read_name, 0, 0},
-    {"path", "path", read_path, 0, 0},
-    {"control_points", "control_points", NULL, 0, 0}, /* read with path */
-    {"q_initial", "q_initial", required_three, AT(q_initial), 0},
-    {"q_final", "q_final", required_three, AT(q_final), 0},
-    {"links", "links", three_numbers, AT(link_length), 0},
-    {"num_samples", "num_samples", plain_int, AT(num_samples), 1 << 30},
-    {"link_radius", "link_radius", plain_number, AT(link_radius), 0},
-    {"clearance", "clearance", plain_number, AT(clearance), 0},
-    {"pose_tolerance", "pose_tolerance", plain_number, AT(pose_tolerance), 0},
-    {"scan_resolution", "scan_resolution", plain_number, AT(scan_resolution), 0},
-    {"duration", "duration", read_duration, AT(duration), 0},
-    {"timing", "timing", read_timing, 0, 0},
-    {"obstacles", "obstacles", obstacles, 0, 0},
-    {"joint_limits", "joint_limits", read_joint_limits, 0, 0},
-    {"velocity_limits", "velocity_limits", rate_limits, AT(velocity_max), 0},
-    {"acceleration_limits", "acceleration_limits", rate_limits, AT(acceleration_max), 0},
-    {"solver", "solver", read_solver, 0, 0},
-    {"a6", "a6", read_fixed_a6, AT(a6), 0},
-    {"feasible_intervals", "feasible_intervals", plain_bool, AT(feasible_intervals), 0},
-    {"swept_checks", "swept_checks", plain_bool, AT(swept_checks), 0},
-    {"repair", "repair", plain_bool, AT(repair), 0},
-    {"ga", "ga", read_ga, 0, 0},
-    {NULL, NULL, NULL, 0, 0}};
+    {"name", read_name, 0, 0},
+    {"path", read_path, 0, 0},
+    {"control_points", NULL, 0, 0}, /* read with path */
+    {"q_initial", required_three, AT(q_initial), 0},
+    {"q_final", required_three, AT(q_final), 0},
+    {"links", three_numbers, AT(link_length), 0},
+    {"num_samples", plain_int, AT(num_samples), 1 << 30},
+    {"link_radius", plain_number, AT(link_radius), 0},
+    {"clearance", plain_number, AT(clearance), 0},
+    {"pose_tolerance", plain_number, AT(pose_tolerance), 0},
+    {"scan_resolution", plain_number, AT(scan_resolution), 0},
+    {"duration", read_duration, AT(duration), 0},
+    {"timing", read_timing, 0, 0},
+    {"obstacles", obstacles, 0, 0},
+    {"joint_limits", read_joint_limits, 0, 0},
+    {"velocity_limits", rate_limits, AT(velocity_max), 0},
+    {"acceleration_limits", rate_limits, AT(acceleration_max), 0},
+    {"solver", read_solver, 0, 0},
+    {"a6", read_fixed_a6, AT(a6), 0},
+    {"feasible_intervals", plain_bool, AT(feasible_intervals), 0},
+    {"swept_checks", plain_bool, AT(swept_checks), 0},
+    {"repair", plain_bool, AT(repair), 0},
+    {"ga", read_ga, 0, 0},
+    {NULL, NULL, 0, 0}};
 
 static int read_root(const cJSON *root, sm_json_request *out, errbuf *e)
 {
