@@ -191,11 +191,12 @@ static void measure_layout(void)
 
 static void measure_layout_once(void) { pthread_once(&layout_once, measure_layout); }
 
-/* A stretch: its head, a count of elements that fit in what is left (at
- * least min_element bytes each), and with skip_elements their bytes. */
-static int wire_stretch(wire *w, const stretch *s, int min_element, int skip_elements, int32_t *n)
+/* A stretch: its head, then a count of elements that fit in what is left
+ * (each takes at least s->element bytes), and with skip_elements their
+ * bytes (an obstacle's own vary: the caller walks them). */
+static int wire_stretch(wire *w, const stretch *s, int skip_elements, int32_t *n)
 {
-    return wire_skip(w, s->head) && wire_count(w, min_element, n) &&
+    return wire_skip(w, s->head) && wire_count(w, s->element, n) &&
            (!skip_elements || wire_skip(w, (int64_t)s->element * *n));
 }
 
@@ -208,10 +209,10 @@ static int path_counts_fit(const void *buf, int size)
     wire w = {buf, size, 0};
     int32_t n;
     measure_layout_once();
-    if (!wire_stretch(&w, &layout.path[0], 1, 1, &n) || n < 1 || w.p[w.pos - 1] != 0)
+    if (!wire_stretch(&w, &layout.path[0], 1, &n) || n < 1 || w.p[w.pos - 1] != 0)
         return 0;
-    return wire_stretch(&w, &layout.path[1], layout.path[1].element, 1, &n) &&
-           wire_stretch(&w, &layout.path[2], layout.path[2].element, 1, &n) && wire_skip(&w, layout.path_tail);
+    return wire_stretch(&w, &layout.path[1], 1, &n) &&
+           wire_stretch(&w, &layout.path[2], 1, &n) && wire_skip(&w, layout.path_tail);
 }
 
 static int obstacle_counts_fit(const void *buf, int size)
@@ -219,10 +220,10 @@ static int obstacle_counts_fit(const void *buf, int size)
     wire w = {buf, size, 0};
     int32_t n, v;
     measure_layout_once();
-    if (!wire_stretch(&w, &layout.set, layout.set.element, 0, &n))
+    if (!wire_stretch(&w, &layout.set, 0, &n))
         return 0;
     for (int32_t i = 0; i < n; i++)
-        if (!wire_stretch(&w, &layout.obstacle, layout.obstacle.element, 1, &v) ||
+        if (!wire_stretch(&w, &layout.obstacle, 1, &v) ||
             !wire_skip(&w, layout.obstacle_tail))
             return 0;
     return wire_skip(&w, layout.set_tail);
