@@ -59,6 +59,8 @@ typedef struct {
 } sm_lcm_bytes;
 
 void sm_lcm_bytes_free(sm_lcm_bytes *b);
+/* A copy of b (no bytes: out of memory). */
+sm_lcm_bytes sm_lcm_bytes_copy(const sm_lcm_bytes *b);
 
 /* Plans path against obstacles (NULL for none) and encodes the reply.
  * Returns the joint_trajectory_t status; out->data is NULL only when out of

@@ -1,6 +1,5 @@
 /* The daemon's reply cache and its join rule (cache.h). */
 #include <stdlib.h>
-#include <string.h>
 
 #include "cache.h"
 
@@ -19,16 +18,6 @@ void sm_cache_destroy(sm_reply_cache *c)
     c->entries = NULL;
 }
 
-sm_lcm_bytes sm_bytes_copy(const sm_lcm_bytes *b)
-{
-    sm_lcm_bytes copy = {malloc((size_t)b->size), b->size};
-    if (copy.data)
-        memcpy(copy.data, b->data, (size_t)b->size);
-    else
-        copy.size = 0;
-    return copy;
-}
-
 sm_cache_entry *sm_cache_find(sm_reply_cache *c, int64_t id, uint64_t digest, unsigned long set)
 {
     for (int i = 0; i < c->size; i++) {
@@ -45,7 +34,7 @@ sm_retry sm_cache_retry(sm_reply_cache *c, sm_cache_entry *e, double now, sm_lcm
 {
     if (e->state != SM_ENTRY_DONE || now - e->last_sent < c->again_after)
         return SM_RETRY_JOINED;
-    *again = sm_bytes_copy(&e->reply);
+    *again = sm_lcm_bytes_copy(&e->reply);
     e->last_sent = now;
     return SM_RETRY_AGAIN;
 }

@@ -61,7 +61,4 @@ sm_cache_entry *sm_cache_claim(sm_reply_cache *c, int64_t request_id, uint64_t d
 /* Its reply (owned by the cache from now), sent at time now. */
 void sm_cache_done(sm_reply_cache *c, sm_cache_entry *e, sm_lcm_bytes reply, double now);
 
-/* A copy of b (no bytes: out of memory). */
-sm_lcm_bytes sm_bytes_copy(const sm_lcm_bytes *b);
-
 #endif

@@ -41,6 +41,16 @@ void sm_lcm_bytes_free(sm_lcm_bytes *b)
     b->size = 0;
 }
 
+sm_lcm_bytes sm_lcm_bytes_copy(const sm_lcm_bytes *b)
+{
+    sm_lcm_bytes copy = {malloc((size_t)b->size), b->size};
+    if (copy.data)
+        memcpy(copy.data, b->data, (size_t)b->size);
+    else
+        copy.size = 0;
+    return copy;
+}
+
 /* ---- untrusted bytes ----
  * The generated decoders allocate count x element bytes before they check
  * that the message holds that many elements, and write through the pointer

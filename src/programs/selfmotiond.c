@@ -184,7 +184,7 @@ static void finish_job(daemon_state *d, sm_job *jb, sm_lcm_bytes reply, int stat
     if (done.data)
         queue_progress(d, done, jb->path.request_id, 1);
     sm_cache_done(&d->cache, jb->entry, reply, sm_seconds_now());
-    queue_reply(d, sm_bytes_copy(&reply), jb->path.request_id);
+    queue_reply(d, sm_lcm_bytes_copy(&reply), jb->path.request_id);
     d->in_flight--;
     d->plans++;
     d->plan_ms_total += ms;
