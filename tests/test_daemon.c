@@ -162,6 +162,16 @@ static session *start_daemon(int port_offset, const char *const *extra)
     return start_daemon_on(port_offset, "", extra);
 }
 
+/* Waits for a daemon that stops by itself (after a signal): its exit code,
+ * or -1 when it did not exit. */
+static int wait_exit(session *s)
+{
+    int status;
+    assert_int_equal(waitpid(s->pid, &status, 0), s->pid);
+    s->pid = -1; /* reaped: stop_daemon's kill and wait do nothing */
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
 static int stop_daemon(session *s)
 {
     int status = 0;
@@ -450,10 +460,7 @@ static void test_sigterm_finishes_in_flight(void **state)
     assert_non_null(m);
     assert_int_equal(m->status, SELFMOTION_JOINT_TRAJECTORY_T_STATUS_OK);
     assert_int_equal(m->evaluations > 20000, 1);
-    int status;
-    assert_int_equal(waitpid(s->pid, &status, 0), s->pid);
-    assert_true(WIFEXITED(status) && WEXITSTATUS(status) == 0);
-    s->pid = -1; /* already reaped: stop_daemon's kill and wait do nothing */
+    assert_int_equal(wait_exit(s), 0);
     sm_json_request_free(&in);
     stop_daemon(s);
 }
@@ -588,10 +595,7 @@ static void test_second_signal(void **state)
     kill(s->pid, SIGTERM);
     sleep_ms(50);
     kill(s->pid, SIGTERM);
-    int status;
-    assert_int_equal(waitpid(s->pid, &status, 0), s->pid);
-    assert_true(WIFEXITED(status) && WEXITSTATUS(status) == 1);
-    s->pid = -1;
+    assert_int_equal(wait_exit(s), 1);
     sm_json_request_free(&in);
     stop_daemon(s);
 }
@@ -818,7 +822,7 @@ static void test_progress_spacing(void **state)
     assert_int_equal(m->status, SELFMOTION_JOINT_TRAJECTORY_T_STATUS_OK);
     const selfmotion_plan_progress_t *last = NULL, *prev = NULL;
     int reports = 0;
-    lcm_handle_timeout(s->lcm, 200); /* the closing report may trail the reply */
+    /* the closing report went out before the reply: nothing to wait for */
     for (int i = 0; i < s->num_progress; i++) {
         const selfmotion_plan_progress_t *p = &s->progress[i];
         if (p->request_id != 31)
@@ -872,10 +876,7 @@ static void test_sigterm_answers_what_it_took(void **state)
     publish_request(s, &in.req, 4);
     assert_non_null(wait_reply(s, 2, 30.0));
     assert_non_null(wait_reply(s, 3, 30.0));
-    int status;
-    assert_int_equal(waitpid(s->pid, &status, 0), s->pid);
-    assert_true(WIFEXITED(status) && WEXITSTATUS(status) == 0);
-    s->pid = -1;
+    assert_int_equal(wait_exit(s), 0);
     lcm_handle_timeout(s->lcm, 100);
     assert_int_equal(count_replies(s, 4), 0);
     assert_int_equal(count_replies(s, 1) + count_replies(s, 2) + count_replies(s, 3), 3);

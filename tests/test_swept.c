@@ -207,86 +207,88 @@ static void test_random_problems_hold_throughout(void **state)
     assert_true(caught > 0); /* this seed has such problems: the re-check can fail */
 }
 
-/* Velocity limits flag the samples whose |qd|, by central differences of
- * the independent IK, is above the limit. */
-static void test_velocity_limits(void **state)
+/* Joint j's rate of the given order in time (1: q̇, 2: q̈) at the inner
+ * samples of a6's plan under linear timing, where d/dt = d/dr / T, by
+ * central differences over eps in r of the independent IK; returns the
+ * largest magnitude. */
+static double rates_by_differences(const sm_request *req, double a6, int order, int j, double eps, double *rate)
 {
-    (void)state;
-    sm_json_request in;
     sm_result res;
-    assert_true(load_case("paper-I", &in));
-    sm_request *req = &in.req;
-    req->timing = SM_TIMING_LINEAR; /* q̇ = q' / T */
-    req->swept_checks = 0;          /* the samples' own flags */
     int sigma = sm_elbow_branch(req->q_initial);
-    double a6 = 40.0, eps = 1e-6, qd[201], top = 0.0;
-    assert_int_equal(sm_planner_evaluate(planner, req, a6, &res), SM_OK);
-    for (int i = 1; i + 1 < res.num_samples; i++) {
-        double qa[3], qb[3], r = res.samples[i].r;
-        assert_true(dense_pose(req, a6, sigma, r - eps, res.samples[i].q, qa));
-        assert_true(dense_pose(req, a6, sigma, r + eps, res.samples[i].q, qb));
-        qd[i] = (qb[0] - qa[0]) / (2 * eps * req->duration);
-        top = fmax(top, fabs(qd[i]));
-    }
-    sm_result_free(&res);
-    req->has_velocity_limits = 1;
-    req->velocity_max[0] = 0.7 * top;
-    req->velocity_max[1] = req->velocity_max[2] = 1e6;
-    assert_int_equal(sm_planner_evaluate(planner, req, a6, &res), SM_INFEASIBLE);
-    assert_true(res.checks & SM_CHECK_VELOCITY);
-    int flagged = 0;
-    for (int i = 1; i + 1 < res.num_samples; i++) {
-        if (fabs(fabs(qd[i]) - req->velocity_max[0]) < 1e-5 * top)
-            continue; /* too close to call by differences */
-        int over = fabs(qd[i]) > req->velocity_max[0];
-        assert_int_equal((res.samples[i].flags & SM_FLAG_VELOCITY_LIMIT) != 0, over);
-        flagged += over;
-    }
-    assert_true(flagged > 0);
-    sm_result_free(&res);
-    sm_json_request_free(&in);
-}
-
-/* Acceleration limits flag the samples whose |qdd|, by second differences
- * of the independent IK, is above the limit (the paper's linear timing,
- * where qdd = q'' / T^2). */
-static void test_acceleration_limits(void **state)
-{
-    (void)state;
-    sm_json_request in;
-    sm_result res;
-    assert_true(load_case("paper-I", &in));
-    sm_request *req = &in.req;
-    req->timing = SM_TIMING_LINEAR;
-    req->swept_checks = 0;
-    req->duration = 2.0;
-    int sigma = sm_elbow_branch(req->q_initial);
-    double a6 = 40.0, eps = 1e-4, qdd[201], top = 0.0;
+    double top = 0.0, t2 = req->duration * req->duration;
     assert_int_equal(sm_planner_evaluate(planner, req, a6, &res), SM_OK);
     for (int i = 1; i + 1 < res.num_samples; i++) {
         double qa[3], qm[3], qb[3], r = res.samples[i].r;
         assert_true(dense_pose(req, a6, sigma, r - eps, res.samples[i].q, qa));
         assert_true(dense_pose(req, a6, sigma, r, res.samples[i].q, qm));
         assert_true(dense_pose(req, a6, sigma, r + eps, res.samples[i].q, qb));
-        qdd[i] = (qb[1] - 2.0 * qm[1] + qa[1]) / (eps * eps * req->duration * req->duration);
-        top = fmax(top, fabs(qdd[i]));
+        rate[i] = order == 1 ? (qb[j] - qa[j]) / (2 * eps * req->duration)
+                             : (qb[j] - 2.0 * qm[j] + qa[j]) / (eps * eps * t2);
+        top = fmax(top, fabs(rate[i]));
     }
     sm_result_free(&res);
+    return top;
+}
+
+/* The plan flags exactly the inner samples whose rate is above max, and
+ * with nothing but flag, leaving out those within close of max (too near
+ * to call by differences); returns how many it flags. */
+static int assert_flags_over(const sm_request *req, double a6, const double *rate, double max, double close,
+                             unsigned flag, unsigned check)
+{
+    sm_result res;
+    assert_int_equal(sm_planner_evaluate(planner, req, a6, &res), SM_INFEASIBLE);
+    assert_true(res.checks & check);
+    int flagged = 0;
+    for (int i = 1; i + 1 < res.num_samples; i++) {
+        if (fabs(fabs(rate[i]) - max) < close)
+            continue;
+        int over = fabs(rate[i]) > max;
+        assert_int_equal(res.samples[i].flags, over ? flag : 0u);
+        flagged += over;
+    }
+    sm_result_free(&res);
+    return flagged;
+}
+
+/* Velocity limits flag the samples whose |qd|, by first differences, is
+ * above the limit. */
+static void test_velocity_limits(void **state)
+{
+    (void)state;
+    sm_json_request in;
+    assert_true(load_case("paper-I", &in));
+    sm_request *req = &in.req;
+    req->timing = SM_TIMING_LINEAR;
+    req->swept_checks = 0; /* the samples' own flags */
+    double a6 = 40.0, qd[201], top = rates_by_differences(req, a6, 1, 0, 1e-6, qd);
+    req->has_velocity_limits = 1;
+    req->velocity_max[0] = 0.7 * top;
+    req->velocity_max[1] = req->velocity_max[2] = 1e6;
+    int flagged = assert_flags_over(req, a6, qd, req->velocity_max[0], 1e-5 * top, SM_FLAG_VELOCITY_LIMIT,
+                                    SM_CHECK_VELOCITY);
+    assert_true(flagged > 0);
+    sm_json_request_free(&in);
+}
+
+/* Acceleration limits flag the samples whose |qdd|, by second
+ * differences, is above the limit. */
+static void test_acceleration_limits(void **state)
+{
+    (void)state;
+    sm_json_request in;
+    assert_true(load_case("paper-I", &in));
+    sm_request *req = &in.req;
+    req->timing = SM_TIMING_LINEAR;
+    req->swept_checks = 0;
+    req->duration = 2.0;
+    double a6 = 40.0, qdd[201], top = rates_by_differences(req, a6, 2, 1, 1e-4, qdd);
     req->has_acceleration_limits = 1;
     req->acceleration_max[1] = 0.6 * top;
     req->acceleration_max[0] = req->acceleration_max[2] = 1e6; /* the most allowed */
-    assert_int_equal(sm_planner_evaluate(planner, req, a6, &res), SM_INFEASIBLE);
-    assert_true(res.checks & SM_CHECK_ACCELERATION);
-    int flagged = 0;
-    for (int i = 1; i + 1 < res.num_samples; i++) {
-        if (fabs(fabs(qdd[i]) - req->acceleration_max[1]) < 1e-4 * top)
-            continue; /* too close to call by differences */
-        int over = fabs(qdd[i]) > req->acceleration_max[1];
-        assert_int_equal(res.samples[i].flags, over ? SM_FLAG_ACCEL_LIMIT : 0u);
-        flagged += over;
-    }
-    assert_true(flagged > 0 && flagged < res.num_samples / 2);
-    sm_result_free(&res);
+    int flagged = assert_flags_over(req, a6, qdd, req->acceleration_max[1], 1e-4 * top, SM_FLAG_ACCEL_LIMIT,
+                                    SM_CHECK_ACCELERATION);
+    assert_true(flagged > 0 && flagged < 201 / 2);
     sm_json_request_free(&in);
 }
 
