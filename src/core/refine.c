@@ -135,7 +135,7 @@ static int other_side(const sm_problem *pb, const sm_ga_outcome *ga, double targ
 
 void sm_refine(const sm_problem *pb, double lo, double hi, const sm_ga_outcome *ga, sm_refine_outcome *out)
 {
-    double start = ga->best_x[0], other;
+    double start = ga->best_x[0], other = start; /* set by other_side when it returns 1 */
     sm_refiner r = {.space = {1, {lo}, {hi}}, .cost = a6_cost, .violation = a6_violation,
                     .feasible = a6_feasible, .ctx = (void *)pb, .maxeval = REFINE_MAXEVAL,
                     .have_best = ga->best.violations == 0, .best_x = {start},
