@@ -17,10 +17,8 @@ names it.
 
 CTest runs it; the build's programs come from sm_build."""
 import copy
-import json
 import math
 import os
-import struct
 import subprocess
 import sys
 import tempfile
@@ -29,8 +27,9 @@ import unittest
 
 import lcm
 import selfmotion_lcm as sml
+from plans import load, plan_json, same
 from selfmotion import joint_trajectory_t, obstacle_t, path_request_t, trajectory_sample_t
-from sm_build import CASES, DAEMON, PLAN, TEST_CASES
+from sm_build import DAEMON, PLAN
 
 import invalid_requests  # noqa: E402
 
@@ -38,15 +37,6 @@ URL = "udpm://239.255.76.67:%d?ttl=0&recv_buf_size=4194304" % (10000 + os.getpid
 SET_UTIME = 1765800000123456
 # request_ids of this run's own, should another run's daemon share the port
 FIRST_ID = (os.getpid() << 24) + 1000
-
-
-def load(name):
-    for folder in (TEST_CASES, CASES):
-        path = os.path.join(folder, name + ".json")
-        if os.path.exists(path):
-            with open(path) as f:
-                return json.load(f)
-    raise FileNotFoundError(name)
 
 
 def bezier(control, r):
@@ -75,27 +65,6 @@ def requests():
     spline["path"] = {"kind": "spline", "points": [bezier(control, k / 6) for k in range(7)]}
     infeasible = dict(load("paper-II-bad1"), num_samples=101, duration=3.0, solver="exact")
     return [base, exact, fixed, repair, shortest, spline, infeasible, load("repair-self-motion")]
-
-
-def plan(case):
-    """selfmotion-plan's JSON for the case, without its plan time; whole
-    numbers read as floats, so that "-0" keeps its sign."""
-    p = subprocess.run([PLAN, "--compact", "-"], input=json.dumps(case), capture_output=True, text=True,
-                       timeout=120)
-    out = json.loads(p.stdout, parse_int=float)
-    out.pop("solve_seconds", None)
-    return out
-
-
-def same(got, want):
-    """Equal, with numbers compared as doubles to the bit."""
-    if isinstance(want, dict):
-        return isinstance(got, dict) and got.keys() == want.keys() and all(same(got[k], want[k]) for k in want)
-    if isinstance(want, list):
-        return isinstance(got, list) and len(got) == len(want) and all(map(same, got, want))
-    if isinstance(want, float) and not isinstance(got, (bool, str)) and got is not None:
-        return struct.pack(">d", float(got)) == struct.pack(">d", want)
-    return got == want
 
 
 def drop(*keys):
@@ -170,7 +139,7 @@ class Contract(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         cls.cases = requests()
-        cls.want = [plan(c) for c in cls.cases]
+        cls.want = [plan_json(c) for c in cls.cases]
         cls.proc = subprocess.Popen([DAEMON, "--lcm-url", URL, "--log-level", "error"])
         cls.addClassCleanup(cls.stop_daemon)
         cls.client = sml.Client(URL)
@@ -229,7 +198,7 @@ class Contract(unittest.TestCase):
                     continue
                 changed = copy.deepcopy(case)
                 lose(changed)
-                if plan(changed) != want:
+                if plan_json(changed) != want:
                     shown.add(field)
         self.assertEqual(set(LOST) - shown, set(), "fields no request shows")
         kinds = {o["kind"] for o in self.cases[0]["obstacles"]}
@@ -240,9 +209,9 @@ class Contract(unittest.TestCase):
             for field in fields:
                 changed = copy.deepcopy(self.cases[0])
                 LOST_OBSTACLE[field](changed["obstacles"][i])
-                self.assertNotEqual(plan(changed), self.want[0], ("obstacles[%d]" % i, field))
+                self.assertNotEqual(plan_json(changed), self.want[0], ("obstacles[%d]" % i, field))
         changed = dict(copy.deepcopy(self.cases[0]), obstacles=[])
-        self.assertNotEqual(plan(changed), self.want[0], "num_obstacles")
+        self.assertNotEqual(plan_json(changed), self.want[0], "num_obstacles")
 
     def test_the_requests_say_something(self):
         """Each plan is worth comparing: found, with samples; the repair

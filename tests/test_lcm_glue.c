@@ -4,7 +4,9 @@
  * its leak checker run this too).  A request with every field away from its
  * default, replies (two plans, and a result with every field set), a
  * progress report and a heartbeat each come back from their bytes field by
- * field, to the bit.  LCM's C code puns doubles through int64_t; built
+ * field, to the bit.  Two replies compare in every field but utime and
+ * solve_seconds (a flipped bit anywhere else shows), doubles by bits or
+ * within a tolerance.  LCM's C code puns doubles through int64_t; built
  * without -fno-strict-aliasing, the default build's glue decoded the
  * request's doubles as zeros, which the request test caught (at -O3 only
  * test_lcm_contract.py did). */
@@ -286,38 +288,252 @@ static sm_sample made_up_sample(int k)
     return s;
 }
 
-/* A result no plan gives (more than 64 feasible intervals, every flag):
- * what the encoder writes of it, field by field. */
-static void test_made_up_result_keeps_every_field(void **state)
-{
-    (void)state;
+/* A result no plan gives (more than 64 feasible intervals, every flag). */
+typedef struct {
     sm_sample samples[5], pre[2], post[3];
+    sm_result res;
+} made_up;
+
+static void make_up(made_up *u)
+{
+    sm_sample *samples = u->samples, *pre = u->pre, *post = u->post;
     for (int k = 0; k < 5; k++)
         samples[k] = made_up_sample(k);
     for (int k = 0; k < 2; k++)
         pre[k] = made_up_sample(10 + k);
     for (int k = 0; k < 3; k++)
         post[k] = made_up_sample(20 + k);
-    sm_result res = {.status = SM_INFEASIBLE, .flags = 127, .checks = 63, .violations = 5, .a6 = -97.5,
-                     .objective = 3.25, .theta_g_initial = 0.004, .theta_g_final = -6.2, .q_initial = {1, 2, 3},
-                     .q_final = {-1, -2, -3.5}, .goal = SM_GOAL_WRAPPED, .solver = SM_SOLVER_EXACT,
-                     .evaluations = 1234567, .solve_seconds = 0.0125, .duration = 2.75,
-                     .timing = SM_TIMING_LINEAR, .duration_joint = 2, .duration_limit = SM_FLAG_ACCEL_LIMIT,
-                     .num_samples = 5, .samples = samples,
-                     .num_intervals = SM_MAX_INTERVALS, .intervals_truncated = 1, .interval_resolution = 0.02,
-                     .repaired = 1, .repair = SM_REPAIR_SELF_MOTION, .num_pre_samples = 2, .num_post_samples = 3,
-                     .pre_samples = pre, .post_samples = post};
-    snprintf(res.message, sizeof res.message, "made up: %s", "every field");
+    u->res = (sm_result){.status = SM_INFEASIBLE, .flags = 127, .checks = 63, .violations = 5, .a6 = -97.5,
+                         .objective = 3.25, .theta_g_initial = 0.004, .theta_g_final = -6.2, .q_initial = {1, 2, 3},
+                         .q_final = {-1, -2, -3.5}, .goal = SM_GOAL_WRAPPED, .solver = SM_SOLVER_EXACT,
+                         .evaluations = 1234567, .solve_seconds = 0.0125, .duration = 2.75,
+                         .timing = SM_TIMING_LINEAR, .duration_joint = 2, .duration_limit = SM_FLAG_ACCEL_LIMIT,
+                         .num_samples = 5, .samples = samples,
+                         .num_intervals = SM_MAX_INTERVALS, .intervals_truncated = 1, .interval_resolution = 0.02,
+                         .repaired = 1, .repair = SM_REPAIR_SELF_MOTION, .num_pre_samples = 2, .num_post_samples = 3,
+                         .pre_samples = pre, .post_samples = post};
+    snprintf(u->res.message, sizeof u->res.message, "made up: %s", "every field");
     for (int i = 0; i < SM_MAX_INTERVALS; i++)
-        res.intervals[i] = (sm_interval){-200.0 + 3.0 * i, -199.0 + 3.0 * i};
+        u->res.intervals[i] = (sm_interval){-200.0 + 3.0 * i, -199.0 + 3.0 * i};
+}
+
+/* What the encoder writes of the made-up result, field by field. */
+static void test_made_up_result_keeps_every_field(void **state)
+{
+    (void)state;
+    made_up u;
+    make_up(&u);
     sm_lcm_bytes b;
-    assert_int_equal(sm_lcm_encode_result(-8, 5, 6, &res, &b), SM_LCM_INFEASIBLE);
+    assert_int_equal(sm_lcm_encode_result(-8, 5, 6, &u.res, &b), SM_LCM_INFEASIBLE);
     selfmotion_joint_trajectory_t m;
     assert_int_equal(selfmotion_joint_trajectory_t_decode(b.data, 0, b.size, &m), b.size);
     assert_true(m.request_id == -8 && m.obstacles_utime == 5 && m.utime == 6);
-    assert_reply_is_result(&m, &res);
+    assert_reply_is_result(&m, &u.res);
     selfmotion_joint_trajectory_t_decode_cleanup(&m);
     sm_lcm_bytes_free(&b);
+}
+
+/* ---- replies compared (selfmotion-plan --lcm-log-check) ---- */
+
+static sm_lcm_reply *decode_reply(const sm_lcm_bytes *b)
+{
+    sm_lcm_reply *r = sm_lcm_reply_decode(b->data, b->size, NULL);
+    assert_non_null(r);
+    return r;
+}
+
+/* The first byte at which two encodings differ, and the last. */
+static void differing_bytes(const sm_lcm_bytes *a, const sm_lcm_bytes *b, int *first, int *last)
+{
+    assert_int_equal(a->size, b->size);
+    const unsigned char *x = a->data, *y = b->data;
+    *first = *last = -1;
+    for (int i = 0; i < a->size; i++)
+        if (x[i] != y[i]) {
+            *last = i;
+            if (*first < 0)
+                *first = i;
+        }
+    assert_true(*first >= 0);
+}
+
+/* The made-up result with finite rates: a flipped bit of a NaN is another
+ * NaN, which the comparison calls equal. */
+static void finite_made_up(made_up *u)
+{
+    make_up(u);
+    sm_sample *all[] = {u->samples, u->pre, u->post};
+    int counts[] = {5, 2, 3};
+    for (int p = 0; p < 3; p++)
+        for (int k = 0; k < counts[p]; k++)
+            all[p][k].qd[0] = 0.75 + k;
+}
+
+/* Every byte of an encoded reply, its lowest bit flipped (one ulp of a
+ * double's last byte, a count one off, a boolean turned), is either refused
+ * by the decoder or shows as a difference, but for the bytes of utime and
+ * solve_seconds, which are not compared.  So no field is left out of the
+ * comparison, whatever the .lcm file grows. */
+static void test_every_byte_of_a_reply_is_compared(void **state)
+{
+    (void)state;
+    made_up u;
+    finite_made_up(&u);
+    sm_lcm_bytes b, later, slower;
+    assert_int_equal(sm_lcm_encode_result(-8, 5, 6, &u.res, &b), SM_LCM_INFEASIBLE);
+    assert_int_equal(sm_lcm_encode_result(-8, 5, ~INT64_C(6), &u.res, &later), SM_LCM_INFEASIBLE);
+    u.res.solve_seconds = -u.res.solve_seconds * 3.0;
+    assert_int_equal(sm_lcm_encode_result(-8, 5, 6, &u.res, &slower), SM_LCM_INFEASIBLE);
+    int utime_from, utime_to, solve_from, solve_to;
+    differing_bytes(&b, &later, &utime_from, &utime_to);
+    differing_bytes(&b, &slower, &solve_from, &solve_to);
+    assert_int_equal(utime_to - utime_from, 7);
+    assert_int_equal(solve_to - solve_from, 7);
+
+    sm_lcm_reply *orig = decode_reply(&b);
+    unsigned char *bytes = b.data;
+    int shown = 0, refused = 0;
+    for (int i = 0; i < b.size; i++) {
+        bytes[i] ^= 1;
+        sm_lcm_reply *flipped = sm_lcm_reply_decode(b.data, b.size, NULL);
+        int ignored = (i >= utime_from && i <= utime_to) || (i >= solve_from && i <= solve_to);
+        if (ignored)
+            assert_non_null(flipped);
+        if (flipped) {
+            long n = sm_lcm_reply_compare(orig, flipped, 0.0, NULL, 0);
+            if (ignored ? n != 0 : n == 0)
+                fail_msg("byte %d of %d flipped: %ld differences", i, b.size, n);
+            shown += n > 0;
+        }
+        refused += flipped == NULL;
+        sm_lcm_reply_free(flipped);
+        bytes[i] ^= 1;
+    }
+    /* refused: the fingerprint, and counts that no longer fit */
+    assert_true(refused >= 8 && shown > b.size - 64);
+    sm_lcm_reply_free(orig);
+    sm_lcm_bytes_free(&b);
+    sm_lcm_bytes_free(&later);
+    sm_lcm_bytes_free(&slower);
+}
+
+/* As requests and obstacle sets are: cut short anywhere, or a count past
+ * what the bytes hold, is refused before the decoder allocates for it. */
+static void test_replies_cut_short_are_refused(void **state)
+{
+    (void)state;
+    made_up u;
+    make_up(&u);
+    sm_lcm_bytes b;
+    sm_lcm_reply_info info;
+    sm_lcm_encode_result(-8, 5, 6, &u.res, &b);
+    for (int k = 0; k < b.size; k++)
+        assert_null(sm_lcm_reply_decode(b.data, k, &info));
+    unsigned char *bytes = b.data;
+    size_t at = (size_t)b.size - 16u * SM_MAX_INTERVALS - 4u; /* num_intervals */
+    memcpy(bytes + at, (const unsigned char[4]){0x7f, 0xff, 0xff, 0xff}, 4);
+    assert_null(sm_lcm_reply_decode(b.data, b.size, &info));
+    sm_lcm_bytes_free(&b);
+    sm_lcm_encode_bare_reply(12, 34, 56, SM_LCM_BUSY, "busy", &b);
+    sm_lcm_reply *r = sm_lcm_reply_decode(b.data, b.size, &info);
+    assert_non_null(r);
+    assert_true(info.request_id == 12 && info.obstacles_utime == 34 && info.status == SM_LCM_BUSY);
+    sm_lcm_reply_free(r);
+    sm_lcm_bytes_free(&b);
+}
+
+static long compare_results(const sm_result *a, const sm_result *b, double tolerance, sm_lcm_difference *d,
+                            int max)
+{
+    sm_lcm_bytes x, y;
+    sm_lcm_encode_result(1, 2, 3, a, &x);
+    sm_lcm_encode_result(1, 2, 4, b, &y);
+    sm_lcm_reply *p = decode_reply(&x), *q = decode_reply(&y);
+    long n = sm_lcm_reply_compare(p, q, tolerance, d, max);
+    sm_lcm_reply_free(p);
+    sm_lcm_reply_free(q);
+    sm_lcm_bytes_free(&x);
+    sm_lcm_bytes_free(&y);
+    return n;
+}
+
+static double bits_to_double(uint64_t bits)
+{
+    double v;
+    memcpy(&v, &bits, sizeof v);
+    return v;
+}
+
+/* Bit for bit: -0 is not 0, two NaNs are equal whatever their payloads;
+ * with a tolerance |a - b| <= tol max(|a|, |b|), infinities only equal
+ * themselves, and an integer is still exact.  The values read back to the
+ * doubles they name. */
+static void test_doubles_compare_by_bits_or_tolerance(void **state)
+{
+    (void)state;
+    made_up u, v;
+    finite_made_up(&u);
+    finite_made_up(&v);
+    sm_lcm_difference d[4];
+    assert_int_equal(compare_results(&u.res, &v.res, 0.0, d, 4), 0);
+
+    v.res.a6 = -0.0;
+    u.res.a6 = 0.0;
+    assert_int_equal(compare_results(&u.res, &v.res, 0.0, d, 4), 1);
+    assert_string_equal(d[0].field, "a6");
+    assert_string_equal(d[0].a, "0");
+    assert_string_equal(d[0].b, "-0");
+    assert_int_equal(compare_results(&u.res, &v.res, 1e-9, d, 4), 0);
+
+    u.samples[3].qd[1] = bits_to_double(UINT64_C(0x7ff8000000000000));
+    v.samples[3].qd[1] = bits_to_double(UINT64_C(0xfff8000000001234));
+    assert_int_equal(compare_results(&u.res, &v.res, 1e-9, d, 4), 0);
+    v.samples[3].qd[1] = 1.0;
+    assert_int_equal(compare_results(&u.res, &v.res, 0.0, d, 4), 2);
+    assert_string_equal(d[1].field, "samples[3].qd[1]");
+    assert_string_equal(d[1].a, "nan");
+    assert_int_equal(compare_results(&u.res, &v.res, 0.5, d, 4), 1);
+    v.samples[3].qd[1] = u.samples[3].qd[1];
+
+    v.post[2].q[1] = u.post[2].q[1] * (1.0 + 1e-10);
+    v.res.intervals[7].hi = INFINITY;
+    u.res.intervals[7].hi = 1e308;
+    assert_int_equal(compare_results(&u.res, &v.res, 1e-9, d, 4), 1);
+    assert_string_equal(d[0].field, "feasible_intervals[7].hi");
+    assert_string_equal(d[0].b, "inf");
+    assert_int_equal(compare_results(&u.res, &v.res, 1e-11, d, 4), 2);
+    assert_string_equal(d[0].field, "post_samples[2].q[1]");
+    assert_true(strtod(d[0].a, NULL) == u.post[2].q[1] && strtod(d[0].b, NULL) == v.post[2].q[1]);
+    snprintf(d[1].field, sizeof d[1].field, "untouched");
+    assert_int_equal(compare_results(&u.res, &v.res, 0.0, d, 1), 3); /* a6 too */
+    assert_string_equal(d[0].field, "a6");
+    assert_string_equal(d[1].field, "untouched");
+
+    v.res.evaluations = u.res.evaluations + 1;
+    assert_int_equal(compare_results(&u.res, &v.res, 0.5, d, 4), 2);
+    assert_string_equal(d[0].field, "evaluations");
+    assert_string_equal(d[1].field, "feasible_intervals[7].hi");
+}
+
+/* A count is a field, the elements are compared as far as both go, and
+ * the message is text. */
+static void test_counts_and_message_are_compared(void **state)
+{
+    (void)state;
+    made_up u, v;
+    finite_made_up(&u);
+    finite_made_up(&v);
+    sm_lcm_difference d[4];
+    v.res.num_samples = 4;
+    v.samples[1].flags ^= 4;
+    snprintf(v.res.message, sizeof v.res.message, "made up otherwise");
+    assert_int_equal(compare_results(&u.res, &v.res, 0.0, d, 4), 3);
+    assert_string_equal(d[0].field, "message");
+    assert_string_equal(d[0].a, "\"made up: every field\"");
+    assert_string_equal(d[0].b, "\"made up otherwise\"");
+    assert_string_equal(d[1].field, "num_samples");
+    assert_true(strcmp(d[1].a, "5") == 0 && strcmp(d[1].b, "4") == 0);
+    assert_string_equal(d[2].field, "samples[1].flags");
 }
 
 static void test_progress_and_status_keep_every_field(void **state)
@@ -367,6 +583,10 @@ int main(void)
         cmocka_unit_test(test_spline_request_keeps_every_field),
         cmocka_unit_test(test_reply_keeps_every_field),
         cmocka_unit_test(test_made_up_result_keeps_every_field),
+        cmocka_unit_test(test_every_byte_of_a_reply_is_compared),
+        cmocka_unit_test(test_replies_cut_short_are_refused),
+        cmocka_unit_test(test_doubles_compare_by_bits_or_tolerance),
+        cmocka_unit_test(test_counts_and_message_are_compared),
         cmocka_unit_test(test_progress_and_status_keep_every_field),
     };
     return cmocka_run_group_tests(tests, setup, teardown);

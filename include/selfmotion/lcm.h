@@ -5,8 +5,13 @@
 #define SM_LCM_H
 
 #include <stdint.h>
+#include <stdio.h>
 
 #include <selfmotion/selfmotion.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
 
 #define SM_LCM_CHANNEL_PATH "SELFMOTION_PATH"
 #define SM_LCM_CHANNEL_OBSTACLES "SELFMOTION_OBSTACLES"
@@ -81,7 +86,8 @@ int sm_lcm_encode_progress(int64_t request_id, int64_t utime, const sm_progress 
                            sm_lcm_bytes *out);
 
 /* The client's side, for tools: a request and an obstacle set encoded, and a
- * reply's request_id status and plan time read back (0 when it does not decode). */
+ * reply's request_id, status, plan time and obstacle set read back (0 when
+ * it does not decode). */
 int sm_lcm_encode_request(int64_t request_id, int64_t utime, const char *name, const sm_request *req,
                           sm_lcm_bytes *out);
 int sm_lcm_encode_obstacles(int64_t utime, const sm_obstacle *obstacles, int count, sm_lcm_bytes *out);
@@ -89,9 +95,38 @@ typedef struct {
     int64_t request_id;
     int status;
     double solve_seconds;
+    int64_t obstacles_utime;
 } sm_lcm_reply_info;
 
 int sm_lcm_reply_peek(const void *buf, int size, sm_lcm_reply_info *info);
+
+/* ---- replies compared (selfmotion-plan --lcm-log-check) ---- */
+
+/* A decoded joint_trajectory_t. */
+typedef struct sm_lcm_reply sm_lcm_reply;
+
+/* NULL when the bytes are not a joint_trajectory_t (its counts checked
+ * against the bytes first, as a request's are) or out of memory.  info, if
+ * not NULL, gets what sm_lcm_reply_peek reads. */
+sm_lcm_reply *sm_lcm_reply_decode(const void *buf, int size, sm_lcm_reply_info *info);
+void sm_lcm_reply_free(sm_lcm_reply *reply);
+
+/* One field in which two replies differ: its name as the .lcm file spells
+ * it ("samples[12].q[1]", "feasible_intervals[0].lo") and the two values as
+ * text (doubles to 17 digits, so that they read back to the same bits). */
+typedef struct {
+    char field[64];
+    char a[128], b[128];
+} sm_lcm_difference;
+
+/* Compares every field of a and b but utime and solve_seconds, the nested
+ * samples and intervals element by element (as far as both have them; the
+ * counts are fields too).  Doubles: with tolerance 0 bit for bit (-0 is not
+ * 0), else within |a - b| <= tolerance * max(|a|, |b|); two NaNs are equal
+ * either way.  Integers and the message are equal or not.  Returns how many
+ * values differ; the first max of them go to diffs. */
+long sm_lcm_reply_compare(const sm_lcm_reply *a, const sm_lcm_reply *b, double tolerance,
+                          sm_lcm_difference *diffs, int max);
 
 typedef struct {
     const char *version;
@@ -115,5 +150,39 @@ typedef struct {
  * Returns 0 with a message when a log cannot be opened. */
 int sm_replay_log(const char *in_path, const char *out_path, const char *prefix,
                   sm_replay_stats *stats, char *msg, size_t len);
+
+/* ---- the log checked against itself (selfmotion-plan --lcm-log-check) ---- */
+
+/* Differences printed per request; the rest are counted. */
+#define SM_REPLAY_CHECK_LINES 10
+
+typedef struct {
+    long requests;      /* request_ids whose request is in the log */
+    long compared, equal, differ;
+    long no_reply;      /* no recorded reply answers the request, or none with its set */
+    long only_busy;     /* every recorded reply is STATUS_BUSY */
+    long decode_errors; /* messages on the three channels that did not decode */
+    long reply_decode_errors; /* of them, recorded replies: a damaged log, or other types */
+} sm_replay_check_stats;
+
+/* Reads the whole log at in_path (requests, obstacle sets, replies), then
+ * plans each request_id again as sm_replay_log would, as it was last
+ * logged, and compares the reply with the recorded one
+ * (sm_lcm_reply_compare with tolerance).  The recorded one is the first
+ * not STATUS_BUSY against the obstacle set current when the request was
+ * logged, else the first against a set the log holds or against none; the
+ * request is planned against the set that reply names (obstacles_utime),
+ * so that the replay has the daemon's inputs (the first choice is
+ * tools/selfmotion_lcm.py read_log's too).  Differences (recorded !=
+ * replayed) and the requests it could not compare go to report, a line
+ * each; the replies it planned to out_path unless it is NULL.  SM_OK when it ran (stats say what it found), else SM_INVALID (a
+ * log cannot be read or written) or SM_INTERNAL (out of memory) with a
+ * message. */
+sm_status sm_replay_check(const char *in_path, const char *out_path, const char *prefix, double tolerance,
+                          FILE *report, sm_replay_check_stats *stats, char *msg, size_t len);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* SM_LCM_H */

@@ -3,6 +3,7 @@
 #include <math.h>
 #include <pthread.h>
 #include <stdatomic.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -100,12 +101,17 @@ typedef struct {
 
 /* path_request_t: the name, the control points, the waypoints, then a
  * fixed tail.  obstacle_set_t: the obstacles, each an obstacle_t of a
- * fixed head, its vertices and a fixed tail. */
+ * fixed head, its vertices and a fixed tail.  joint_trajectory_t: the
+ * message, the samples, pre_samples, post_samples and feasible_intervals,
+ * then a fixed tail. */
+enum { PATH_STRETCHES = 3, REPLY_STRETCHES = 5 };
 static struct {
-    stretch path[3];
+    stretch path[PATH_STRETCHES];
     int path_tail;
     stretch set, obstacle;
     int set_tail, obstacle_tail;
+    stretch reply[REPLY_STRETCHES];
+    int reply_tail;
 } layout;
 
 /* The first byte at which a and b differ, of n. */
@@ -133,6 +139,14 @@ static void encode_set(const selfmotion_obstacle_set_t *m, probe *out)
 {
     out->size = selfmotion_obstacle_set_t_encoded_size(m);
     if (out->size > (int)sizeof out->bytes || selfmotion_obstacle_set_t_encode(out->bytes, 0, out->size, m) < 0)
+        abort();
+}
+
+static void encode_trajectory(const selfmotion_joint_trajectory_t *m, probe *out)
+{
+    out->size = selfmotion_joint_trajectory_t_encoded_size(m);
+    if (out->size > (int)sizeof out->bytes ||
+        selfmotion_joint_trajectory_t_encode(out->bytes, 0, out->size, m) < 0)
         abort();
 }
 
@@ -191,12 +205,47 @@ static void measure_set(void)
     layout.obstacle_tail = one.size - (vertices_at + 4);
 }
 
+/* Probe k holds one element more than the base in stretch k (the message
+ * "x" for stretch 0, the string): each stretch's head runs from the end of
+ * the one before it (4 bytes of count, or of length and the NUL) to its
+ * count. */
+static void measure_reply(void)
+{
+    selfmotion_trajectory_sample_t sample;
+    selfmotion_a6_interval_t interval = {0.0, 0.0};
+    selfmotion_joint_trajectory_t m;
+    memset(&sample, 0, sizeof sample);
+    memset(&m, 0, sizeof m);
+    m.message = "";
+    probe base, one[REPLY_STRETCHES];
+    encode_trajectory(&m, &base);
+    for (int k = 0; k < REPLY_STRETCHES; k++) {
+        selfmotion_joint_trajectory_t o = m;
+        if (k == 0)
+            o.message = "x";
+        int32_t *count[] = {NULL, &o.num_samples, &o.num_pre_samples, &o.num_post_samples, &o.num_intervals};
+        if (k > 0)
+            *count[k] = 1;
+        o.samples = o.pre_samples = o.post_samples = &sample;
+        o.feasible_intervals = &interval;
+        encode_trajectory(&o, &one[k]);
+    }
+    int end = 0;
+    for (int k = 0; k < REPLY_STRETCHES; k++) {
+        int at = count_at(&base, &one[k]);
+        layout.reply[k] = (stretch){at - end, one[k].size - base.size};
+        end = at + 4 + (k == 0);
+    }
+    layout.reply_tail = base.size - end;
+}
+
 static pthread_once_t layout_once = PTHREAD_ONCE_INIT;
 
 static void measure_layout(void)
 {
     measure_path();
     measure_set();
+    measure_reply();
 }
 
 static void measure_layout_once(void) { pthread_once(&layout_once, measure_layout); }
@@ -210,19 +259,42 @@ static int wire_stretch(wire *w, const stretch *s, int skip_elements, int32_t *n
            (!skip_elements || wire_skip(w, (int64_t)s->element * *n));
 }
 
+/* A string's stretch: its length counts the NUL, which must be there. */
+static int wire_string(wire *w, const stretch *s)
+{
+    int32_t n;
+    return wire_stretch(w, s, 1, &n) && n >= 1 && w->p[w->pos - 1] == 0;
+}
+
+/* A message laid out as a string, count - 1 arrays of fixed-size
+ * elements, and a fixed tail: a request and a reply both. */
+static int stretches_fit(const void *buf, int size, const stretch *s, int count, int tail)
+{
+    wire w = {buf, size, 0};
+    int32_t n;
+    if (!wire_string(&w, &s[0]))
+        return 0;
+    for (int k = 1; k < count; k++)
+        if (!wire_stretch(&w, &s[k], 1, &n))
+            return 0;
+    return wire_skip(&w, tail);
+}
+
 /* The decoder does not check that the name ends in a NUL, and leaks what
  * it allocated when the tail is cut short: both are refused here (and a
  * decode that fails anyway is cleaned up; test_lcm_glue cuts every message
  * short). */
 static int path_counts_fit(const void *buf, int size)
 {
-    wire w = {buf, size, 0};
-    int32_t n;
     measure_layout_once();
-    if (!wire_stretch(&w, &layout.path[0], 1, &n) || n < 1 || w.p[w.pos - 1] != 0)
-        return 0;
-    return wire_stretch(&w, &layout.path[1], 1, &n) &&
-           wire_stretch(&w, &layout.path[2], 1, &n) && wire_skip(&w, layout.path_tail);
+    return stretches_fit(buf, size, layout.path, PATH_STRETCHES, layout.path_tail);
+}
+
+/* A reply read from a log is as untrusted as a request from the bus. */
+static int reply_counts_fit(const void *buf, int size)
+{
+    measure_layout_once();
+    return stretches_fit(buf, size, layout.reply, REPLY_STRETCHES, layout.reply_tail);
 }
 
 static int obstacle_counts_fit(const void *buf, int size)
@@ -780,14 +852,248 @@ int sm_lcm_encode_obstacles(int64_t utime, const sm_obstacle *obstacles, int cou
     return out->data != NULL;
 }
 
+/* Through sm_lcm_reply_decode, so that bytes from the bus have their
+ * counts checked before the generated decoder allocates for them. */
 int sm_lcm_reply_peek(const void *buf, int size, sm_lcm_reply_info *info)
 {
+    sm_lcm_reply *reply = sm_lcm_reply_decode(buf, size, info);
+    int decoded = reply != NULL;
+    sm_lcm_reply_free(reply);
+    return decoded;
+}
+
+/* ---- replies compared ---- */
+
+struct sm_lcm_reply {
     selfmotion_joint_trajectory_t m;
-    if (selfmotion_joint_trajectory_t_decode(buf, 0, size, &m) < 0)
-        return 0;
-    info->request_id = m.request_id;
-    info->status = m.status;
-    info->solve_seconds = m.solve_seconds;
-    selfmotion_joint_trajectory_t_decode_cleanup(&m);
-    return 1;
+};
+
+sm_lcm_reply *sm_lcm_reply_decode(const void *buf, int size, sm_lcm_reply_info *info)
+{
+    if (!reply_counts_fit(buf, size))
+        return NULL;
+    sm_lcm_reply *r = calloc(1, sizeof *r); /* zeros: a failed decode is safe to clean up */
+    if (r && selfmotion_joint_trajectory_t_decode(buf, 0, size, &r->m) < 0) {
+        selfmotion_joint_trajectory_t_decode_cleanup(&r->m);
+        free(r);
+        r = NULL;
+    }
+    if (r && info)
+        *info = (sm_lcm_reply_info){r->m.request_id, r->m.status, r->m.solve_seconds, r->m.obstacles_utime};
+    return r;
+}
+
+void sm_lcm_reply_free(sm_lcm_reply *reply)
+{
+    if (reply) {
+        selfmotion_joint_trajectory_t_decode_cleanup(&reply->m);
+        free(reply);
+    }
+}
+
+/* The fields compared, in the .lcm files' order, so that nothing is left
+ * out unnoticed: a field added to a type belongs in its table (test_lcm_glue
+ * flips every byte of a reply and expects each flip to show). */
+typedef enum { F_INT64, F_INT32, F_INT8, F_DOUBLE, F_STRING, F_SAMPLES, F_INTERVALS } field_kind;
+
+typedef struct {
+    const char *name;
+    size_t offset;
+    field_kind kind;
+    int n;        /* a fixed array's length, 1 for a scalar */
+    size_t count; /* F_SAMPLES, F_INTERVALS: the offset of their count */
+} field;
+
+#define SAMPLE(f, kind, n) {#f, offsetof(selfmotion_trajectory_sample_t, f), kind, n, 0}
+static const field sample_fields[] = {
+    SAMPLE(t, F_DOUBLE, 1),        SAMPLE(r, F_DOUBLE, 1),  SAMPLE(position.x, F_DOUBLE, 1),
+    SAMPLE(position.y, F_DOUBLE, 1), SAMPLE(theta_g, F_DOUBLE, 1), SAMPLE(q, F_DOUBLE, 3),
+    SAMPLE(qd, F_DOUBLE, 3),       SAMPLE(qdd, F_DOUBLE, 3), SAMPLE(position_error, F_DOUBLE, 1),
+    SAMPLE(flags, F_INT32, 1),
+};
+
+#define INTERVAL(f) {#f, offsetof(selfmotion_a6_interval_t, f), F_DOUBLE, 1, 0}
+static const field interval_fields[] = {INTERVAL(lo), INTERVAL(hi)};
+
+/* utime and solve_seconds are left out: they differ from one run to the next. */
+#define REPLY(f, kind, n) {#f, offsetof(selfmotion_joint_trajectory_t, f), kind, n, 0}
+#define REPLY_ARRAY(f, kind, count) \
+    {#f, offsetof(selfmotion_joint_trajectory_t, f), kind, 1, offsetof(selfmotion_joint_trajectory_t, count)}
+static const field reply_fields[] = {
+    REPLY(request_id, F_INT64, 1),
+    REPLY(obstacles_utime, F_INT64, 1),
+    REPLY(status, F_INT32, 1),
+    REPLY(message, F_STRING, 1),
+    REPLY(flags, F_INT32, 1),
+    REPLY(violations, F_INT32, 1),
+    REPLY(checks, F_INT32, 1),
+    REPLY(goal, F_INT8, 1),
+    REPLY(a6, F_DOUBLE, 1),
+    REPLY(objective, F_DOUBLE, 1),
+    REPLY(theta_g_initial, F_DOUBLE, 1),
+    REPLY(theta_g_final, F_DOUBLE, 1),
+    REPLY(q_initial, F_DOUBLE, 3),
+    REPLY(q_final, F_DOUBLE, 3),
+    REPLY(evaluations, F_INT64, 1),
+    REPLY(solver, F_INT8, 1),
+    REPLY(duration, F_DOUBLE, 1),
+    REPLY(timing, F_INT8, 1),
+    REPLY(duration_joint, F_INT8, 1),
+    REPLY(duration_limit, F_INT32, 1),
+    REPLY(num_samples, F_INT32, 1),
+    REPLY_ARRAY(samples, F_SAMPLES, num_samples),
+    REPLY(repaired, F_INT8, 1),
+    REPLY(repair, F_INT8, 1),
+    REPLY(num_pre_samples, F_INT32, 1),
+    REPLY_ARRAY(pre_samples, F_SAMPLES, num_pre_samples),
+    REPLY(num_post_samples, F_INT32, 1),
+    REPLY_ARRAY(post_samples, F_SAMPLES, num_post_samples),
+    REPLY(interval_resolution, F_DOUBLE, 1),
+    REPLY(intervals_truncated, F_INT8, 1),
+    REPLY(num_intervals, F_INT32, 1),
+    REPLY_ARRAY(feasible_intervals, F_INTERVALS, num_intervals),
+};
+
+typedef struct {
+    double tolerance;
+    sm_lcm_difference *diffs;
+    int max;
+    long count;
+} comparison;
+
+static int same_double(double a, double b, double tolerance)
+{
+    if (isnan(a) || isnan(b))
+        return isnan(a) && isnan(b); /* whatever their payloads */
+    if (tolerance == 0.0) {
+        uint64_t x, y;
+        memcpy(&x, &a, sizeof x);
+        memcpy(&y, &b, sizeof y);
+        return x == y;
+    }
+    if (a == b) /* infinities, and -0 and 0 */
+        return 1;
+    return isfinite(a) && isfinite(b) && fabs(a - b) <= tolerance * fmax(fabs(a), fabs(b));
+}
+
+static int64_t read_int(const unsigned char *p, field_kind kind)
+{
+    int64_t v64;
+    int32_t v32;
+    int8_t v8;
+    if (kind == F_INT64)
+        return memcpy(&v64, p, sizeof v64), v64;
+    if (kind == F_INT32)
+        return memcpy(&v32, p, sizeof v32), v32;
+    return memcpy(&v8, p, sizeof v8), v8;
+}
+
+/* A string as a value: quoted, cut at 100 characters. */
+static void quote(char *out, size_t len, const char *s)
+{
+    snprintf(out, len, "\"%.100s\"%s", s, strlen(s) > 100 ? "..." : "");
+}
+
+static void note_difference(comparison *c, const char *prefix, const field *f, int k, const char *a,
+                            const char *b)
+{
+    if (c->count < c->max) {
+        sm_lcm_difference *d = &c->diffs[c->count];
+        char index[16] = "";
+        if (f->n > 1)
+            snprintf(index, sizeof index, "[%d]", k);
+        snprintf(d->field, sizeof d->field, "%s%s%s", prefix, f->name, index);
+        snprintf(d->a, sizeof d->a, "%s", a);
+        snprintf(d->b, sizeof d->b, "%s", b);
+    }
+    c->count++;
+}
+
+static void compare_fields(comparison *c, const char *prefix, const unsigned char *a, const unsigned char *b,
+                           const field *fields, size_t n);
+
+/* Elements as far as both have them: their counts were compared before. */
+static void compare_elements(comparison *c, const field *f, const unsigned char *a, const unsigned char *b)
+{
+    int32_t na, nb;
+    memcpy(&na, a + f->count, sizeof na);
+    memcpy(&nb, b + f->count, sizeof nb);
+    const unsigned char *ea, *eb;
+    memcpy(&ea, a + f->offset, sizeof ea);
+    memcpy(&eb, b + f->offset, sizeof eb);
+    int samples = f->kind == F_SAMPLES;
+    size_t size = samples ? sizeof(selfmotion_trajectory_sample_t) : sizeof(selfmotion_a6_interval_t);
+    for (int32_t i = 0; i < na && i < nb; i++) {
+        char prefix[48];
+        snprintf(prefix, sizeof prefix, "%s[%d].", f->name, (int)i);
+        compare_fields(c, prefix, ea + size * (size_t)i, eb + size * (size_t)i,
+                       samples ? sample_fields : interval_fields,
+                       samples ? sizeof sample_fields / sizeof *sample_fields
+                               : sizeof interval_fields / sizeof *interval_fields);
+    }
+}
+
+static void compare_value(comparison *c, const char *prefix, const field *f, int k, const unsigned char *a,
+                          const unsigned char *b)
+{
+    char ta[128], tb[128];
+    if (f->kind == F_DOUBLE) {
+        double x, y;
+        memcpy(&x, a, sizeof x);
+        memcpy(&y, b, sizeof y);
+        if (same_double(x, y, c->tolerance))
+            return;
+        snprintf(ta, sizeof ta, "%.17g", x);
+        snprintf(tb, sizeof tb, "%.17g", y);
+    } else if (f->kind == F_STRING) {
+        const char *x, *y;
+        memcpy(&x, a, sizeof x);
+        memcpy(&y, b, sizeof y);
+        if (strcmp(x, y) == 0)
+            return;
+        quote(ta, sizeof ta, x);
+        quote(tb, sizeof tb, y);
+    } else {
+        int64_t x = read_int(a, f->kind), y = read_int(b, f->kind);
+        if (x == y)
+            return;
+        snprintf(ta, sizeof ta, "%lld", (long long)x);
+        snprintf(tb, sizeof tb, "%lld", (long long)y);
+    }
+    note_difference(c, prefix, f, k, ta, tb);
+}
+
+static size_t value_size(field_kind kind)
+{
+    switch (kind) {
+    case F_INT64: return sizeof(int64_t);
+    case F_INT32: return sizeof(int32_t);
+    case F_INT8: return sizeof(int8_t);
+    case F_DOUBLE: return sizeof(double);
+    default: return sizeof(char *);
+    }
+}
+
+static void compare_fields(comparison *c, const char *prefix, const unsigned char *a, const unsigned char *b,
+                           const field *fields, size_t n)
+{
+    for (size_t i = 0; i < n; i++) {
+        const field *f = &fields[i];
+        if (f->kind == F_SAMPLES || f->kind == F_INTERVALS) {
+            compare_elements(c, f, a, b);
+            continue;
+        }
+        size_t size = value_size(f->kind);
+        for (int k = 0; k < f->n; k++)
+            compare_value(c, prefix, f, k, a + f->offset + size * (size_t)k, b + f->offset + size * (size_t)k);
+    }
+}
+
+long sm_lcm_reply_compare(const sm_lcm_reply *a, const sm_lcm_reply *b, double tolerance,
+                          sm_lcm_difference *diffs, int max)
+{
+    comparison c = {tolerance, diffs, max, 0};
+    compare_fields(&c, "", (const unsigned char *)&a->m, (const unsigned char *)&b->m, reply_fields,
+                   sizeof reply_fields / sizeof *reply_fields);
+    return c.count;
 }

@@ -3,16 +3,16 @@
 #include <stdio.h>
 #include <string.h>
 
-#include <lcm/eventlog.h>
+#include "replay_internal.h"
 
-#include <selfmotion/lcm.h>
+void sm_replay_channels_init(sm_replay_channels *ch, const char *prefix)
+{
+    snprintf(ch->path, sizeof ch->path, "%s%s", prefix, SM_LCM_CHANNEL_PATH);
+    snprintf(ch->obstacles, sizeof ch->obstacles, "%s%s", prefix, SM_LCM_CHANNEL_OBSTACLES);
+    snprintf(ch->trajectory, sizeof ch->trajectory, "%s%s", prefix, SM_LCM_CHANNEL_TRAJECTORY);
+}
 
-typedef struct {
-    char path[256], obstacles[256], trajectory[256];
-} channels;
-
-static void write_reply(lcm_eventlog_t *out, const char *channel, int64_t timestamp,
-                        const sm_lcm_bytes *b)
+void sm_replay_write_reply(lcm_eventlog_t *out, const char *channel, int64_t timestamp, const sm_lcm_bytes *b)
 {
     lcm_eventlog_event_t ev;
     memset(&ev, 0, sizeof ev);
@@ -24,7 +24,7 @@ static void write_reply(lcm_eventlog_t *out, const char *channel, int64_t timest
     lcm_eventlog_write_event(out, &ev);
 }
 
-static void handle_event(const lcm_eventlog_event_t *ev, const channels *ch, sm_planner *planner,
+static void handle_event(const lcm_eventlog_event_t *ev, const sm_replay_channels *ch, sm_planner *planner,
                          sm_lcm_obstacles **current, lcm_eventlog_t *out, sm_replay_stats *st)
 {
     static sm_lcm_path path;
@@ -49,7 +49,7 @@ static void handle_event(const lcm_eventlog_event_t *ev, const channels *ch, sm_
     /* The reply's utime is the request's log time, so a replay repeats. */
     sm_lcm_answer(planner, &path, *current, ev->timestamp, &reply, NULL);
     if (reply.data) {
-        write_reply(out, ch->trajectory, ev->timestamp, &reply);
+        sm_replay_write_reply(out, ch->trajectory, ev->timestamp, &reply);
         st->replies++;
     }
     sm_lcm_bytes_free(&reply);
@@ -58,10 +58,8 @@ static void handle_event(const lcm_eventlog_event_t *ev, const channels *ch, sm_
 int sm_replay_log(const char *in_path, const char *out_path, const char *prefix,
                   sm_replay_stats *stats, char *msg, size_t len)
 {
-    channels ch;
-    snprintf(ch.path, sizeof ch.path, "%s%s", prefix, SM_LCM_CHANNEL_PATH);
-    snprintf(ch.obstacles, sizeof ch.obstacles, "%s%s", prefix, SM_LCM_CHANNEL_OBSTACLES);
-    snprintf(ch.trajectory, sizeof ch.trajectory, "%s%s", prefix, SM_LCM_CHANNEL_TRAJECTORY);
+    sm_replay_channels ch;
+    sm_replay_channels_init(&ch, prefix);
     memset(stats, 0, sizeof *stats);
     lcm_eventlog_t *in = lcm_eventlog_create(in_path, "r");
     if (!in)

@@ -1,6 +1,9 @@
 /* selfmotion-plan: plan one JSON request and print the result as JSON.
- * Exit code: 0 ok, 1 infeasible, 2 invalid input, 3 internal error. */
+ * Exit code: 0 ok, 1 infeasible, 2 invalid input, 3 internal error.  Or
+ * replay an LCM log, or check a log's replies against a replay (the
+ * usage text). */
 #include <errno.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -12,14 +15,30 @@ static const char usage[] =
     "usage: selfmotion-plan [--solver ga|ga+nlopt|exact|fixed] [--a6 V] [--seed N] [--samples N]\n"
     "                       [--compact] [--check] CASE.json\n"
     "       selfmotion-plan --lcm-log-in IN --lcm-log-out OUT [--channel-prefix P]\n"
+    "       selfmotion-plan --lcm-log-in IN --lcm-log-check [--tolerance REL] [--lcm-log-out OUT]\n"
+    "                       [--channel-prefix P]\n"
     "CASE.json may be - for standard input; --a6 V evaluates that a6 without a\n"
-    "search (solver fixed); --check validates the request and plans nothing.  The second form answers the path requests of an LCM\n"
-    "log (as selfmotiond would) into another log.\n"
-    "Exit code: 0 ok, 1 infeasible, 2 invalid input, 3 internal error.\n";
+    "search (solver fixed); --check validates the request and plans nothing.\n"
+    "The second form answers the path requests of an LCM log (as selfmotiond\n"
+    "would) into another log.  The third plans each request_id's request again\n"
+    "(as last logged) and compares the reply with the one recorded for it (the\n"
+    "first not STATUS_BUSY against the obstacle set current when the request was\n"
+    "logged, else against another set the log holds; planned against the set it\n"
+    "names) in every field but utime and solve_seconds:\n"
+    "doubles to the bit (two NaNs are equal), or with --tolerance within\n"
+    "|a - b| <= REL max(|a|, |b|) (0: to the bit).  It prints each difference,\n"
+    "\"request ID (NAME): FIELD: RECORDED != REPLAYED\", the first 10 of a request,\n"
+    "then a summary; OUT, if given, gets the replies it planned.  Requests with\n"
+    "no recorded reply, only STATUS_BUSY ones or only ones against sets the log\n"
+    "does not hold are listed as not compared and do not fail the check; a\n"
+    "recorded reply that does not decode, or a check that compared nothing, fails.\n"
+    "Exit code: 0 ok, 1 infeasible, 2 invalid input, 3 internal error; with\n"
+    "--lcm-log-check 0 every compared reply equal, 1 a difference or nothing\n"
+    "compared, 2 a bad command line or a log that cannot be read, 3 internal error.\n";
 
 typedef struct {
-    const char *path, *solver, *a6, *seed, *samples, *log_in, *log_out, *prefix;
-    int compact, check;
+    const char *path, *solver, *a6, *seed, *samples, *log_in, *log_out, *prefix, *tolerance;
+    int compact, check, log_check;
 } options;
 
 /* Prints a result that has no trajectory (invalid or internal) and returns
@@ -38,7 +57,23 @@ static int fail(sm_status status, const char *name, const char *message)
     return status < 0 ? -status : status;
 }
 
-static int parse_args(int argc, char **argv, options *opt)
+/* Whether the log options go together; msg names the one that does not
+ * (empty: the usage says it). */
+static int log_options_fit(const options *opt, char *msg, size_t len)
+{
+    msg[0] = '\0';
+    if (opt->tolerance && !opt->log_check)
+        return snprintf(msg, len, "--tolerance: only with --lcm-log-check"), 0;
+    if (opt->log_check && !opt->log_in)
+        return snprintf(msg, len, "--lcm-log-check: needs --lcm-log-in LOG"), 0;
+    if (!opt->log_in && !opt->log_out)
+        return opt->path != NULL;
+    /* the log's requests are planned as they are */
+    return opt->log_in && (opt->log_out || opt->log_check) && !opt->path && !opt->solver && !opt->a6 &&
+           !opt->seed && !opt->samples && !opt->check;
+}
+
+static int parse_args(int argc, char **argv, options *opt, char *msg, size_t len)
 {
     memset(opt, 0, sizeof *opt);
     for (int i = 1; i < argc; i++) {
@@ -57,26 +92,27 @@ static int parse_args(int argc, char **argv, options *opt)
             dst = &opt->log_out;
         else if (strcmp(argv[i], "--channel-prefix") == 0)
             dst = &opt->prefix;
+        else if (strcmp(argv[i], "--tolerance") == 0)
+            dst = &opt->tolerance;
         else if (strcmp(argv[i], "--compact") == 0)
             opt->compact = 1;
         else if (strcmp(argv[i], "--check") == 0)
             opt->check = 1;
+        else if (strcmp(argv[i], "--lcm-log-check") == 0)
+            opt->log_check = 1;
         else if (argv[i][0] == '-' && argv[i][1] != '\0')
-            return 0;
+            return snprintf(msg, len, "%s: unknown option", argv[i]), 0;
         else if (opt->path)
-            return 0;
+            return snprintf(msg, len, "%s: one request file only", argv[i]), 0;
         else
             opt->path = argv[i];
         if (dst) {
             if (++i == argc)
-                return 0;
+                return snprintf(msg, len, "%s: needs a value", argv[i - 1]), 0;
             *dst = argv[i];
         }
     }
-    if (opt->log_in || opt->log_out) /* the log's requests are planned as they are */
-        return opt->log_in && opt->log_out && !opt->path && !opt->solver && !opt->a6 && !opt->seed &&
-               !opt->samples && !opt->check;
-    return opt->path != NULL;
+    return log_options_fit(opt, msg, len);
 }
 
 static int replay(const options *opt)
@@ -90,6 +126,43 @@ static int replay(const options *opt)
     fprintf(stderr, "selfmotion-plan: %ld requests, %ld replies, %ld undecodable messages\n",
             st.requests, st.replies, st.decode_errors);
     return st.replies == st.requests ? 0 : 3;
+}
+
+/* A relative tolerance: a number >= 0 (0 compares to the bit). */
+static int parse_tolerance(const char *text, double *out)
+{
+    char *end;
+    errno = 0;
+    *out = text ? strtod(text, &end) : 0.0;
+    return !text || (!errno && end != text && !*end && isfinite(*out) && *out >= 0.0);
+}
+
+static int check_log(const options *opt)
+{
+    char msg[SM_MESSAGE_LEN];
+    double tolerance;
+    sm_replay_check_stats st;
+    if (!parse_tolerance(opt->tolerance, &tolerance)) {
+        fprintf(stderr, "selfmotion-plan: --tolerance: must be a number >= 0, got '%s'\n", opt->tolerance);
+        return 2;
+    }
+    sm_status s = sm_replay_check(opt->log_in, opt->log_out, opt->prefix ? opt->prefix : "", tolerance, stdout,
+                                  &st, msg, sizeof msg);
+    if (s != SM_OK) {
+        fprintf(stderr, "selfmotion-plan: %s\n", msg);
+        return -s;
+    }
+    printf("log check: %ld compared, %ld equal, %ld differ, %ld with no recorded reply, %ld recorded only BUSY\n",
+           st.compared, st.equal, st.differ, st.no_reply, st.only_busy);
+    if (st.decode_errors)
+        fprintf(stderr, "selfmotion-plan: %ld undecodable messages in the log\n", st.decode_errors);
+    /* The daemon sent each of them: the log is damaged, or of other types. */
+    if (st.reply_decode_errors)
+        fprintf(stderr, "selfmotion-plan: --lcm-log-check: %ld recorded replies do not decode\n",
+                st.reply_decode_errors);
+    if (st.compared == 0) /* a check of nothing is no pass */
+        fprintf(stderr, "selfmotion-plan: --lcm-log-check: no recorded reply to compare with\n");
+    return st.differ || st.reply_decode_errors || !st.compared ? 1 : 0;
 }
 
 /* Command-line overrides, checked as strictly as the file's keys. */
@@ -132,10 +205,14 @@ int main(int argc, char **argv)
 {
     options opt;
     char msg[SM_MESSAGE_LEN];
-    if (!parse_args(argc, argv, &opt)) {
+    if (!parse_args(argc, argv, &opt, msg, sizeof msg)) {
+        if (msg[0])
+            fprintf(stderr, "selfmotion-plan: %s\n", msg);
         fputs(usage, stderr);
         return 2;
     }
+    if (opt.log_check)
+        return check_log(&opt);
     if (opt.log_in)
         return replay(&opt);
     char *text = sm_json_read_file(opt.path, NULL, msg, sizeof msg);
