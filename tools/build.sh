@@ -1,6 +1,10 @@
 #!/usr/bin/env bash
-# Configures and builds into build/ (warnings are errors, as in CI).
+# Configures and builds a preset of CMakePresets.json (default: build/,
+# warnings are errors, as in CI).   tools/build.sh [default|ci|sanitize]
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
-cmake -S "$root" -B "$root/build" -G Ninja -DSM_WERROR=ON >/dev/null
-cmake --build "$root/build"
+preset=${1:-default}
+cd "$root"
+# Of the configure's report, only what it leaves out.
+cmake --preset "$preset" | { grep -E "skipped" || true; }
+cmake --build --preset "$preset" -j "$(nproc)"
