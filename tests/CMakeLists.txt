@@ -1,5 +1,6 @@
 find_package(cmocka REQUIRED)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
+find_program(SM_LCM_LOGGER lcm-logger HINTS ${SM_LCM_PREFIX}/bin REQUIRED)
 
 # What every C test shares: cmocka, the helpers of support/ and the
 # reference cases.
@@ -32,19 +33,24 @@ file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/python/sm_build.py CONTENT
 BUILD = \"${CMAKE_BINARY_DIR}\"
 PLAN = \"$<TARGET_FILE:selfmotion-plan>\"
 DAEMON = \"$<TARGET_FILE:selfmotiond>\"
+CLIENT = \"${CMAKE_BINARY_DIR}/selfmotion-client\"
+PLOT = \"${CMAKE_BINARY_DIR}/selfmotion-plot\"
 CASES = \"${SM_SHARED_DIR}/cases\"
 TEST_CASES = \"${CMAKE_CURRENT_SOURCE_DIR}/cases\"
-TOOLS = \"${PROJECT_SOURCE_DIR}/tools\"
+LCM_LOGGER = \"${SM_LCM_LOGGER}\"
+SOURCE = \"${PROJECT_SOURCE_DIR}\"
+VERSION = \"${PROJECT_VERSION}\"
+CMAKE = \"${CMAKE_COMMAND}\"
+CTEST = \"${CMAKE_CTEST_COMMAND}\"
 ")
 set(SM_PYTHON_ENV
   "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR}/python:${PROJECT_SOURCE_DIR}/tools:${CMAKE_CURRENT_SOURCE_DIR}:${CMAKE_BINARY_DIR}/lcmtypes/python"
-  "SELFMOTION_BUILD=${CMAKE_BINARY_DIR}")
-set(SM_PYTHON ${SM_VENV}/bin/python)
+  "SELFMOTION_PLAN=$<TARGET_FILE:selfmotion-plan>")
+set(SM_PYTHON ${Python3_EXECUTABLE})
 
 add_test(NAME cli COMMAND ${SM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.py)
 
 # The daemon over real LCM, from a C client and from Python.
-find_program(SM_LCM_LOGGER lcm-logger PATHS ${SM_LCM_PREFIX}/bin NO_DEFAULT_PATH REQUIRED)
 add_executable(test_daemon test_daemon.c)
 target_link_libraries(test_daemon PRIVATE selfmotion_test_support selfmotion::lcmtypes)
 target_compile_definitions(test_daemon PRIVATE
@@ -59,15 +65,36 @@ add_test(NAME daemon_python COMMAND ${SM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tes
 # and through the log replay, equal to selfmotion-plan's JSON to the bit;
 # every invalid value refused with the field named.
 add_test(NAME lcm_contract COMMAND ${SM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_lcm_contract.py)
-set_tests_properties(daemon daemon_python lcm_contract PROPERTIES TIMEOUT 180)
+# A session recorded with lcm-logger, checked by selfmotion-plan
+# --lcm-log-check as recorded (it passes) and altered (it names what changed).
+add_test(NAME log_check COMMAND ${SM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_log_check.py)
+set_tests_properties(daemon daemon_python lcm_contract log_check PROPERTIES TIMEOUT 180)
 # The same C daemon test with every daemon it starts under valgrind's
 # memcheck: an invalid access or a definite or indirect leak is exit code
 # 99, which the test's every stop checks.  Not in the sanitizer build
-# (valgrind and ASan do not mix).
+# (valgrind and ASan do not mix), nor where there is no valgrind.
 if(NOT SM_SANITIZE)
-  find_program(SM_VALGRIND valgrind REQUIRED)
-  add_test(NAME daemon_memcheck COMMAND test_daemon)
-  set_tests_properties(daemon_memcheck PROPERTIES ENVIRONMENT SM_MEMCHECK=1 TIMEOUT 900)
+  find_program(SM_VALGRIND valgrind)
+  if(SM_VALGRIND)
+    add_test(NAME daemon_memcheck COMMAND test_daemon)
+    set_tests_properties(daemon_memcheck PROPERTIES ENVIRONMENT SM_MEMCHECK=1 TIMEOUT 900)
+  else()
+    message(STATUS "No valgrind found: the daemon_memcheck test is skipped")
+  endif()
+endif()
+
+# The optional parts left out at configure time.
+add_test(NAME options COMMAND ${SM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_options.py)
+set_tests_properties(options PROPERTIES TIMEOUT 300 ENVIRONMENT "${SM_PYTHON_ENV}")
+
+# The install, as a downstream project sees it: a moved prefix, the
+# examples built against it with find_package(selfmotion) alone, its
+# programs and tools, the pip package, and a recorded session as a log
+# test.  Not in the sanitizer build: its libraries need the sanitizers'
+# runtime in whatever links them.
+if(NOT SM_SANITIZE)
+  add_test(NAME install COMMAND ${SM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_install.py)
+  set_tests_properties(install PROPERTIES TIMEOUT 300 LABELS lcm ENVIRONMENT "${SM_PYTHON_ENV}")
 endif()
 
 # The Python tools: figures, and the client against a live daemon.
@@ -112,8 +139,8 @@ set_tests_properties(soak restart PROPERTIES TIMEOUT 300)
 
 # What crosses the LCM boundary, to run again in other builds (tools/test.sh:
 # GCC -O3 -flto, whose inlining of LCM's generated code differs from -O2's).
-set_tests_properties(lcm_glue cli daemon daemon_python lcm_contract client fuzz_corpus_lcm
+set_tests_properties(lcm_glue cli daemon daemon_python lcm_contract log_check client fuzz_corpus_lcm
   PROPERTIES LABELS lcm)
 
-set_tests_properties(cli daemon_python lcm_contract plot client spline soak restart
+set_tests_properties(cli daemon_python lcm_contract log_check plot client spline soak restart
   PROPERTIES ENVIRONMENT "${SM_PYTHON_ENV}")

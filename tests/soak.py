@@ -29,8 +29,10 @@ import subprocess
 import sys
 import time
 
-# Under CTest PYTHONPATH names the tools; by hand they are beside tests/.
-sys.path.append(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tools"))
+# Under CTest PYTHONPATH names the tools and the types; by hand they are
+# beside tests/ and in build/.
+ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
+sys.path += [os.path.join(ROOT, "tools"), os.path.join(ROOT, "build", "lcmtypes", "python")]
 import selfmotion_lcm as sml  # noqa: E402
 
 # A small, quick plan: paper-I's path, few samples.

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""tools/selfmotion-client against a live selfmotiond on a private URL: the
+"""selfmotion-client (this build's launcher) against a live selfmotiond on a private URL: the
 saved reply is selfmotion-plan's JSON for the same request, exit codes are
 selfmotion-plan's, a case given on the command line is the same case, a
 request sent before the daemon is up is retried and planned against the
@@ -16,9 +16,8 @@ import unittest
 
 import lcm
 import selfmotion_lcm as sml
-from sm_build import CASES, DAEMON, PLAN, TOOLS
+from sm_build import CASES, CLIENT, DAEMON, PLAN
 
-CLIENT = os.path.join(TOOLS, "selfmotion-client")
 PORT = 27000 + 4 * (os.getpid() % 500)  # four ports of its own: PORT to PORT + 3 (CONTRIBUTING.md)
 URL = "udpm://239.255.76.67:%d?ttl=0&recv_buf_size=4194304" % PORT
 QUIET_URL = "udpm://239.255.76.67:%d?ttl=0" % (PORT + 1)  # nobody listens here

@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
-"""tools/plot.py: every shared case renders its three figures at the size
-asked for; the arm it draws is the planner's (forward kinematics lands on
-the samples' path points); flagged samples, and only they, are red; overlays,
-SVG and LCM logs (requests in one log, replies in another) work.
+"""selfmotion-plot (tools/selfmotion_plot.py): every shared case renders
+its three figures at the size asked for; the arm it draws is the planner's
+(forward kinematics lands on the samples' path points); flagged samples,
+and only they, are red; overlays, SVG and LCM logs (requests in one log, replies in another) work.
 
 CTest runs it; the build's programs come from sm_build."""
 import json
@@ -16,10 +16,11 @@ import unittest
 
 import numpy as np
 
-import plot
-from sm_build import CASES, PLAN, TEST_CASES, TOOLS
+import selfmotion_plot as plot
+from sm_build import CASES, PLAN, TEST_CASES
+from sm_build import PLOT as PLOT_LAUNCHER
 
-PLOT = [sys.executable, os.path.join(TOOLS, "plot.py")]
+PLOT = [PLOT_LAUNCHER]
 RED = np.array([0xd6, 0x27, 0x28]) / 255.0
 
 
@@ -91,7 +92,7 @@ class Plot(unittest.TestCase):
         self.assertGreater(red_pixels(os.path.join(self.dir, "paper-II-bad1-error.png"), 0.18), 10000)
 
     def test_the_drawn_arm_is_on_the_path(self):
-        """The tip of the arm plot.py draws (its own forward kinematics) is
+        """The tip of the arm selfmotion-plot draws (its own forward kinematics) is
         the sample's path point wherever the sample is reachable, and the
         link lengths recovered from the samples are the case's."""
         for name, res in self.results.items():

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Sets up, builds, starts selfmotiond on LCM's own multicast URL with ttl=0
-# (nothing leaves the host) and sends it, through tools/selfmotion-client, the
+# (nothing leaves the host) and sends it, through selfmotion-client, the
 # shared cases plus a6 = +-75 for paper-I (solver fixed), the bad cases of
 # paper-II repaired, paper-I under the paper's linear timing, and a spline
 # through waypoints at the shortest duration its rate limits allow
@@ -42,15 +42,15 @@ daemon=$!
 trap 'kill "$daemon" 2>/dev/null || true' EXIT
 # Exit code 1 (some plan infeasible) is expected: the bad cases as given are.
 rc=0
-"$root/tools/selfmotion-client" --lcm-url "$url" --retry-after 0.5 --save "$out/results" --plot "$out" \
+"$root/build/selfmotion-client" --lcm-url "$url" --retry-after 0.5 --save "$out/results" --plot "$out" \
   "$cases"/*.json "$out"/cases/*.json || rc=$?
 kill -TERM "$daemon"
 wait "$daemon"
 trap - EXIT
 ((rc <= 1)) || exit "$rc"
-"$py" "$root/tools/plot.py" --overlay --case "$cases/paper-I.json" --out-dir "$out" --name paper-I-a6-overlay \
+"$root/build/selfmotion-plot" --overlay --case "$cases/paper-I.json" --out-dir "$out" --name paper-I-a6-overlay \
   "$out/results/paper-I.json" "$out/results/paper-I-a6+75.json" "$out/results/paper-I-a6-75.json" >/dev/null
 # The same plan under both timings: rest to rest starts and stops at rest.
-"$py" "$root/tools/plot.py" --overlay --case "$cases/paper-I.json" --out-dir "$out" --name paper-I-timings \
+"$root/build/selfmotion-plot" --overlay --case "$cases/paper-I.json" --out-dir "$out" --name paper-I-timings \
   "$out/results/paper-I.json" "$out/results/paper-I-linear.json" >/dev/null
 echo "figures: $out/*.png ($(ls "$out"/*.png | wc -l) files), replies: $out/results/"

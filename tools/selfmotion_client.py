@@ -1,7 +1,7 @@
 """selfmotion-client: send plans to a running selfmotiond and show the answer.
 
-    tools/selfmotion-client [options] CASE.json [CASE.json ...]
-    tools/selfmotion-client [options] --path "X,Y X,Y ..." --q-initial A,B,C --q-final A,B,C
+    selfmotion-client [options] CASE.json [CASE.json ...]
+    selfmotion-client [options] --path "X,Y X,Y ..." --q-initial A,B,C --q-final A,B,C
                             [--links A,B,C] [--circle X,Y,R ...] [--polygon "X,Y X,Y X,Y" ...]
 
 A case is a JSON request (../shared/cases, selfmotion-plan's input).  Its
@@ -17,7 +17,7 @@ it gives up.
 
 One case: a one-screen summary; several: one table row each.  --save writes
 the reply as selfmotion-plan's JSON (a directory for several cases), --plot
-DIR the figures of tools/plot.py.
+DIR the figures of selfmotion-plot.
 
 A case is first read and validated by selfmotion-plan --check, as strictly
 as selfmotion-plan reads it, so an invalid one never reaches the bus.
@@ -360,7 +360,7 @@ def save(result, args, several):
 def plot(result, case, args):
     if not args.plot or not result.get("samples"):
         return []
-    import plot as plotting  # matplotlib loads only when asked for
+    import selfmotion_plot as plotting  # matplotlib loads only when asked for
     os.makedirs(args.plot, exist_ok=True)
     return plotting.write_figures([(result, case)], os.path.join(args.plot, sml.safe_name(result["name"])))
 

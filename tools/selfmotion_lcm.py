@@ -3,27 +3,30 @@
 result JSON selfmotion-plan prints, LCM logs read, and a client that
 publishes requests and collects replies and progress by request_id.
 
-Used by tools/selfmotion-client, tools/plot.py (for logs) and the tests.
-The generated bindings and selfmotion-plan come from the build tree,
-$SELFMOTION_BUILD or else build/ (CTest names its own)."""
+Used by selfmotion-client, selfmotion-plot (for logs) and the tests.
+The generated types (the package selfmotion) are imported as any module
+is: an installed prefix's site-packages, or a build's lcmtypes/python,
+must be on the path (the launchers in bin/ and in the build tree put them
+there; so does CTest).  selfmotion-plan, which validates a case, is
+$SELFMOTION_PLAN, else the one on PATH."""
 import json
 import math
 import os
 import re
+import shutil
 import struct
 import subprocess
-import sys
 import time
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-BUILD = os.environ.get("SELFMOTION_BUILD") or os.path.join(HERE, "..", "build")
-sys.path.insert(0, os.path.join(BUILD, "lcmtypes", "python"))
+import lcm
+try:
+    from selfmotion import (daemon_status_t, joint_trajectory_t, obstacle_set_t, obstacle_t,
+                            path_request_t, plan_progress_t, point2_t)
+except ImportError as e:
+    raise ImportError("selfmotion's LCM types are not importable (%s): put an installed prefix's "
+                      "site-packages or a build's lcmtypes/python on PYTHONPATH, or run the "
+                      "selfmotion-client launcher" % e) from e
 
-import lcm  # noqa: E402
-from selfmotion import (daemon_status_t, joint_trajectory_t, obstacle_set_t,  # noqa: E402
-                        obstacle_t, path_request_t, plan_progress_t, point2_t)
-
-PLAN = os.path.join(BUILD, "selfmotion-plan")
 DEFAULT_URL = os.environ.get("LCM_DEFAULT_URL", "udpm://239.255.76.67:7667?ttl=0")
 PATH, OBSTACLES, TRAJECTORY, PROGRESS, STATUS = (
     "SELFMOTION_PATH", "SELFMOTION_OBSTACLES", "SELFMOTION_TRAJECTORY", "SELFMOTION_PROGRESS",
@@ -70,11 +73,19 @@ def safe_name(name):
 
 # ---- JSON requests -> messages ----
 
+def plan_program():
+    """The selfmotion-plan to run: $SELFMOTION_PLAN, else PATH's."""
+    plan = os.environ.get("SELFMOTION_PLAN") or shutil.which("selfmotion-plan")
+    if not plan:
+        raise RuntimeError("selfmotion-plan not found: set SELFMOTION_PLAN or put a prefix's bin/ on PATH")
+    return plan
+
+
 def check_case(case):
     """selfmotion-plan's own strict reading and validation of a request (no
     planning): None when valid, else its message, which names the field.
     The conversions below assume a case that passed."""
-    p = subprocess.run([PLAN, "--check", "-"], input=json.dumps(case), capture_output=True, text=True,
+    p = subprocess.run([plan_program(), "--check", "-"], input=json.dumps(case), capture_output=True, text=True,
                        timeout=60)
     if p.returncode == 0:
         return None
@@ -317,7 +328,7 @@ class Client:
     def plan(self, case, request_id, timeout=30.0):
         """Sends the case's obstacles and request once; returns the reply and
         the seconds from request to reply (the tests' simple round trip;
-        tools/selfmotion-client retries)."""
+        selfmotion-client retries)."""
         self.publish(OBSTACLES, obstacles_from_case(case, request_id))
         self.pump(0.05)
         start = time.monotonic()

@@ -7,7 +7,7 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 
 # Extra Debian packages may be named on the command line (tools/spy-shot.sh
 # asks for xvfb, x11-utils, xdotool and imagemagick).
-debs=(cmake ninja-build gcc libc6-dev libccd-dev libnlopt-dev libcjson-dev libcmocka-dev valgrind "$@")
+debs=(cmake ninja-build make gcc g++ libc6-dev libccd-dev libnlopt-dev libcjson-dev libcmocka-dev valgrind "$@")
 # A python3 that can make a virtual environment may come from elsewhere
 # (pyenv); only ask Debian for one when it cannot.
 python3 -c 'import ensurepip, venv' 2>/dev/null || debs+=(python3 python3-venv)
@@ -25,11 +25,20 @@ if ((${#missing[@]})); then
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 fi
 
-# Pinned so every machine runs the same tools (scipy: the tests' reference
-# spline only).
-pips=(lcm==1.5.3 numpy==2.4.6 matplotlib==3.11.2 scipy==1.17.1)
+# The Python packages, pinned in pyproject.toml (its dependencies and its
+# test extra), so that every machine runs the same tools; read by the
+# venv's Python (tomllib: 3.11 or later), and a failure stops here.
 venv=$root/.venv
 [ -x "$venv/bin/python" ] || python3 -m venv "$venv"
+pins=$("$venv/bin/python" - "$root/pyproject.toml" <<'PY'
+import sys, tomllib
+with open(sys.argv[1], "rb") as f:
+    project = tomllib.load(f)["project"]
+print("\n".join(project["dependencies"] + project["optional-dependencies"]["test"]))
+PY
+)
+mapfile -t pips <<<"$pins"
+((${#pips[@]})) && [ -n "${pips[0]}" ] || { echo "setup: no pins in pyproject.toml" >&2; exit 1; }
 if ! "$venv/bin/python" - "${pips[@]}" <<'PY' 2>/dev/null
 import sys
 from importlib.metadata import version

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Checks tools/spy.sh on a virtual display: starts Xvfb, selfmotiond and
+# Checks selfmotion-spy on a virtual display: starts Xvfb, selfmotiond and
 # lcm-spy on a private URL, sends one request through the client, opens the
 # decoded SELFMOTION_TRAJECTORY message (a double click on its row) and
 # saves a screenshot (the channel list with each selfmotion type, and the
@@ -24,10 +24,10 @@ export DISPLAY=$display
 for _ in $(seq 50); do xdpyinfo >/dev/null 2>&1 && break; sleep 0.1; done
 "$root/build/selfmotiond" --lcm-url "$url" --log-level warn &
 pids+=($!)
-"$root/tools/spy.sh" "$url" >/dev/null 2>&1 &
+"$root/build/selfmotion-spy" --lcm-url="$url" >/dev/null 2>&1 &
 pids+=($!)
 sleep 4   # the JVM and lcm-spy's window
-"$root/tools/selfmotion-client" --lcm-url "$url" --quiet "$root/../shared/cases/paper-I-obstacles.json"
+"$root/build/selfmotion-client" --lcm-url "$url" --quiet "$root/../shared/cases/paper-I-obstacles.json"
 sleep 3   # a few heartbeats on SELFMOTION_STATUS too
 # The rows are sorted by channel name: LCM_SELF_TEST, then the five
 # SELFMOTION_* channels, SELFMOTION_TRAJECTORY last (the 6th row).

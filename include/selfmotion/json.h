@@ -4,6 +4,10 @@
 
 #include <selfmotion/selfmotion.h>
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #define SM_NAME_LEN 128
 
 /* A parsed request with the storage its pointers refer to. */
@@ -27,5 +31,9 @@ char *sm_json_read_file(const char *path, size_t *size, char *msg, size_t len);
 /* The result as JSON text (malloc'd, caller frees); NULL when out of memory.
  * Non-finite numbers (undefined joint rates) are written as null. */
 char *sm_json_write_result(const sm_result *res, const char *name, int compact);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* SM_JSON_H */

@@ -5,10 +5,13 @@
 add_library(selfmotion STATIC
   bezier.c path.c theta.c timing.c kinematics.c srs.c rotation.c collision.c rng.c ga.c
   trajectory.c swept.c map.c exact.c refine.c reorient.c repair.c request.c planner.c solve.c)
-target_include_directories(selfmotion PUBLIC ${PROJECT_SOURCE_DIR}/include
-  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(selfmotion PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}> PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(selfmotion PRIVATE ccd NLopt::nlopt PUBLIC m)
+set_target_properties(selfmotion PROPERTIES EXPORT_NAME core)
 add_library(selfmotion::core ALIAS selfmotion)
+install(TARGETS selfmotion EXPORT selfmotionTargets)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/selfmotion TYPE INCLUDE)
 
 add_library(selfmotion_internal INTERFACE)
 target_include_directories(selfmotion_internal INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -4,3 +4,7 @@ target_link_libraries(selfmotion-plan PRIVATE selfmotion::json selfmotion::lcm)
 
 add_executable(selfmotiond selfmotiond.c)
 target_link_libraries(selfmotiond PRIVATE selfmotion::daemon Threads::Threads)
+
+# Exported too, so that a downstream project can run them from CTest
+# (selfmotion_add_log_test runs selfmotion::selfmotion-plan).
+install(TARGETS selfmotion-plan selfmotiond EXPORT selfmotionTargets)

@@ -14,7 +14,9 @@ import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.join(HERE, "..", "..")
-sys.path.insert(0, os.path.join(ROOT, "tools"))
+# The tools, build/'s types and its selfmotion-plan (sml.check_case runs it).
+sys.path += [os.path.join(ROOT, "tools"), os.path.join(ROOT, "build", "lcmtypes", "python")]
+os.environ.setdefault("SELFMOTION_PLAN", os.path.join(ROOT, "build", "selfmotion-plan"))
 import selfmotion_lcm as sml  # noqa: E402
 
 

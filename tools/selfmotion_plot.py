@@ -5,8 +5,8 @@ flagged samples in red), the joint angles, theta_g and the joint rates
 (velocity and acceleration, with the request's limits dashed) against time, and the
 position error against r with the UNREACHABLE stretches shaded.
 
-    tools/plot.py [--case CASE.json] [--overlay] [--out-dir DIR] [--name NAME]
-                  [--format png|svg] [--size WxH] [--every K] INPUT [INPUT ...]
+    selfmotion-plot [--case CASE.json] [--overlay] [--out-dir DIR] [--name NAME]
+                    [--format png|svg] [--size WxH] [--every K] INPUT [INPUT ...]
 
 An INPUT is a result JSON (selfmotion-plan's output, or a reply saved by
 selfmotion-client) or an LCM log with joint_trajectory_t replies (several
@@ -339,7 +339,8 @@ def _size(text):
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = argparse.ArgumentParser(prog="selfmotion-plot", description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("inputs", nargs="+", metavar="INPUT")
     ap.add_argument("--case", help="the request the results were planned for (links, obstacles)")
     ap.add_argument("--overlay", action="store_true", help="all plans on one set of axes")
@@ -355,7 +356,7 @@ def main(argv=None):
         pairs = load_inputs(args.inputs, args.case, args.channel_prefix, args.request_id)
         os.makedirs(args.out_dir, exist_ok=True)
         if not args.case and any(case is None for _, case in pairs):
-            print("plot.py: no --case: link lengths recovered from the samples, obstacles not drawn",
+            print("selfmotion-plot: no --case: link lengths recovered from the samples, obstacles not drawn",
                   file=sys.stderr)
         groups = [pairs] if args.overlay else [[p] for p in pairs]
         if args.name and len(groups) > 1:
@@ -367,7 +368,7 @@ def main(argv=None):
                                       args.every):
                 print(path)
     except (OSError, PlotError) as e:
-        print("plot.py: %s" % e, file=sys.stderr)
+        print("selfmotion-plot: %s" % e, file=sys.stderr)
         return 2
     return 0
 
