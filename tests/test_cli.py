@@ -67,6 +67,27 @@ class SharedCases(unittest.TestCase):
             rc, _, err = run(None, *args, path=path)
             self.assertEqual(rc, 2, args)
 
+    def test_deadline(self):
+        """deadline_ms cuts a long search short: a feasible best is ok with
+        deadline_reached, an infeasible one exit code 4, "timeout"; one that
+        does not come leaves deadline_reached false."""
+        slow = dict(case("paper-I-obstacles"), num_samples=2001, solver="ga",
+                    joint_limits={"min": [-100] * 3, "max": [100] * 3}, deadline_ms=50)
+        slow.setdefault("ga", {})["generations"] = 1000
+        rc, out, _ = run(slow, "--compact")
+        res = json.loads(out)
+        self.assertEqual((rc, res["status"], res["deadline_reached"]), (0, "ok", True))
+        self.assertLess(res["evaluations"], 20 * 1000)
+        bad = dict(case("paper-II-bad1"), num_samples=2001, deadline_ms=20)
+        bad.setdefault("ga", {})["generations"] = 1000
+        rc, out, _ = run(bad, "--compact")
+        res = json.loads(out)
+        self.assertEqual((rc, res["status"], res["deadline_reached"]), (4, "timeout", True))
+        self.assertTrue(res["message"].startswith("deadline: reached after"))
+        self.assertTrue(any(s["flags"] for s in res["samples"]))
+        rc, out, _ = run(dict(case("paper-I"), deadline_ms=600000), "--compact")
+        self.assertEqual((rc, json.loads(out)["deadline_reached"]), (0, False))
+
     def test_stdin(self):
         with open(os.path.join(CASES, "paper-I.json")) as f:
             p = subprocess.run([PLAN, "-"], stdin=f, capture_output=True, text=True, timeout=60)

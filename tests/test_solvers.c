@@ -243,8 +243,8 @@ static void test_early_exit_changes_nothing(void **state)
             assert_non_null(pb);
             sm_ga_outcome full, early;
             sm_ga_space space = {1, {in.req.ga.a6_min}, {in.req.ga.a6_max}};
-            sm_ga_minimize(&in.req.ga, &space, full_cost, pb, NULL, NULL, &full);
-            sm_ga_minimize(&in.req.ga, &space, early_cost, pb, NULL, NULL, &early);
+            sm_ga_minimize(&in.req.ga, &space, full_cost, pb, NULL, NULL, NULL, &full);
+            sm_ga_minimize(&in.req.ga, &space, early_cost, pb, NULL, NULL, NULL, &early);
             assert_memory_equal(&full.best_x, &early.best_x, sizeof full.best_x);
             assert_int_equal(full.best.violations, early.best.violations);
             assert_int_equal(full.evaluations, early.evaluations);
@@ -303,8 +303,8 @@ static void test_memo_spares_repeats(void **state)
     assert_non_null(log.pb);
     sm_ga_outcome with_memo, plain;
     sm_ga_space space = {1, {in.req.ga.a6_min}, {in.req.ga.a6_max}};
-    sm_ga_minimize(&in.req.ga, &space, logged_cost, &log, NULL, NULL, &with_memo);
-    sm_ga_minimize(&in.req.ga, &space, early_cost, (void *)log.pb, NULL, NULL, &plain);
+    sm_ga_minimize(&in.req.ga, &space, logged_cost, &log, NULL, NULL, NULL, &with_memo);
+    sm_ga_minimize(&in.req.ga, &space, early_cost, (void *)log.pb, NULL, NULL, NULL, &plain);
     assert_true(log.calls < with_memo.evaluations);
     assert_memory_equal(&with_memo.best_x, &plain.best_x, sizeof plain.best_x);
     sm_json_request_free(&in);

@@ -28,12 +28,16 @@ extern "C" {
 #define SM_MAX_VERTICES 64
 #define SM_MAX_GA_EVALUATIONS 1000000 /* population x generations */
 #define SM_MESSAGE_LEN 1024
+#define SM_MAX_DEADLINE_MS 86400000 /* a day */
 
 /* Result codes, NLopt style: negative values are errors.  The absolute value
  * is the exit code of selfmotion-plan. */
 typedef enum {
     SM_OK = 0,
     SM_INFEASIBLE = 1,
+    /* The deadline came before the search ended and the best candidate it
+     * had is infeasible: described as an infeasible result is. */
+    SM_TIMEOUT = 4,
     SM_INVALID = -2,
     SM_INTERNAL = -3
 } sm_status;
@@ -165,6 +169,10 @@ typedef struct {
     /* Non-zero: when the plan for q_initial and q_final is infeasible, look
      * for a repair (sm_repair_kind) and report what it changes. */
     int repair;
+    /* 0 (the default): none.  Else the search stops this many milliseconds
+     * after sm_planner_solve starts (or at the planner's time limit, if
+     * sooner) and the result is the best plan it had (deadline_reached). */
+    int deadline_ms;
 } sm_request;
 
 /* Fills every field with its default (the paper's GA, 201 samples, 1 s). */
@@ -240,6 +248,11 @@ typedef struct {
     sm_repair_kind repair;
     int num_pre_samples, num_post_samples;
     sm_sample *pre_samples, *post_samples; /* owned by the result */
+    /* The deadline stopped the search (or the feasible band, or a repair)
+     * before it ended: the plan is the best found by then, SM_OK if it is
+     * feasible, else SM_TIMEOUT.  The samples are evaluated in full either
+     * way, so every flag is as true as in any other plan. */
+    int deadline_reached;
 } sm_result;
 
 void sm_result_free(sm_result *res);
@@ -262,6 +275,20 @@ typedef void (*sm_progress_fn)(void *ctx, const sm_progress *progress);
 
 /* Calls fn (from the solving thread) during later solves; NULL stops it. */
 void sm_planner_set_progress(sm_planner *planner, sm_progress_fn fn, void *ctx);
+
+/* Bounds every later solve to seconds (0, the default: no bound), counted
+ * from the start of sm_planner_solve; a request's deadline_ms applies if
+ * shorter.  A daemon's cap on any one plan. */
+void sm_planner_set_time_limit(sm_planner *planner, double seconds);
+
+/* Ends the running solve, and every later one, at its next check, as a
+ * deadline would; the one call that is safe from any thread.  For a
+ * daemon whose time to stop has come. */
+void sm_planner_stop(sm_planner *planner);
+/* Whether the last solve was cut short by sm_planner_stop, and whether by
+ * either (a stop, the time limit or the request's deadline). */
+int sm_planner_was_stopped(const sm_planner *planner);
+int sm_planner_deadline_reached(const sm_planner *planner);
 
 /* Validates, solves and fills res (which must be freed even on error).
  * Returns res->status. */

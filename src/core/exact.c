@@ -1,7 +1,8 @@
 /* The exact solver and the feasible band, both built on the objective's
  * convexity: the optimum is the unconstrained minimiser a* when feasible,
  * else the feasible point nearest a* on one side or the other, which is a
- * boundary of the feasible set.
+ * boundary of the feasible set.  At the deadline the solver stops with the
+ * best it has found (the unconstrained optimum when nothing feasible yet).
  *
  * Where to look: outward from a*, each step past what the map proves
  * infeasible and at least the request's scan resolution (map.c's cursor),
@@ -48,7 +49,7 @@ void sm_exact_minimize(const sm_problem *pb, double lo, double hi, double resolu
             if (sides[k].found || frontier[k] >= found_f)
                 sides[k].done = 1;
         }
-        if (sides[0].done && sides[1].done)
+        if ((sides[0].done && sides[1].done) || sm_deadline_passed(pb->deadline))
             return;
         int k = sides[0].done || (!sides[1].done && frontier[1] < frontier[0]);
         sm_cursor_step(pb, &sides[k], resolution, &out->evaluations);
@@ -73,6 +74,8 @@ static double run_end(const sm_problem *pb, double x, double hi, double resoluti
         if (!sm_feasible(pb, next, evaluations))
             return sm_bisect_boundary(pb, x, next, evaluations);
         x = next;
+        if (sm_deadline_passed(pb->deadline))
+            return x;
     }
 }
 
@@ -89,9 +92,9 @@ int sm_feasible_band(const sm_problem *pb, double lo, double hi, double resoluti
     for (;;) {
         sm_cursor cur;
         sm_cursor_init(&cur, x, hi);
-        while (!cur.done)
+        while (!cur.done && !sm_deadline_passed(pb->deadline))
             sm_cursor_step(pb, &cur, resolution, evaluations);
-        if (!cur.found)
+        if (!cur.found || sm_deadline_passed(pb->deadline))
             return count;
         double start = cur.boundary, end = run_end(pb, cur.x, hi, resolution, evaluations);
         if (count && start - intervals[count - 1].hi <= 2.0 * SM_BOUNDARY_TOL) {

@@ -177,7 +177,7 @@ static void cost_of(const double *x, const sm_cost *bar, memo_entry *memo, sm_co
  * it is feasible, for the refinement reads the finalists: there the bar
  * counts flagged samples only. */
 static long evaluate_stale(individual *pop, int n, int keep, int last, sm_cost *scratch, memo_entry *memo,
-                           sm_cost_fn cost, void *ctx)
+                           sm_cost_fn cost, void *ctx, sm_deadline *deadline)
 {
     survivors s = {scratch, 0, keep};
     long count = 0;
@@ -185,7 +185,10 @@ static long evaluate_stale(individual *pop, int n, int keep, int last, sm_cost *
         if (!pop[i].stale)
             survivors_add(&s, pop[i].cost);
     for (int i = 0; i < n; i++)
-        if (pop[i].stale) {
+        if (pop[i].stale && sm_deadline_passed(deadline)) {
+            pop[i].cost = (sm_cost){INT_MAX, INFINITY};
+            pop[i].stale = 0;
+        } else if (pop[i].stale) {
             sm_cost bar = s.heap[0];
             if (last)
                 bar.objective = INFINITY;
@@ -245,7 +248,7 @@ static void report(sm_progress_fn progress, void *ctx, int gen, const sm_ga_para
 }
 
 sm_status sm_ga_minimize(const sm_ga_params *p, const sm_ga_space *sp, sm_cost_fn cost, void *ctx,
-                         sm_progress_fn progress, void *progress_ctx, sm_ga_outcome *out)
+                         sm_deadline *deadline, sm_progress_fn progress, void *progress_ctx, sm_ga_outcome *out)
 {
     int n = p->population;
     int keep = (int)lround(n * p->selection_rate);
@@ -267,18 +270,19 @@ sm_status sm_ga_minimize(const sm_ga_params *p, const sm_ga_space *sp, sm_cost_f
             pop[i].x[g] = sp->lo[g] + (sp->hi[g] - sp->lo[g]) * sm_rng_uniform(&rng);
         pop[i].stale = 1;
     }
-    out->evaluations = evaluate_stale(pop, n, keep, p->generations == 1, scratch, memo, cost, ctx);
+    out->evaluations = evaluate_stale(pop, n, keep, p->generations == 1, scratch, memo, cost, ctx, deadline);
     sort_population(pop, n);
     report(progress, progress_ctx, 1, p, &pop[0], out->evaluations);
 
     int stall = 0;
-    for (int gen = 1; gen < p->generations; gen++) {
+    for (int gen = 1; gen < p->generations && !(deadline && deadline->passed); gen++) {
         sm_cost before = pop[0].cost;
         int hyper = stall >= STALL_GENERATIONS;
         crossover(pop, n, keep, sp->genes, &rng);
         if (n > 1)
             mutate(pop, n, p, sp, hyper, &rng);
-        out->evaluations += evaluate_stale(pop, n, keep, gen == p->generations - 1, scratch, memo, cost, ctx);
+        out->evaluations +=
+            evaluate_stale(pop, n, keep, gen == p->generations - 1, scratch, memo, cost, ctx, deadline);
         sort_population(pop, n);
         stall = (hyper || sm_cost_better(&pop[0].cost, &before)) ? 0 : stall + 1;
         report(progress, progress_ctx, gen + 1, p, &pop[0], out->evaluations);

@@ -18,6 +18,10 @@ struct sm_planner {
     int map_off; /* the per-candidate route only (the tests' reference) */
     sm_progress_fn progress;
     void *progress_ctx;
+    double time_limit; /* seconds; 0: none */
+    sm_deadline deadline;
+    atomic_int stop; /* sm_planner_stop: set from another thread */
+    int was_stopped, deadline_reached;
 };
 
 void sm_planner_set_map(sm_planner *pl, int on) { pl->map_off = !on; }
@@ -28,6 +32,65 @@ void sm_planner_set_progress(sm_planner *pl, sm_progress_fn fn, void *ctx)
 {
     pl->progress = fn;
     pl->progress_ctx = ctx;
+}
+
+void sm_planner_set_time_limit(sm_planner *pl, double seconds) { pl->time_limit = seconds > 0.0 ? seconds : 0.0; }
+
+int sm_deadline_passed(sm_deadline *d)
+{
+    if (!d)
+        return 0;
+    if (!d->passed && d->at > 0.0 && sm_seconds_now() >= d->at)
+        d->passed = 1;
+    if (!d->passed && d->stop && atomic_load_explicit(d->stop, memory_order_relaxed))
+        d->passed = 1;
+    return d->passed;
+}
+
+void sm_planner_share_deadline(sm_planner *to, const sm_planner *from) { to->deadline = from->deadline; }
+void sm_planner_return_deadline(sm_planner *to, sm_planner *from)
+{
+    if (sm_deadline_passed(&from->deadline))
+        to->deadline.passed = 1;
+}
+int sm_planner_deadline_passed(sm_planner *pl) { return sm_deadline_passed(&pl->deadline); }
+
+void sm_planner_start_deadline(sm_planner *pl, const sm_request *req)
+{
+    double limit = pl->time_limit, asked = 1e-3 * req->deadline_ms;
+    if (req->deadline_ms > 0 && (limit == 0.0 || asked < limit))
+        limit = asked;
+    pl->deadline = (sm_deadline){limit > 0.0 ? sm_seconds_now() + limit : 0.0, 0, &pl->stop};
+}
+
+void sm_planner_stop(sm_planner *pl) { atomic_store(&pl->stop, 1); }
+int sm_planner_was_stopped(const sm_planner *pl) { return pl->was_stopped; }
+int sm_planner_deadline_reached(const sm_planner *pl) { return pl->deadline_reached; }
+
+/* A search the deadline stopped: its best plan, and a word on how far it
+ * got.  The samples were evaluated in full, so an ok plan stays ok. */
+sm_status sm_planner_end_deadline(sm_planner *pl, sm_result *res)
+{
+    int passed = pl->deadline.passed;
+    pl->was_stopped = passed && atomic_load(&pl->stop);
+    pl->deadline_reached = passed;
+    pl->deadline = (sm_deadline){0.0, 0, NULL};
+    if (!passed || (res->status != SM_OK && res->status != SM_INFEASIBLE))
+        return res->status;
+    res->deadline_reached = 1;
+    char was[SM_MESSAGE_LEN];
+    snprintf(was, sizeof was, "%s", res->message);
+    if (res->status == SM_INFEASIBLE) {
+        res->status = SM_TIMEOUT;
+        snprintf(res->message, sizeof res->message,
+                 "deadline: reached after %ld evaluations with no feasible plan found; the best candidate: %.880s",
+                 res->evaluations, was);
+    } else {
+        snprintf(res->message, sizeof res->message,
+                 "%.880s; deadline reached after %ld evaluations: the best plan found by then, not "
+                 "necessarily the optimum", was, res->evaluations);
+    }
+    return res->status;
 }
 
 sm_planner *sm_planner_create(void) { return calloc(1, sizeof(sm_planner)); }
@@ -223,6 +286,7 @@ static sm_status setup(sm_planner *pl, const sm_request *req, sm_result *res)
     pb->mask_words = mask_words(req->num_obstacles);
     pl->probe_start = 0;
     pb->probe_start = &pl->probe_start;
+    pb->deadline = &pl->deadline;
     for (int j = 0; j < req->num_obstacles; j++)
         sm_collider_init(&pb->obstacles[j], &req->obstacles[j]);
     cull_obstacles(pb);
@@ -421,11 +485,12 @@ static sm_status solve_ga(sm_planner *pl, const sm_request *req, double *a6, lon
 {
     sm_ga_outcome ga;
     sm_ga_space space = {1, {req->ga.a6_min}, {req->ga.a6_max}};
-    if (sm_ga_minimize(&req->ga, &space, a6_cost, &pl->prob, pl->progress, pl->progress_ctx, &ga) != SM_OK)
+    if (sm_ga_minimize(&req->ga, &space, a6_cost, &pl->prob, &pl->deadline, pl->progress, pl->progress_ctx,
+                       &ga) != SM_OK)
         return SM_INTERNAL;
     *a6 = ga.best_x[0];
     *evaluations = ga.evaluations;
-    if (req->solver == SM_SOLVER_GA_NLOPT) {
+    if (req->solver == SM_SOLVER_GA_NLOPT && !sm_deadline_passed(&pl->deadline)) {
         sm_refine_outcome ref;
         sm_refine(&pl->prob, req->ga.a6_min, req->ga.a6_max, &ga, &ref);
         *evaluations += ref.evaluations;
@@ -435,14 +500,23 @@ static sm_status solve_ga(sm_planner *pl, const sm_request *req, double *a6, lon
     return SM_OK;
 }
 
+/* A band the deadline cut short would be wrong (its later intervals
+ * missing, or ended early), so none is given then. */
 static void feasible_band(sm_planner *pl, const sm_request *req, sm_result *res)
 {
     long evaluations = 0;
-    res->num_intervals = sm_feasible_band(&pl->prob, req->ga.a6_min, req->ga.a6_max, req->scan_resolution,
-                                          res->intervals, SM_MAX_INTERVALS, &evaluations,
-                                          &res->intervals_truncated);
-    res->interval_resolution = req->scan_resolution;
+    if (sm_deadline_passed(&pl->deadline))
+        return;
+    int count = sm_feasible_band(&pl->prob, req->ga.a6_min, req->ga.a6_max, req->scan_resolution,
+                                 res->intervals, SM_MAX_INTERVALS, &evaluations, &res->intervals_truncated);
     res->evaluations += evaluations;
+    if (sm_deadline_passed(&pl->deadline)) {
+        memset(res->intervals, 0, sizeof res->intervals);
+        res->intervals_truncated = 0;
+        return;
+    }
+    res->num_intervals = count;
+    res->interval_resolution = req->scan_resolution;
 }
 
 void sm_planner_progress(const sm_planner *pl, sm_progress_fn *fn, void **ctx)

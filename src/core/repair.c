@@ -138,7 +138,8 @@ static void search_run(sm_planner *pl, const sm_ga_params *params, search *s, sm
     sm_progress_fn progress;
     void *progress_ctx;
     sm_planner_progress(pl, &progress, &progress_ctx);
-    if (sm_ga_minimize(params, &s->ref.space, search_cost, s, progress, progress_ctx, &ga) != SM_OK)
+    if (sm_ga_minimize(params, &s->ref.space, search_cost, s, s->work.deadline, progress, progress_ctx, &ga) !=
+        SM_OK)
         return;
     s->evaluations += ga.evaluations;
     if (sm_cost_better(&ga.best, ga_best))
@@ -336,11 +337,15 @@ static int attempt_start(attempt *at, sm_planner *pl, const sm_request *req, lon
 {
     *at = (attempt){.pl = pl, .own = sm_planner_create(), .req = req, .sigma = sm_elbow_branch(req->q_initial),
                     .evaluations = evaluations};
+    if (at->own)
+        sm_planner_share_deadline(at->own, pl);
     return at->own != NULL;
 }
 
 static void attempt_end(attempt *at)
 {
+    if (at->own)
+        sm_planner_return_deadline(at->pl, at->own);
     free(at->ro);
     sm_planner_destroy(at->own);
 }
@@ -577,7 +582,7 @@ sm_status sm_repair_solve(sm_planner *pl, const sm_request *req, sm_result *res)
     memset(res, 0, sizeof *res);
     if ((res->status = sm_request_validate(req, res->message, sizeof res->message)) != SM_OK)
         return res->status;
-    if (sm_planner_solve_plain(pl, &plain, res) != SM_INFEASIBLE)
+    if (sm_planner_solve_plain(pl, &plain, res) != SM_INFEASIBLE || sm_planner_deadline_passed(pl))
         return res->status;
     attempt at;
     if (!attempt_start(&at, pl, &plain, res->evaluations)) {

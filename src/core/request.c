@@ -11,6 +11,7 @@ const char *sm_status_name(sm_status status)
     switch (status) {
     case SM_OK: return "ok";
     case SM_INFEASIBLE: return "infeasible";
+    case SM_TIMEOUT: return "timeout";
     case SM_INVALID: return "invalid";
     default: return "internal";
     }
@@ -343,6 +344,8 @@ sm_status sm_request_validate(const sm_request *req, char *msg, size_t len)
         return st;
     if (!(req->scan_resolution > 0.0) || !within(req->scan_resolution, MAX_A6))
         FAIL("scan_resolution: must be > 0, got %g", req->scan_resolution);
+    if (req->deadline_ms < 0 || req->deadline_ms > SM_MAX_DEADLINE_MS)
+        FAIL("deadline_ms: must be 0 (none) to %d ms, got %d", SM_MAX_DEADLINE_MS, req->deadline_ms);
     if ((st = validate_work(req, msg, len)) != SM_OK)
         return st;
     int spline = req->path_kind == SM_PATH_SPLINE;

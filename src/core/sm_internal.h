@@ -2,6 +2,8 @@
 #ifndef SM_INTERNAL_H
 #define SM_INTERNAL_H
 
+#include <stdatomic.h>
+
 #include <selfmotion/selfmotion.h>
 
 /* ---- bezier.c, theta.c ---- */
@@ -84,6 +86,37 @@ sm_mat3 sm_orientation_at(const sm_mat3 *Ri, const sm_mat3 *Rf, double r);
 #define SM_SRS_MAX_LIMIT_INTERVALS 32
 int sm_srs_limit_intervals(const sm_srs *arm, const sm_pose3 *flange, sm_srs_config gc, const double lo[7],
                            const double hi[7], sm_interval *out, int max, int *truncated);
+
+/* ---- the deadline (planner.c) ---- */
+
+/* When the plan must be answered by (sm_seconds_now's clock; 0: never) and
+ * whether that time has come.  From then on every search evaluation
+ * (sm_samples_evaluate and sm_trajectory_evaluate without samples or
+ * flags) says "every sample flagged" at once.  The answer is pessimistic,
+ * so whatever a solver calls feasible was evaluated in full before the
+ * deadline; the solvers check it between steps and stop with the best
+ * they had. */
+typedef struct {
+    double at;
+    int passed;
+    const atomic_int *stop; /* the planner's sm_planner_stop, or NULL */
+} sm_deadline;
+
+int sm_deadline_passed(sm_deadline *deadline); /* 0 for NULL */
+/* A search evaluation (no samples, no flags) looks at the clock every 64
+ * samples too, so that the deadline cuts short the one under way: one
+ * evaluation of a long path can take milliseconds. */
+#define SM_DEADLINE_CHECK_DUE(i, samples, flags) (((i) & 63) == 63 && !(samples) && !(flags))
+/* A repair's own planner keeps its caller's deadline (share), and gives
+ * back whether it passed (return). */
+void sm_planner_share_deadline(sm_planner *to, const sm_planner *from);
+void sm_planner_return_deadline(sm_planner *to, sm_planner *from);
+int sm_planner_deadline_passed(sm_planner *planner);
+/* Around one sm_planner_solve: the deadline set from the time limit and
+ * the request; then, if it passed, deadline_reached, and an infeasible
+ * result becomes SM_TIMEOUT.  Returns res->status. */
+void sm_planner_start_deadline(sm_planner *planner, const sm_request *req);
+sm_status sm_planner_end_deadline(sm_planner *planner, sm_result *res);
 
 /* ---- rng.c ---- */
 
@@ -242,9 +275,12 @@ typedef struct {
 /* Minimises cost over the space with params' population, rates and seed
  * (its a6 range is the caller's to put in space), calling progress (if not
  * NULL) after every generation; returns SM_OK or SM_INTERNAL (out of
- * memory).  With one gene it is the paper's GA over a6. */
+ * memory).  With one gene it is the paper's GA over a6.  Once the deadline
+ * (NULL for none) has passed, no individual is evaluated again: those not
+ * yet evaluated rank last, and the run ends with that generation. */
 sm_status sm_ga_minimize(const sm_ga_params *params, const sm_ga_space *space, sm_cost_fn cost,
-                         void *ctx, sm_progress_fn progress, void *progress_ctx, sm_ga_outcome *out);
+                         void *ctx, sm_deadline *deadline, sm_progress_fn progress, void *progress_ctx,
+                         sm_ga_outcome *out);
 
 /* ---- trajectory.c ---- */
 
@@ -298,6 +334,8 @@ typedef struct {
      * one thread's at a time, as its planner is): the next probe starts
      * there, where a neighbouring a6 most likely fails too. */
     int *probe_start;
+    /* The planner's deadline (writable like probe_start). */
+    sm_deadline *deadline;
     /* What is proven about a6 so far (map.c; the planner's, writable like
      * probe_start); NULL when the map does not apply. */
     sm_map *map;

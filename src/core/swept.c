@@ -691,6 +691,8 @@ static int swept_evaluate(const sm_problem *pb, double a6, sm_sample *samples, i
         violations += own[prev] != 0;
         all |= own[prev];
         done = !samples && violations > give_up_after;
+        if (SM_DEADLINE_CHECK_DUE(i, samples, flags) && sm_deadline_passed(pb->deadline))
+            return n;
     }
     if (!done) {
         int last = (n - 1) & 1;
@@ -707,6 +709,8 @@ static int swept_evaluate(const sm_problem *pb, double a6, sm_sample *samples, i
 int sm_trajectory_evaluate(const sm_problem *pb, double a6, sm_sample *samples, int give_up_after,
                            unsigned *flags)
 {
+    if (!samples && !flags && sm_deadline_passed(pb->deadline))
+        return pb->num_samples; /* the deadline's pessimistic answer */
     if (pb->swept)
         return swept_evaluate(pb, a6, samples, give_up_after, flags);
     return sm_samples_evaluate(pb, a6, samples, give_up_after, flags);

@@ -371,6 +371,8 @@ int sm_probe_applies(const sm_problem *pb, const sm_sample *samples, int give_up
 int sm_samples_evaluate(const sm_problem *pb, double a6, sm_sample *samples, int give_up_after,
                         unsigned *flags)
 {
+    if (!samples && !flags && sm_deadline_passed(pb->deadline))
+        return pb->num_samples; /* the deadline's pessimistic answer */
     if (sm_probe_applies(pb, samples, give_up_after, flags))
         return sample_probe(pb, a6);
     sm_theta_poly poly = sm_theta_g_coeffs(a6, pb->theta_i, pb->theta_f);
@@ -387,6 +389,8 @@ int sm_samples_evaluate(const sm_problem *pb, double a6, sm_sample *samples, int
         all |= f;
         if (violations > give_up_after && !samples)
             break;
+        if (SM_DEADLINE_CHECK_DUE(i, samples, flags) && sm_deadline_passed(pb->deadline))
+            return pb->num_samples;
     }
     if (flags)
         *flags = all;

@@ -417,6 +417,7 @@ static const field root_fields[] = {
     {"feasible_intervals", plain_bool, AT(feasible_intervals), 0},
     {"swept_checks", plain_bool, AT(swept_checks), 0},
     {"repair", plain_bool, AT(repair), 0},
+    {"deadline_ms", plain_int, AT(deadline_ms), SM_MAX_DEADLINE_MS},
     {"ga", read_ga, 0, 0},
     {NULL, NULL, 0, 0}};
 
@@ -614,6 +615,7 @@ char *sm_json_write_result(const sm_result *res, const char *name, int compact)
         cJSON_AddStringToObject(o, "goal", goal_name(res->goal));
         cJSON_AddStringToObject(o, "solver", sm_solver_name(res->solver));
         cJSON_AddItemToObject(o, "evaluations", number((double)res->evaluations));
+        cJSON_AddBoolToObject(o, "deadline_reached", res->deadline_reached);
         cJSON_AddItemToObject(o, "solve_seconds", number(res->solve_seconds));
         cJSON_AddItemToObject(o, "duration", number(res->duration));
         cJSON_AddStringToObject(o, "timing", sm_timing_name(res->timing));

@@ -1,5 +1,6 @@
 /* selfmotion-plan: plan one JSON request and print the result as JSON.
- * Exit code: 0 ok, 1 infeasible, 2 invalid input, 3 internal error.  Or
+ * Exit code: 0 ok, 1 infeasible, 2 invalid input, 3 internal error, 4 the
+ * request's deadline came with no feasible plan.  Or
  * replay an LCM log, or check a log's replies against a replay (the
  * usage text). */
 #include <errno.h>
@@ -32,7 +33,8 @@ static const char usage[] =
     "no recorded reply, only STATUS_BUSY ones or only ones against sets the log\n"
     "does not hold are listed as not compared and do not fail the check; a\n"
     "recorded reply that does not decode, or a check that compared nothing, fails.\n"
-    "Exit code: 0 ok, 1 infeasible, 2 invalid input, 3 internal error; with\n"
+    "Exit code: 0 ok, 1 infeasible, 2 invalid input, 3 internal error, 4 timeout (the\n"
+    "request's deadline_ms came with no feasible plan found); with\n"
     "--lcm-log-check 0 every compared reply equal, 1 a difference or nothing\n"
     "compared, 2 a bad command line or a log that cannot be read, 3 internal error.\n";
 
