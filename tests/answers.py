@@ -50,6 +50,7 @@ def blank_reply(line, joint_trajectory_t):
     msg = joint_trajectory_t.decode(binascii.unhexlify(line))
     msg.utime = 0
     msg.solve_seconds = 0.0
+    msg.queue_seconds = 0.0
     return binascii.hexlify(msg.encode()).decode()
 
 

@@ -94,6 +94,8 @@ INVALID = [
     ("paper-I", path_of(kind="spline", control_points=[[0, 0], [1, 1]]), "path.control_points", None, "unknown key"),
     ("paper-I", put(path={"kind": "bezier", "control_points": [[0, 0], [1, 1]]}), "path", None, "not both"),
     ("paper-I", put(scan_resolution=-0.5), "scan_resolution", "scan_resolution", "> 0"),
+    ("paper-I", put(deadline_ms=-1), "deadline_ms", "deadline_ms", "86400000"),
+    ("paper-I", put(deadline_ms=86400001), "deadline_ms", "deadline_ms", "86400000"),
     ("paper-I", put(joint_limits={"min": [-3, 1, -3], "max": [3, 1, 3]}),
      "joint_limits.min[1]", "joint_min[1]", "below"),
     ("paper-I", put(joint_limits={"min": [-3, -3, 2], "max": [3, 3, 1]}),

@@ -777,6 +777,8 @@ static void test_log_replay(void **state)
         selfmotion_joint_trajectory_t a = *live;
         a.utime = r.utime;
         a.solve_seconds = r.solve_seconds;
+        assert_true(r.queue_seconds == 0.0 && a.queue_seconds >= 0.0); /* a log has no queue */
+        a.queue_seconds = r.queue_seconds;
         int size = selfmotion_joint_trajectory_t_encoded_size(&a);
         assert_int_equal(size, selfmotion_joint_trajectory_t_encoded_size(&r));
         void *x = malloc((size_t)size), *y = malloc((size_t)size);

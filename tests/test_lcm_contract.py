@@ -116,8 +116,12 @@ LOST = {
     "waypoints": lambda c: c["path"].update(points=[[0, 0]] * len(c["path"]["points"])),
 }
 # Not planning inputs: the reply echoes request_id (checked below); name
-# and utime are the client's own.
-IDENTITY = {"utime", "request_id", "name"}
+# and utime are the client's own.  deadline_ms bounds the time a plan may
+# take, which changes a plan only by where it is cut, and no comparison to
+# the bit can hold a plan cut short: every-field carries one that never
+# comes (so it crosses the bus), invalid_requests shows a bad one refused
+# by name over LCM, and test_daemon.py a reached one over LCM.
+IDENTITY = {"utime", "request_id", "name", "deadline_ms"}
 
 # The same for the obstacles of an obstacle_set_t.
 LOST_OBSTACLE = {
@@ -242,9 +246,11 @@ class Contract(unittest.TestCase):
             replies.append(reply)
         # What the replies leave at its default a lost field could hide in;
         # intervals_truncated needs more than 64 feasible intervals, and
-        # test_lcm_glue's round trip sets it.
+        # deadline_reached a plan cut short (which no comparison to the bit
+        # can hold): test_lcm_glue's round trip sets both, test_daemon.py
+        # the second over LCM.
         unset = {f for f in joint_trajectory_t.__slots__ if not any(nonzero(getattr(r, f)) for r in replies)}
-        self.assertEqual(unset, {"intervals_truncated"})
+        self.assertEqual(unset, {"intervals_truncated", "deadline_reached"})
         samples = [s for r in replies for s in r.samples + r.pre_samples + r.post_samples]
         unset = {f for f in trajectory_sample_t.__slots__ if not any(nonzero(getattr(s, f)) for s in samples)}
         self.assertEqual(unset, set())

@@ -57,6 +57,35 @@ static void test_requests_cut_short_are_refused(void **state)
     }
 }
 
+/* Another version's request (its fingerprint not this one's) is told so,
+ * by its request_id, as long as its bytes reach that far; this version's
+ * other types and short packets are garbage. */
+static void test_other_versions_are_named(void **state)
+{
+    (void)state;
+    sm_json_request in;
+    assert_true(load_case("paper-I", &in));
+    sm_lcm_bytes b;
+    assert_true(sm_lcm_encode_request(-4242, 99, "old", &in.req, &b));
+    static sm_lcm_path path;
+    assert_int_equal(sm_lcm_path_other_version(b.data, b.size, &path), 0); /* this version's */
+    ((unsigned char *)b.data)[3] ^= 0x10;
+    assert_int_equal(sm_lcm_path_decode(b.data, b.size, &path), 0);
+    for (int k = 0; k < 24; k++)
+        assert_int_equal(sm_lcm_path_other_version(b.data, k, &path), 0);
+    assert_int_equal(sm_lcm_path_other_version(b.data, 24, &path), 1);
+    assert_true(path.request_id == -4242 && path.utime == 99);
+    assert_non_null(strstr(path.error, "selfmotion.path_request_t of selfmotion " SM_VERSION));
+    assert_non_null(strstr(path.error, "another version"));
+    sm_lcm_bytes_free(&b);
+
+    sm_lcm_counters c = {.version = "x", .instance = "y"};
+    assert_true(sm_lcm_encode_status(1, &c, &b)); /* this version's heartbeat on the wrong channel */
+    assert_int_equal(sm_lcm_path_other_version(b.data, b.size, &path), 0);
+    sm_lcm_bytes_free(&b);
+    sm_json_request_free(&in);
+}
+
 static void test_obstacle_sets_cut_short_are_refused(void **state)
 {
     (void)state;
@@ -121,6 +150,7 @@ static void assert_same_request(const sm_request *a, const sm_request *b)
     assert_bits(&a->scan_resolution, &b->scan_resolution, 1);
     assert_int_equal(a->feasible_intervals, b->feasible_intervals);
     assert_int_equal(a->repair, b->repair);
+    assert_int_equal(a->deadline_ms, b->deadline_ms);
 }
 
 /* every-field.json sets every field but these (its swept_checks is 0,
@@ -132,6 +162,7 @@ static void every_field(sm_json_request *in)
     in->req.a6 = -140.25;
     in->req.repair = 1;
     assert_int_equal(in->req.swept_checks, 0);
+    assert_int_equal(in->req.deadline_ms, 600000);
     assert_true(in->req.feasible_intervals && in->req.has_joint_limits && in->req.has_velocity_limits &&
                 in->req.has_acceleration_limits);
 }
@@ -228,6 +259,7 @@ static void assert_reply_is_result(const selfmotion_joint_trajectory_t *m, const
     assert_bits(m->q_initial, res->q_initial, 3);
     assert_bits(m->q_final, res->q_final, 3);
     assert_int_equal(m->evaluations, res->evaluations);
+    assert_int_equal(m->deadline_reached, res->deadline_reached);
     assert_bits(&m->solve_seconds, &res->solve_seconds, 1);
     assert_int_equal(m->solver, res->solver);
     assert_bits(&m->duration, &res->duration, 1);
@@ -306,7 +338,7 @@ static void make_up(made_up *u)
     u->res = (sm_result){.status = SM_INFEASIBLE, .flags = 127, .checks = 63, .violations = 5, .a6 = -97.5,
                          .objective = 3.25, .theta_g_initial = 0.004, .theta_g_final = -6.2, .q_initial = {1, 2, 3},
                          .q_final = {-1, -2, -3.5}, .goal = SM_GOAL_WRAPPED, .solver = SM_SOLVER_EXACT,
-                         .evaluations = 1234567, .solve_seconds = 0.0125, .duration = 2.75,
+                         .evaluations = 1234567, .solve_seconds = 0.0125, .duration = 2.75, .deadline_reached = 1,
                          .timing = SM_TIMING_LINEAR, .duration_joint = 2, .duration_limit = SM_FLAG_ACCEL_LIMIT,
                          .num_samples = 5, .samples = samples,
                          .num_intervals = SM_MAX_INTERVALS, .intervals_truncated = 1, .interval_resolution = 0.02,
@@ -371,9 +403,11 @@ static void finite_made_up(made_up *u)
 
 /* Every byte of an encoded reply, its lowest bit flipped (one ulp of a
  * double's last byte, a count one off, a boolean turned), is either refused
- * by the decoder or shows as a difference, but for the bytes of utime and
- * solve_seconds, which are not compared.  So no field is left out of the
- * comparison, whatever the .lcm file grows. */
+ * by the decoder or shows as a difference, but for the bytes of utime,
+ * solve_seconds and queue_seconds, which are not compared.  So no field is
+ * left out of the comparison, whatever the .lcm file grows.  queue_seconds
+ * is the daemon's alone (sm_lcm_encode_result writes 0): its eight bytes
+ * follow solve_seconds and the one of deadline_reached. */
 static void test_every_byte_of_a_reply_is_compared(void **state)
 {
     (void)state;
@@ -396,7 +430,9 @@ static void test_every_byte_of_a_reply_is_compared(void **state)
     for (int i = 0; i < b.size; i++) {
         bytes[i] ^= 1;
         sm_lcm_reply *flipped = sm_lcm_reply_decode(b.data, b.size, NULL);
-        int ignored = (i >= utime_from && i <= utime_to) || (i >= solve_from && i <= solve_to);
+        int queue_from = solve_to + 2;
+        int ignored = (i >= utime_from && i <= utime_to) || (i >= solve_from && i <= solve_to) ||
+                      (i >= queue_from && i < queue_from + 8);
         if (ignored)
             assert_non_null(flipped);
         if (flipped) {
@@ -551,25 +587,38 @@ static void test_progress_and_status_keep_every_field(void **state)
     selfmotion_plan_progress_t_decode_cleanup(&m);
     sm_lcm_bytes_free(&b);
 
-    sm_lcm_counters c = {.version = "9.8.7", .uptime_seconds = 12.75, .requests_received = 1, .replies_sent = 2,
+    sm_lcm_counters c = {.version = "9.8.7", .instance = "host-b:4242", .stopping = 1, .fleet_size = 19,
+                         .uptime_seconds = 12.75, .requests_received = 1, .replies_sent = 2,
                          .decode_errors = 3, .invalid_requests = 4, .busy_replies = 5, .duplicate_requests = 6,
                          .joined_retries = 7, .obstacle_sets = 8, .invalid_obstacle_sets = 9, .queue_depth = 10,
-                         .queue_capacity = 11, .workers = 12, .in_flight = 13, .mean_plan_ms = 0.625,
-                         .max_plan_ms = 1.875};
+                         .queue_capacity = 11, .workers = 12, .in_flight = 13, .other_version_requests = 14,
+                         .unavailable_replies = 15, .timeouts = 16, .deadlines_reached = 17,
+                         .requests_for_others = 18, .mean_plan_ms = 0.625, .max_plan_ms = 1.875};
     assert_true(sm_lcm_encode_status(77, &c, &b));
     selfmotion_daemon_status_t s;
     assert_int_equal(selfmotion_daemon_status_t_decode(b.data, 0, b.size, &s), b.size);
     assert_string_equal(s.version, "9.8.7");
+    assert_string_equal(s.instance, "host-b:4242");
+    assert_true(s.stopping == 1);
     assert_bits(&s.uptime_seconds, &c.uptime_seconds, 1);
     int64_t got[] = {s.requests_received, s.replies_sent, s.decode_errors, s.invalid_requests, s.busy_replies,
                      s.duplicate_requests, s.joined_retries, s.obstacle_sets, s.invalid_obstacle_sets,
-                     s.queue_depth, s.queue_capacity, s.workers, s.in_flight};
-    for (int k = 0; k < 13; k++)
+                     s.queue_depth, s.queue_capacity, s.workers, s.in_flight, s.other_version_requests,
+                     s.unavailable_replies, s.timeouts, s.deadlines_reached, s.requests_for_others,
+                     s.fleet_size};
+    for (int k = 0; k < 19; k++)
         assert_int_equal(got[k], k + 1);
     assert_bits(&s.mean_plan_ms, &c.mean_plan_ms, 1);
     assert_bits(&s.max_plan_ms, &c.max_plan_ms, 1);
     assert_int_equal(s.utime, 77);
     selfmotion_daemon_status_t_decode_cleanup(&s);
+
+    /* What the fleet reads of it. */
+    sm_lcm_sender from;
+    assert_true(sm_lcm_status_sender(b.data, b.size, &from));
+    assert_string_equal(from.instance, "host-b:4242");
+    assert_true(from.workers == 12 && from.stopping == 1 && from.fleet_size == 19);
+    assert_false(sm_lcm_status_sender(b.data, b.size - 1, &from));
     sm_lcm_bytes_free(&b);
 }
 
@@ -578,6 +627,7 @@ int main(void)
     sm_lcm_prepare();
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_requests_cut_short_are_refused),
+        cmocka_unit_test(test_other_versions_are_named),
         cmocka_unit_test(test_obstacle_sets_cut_short_are_refused),
         cmocka_unit_test(test_request_keeps_every_field),
         cmocka_unit_test(test_spline_request_keeps_every_field),

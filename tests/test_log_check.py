@@ -38,7 +38,7 @@ URL = "udpm://239.255.76.67:%d?ttl=0&recv_buf_size=4194304" % (31000 + os.getpid
 FIRST_ID = (os.getpid() << 24) + 1000
 SMALL_GA = {"population": 10, "generations": 8, "seed": 3}
 SUMMARY = re.compile(r"^log check: (\d+) compared, (\d+) equal, (\d+) differ, (\d+) with no recorded reply, "
-                     r"(\d+) recorded only BUSY$")
+                     r"(\d+) recorded only BUSY or UNAVAILABLE, (\d+) cut short by a deadline$")
 LINE = re.compile(r"^request (-?\d+)(?: \(([^)]*)\))?: (.*)$")
 
 
@@ -202,9 +202,9 @@ class LogCheck(unittest.TestCase):
         c = Check(self.log, "--lcm-log-out", out)
         self.assertEqual(c.rc, 0, c.stdout + c.stderr)
         self.assertEqual(c.lines, {})
-        self.assertEqual(c.summary, (4, 4, 0, 0, 0))
-        # The replies it planned are the recorded ones but for utime and
-        # solve_seconds, as decoded here.
+        self.assertEqual(c.summary, (4, 4, 0, 0, 0, 0))
+        # The replies it planned are the recorded ones but for utime,
+        # solve_seconds and queue_seconds, as decoded here.
         replayed = {}
         for _, ch, data in read_events(out):
             m = joint_trajectory_t.decode(data)
@@ -213,6 +213,7 @@ class LogCheck(unittest.TestCase):
         for i in self.ids:
             want = self.recorded(i)
             want.utime, want.solve_seconds = replayed[i].utime, replayed[i].solve_seconds
+            want.queue_seconds = replayed[i].queue_seconds
             self.assertEqual(want.encode(), replayed[i].encode(), i)
 
     def test_one_ulp_is_named(self):
@@ -255,7 +256,7 @@ class LogCheck(unittest.TestCase):
                 got_field, recorded, replayed = c.differences(request_id)[0]
                 self.assertEqual(got_field, field)
                 self.assertEqual((float(recorded), float(replayed)), (altered[0], original))
-                self.assertEqual(c.summary, (4, 3, 1, 0, 0))
+                self.assertEqual(c.summary, (4, 3, 1, 0, 0, 0))
 
     def test_tolerance(self):
         """--tolerance lets a change of 1e-12 through, not one of 1e-3, nor
@@ -315,7 +316,7 @@ class LogCheck(unittest.TestCase):
         for i in changed:
             self.assertTrue(all(name == self.cases[i]["name"] for name, _ in c.lines[i]))
             self.assertTrue(c.differences(i), c.lines[i])
-        self.assertEqual(c.summary, (4, 4 - len(changed), len(changed), 0, 0))
+        self.assertEqual(c.summary, (4, 4 - len(changed), len(changed), 0, 0, 0))
 
     def test_unanswered_and_busy_are_listed_apart(self):
         """A request never answered, one answered STATUS_BUSY only and one
@@ -342,7 +343,8 @@ class LogCheck(unittest.TestCase):
         request = next(d for _, c, d in events if c == sml.PATH and path_request_t.decode(d).request_id == r1)
         last = events[-1][0]
         extra = {}
-        for n, name in ((1, "never-answered"), (2, "busy-only"), (3, "other-set")):
+        for n, name in ((1, "never-answered"), (2, "busy-only"), (3, "other-set"), (4, "unavailable-only"),
+                        (5, "cut-short")):
             m = path_request_t.decode(request)
             m.request_id, m.name = FIRST_ID + 900 + n, name
             extra[m.request_id] = name
@@ -355,13 +357,25 @@ class LogCheck(unittest.TestCase):
         elsewhere = joint_trajectory_t.decode(data)
         elsewhere.request_id, elsewhere.obstacles_utime = FIRST_ID + 903, set_c + 1000
         events.append((last + 5, sml.TRAJECTORY, elsewhere.encode()))
+        unavailable = joint_trajectory_t()
+        unavailable.request_id, unavailable.status = FIRST_ID + 904, joint_trajectory_t.STATUS_UNAVAILABLE
+        unavailable.obstacles_utime, unavailable.message = set_c, "unavailable: daemon stopping: not planned"
+        events.append((last + 6, sml.TRAJECTORY, unavailable.encode()))
+        cut = joint_trajectory_t.decode(data)
+        cut.request_id, cut.obstacles_utime, cut.deadline_reached = FIRST_ID + 905, set_c, True
+        events.append((last + 7, sml.TRAJECTORY, cut.encode()))
         log = self.copy_with("apart", events)
 
         c = Check(log)
         self.assertEqual(c.rc, 0, c.stdout)
-        self.assertEqual(c.summary, (4, 4, 0, 2, 1))
+        self.assertEqual(c.summary, (4, 4, 0, 2, 2, 1))
         self.assertEqual(c.lines, {FIRST_ID + 901: [("never-answered", "not compared, no recorded reply")],
                                    FIRST_ID + 902: [("busy-only", "not compared, only STATUS_BUSY recorded")],
+                                   FIRST_ID + 904: [("unavailable-only",
+                                                     "not compared, only STATUS_UNAVAILABLE recorded")],
+                                   FIRST_ID + 905: [("cut-short", "not compared, its recorded plan was cut short "
+                                                     "by a deadline (deadline_reached): where a search stops "
+                                                     "depends on the machine")],
                                    FIRST_ID + 903: [("other-set", "not compared, planned against obstacle set "
                                                      "%d, which the log does not hold" % (set_c + 1000))]})
         kept = [result for result, _ in sml.read_log([log]) if result["request_id"] == r1]
@@ -382,7 +396,7 @@ class LogCheck(unittest.TestCase):
         late = self.copy_with("late", events[:first_set] + events[first_set + 1:])
         c = Check(late)
         group_a = [i for i in self.ids if self.set_of[i] == 0]
-        self.assertEqual((c.rc, c.summary), (0, (4 - len(group_a), 4 - len(group_a), 0, len(group_a), 0)),
+        self.assertEqual((c.rc, c.summary), (0, (4 - len(group_a), 4 - len(group_a), 0, len(group_a), 0, 0)),
                          c.stdout)
         for i in group_a:
             self.assertEqual([text for _, text in c.lines[i]],
@@ -399,7 +413,7 @@ class LogCheck(unittest.TestCase):
         k_reply = self.reply_at(events, r)
         events.insert(k_reply, (events[k_reply][0], moved[1], moved[2]))
         c = Check(self.copy_with("set-after-request", events))
-        self.assertEqual((c.rc, c.summary, c.lines), (0, (4, 4, 0, 0, 0), {}), c.stdout)
+        self.assertEqual((c.rc, c.summary, c.lines), (0, (4, 4, 0, 0, 0, 0), {}), c.stdout)
 
     def test_undecodable_reply_fails(self):
         """A recorded reply cut short: the log is damaged, and the check
@@ -410,7 +424,7 @@ class LogCheck(unittest.TestCase):
         c = Check(self.copy_with("cut", events))
         self.assertEqual(c.rc, 1)
         self.assertIn("1 recorded replies do not decode", c.stderr)
-        self.assertEqual(c.summary, (3, 3, 0, 1, 0))
+        self.assertEqual(c.summary, (3, 3, 0, 1, 0, 0))
 
     def test_names_cannot_break_the_report(self):
         """A request's name is free text; a ')' or a newline in it is
@@ -439,18 +453,18 @@ class LogCheck(unittest.TestCase):
     def test_nothing_compared_fails(self):
         no_replies = self.copy_with("no-replies", [e for e in self.events() if e[1] != sml.TRAJECTORY])
         c = Check(no_replies)
-        self.assertEqual((c.rc, c.summary), (1, (0, 0, 0, 4, 0)))
+        self.assertEqual((c.rc, c.summary), (1, (0, 0, 0, 4, 0, 0)))
         self.assertIn("no recorded reply to compare with", c.stderr)
         self.assertEqual(sorted(c.lines), self.ids)
         empty = self.copy_with("empty", [])
         c = Check(empty)
-        self.assertEqual((c.rc, c.summary), (1, (0, 0, 0, 0, 0)))
+        self.assertEqual((c.rc, c.summary), (1, (0, 0, 0, 0, 0, 0)))
 
     def test_channel_prefix(self):
         prefixed = self.copy_with("prefixed", [(t, "TEST_" + ch if ch.startswith("SELFMOTION_") else ch, d)
                                                for t, ch, d in self.events()])
         c = Check(prefixed, "--channel-prefix", "TEST_")
-        self.assertEqual((c.rc, c.summary), (0, (4, 4, 0, 0, 0)))
+        self.assertEqual((c.rc, c.summary), (0, (4, 4, 0, 0, 0, 0)))
         self.assertEqual(Check(prefixed).rc, 1)
 
     def test_bad_command_lines(self):

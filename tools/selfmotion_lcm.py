@@ -39,7 +39,9 @@ TIMINGS = {"rest_to_rest": path_request_t.TIMING_REST_TO_REST, "linear": path_re
 TIMING_NAMES = {v: k for k, v in TIMINGS.items()}
 STATUS_NAMES = {joint_trajectory_t.STATUS_OK: "ok", joint_trajectory_t.STATUS_INFEASIBLE: "infeasible",
                 joint_trajectory_t.STATUS_INVALID: "invalid", joint_trajectory_t.STATUS_BUSY: "busy",
-                joint_trajectory_t.STATUS_INTERNAL: "internal"}
+                joint_trajectory_t.STATUS_INTERNAL: "internal",
+                joint_trajectory_t.STATUS_UNAVAILABLE: "unavailable",
+                joint_trajectory_t.STATUS_TIMEOUT: "timeout"}
 GOAL_NAMES = {joint_trajectory_t.GOAL_REACHED: "reached", joint_trajectory_t.GOAL_WRAPPED: "wrapped",
               joint_trajectory_t.GOAL_OTHER_BRANCH: "other_branch"}
 REPAIR_NAMES = {joint_trajectory_t.REPAIR_NONE: "none", joint_trajectory_t.REPAIR_LABELS: "labels",
@@ -57,8 +59,10 @@ FLAG_NAMES = _bit_names("FLAG_")   # [(1, "UNREACHABLE"), (2, "COLLISION"), ...]
 CHECK_NAMES = [(bit, name.lower()) for bit, name in _bit_names("CHECK_")]
 
 # selfmotion-plan's exit codes, and the client's for a plan it never got.
-EXIT_CODES = {"ok": 0, "infeasible": 1, "invalid": 2, "internal": 3}
 EXIT_NO_REPLY = 4
+# as selfmotion-plan's: a timeout (the request's deadline came with no
+# feasible plan) is no plan, like no reply
+EXIT_CODES = {"ok": 0, "infeasible": 1, "invalid": 2, "internal": 3, "timeout": EXIT_NO_REPLY}
 
 
 def flag_names(flags, names=FLAG_NAMES):
@@ -166,6 +170,7 @@ def request_from_case(case, request_id):
     r.scan_resolution = float(case.get("scan_resolution", 0))
     r.feasible_intervals = bool(case.get("feasible_intervals", False))
     r.repair = bool(case.get("repair", False))
+    r.deadline_ms = int(case.get("deadline_ms", 0))
     if "swept_checks" in case:
         r.swept_checks = path_request_t.SWEPT_ON if case["swept_checks"] else path_request_t.SWEPT_OFF
     return r
@@ -199,7 +204,7 @@ def result_from_reply(m, name=""):
                 "theta_g_final": m.theta_g_final, "q_initial": list(m.q_initial),
                 "q_final": list(m.q_final), "goal": GOAL_NAMES.get(m.goal, str(m.goal)),
                 "solver": SOLVER_NAMES.get(m.solver, str(m.solver)), "evaluations": m.evaluations,
-                "solve_seconds": m.solve_seconds, "duration": m.duration,
+                "deadline_reached": bool(m.deadline_reached), "solve_seconds": m.solve_seconds, "duration": m.duration,
                 "timing": TIMING_NAMES.get(m.timing, str(m.timing))})
     if m.duration_joint >= 0:
         out["duration_binding"] = {"joint": m.duration_joint,
@@ -279,7 +284,8 @@ def read_log(paths, prefix=""):
                 if req is None:
                     requests[m.request_id] = req = {"msg": None, "set": None, "answered": False}
                 expected = req["set"].utime if req["set"] is not None else m.obstacles_utime
-                if req["answered"] or m.status == joint_trajectory_t.STATUS_BUSY or m.obstacles_utime != expected:
+                unplanned = m.status in (joint_trajectory_t.STATUS_BUSY, joint_trajectory_t.STATUS_UNAVAILABLE)
+                if req["answered"] or unplanned or m.obstacles_utime != expected:
                     continue
                 req["answered"] = True
                 r = req["msg"]

@@ -25,7 +25,9 @@ enum {
     SM_LCM_INFEASIBLE = 1,
     SM_LCM_INVALID = 2,
     SM_LCM_BUSY = 3,
-    SM_LCM_INTERNAL = 4
+    SM_LCM_INTERNAL = 4,
+    SM_LCM_UNAVAILABLE = 5, /* the daemon is stopping: resend elsewhere */
+    SM_LCM_TIMEOUT = 6      /* the deadline came first; the best plan is infeasible */
 };
 
 /* Computes the types' fingerprints once: the generated code caches them in
@@ -56,6 +58,12 @@ typedef struct {
 
 /* 0 when the bytes are not a path_request_t. */
 int sm_lcm_path_decode(const void *buf, int size, sm_lcm_path *out);
+/* 1 when the bytes are another version's path_request_t: long enough for
+ * utime and request_id (first in every version), which out then gets, with
+ * an error naming the type and version this one reads, and a fingerprint
+ * that is none of this version's types.  Bytes that neither call takes are
+ * garbage. */
+int sm_lcm_path_other_version(const void *buf, int size, sm_lcm_path *out);
 
 /* An encoded message, malloc'd. */
 typedef struct {
@@ -67,12 +75,13 @@ void sm_lcm_bytes_free(sm_lcm_bytes *b);
 /* A copy of b (no bytes: out of memory). */
 sm_lcm_bytes sm_lcm_bytes_copy(const sm_lcm_bytes *b);
 
-/* Plans path against obstacles (NULL for none) and encodes the reply.
- * Returns the joint_trajectory_t status; out->data is NULL only when out of
- * memory.  final, if not NULL, gets the finished plan's figures for a last
- * progress message. */
+/* Plans path against obstacles (NULL for none) and encodes the reply, which
+ * says the request waited queue_seconds first.  Returns the
+ * joint_trajectory_t status; out->data is NULL only when out of memory.
+ * final, if not NULL, gets the finished plan's figures for a last progress
+ * message. */
 int sm_lcm_answer(sm_planner *planner, const sm_lcm_path *path, const sm_lcm_obstacles *obstacles,
-                  int64_t utime, sm_lcm_bytes *out, sm_progress *final);
+                  int64_t utime, double queue_seconds, sm_lcm_bytes *out, sm_progress *final);
 
 /* A plan's reply: what sm_lcm_answer sends for res.  Returns its status. */
 int sm_lcm_encode_result(int64_t request_id, int64_t obstacles_utime, int64_t utime, const sm_result *res,
@@ -96,6 +105,7 @@ typedef struct {
     int status;
     double solve_seconds;
     int64_t obstacles_utime;
+    int deadline_reached;
 } sm_lcm_reply_info;
 
 int sm_lcm_reply_peek(const void *buf, int size, sm_lcm_reply_info *info);
@@ -129,15 +139,29 @@ long sm_lcm_reply_compare(const sm_lcm_reply *a, const sm_lcm_reply *b, double t
                           sm_lcm_difference *diffs, int max);
 
 typedef struct {
-    const char *version;
+    const char *version, *instance;
+    int stopping;
+    int32_t fleet_size;
     double uptime_seconds;
-    int64_t requests_received, replies_sent, decode_errors, invalid_requests, busy_replies,
+    int64_t requests_received, replies_sent, decode_errors, other_version_requests, invalid_requests,
+        busy_replies, unavailable_replies, timeouts, deadlines_reached, requests_for_others,
         duplicate_requests, joined_retries, obstacle_sets, invalid_obstacle_sets;
     int32_t queue_depth, queue_capacity, workers, in_flight;
     double mean_plan_ms, max_plan_ms;
 } sm_lcm_counters;
 
 int sm_lcm_encode_status(int64_t utime, const sm_lcm_counters *c, sm_lcm_bytes *out);
+
+/* A heartbeat's sender, as the fleet reads it (its instance, cut to 127
+ * bytes, workers and stopping) and how many it shares the requests with;
+ * 0 when the bytes are not a daemon_status_t. */
+typedef struct {
+    char instance[128];
+    int32_t workers, fleet_size;
+    int stopping;
+} sm_lcm_sender;
+
+int sm_lcm_status_sender(const void *buf, int size, sm_lcm_sender *out);
 
 /* ---- the LCM log replay (selfmotion-plan --lcm-log-in) ---- */
 
@@ -160,7 +184,8 @@ typedef struct {
     long requests;      /* request_ids whose request is in the log */
     long compared, equal, differ;
     long no_reply;      /* no recorded reply answers the request, or none with its set */
-    long only_busy;     /* every recorded reply is STATUS_BUSY */
+    long only_busy;     /* every recorded reply is STATUS_BUSY or STATUS_UNAVAILABLE: none planned */
+    long cut_short;     /* the recorded plan was cut short by a deadline: a replay may differ */
     long decode_errors; /* messages on the three channels that did not decode */
     long reply_decode_errors; /* of them, recorded replies: a damaged log, or other types */
 } sm_replay_check_stats;

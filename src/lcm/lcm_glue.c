@@ -437,6 +437,7 @@ static void convert_solver(const selfmotion_path_request_t *m, sm_request *req, 
     req->solver = (sm_solver)m->solver; /* the enum values are the message's */
     req->a6 = m->a6;
     req->repair = m->repair != 0;
+    req->deadline_ms = m->deadline_ms;
 }
 
 static void convert_path(const selfmotion_path_request_t *m, sm_lcm_path *out)
@@ -494,6 +495,39 @@ static void convert_path(const selfmotion_path_request_t *m, sm_lcm_path *out)
         convert_ga(m, &req->ga, out->error, sizeof out->error);
 }
 
+/* Big-endian, as LCM writes every integer. */
+static int64_t read_int64(const unsigned char *p)
+{
+    uint64_t v = 0;
+    for (int i = 0; i < 8; i++)
+        v = v << 8 | p[i];
+    return (int64_t)v;
+}
+
+int sm_lcm_path_other_version(const void *buf, int size, sm_lcm_path *out)
+{
+    const unsigned char *b = buf;
+    memset(out, 0, sizeof *out);
+    if (size < 24)
+        return 0;
+    /* One of this version's other types is a client on the wrong channel,
+     * not an older client: garbage. */
+    int64_t hash = read_int64(b);
+    if (hash == __selfmotion_path_request_t_get_hash() || hash == __selfmotion_obstacle_set_t_get_hash() ||
+        hash == __selfmotion_joint_trajectory_t_get_hash() || hash == __selfmotion_plan_progress_t_get_hash() ||
+        hash == __selfmotion_daemon_status_t_get_hash())
+        return 0;
+    out->utime = read_int64(b + 8);
+    out->request_id = read_int64(b + 16);
+    snprintf(out->error, sizeof out->error,
+             "path_request_t: fingerprint %016llx is another version of the type: this daemon reads "
+             "selfmotion.path_request_t of selfmotion %s (fingerprint %016llx); regenerate the types "
+             "from its .lcm files",
+             (unsigned long long)hash, SM_VERSION,
+             (unsigned long long)__selfmotion_path_request_t_get_hash());
+    return 1;
+}
+
 int sm_lcm_path_decode(const void *buf, int size, sm_lcm_path *out)
 {
     selfmotion_path_request_t m;
@@ -521,6 +555,7 @@ static int lcm_status(sm_status st)
     switch (st) {
     case SM_OK: return SM_LCM_OK;
     case SM_INFEASIBLE: return SM_LCM_INFEASIBLE;
+    case SM_TIMEOUT: return SM_LCM_TIMEOUT;
     case SM_INVALID: return SM_LCM_INVALID;
     default: return SM_LCM_INTERNAL;
     }
@@ -553,7 +588,7 @@ static int copy_samples(const sm_sample *s, int n, selfmotion_trajectory_sample_
 }
 
 static int encode_reply(int64_t request_id, int64_t obstacles_utime, int64_t utime, int status,
-                        const sm_result *res, sm_lcm_bytes *out)
+                        const sm_result *res, double queue_seconds, sm_lcm_bytes *out)
 {
     selfmotion_joint_trajectory_t m;
     memset(&m, 0, sizeof m);
@@ -574,6 +609,8 @@ static int encode_reply(int64_t request_id, int64_t obstacles_utime, int64_t uti
     memcpy(m.q_final, res->q_final, sizeof m.q_final);
     m.evaluations = res->evaluations;
     m.solve_seconds = res->solve_seconds;
+    m.deadline_reached = res->deadline_reached != 0;
+    m.queue_seconds = queue_seconds;
     m.solver = (int8_t)res->solver;
     m.duration = res->duration;
     m.timing = (int8_t)res->timing; /* the enum values are the message's */
@@ -612,7 +649,7 @@ static int encode_reply(int64_t request_id, int64_t obstacles_utime, int64_t uti
 int sm_lcm_encode_result(int64_t request_id, int64_t obstacles_utime, int64_t utime, const sm_result *res,
                          sm_lcm_bytes *out)
 {
-    return encode_reply(request_id, obstacles_utime, utime, lcm_status(res->status), res, out);
+    return encode_reply(request_id, obstacles_utime, utime, lcm_status(res->status), res, 0.0, out);
 }
 
 int sm_lcm_encode_bare_reply(int64_t request_id, int64_t obstacles_utime, int64_t utime, int status,
@@ -621,7 +658,7 @@ int sm_lcm_encode_bare_reply(int64_t request_id, int64_t obstacles_utime, int64_
     sm_result res;
     memset(&res, 0, sizeof res);
     snprintf(res.message, sizeof res.message, "%s", message);
-    return encode_reply(request_id, obstacles_utime, utime, status, &res, out);
+    return encode_reply(request_id, obstacles_utime, utime, status, &res, 0.0, out);
 }
 
 /* The core's messages name a field as JSON spells it; a client over LCM
@@ -678,7 +715,7 @@ static void name_lcm_fields(char *msg, size_t len)
 }
 
 int sm_lcm_answer(sm_planner *planner, const sm_lcm_path *path, const sm_lcm_obstacles *obstacles,
-                  int64_t utime, sm_lcm_bytes *out, sm_progress *final)
+                  int64_t utime, double queue_seconds, sm_lcm_bytes *out, sm_progress *final)
 {
     int64_t obstacles_utime = obstacles ? obstacles->utime : 0;
     char msg[SM_MESSAGE_LEN];
@@ -704,7 +741,8 @@ int sm_lcm_answer(sm_planner *planner, const sm_lcm_path *path, const sm_lcm_obs
         final->best_violations = res.violations;
         final->evaluations = res.evaluations;
     }
-    int status = sm_lcm_encode_result(path->request_id, obstacles_utime, utime, &res, out);
+    int status = encode_reply(path->request_id, obstacles_utime, utime, lcm_status(res.status), &res,
+                              queue_seconds, out);
     sm_result_free(&res);
     return status;
 }
@@ -745,6 +783,14 @@ int sm_lcm_encode_status(int64_t utime, const sm_lcm_counters *c, sm_lcm_bytes *
     selfmotion_daemon_status_t m = {
         .utime = utime,
         .version = (char *)c->version,
+        .instance = (char *)(c->instance ? c->instance : ""),
+        .stopping = c->stopping != 0,
+        .fleet_size = c->fleet_size,
+        .other_version_requests = c->other_version_requests,
+        .unavailable_replies = c->unavailable_replies,
+        .timeouts = c->timeouts,
+        .deadlines_reached = c->deadlines_reached,
+        .requests_for_others = c->requests_for_others,
         .uptime_seconds = c->uptime_seconds,
         .requests_received = c->requests_received,
         .replies_sent = c->replies_sent,
@@ -764,6 +810,23 @@ int sm_lcm_encode_status(int64_t utime, const sm_lcm_counters *c, sm_lcm_bytes *
     };
     ENCODE_INTO(selfmotion_daemon_status_t, &m, out);
     return out->data != NULL;
+}
+
+int sm_lcm_status_sender(const void *buf, int size, sm_lcm_sender *out)
+{
+    selfmotion_daemon_status_t m;
+    memset(out, 0, sizeof *out);
+    memset(&m, 0, sizeof m); /* what a failed decode leaves is then safe to clean up */
+    if (selfmotion_daemon_status_t_decode(buf, 0, size, &m) < 0) {
+        selfmotion_daemon_status_t_decode_cleanup(&m);
+        return 0;
+    }
+    snprintf(out->instance, sizeof out->instance, "%s", m.instance ? m.instance : "");
+    out->workers = m.workers;
+    out->fleet_size = m.fleet_size;
+    out->stopping = m.stopping != 0;
+    selfmotion_daemon_status_t_decode_cleanup(&m);
+    return 1;
 }
 
 /* ---- the client's side ---- */
@@ -802,6 +865,7 @@ int sm_lcm_encode_request(int64_t request_id, int64_t utime, const char *name, c
         .solver = (int8_t)req->solver,
         .a6 = req->a6,
         .repair = req->repair != 0,
+        .deadline_ms = req->deadline_ms,
         .scan_resolution = req->scan_resolution,
         .feasible_intervals = req->feasible_intervals != 0,
         .population = req->ga.population,
@@ -879,7 +943,8 @@ sm_lcm_reply *sm_lcm_reply_decode(const void *buf, int size, sm_lcm_reply_info *
         r = NULL;
     }
     if (r && info)
-        *info = (sm_lcm_reply_info){r->m.request_id, r->m.status, r->m.solve_seconds, r->m.obstacles_utime};
+        *info = (sm_lcm_reply_info){r->m.request_id, r->m.status, r->m.solve_seconds, r->m.obstacles_utime,
+                                    r->m.deadline_reached != 0};
     return r;
 }
 
@@ -915,7 +980,8 @@ static const field sample_fields[] = {
 #define INTERVAL(f) {#f, offsetof(selfmotion_a6_interval_t, f), F_DOUBLE, 1, 0}
 static const field interval_fields[] = {INTERVAL(lo), INTERVAL(hi)};
 
-/* utime and solve_seconds are left out: they differ from one run to the next. */
+/* utime, solve_seconds and queue_seconds are left out: they differ from one
+ * run to the next. */
 #define REPLY(f, kind, n) {#f, offsetof(selfmotion_joint_trajectory_t, f), kind, n, 0}
 #define REPLY_ARRAY(f, kind, count) \
     {#f, offsetof(selfmotion_joint_trajectory_t, f), kind, 1, offsetof(selfmotion_joint_trajectory_t, count)}
@@ -935,6 +1001,7 @@ static const field reply_fields[] = {
     REPLY(q_initial, F_DOUBLE, 3),
     REPLY(q_final, F_DOUBLE, 3),
     REPLY(evaluations, F_INT64, 1),
+    REPLY(deadline_reached, F_INT8, 1),
     REPLY(solver, F_INT8, 1),
     REPLY(duration, F_DOUBLE, 1),
     REPLY(timing, F_INT8, 1),

@@ -8,10 +8,12 @@
 #include "replay_internal.h"
 
 /* The first reply recorded for a request against one obstacle set that is
- * not STATUS_BUSY: later ones are copies for retries. */
+ * a plan (not STATUS_BUSY or STATUS_UNAVAILABLE): later ones are copies for
+ * retries. */
 typedef struct {
     int64_t obstacles_utime;
     sm_lcm_reply *reply;
+    int deadline_reached; /* cut short: where a search stops depends on the machine */
 } recorded_reply;
 
 /* One request_id of the log. */
@@ -24,7 +26,7 @@ typedef struct {
     sm_lcm_obstacles *set;   /* current then; NULL for none */
     recorded_reply *replies; /* in log order, one per obstacle set */
     int num_replies;
-    int busy; /* a STATUS_BUSY reply was recorded */
+    int busy, unavailable; /* a STATUS_BUSY, a STATUS_UNAVAILABLE reply was recorded */
 } entry;
 
 typedef struct {
@@ -148,12 +150,15 @@ static void read_reply(contents *c, const lcm_eventlog_event_t *ev)
     }
     entry *e = entry_for(c, info.request_id);
     recorded_reply *more = NULL;
-    int keep = e && info.status != SM_LCM_BUSY && !has_reply_for(e, info.obstacles_utime);
-    if (e)
+    int planned = info.status != SM_LCM_BUSY && info.status != SM_LCM_UNAVAILABLE;
+    int keep = e && planned && !has_reply_for(e, info.obstacles_utime);
+    if (e) {
         e->busy |= info.status == SM_LCM_BUSY;
+        e->unavailable |= info.status == SM_LCM_UNAVAILABLE;
+    }
     if (keep && (more = realloc(e->replies, sizeof *more * (size_t)(e->num_replies + 1)))) {
         e->replies = more;
-        e->replies[e->num_replies++] = (recorded_reply){info.obstacles_utime, reply};
+        e->replies[e->num_replies++] = (recorded_reply){info.obstacles_utime, reply, info.deadline_reached};
         return;
     }
     c->out_of_memory |= !e || (keep && !more);
@@ -226,20 +231,20 @@ static void contents_free(contents *c)
  * reply names a set the log does not hold.  The first choice is also
  * tools/selfmotion_lcm.py read_log's, which draws replies and has no
  * replay to feed: without it, it keeps none, or without a set the first. */
-static const sm_lcm_reply *recorded_for(const contents *c, const entry *e, const sm_lcm_obstacles **set)
+static const recorded_reply *recorded_for(const contents *c, const entry *e, const sm_lcm_obstacles **set)
 {
     int64_t current = e->set ? sm_lcm_obstacles_utime(e->set) : 0;
     for (int i = 0; i < e->num_replies; i++)
         if (e->replies[i].obstacles_utime == current) {
             *set = e->set;
-            return e->replies[i].reply;
+            return &e->replies[i];
         }
     for (int i = 0; i < e->num_replies; i++) {
         int64_t utime = e->replies[i].obstacles_utime;
         sm_lcm_obstacles **held = utime ? find_set(c, utime) : NULL;
         if (!utime || held) {
             *set = held ? *held : NULL;
-            return e->replies[i].reply;
+            return &e->replies[i];
         }
     }
     return NULL;
@@ -271,8 +276,10 @@ static void print_request(FILE *f, const entry *e)
 static void report_uncompared(checker *k, const entry *e)
 {
     print_request(k->report, e);
-    if (e->num_replies == 0 && e->busy) {
-        fprintf(k->report, ": not compared, only STATUS_BUSY recorded\n");
+    if (e->num_replies == 0 && (e->busy || e->unavailable)) {
+        fprintf(k->report, ": not compared, only %s recorded\n",
+                !e->unavailable ? "STATUS_BUSY" : !e->busy ? "STATUS_UNAVAILABLE"
+                                                           : "STATUS_BUSY and STATUS_UNAVAILABLE");
         k->stats->only_busy++;
         return;
     }
@@ -291,7 +298,7 @@ static sm_lcm_reply *replay(checker *k, const entry *e, const sm_lcm_obstacles *
     sm_lcm_bytes bytes;
     if (!sm_lcm_path_decode(e->request.data, e->request.size, k->path)) /* it decoded before */
         return NULL;
-    sm_lcm_answer(k->planner, k->path, set, e->timestamp, &bytes, NULL);
+    sm_lcm_answer(k->planner, k->path, set, e->timestamp, 0.0, &bytes, NULL);
     if (!bytes.data)
         return NULL;
     if (k->out)
@@ -317,15 +324,20 @@ static void report_differences(checker *k, const entry *e, const sm_lcm_differen
 static int check_entry(checker *k, const contents *c, const entry *e)
 {
     const sm_lcm_obstacles *set = e->set;
-    const sm_lcm_reply *want = recorded_for(c, e, &set);
+    const recorded_reply *want = recorded_for(c, e, &set);
     sm_lcm_reply *got = NULL;
     if ((want || k->out) && !(got = replay(k, e, set)))
         return 0;
     if (!want) {
         report_uncompared(k, e);
+    } else if (want->deadline_reached) {
+        print_request(k->report, e);
+        fprintf(k->report, ": not compared, its recorded plan was cut short by a deadline (deadline_reached): "
+                           "where a search stops depends on the machine\n");
+        k->stats->cut_short++;
     } else {
         sm_lcm_difference diffs[SM_REPLAY_CHECK_LINES];
-        long n = sm_lcm_reply_compare(want, got, k->tolerance, diffs, SM_REPLAY_CHECK_LINES);
+        long n = sm_lcm_reply_compare(want->reply, got, k->tolerance, diffs, SM_REPLAY_CHECK_LINES);
         report_differences(k, e, diffs, n);
         k->stats->compared++;
         k->stats->equal += n == 0;

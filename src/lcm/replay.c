@@ -47,7 +47,7 @@ static void handle_event(const lcm_eventlog_event_t *ev, const sm_replay_channel
     st->requests++;
     sm_lcm_bytes reply;
     /* The reply's utime is the request's log time, so a replay repeats. */
-    sm_lcm_answer(planner, &path, *current, ev->timestamp, &reply, NULL);
+    sm_lcm_answer(planner, &path, *current, ev->timestamp, 0.0, &reply, NULL);
     if (reply.data) {
         sm_replay_write_reply(out, ch->trajectory, ev->timestamp, &reply);
         st->replies++;

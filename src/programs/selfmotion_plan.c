@@ -23,15 +23,17 @@ static const char usage[] =
     "The second form answers the path requests of an LCM log (as selfmotiond\n"
     "would) into another log.  The third plans each request_id's request again\n"
     "(as last logged) and compares the reply with the one recorded for it (the\n"
-    "first not STATUS_BUSY against the obstacle set current when the request was\n"
-    "logged, else against another set the log holds; planned against the set it\n"
-    "names) in every field but utime and solve_seconds:\n"
+    "first not STATUS_BUSY or STATUS_UNAVAILABLE against the obstacle set current\n"
+    "when the request was logged, else against another set the log holds; planned\n"
+    "against the set it names) in every field but utime, solve_seconds and\n"
+    "queue_seconds:\n"
     "doubles to the bit (two NaNs are equal), or with --tolerance within\n"
     "|a - b| <= REL max(|a|, |b|) (0: to the bit).  It prints each difference,\n"
     "\"request ID (NAME): FIELD: RECORDED != REPLAYED\", the first 10 of a request,\n"
     "then a summary; OUT, if given, gets the replies it planned.  Requests with\n"
-    "no recorded reply, only STATUS_BUSY ones or only ones against sets the log\n"
-    "does not hold are listed as not compared and do not fail the check; a\n"
+    "no recorded reply, only STATUS_BUSY or STATUS_UNAVAILABLE ones, only ones\n"
+    "against sets the log does not hold, or whose recorded plan a deadline cut\n"
+    "short, are listed as not compared and do not fail the check; a\n"
     "recorded reply that does not decode, or a check that compared nothing, fails.\n"
     "Exit code: 0 ok, 1 infeasible, 2 invalid input, 3 internal error, 4 timeout (the\n"
     "request's deadline_ms came with no feasible plan found); with\n"
@@ -154,8 +156,9 @@ static int check_log(const options *opt)
         fprintf(stderr, "selfmotion-plan: %s\n", msg);
         return -s;
     }
-    printf("log check: %ld compared, %ld equal, %ld differ, %ld with no recorded reply, %ld recorded only BUSY\n",
-           st.compared, st.equal, st.differ, st.no_reply, st.only_busy);
+    printf("log check: %ld compared, %ld equal, %ld differ, %ld with no recorded reply, %ld recorded only BUSY "
+           "or UNAVAILABLE, %ld cut short by a deadline\n",
+           st.compared, st.equal, st.differ, st.no_reply, st.only_busy, st.cut_short);
     if (st.decode_errors)
         fprintf(stderr, "selfmotion-plan: %ld undecodable messages in the log\n", st.decode_errors);
     /* The daemon sent each of them: the log is damaged, or of other types. */

@@ -219,7 +219,7 @@ static void *worker_main(void *arg)
         sm_planner_set_progress(planner, on_progress, &pc);
         double t0 = sm_seconds_now();
         sm_lcm_bytes reply;
-        int status = sm_lcm_answer(planner, &jb.path, jb.obstacles, utime_now(), &reply, &pc.last);
+        int status = sm_lcm_answer(planner, &jb.path, jb.obstacles, utime_now(), 0.0, &reply, &pc.last);
         double ms = 1e3 * (sm_seconds_now() - t0);
         if (!reply.data)
             status = sm_lcm_encode_bare_reply(jb.path.request_id, 0, utime_now(), SM_LCM_INTERNAL,

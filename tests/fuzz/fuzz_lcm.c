@@ -2,7 +2,8 @@
  * obstacle_set_t and a path_request_t as raw bytes: two bytes (little-endian)
  * give the obstacle set's length (0: none), the rest is the request.  Decode
  * both, plan through sm_lcm_answer (with a small budget), and the reply must
- * decode again. */
+ * decode again; a request that does not decode is read as another
+ * version's, whose refusal must decode with its request_id. */
 #include <stdlib.h>
 
 #include "fuzz.h"
@@ -28,12 +29,22 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         fuzz_small_budget(&path.req);
         sm_lcm_bytes reply;
         sm_lcm_reply_info info;
-        int status = sm_lcm_answer(planner, &path, set, 1, &reply, NULL);
+        int status = sm_lcm_answer(planner, &path, set, 1, 0.0, &reply, NULL);
         if (!reply.data || !sm_lcm_reply_peek(reply.data, reply.size, &info) ||
             info.request_id != path.request_id || info.status != status || status == SM_LCM_INTERNAL)
             abort();
         if (fuzz_echo_on())
             fuzz_echo_bytes(reply.data, reply.size);
+        sm_lcm_bytes_free(&reply);
+    } else if (sm_lcm_path_other_version(req, (int)(size - 2 - set_len), &path)) {
+        sm_lcm_bytes reply;
+        sm_lcm_reply_info info;
+        int status = sm_lcm_encode_bare_reply(path.request_id, 0, 1, SM_LCM_INVALID, path.error, &reply);
+        if (!reply.data || !sm_lcm_reply_peek(reply.data, reply.size, &info) ||
+            info.request_id != path.request_id || status != SM_LCM_INVALID)
+            abort();
+        if (fuzz_echo_on())
+            puts("another version");
         sm_lcm_bytes_free(&reply);
     } else if (fuzz_echo_on()) {
         puts("not a request");
