@@ -48,6 +48,15 @@ set(SM_PYTHON_ENV
   "SELFMOTION_PLAN=$<TARGET_FILE:selfmotion-plan>")
 set(SM_PYTHON ${Python3_EXECUTABLE})
 
+# A test over real multicast: run through support/needs_multicast.py, which
+# exits 77 (CTest reports "skipped", with the reason) where this host cannot
+# send LCM's multicast to itself, and labelled network.
+function(sm_add_network_test name)
+  add_test(NAME ${name} COMMAND ${SM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/support/needs_multicast.py ${ARGN})
+  set_tests_properties(${name} PROPERTIES SKIP_RETURN_CODE 77)
+  set_property(TEST ${name} APPEND PROPERTY LABELS network)
+endfunction()
+
 add_test(NAME cli COMMAND ${SM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.py)
 
 # The daemon over real LCM, from a C client and from Python.
@@ -59,15 +68,15 @@ target_compile_definitions(test_daemon PRIVATE
   SM_LCM_LOGGER="${SM_LCM_LOGGER}"
   SM_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}")
 add_dependencies(test_daemon selfmotiond selfmotion-plan)
-add_test(NAME daemon COMMAND test_daemon)
-add_test(NAME daemon_python COMMAND ${SM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_daemon.py)
+sm_add_network_test(daemon $<TARGET_FILE:test_daemon>)
+sm_add_network_test(daemon_python ${SM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_daemon.py)
 # The LCM contract: every request field away from its default, over the bus
 # and through the log replay, equal to selfmotion-plan's JSON to the bit;
 # every invalid value refused with the field named.
-add_test(NAME lcm_contract COMMAND ${SM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_lcm_contract.py)
+sm_add_network_test(lcm_contract ${SM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_lcm_contract.py)
 # A session recorded with lcm-logger, checked by selfmotion-plan
 # --lcm-log-check as recorded (it passes) and altered (it names what changed).
-add_test(NAME log_check COMMAND ${SM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_log_check.py)
+sm_add_network_test(log_check ${SM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_log_check.py)
 set_tests_properties(daemon daemon_python lcm_contract log_check PROPERTIES TIMEOUT 180)
 # The same C daemon test with every daemon it starts under valgrind's
 # memcheck: an invalid access or a definite or indirect leak is exit code
@@ -76,7 +85,7 @@ set_tests_properties(daemon daemon_python lcm_contract log_check PROPERTIES TIME
 if(NOT SM_SANITIZE)
   find_program(SM_VALGRIND valgrind)
   if(SM_VALGRIND)
-    add_test(NAME daemon_memcheck COMMAND test_daemon)
+    sm_add_network_test(daemon_memcheck $<TARGET_FILE:test_daemon>)
     set_tests_properties(daemon_memcheck PROPERTIES ENVIRONMENT SM_MEMCHECK=1 TIMEOUT 900)
   else()
     message(STATUS "No valgrind found: the daemon_memcheck test is skipped")
@@ -93,13 +102,14 @@ set_tests_properties(options PROPERTIES TIMEOUT 300 ENVIRONMENT "${SM_PYTHON_ENV
 # test.  Not in the sanitizer build: its libraries need the sanitizers'
 # runtime in whatever links them.
 if(NOT SM_SANITIZE)
-  add_test(NAME install COMMAND ${SM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_install.py)
-  set_tests_properties(install PROPERTIES TIMEOUT 300 LABELS lcm ENVIRONMENT "${SM_PYTHON_ENV}")
+  sm_add_network_test(install ${SM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_install.py)
+  set_tests_properties(install PROPERTIES TIMEOUT 300 ENVIRONMENT "${SM_PYTHON_ENV}")
+  set_property(TEST install APPEND PROPERTY LABELS lcm slow)
 endif()
 
 # The Python tools: figures, and the client against a live daemon.
 add_test(NAME plot COMMAND ${SM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_plot.py)
-add_test(NAME client COMMAND ${SM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_client.py)
+sm_add_network_test(client ${SM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_client.py)
 add_test(NAME spline COMMAND ${SM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_spline.py)
 set_tests_properties(plot client spline PROPERTIES TIMEOUT 180)
 
@@ -131,16 +141,21 @@ endif()
 if(SM_SANITIZE)
   set(SM_SOAK_RSS --no-rss-check)
 endif()
-add_test(NAME soak COMMAND ${SM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/soak.py
-                           $<TARGET_FILE:selfmotiond> --requests 3000 ${SM_SOAK_RSS})
-add_test(NAME restart COMMAND ${SM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/soak.py
-                              $<TARGET_FILE:selfmotiond> --restart --requests 200)
+sm_add_network_test(soak ${SM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/soak.py
+                         $<TARGET_FILE:selfmotiond> --requests 3000 ${SM_SOAK_RSS})
+sm_add_network_test(restart ${SM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/soak.py
+                            $<TARGET_FILE:selfmotiond> --restart --requests 200)
 set_tests_properties(soak restart PROPERTIES TIMEOUT 300)
 
 # What crosses the LCM boundary, to run again in other builds (tools/test.sh:
 # GCC -O3 -flto, whose inlining of LCM's generated code differs from -O2's).
-set_tests_properties(lcm_glue cli daemon daemon_python lcm_contract log_check client fuzz_corpus_lcm
-  PROPERTIES LABELS lcm)
+set_property(TEST lcm_glue cli daemon daemon_python lcm_contract log_check client fuzz_corpus_lcm
+  APPEND PROPERTY LABELS lcm)
+# What takes longer than about 20 s here (ctest -LE slow leaves it out).
+set_property(TEST client fuzz_corpus_json options APPEND PROPERTY LABELS slow)
+if(TEST daemon_memcheck)
+  set_property(TEST daemon_memcheck APPEND PROPERTY LABELS slow)
+endif()
 
 set_tests_properties(cli daemon_python lcm_contract log_check plot client spline soak restart
   PROPERTIES ENVIRONMENT "${SM_PYTHON_ENV}")
