@@ -77,6 +77,7 @@ def soak(args, url):
         return 1
     base = sml.request_from_case(CASE, 0)
     garbage, rng = 0, random.Random(2026)
+    other_versions = {}  # request_id read from junk of 24 bytes or more: answered STATUS_INVALID
     other_type = sml.obstacles_from_case({"obstacles": []}, 1).encode()
     rss = {}  # resident size (kB) when 1000, 2000, ... replies had come
     start = time.monotonic()
@@ -89,7 +90,10 @@ def soak(args, url):
             if sent % args.garbage_every == 0:
                 junk = other_type if garbage % 2 else bytes(rng.randrange(256) for _ in range(rng.randrange(1, 300)))
                 client.lc.publish(sml.PATH, junk)
-                garbage += 1
+                if junk is not other_type and len(junk) >= 24:  # reads as another version's request
+                    other_versions[int.from_bytes(junk[16:24], "big", signed=True)] = junk
+                else:
+                    garbage += 1
         if client.lc.handle_timeout(2000) == 0 and sent == args.requests:
             break  # nothing for 2 s after the last request: whatever is missing is lost
         mark = len(client.replies) // 1000 * 1000
@@ -104,18 +108,26 @@ def soak(args, url):
         for m in msgs:
             name = sml.STATUS_NAMES.get(m.status, str(m.status))
             statuses[name] = statuses.get(name, 0) + 1
-    print("soak: %d requests in %.1f s (%.0f/s), %d garbage packets; replies %s" % (
-        args.requests, seconds, args.requests / seconds, garbage, statuses))
-    check(all(counts.get(i) == 1 for i in range(args.requests)) and len(counts) == args.requests,
+    print("soak: %d requests in %.1f s (%.0f/s), %d garbage packets, %d of another version; replies %s" % (
+        args.requests, seconds, args.requests / seconds, garbage, len(other_versions), statuses))
+    real = {rid: msgs for rid, msgs in client.replies.items() if rid not in other_versions}
+    check(all(counts.get(i) == 1 for i in range(args.requests)) and len(real) == args.requests,
           "every request_id answered exactly once (%d answered, %d more than once)" % (
-              len(counts), sum(1 for c in counts.values() if c > 1)), failures)
-    check(set(statuses) <= {"ok", "infeasible", "busy"}, "only ok, infeasible or busy", failures)
+              len(real), sum(1 for c in counts.values() if c > 1)), failures)
+    check({sml.STATUS_NAMES.get(m.status) for msgs in real.values() for m in msgs} <= {"ok", "infeasible", "busy"},
+          "only ok, infeasible or busy", failures)
+    check(all([m.status for m in client.replies.get(rid, [])] == [sml.joint_trajectory_t.STATUS_INVALID]
+              and "another version" in client.replies[rid][0].message for rid in other_versions),
+          "junk of 24 bytes or more answered once, STATUS_INVALID: another version", failures)
     check(status is not None and status.decode_errors == garbage,
           "decode_errors = garbage sent (%s = %d)" % (status.decode_errors if status else "?", garbage), failures)
+    check(status is not None and status.other_version_requests == len(other_versions),
+          "other_version_requests = junk of 24 bytes or more (%s = %d)" % (
+              status.other_version_requests if status else "?", len(other_versions)), failures)
     check(status is not None and status.requests_received == args.requests,
           "requests_received = requests sent", failures)
-    check(status is not None and status.replies_sent == args.requests,
-          "replies_sent = requests sent (%s)" % (status.replies_sent if status else "?"), failures)
+    check(status is not None and status.replies_sent == args.requests + len(other_versions),
+          "replies_sent = requests sent + other versions (%s)" % (status.replies_sent if status else "?"), failures)
     if len(rss) >= 3 and not args.no_rss_check:
         # A leak grows the daemon in every stretch of 1000 requests; the
         # allocator's own growth comes in steps, in one stretch or another.

@@ -159,11 +159,14 @@ class Client(unittest.TestCase):
 
     def test_daemon_warns_when_traffic_can_leave_the_host(self):
         """ttl above 0 is warned of at start.  The address is not a valid
-        group, so LCM refuses it right after and nothing is ever sent."""
+        group, so LCM refuses it right after (exit 2, with what to fix) and
+        nothing is ever sent."""
         for ttl, warned in (("2", True), ("0", False)):
             p = subprocess.run([DAEMON, "--lcm-url", "udpm://300.1.1.1:7667?recv_buf_size=65536&ttl=" + ttl],
                                capture_output=True, text=True, timeout=30)
-            self.assertEqual(p.returncode, 3, p.stderr)
+            self.assertEqual(p.returncode, 2, p.stderr)
+            self.assertIn("cannot open LCM at udpm://300.1.1.1:7667", p.stderr)
+            self.assertIn("not udpm://GROUP:PORT?options with a dotted IPv4 group", p.stderr)
             self.assertEqual("ttl=%s sends requests and replies beyond this host" % ttl in p.stderr, warned, p.stderr)
 
     def test_times_out_without_a_daemon(self):
@@ -273,6 +276,45 @@ class Resends(unittest.TestCase):
         sends = [t for t, data in sent if sml.path_request_t.decode(data).request_id == me]
         for t in busy:
             self.assertTrue(any(0.2 <= u - t < 1.0 for u in sends), (t, sends))
+
+    def test_resends_after_unavailable_to_the_next_daemon(self):
+        """A daemon stopped with the client's request in its queue answers it
+        UNAVAILABLE; the client sends it again, and the daemon started in
+        its place plans it."""
+        args = [DAEMON, "--lcm-url", self.BUSY_URL, "--log-level", "error", "--workers", "1", "--drain-seconds", "0"]
+        first = subprocess.Popen(args)
+        watch = sml.Client(self.BUSY_URL)
+        deadline = time.monotonic() + 30
+        while watch.status is None:
+            self.assertLess(time.monotonic(), deadline, "the daemon did not start")
+            watch.pump(0.1)
+        case = long_case(4000)
+        watch.publish(sml.OBSTACLES, sml.obstacles_from_case(case, 1))
+        watch.publish(sml.PATH, sml.request_from_case(case, 1))
+        while not watch.progress.get(1):
+            self.assertLess(time.monotonic(), deadline, "the long plan is not planning")
+            watch.pump(0.05)
+        lc, sent = self.listen(self.BUSY_URL)
+        replies = self.client_replies(lc)
+        client = subprocess.Popen([CLIENT, "--lcm-url", self.BUSY_URL, "--retry-after", "0.5", "--timeout", "30",
+                                   "--quiet", case_path("paper-I")], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                                  text=True)
+        while not sent:
+            self.assertLess(time.monotonic(), deadline, "the client sent nothing")
+            lc.handle_timeout(20)
+        lc.handle_timeout(100)
+        first.terminate()
+        self.assertEqual(first.wait(timeout=30), 0)
+        second = subprocess.Popen(args)
+        self.addCleanup(lambda: (second.terminate(), second.wait(timeout=60)))
+        while client.poll() is None:
+            lc.handle_timeout(20)
+        err = client.communicate()[1]
+        self.assertEqual(client.returncode, 0, err)
+        me = sml.path_request_t.decode(sent[0][1]).request_id
+        statuses = [m.status for _, m in replies if m.request_id == me]
+        self.assertEqual(statuses[0], sml.joint_trajectory_t.STATUS_UNAVAILABLE)
+        self.assertEqual(statuses[-1], sml.joint_trajectory_t.STATUS_OK)
 
     def test_exit_4_while_the_daemon_stays_busy(self):
         self.busy_daemon(6000)  # some 3 s each: past the client's timeout

@@ -364,17 +364,41 @@ static int decode_errors_seen(session *s, const void *arg)
     return s->status_count && s->status.decode_errors >= 1;
 }
 
-/* Garbage is counted, never fatal; invalid content is answered with the
- * field's name; a retry gets the cached reply without a second plan. */
+/* A request of another version of path_request_t: its own fingerprint,
+ * then utime and request_id as every version has them, then whatever that
+ * version carries. */
+static void publish_other_version(session *s, int64_t request_id)
+{
+    unsigned char buf[64];
+    memset(buf, 0x5a, sizeof buf);
+    uint64_t fields[3] = {0x0123456789abcdefull, 1234567, (uint64_t)request_id};
+    for (int f = 0; f < 3; f++)
+        for (int b = 0; b < 8; b++)
+            buf[8 * f + b] = (unsigned char)(fields[f] >> (56 - 8 * b));
+    lcm_publish(s->lcm, "SELFMOTION_PATH", buf, sizeof buf);
+}
+
+/* Garbage is counted, never fatal; another version's request is answered
+ * STATUS_INVALID with this one named, and counted apart; invalid content
+ * is answered with the field's name; a retry gets the cached reply
+ * without a second plan. */
 static void test_bad_input_and_retries(void **state)
 {
     (void)state;
     session *s = start_daemon(1, NULL);
-    static const char garbage[] = "definitely not a path_request_t";
+    static const char garbage[] = "not a request"; /* too short for utime and request_id */
     lcm_publish(s->lcm, "SELFMOTION_PATH", garbage, sizeof garbage);
     lcm_publish(s->lcm, "SELFMOTION_OBSTACLES", garbage, 5);
     assert_true(pump_until(s, decode_errors_seen, NULL, 5.0));
     publish_crafted_counts(s);
+
+    publish_other_version(s, 31);
+    const selfmotion_joint_trajectory_t *old = wait_reply(s, 31, 5.0);
+    assert_non_null(old);
+    assert_int_equal(old->status, SELFMOTION_JOINT_TRAJECTORY_T_STATUS_INVALID);
+    assert_non_null(strstr(old->message, "fingerprint 0123456789abcdef is another version"));
+    assert_non_null(strstr(old->message, "selfmotion.path_request_t of selfmotion " SM_VERSION));
+    assert_int_equal(old->num_samples, 0);
 
     sm_json_request in;
     assert_true(load_case("paper-I", &in));
@@ -421,11 +445,12 @@ static void test_bad_input_and_retries(void **state)
     int want = s->status_count + 2;
     assert_true(pump_until(s, have_status, &want, 5.0));
     assert_true(s->status.decode_errors == 2 + CRAFTED_PACKETS);
+    assert_true(s->status.other_version_requests == 1);
     assert_true(s->status.duplicate_requests == 1);
     assert_true(s->status.invalid_requests == 3);
     assert_true(s->status.invalid_obstacle_sets == 1);
     assert_true(s->status.requests_received == 5);
-    assert_true(s->status.replies_sent == 5);
+    assert_true(s->status.replies_sent == 6);
     sm_json_request_free(&in);
     assert_int_equal(stop_daemon(s), 0);
 }

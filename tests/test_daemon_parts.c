@@ -1,18 +1,21 @@
 /* The daemon's parts on their own, with neither the bus nor a fork: the
  * reply cache and its join rule (when a retry is joined to the reply in
  * flight, answered again from the cache, or planned anew, and what the
- * cache keeps), the queue, and the outbox, which keeps the order of what it
- * is handed but only the newest progress report of each request. */
+ * cache keeps), the queue, the outbox, which keeps the order of what it
+ * is handed but only the newest progress report of each request, and the
+ * network checks behind the daemon's start-up diagnostics. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <stdio.h>
 
 #include <cmocka.h>
 
 #include <string.h>
 
 #include "cache.h"
+#include "netcheck.h"
 #include "outbox.h"
 #include "queue.h"
 #include "selfmotion_plan_progress_t.h"
@@ -259,6 +262,77 @@ static void test_outbox_keeps_the_newest_progress(void **state)
     sm_out_item_free(sm_outbox_take(&o));
 }
 
+/* ---- the network checks ---- */
+
+/* /proc/net/route as this machine has it (a default route via eth0), as a
+ * host with only a LAN route has it, and with a multicast route on lo. */
+static const char header[] = "Iface\tDestination\tGateway \tFlags\tRefCnt\tUse\tMetric\tMask\t\tMTU\tWindow\tIRTT\n";
+static const char default_route[] = "eth0\t00000000\t010200C0\t0003\t0\t0\t0\t00000000\t0\t0\t0\n";
+static const char lan_route[] = "eth0\t000200C0\t00000000\t0001\t0\t0\t0\t00FFFFFF\t0\t0\t0\n";
+static const char lo_multicast[] = "lo\t000000E0\t00000000\t0001\t0\t0\t0\t000000F0\t0\t0\t0\n";
+static const char lo_multicast_down[] = "lo\t000000E0\t00000000\t0000\t0\t0\t0\t000000F0\t0\t0\t0\n";
+
+static int covers(const char *a, const char *b, const unsigned char g[4])
+{
+    char table[1024];
+    snprintf(table, sizeof table, "%s%s%s", header, a, b);
+    return sm_net_route_covers(table, g);
+}
+
+static void test_routes_that_carry_multicast(void **state)
+{
+    (void)state;
+    unsigned char g[4], lan[4] = {192, 0, 2, 17};
+    assert_true(sm_net_udpm_group("udpm://239.255.76.67:7667?ttl=0", g));
+    assert_true(g[0] == 239 && g[1] == 255 && g[2] == 76 && g[3] == 67);
+    assert_false(sm_net_udpm_group("udpm://300.1.1.1:7667", g));
+    assert_false(sm_net_udpm_group("tcpq://239.255.76.67:7700", g));
+    assert_true(sm_net_udpm_group("udpm://239.255.76.67:7667", g));
+
+    assert_true(covers(default_route, lan_route, g));
+    assert_true(covers(lan_route, lo_multicast, g));
+    assert_false(covers(lan_route, "", g)); /* the LAN's only: no way to the group */
+    assert_false(covers("", "", g));        /* a network namespace's empty table */
+    assert_false(covers(lan_route, lo_multicast_down, g));
+    assert_true(covers(lan_route, "", lan));
+    assert_false(covers(lo_multicast, "", lan));
+}
+
+static void test_open_failures_are_explained(void **state)
+{
+    (void)state;
+    char table[512], msg[1024];
+    snprintf(table, sizeof table, "%s%s", header, lan_route);
+    sm_net_explain_open_failure("udpm://239.255.76.67:7667?ttl=0", table, msg, sizeof msg);
+    assert_non_null(strstr(msg, "no route for the multicast group 239.255.76.67"));
+    assert_non_null(strstr(msg, "sudo ip route add 224.0.0.0/4 dev lo"));
+    assert_non_null(strstr(msg, "lo0"));
+    snprintf(table, sizeof table, "%s%s", header, default_route);
+    sm_net_explain_open_failure("udpm://239.255.76.67:7667?ttl=0", table, msg, sizeof msg);
+    assert_null(strstr(msg, "no route"));
+    assert_non_null(strstr(msg, "tcpq://"));
+    sm_net_explain_open_failure("udpm://300.1.1.1:7667", table, msg, sizeof msg);
+    assert_non_null(strstr(msg, "dotted IPv4 group"));
+    sm_net_explain_open_failure("udpm://239.255.76.67:7667", NULL, msg, sizeof msg); /* not Linux */
+    assert_null(strstr(msg, "no route"));
+    sm_net_explain_open_failure("tcpq://nowhere:1", table, msg, sizeof msg);
+    assert_non_null(strstr(msg, "check the provider"));
+}
+
+static void test_capped_receive_buffers_are_named(void **state)
+{
+    (void)state;
+    char msg[1024];
+    const char *url = "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=8388608";
+    assert_int_equal(sm_net_recv_buf_size(url), 8388608);
+    assert_int_equal(sm_net_recv_buf_size("udpm://239.255.76.67:7667?ttl=0"), 0);
+    assert_true(sm_net_recv_buf_warning(url, 4194304, msg, sizeof msg));
+    assert_non_null(strstr(msg, "sudo sysctl -w net.core.rmem_max=8388608"));
+    assert_non_null(strstr(msg, "caps it at 4194304"));
+    assert_false(sm_net_recv_buf_warning(url, 8388608, msg, sizeof msg));
+    assert_false(sm_net_recv_buf_warning("udpm://239.255.76.67:7667?ttl=0", 4096, msg, sizeof msg));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -269,6 +343,9 @@ int main(void)
         cmocka_unit_test(test_a_request_in_flight_keeps_its_entry),
         cmocka_unit_test(test_queue_is_first_in_first_out_and_bounded),
         cmocka_unit_test(test_outbox_keeps_the_newest_progress),
+        cmocka_unit_test(test_routes_that_carry_multicast),
+        cmocka_unit_test(test_open_failures_are_explained),
+        cmocka_unit_test(test_capped_receive_buffers_are_named),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

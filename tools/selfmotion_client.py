@@ -9,7 +9,9 @@ obstacles are published as an obstacle set, then the request; a live
 progress bar follows SELFMOTION_PROGRESS.  The request is sent again, with
 the same request_id and bytes, whenever nothing (no progress, no reply) has
 come for --retry-after seconds (doubling with each resend) and the daemon's
-heartbeat does not show it busy, or when the daemon answered BUSY; a reply
+heartbeat does not show it busy, or when the daemon answered BUSY or
+UNAVAILABLE (it was stopping: another daemon of the fleet, or the one
+restarted, takes the copy); a reply
 planned against another obstacle set than this client's (the daemon
 restarted, or another client published one in between) makes it publish its
 set again and retry.  After --timeout seconds with no reply and no progress
@@ -24,7 +26,8 @@ as selfmotion-plan reads it, so an invalid one never reaches the bus.
 
 Exit code (as selfmotion-plan): 0 ok, 1 infeasible, 2 invalid (request or
 command line), 3 internal error, 4 no plan: no reply within --timeout of the
-last progress, or still BUSY.  With several cases, the largest."""
+last progress, still BUSY or UNAVAILABLE, or the request's deadline_ms came
+with no feasible plan (timeout).  With several cases, the largest."""
 import argparse
 import json
 import os
@@ -126,7 +129,8 @@ class Exchange:
     to MAX_BACKOFF times --retry-after, unless the daemon's last heartbeat
     says it is busy (its queue or workers may hold this request: another
     copy would only queue up behind it); and a quarter of a second after a
-    BUSY reply (the daemon did not take it), whatever the heartbeat says.  A reply
+    BUSY or UNAVAILABLE reply (the daemon did not plan it), whatever the
+    heartbeat says.  A reply
     planned against another obstacle set than ours brings our set and the
     request again, at most once per --retry-after, since several stale
     replies can be on their way.  The deadline is --timeout after the last
@@ -171,6 +175,9 @@ class Exchange:
                 if m.status == sml.joint_trajectory_t.STATUS_BUSY:
                     # not taken: worth another try soon, whatever the heartbeat says
                     busy_at, self.why = now, "the daemon stayed busy"
+                elif m.status == sml.joint_trajectory_t.STATUS_UNAVAILABLE:
+                    # taken by a daemon that stopped: the copy goes to whoever runs now
+                    busy_at, self.why = now, "the daemon stopped (unavailable) and no other answered"
                 elif args.bus_obstacles or m.obstacles_utime == self.set_utime:
                     return m, now - start
                 elif now - self.set_sent >= args.retry_after:

@@ -12,6 +12,7 @@ typedef struct {
     sm_lcm_path path;
     sm_lcm_obstacles *obstacles; /* a reference held for the job */
     sm_cache_entry *entry;       /* where its reply goes */
+    double queued_at;            /* monotonic seconds */
 } sm_job;
 
 typedef struct {

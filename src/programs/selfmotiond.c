@@ -3,9 +3,16 @@
  *
  * One LCM thread runs lcm_get_fileno + poll with a timeout (so heartbeats
  * keep going); its handlers decode, look the request up in the reply cache
- * and enqueue it.  Worker threads plan, each with its own sm_planner, and
- * hand the encoded replies back through an outbox and a wake-up pipe: every
- * LCM call stays on the LCM thread. */
+ * and enqueue it.
+ * Worker threads plan, each with its own sm_planner, and hand the encoded
+ * replies back through an outbox and a wake-up pipe: every LCM call stays
+ * on the LCM thread.
+ *
+ * A stop (SIGINT, SIGTERM) is bounded: the queue is answered
+ * STATUS_UNAVAILABLE at once, the plans running get --drain-seconds to
+ * finish, and those still running then are stopped and answered
+ * STATUS_UNAVAILABLE too, so every request taken has its reply before the
+ * supervisor's allowance runs out. */
 #include <errno.h>
 #include <fcntl.h>
 #include <poll.h>
@@ -22,6 +29,7 @@
 
 #include <selfmotion/lcm.h>
 #include "cache.h"
+#include "netcheck.h"
 #include "outbox.h"
 #include "queue.h"
 
@@ -32,6 +40,7 @@
  * second, however fast a client retries. */
 #define REPLY_AGAIN_AFTER 0.5
 #define LCM_QUEUE_MESSAGES 8192
+#define MAX_WORKERS 64
 
 static const char usage[] =
     "usage: selfmotiond [options]\n"
@@ -42,14 +51,18 @@ static const char usage[] =
     "                        beyond it a request is answered STATUS_BUSY at once\n"
     "  --cache N             replies kept for retried request_ids (default 256),\n"
     "  --cache-mb M          and at most M MB of them (default 64)\n"
+    "  --max-plan-seconds S  cap on any one plan, from when it leaves the queue; a\n"
+    "                        request's deadline_ms applies if sooner (default 10, 0: none)\n"
+    "  --drain-seconds S     on a stop, how long running plans may finish (default 5)\n"
     "  --log-level L         error, warn, info or debug (default info)\n"
     "  --version, --help\n"
     "Channels: SELFMOTION_PATH and SELFMOTION_OBSTACLES in; SELFMOTION_TRAJECTORY,\n"
     "SELFMOTION_PROGRESS and SELFMOTION_STATUS (once a second) out.\n"
-    "SIGINT or SIGTERM: stop taking requests, publish the replies of those already\n"
-    "taken, exit 0.  A second signal exits at once with code 1.\n"
-    "Exit codes: 0 stopped by a signal, 1 second signal, 2 bad command line,\n"
-    "3 LCM or the system failed.\n";
+    "SIGINT or SIGTERM: stop taking requests, answer those queued\n"
+    "STATUS_UNAVAILABLE, give running plans --drain-seconds, stop the rest (also\n"
+    "STATUS_UNAVAILABLE), exit 0.  A second signal exits at once with code 1.\n"
+    "Exit codes: 0 stopped by a signal, 1 second signal, 2 bad command line or\n"
+    "LCM could not be opened (the log says why and the fix), 3 the system failed.\n";
 
 /* ---- logging ---- */
 
@@ -61,7 +74,7 @@ static void logf_(int level, const char *fmt, ...)
     static const char *names[] = {"error", "warn", "info", "debug"};
     if (level > log_level)
         return;
-    char text[1024];
+    char text[2048];
     va_list ap;
     va_start(ap, fmt);
     vsnprintf(text, sizeof text, fmt, ap);
@@ -87,6 +100,7 @@ static int64_t utime_now(void)
 typedef struct {
     const char *url, *prefix;
     int workers, queue_capacity, cache_capacity, cache_mb;
+    double max_plan_seconds, drain_seconds;
 } options;
 
 typedef struct {
@@ -94,11 +108,12 @@ typedef struct {
     lcm_t *lcm;
     char ch_path[256], ch_obstacles[256], ch_trajectory[256], ch_progress[256], ch_status[256];
     int wake[2]; /* workers and signals write a byte here */
+    sm_planner *planners[MAX_WORKERS]; /* one per worker; sm_planner_stop from here */
 
     pthread_mutex_t lock; /* everything below */
     pthread_cond_t work;
     sm_job_queue queue;
-    int in_flight, shutting_down;
+    int in_flight, shutting_down, next_worker;
     sm_reply_cache cache;
     sm_outbox outbox;
     sm_lcm_obstacles *obstacles; /* the newest set; NULL before any */
@@ -174,11 +189,31 @@ static void on_progress(void *ctx, const sm_progress *p)
     wake_lcm_thread(pc->d);
 }
 
-static void finish_job(daemon_state *d, sm_job *jb, sm_lcm_bytes reply, int status, double ms,
-                       progress_ctx *pc)
+/* How one plan ended, for the counters. */
+typedef struct {
+    int status, planned, deadline_reached;
+    double ms;
+} plan_end;
+
+static int64_t job_obstacles_utime(const sm_job *jb)
+{
+    return jb->obstacles ? sm_lcm_obstacles_utime(jb->obstacles) : 0;
+}
+
+/* The reply to a request taken and not planned: the daemon is stopping. */
+static int encode_unavailable(const sm_job *jb, const char *why, sm_lcm_bytes *out)
+{
+    char msg[256];
+    snprintf(msg, sizeof msg, "unavailable: daemon stopping: %s; resend it to another daemon or after "
+                              "the restart", why);
+    return sm_lcm_encode_bare_reply(jb->path.request_id, job_obstacles_utime(jb), utime_now(),
+                                    SM_LCM_UNAVAILABLE, msg, out);
+}
+
+static void finish_job(daemon_state *d, sm_job *jb, sm_lcm_bytes reply, plan_end end, progress_ctx *pc)
 {
     sm_lcm_bytes done = {NULL, 0};
-    if (status == SM_LCM_OK || status == SM_LCM_INFEASIBLE) /* it was planned: close its progress */
+    if (end.planned) /* close its progress */
         sm_lcm_encode_progress(jb->path.request_id, utime_now(), &pc->last, 1, &done);
     pthread_mutex_lock(&d->lock);
     if (done.data)
@@ -187,22 +222,44 @@ static void finish_job(daemon_state *d, sm_job *jb, sm_lcm_bytes reply, int stat
     queue_reply(d, sm_lcm_bytes_copy(&reply), jb->path.request_id);
     d->in_flight--;
     d->plans++;
-    d->plan_ms_total += ms;
-    if (ms > d->counters.max_plan_ms)
-        d->counters.max_plan_ms = ms;
-    d->counters.invalid_requests += status == SM_LCM_INVALID;
+    d->plan_ms_total += end.ms;
+    if (end.ms > d->counters.max_plan_ms)
+        d->counters.max_plan_ms = end.ms;
+    d->counters.invalid_requests += end.status == SM_LCM_INVALID;
+    d->counters.timeouts += end.status == SM_LCM_TIMEOUT;
+    d->counters.unavailable_replies += end.status == SM_LCM_UNAVAILABLE;
+    d->counters.deadlines_reached += end.deadline_reached;
     pthread_mutex_unlock(&d->lock);
     wake_lcm_thread(d);
+}
+
+/* Plans one job; a plan the stop cut short is not given as a plan. */
+static sm_lcm_bytes plan_job(sm_planner *planner, const sm_job *jb, progress_ctx *pc, plan_end *end)
+{
+    double t0 = sm_seconds_now();
+    sm_lcm_bytes reply;
+    end->status = sm_lcm_answer(planner, &jb->path, jb->obstacles, utime_now(), t0 - jb->queued_at, &reply,
+                                &pc->last);
+    end->ms = 1e3 * (sm_seconds_now() - t0);
+    end->planned = end->status == SM_LCM_OK || end->status == SM_LCM_INFEASIBLE || end->status == SM_LCM_TIMEOUT;
+    end->deadline_reached = sm_planner_deadline_reached(planner);
+    if (sm_planner_was_stopped(planner)) {
+        sm_lcm_bytes_free(&reply);
+        end->status = encode_unavailable(jb, "its plan was stopped at --drain-seconds", &reply);
+        end->deadline_reached = 0;
+    }
+    if (!reply.data)
+        end->status = sm_lcm_encode_bare_reply(jb->path.request_id, 0, utime_now(), SM_LCM_INTERNAL,
+                                               "out of memory", &reply);
+    return reply;
 }
 
 static void *worker_main(void *arg)
 {
     daemon_state *d = arg;
-    sm_planner *planner = sm_planner_create();
-    if (!planner) {
-        logf_(LOG_ERROR, "out of memory: a worker could not start");
-        return NULL;
-    }
+    pthread_mutex_lock(&d->lock);
+    sm_planner *planner = d->planners[d->next_worker++];
+    pthread_mutex_unlock(&d->lock);
     for (;;) {
         pthread_mutex_lock(&d->lock);
         while (d->queue.len == 0 && !d->shutting_down)
@@ -217,19 +274,13 @@ static void *worker_main(void *arg)
 
         progress_ctx pc = {d, jb.path.request_id, sm_seconds_now(), {0}, 0};
         sm_planner_set_progress(planner, on_progress, &pc);
-        double t0 = sm_seconds_now();
-        sm_lcm_bytes reply;
-        int status = sm_lcm_answer(planner, &jb.path, jb.obstacles, utime_now(), 0.0, &reply, &pc.last);
-        double ms = 1e3 * (sm_seconds_now() - t0);
-        if (!reply.data)
-            status = sm_lcm_encode_bare_reply(jb.path.request_id, 0, utime_now(), SM_LCM_INTERNAL,
-                                              "out of memory", &reply);
+        plan_end end;
+        sm_lcm_bytes reply = plan_job(planner, &jb, &pc, &end);
         logf_(LOG_DEBUG, "request %lld (%s): status %d in %.2f ms", (long long)jb.path.request_id,
-              jb.path.name, status, ms);
+              jb.path.name, end.status, end.ms);
         sm_lcm_obstacles_release(jb.obstacles);
-        finish_job(d, &jb, reply, status, ms, &pc);
+        finish_job(d, &jb, reply, end, &pc);
     }
-    sm_planner_destroy(planner);
     return NULL;
 }
 
@@ -277,12 +328,28 @@ static void reply_busy(daemon_state *d, const sm_lcm_path *path, int64_t obstacl
     publish_reply(d, &b, 1);
 }
 
+/* A client built from another version of the types: told so, as its
+ * request_id still reads. */
+static void reply_other_version(daemon_state *d, const sm_lcm_path *path, const char *channel)
+{
+    pthread_mutex_lock(&d->lock);
+    d->counters.other_version_requests++;
+    pthread_mutex_unlock(&d->lock);
+    logf_(LOG_WARN, "%s: request %lld: %s", channel, (long long)path->request_id, path->error);
+    sm_lcm_bytes b;
+    sm_lcm_encode_bare_reply(path->request_id, 0, utime_now(), SM_LCM_INVALID, path->error, &b);
+    publish_reply(d, &b, 0);
+}
+
 static void on_path(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
 {
     daemon_state *d = user;
     static sm_lcm_path path; /* large; the LCM thread is the only user */
     if (!sm_lcm_path_decode(rbuf->data, (int)rbuf->data_size, &path)) {
-        count_decode_error(d, channel, rbuf->data_size, "a path_request_t");
+        if (sm_lcm_path_other_version(rbuf->data, (int)rbuf->data_size, &path))
+            reply_other_version(d, &path, channel);
+        else
+            count_decode_error(d, channel, rbuf->data_size, "a path_request_t");
         return;
     }
     sm_lcm_bytes cached = {NULL, 0};
@@ -302,6 +369,7 @@ static void on_path(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
         jb->path = path;
         jb->obstacles = sm_lcm_obstacles_retain(d->obstacles);
         jb->entry = sm_cache_claim(&d->cache, path.request_id, path.digest, d->obstacle_set);
+        jb->queued_at = sm_seconds_now();
         pthread_cond_signal(&d->work);
     }
     pthread_mutex_unlock(&d->lock);
@@ -406,27 +474,67 @@ static void drain_pipe(int fd)
     }
 }
 
+/* Stopping: every request still queued is answered now, unplanned. */
+static void answer_queued_unavailable(daemon_state *d)
+{
+    sm_job jb;
+    pthread_mutex_lock(&d->lock);
+    d->counters.stopping = 1;
+    while (sm_queue_pop(&d->queue, &jb)) {
+        sm_lcm_bytes b;
+        encode_unavailable(&jb, "not planned", &b);
+        sm_cache_done(&d->cache, jb.entry, b, sm_seconds_now());
+        queue_reply(d, sm_lcm_bytes_copy(&b), jb.path.request_id);
+        d->counters.unavailable_replies++;
+        sm_lcm_obstacles_release(jb.obstacles);
+    }
+    pthread_mutex_unlock(&d->lock);
+}
+
+typedef struct {
+    int stopping, plans_stopped;
+    double stop_at; /* when the running plans are stopped */
+} drain;
+
+/* The stop's steps, as their times come; the heartbeat that says it is
+ * stopping goes out at once. */
+static void drain_step(daemon_state *d, lcm_subscription_t *subs[2], drain *dr, double now, double *next_status)
+{
+    if (stop_requested && !dr->stopping) {
+        dr->stopping = 1;
+        lcm_unsubscribe(d->lcm, subs[0]);
+        lcm_unsubscribe(d->lcm, subs[1]);
+        answer_queued_unavailable(d);
+        dr->stop_at = now + d->opt.drain_seconds;
+        *next_status = now;
+        logf_(LOG_INFO, "stopping: no new requests; those queued answered STATUS_UNAVAILABLE; running "
+                        "plans have %g s", d->opt.drain_seconds);
+    }
+    if (dr->stopping && !dr->plans_stopped && now >= dr->stop_at) {
+        dr->plans_stopped = 1;
+        for (int i = 0; i < d->opt.workers; i++)
+            sm_planner_stop(d->planners[i]);
+        logf_(LOG_INFO, "drain time up: the plans still running are stopped");
+    }
+}
+
 static int run_loop(daemon_state *d, lcm_subscription_t *subs[2])
 {
     double started = sm_seconds_now(), next_status = started;
-    int lcm_fd = lcm_get_fileno(d->lcm), stopping = 0;
+    int lcm_fd = lcm_get_fileno(d->lcm);
+    drain dr = {0, 0, 0.0};
     for (;;) {
         double now = sm_seconds_now();
+        drain_step(d, subs, &dr, now, &next_status);
+        if (dr.stopping && drained(d))
+            break;
         if (now >= next_status) {
             publish_status(d, started);
             next_status = now + 1.0;
         }
-        if (stop_requested && !stopping) {
-            stopping = 1;
-            lcm_unsubscribe(d->lcm, subs[0]);
-            lcm_unsubscribe(d->lcm, subs[1]);
-            logf_(LOG_INFO, "stopping: no new requests; finishing those taken");
-        }
-        if (stopping && drained(d))
-            break;
+        double wake_at = dr.stopping && !dr.plans_stopped && dr.stop_at < next_status ? dr.stop_at : next_status;
         struct pollfd fds[2] = {{lcm_fd, POLLIN, 0}, {d->wake[0], POLLIN, 0}};
-        int timeout = (int)(1e3 * (next_status - now)) + 1;
-        int n = poll(fds, 2, timeout);
+        int n = poll(fds, 2, (int)(1e3 * (wake_at - now)) + 1);
         if (n < 0 && errno != EINTR) {
             logf_(LOG_ERROR, "poll: %s", strerror(errno));
             return 3;
@@ -456,10 +564,21 @@ static int parse_int(const char *s, int lo, int hi, int *out)
     return 1;
 }
 
+static int parse_seconds(const char *s, double *out)
+{
+    char *end;
+    errno = 0;
+    double v = strtod(s, &end);
+    if (errno || *end || end == s || !(v >= 0.0 && v <= 86400.0))
+        return 0;
+    *out = v;
+    return 1;
+}
+
 static int parse_args(int argc, char **argv, options *o)
 {
     const char *env = getenv("LCM_DEFAULT_URL");
-    *o = (options){env && *env ? env : DEFAULT_URL, "", 1, 64, 256, 64};
+    *o = (options){env && *env ? env : DEFAULT_URL, "", 1, 64, 256, 64, 10.0, 5.0};
     for (int i = 1; i < argc; i += 2) { /* every flag but --help and --version takes a value */
         const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
         int ok = v != NULL;
@@ -477,7 +596,11 @@ static int parse_args(int argc, char **argv, options *o)
             ok = strspn(v, "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_/-") == strlen(v);
         }
         else if (strcmp(a, "--workers") == 0 && ok)
-            ok = parse_int(v, 1, 64, &o->workers);
+            ok = parse_int(v, 1, MAX_WORKERS, &o->workers);
+        else if (strcmp(a, "--max-plan-seconds") == 0 && ok)
+            ok = parse_seconds(v, &o->max_plan_seconds);
+        else if (strcmp(a, "--drain-seconds") == 0 && ok)
+            ok = parse_seconds(v, &o->drain_seconds);
         else if (strcmp(a, "--queue") == 0 && ok)
             ok = parse_int(v, 1, 100000, &o->queue_capacity);
         else if (strcmp(a, "--cache") == 0 && ok)
@@ -518,6 +641,11 @@ static int init_state(daemon_state *d)
     d->counters.version = SM_VERSION;
     d->counters.queue_capacity = d->opt.queue_capacity;
     d->counters.workers = d->opt.workers;
+    for (int i = 0; i < d->opt.workers; i++) {
+        if (!(d->planners[i] = sm_planner_create()))
+            return 0;
+        sm_planner_set_time_limit(d->planners[i], d->opt.max_plan_seconds);
+    }
     if (!queued || !cached || pipe(d->wake) != 0)
         return 0;
     fcntl(d->wake[0], F_SETFL, O_NONBLOCK);
@@ -552,6 +680,24 @@ static void warn_if_exposed(const char *url)
                   url, strtol(p + 4, NULL, 10));
 }
 
+/* Before LCM opens: a receive buffer the kernel will not give. */
+static void warn_if_buffer_capped(const char *url)
+{
+    char text[64], msg[1024];
+    if (sm_net_read_text("/proc/sys/net/core/rmem_max", text, sizeof text) &&
+        sm_net_recv_buf_warning(url, strtol(text, NULL, 10), msg, sizeof msg))
+        logf_(LOG_WARN, "%s", msg);
+}
+
+static void explain_open_failure(const char *url)
+{
+    static char routes[1 << 16];
+    char why[1024];
+    int have = sm_net_read_text("/proc/net/route", routes, sizeof routes);
+    sm_net_explain_open_failure(url, have ? routes : NULL, why, sizeof why);
+    logf_(LOG_ERROR, "cannot open LCM at %s: %s", url, why);
+}
+
 int main(int argc, char **argv)
 {
     static daemon_state d;
@@ -563,10 +709,11 @@ int main(int argc, char **argv)
     }
     install_signals(d.wake[1]);
     warn_if_exposed(d.opt.url);
+    warn_if_buffer_capped(d.opt.url);
     d.lcm = lcm_create(d.opt.url);
     if (!d.lcm) {
-        logf_(LOG_ERROR, "cannot open LCM at %s", d.opt.url);
-        return 3;
+        explain_open_failure(d.opt.url);
+        return 2;
     }
     lcm_subscription_t *subs[2] = {lcm_subscribe(d.lcm, d.ch_path, on_path, &d),
                                    lcm_subscribe(d.lcm, d.ch_obstacles, on_obstacles, &d)};
@@ -578,7 +725,7 @@ int main(int argc, char **argv)
     lcm_subscription_set_queue_capacity(subs[1], LCM_QUEUE_MESSAGES);
     sm_lcm_prepare(); /* before any thread encodes */
 
-    pthread_t threads[64];
+    pthread_t threads[MAX_WORKERS];
     int started = 0;
     while (started < d.opt.workers && pthread_create(&threads[started], NULL, worker_main, &d) == 0)
         started++;
@@ -597,6 +744,8 @@ int main(int argc, char **argv)
     for (int i = 0; i < started; i++)
         pthread_join(threads[i], NULL);
     publish_outbox(&d);
+    for (int i = 0; i < d.opt.workers; i++)
+        sm_planner_destroy(d.planners[i]);
     logf_(LOG_INFO, "stopped: %lld requests, %lld replies", (long long)d.counters.requests_received,
           (long long)d.counters.replies_sent);
     lcm_destroy(d.lcm);
