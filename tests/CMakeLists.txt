@@ -78,9 +78,10 @@ sm_add_network_test(lcm_contract ${SM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_l
 # --lcm-log-check as recorded (it passes) and altered (it names what changed).
 sm_add_network_test(log_check ${SM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_log_check.py)
 # Under a supervisor: deadlines, the queue time, a bounded stop, start-up
-# diagnostics.
+# diagnostics.  Several daemons on one bus sharing the requests.
 sm_add_network_test(supervised ${SM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_supervised.py)
-set_tests_properties(daemon daemon_python lcm_contract log_check supervised PROPERTIES TIMEOUT 180)
+sm_add_network_test(fleet ${SM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_fleet.py)
+set_tests_properties(daemon daemon_python lcm_contract log_check supervised fleet PROPERTIES TIMEOUT 180)
 # The same C daemon test with every daemon it starts under valgrind's
 # memcheck: an invalid access or a definite or indirect leak is exit code
 # 99, which the test's every stop checks.  Not in the sanitizer build
@@ -153,12 +154,12 @@ set_tests_properties(soak restart PROPERTIES TIMEOUT 300)
 # What crosses the LCM boundary, to run again in other builds (tools/test.sh:
 # GCC -O3 -flto, whose inlining of LCM's generated code differs from -O2's).
 set_property(TEST lcm_glue cli daemon daemon_python lcm_contract log_check client fuzz_corpus_lcm supervised
-  APPEND PROPERTY LABELS lcm)
+  fleet APPEND PROPERTY LABELS lcm)
 # What takes longer than about 20 s here (ctest -LE slow leaves it out).
-set_property(TEST client supervised fuzz_corpus_json options APPEND PROPERTY LABELS slow)
+set_property(TEST client fleet supervised fuzz_corpus_json options APPEND PROPERTY LABELS slow)
 if(TEST daemon_memcheck)
   set_property(TEST daemon_memcheck APPEND PROPERTY LABELS slow)
 endif()
 
-set_tests_properties(cli daemon_python lcm_contract log_check plot client spline soak restart supervised
+set_tests_properties(cli daemon_python lcm_contract log_check plot client spline soak restart supervised fleet
   PROPERTIES ENVIRONMENT "${SM_PYTHON_ENV}")

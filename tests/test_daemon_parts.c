@@ -3,6 +3,7 @@
  * flight, answered again from the cache, or planned anew, and what the
  * cache keeps), the queue, the outbox, which keeps the order of what it
  * is handed but only the newest progress report of each request, and the
+ * fleet: who owns a request when several daemons share a bus, and the
  * network checks behind the daemon's start-up diagnostics. */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -15,6 +16,7 @@
 #include <string.h>
 
 #include "cache.h"
+#include "fleet.h"
 #include "netcheck.h"
 #include "outbox.h"
 #include "queue.h"
@@ -262,6 +264,105 @@ static void test_outbox_keeps_the_newest_progress(void **state)
     sm_out_item_free(sm_outbox_take(&o));
 }
 
+/* ---- the fleet ---- */
+
+#define IDS 30000
+
+/* Three daemons' own views of one another, all heard at t = 0. */
+static void three_fleets(sm_fleet f[3], const int weight[3])
+{
+    static const char *names[3] = {"arm-a:101", "arm-b:202", "planner-host:303"};
+    for (int i = 0; i < 3; i++) {
+        sm_fleet_init(&f[i], names[i], weight[i]);
+        for (int j = 0; j < 3; j++) /* new (2), but for one's own */
+            assert_int_equal(sm_fleet_heard(&f[i], names[j], weight[j], 0, 0.0), i == j ? 1 : 2);
+        assert_int_equal(sm_fleet_size(&f[i], 1.0), 3);
+    }
+}
+
+/* Every id has exactly one owner, the same in every view, and each owns
+ * its weight's share (binomial: 30000 draws, five sigma is under 0.015). */
+static void assert_shares(const int weight[3])
+{
+    sm_fleet f[3];
+    three_fleets(f, weight);
+    int won[3] = {0, 0, 0}, total = weight[0] + weight[1] + weight[2];
+    for (int64_t id = 1; id <= IDS; id++) {
+        int owners = 0;
+        for (int i = 0; i < 3; i++)
+            if (sm_fleet_owns(&f[i], id * 7919, 1.0)) {
+                owners++;
+                won[i]++;
+            }
+        assert_int_equal(owners, 1);
+    }
+    for (int i = 0; i < 3; i++) {
+        double share = (double)won[i] / IDS, want = (double)weight[i] / total;
+        assert_true(share > want - 0.015 && share < want + 0.015);
+    }
+}
+
+static void test_fleet_shares_by_weight_with_one_owner_each(void **state)
+{
+    (void)state;
+    sm_fleet alone;
+    sm_fleet_init(&alone, "solo:1", 2);
+    for (int64_t id = -5; id < 1000; id++)
+        assert_true(sm_fleet_owns(&alone, id, 0.0));
+    assert_int_equal(sm_fleet_size(&alone, 0.0), 1);
+    assert_shares((const int[3]){1, 1, 1});
+    assert_shares((const int[3]){1, 2, 3});
+}
+
+/* A member silent for more than 2.5 s, or stopping, loses its share; the
+ * others' requests keep their owner. */
+static void test_fleet_moves_only_the_lost_members_share(void **state)
+{
+    (void)state;
+    for (int stopping = 0; stopping <= 1; stopping++) {
+        sm_fleet f[3];
+        three_fleets(f, (const int[3]){1, 1, 1});
+        const char *before[IDS];
+        for (int64_t id = 1; id <= IDS; id++)
+            before[id - 1] = sm_fleet_owner(&f[0], id, 1.0)->name;
+        double now = stopping ? 1.0 : 2.6;
+        /* c goes: a and b hear a (b) again, and a "stopping" from c. */
+        assert_int_equal(sm_fleet_heard(&f[0], "arm-b:202", 1, 0, now), stopping ? 1 : 2);
+        if (stopping)
+            assert_true(sm_fleet_heard(&f[0], "planner-host:303", 1, 1, now));
+        assert_int_equal(sm_fleet_size(&f[0], now), 2);
+        int moved = 0;
+        for (int64_t id = 1; id <= IDS; id++) {
+            const char *after = sm_fleet_owner(&f[0], id, now)->name;
+            if (strcmp(before[id - 1], "planner-host:303") == 0) {
+                assert_string_not_equal(after, "planner-host:303");
+                moved++;
+            } else {
+                assert_string_equal(after, before[id - 1]);
+            }
+        }
+        assert_true(moved > IDS / 3 - 500 && moved < IDS / 3 + 500);
+    }
+}
+
+static void test_fleet_table_reuses_silent_places(void **state)
+{
+    (void)state;
+    sm_fleet f;
+    char name[32];
+    sm_fleet_init(&f, "self", 1);
+    for (int i = 0; i < SM_FLEET_MAX; i++) {
+        snprintf(name, sizeof name, "m%d", i);
+        assert_true(sm_fleet_heard(&f, name, 1, 0, 0.0));
+    }
+    assert_false(sm_fleet_heard(&f, "one-too-many", 1, 0, 1.0));
+    assert_int_equal(sm_fleet_size(&f, 1.0), SM_FLEET_MAX + 1);
+    assert_true(sm_fleet_heard(&f, "one-too-many", 1, 0, 3.0)); /* the others are silent by then */
+    assert_int_equal(sm_fleet_size(&f, 3.0), 2);
+    assert_true(sm_fleet_heard(&f, "self", 5, 0, 3.0)); /* its own heartbeat, ignored */
+    assert_int_equal(sm_fleet_size(&f, 3.0), 2);
+}
+
 /* ---- the network checks ---- */
 
 /* /proc/net/route as this machine has it (a default route via eth0), as a
@@ -343,6 +444,9 @@ int main(void)
         cmocka_unit_test(test_a_request_in_flight_keeps_its_entry),
         cmocka_unit_test(test_queue_is_first_in_first_out_and_bounded),
         cmocka_unit_test(test_outbox_keeps_the_newest_progress),
+        cmocka_unit_test(test_fleet_shares_by_weight_with_one_owner_each),
+        cmocka_unit_test(test_fleet_moves_only_the_lost_members_share),
+        cmocka_unit_test(test_fleet_table_reuses_silent_places),
         cmocka_unit_test(test_routes_that_carry_multicast),
         cmocka_unit_test(test_open_failures_are_explained),
         cmocka_unit_test(test_capped_receive_buffers_are_named),

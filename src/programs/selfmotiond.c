@@ -2,8 +2,8 @@
  * trajectories.
  *
  * One LCM thread runs lcm_get_fileno + poll with a timeout (so heartbeats
- * keep going); its handlers decode, look the request up in the reply cache
- * and enqueue it.
+ * keep going); its handlers decode, leave to the fleet's other members the
+ * requests they win, look the rest up in the reply cache and enqueue them.
  * Worker threads plan, each with its own sm_planner, and hand the encoded
  * replies back through an outbox and a wake-up pipe: every LCM call stays
  * on the LCM thread.
@@ -29,6 +29,7 @@
 
 #include <selfmotion/lcm.h>
 #include "cache.h"
+#include "fleet.h"
 #include "netcheck.h"
 #include "outbox.h"
 #include "queue.h"
@@ -54,10 +55,14 @@ static const char usage[] =
     "  --max-plan-seconds S  cap on any one plan, from when it leaves the queue; a\n"
     "                        request's deadline_ms applies if sooner (default 10, 0: none)\n"
     "  --drain-seconds S     on a stop, how long running plans may finish (default 5)\n"
+    "  --instance NAME       this daemon's name in the fleet, unique on the bus\n"
+    "                        (default host:pid)\n"
     "  --log-level L         error, warn, info or debug (default info)\n"
     "  --version, --help\n"
     "Channels: SELFMOTION_PATH and SELFMOTION_OBSTACLES in; SELFMOTION_TRAJECTORY,\n"
-    "SELFMOTION_PROGRESS and SELFMOTION_STATUS (once a second) out.\n"
+    "SELFMOTION_PROGRESS and SELFMOTION_STATUS (once a second) out.  Daemons on one\n"
+    "bus share the requests: each plans those its instance wins among the\n"
+    "heartbeats heard on SELFMOTION_STATUS in the last 2.5 s.\n"
     "SIGINT or SIGTERM: stop taking requests, answer those queued\n"
     "STATUS_UNAVAILABLE, give running plans --drain-seconds, stop the rest (also\n"
     "STATUS_UNAVAILABLE), exit 0.  A second signal exits at once with code 1.\n"
@@ -101,6 +106,7 @@ typedef struct {
     const char *url, *prefix;
     int workers, queue_capacity, cache_capacity, cache_mb;
     double max_plan_seconds, drain_seconds;
+    char instance[SM_FLEET_NAME];
 } options;
 
 typedef struct {
@@ -109,11 +115,13 @@ typedef struct {
     char ch_path[256], ch_obstacles[256], ch_trajectory[256], ch_progress[256], ch_status[256];
     int wake[2]; /* workers and signals write a byte here */
     sm_planner *planners[MAX_WORKERS]; /* one per worker; sm_planner_stop from here */
+    sm_fleet fleet;                    /* the LCM thread's alone */
 
     pthread_mutex_t lock; /* everything below */
     pthread_cond_t work;
     sm_job_queue queue;
     int in_flight, shutting_down, next_worker;
+    int heartbeat_now; /* a newcomer to the fleet was heard (the LCM thread's) */
     sm_reply_cache cache;
     sm_outbox outbox;
     sm_lcm_obstacles *obstacles; /* the newest set; NULL before any */
@@ -328,10 +336,12 @@ static void reply_busy(daemon_state *d, const sm_lcm_path *path, int64_t obstacl
     publish_reply(d, &b, 1);
 }
 
-/* A client built from another version of the types: told so, as its
- * request_id still reads. */
+/* A client built from another version of the types: told so, by the
+ * request's owner alone, as its request_id still reads. */
 static void reply_other_version(daemon_state *d, const sm_lcm_path *path, const char *channel)
 {
+    if (!sm_fleet_owns(&d->fleet, path->request_id, sm_seconds_now()))
+        return;
     pthread_mutex_lock(&d->lock);
     d->counters.other_version_requests++;
     pthread_mutex_unlock(&d->lock);
@@ -339,6 +349,18 @@ static void reply_other_version(daemon_state *d, const sm_lcm_path *path, const 
     sm_lcm_bytes b;
     sm_lcm_encode_bare_reply(path->request_id, 0, utime_now(), SM_LCM_INVALID, path->error, &b);
     publish_reply(d, &b, 0);
+}
+
+/* 1 when another member of the fleet wins the request: it is theirs. */
+static int for_another(daemon_state *d, const sm_lcm_path *path)
+{
+    if (sm_fleet_owns(&d->fleet, path->request_id, sm_seconds_now()))
+        return 0;
+    pthread_mutex_lock(&d->lock);
+    d->counters.requests_received++;
+    d->counters.requests_for_others++;
+    pthread_mutex_unlock(&d->lock);
+    return 1;
 }
 
 static void on_path(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
@@ -352,6 +374,8 @@ static void on_path(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
             count_decode_error(d, channel, rbuf->data_size, "a path_request_t");
         return;
     }
+    if (for_another(d, &path))
+        return;
     sm_lcm_bytes cached = {NULL, 0};
     int busy = 0;
     int64_t obstacles_utime = 0;
@@ -408,6 +432,23 @@ static void on_obstacles(const lcm_recv_buf_t *rbuf, const char *channel, void *
     sm_lcm_obstacles_release(old);
 }
 
+static void on_status(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
+{
+    (void)channel;
+    daemon_state *d = user;
+    sm_lcm_sender from;
+    if (!sm_lcm_status_sender(rbuf->data, (int)rbuf->data_size, &from))
+        return; /* not ours to count: the channel is the heartbeats' */
+    int heard = sm_fleet_heard(&d->fleet, from.instance, from.workers, from.stopping, sm_seconds_now());
+    if (!heard)
+        logf_(LOG_WARN, "fleet: more than %d daemons on the bus; %s is left out of this one's share",
+              SM_FLEET_MAX, from.instance);
+    if (heard == 2) {
+        logf_(LOG_DEBUG, "fleet: %s joined", from.instance);
+        d->heartbeat_now = 1;
+    }
+}
+
 /* ---- the LCM thread's loop ---- */
 
 /* Publishes what the workers handed over; called with the lock held, it
@@ -447,6 +488,8 @@ static void publish_status(daemon_state *d, double started)
     for (int round = 0; round < 8 && !sm_outbox_empty(&d->outbox); round++)
         publish_items_locked(d, sm_outbox_take(&d->outbox));
     c = d->counters;
+    c.instance = d->opt.instance;
+    c.fleet_size = sm_fleet_size(&d->fleet, sm_seconds_now());
     c.queue_depth = d->queue.len;
     c.in_flight = d->in_flight;
     c.mean_plan_ms = d->plans ? d->plan_ms_total / (double)d->plans : 0.0;
@@ -496,8 +539,8 @@ typedef struct {
     double stop_at; /* when the running plans are stopped */
 } drain;
 
-/* The stop's steps, as their times come; the heartbeat that says it is
- * stopping goes out at once. */
+/* The stop's steps, as their times come; the heartbeat goes out at once so
+ * that the fleet takes over this daemon's share now. */
 static void drain_step(daemon_state *d, lcm_subscription_t *subs[2], drain *dr, double now, double *next_status)
 {
     if (stop_requested && !dr->stopping) {
@@ -528,7 +571,8 @@ static int run_loop(daemon_state *d, lcm_subscription_t *subs[2])
         drain_step(d, subs, &dr, now, &next_status);
         if (dr.stopping && drained(d))
             break;
-        if (now >= next_status) {
+        if (now >= next_status || d->heartbeat_now) {
+            d->heartbeat_now = 0;
             publish_status(d, started);
             next_status = now + 1.0;
         }
@@ -575,10 +619,18 @@ static int parse_seconds(const char *s, double *out)
     return 1;
 }
 
+static void default_instance(char *out, size_t len)
+{
+    char host[64] = "localhost";
+    gethostname(host, sizeof host - 1);
+    snprintf(out, len, "%s:%ld", host, (long)getpid());
+}
+
 static int parse_args(int argc, char **argv, options *o)
 {
     const char *env = getenv("LCM_DEFAULT_URL");
-    *o = (options){env && *env ? env : DEFAULT_URL, "", 1, 64, 256, 64, 10.0, 5.0};
+    *o = (options){env && *env ? env : DEFAULT_URL, "", 1, 64, 256, 64, 10.0, 5.0, ""};
+    default_instance(o->instance, sizeof o->instance);
     for (int i = 1; i < argc; i += 2) { /* every flag but --help and --version takes a value */
         const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
         int ok = v != NULL;
@@ -601,6 +653,10 @@ static int parse_args(int argc, char **argv, options *o)
             ok = parse_seconds(v, &o->max_plan_seconds);
         else if (strcmp(a, "--drain-seconds") == 0 && ok)
             ok = parse_seconds(v, &o->drain_seconds);
+        else if (strcmp(a, "--instance") == 0 && ok) {
+            ok = *v && strlen(v) < sizeof o->instance;
+            snprintf(o->instance, sizeof o->instance, "%s", v);
+        }
         else if (strcmp(a, "--queue") == 0 && ok)
             ok = parse_int(v, 1, 100000, &o->queue_capacity);
         else if (strcmp(a, "--cache") == 0 && ok)
@@ -641,6 +697,7 @@ static int init_state(daemon_state *d)
     d->counters.version = SM_VERSION;
     d->counters.queue_capacity = d->opt.queue_capacity;
     d->counters.workers = d->opt.workers;
+    sm_fleet_init(&d->fleet, d->opt.instance, d->opt.workers);
     for (int i = 0; i < d->opt.workers; i++) {
         if (!(d->planners[i] = sm_planner_create()))
             return 0;
@@ -717,8 +774,8 @@ int main(int argc, char **argv)
     }
     lcm_subscription_t *subs[2] = {lcm_subscribe(d.lcm, d.ch_path, on_path, &d),
                                    lcm_subscribe(d.lcm, d.ch_obstacles, on_obstacles, &d)};
-    if (!subs[0] || !subs[1]) {
-        logf_(LOG_ERROR, "cannot subscribe to %s and %s", d.ch_path, d.ch_obstacles);
+    if (!subs[0] || !subs[1] || !lcm_subscribe(d.lcm, d.ch_status, on_status, &d)) {
+        logf_(LOG_ERROR, "cannot subscribe to %s, %s and %s", d.ch_path, d.ch_obstacles, d.ch_status);
         return 3;
     }
     lcm_subscription_set_queue_capacity(subs[0], LCM_QUEUE_MESSAGES);
@@ -731,8 +788,8 @@ int main(int argc, char **argv)
         started++;
     int rc = started == d.opt.workers ? 0 : 3;
     if (rc == 0) {
-        logf_(LOG_INFO, "version %s on %s, channel prefix '%s', %d worker(s), queue %d",
-              SM_VERSION, d.opt.url, d.opt.prefix, d.opt.workers, d.opt.queue_capacity);
+        logf_(LOG_INFO, "version %s on %s as %s, channel prefix '%s', %d worker(s), queue %d",
+              SM_VERSION, d.opt.url, d.opt.instance, d.opt.prefix, d.opt.workers, d.opt.queue_capacity);
         rc = run_loop(&d, subs);
     } else {
         logf_(LOG_ERROR, "could not start %d workers", d.opt.workers);
