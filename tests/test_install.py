@@ -27,6 +27,7 @@ import signal
 import subprocess
 import sys
 import tempfile
+import time
 import unittest
 
 import lcm
@@ -37,6 +38,7 @@ from sm_build import BUILD, CMAKE, CTEST, SOURCE, VERSION
 
 PORT = 32000 + os.getpid() % 700  # CONTRIBUTING.md: the ranges
 URL = "udpm://239.255.76.67:%d?ttl=0" % PORT
+SUPERVISED_URL = "udpm://239.255.76.67:%d?ttl=0" % (3800 + os.getpid() % 100)
 REQUEST = os.path.join(SOURCE, "examples", "request.json")
 # Optional parts, as this build configured them (no JDK: no jar, no spy).
 HAVE_JAR = os.path.exists(os.path.join(BUILD, "lcmtypes", "selfmotion_lcmtypes.jar"))
@@ -87,6 +89,7 @@ class Install(unittest.TestCase):
     @classmethod
     def set_up(cls):
         stage, cls.prefix = os.path.join(cls.tmp, "stage"), os.path.join(cls.tmp, "prefix")
+        cls.stage = stage
         run([CMAKE, "--install", BUILD, "--prefix", stage])
         os.rename(stage, cls.prefix)
         cls.bin = os.path.join(cls.prefix, "bin")
@@ -137,7 +140,8 @@ class Install(unittest.TestCase):
                  "include/lcmtypes/selfmotion/joint_trajectory_t.hpp",
                  "share/selfmotion/lcmtypes/path_request_t.lcm",
                  "share/selfmotion/cmake/selfmotionConfig.cmake",
-                 "share/selfmotion/cmake/selfmotionConfigVersion.cmake"]
+                 "share/selfmotion/cmake/selfmotionConfigVersion.cmake",
+                 "share/selfmotion/systemd/selfmotiond.service", "share/selfmotion/procman/selfmotiond.procman"]
         paths += ["share/java/selfmotion_lcmtypes.jar"] if HAVE_JAR else []
         paths += ["bin/selfmotion-spy"] if HAVE_SPY else []
         for path in paths:
@@ -145,6 +149,64 @@ class Install(unittest.TestCase):
         for name in ("selfmotion/joint_trajectory_t.py", "selfmotion_lcm.py", "selfmotion_client.py",
                      "selfmotion_plot.py"):
             self.assertTrue(os.path.exists(os.path.join(self.site, name)), name)
+
+    def supervisor_file(self, name):
+        """The unit or stanza as installed, naming the prefix it was
+        installed to, and as it reads once edited for the moved one."""
+        with open(os.path.join(self.prefix, "share", "selfmotion", name)) as f:
+            text = f.read()
+        self.assertIn(os.path.join(self.stage, "bin", "selfmotiond") + " ", text)
+        return text.replace(self.stage, self.prefix)
+
+    def test_systemd_unit(self):
+        """The stop fits the drain, it restarts on failure, LCM's URL is in
+        the environment; systemd-analyze verify accepts it."""
+        text = self.supervisor_file("systemd/selfmotiond.service")
+        keys = dict(line.split("=", 1) for line in text.splitlines() if "=" in line and not line.startswith("#"))
+        drain = float(keys["ExecStart"].split("--drain-seconds ")[1].split()[0])
+        self.assertGreater(float(keys["TimeoutStopSec"]), drain + 1)
+        self.assertEqual((keys["KillSignal"], keys["Restart"]), ("SIGTERM", "on-failure"))
+        self.assertEqual(keys["Environment"], "LCM_DEFAULT_URL=udpm://239.255.76.67:7667?ttl=0")
+        analyze = shutil.which("systemd-analyze")
+        if not analyze:
+            self.skipTest("no systemd-analyze to verify the unit")
+        unit = os.path.join(self.tmp, "selfmotiond.service")
+        with open(unit, "w") as f:
+            f.write(text)
+        p = run([analyze, "verify", unit], check=False)
+        self.assertEqual((p.returncode, p.stderr), (0, ""))
+
+    def test_procman_stanza(self):
+        """The deputy's stop signal and allowance fit the drain; its command
+        line, run as a deputy runs it (a shell), starts the prefix's daemon,
+        which stops on that signal well inside the allowance."""
+        text = self.supervisor_file("procman/selfmotiond.procman")
+        attrs = {}
+        for line in text.splitlines():
+            line = line.strip()
+            if " = " in line and not line.startswith("#"):
+                key, value = line.rstrip(";").split(" = ", 1)
+                attrs[key] = value.strip('"')
+        drain = float(attrs["exec"].split("--drain-seconds ")[1].split()[0])
+        allowed, sig = int(attrs["stop_time_allowed"]), int(attrs["stop_signal"])
+        self.assertGreater(allowed, drain + 1)
+        self.assertIn(sig, (signal.SIGINT, signal.SIGTERM))
+        self.assertEqual(attrs["auto_respawn"], "true")
+        command = attrs["exec"].replace("udpm://239.255.76.67:7667?ttl=0", SUPERVISED_URL)
+        daemon = subprocess.Popen(["sh", "-c", "exec " + command], env=clean_env(), stderr=subprocess.PIPE,
+                                  text=True)
+        lc = lcm.LCM(SUPERVISED_URL)
+        beats = []
+        lc.subscribe("SELFMOTION_STATUS", lambda ch, data: beats.append(data))
+        end = time.monotonic() + 10
+        while not beats and time.monotonic() < end:
+            lc.handle_timeout(50)
+        self.assertTrue(beats, "the stanza's command did not start a daemon")
+        daemon.send_signal(sig)
+        start = time.monotonic()
+        err = daemon.communicate(timeout=allowed)[1]
+        self.assertEqual(daemon.returncode, 0, err)
+        self.assertLess(time.monotonic() - start, allowed)
 
     def test_example_build_sees_only_the_prefix(self):
         """Nothing of the example's configuration points into this build or

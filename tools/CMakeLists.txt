@@ -38,6 +38,18 @@ elseif(NOT SM_LCM_SPY)
   message(STATUS "No lcm-spy found: selfmotion-spy is skipped")
 endif()
 
+# The daemon under a supervisor: a systemd unit and a procman stanza, each
+# naming the prefix's selfmotiond by the path it is installed to (a unit
+# needs an absolute one), so they are made when installing.
+foreach(unit systemd/selfmotiond.service procman/selfmotiond.procman)
+  get_filename_component(name ${unit} NAME)
+  install(CODE "
+    set(SM_INSTALL_BINDIR \"\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR}\")
+    configure_file(\"${CMAKE_CURRENT_SOURCE_DIR}/${name}.in\"
+      \"\$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DATADIR}/selfmotion/${unit}\" @ONLY)
+    message(STATUS \"Installing: \$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DATADIR}/selfmotion/${unit}\")")
+endforeach()
+
 # The benchmarks (BENCHMARKS.md), which read the shared cases: with the tests.
 if(BUILD_TESTING)
   add_executable(selfmotion-bench bench.c bench_daemon.c)
