@@ -268,25 +268,29 @@ static int bench_scaling(int runs, sm_planner *pl, report *rep)
 /* case: NULL for paper-I-obstacles with the paper's GA; else as the file says. */
 static int bench_daemon(const char *daemon, const char *case_path, int requests, int runs, report *rep)
 {
+    /* One daemon with one and two workers; a fleet of two and three
+     * daemons of one worker each, on one bus. */
+    static const int fleet[][2] = {{1, 1}, {1, 2}, {2, 1}, {3, 1}};
+    enum { CONFIGS = sizeof fleet / sizeof fleet[0] };
     sm_json_request in;
-    bench_throughput t[2];
+    bench_throughput t[CONFIGS];
     bench_latency lat;
     if (!load(case_path ? case_path : SM_CASES_DIR "/paper-I-obstacles.json", &in))
         return 0;
     if (!case_path)
         in.req.solver = SM_SOLVER_GA;
     int ok = 1;
-    /* Rounds alternate between the worker counts, so that a spell of load
-     * from elsewhere on this shared machine falls on both; the median round
+    /* Rounds alternate between the configurations, so that a spell of load
+     * from elsewhere on this shared machine falls on all; the median round
      * of each is reported. */
-    double rate[2][THROUGHPUT_ROUNDS];
+    double rate[CONFIGS][THROUGHPUT_ROUNDS];
     for (int round = 0; round < THROUGHPUT_ROUNDS; round++)
-        for (int w = 0; w < 2; w++) {
-            ok &= bench_daemon_throughput(daemon, &in, w + 1, requests, &t[w]);
-            rate[w][round] = t[w].plans_per_second;
+        for (int c = 0; c < CONFIGS; c++) {
+            ok &= bench_daemon_throughput(daemon, &in, fleet[c][0], fleet[c][1], requests, &t[c]);
+            rate[c][round] = t[c].plans_per_second;
         }
-    for (int w = 0; w < 2; w++)
-        t[w].plans_per_second = bench_quantile(rate[w], THROUGHPUT_ROUNDS, 0.5);
+    for (int c = 0; c < CONFIGS; c++)
+        t[c].plans_per_second = bench_quantile(rate[c], THROUGHPUT_ROUNDS, 0.5);
     ok &= bench_daemon_latency(daemon, &in, runs, &lat);
     bench_wake wake;
     ok &= bench_wake_floor(2000, &wake);
@@ -299,10 +303,13 @@ static int bench_daemon(const char *daemon, const char *case_path, int requests,
         cJSON *d = cJSON_AddObjectToObject(rep->json, "daemon");
         cJSON_AddStringToObject(d, "case", in.name);
         cJSON_AddStringToObject(d, "solver", sm_solver_name(in.req.solver));
-        for (int w = 0; w < 2; w++) {
-            char key[32];
-            snprintf(key, sizeof key, "plans_per_second_workers_%d", w + 1);
-            cJSON_AddNumberToObject(d, key, t[w].plans_per_second);
+        for (int c = 0; c < CONFIGS; c++) {
+            char key[48];
+            if (t[c].daemons == 1)
+                snprintf(key, sizeof key, "plans_per_second_workers_%d", t[c].workers);
+            else
+                snprintf(key, sizeof key, "plans_per_second_daemons_%d", t[c].daemons);
+            cJSON_AddNumberToObject(d, key, t[c].plans_per_second);
         }
         cJSON_AddNumberToObject(d, "speedup_2_workers", t[1].plans_per_second / t[0].plans_per_second);
         cJSON_AddNumberToObject(d, "latency_median_ms", lat.median_ms);
@@ -316,11 +323,12 @@ static int bench_daemon(const char *daemon, const char *case_path, int requests,
         sm_json_request_free(&in);
         return 1;
     }
-    printf("\nthrough selfmotiond (%s, %s, %d requests, 2 x workers + 1 in flight, median of %d rounds)\n", in.name,
+    printf("\nthrough selfmotiond (%s, %s, %d requests, 6 x all workers + 1 in flight, median of %d rounds)\n", in.name,
            sm_solver_name(in.req.solver), requests, THROUGHPUT_ROUNDS);
-    for (int w = 0; w < 2; w++)
-        printf("  --workers %d        %8.1f plans/s\n", w + 1, t[w].plans_per_second);
-    printf("  2 workers / 1      %8.2fx\n", t[1].plans_per_second / t[0].plans_per_second);
+    for (int c = 0; c < CONFIGS; c++)
+        printf("  %d daemon%s x --workers %d %8.1f plans/s  (%.2fx one worker)\n", t[c].daemons,
+               t[c].daemons > 1 ? "s" : " ", t[c].workers, t[c].plans_per_second,
+               t[c].plans_per_second / t[0].plans_per_second);
     printf("request to reply over LCM loopback (%d requests, one at a time)\n", lat.requests);
     printf("  latency            median %8.3f ms   p99 %8.3f ms\n", lat.median_ms, lat.p99_ms);
     printf("  plan in the daemon median %8.3f ms   p99 %8.3f ms\n", lat.plan_median_ms, lat.plan_p99_ms);
@@ -361,7 +369,7 @@ static const char usage[] =
 int main(int argc, char **argv)
 {
     static char paths[MAX_CASES][512];
-    int runs = 21, n = 0, requests = 40, scaling = 1, json = 0;
+    int runs = 21, n = 0, requests = 200, scaling = 1, json = 0;
     const char *daemon = NULL, *daemon_case = NULL;
     for (int i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--runs") == 0 && i + 1 < argc)

@@ -7,9 +7,10 @@
 /* The q-quantile of v[0..n) (sorts v). */
 double bench_quantile(double *v, int n, double q);
 
-/* Through a selfmotiond started on a private URL with the given workers. */
+/* Through daemons selfmotiond started on one private URL (a fleet sharing
+ * the requests when more than one), each with the given workers. */
 typedef struct {
-    int workers, requests;
+    int daemons, workers, requests;
     double seconds, plans_per_second;
 } bench_throughput;
 
@@ -22,8 +23,8 @@ typedef struct {
 
 /* requests plans of in, a few more than the workers in flight at a time:
  * plans per second from the first send to the last reply. */
-int bench_daemon_throughput(const char *daemon, const sm_json_request *in, int workers, int requests,
-                            bench_throughput *out);
+int bench_daemon_throughput(const char *daemon, const sm_json_request *in, int daemons, int workers,
+                            int requests, bench_throughput *out);
 /* runs requests one at a time, after a few untimed ones. */
 int bench_daemon_latency(const char *daemon, const sm_json_request *in, int runs, bench_latency *out);
 

@@ -1,5 +1,6 @@
 /* selfmotion-bench through the daemon: plans per second with one or more
- * workers, and request-to-reply latency over LCM loopback. */
+ * workers and with a fleet of daemons on one bus, and request-to-reply
+ * latency over LCM loopback. */
 #include <poll.h>
 #include <pthread.h>
 #include <signal.h>
@@ -16,11 +17,15 @@
 #include <selfmotion/lcm.h>
 
 #define WARMUP 5
+#define MAX_DAEMONS 4
 
 typedef struct {
     lcm_t *lcm;
-    pid_t pid;
-    int up;
+    pid_t pids[MAX_DAEMONS];
+    int daemons;
+    char heard[MAX_DAEMONS][128]; /* the instances whose heartbeat came */
+    int fleet[MAX_DAEMONS];       /* the fleet size each said last */
+    int up;                       /* how many */
     int64_t first_id;
     int answered;      /* replies to ids first_id.. first_id + count - 1 */
     char *seen;        /* which of them */
@@ -46,45 +51,81 @@ static void on_reply(const lcm_recv_buf_t *rb, const char *ch, void *user)
 
 static void on_status(const lcm_recv_buf_t *rb, const char *ch, void *user)
 {
-    (void)rb;
     (void)ch;
-    ((session *)user)->up = 1;
+    session *s = user;
+    sm_lcm_sender from;
+    if (!sm_lcm_status_sender(rb->data, (int)rb->data_size, &from))
+        return;
+    int i = 0;
+    while (i < s->up && strcmp(s->heard[i], from.instance) != 0)
+        i++;
+    if (i == MAX_DAEMONS)
+        return;
+    if (i == s->up)
+        snprintf(s->heard[s->up++], sizeof s->heard[0], "%s", from.instance);
+    s->fleet[i] = from.fleet_size;
 }
 
-/* A daemon of its own on a private URL, and a client of it. */
-static int session_start(session *s, const char *daemon, int workers, int queue)
+/* Every daemon has said it shares the requests with all the others: none
+ * plans another's share (a daemon started at the same moment as another
+ * can miss its first heartbeat and hear the second a second later). */
+static int fleet_formed(const session *s)
+{
+    if (s->up < s->daemons)
+        return 0;
+    for (int i = 0; i < s->up; i++)
+        if (s->fleet[i] != s->daemons)
+            return 0;
+    return 1;
+}
+
+static pid_t start_daemon(const char *daemon, const char *url, int k, int workers, int queue)
+{
+    char w[16], q[16], name[32];
+    snprintf(w, sizeof w, "%d", workers);
+    snprintf(q, sizeof q, "%d", queue);
+    snprintf(name, sizeof name, "bench-%d", k);
+    pid_t pid = fork();
+    if (pid == 0) {
+        prctl(PR_SET_PDEATHSIG, SIGKILL);
+        execl(daemon, daemon, "--lcm-url", url, "--log-level", "warn", "--workers", w, "--queue", q,
+              "--instance", name, (char *)NULL);
+        _exit(127);
+    }
+    return pid;
+}
+
+/* Daemons of its own on a private URL, and a client of them, once the
+ * fleet has formed. */
+static int session_start(session *s, const char *daemon, int daemons, int workers, int queue)
 {
     static int started;
-    char url[128], w[16], q[16];
+    char url[128];
     memset(s, 0, sizeof *s);
     snprintf(url, sizeof url, "udpm://239.255.76.67:%d?ttl=0&recv_buf_size=4194304",
              30000 + (int)(getpid() % 3000) * 3 + started++ % 3);
-    snprintf(w, sizeof w, "%d", workers);
-    snprintf(q, sizeof q, "%d", queue);
     if (!(s->lcm = lcm_create(url)))
         return 0;
-    s->pid = fork();
-    if (s->pid == 0) {
-        prctl(PR_SET_PDEATHSIG, SIGKILL);
-        execl(daemon, daemon, "--lcm-url", url, "--log-level", "warn", "--workers", w, "--queue", q,
-              (char *)NULL);
-        _exit(127);
-    }
     lcm_subscribe(s->lcm, SM_LCM_CHANNEL_TRAJECTORY, on_reply, s);
     lcm_subscribe(s->lcm, SM_LCM_CHANNEL_STATUS, on_status, s);
-    for (double end = sm_seconds_now() + 10; !s->up && sm_seconds_now() < end;)
+    s->daemons = daemons < MAX_DAEMONS ? daemons : MAX_DAEMONS;
+    for (int k = 0; k < s->daemons; k++)
+        s->pids[k] = start_daemon(daemon, url, k, workers, queue);
+    for (double end = sm_seconds_now() + 10; !fleet_formed(s) && sm_seconds_now() < end;)
         lcm_handle_timeout(s->lcm, 50);
-    if (!s->up)
-        fprintf(stderr, "selfmotion-bench: %s did not start on %s\n", daemon, url);
-    return s->up;
+    if (!fleet_formed(s))
+        fprintf(stderr, "selfmotion-bench: %d of %d daemons %s started on %s\n", s->up, s->daemons, daemon, url);
+    return fleet_formed(s);
 }
 
 static void session_stop(session *s)
 {
-    if (s->pid > 0) {
-        kill(s->pid, SIGTERM);
-        waitpid(s->pid, NULL, 0);
-    }
+    for (int k = 0; k < s->daemons; k++)
+        if (s->pids[k] > 0)
+            kill(s->pids[k], SIGTERM);
+    for (int k = 0; k < s->daemons; k++)
+        if (s->pids[k] > 0)
+            waitpid(s->pids[k], NULL, 0);
     if (s->lcm)
         lcm_destroy(s->lcm);
     free(s->seen);
@@ -126,22 +167,25 @@ static void wait_replies(session *s, double timeout)
         lcm_handle_timeout(s->lcm, 50);
 }
 
-int bench_daemon_throughput(const char *daemon, const sm_json_request *in, int workers, int requests,
-                            bench_throughput *out)
+int bench_daemon_throughput(const char *daemon, const sm_json_request *in, int daemons, int workers,
+                            int requests, bench_throughput *out)
 {
     session s;
-    int ok = session_start(&s, daemon, workers, requests + WARMUP);
+    int ok = session_start(&s, daemon, daemons, workers, requests + WARMUP * daemons);
     if (ok) {
         send_obstacles(&s, in);
-        expect(&s, 1, WARMUP); /* the workers' planners grow their buffers once */
-        for (int k = 0; k < WARMUP; k++)
+        /* The workers' planners grow their buffers once: a few requests for
+         * each daemon (the hash spreads them). */
+        int warmup = WARMUP * daemons;
+        expect(&s, 1, warmup);
+        for (int k = 0; k < warmup; k++)
             send_request(&s, in, 1 + k);
         wait_replies(&s, 60);
         /* A window of requests in flight, topped up as replies come: the
          * queue never runs dry, and a burst of replies never overflows the
          * socket buffers (which would lose them). */
         expect(&s, 1000, requests);
-        int sent = 0, window = 2 * workers + 1;
+        int sent = 0, window = 6 * workers * daemons + 1;
         double t0 = sm_seconds_now(), end = t0 + 120;
         while (s.answered < requests && sm_seconds_now() < end) {
             while (sent < requests && sent - s.answered < window)
@@ -149,7 +193,7 @@ int bench_daemon_throughput(const char *daemon, const sm_json_request *in, int w
             lcm_handle_timeout(s.lcm, 50);
         }
         ok = s.answered == requests;
-        *out = (bench_throughput){workers, requests, s.last_reply - t0, requests / (s.last_reply - t0)};
+        *out = (bench_throughput){daemons, workers, requests, s.last_reply - t0, requests / (s.last_reply - t0)};
     }
     session_stop(&s);
     return ok;
@@ -158,7 +202,7 @@ int bench_daemon_throughput(const char *daemon, const sm_json_request *in, int w
 int bench_daemon_latency(const char *daemon, const sm_json_request *in, int runs, bench_latency *out)
 {
     session s;
-    int ok = session_start(&s, daemon, 1, 4), got = 0;
+    int ok = session_start(&s, daemon, 1, 1, 4), got = 0;
     double *lat = malloc(sizeof *lat * (size_t)runs), *plan = malloc(sizeof *plan * (size_t)runs),
            *over = malloc(sizeof *over * (size_t)runs);
     if (ok && lat && plan && over) {
