@@ -51,6 +51,7 @@ static double evaluation_step(const sm_request *slow, double a6)
     req.solver = SM_SOLVER_FIXED;
     req.a6 = a6;
     req.feasible_intervals = 0;
+    req.repair = 0;
     sm_result res;
     double t0 = sm_seconds_now();
     sm_planner_solve(planner, &req, &res);
@@ -59,9 +60,12 @@ static double evaluation_step(const sm_request *slow, double a6)
     return took;
 }
 
-/* Answered within the deadline and one evaluation step: the median of
- * five runs against the median of five steps, each step right after its
- * run (one run on a shared machine says nothing either way). */
+/* Answered within the deadline and one evaluation step: what comes after
+ * the deadline is the rest of the evaluation under way (at most 64
+ * samples), the answer's own evaluation (the step) and its result.  The
+ * median of five runs against the median of five steps, each step right
+ * after its run; half a step of room for the first and the last, and for
+ * a shared machine's noise, which one run would not survive either way. */
 static void test_a_slow_plan_is_answered_at_its_deadline(void **state)
 {
     (void)state;
@@ -85,7 +89,7 @@ static void test_a_slow_plan_is_answered_at_its_deadline(void **state)
     print_message("deadline %d ms: answered in %.2f ms (median of 5), one evaluation step %.2f ms, "
                   "%ld evaluations of the 20000 asked for\n",
                   DEADLINE_MS, 1e3 * took[2], 1e3 * step, res.evaluations);
-    assert_true(took[2] <= 1e-3 * DEADLINE_MS + step);
+    assert_true(took[2] <= 1e-3 * DEADLINE_MS + 1.5 * step);
     assert_true(res.deadline_reached);
     assert_true(res.evaluations > 0 && res.evaluations < 20L * 1000);
     assert_non_null(strstr(res.message, "deadline reached"));
@@ -159,6 +163,53 @@ static void test_a_deadline_not_reached_changes_nothing(void **state)
     sm_json_request_free(&in);
 }
 
+/* The refinement and repair obey it too: COBYLA stops at the deadline
+ * rather than finish its 200 passes over the path, and a repair tries
+ * nothing more.  A plan still evaluates its answer (and a repair its
+ * self-motions) in full after the deadline: a few steps. */
+static void test_refinement_and_repair_stop_at_it(void **state)
+{
+    (void)state;
+    sm_json_request in;
+    slow_request(&in);
+    in.req.solver = SM_SOLVER_GA_NLOPT;
+    in.req.ga.generations = 8; /* the GA ends first: the deadline falls in COBYLA or after */
+    in.req.feasible_intervals = 0;
+    double steps[3];
+    for (int k = 0; k < 3; k++)
+        steps[k] = evaluation_step(&in.req, 0.0);
+    qsort(steps, 3, sizeof steps[0], by_value);
+    double step = steps[1];
+    sm_result res;
+    for (int deadline = 150; deadline <= 250; deadline += 50) {
+        in.req.deadline_ms = deadline;
+        double t0 = sm_seconds_now();
+        sm_status st = sm_planner_solve(planner, &in.req, &res);
+        double took = sm_seconds_now() - t0;
+        assert_true(st == SM_OK || st == SM_TIMEOUT);
+        assert_true(took <= 1e-3 * deadline + 3 * step);
+        sm_result_free(&res);
+    }
+    sm_json_request_free(&in);
+
+    assert_true(load_case("paper-II-bad1", &in)); /* infeasible as asked: repair runs */
+    in.req.num_samples = 2001;
+    in.req.repair = 1;
+    in.req.ga.generations = 1000;
+    in.req.deadline_ms = 100;
+    step = evaluation_step(&in.req, 0.0);
+    double t0 = sm_seconds_now();
+    sm_status st = sm_planner_solve(planner, &in.req, &res);
+    double took = sm_seconds_now() - t0;
+    print_message("repair with a 100 ms deadline: answered in %.1f ms, one evaluation step %.2f ms\n", 1e3 * took,
+                  1e3 * step);
+    assert_true(st == SM_OK || st == SM_TIMEOUT);
+    assert_true(res.deadline_reached);
+    assert_true(took <= 0.1 + 6 * step); /* the answer, and a repair's two self-motions, in full */
+    sm_result_free(&res);
+    sm_json_request_free(&in);
+}
+
 static void *stop_soon(void *arg)
 {
     struct timespec ts = {0, 30 * 1000000L};
@@ -199,6 +250,7 @@ int main(void)
         cmocka_unit_test(test_a_slow_plan_is_answered_at_its_deadline),
         cmocka_unit_test(test_an_infeasible_best_is_a_timeout),
         cmocka_unit_test(test_a_deadline_not_reached_changes_nothing),
+        cmocka_unit_test(test_refinement_and_repair_stop_at_it),
         cmocka_unit_test(test_a_stop_from_another_thread),
     };
     return cmocka_run_group_tests(tests, setup, teardown);

@@ -50,11 +50,17 @@ static double cobyla_cost(unsigned n, const double *x, double *grad, void *data)
     return finite_point(r, x) ? r->cost(r->ctx, x) : HUGE_VAL;
 }
 
+/* Past the deadline the run stops at once: a violation measure is a whole
+ * pass over the path, and COBYLA would ask for up to maxeval of them. */
 static double cobyla_violation(unsigned n, const double *x, double *grad, void *data)
 {
     sm_refiner *r = data;
     (void)n;
     (void)grad;
+    if (sm_deadline_passed(r->deadline)) {
+        nlopt_force_stop(r->opt);
+        return HUGE_VAL;
+    }
     if (!finite_point(r, x))
         return HUGE_VAL;
     r->evaluations++;
@@ -82,9 +88,11 @@ int sm_refiner_cobyla(sm_refiner *r, const double *from)
     nlopt_set_xtol_abs1(opt, SM_BOUNDARY_TOL);
     nlopt_set_initial_step(opt, step);
     nlopt_set_maxeval(opt, r->maxeval);
+    r->opt = opt;
     nlopt_result res = nlopt_optimize(opt, x, &fval);
+    r->opt = NULL;
     nlopt_destroy(opt);
-    return res > 0 || res == NLOPT_ROUNDOFF_LIMITED;
+    return res > 0 || res == NLOPT_ROUNDOFF_LIMITED || (res == NLOPT_FORCED_STOP && sm_deadline_passed(r->deadline));
 }
 
 /* ---- a6 alone: solver ga+nlopt ---- */
@@ -138,6 +146,7 @@ void sm_refine(const sm_problem *pb, double lo, double hi, const sm_ga_outcome *
     double start = ga->best_x[0], other = start; /* set by other_side when it returns 1 */
     sm_refiner r = {.space = {1, {lo}, {hi}}, .cost = a6_cost, .violation = a6_violation,
                     .feasible = a6_feasible, .ctx = (void *)pb, .maxeval = REFINE_MAXEVAL,
+                    .deadline = pb->deadline,
                     .have_best = ga->best.violations == 0, .best_x = {start},
                     .best_f = sm_objective(pb, start)};
     out->nlopt_ok = sm_refiner_cobyla(&r, &start);

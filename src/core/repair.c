@@ -169,10 +169,11 @@ static int search_ends(sm_planner *pl, const sm_request *req, const sm_problem *
     s->a6_lo = req->ga.a6_min;
     s->a6_hi = req->ga.a6_max;
     s->ref = (sm_refiner){.space = sp, .cost = ends_cost, .violation = ends_violation,
-                          .feasible = ends_feasible, .ctx = s, .maxeval = REFINE_MAXEVAL};
+                          .feasible = ends_feasible, .ctx = s, .maxeval = REFINE_MAXEVAL,
+                          .deadline = s->work.deadline};
     ga_best->violations = INT32_MAX;
     ga_best->objective = INFINITY;
-    for (int run = 0; run < SEARCH_RUNS; run++) {
+    for (int run = 0; run < SEARCH_RUNS && !sm_deadline_passed(s->work.deadline); run++) {
         params.seed = run == 0 ? req->ga.seed : sm_rng_next(&seeds) >> 11;
         search_run(pl, &params, s, ga_best);
     }
@@ -592,7 +593,10 @@ sm_status sm_repair_solve(sm_planner *pl, const sm_request *req, sm_result *res)
         snprintf(res->message, sizeof res->message, "out of memory");
         return res->status = SM_INTERNAL;
     }
-    if (!try_labels(&at, res) && !try_self_motion(&at, res) && !try_other_branch(&at, res)) {
+    /* Each repair is tried only while the deadline has not passed: one cut
+     * short says no more than "none found by then". */
+    if (!try_labels(&at, res) && !sm_planner_deadline_passed(at.own) && !try_self_motion(&at, res) &&
+        !sm_planner_deadline_passed(at.own) && !try_other_branch(&at, res)) {
         size_t used = strlen(res->message), why = strlen(at.why);
         if (why >= 2)
             at.why[why - 2] = '\0'; /* the last reason's "; " */

@@ -641,9 +641,11 @@ typedef struct {
     int (*feasible)(void *ctx, const double *x, long *evaluations);
     void *ctx;
     int maxeval; /* per COBYLA run */
+    sm_deadline *deadline; /* COBYLA stops once it has passed (NULL: never) */
     int have_best;
     double best_x[SM_GA_MAX_GENES], best_f;
     long evaluations;
+    void *opt; /* the NLopt run under way: its force stop, for the deadline */
 } sm_refiner;
 
 /* x becomes the best when it costs less and is feasible. */
