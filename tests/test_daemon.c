@@ -469,10 +469,13 @@ static void make_long(sm_request *req, int generations)
 }
 
 /* SIGTERM while a plan runs: its reply still comes, then exit 0. */
+/* With a drain long enough for it (a cut one is test_supervised.py's, and
+ * under valgrind this plan takes longer than the default 5 s) and no cap. */
 static void test_sigterm_finishes_in_flight(void **state)
 {
     (void)state;
-    session *s = start_daemon(2, NULL);
+    static const char *const long_drain[] = {"--drain-seconds", "600", "--max-plan-seconds", "0", NULL};
+    session *s = start_daemon(2, long_drain);
     sm_json_request in;
     assert_true(load_case("paper-I-obstacles", &in));
     publish_obstacles(s, in.obstacles, in.req.num_obstacles, 1);

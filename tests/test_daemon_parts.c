@@ -361,6 +361,11 @@ static void test_fleet_table_reuses_silent_places(void **state)
     assert_int_equal(sm_fleet_size(&f, 3.0), 2);
     assert_true(sm_fleet_heard(&f, "self", 5, 0, 3.0)); /* its own heartbeat, ignored */
     assert_int_equal(sm_fleet_size(&f, 3.0), 2);
+    /* Stopping, then back under the same name (a restart): new again. */
+    assert_int_equal(sm_fleet_heard(&f, "one-too-many", 1, 1, 3.5), 1);
+    assert_int_equal(sm_fleet_size(&f, 3.5), 1);
+    assert_int_equal(sm_fleet_heard(&f, "one-too-many", 1, 0, 4.0), 2);
+    assert_int_equal(sm_fleet_size(&f, 4.0), 2);
 }
 
 /* ---- the network checks ---- */

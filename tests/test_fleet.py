@@ -127,7 +127,7 @@ class Fleet(unittest.TestCase):
         try:
             bus.send(range(REQUESTS))
             sent_at = dict.fromkeys(range(REQUESTS), time.monotonic())
-            killed_at = None
+            killed_at, resent = None, set()
             end = time.monotonic() + 120
             while bus.answered() < REQUESTS and time.monotonic() < end:
                 bus.client.lc.handle_timeout(20)
@@ -138,8 +138,14 @@ class Fleet(unittest.TestCase):
                 again = [i for i in range(REQUESTS) if i + 1 not in bus.client.replies and now - sent_at[i] >= 1.0]
                 bus.send(again)
                 sent_at.update(dict.fromkeys(again, now))
+                if killed_at is not None:
+                    resent.update(again)
             done_at = time.monotonic()
-            bus.client.pump(2.2)
+            end = time.monotonic() + 10  # the survivors drop fleet-b 2.5 s after its last heartbeat
+            while not all(n in bus.heartbeats and bus.heartbeats[n].fleet_size == 2 for n in ("fleet-a", "fleet-c")):
+                self.assertLess(time.monotonic(), end, "fleet-b is still counted")
+                bus.client.lc.handle_timeout(50)
+            bus.client.pump(1.2)  # a heartbeat after the last reply
         finally:
             codes = bus.close()
         self.assertIsNotNone(killed_at)
@@ -148,10 +154,11 @@ class Fleet(unittest.TestCase):
         for i, msgs in replies.items():
             for m in msgs:  # during the change two may both plan it: the same plan
                 self.assertEqual(comparable(m), self.reference[i], i)
-        for n in ("fleet-a", "fleet-c"):
-            self.assertEqual(bus.heartbeats[n].fleet_size, 2)
-        print("fleet: the last of %d requests answered %.1f s after the kill, %d answered twice" % (
-            REQUESTS, done_at - killed_at, sum(1 for msgs in replies.values() if len(msgs) > 1)))
+        # fleet-b's share moved: what it took with it was resent, and only
+        # the survivors could answer that (the resend loop ran, for real)
+        self.assertGreaterEqual(len(resent), 5)
+        print("fleet: the last of %d requests answered %.1f s after the kill, %d resent after it, %d answered "
+              "twice" % (REQUESTS, done_at - killed_at, len(resent), sum(1 for msgs in replies.values() if len(msgs) > 1)))
         self.assertEqual(codes["fleet-b"], -signal.SIGKILL)
         self.assertEqual((codes["fleet-a"], codes["fleet-c"]), (0, 0))
 

@@ -122,25 +122,32 @@ class Deadlines(unittest.TestCase):
         self.assertEqual(rc, 0, err)
 
 
+DRAIN = 4.0
+
+
 class Stop(unittest.TestCase):
     def test_a_stop_answers_every_request_taken(self):
         """Two workers: one plan stopped at --drain-seconds, one that ends by
-        its own deadline before that, three queued: all five answered, the
-        daemon gone within the drain and a little."""
-        s = Session(2, "--workers", "2", "--drain-seconds", "1", "--max-plan-seconds", "0")
+        its own deadline before that, three queued (as the heartbeat shows):
+        all five answered, the daemon gone within the drain and a little."""
+        s = Session(2, "--workers", "2", "--drain-seconds", str(DRAIN), "--max-plan-seconds", "0")
+        self.addCleanup(lambda: s.proc.poll() is None and s.proc.kill())
         s.send(slow_case(), 10)  # 16 s of work, no deadline
-        s.send(slow_case(deadline_ms=600), 11)
+        s.send(slow_case(deadline_ms=2500), 11)
         s.wait_planning(10)
         s.wait_planning(11)
         for i in (12, 13, 14):
             s.send(slow_case(), i)
-        s.client.pump(0.1)
+        end = time.monotonic() + 2
+        while not (s.client.status.requests_received == 5 and s.client.status.queue_depth == 3):
+            self.assertLess(time.monotonic(), end, "the three requests are not queued")
+            s.client.lc.handle_timeout(50)
         stopped = time.monotonic()
         s.proc.send_signal(signal.SIGTERM)
         queued = s.wait([12, 13, 14], timeout=5)
         at_once = time.monotonic() - stopped
         (own_deadline,) = s.wait([11], timeout=5)
-        (cut,) = s.wait([10], timeout=10)
+        (cut,) = s.wait([10], timeout=DRAIN + 5)
         cut_at = time.monotonic() - stopped
         rc = s.proc.wait(timeout=10)
         gone = time.monotonic() - stopped
@@ -149,14 +156,14 @@ class Stop(unittest.TestCase):
             self.assertEqual(m.status, T.STATUS_UNAVAILABLE)
             self.assertIn("daemon stopping: not planned", m.message)
             self.assertEqual(m.num_samples, 0)
-        self.assertLess(at_once, 0.9)  # before the drain time, not after it
+        self.assertLess(at_once, 1.0)  # before the drain time, not after it
         self.assertEqual(own_deadline.status, T.STATUS_OK, own_deadline.message)
         self.assertTrue(own_deadline.deadline_reached)
         self.assertEqual(cut.status, T.STATUS_UNAVAILABLE)
         self.assertIn("stopped at --drain-seconds", cut.message)
-        self.assertGreaterEqual(cut_at, 0.9)
+        self.assertGreaterEqual(cut_at, DRAIN - 0.1)
         self.assertEqual(rc, 0)
-        self.assertLess(gone, 5.0)  # a supervisor's 7 s with room
+        self.assertLess(gone, DRAIN + 2.0)  # the daemon's 5 s default in a supervisor's 7 s, with room
         last = s.client.status
         self.assertTrue(last.stopping)
         self.assertEqual(last.unavailable_replies, 4)
@@ -183,9 +190,9 @@ class StartUp(unittest.TestCase):
         asked = 2 * rmem_max
         p = subprocess.Popen([DAEMON, "--lcm-url", url(4).replace("4194304", str(asked)), "--log-level", "warn"],
                              stderr=subprocess.PIPE, text=True)
-        time.sleep(0.5)
+        first = p.stderr.readline()  # the warning: printed after the signal handlers are set
         p.terminate()
-        err = p.communicate(timeout=30)[1]
+        err = first + p.communicate(timeout=30)[1]
         self.assertEqual(p.returncode, 0, err)
         self.assertIn("caps it at %d" % rmem_max, err)
         self.assertIn("sudo sysctl -w net.core.rmem_max=%d" % asked, err)

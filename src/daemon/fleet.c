@@ -28,7 +28,7 @@ int sm_fleet_heard(sm_fleet *f, const char *name, int weight, int stopping, doub
     for (int i = 0; i < f->count && !slot; i++)
         if (strcmp(f->others[i].name, name) == 0)
             slot = &f->others[i];
-    int new = !slot || now - slot->heard > SM_FLEET_SILENCE;
+    int new = !slot || now - slot->heard > SM_FLEET_SILENCE || (slot->stopping && !stopping);
     for (int i = 0; i < f->count && !slot; i++)
         if (now - f->others[i].heard > SM_FLEET_SILENCE) /* a silent one's place */
             slot = &f->others[i];

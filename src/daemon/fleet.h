@@ -31,7 +31,8 @@ typedef struct {
 void sm_fleet_init(sm_fleet *f, const char *self, int weight);
 /* A heartbeat from name (one's own is ignored).  0 when the table is full
  * of live members: that one is left out, and plans what it wins too.  2
- * when name is new to the table (or back after a silence): the daemon
+ * when name is new to the table (or back after a silence, or a stop: a
+ * restart under the same --instance): the daemon
  * answers with a heartbeat of its own at once, so that a newcomer, which
  * may have started too soon to hear the others' last ones, learns of it
  * now rather than a second later and does not plan its share meanwhile. */

@@ -782,7 +782,7 @@ int sm_lcm_encode_status(int64_t utime, const sm_lcm_counters *c, sm_lcm_bytes *
 {
     selfmotion_daemon_status_t m = {
         .utime = utime,
-        .version = (char *)c->version,
+        .version = (char *)(c->version ? c->version : ""),
         .instance = (char *)(c->instance ? c->instance : ""),
         .stopping = c->stopping != 0,
         .fleet_size = c->fleet_size,

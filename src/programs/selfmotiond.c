@@ -122,6 +122,7 @@ typedef struct {
     sm_job_queue queue;
     int in_flight, shutting_down, next_worker;
     int heartbeat_now; /* a newcomer to the fleet was heard (the LCM thread's) */
+    double other_version_heard; /* a heartbeat of another version's daemon (the LCM thread's) */
     sm_reply_cache cache;
     sm_outbox outbox;
     sm_lcm_obstacles *obstacles; /* the newest set; NULL before any */
@@ -250,8 +251,9 @@ static sm_lcm_bytes plan_job(sm_planner *planner, const sm_job *jb, progress_ctx
                                 &pc->last);
     end->ms = 1e3 * (sm_seconds_now() - t0);
     end->planned = end->status == SM_LCM_OK || end->status == SM_LCM_INFEASIBLE || end->status == SM_LCM_TIMEOUT;
-    end->deadline_reached = sm_planner_deadline_reached(planner);
-    if (sm_planner_was_stopped(planner)) {
+    /* The planner's word on its last solve: an invalid request had none. */
+    end->deadline_reached = end->planned && sm_planner_deadline_reached(planner);
+    if (end->planned && sm_planner_was_stopped(planner)) {
         sm_lcm_bytes_free(&reply);
         end->status = encode_unavailable(jb, "its plan was stopped at --drain-seconds", &reply);
         end->deadline_reached = 0;
@@ -337,14 +339,21 @@ static void reply_busy(daemon_state *d, const sm_lcm_path *path, int64_t obstacl
 }
 
 /* A client built from another version of the types: told so, by the
- * request's owner alone, as its request_id still reads. */
+ * request's owner alone, as its request_id still reads; unless a daemon of
+ * another version is on the bus (a rolling upgrade), which plans it. */
 static void reply_other_version(daemon_state *d, const sm_lcm_path *path, const char *channel)
 {
-    if (!sm_fleet_owns(&d->fleet, path->request_id, sm_seconds_now()))
+    double now = sm_seconds_now();
+    if (!sm_fleet_owns(&d->fleet, path->request_id, now))
         return;
     pthread_mutex_lock(&d->lock);
     d->counters.other_version_requests++;
     pthread_mutex_unlock(&d->lock);
+    if (d->other_version_heard > 0.0 && now - d->other_version_heard <= SM_FLEET_SILENCE) {
+        logf_(LOG_DEBUG, "%s: request %lld of another version: left to the daemon of that version on the bus",
+              channel, (long long)path->request_id);
+        return;
+    }
     logf_(LOG_WARN, "%s: request %lld: %s", channel, (long long)path->request_id, path->error);
     sm_lcm_bytes b;
     sm_lcm_encode_bare_reply(path->request_id, 0, utime_now(), SM_LCM_INVALID, path->error, &b);
@@ -437,8 +446,12 @@ static void on_status(const lcm_recv_buf_t *rbuf, const char *channel, void *use
     (void)channel;
     daemon_state *d = user;
     sm_lcm_sender from;
-    if (!sm_lcm_status_sender(rbuf->data, (int)rbuf->data_size, &from))
-        return; /* not ours to count: the channel is the heartbeats' */
+    if (!sm_lcm_status_sender(rbuf->data, (int)rbuf->data_size, &from)) {
+        /* Most likely another version's heartbeat (it is not ours to count:
+         * the channel is the heartbeats'). */
+        d->other_version_heard = sm_seconds_now();
+        return;
+    }
     int heard = sm_fleet_heard(&d->fleet, from.instance, from.workers, from.stopping, sm_seconds_now());
     if (!heard)
         logf_(LOG_WARN, "fleet: more than %d daemons on the bus; %s is left out of this one's share",
@@ -793,6 +806,11 @@ int main(int argc, char **argv)
         rc = run_loop(&d, subs);
     } else {
         logf_(LOG_ERROR, "could not start %d workers", d.opt.workers);
+    }
+    if (rc != 0) { /* no drain: what is queued or running is answered unplanned at once */
+        answer_queued_unavailable(&d);
+        for (int i = 0; i < d.opt.workers; i++)
+            sm_planner_stop(d.planners[i]);
     }
     pthread_mutex_lock(&d.lock);
     d.shutting_down = 1;
