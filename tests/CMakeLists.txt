@@ -111,6 +111,25 @@ if(NOT SM_SANITIZE)
   set_property(TEST install APPEND PROPERTY LABELS lcm slow)
 endif()
 
+# lcm-spy's plugins: their geometry and drawing without a display, by
+# JUnit 5 (Debian's junit5, which tools/setup.sh installs).
+if(TARGET selfmotion_spy_jar)
+  find_file(SM_JUNIT_CONSOLE junit-platform-console-standalone.jar PATHS /usr/share/java)
+  find_package(Java 11 COMPONENTS Development Runtime) # UseJava's settings are per directory
+  if(SM_JUNIT_CONSOLE AND Java_FOUND)
+    include(UseJava)
+    get_target_property(SM_LCM_JAR lcm-java JAR_FILE)
+    add_jar(selfmotion_spy_test SOURCES spy/selfmotion/spy/SceneTest.java
+      INCLUDE_JARS lcm-java selfmotion_lcmtypes_jar selfmotion_spy_jar ${SM_JUNIT_CONSOLE}
+      OUTPUT_NAME selfmotion_spy_test)
+    add_test(NAME spy_plugin COMMAND ${SM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_spy_plugin.py)
+    set_tests_properties(spy_plugin PROPERTIES TIMEOUT 300 ENVIRONMENT
+      "${SM_PYTHON_ENV};SM_JAVA=${Java_JAVA_EXECUTABLE};SM_JUNIT_CONSOLE=${SM_JUNIT_CONSOLE};SM_SPY_TEST_CLASSPATH=${SM_LCM_JAR}:$<TARGET_PROPERTY:selfmotion_lcmtypes_jar,JAR_FILE>:$<TARGET_PROPERTY:selfmotion_spy_jar,JAR_FILE>:$<TARGET_PROPERTY:selfmotion_spy_test,JAR_FILE>")
+  else()
+    message(STATUS "No JUnit 5 (Debian's junit5): the spy_plugin test is skipped")
+  endif()
+endif()
+
 # The Python tools: figures, and the client against a live daemon.
 add_test(NAME plot COMMAND ${SM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_plot.py)
 sm_add_network_test(client ${SM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_client.py)

@@ -143,6 +143,7 @@ class Install(unittest.TestCase):
                  "share/selfmotion/cmake/selfmotionConfigVersion.cmake",
                  "share/selfmotion/systemd/selfmotiond.service", "share/selfmotion/procman/selfmotiond.procman"]
         paths += ["share/java/selfmotion_lcmtypes.jar"] if HAVE_JAR else []
+        paths += ["share/java/selfmotion_spy.jar"] if HAVE_SPY else []
         paths += ["bin/selfmotion-spy"] if HAVE_SPY else []
         for path in paths:
             self.assertTrue(os.path.exists(os.path.join(self.prefix, path)), path)
@@ -265,13 +266,16 @@ class Install(unittest.TestCase):
     @unittest.skipUnless(HAVE_SPY, "no JDK or no lcm-spy: no selfmotion-spy")
     def test_spy_class_path(self):
         p = run([os.path.join(self.bin, "selfmotion-spy"), "--class-path"])
-        jar = p.stdout.strip()
-        self.assertEqual(os.path.realpath(jar),
-                         os.path.realpath(os.path.join(self.prefix, "share", "java", "selfmotion_lcmtypes.jar")))
+        jar, plugins = p.stdout.strip().split(":")
+        java = os.path.join(self.prefix, "share", "java")
+        self.assertEqual(os.path.realpath(jar), os.path.realpath(os.path.join(java, "selfmotion_lcmtypes.jar")))
+        self.assertEqual(os.path.realpath(plugins), os.path.realpath(os.path.join(java, "selfmotion_spy.jar")))
         javap = shutil.which("javap")
         if javap:
             p = run([javap, "-cp", jar, "selfmotion.joint_trajectory_t"])
             self.assertIn("lcm.lcm.LCMEncodable", p.stdout)
+            p = run([javap, "-cp", plugins, "selfmotion.spy.TrajectoryPlugin"])
+            self.assertIn("implements lcm.spy.SpyPlugin", p.stdout)
 
     def test_pip_package(self):
         """pip install gives the console scripts; they plan with the

@@ -12,11 +12,13 @@ function(sm_launcher template program)
   set(SM_WHERE "this build")
   set(SM_LAUNCH_PYTHONPATH "$here/lcmtypes/python:${CMAKE_CURRENT_SOURCE_DIR}")
   set(SM_LAUNCH_JAR "$here/lcmtypes/selfmotion_lcmtypes.jar")
+  set(SM_LAUNCH_PLUGINS "$here/tools/selfmotion_spy.jar")
   configure_file(${template} ${CMAKE_BINARY_DIR}/${program} @ONLY
     FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
   set(SM_WHERE "its prefix")
   set(SM_LAUNCH_PYTHONPATH "$here/${SM_BIN_TO_PYTHON}")
   set(SM_LAUNCH_JAR "$here/${SM_BIN_TO_JAVA}/selfmotion_lcmtypes.jar")
+  set(SM_LAUNCH_PLUGINS "$here/${SM_BIN_TO_JAVA}/selfmotion_spy.jar")
   configure_file(${template} ${SM_LAUNCHERS}/${program} @ONLY)
   install(PROGRAMS ${SM_LAUNCHERS}/${program} DESTINATION ${CMAKE_INSTALL_BINDIR})
 endfunction()
@@ -33,6 +35,14 @@ endif()
 
 find_program(SM_LCM_SPY lcm-spy HINTS ${SM_LCM_PREFIX}/bin)
 if(TARGET selfmotion_lcmtypes_jar AND SM_LCM_SPY)
+  # lcm-spy's plugins (spy/): the arm, path and obstacles of each reply;
+  # progress bars; the counters and their rates.  A jar beside the types'.
+  find_package(Java 11 COMPONENTS Development) # UseJava's settings are per directory
+  include(UseJava)
+  file(GLOB SM_SPY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/spy/selfmotion/spy/*.java)
+  add_jar(selfmotion_spy_jar SOURCES ${SM_SPY_SOURCES} INCLUDE_JARS lcm-java selfmotion_lcmtypes_jar
+    OUTPUT_NAME selfmotion_spy)
+  install_jar(selfmotion_spy_jar DESTINATION ${CMAKE_INSTALL_DATADIR}/java)
   sm_launcher(spy-launcher.in selfmotion-spy)
 elseif(NOT SM_LCM_SPY)
   message(STATUS "No lcm-spy found: selfmotion-spy is skipped")

@@ -11,8 +11,10 @@ debs=(cmake ninja-build make gcc g++ libc6-dev libccd-dev libnlopt-dev libcjson-
 # A python3 that can make a virtual environment may come from elsewhere
 # (pyenv); only ask Debian for one when it cannot.
 python3 -c 'import ensurepip, venv' 2>/dev/null || debs+=(python3 python3-venv)
-# javac and jar build the LCM types' jar for lcm-spy.
+# javac and jar build the LCM types' jar and the plugins for lcm-spy; JUnit
+# 5 (Debian's) runs the plugins' unit test.
 command -v javac >/dev/null && command -v jar >/dev/null || debs+=(default-jdk-headless)
+debs+=(junit5)
 
 missing=()
 for p in "${debs[@]}"; do

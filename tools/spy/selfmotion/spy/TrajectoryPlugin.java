@@ -1,0 +1,79 @@
+package selfmotion.spy;
+
+import java.awt.event.ActionEvent;
+import javax.swing.AbstractAction;
+import javax.swing.Action;
+import javax.swing.JDesktopPane;
+import javax.swing.JInternalFrame;
+import javax.swing.SwingUtilities;
+
+import lcm.spy.ChannelData;
+import lcm.spy.SpyPlugin;
+import selfmotion.joint_trajectory_t;
+
+/**
+ * lcm-spy's plugin for selfmotiond's replies (right-click the
+ * SELFMOTION_TRAJECTORY row): the arm, the path and the obstacles of each
+ * reply, with a sample at a time to step through.
+ */
+public class TrajectoryPlugin implements SpyPlugin {
+    public static final String NAME = "selfmotion: arm, path and obstacles";
+    /* lcm-spy makes a plugin once per class-path entry that holds it (its
+     * own class path and $CLASSPATH both): only the first offers itself. */
+    private static final java.util.concurrent.atomic.AtomicReference<Object> first =
+        new java.util.concurrent.atomic.AtomicReference<>();
+
+    public TrajectoryPlugin() {
+        first.compareAndSet(null, this);
+        Bus.get(); /* the obstacle sets and requests, from lcm-spy's start */
+    }
+
+    @Override
+    public boolean canHandle(long fingerprint) {
+        return first.get() == this && fingerprint == joint_trajectory_t.LCM_FINGERPRINT;
+    }
+
+    @Override
+    public Action getAction(JDesktopPane desktop, ChannelData cd) {
+        return new AbstractAction(NAME) {
+            @Override
+            public void actionPerformed(ActionEvent e) {
+                open(desktop, cd);
+            }
+        };
+    }
+
+    static Scene sceneOf(String channel, joint_trajectory_t m) {
+        String prefix = Bus.prefixOf(channel, "SELFMOTION_TRAJECTORY");
+        Bus bus = Bus.get();
+        return new Scene(m, bus.request(prefix, m.request_id), bus.set(prefix, m.obstacles_utime));
+    }
+
+    private static void open(JDesktopPane desktop, ChannelData cd) {
+        TrajectoryView view = new TrajectoryView();
+        JInternalFrame frame = new JInternalFrame(NAME + ": " + cd.name, true, true, true, true);
+        frame.add(view);
+        frame.setSize(760, 640);
+        frame.setVisible(true);
+        desktop.add(frame);
+        try {
+            frame.setMaximum(true); /* the whole of lcm-spy's plugin window */
+        } catch (java.beans.PropertyVetoException e) {
+            /* keep the size above */
+        }
+        if (cd.last instanceof joint_trajectory_t)
+            view.show(sceneOf(cd.name, (joint_trajectory_t) cd.last));
+        Bus.Listener l = (channel, in) -> {
+            Scene s = sceneOf(channel, new joint_trajectory_t(in));
+            SwingUtilities.invokeLater(() -> view.show(s));
+        };
+        Bus.get().listen(cd.name, l);
+        frame.addInternalFrameListener(new javax.swing.event.InternalFrameAdapter() {
+            @Override
+            public void internalFrameClosed(javax.swing.event.InternalFrameEvent e) {
+                Bus.get().forget(cd.name, l);
+            }
+        });
+        view.slider().requestFocusInWindow();
+    }
+}
