@@ -11,25 +11,9 @@
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 shot=${1:-$root/docs/lcm-spy-plugin.png}
-"$root/tools/setup.sh" xvfb x11-utils xdotool imagemagick
-"$root/tools/build.sh" >/dev/null
 mkdir -p "$(dirname "$shot")"
 work=$(mktemp -d)
-url="udpm://239.255.76.67:$((50000 + $$ % 10000))?ttl=0"
-display=:$((90 + $$ % 100))
-
-pids=()
-trap 'kill "${pids[@]}" 2>/dev/null || true; rm -rf "$work"' EXIT
-Xvfb "$display" -screen 0 1400x900x24 -nolisten tcp &
-pids+=($!)
-export DISPLAY=$display
-for _ in $(seq 50); do xdpyinfo >/dev/null 2>&1 && break; sleep 0.1; done
-"$root/build/selfmotiond" --lcm-url "$url" --log-level warn &
-pids+=($!)
-"$root/build/selfmotion-spy" --lcm-url="$url" >/dev/null 2>&1 &
-pids+=($!)
-sleep 4   # the JVM and lcm-spy's window
-"$root/build/selfmotion-client" --lcm-url "$url" --quiet "$root/../shared/cases/paper-I-obstacles.json"
+. "$root/tools/spy-session.sh"
 sleep 2
 import -window root "$work/before.png"
 # The rows are sorted by channel name: LCM_SELF_TEST, then the five

@@ -11,7 +11,6 @@ import java.util.Map;
 import javax.swing.AbstractAction;
 import javax.swing.Action;
 import javax.swing.JDesktopPane;
-import javax.swing.JInternalFrame;
 import javax.swing.JLabel;
 import javax.swing.JPanel;
 import javax.swing.JProgressBar;
@@ -58,17 +57,8 @@ public class MonitorPlugin implements SpyPlugin {
             public void actionPerformed(ActionEvent e) {
                 boolean progress = cd.fingerprint == plan_progress_t.LCM_FINGERPRINT;
                 String name = progress ? "selfmotion: plans in flight" : "selfmotion: counters and rates";
-                JInternalFrame frame = new JInternalFrame(name + ": " + cd.name, true, true, true, true);
-                JPanel view = progress ? progressView(cd.name) : statusView(cd.name);
-                frame.add(view);
-                frame.setSize(520, 480);
-                frame.setVisible(true);
-                desktop.add(frame);
-                try {
-                    frame.setMaximum(true); /* the whole of lcm-spy's plugin window */
-                } catch (java.beans.PropertyVetoException ex) {
-                    /* keep the size above */
-                }
+                TrajectoryPlugin.openFrame(desktop, name + ": " + cd.name,
+                                           progress ? progressView(cd.name) : statusView(cd.name));
             }
         };
     }

@@ -49,18 +49,24 @@ public class TrajectoryPlugin implements SpyPlugin {
         return new Scene(m, bus.request(prefix, m.request_id), bus.set(prefix, m.obstacles_utime));
     }
 
-    private static void open(JDesktopPane desktop, ChannelData cd) {
-        TrajectoryView view = new TrajectoryView();
-        JInternalFrame frame = new JInternalFrame(NAME + ": " + cd.name, true, true, true, true);
+    /** A view in a frame of lcm-spy's plugin window, filling it. */
+    static JInternalFrame openFrame(JDesktopPane desktop, String title, java.awt.Component view) {
+        JInternalFrame frame = new JInternalFrame(title, true, true, true, true);
         frame.add(view);
         frame.setSize(760, 640);
         frame.setVisible(true);
         desktop.add(frame);
         try {
-            frame.setMaximum(true); /* the whole of lcm-spy's plugin window */
+            frame.setMaximum(true);
         } catch (java.beans.PropertyVetoException e) {
             /* keep the size above */
         }
+        return frame;
+    }
+
+    private static void open(JDesktopPane desktop, ChannelData cd) {
+        TrajectoryView view = new TrajectoryView();
+        JInternalFrame frame = openFrame(desktop, NAME + ": " + cd.name, view);
         if (cd.last instanceof joint_trajectory_t)
             view.show(sceneOf(cd.name, (joint_trajectory_t) cd.last));
         Bus.Listener l = (channel, in) -> {
