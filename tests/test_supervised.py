@@ -25,14 +25,16 @@ def url(k):
     return "udpm://239.255.76.67:%d?ttl=0&recv_buf_size=4194304" % (BASE_PORT + k)
 
 
-def slow_case(deadline_ms=0):
+def slow_case(deadline_ms=0, generations=1000):
     """paper-I-obstacles kept off the planner's map (wide joint limits bind
-    nowhere) at 2001 samples and 1000 generations: about 16 s of work."""
+    nowhere) at 2001 samples and 1000 generations: some seconds of work
+    (5 to 16 here, by build); 5000 generations for one that must not end
+    by itself within a test."""
     with open(os.path.join(CASES, "paper-I-obstacles.json")) as f:
         case = json.load(f)
     case.update(num_samples=2001, solver="ga", joint_limits={"min": [-100] * 3, "max": [100] * 3},
                 deadline_ms=deadline_ms)
-    case.setdefault("ga", {})["generations"] = 1000
+    case.setdefault("ga", {})["generations"] = generations
     return case
 
 
@@ -76,7 +78,7 @@ class Session:
 class Deadlines(unittest.TestCase):
     def test_deadline_and_cap_and_queue_time(self):
         """A request's 300 ms deadline and the daemon's 0.2 s cap each end a
-        16 s plan with a feasible one (every sample clear); the request
+        long plan with a feasible one (every sample clear); the request
         queued behind the first says it waited about that long."""
         s = Session(0, "--max-plan-seconds", "0.2")
         try:
@@ -132,7 +134,7 @@ class Stop(unittest.TestCase):
         all five answered, the daemon gone within the drain and a little."""
         s = Session(2, "--workers", "2", "--drain-seconds", str(DRAIN), "--max-plan-seconds", "0")
         self.addCleanup(lambda: s.proc.poll() is None and s.proc.kill())
-        s.send(slow_case(), 10)  # 16 s of work, no deadline
+        s.send(slow_case(generations=5000), 10)  # far more than the drain, and no deadline
         s.send(slow_case(deadline_ms=2500), 11)
         s.wait_planning(10)
         s.wait_planning(11)
