@@ -87,6 +87,33 @@ sm_mat3 sm_orientation_at(const sm_mat3 *Ri, const sm_mat3 *Rf, double r);
 int sm_srs_limit_intervals(const sm_srs *arm, const sm_pose3 *flange, sm_srs_config gc, const double lo[7],
                            const double hi[7], sm_interval *out, int max, int *truncated);
 
+/* ---- collision3.c: the seven-joint arm's links against obstacles ---- */
+
+/* A link's skeleton: the segment a-b, inflated by radius (its own plus the
+ * clearance). */
+typedef struct {
+    sm_vec3 a, b;
+    double radius;
+} sm_capsule3;
+
+typedef enum { SM_SHAPE3_SPHERE, SM_SHAPE3_BOX, SM_SHAPE3_HULL } sm_shape3_kind;
+
+/* A sphere (center, radius), a box (center, half extents along R's
+ * columns) or the convex hull of vertices (not owned). */
+typedef struct {
+    sm_shape3_kind kind;
+    sm_vec3 center, half;
+    double radius;
+    sm_mat3 R;
+    const sm_vec3 *vertices;
+    int num_vertices;
+} sm_shape3;
+
+/* Whether the link meets the obstacle (touching counts), and how deep it
+ * is in it (0 when it is not): both by libccd's MPR. */
+int sm_capsule3_hits(const sm_capsule3 *link, const sm_shape3 *obstacle);
+double sm_capsule3_penetration(const sm_capsule3 *link, const sm_shape3 *obstacle);
+
 /* ---- the deadline (planner.c) ---- */
 
 /* When the plan must be answered by (sm_seconds_now's clock; 0: never) and
