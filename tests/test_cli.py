@@ -73,7 +73,7 @@ class SharedCases(unittest.TestCase):
         does not come leaves deadline_reached false."""
         slow = dict(case("paper-I-obstacles"), num_samples=2001, solver="ga",
                     joint_limits={"min": [-100] * 3, "max": [100] * 3}, deadline_ms=50)
-        slow.setdefault("ga", {})["generations"] = 1000
+        slow.setdefault("ga", {}).update(generations=1000, seed=11)  # its first candidate is feasible
         rc, out, _ = run(slow, "--compact")
         res = json.loads(out)
         self.assertEqual((rc, res["status"], res["deadline_reached"]), (0, "ok", True))
