@@ -82,6 +82,15 @@ static int wire_int32(wire *w, int32_t *v)
     return 1;
 }
 
+static int wire_int64(wire *w, int64_t *v)
+{
+    int32_t hi, lo;
+    if (!wire_int32(w, &hi) || !wire_int32(w, &lo))
+        return 0;
+    *v = (int64_t)((uint64_t)(uint32_t)hi << 32 | (uint32_t)lo);
+    return 1;
+}
+
 /* A count of elements that take at least element_size bytes each. */
 static int wire_count(wire *w, int element_size, int32_t *n)
 {
@@ -495,30 +504,21 @@ static void convert_path(const selfmotion_path_request_t *m, sm_lcm_path *out)
         convert_ga(m, &req->ga, out->error, sizeof out->error);
 }
 
-/* Big-endian, as LCM writes every integer. */
-static int64_t read_int64(const unsigned char *p)
-{
-    uint64_t v = 0;
-    for (int i = 0; i < 8; i++)
-        v = v << 8 | p[i];
-    return (int64_t)v;
-}
-
 int sm_lcm_path_other_version(const void *buf, int size, sm_lcm_path *out)
 {
-    const unsigned char *b = buf;
+    wire w = {buf, size, 0};
+    int64_t hash;
     memset(out, 0, sizeof *out);
-    if (size < 24)
+    if (!wire_int64(&w, &hash) || !wire_int64(&w, &out->utime) || !wire_int64(&w, &out->request_id))
         return 0;
     /* One of this version's other types is a client on the wrong channel,
      * not an older client: garbage. */
-    int64_t hash = read_int64(b);
     if (hash == __selfmotion_path_request_t_get_hash() || hash == __selfmotion_obstacle_set_t_get_hash() ||
         hash == __selfmotion_joint_trajectory_t_get_hash() || hash == __selfmotion_plan_progress_t_get_hash() ||
-        hash == __selfmotion_daemon_status_t_get_hash())
+        hash == __selfmotion_daemon_status_t_get_hash()) {
+        out->utime = out->request_id = 0;
         return 0;
-    out->utime = read_int64(b + 8);
-    out->request_id = read_int64(b + 16);
+    }
     snprintf(out->error, sizeof out->error,
              "path_request_t: fingerprint %016llx is another version of the type: this daemon reads "
              "selfmotion.path_request_t of selfmotion %s (fingerprint %016llx); regenerate the types "
