@@ -275,7 +275,7 @@ sm_status sm_ga_minimize(const sm_ga_params *p, const sm_ga_space *sp, sm_cost_f
     report(progress, progress_ctx, 1, p, &pop[0], out->evaluations);
 
     int stall = 0;
-    for (int gen = 1; gen < p->generations && !(deadline && deadline->passed); gen++) {
+    for (int gen = 1; gen < p->generations && !sm_deadline_passed(deadline); gen++) {
         sm_cost before = pop[0].cost;
         int hyper = stall >= STALL_GENERATIONS;
         crossover(pop, n, keep, sp->genes, &rng);

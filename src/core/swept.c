@@ -667,6 +667,8 @@ static int swept_probe(const sm_problem *pb, double a6)
 static int swept_evaluate(const sm_problem *pb, double a6, sm_sample *samples, int give_up_after,
                           unsigned *flags)
 {
+    if (!samples && !flags && sm_deadline_passed(pb->deadline))
+        return pb->num_samples; /* the deadline's pessimistic answer */
     if (sm_probe_applies(pb, samples, give_up_after, flags))
         return swept_probe(pb, a6);
     motion m;
@@ -709,8 +711,6 @@ static int swept_evaluate(const sm_problem *pb, double a6, sm_sample *samples, i
 int sm_trajectory_evaluate(const sm_problem *pb, double a6, sm_sample *samples, int give_up_after,
                            unsigned *flags)
 {
-    if (!samples && !flags && sm_deadline_passed(pb->deadline))
-        return pb->num_samples; /* the deadline's pessimistic answer */
     if (pb->swept)
         return swept_evaluate(pb, a6, samples, give_up_after, flags);
     return sm_samples_evaluate(pb, a6, samples, give_up_after, flags);
