@@ -547,6 +547,13 @@ static void answer_queued_unavailable(daemon_state *d)
     pthread_mutex_unlock(&d->lock);
 }
 
+/* Ends every running plan at its next check (and every later one). */
+static void stop_plans(daemon_state *d)
+{
+    for (int i = 0; i < d->opt.workers; i++)
+        sm_planner_stop(d->planners[i]);
+}
+
 typedef struct {
     int stopping, plans_stopped;
     double stop_at; /* when the running plans are stopped */
@@ -568,8 +575,7 @@ static void drain_step(daemon_state *d, lcm_subscription_t *subs[2], drain *dr, 
     }
     if (dr->stopping && !dr->plans_stopped && now >= dr->stop_at) {
         dr->plans_stopped = 1;
-        for (int i = 0; i < d->opt.workers; i++)
-            sm_planner_stop(d->planners[i]);
+        stop_plans(d);
         logf_(LOG_INFO, "drain time up: the plans still running are stopped");
     }
 }
@@ -809,8 +815,7 @@ int main(int argc, char **argv)
     }
     if (rc != 0) { /* no drain: what is queued or running is answered unplanned at once */
         answer_queued_unavailable(&d);
-        for (int i = 0; i < d.opt.workers; i++)
-            sm_planner_stop(d.planners[i]);
+        stop_plans(&d);
     }
     pthread_mutex_lock(&d.lock);
     d.shutting_down = 1;
