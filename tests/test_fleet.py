@@ -121,25 +121,38 @@ class Fleet(unittest.TestCase):
         self.assertEqual(set(codes.values()), {0})
 
     def test_a_daemon_killed_midway_loses_nothing(self):
-        """SIGKILL one when a third are answered; the client resends every
-        unanswered request once a second, as selfmotion-client does."""
+        """SIGKILL one when a third are answered, as the rest arrive; the
+        client resends every unanswered request once a second, as
+        selfmotion-client does."""
         bus = Bus(2, NAMES)
-        try:
-            bus.send(range(REQUESTS))
-            sent_at = dict.fromkeys(range(REQUESTS), time.monotonic())
-            killed_at, resent = None, set()
-            end = time.monotonic() + 120
-            while bus.answered() < REQUESTS and time.monotonic() < end:
+        sent_at, resent, killed_at = {}, set(), None
+
+        def serve_until(answered, seconds):
+            end = time.monotonic() + seconds
+            while bus.answered() < answered and time.monotonic() < end:
                 bus.client.lc.handle_timeout(20)
                 now = time.monotonic()
-                if killed_at is None and bus.answered() >= REQUESTS // 3:
-                    bus.procs["fleet-b"].send_signal(signal.SIGKILL)
-                    killed_at = now
-                again = [i for i in range(REQUESTS) if i + 1 not in bus.client.replies and now - sent_at[i] >= 1.0]
+                again = [i for i in sent_at if i + 1 not in bus.client.replies and now - sent_at[i] >= 1.0]
                 bus.send(again)
                 sent_at.update(dict.fromkeys(again, now))
                 if killed_at is not None:
                     resent.update(again)
+
+        try:
+            # The kill comes between the first third, all answered, and the
+            # rest, sent just before it: however fast the machine plans,
+            # fleet-b's share of the rest is lost with it, in its queue or
+            # never read, and only resends to the survivors can answer it.
+            first, rest = range(REQUESTS // 3), range(REQUESTS // 3, REQUESTS)
+            bus.send(first)
+            sent_at.update(dict.fromkeys(first, time.monotonic()))
+            serve_until(len(first), 60)
+            self.assertEqual(bus.answered(), len(first))
+            bus.send(rest)
+            sent_at.update(dict.fromkeys(rest, time.monotonic()))
+            bus.procs["fleet-b"].send_signal(signal.SIGKILL)
+            killed_at = time.monotonic()
+            serve_until(REQUESTS, 120)
             done_at = time.monotonic()
             end = time.monotonic() + 10  # the survivors drop fleet-b 2.5 s after its last heartbeat
             while not all(n in bus.heartbeats and bus.heartbeats[n].fleet_size == 2 for n in ("fleet-a", "fleet-c")):
@@ -154,8 +167,8 @@ class Fleet(unittest.TestCase):
         for i, msgs in replies.items():
             for m in msgs:  # during the change two may both plan it: the same plan
                 self.assertEqual(comparable(m), self.reference[i], i)
-        # fleet-b's share moved: what it took with it was resent, and only
-        # the survivors could answer that (the resend loop ran, for real)
+        # fleet-b's share of the rest moved: it was resent, and only the
+        # survivors could answer it (the resend loop ran, for real)
         self.assertGreaterEqual(len(resent), 5)
         print("fleet: the last of %d requests answered %.1f s after the kill, %d resent after it, %d answered "
               "twice" % (REQUESTS, done_at - killed_at, len(resent), sum(1 for msgs in replies.values() if len(msgs) > 1)))
