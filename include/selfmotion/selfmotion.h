@@ -1,11 +1,12 @@
 /*
- * selfmotion: path following for a planar 3R arm by θg-polynomial self-motion.
+ * selfmotion: path following for a redundant arm by polynomial self-motion.
  *
- * The end-effector orientation θg = q1 + q2 + q3 is a sixth-degree polynomial
+ * The redundancy (a planar 3R arm's end-effector orientation θg = q1 + q2 +
+ * q3, or a seven-joint SRS arm's arm angle ψ) is a sixth-degree polynomial
  * of normalised time r with one free coefficient a6; a solver picks a6 to
- * minimise the arc length of θg while every sample is reachable, collision
- * free and within the joint limits.  Units are the caller's (the shared cases
- * use cm); angles are radians.
+ * minimise its arc length while every sample is reachable, collision free
+ * and within the joint limits.  Units are the caller's (the shared planar
+ * cases use cm, the seven-joint arms metres); angles are radians.
  *
  * The core knows nothing of JSON or LCM: callers fill an sm_request, hand it
  * to an sm_planner and read an sm_result.
@@ -29,6 +30,7 @@ extern "C" {
 #define SM_MAX_GA_EVALUATIONS 1000000 /* population x generations */
 #define SM_MESSAGE_LEN 1024
 #define SM_MAX_DEADLINE_MS 86400000 /* a day */
+#define SM_MAX_JOINTS 7
 
 /* Result codes, NLopt style: negative values are errors.  The absolute value
  * is the exit code of selfmotion-plan. */
@@ -78,6 +80,10 @@ typedef struct {
     double x, y;
 } sm_vec2;
 
+typedef struct {
+    double x, y, z;
+} sm_vec3;
+
 typedef enum { SM_OBSTACLE_CIRCLE = 1, SM_OBSTACLE_POLYGON = 2 } sm_obstacle_kind;
 
 typedef struct {
@@ -87,6 +93,51 @@ typedef struct {
     int num_vertices; /* polygon: convex, either orientation */
     sm_vec2 vertices[SM_MAX_VERTICES];
 } sm_obstacle;
+
+/* An obstacle of a seven-joint arm's request, in 3-D. */
+typedef enum { SM_OBSTACLE3_SPHERE = 1, SM_OBSTACLE3_BOX = 2, SM_OBSTACLE3_HULL = 3 } sm_obstacle3_kind;
+
+typedef struct {
+    sm_obstacle3_kind kind;
+    sm_vec3 center;       /* sphere, box */
+    double radius;        /* sphere */
+    sm_vec3 half_extents; /* box: along its own axes */
+    /* box: its axes' roll, pitch and yaw (R = Rz(yaw) Ry(pitch) Rx(roll), as
+     * URDF's rpy); zero: aligned with the base frame */
+    sm_vec3 rpy;
+    int num_vertices; /* hull: the convex hull of 4 to SM_MAX_VERTICES points */
+    sm_vec3 vertices[SM_MAX_VERTICES];
+} sm_obstacle3;
+
+/* Which arm a request is for. */
+typedef enum {
+    SM_ROBOT_PLANAR3R = 0, /* the paper's planar 3R arm (links, control_points, ...) */
+    SM_ROBOT_IIWA14 = 1,   /* KUKA LBR iiwa 14 R820: ../shared/SPEC-SRS.md's DH and limits */
+    SM_ROBOT_IIWA7 = 2,    /* KUKA LBR iiwa 7 R800 */
+    SM_ROBOT_SRS = 3       /* a seven-joint SRS arm of the request's own lengths */
+} sm_robot;
+
+const char *sm_robot_name(sm_robot robot); /* "planar3r", "iiwa14", "iiwa7", "srs" */
+int sm_robot_joints(sm_robot robot);       /* 3 or 7 */
+
+/* The seven-joint SRS arm's part of a request (robot other than
+ * SM_ROBOT_PLANAR3R).  The planar fields it stands for (links, link_radius,
+ * control_points and waypoints, q_initial, q_final, the limits and the
+ * obstacles) are then not read; every other field keeps its meaning, with
+ * the arm angle ψ in θg's place. */
+typedef struct {
+    double d_bs, d_se, d_ew, d_wf; /* base-shoulder, shoulder-elbow, elbow-wrist, wrist-flange */
+    /* The skeleton capsules' radii (each grown by clearance): base-shoulder,
+     * upper arm, forearm, wrist-flange. */
+    double link_radius[4];
+    int num_points; /* the path's control points (Bézier) or waypoints (spline), by path_kind */
+    sm_vec3 points[SM_MAX_WAYPOINTS];
+    double q_initial[7], q_final[7]; /* the same global configuration (signs of q2, q4, q6) */
+    double joint_min[7], joint_max[7]; /* with has_joint_limits (the iiwa's are on by default) */
+    double velocity_max[7], acceleration_max[7];
+    int num_obstacles;
+    const sm_obstacle3 *obstacles; /* caller-owned */
+} sm_srs_request;
 
 /* The values match path_request_t.SOLVER_*. */
 typedef enum { SM_SOLVER_GA = 0, SM_SOLVER_GA_NLOPT = 1, SM_SOLVER_EXACT = 2, SM_SOLVER_FIXED = 3 } sm_solver;
@@ -131,6 +182,11 @@ const char *sm_timing_name(sm_timing timing); /* "rest_to_rest", "linear" */
 int sm_timing_from_name(const char *name, sm_timing *out); /* 0 if unknown */
 
 typedef struct {
+    /* The arm: SM_ROBOT_PLANAR3R (sm_request_init's) reads the fields
+     * below; the seven-joint arms read srs instead, filled in by
+     * sm_request_set_robot. */
+    sm_robot robot;
+    sm_srs_request srs;
     double link_length[3];
     double link_radius; /* capsule radius of every link */
     double clearance;   /* extra distance kept from obstacles */
@@ -177,6 +233,9 @@ typedef struct {
 
 /* Fills every field with its default (the paper's GA, 201 samples, 1 s). */
 void sm_request_init(sm_request *req);
+/* Sets the arm and its defaults: for the iiwa its lengths and joint limits
+ * (on), SPEC-SRS's link radii, and a pose_tolerance of 1 mm. */
+void sm_request_set_robot(sm_request *req, sm_robot robot);
 /* The path's first and last points (B0 and Bn, or the first and last waypoint). */
 sm_vec2 sm_path_start(const sm_request *req);
 sm_vec2 sm_path_end(const sm_request *req);
@@ -189,9 +248,13 @@ sm_status sm_obstacles_validate(const sm_obstacle *obstacles, int count, char *m
 
 typedef struct {
     double t, r; /* r = t / T (linear) or s(t / T) (rest to rest) */
-    double x, y;  /* the path point P(r) */
-    double theta_g;
-    double q[3], qd[3], qdd[3]; /* in time; NaN where undefined */
+    double x, y, z;  /* the path point P(r); z 0 for the planar arm */
+    /* A seven-joint arm's flange orientation, the unit quaternion (w, x, y,
+     * z) of R(r); (1, 0, 0, 0) for the planar arm. */
+    double orientation[4];
+    double theta_g; /* the redundancy: θg, or a seven-joint arm's ψ */
+    /* The result's num_joints of each, in time; NaN where undefined. */
+    double q[SM_MAX_JOINTS], qd[SM_MAX_JOINTS], qdd[SM_MAX_JOINTS];
     double position_error;      /* |P - FK(q)|: rounding only, unless UNREACHABLE */
     unsigned flags;
 } sm_sample;
@@ -221,8 +284,10 @@ typedef struct {
     unsigned checks; /* SM_CHECK_*: what the flags were computed from */
     int violations;  /* number of flagged samples */
     double a6, objective;
-    double theta_g_initial, theta_g_final;
-    double q_initial[3], q_final[3]; /* first and last sample of the plan */
+    sm_robot robot;
+    int num_joints; /* 3, or 7 for the seven-joint arms */
+    double theta_g_initial, theta_g_final; /* the redundancy's: θg, or ψ */
+    double q_initial[SM_MAX_JOINTS], q_final[SM_MAX_JOINTS]; /* first and last sample of the plan */
     sm_goal_match goal;
     sm_solver solver;
     long evaluations;

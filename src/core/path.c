@@ -75,12 +75,12 @@ static void natural_moments(const sm_vec2 *w, const double *u, int m, sm_vec2 *m
         moment[j] = scale(sub(rhs[j], scale(moment[j + 1], u[j + 1] - u[j])), 1.0 / diag[j]);
 }
 
-void sm_spline_build(const sm_vec2 *w, int count, sm_spline *s)
+/* The natural spline through w at knots s->knot. */
+static void spline_at_knots(const sm_vec2 *w, int count, sm_spline *s)
 {
     int m = count - 1;
     sm_vec2 moment[SM_MAX_WAYPOINTS];
     s->pieces = m;
-    chord_knots(w, count, s->knot);
     natural_moments(w, s->knot, m, moment);
     for (int j = 0; j < m; j++) { /* P = c0 + c1 d + c2 d^2 + c3 d^3, d = r - knot[j] */
         double h = s->knot[j + 1] - s->knot[j];
@@ -89,6 +89,12 @@ void sm_spline_build(const sm_vec2 *w, int count, sm_spline *s)
         s->coeff[j][2] = scale(moment[j], 0.5);
         s->coeff[j][3] = scale(sub(moment[j + 1], moment[j]), 1.0 / (6.0 * h));
     }
+}
+
+void sm_spline_build(const sm_vec2 *w, int count, sm_spline *s)
+{
+    chord_knots(w, count, s->knot);
+    spline_at_knots(w, count, s);
 }
 
 /* The piece holding r; the end pieces carry on past 0 and 1. */
@@ -194,4 +200,67 @@ double sm_path_dddp_over(const sm_path *path, double global, double a, double b)
     for (int j = piece_of(s, a), last = piece_of(s, b); j <= last; j++)
         d3 = fmax(d3, 6.0 * hypot(s->coeff[j][3].x, s->coeff[j][3].y));
     return SM_BOUND_SLACK * d3;
+}
+
+/* ---- 3-D paths, for the seven-joint arm ---- */
+
+static double chord3(sm_vec3 a, sm_vec3 b) { return sqrt((b.x - a.x) * (b.x - a.x) + (b.y - a.y) * (b.y - a.y) + (b.z - a.z) * (b.z - a.z)); }
+
+static void chord_knots3(const sm_vec3 *w, int count, double *knot)
+{
+    int m = count - 1;
+    double total = 0.0;
+    knot[0] = 0.0;
+    for (int j = 1; j <= m; j++)
+        knot[j] = total += chord3(w[j - 1], w[j]);
+    for (int j = 1; j < m; j++)
+        knot[j] /= total;
+    knot[m] = 1.0;
+}
+
+int sm_waypoints3_check(const sm_vec3 *w, int count, char *why, size_t len)
+{
+    double knot[SM_MAX_WAYPOINTS];
+    for (int k = 0; k < count; k++) {
+        if (!(fabs(w[k].x) <= 1e6 && fabs(w[k].y) <= 1e6 && fabs(w[k].z) <= 1e6))
+            return snprintf(why, len, "must be finite, at most 1e+06 in size"), k;
+        if (k > 0 && chord3(w[k - 1], w[k]) == 0.0)
+            return snprintf(why, len, "repeats the point before it (the chord-length knots need distinct points)"), k;
+    }
+    chord_knots3(w, count, knot);
+    for (int k = 1; k < count; k++)
+        if (!(knot[k] > knot[k - 1]))
+            return snprintf(why, len, "too close to the point before it: its chord-length knot rounds to the one "
+                                      "before (%.17g)", knot[k - 1]), k;
+    return -2;
+}
+
+/* The x-y curve and the z-0 curve share the parameter: one Bézier's
+ * control points split, or one spline's knots (those of the 3-D chords). */
+void sm_path3_init(sm_path3 *path, sm_path_kind kind, const sm_vec3 *points, int count)
+{
+    sm_vec2 xy[SM_MAX_WAYPOINTS], z[SM_MAX_WAYPOINTS];
+    for (int k = 0; k < count; k++) {
+        xy[k] = (sm_vec2){points[k].x, points[k].y};
+        z[k] = (sm_vec2){points[k].z, 0.0};
+    }
+    path->xy.kind = path->z.kind = kind;
+    if (kind == SM_PATH_SPLINE) {
+        chord_knots3(points, count, path->xy.spline.knot);
+        memcpy(path->z.spline.knot, path->xy.spline.knot, sizeof path->z.spline.knot);
+        spline_at_knots(xy, count, &path->xy.spline);
+        spline_at_knots(z, count, &path->z.spline);
+        return;
+    }
+    path->xy.num_control_points = path->z.num_control_points = count;
+    memcpy(path->xy.control_points, xy, sizeof xy[0] * (size_t)count);
+    memcpy(path->z.control_points, z, sizeof z[0] * (size_t)count);
+}
+
+sm_vec3 sm_path3_eval(const sm_path3 *path, double r)
+{
+    sm_vec2 xy, z;
+    sm_path_eval(&path->xy, r, &xy, NULL, NULL);
+    sm_path_eval(&path->z, r, &z, NULL, NULL);
+    return (sm_vec3){xy.x, xy.y, z.x};
 }

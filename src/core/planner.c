@@ -15,6 +15,7 @@ struct sm_planner {
     void *sample_block; /* every per-sample array of prob, in one allocation */
     int sample_capacity, mask_capacity, obstacle_capacity;
     sm_map map;
+    sm_srs_problem srs; /* a seven-joint arm's part of prob */
     int map_off; /* the per-candidate route only (the tests' reference) */
     sm_progress_fn progress;
     void *progress_ctx;
@@ -102,6 +103,7 @@ void sm_planner_destroy(sm_planner *pl)
     free(pl->sample_block);
     free(pl->prob.obstacles);
     free(pl->map.regions);
+    sm_srs_problem_free(&pl->srs);
     free(pl);
 }
 
@@ -238,6 +240,37 @@ static void reach_band(sm_problem *pb)
     pb->ball_g_hi = pb->reach_g_hi / SM_BALL_SLACK - eps;
 }
 
+/* The planar arm's part of the problem: its path sampled, its obstacles
+ * culled per link, and the map. */
+static void planar_setup(sm_planner *pl, const sm_request *req)
+{
+    sm_problem *pb = &pl->prob;
+    pb->arm.l1 = req->link_length[0];
+    pb->arm.l2 = req->link_length[1];
+    pb->arm.l3 = req->link_length[2];
+    pb->sigma = sm_elbow_branch(req->q_initial);
+    pb->theta_i = req->q_initial[0] + req->q_initial[1] + req->q_initial[2];
+    pb->theta_f = req->q_final[0] + req->q_final[1] + req->q_final[2];
+    memcpy(pb->q_initial, req->q_initial, sizeof pb->q_initial);
+    pb->capsule_radius = req->link_radius + req->clearance;
+    memcpy(pb->joint_min, req->joint_min, sizeof pb->joint_min);
+    memcpy(pb->joint_max, req->joint_max, sizeof pb->joint_max);
+    memcpy(pb->velocity_max, req->velocity_max, sizeof pb->velocity_max);
+    memcpy(pb->acceleration_max, req->acceleration_max, sizeof pb->acceleration_max);
+    sm_path_init(&pb->path, req);
+    sm_path_bounds(&pb->path, &pb->dp_bound, &pb->dddp_bound, &pb->d4p_bound);
+    reach_band(pb);
+    for (int i = 0; i < req->num_samples; i++)
+        sm_path_eval(&pb->path, pb->r[i], &pb->p[i], &pb->dp[i], &pb->ddp[i]);
+    pb->num_obstacles = req->num_obstacles;
+    pb->mask_words = mask_words(req->num_obstacles);
+    for (int j = 0; j < req->num_obstacles; j++)
+        sm_collider_init(&pb->obstacles[j], &req->obstacles[j]);
+    cull_obstacles(pb);
+    if (!pl->map_off && sm_map_reset(&pl->map, pb, req->ga.a6_min, req->ga.a6_max, req->scan_resolution))
+        pb->map = &pl->map;
+}
+
 /* Everything that does not depend on a6: the path is sampled once. */
 static sm_status setup(sm_planner *pl, const sm_request *req, sm_result *res)
 {
@@ -250,49 +283,36 @@ static sm_status setup(sm_planner *pl, const sm_request *req, sm_result *res)
         return res->status = SM_INTERNAL;
     }
     sm_problem *pb = &pl->prob;
-    pb->arm.l1 = req->link_length[0];
-    pb->arm.l2 = req->link_length[1];
-    pb->arm.l3 = req->link_length[2];
-    pb->sigma = sm_elbow_branch(req->q_initial);
-    pb->theta_i = req->q_initial[0] + req->q_initial[1] + req->q_initial[2];
-    pb->theta_f = req->q_final[0] + req->q_final[1] + req->q_final[2];
+    int planar = req->robot == SM_ROBOT_PLANAR3R;
+    pb->model = planar ? &SM_PLANAR_MODEL : &SM_SRS_MODEL;
+    pb->srs = planar ? NULL : &pl->srs;
     pb->duration = req->auto_duration ? 1.0 : req->duration;
     pb->timing = req->timing;
     pb->rates_proven = 0;
-    memcpy(pb->q_initial, req->q_initial, sizeof pb->q_initial);
-    pb->capsule_radius = req->link_radius + req->clearance;
     pb->has_joint_limits = req->has_joint_limits;
-    memcpy(pb->joint_min, req->joint_min, sizeof pb->joint_min);
-    memcpy(pb->joint_max, req->joint_max, sizeof pb->joint_max);
     /* the shortest duration takes every a6 within the rate limits: they
      * bind only the final plan (finish) */
     pb->has_velocity_limits = req->has_velocity_limits && !req->auto_duration;
     pb->has_acceleration_limits = req->has_acceleration_limits && !req->auto_duration;
-    memcpy(pb->velocity_max, req->velocity_max, sizeof pb->velocity_max);
-    memcpy(pb->acceleration_max, req->acceleration_max, sizeof pb->acceleration_max);
     pb->swept = req->swept_checks != 0;
-    sm_path_init(&pb->path, req);
-    sm_path_bounds(&pb->path, &pb->dp_bound, &pb->dddp_bound, &pb->d4p_bound);
-    reach_band(pb);
     pb->num_samples = req->num_samples;
     for (int i = 0; i < req->num_samples; i++) {
         double s[4];
         pb->tau[i] = (double)i / (req->num_samples - 1);
         sm_time_scaling(req->timing, pb->tau[i], s);
         pb->r[i] = s[0];
-        sm_path_eval(&pb->path, pb->r[i], &pb->p[i], &pb->dp[i], &pb->ddp[i]);
     }
-    pb->num_obstacles = req->num_obstacles;
-    pb->mask_words = mask_words(req->num_obstacles);
     pl->probe_start = 0;
     pb->probe_start = &pl->probe_start;
     pb->deadline = &pl->deadline;
-    for (int j = 0; j < req->num_obstacles; j++)
-        sm_collider_init(&pb->obstacles[j], &req->obstacles[j]);
-    cull_obstacles(pb);
     pb->map = NULL;
-    if (!pl->map_off && sm_map_reset(&pl->map, pb, req->ga.a6_min, req->ga.a6_max, req->scan_resolution))
-        pb->map = &pl->map;
+    pb->num_obstacles = 0;
+    if (planar) {
+        planar_setup(pl, req);
+    } else if (!sm_srs_setup(pb, &pl->srs, req)) {
+        snprintf(res->message, sizeof res->message, "out of memory");
+        return res->status = SM_INTERNAL;
+    }
     return SM_OK;
 }
 
@@ -302,10 +322,10 @@ const sm_problem *sm_planner_problem(sm_planner *pl, const sm_request *req, sm_r
 }
 
 /* A candidate the map proves feasible costs no evaluation; one found
- * feasible otherwise grows the map about it.  With the map, an infeasible
- * candidate is ranked by its flagged samples alone, a tenth of the cost of
- * checking the motion between them too, which only a candidate whose
- * samples are all clear needs. */
+ * feasible otherwise grows the map about it.  With the map, or for the
+ * seven-joint arm, an infeasible candidate is ranked by its flagged
+ * samples alone, a fraction of the cost of checking the motion between
+ * them too, which only a candidate whose samples are all clear needs. */
 static void a6_cost(void *ctx, const double *a6, const sm_cost *bar, sm_cost *cost)
 {
     const sm_problem *pb = ctx;
@@ -314,7 +334,7 @@ static void a6_cost(void *ctx, const double *a6, const sm_cost *bar, sm_cost *co
     cost->violations = 0;
     if (give_up_after < 0 || sm_map_count(pb, a6[0], &cost->violations))
         return;
-    if (pb->map && pb->swept)
+    if ((pb->map || pb->srs) && pb->swept)
         cost->violations = sm_samples_evaluate(pb, a6[0], NULL, give_up_after, NULL);
     if (cost->violations == 0)
         cost->violations = sm_trajectory_evaluate(pb, a6[0], NULL, give_up_after, NULL);
@@ -347,11 +367,31 @@ static void describe_flags(const sm_result *res, char *buf, size_t len)
              res->samples[last].r);
 }
 
+/* A seven-joint plan keeps q_initial's global configuration, q_final's too
+ * (validated), so it reaches q_final or the same pose with other labels. */
+static sm_goal_match srs_goal_of(const double q_end[7], const double q_final[7], int turns[7])
+{
+    int wrapped = 0;
+    for (int j = 0; j < 7; j++) {
+        turns[j] = (int)nearbyint((q_end[j] - q_final[j]) / SM_TWO_PI);
+        wrapped |= turns[j] != 0;
+    }
+    return wrapped ? SM_GOAL_WRAPPED : SM_GOAL_REACHED;
+}
+
+static void describe_turns(const int *turns, int n, char *buf, size_t len)
+{
+    size_t used = 0;
+    for (int j = 0; j < n && used < len; j++)
+        used += (size_t)snprintf(buf + used, len - used, "%s%d", j ? ", " : "", turns[j]);
+}
+
 static void summarise(const sm_problem *pb, const sm_request *req, int searched, sm_result *res)
 {
-    int turns[3];
+    int turns[SM_MAX_JOINTS];
     char detail[256];
-    res->goal = sm_goal_of(pb->sigma, res->q_final, req->q_final, turns);
+    res->goal = pb->srs ? srs_goal_of(res->q_final, req->srs.q_final, turns)
+                        : sm_goal_of(pb->sigma, res->q_final, req->q_final, turns);
     if (res->violations) {
         describe_flags(res, detail, sizeof detail);
         res->status = SM_INFEASIBLE;
@@ -375,9 +415,10 @@ static void summarise(const sm_problem *pb, const sm_request *req, int searched,
                  res->q_final[0], res->q_final[1], res->q_final[2]);
     } else if (res->goal == SM_GOAL_WRAPPED) {
         res->status = SM_OK;
+        char which[64];
+        describe_turns(turns, res->num_joints, which, sizeof which);
         snprintf(res->message, sizeof res->message,
-                 "q_final: reached as the same pose with other angle labels: q_final + 2pi * (%d, %d, %d)",
-                 turns[0], turns[1], turns[2]);
+                 "q_final: reached as the same pose with other angle labels: q_final + 2pi * (%s)", which);
     } else {
         res->status = SM_OK;
         snprintf(res->message, sizeof res->message, "ok");
@@ -431,7 +472,7 @@ static unsigned checks_of(const sm_problem *pb)
     return SM_CHECK_SAMPLES | (pb->has_joint_limits ? SM_CHECK_JOINT_LIMITS : 0u) |
            (pb->swept ? SM_CHECK_SWEPT : 0u) | (pb->has_velocity_limits ? SM_CHECK_VELOCITY : 0u) |
            (pb->has_acceleration_limits ? SM_CHECK_ACCELERATION : 0u) |
-           (rates && (pb->swept || pb->rates_proven) ? SM_CHECK_SWEPT_RATES : 0u);
+           (rates && !pb->srs && (pb->swept || pb->rates_proven) ? SM_CHECK_SWEPT_RATES : 0u);
 }
 
 static sm_status finish(sm_planner *pl, const sm_request *req, double a6, int searched,
@@ -451,6 +492,8 @@ static sm_status finish(sm_planner *pl, const sm_request *req, double a6, int se
         return res->status = SM_INTERNAL;
     }
     res->num_samples = pb->num_samples;
+    res->robot = req->robot;
+    res->num_joints = pb->model->joints;
     res->a6 = a6;
     res->violations = sm_trajectory_evaluate(pb, a6, res->samples, INT_MAX, &res->flags);
     res->objective = sm_objective(pb, a6);

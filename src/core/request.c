@@ -83,6 +83,42 @@ void sm_request_init(sm_request *req)
     req->ga.seed = 0;
 }
 
+const char *sm_robot_name(sm_robot robot)
+{
+    switch (robot) {
+    case SM_ROBOT_PLANAR3R: return "planar3r";
+    case SM_ROBOT_IIWA14: return "iiwa14";
+    case SM_ROBOT_IIWA7: return "iiwa7";
+    case SM_ROBOT_SRS: return "srs";
+    default: return "unknown";
+    }
+}
+
+int sm_robot_joints(sm_robot robot) { return robot == SM_ROBOT_PLANAR3R ? 3 : 7; }
+
+/* SPEC-SRS's link radii and the iiwa's joint limits (degrees). */
+static const double srs_link_radius[4] = {0.10, 0.10, 0.09, 0.07};
+static const double iiwa_limit_deg[7] = {170, 120, 170, 120, 170, 120, 175};
+
+void sm_request_set_robot(sm_request *req, sm_robot robot)
+{
+    sm_srs_request *s = &req->srs;
+    req->robot = robot;
+    if (robot == SM_ROBOT_PLANAR3R)
+        return;
+    const sm_srs *arm = robot == SM_ROBOT_IIWA7 ? &SM_IIWA7 : &SM_IIWA14;
+    if (robot != SM_ROBOT_SRS) {
+        s->d_bs = arm->d_bs, s->d_se = arm->d_se, s->d_ew = arm->d_ew, s->d_wf = arm->d_wf;
+        for (int j = 0; j < 7; j++) {
+            s->joint_max[j] = iiwa_limit_deg[j] * SM_PI / 180.0;
+            s->joint_min[j] = -s->joint_max[j];
+        }
+    }
+    req->has_joint_limits = robot != SM_ROBOT_SRS;
+    memcpy(s->link_radius, srs_link_radius, sizeof s->link_radius);
+    req->pose_tolerance = 1e-3;
+}
+
 const char *sm_repair_name(sm_repair_kind kind)
 {
     switch (kind) {
@@ -211,9 +247,13 @@ static sm_status validate_solver(const sm_request *req, char *msg, size_t len)
 static double request_work(const sm_request *req, double *scans)
 {
     double per_sample = 1.0;
-    for (int j = 0; j < req->num_obstacles; j++)
+    for (int j = 0; j < req->num_obstacles && req->robot == SM_ROBOT_PLANAR3R; j++)
         per_sample += (req->swept_checks ? 2.0 : 1.0) *
                       (1.0 + (req->obstacles[j].kind == SM_OBSTACLE_POLYGON ? req->obstacles[j].num_vertices / 8.0 : 0.0));
+    /* a seven-joint sample costs some five planar ones, and each obstacle
+     * four links' tests */
+    if (req->robot != SM_ROBOT_PLANAR3R)
+        per_sample = 5.0 + (req->swept_checks ? 2.0 : 1.0) * 4.0 * req->srs.num_obstacles;
     double grid = (req->ga.a6_max - req->ga.a6_min) / req->scan_resolution + 1.0;
     double ga = req->solver == SM_SOLVER_EXACT   ? 0.0
                 : req->solver == SM_SOLVER_FIXED ? 1.0
@@ -315,7 +355,7 @@ static sm_status validate_arm(const sm_request *req, char *msg, size_t len)
     return SM_OK;
 }
 
-sm_status sm_request_validate(const sm_request *req, char *msg, size_t len)
+static sm_status validate_planar(const sm_request *req, char *msg, size_t len)
 {
     sm_status st;
     if ((st = validate_arm(req, msg, len)) != SM_OK)
@@ -326,6 +366,31 @@ sm_status sm_request_validate(const sm_request *req, char *msg, size_t len)
         FAIL("q_initial: must be finite, within +-%g rad", MAX_ANGLE);
     if (!all_within(req->q_final, 3, MAX_ANGLE))
         FAIL("q_final: must be finite, within +-%g rad", MAX_ANGLE);
+    return sm_obstacles_validate(req->obstacles, req->num_obstacles, msg, len);
+}
+
+static sm_status validate_planar_poses(const sm_request *req, char *msg, size_t len)
+{
+    sm_status st;
+    int spline = req->path_kind == SM_PATH_SPLINE;
+    if ((st = validate_pose(req, req->q_initial, sm_path_start(req), "q_initial", spline ? "path.points[0]" : "B0",
+                            msg, len)) != SM_OK)
+        return st;
+    char end[32];
+    snprintf(end, sizeof end, spline ? "path.points[%d]" : "B%d",
+             (spline ? req->num_waypoints : req->num_control_points) - 1);
+    return validate_pose(req, req->q_final, sm_path_end(req), "q_final", end, msg, len);
+}
+
+sm_status sm_request_validate(const sm_request *req, char *msg, size_t len)
+{
+    sm_status st;
+    if (req->robot != SM_ROBOT_PLANAR3R && req->robot != SM_ROBOT_IIWA14 && req->robot != SM_ROBOT_IIWA7 &&
+        req->robot != SM_ROBOT_SRS)
+        FAIL("robot: unknown robot %d", (int)req->robot);
+    int planar = req->robot == SM_ROBOT_PLANAR3R;
+    if ((st = planar ? validate_planar(req, msg, len) : sm_srs_request_validate(req, msg, len)) != SM_OK)
+        return st;
     if (!within(req->pose_tolerance, MAX_LENGTH) || req->pose_tolerance <= 0.0)
         FAIL("pose_tolerance: must be > 0 and at most %g, got %g", MAX_LENGTH, req->pose_tolerance);
     if (req->num_samples < 2 || req->num_samples > SM_MAX_SAMPLES)
@@ -336,8 +401,6 @@ sm_status sm_request_validate(const sm_request *req, char *msg, size_t len)
         FAIL("duration: \"auto\" needs velocity_limits or acceleration_limits to bound it");
     if (!req->auto_duration && !(req->duration >= 1e-6 && req->duration <= 1e6))
         FAIL("duration: must be 1e-6 to 1e6 s, got %g", req->duration);
-    if ((st = sm_obstacles_validate(req->obstacles, req->num_obstacles, msg, len)) != SM_OK)
-        return st;
     if ((st = validate_solver(req, msg, len)) != SM_OK)
         return st;
     if ((st = validate_ga(&req->ga, msg, len)) != SM_OK)
@@ -348,12 +411,5 @@ sm_status sm_request_validate(const sm_request *req, char *msg, size_t len)
         FAIL("deadline_ms: must be 0 (none) to %d ms, got %d", SM_MAX_DEADLINE_MS, req->deadline_ms);
     if ((st = validate_work(req, msg, len)) != SM_OK)
         return st;
-    int spline = req->path_kind == SM_PATH_SPLINE;
-    if ((st = validate_pose(req, req->q_initial, sm_path_start(req), "q_initial", spline ? "path.points[0]" : "B0",
-                            msg, len)) != SM_OK)
-        return st;
-    char end[32];
-    snprintf(end, sizeof end, spline ? "path.points[%d]" : "B%d",
-             (spline ? req->num_waypoints : req->num_control_points) - 1);
-    return validate_pose(req, req->q_final, sm_path_end(req), "q_final", end, msg, len);
+    return planar ? validate_planar_poses(req, msg, len) : sm_srs_poses_validate(req, msg, len);
 }

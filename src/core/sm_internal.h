@@ -31,10 +31,6 @@ double sm_theta_g_best_a6(double theta_i, double theta_f, double lo, double hi);
 /* ---- srs.c: the seven-joint SRS arm (../shared/SPEC-SRS.md) ---- */
 
 typedef struct {
-    double x, y, z;
-} sm_vec3;
-
-typedef struct {
     double m[3][3];
 } sm_mat3;
 
@@ -114,6 +110,14 @@ typedef struct {
 int sm_capsule3_hits(const sm_capsule3 *link, const sm_shape3 *obstacle);
 double sm_capsule3_penetration(const sm_capsule3 *link, const sm_shape3 *obstacle);
 
+/* The sweep of a link over a stretch of motion: the convex hull of its
+ * capsules at the two ends (their radii the same), by MPR. */
+int sm_sweep3_hits(const sm_capsule3 *from, const sm_capsule3 *to, const sm_shape3 *obstacle);
+/* The shape of a request's obstacle; a hull's vertices stay the request's. */
+void sm_shape3_of(const sm_obstacle3 *o, sm_shape3 *out);
+/* A sphere about the shape: its center and radius. */
+double sm_shape3_bound(const sm_shape3 *o, sm_vec3 *center);
+
 /* ---- the deadline (planner.c) ---- */
 
 /* When the plan must be answered by (sm_seconds_now's clock; 0: never) and
@@ -173,8 +177,8 @@ void sm_time_scaling(sm_timing timing, double tau, double s[4]);
 /* Bounds on |s′|, |s″|, |s‴|, |s⁗| over [tau_a, tau_b]. */
 void sm_time_scaling_bounds(sm_timing timing, double tau_a, double tau_b, double sup[4]);
 /* q̇ and q̈ from the r-derivatives q_d, q_dd, where s = sm_time_scaling(τ). */
-void sm_rates_in_time(const double s[4], double duration, const double q_d[3], const double q_dd[3],
-                      double qd[3], double qdd[3]);
+void sm_rates_in_time(const double s[4], double duration, int joints, const double *q_d, const double *q_dd,
+                      double *qd, double *qdd);
 
 /* One end of a stretch of motion: its τ and the joints' r-derivatives. */
 typedef struct {
@@ -315,8 +319,15 @@ sm_status sm_ga_minimize(const sm_ga_params *params, const sm_ga_space *space, s
 
 typedef struct sm_map sm_map;
 
-/* Everything about a request that does not depend on a6, computed once. */
+typedef struct sm_arm_model sm_arm_model;
+typedef struct sm_srs_problem sm_srs_problem;
+
+/* Everything about a request that does not depend on a6, computed once.
+ * The fields to num_samples's arrays are the planar arm's; model says which
+ * arm it is, and a seven-joint arm's own part is srs. */
 typedef struct {
+    const sm_arm_model *model;
+    sm_srs_problem *srs; /* NULL for the planar arm */
     sm_arm arm;
     int sigma; /* elbow branch of the start configuration */
     double theta_i, theta_f;
@@ -367,6 +378,102 @@ typedef struct {
      * probe_start); NULL when the map does not apply. */
     sm_map *map;
 } sm_problem;
+
+/* ---- the arm model (arm.c) ----
+ *
+ * What is particular to an arm, behind one interface: the solvers (ga.c's
+ * cost, refine.c, exact.c, the band), the deadline and the final plan read
+ * an arm only through these, the problem's samples (tau, r) and its
+ * redundancy's ends (theta_i, theta_f: θg's, or the arm angle's). */
+struct sm_arm_model {
+    const char *redundancy; /* "theta_g" or "psi", as the JSON names it */
+    int joints;
+    /* sm_trajectory_evaluate for this arm, with the motion between the
+     * samples checked when swept is non-zero. */
+    int (*evaluate)(const sm_problem *prob, double a6, sm_sample *samples, int give_up_after, unsigned *flags,
+                    int swept);
+    double (*violation)(const sm_problem *prob, double a6); /* sm_trajectory_violation */
+};
+
+extern const sm_arm_model SM_PLANAR_MODEL, SM_SRS_MODEL;
+
+/* The planar arm's evaluations (trajectory.c, swept.c), behind its model. */
+int sm_planar_samples_evaluate(const sm_problem *prob, double a6, sm_sample *samples, int give_up_after,
+                               unsigned *flags);
+double sm_planar_violation(const sm_problem *prob, double a6);
+
+/* ---- the seven-joint arm behind the planner (srs_model.c) ---- */
+
+/* The joints as functions of psi at one flange pose (srs.c): R03(psi) =
+ * r03[0] sin psi + r03[1] cos psi + r03[2], R47 likewise; c4 and q4 do not
+ * depend on psi. */
+typedef struct {
+    sm_mat3 r03[3], r47[3];
+    double c4, q4;
+} sm_srs_form;
+
+void sm_srs_form_of(const sm_srs *arm, const sm_pose3 *flange, int gc4, sm_srs_form *f);
+void sm_srs_joints_at(const sm_srs_form *f, double psi, sm_srs_config gc, double q[7]);
+/* SPEC-SRS's guard on |q2|, |q4|, |q6| and rho / L: SINGULAR below it. */
+#define SM_SRS_SINGULAR 1e-3
+
+/* A 3-D path: the curves of (x, y) and of (z, 0) in one parameter, a
+ * spline's over the knots of the 3-D chord lengths. */
+typedef struct {
+    sm_path xy, z;
+} sm_path3;
+
+/* Which 3-D waypoint is bad, as sm_waypoints_check. */
+int sm_waypoints3_check(const sm_vec3 *w, int count, char *why, size_t len);
+void sm_path3_init(sm_path3 *path, sm_path_kind kind, const sm_vec3 *points, int count);
+sm_vec3 sm_path3_eval(const sm_path3 *path, double r);
+
+/* One pose of the path: all that does not depend on psi. */
+typedef struct {
+    sm_pose3 flange;
+    sm_vec3 wrist;
+    /* E(psi) = S + elbow[0] sin psi + elbow[1] cos psi + elbow[2]; cos q2 is
+     * its z over d_se, and cos q6 = R47[2][2] is cos_q6 likewise. */
+    sm_vec3 elbow[3];
+    double cos_q6[3];
+    double c4;
+    unsigned fixed; /* flags whatever psi: reach, q4 or rho / L singular, the base's and the hand's links */
+    double fixed_depth; /* how deep those two links are in an obstacle */
+    int first_interval, num_intervals; /* the psi within the joint limits (limits_by_intervals) */
+} sm_srs_pose;
+
+struct sm_srs_problem {
+    sm_srs arm;
+    sm_srs_config gc;
+    sm_vec3 shoulder;
+    double radius[4]; /* each link's, grown by the clearance */
+    double reach;     /* the arm's length: turns angles into lengths in the violation */
+    /* The joint limits are checked through each pose's psi intervals (all
+     * of them inside (-pi, pi), where an angle within them needs no
+     * unwrapping), else on the unwrapped angles. */
+    int limits_by_intervals;
+    double q_initial[7], joint_min[7], joint_max[7], velocity_max[7], acceleration_max[7];
+    sm_mat3 R_i, R_f; /* the orientation path's ends */
+    sm_path3 path;
+    /* The samples' poses, then the middles of the spans between them. */
+    sm_srs_pose *pose;
+    sm_interval *intervals;
+    int num_intervals;
+    int num_obstacles;
+    sm_shape3 *obstacles;
+    double *bound_radius;
+    sm_vec3 *bound_center;
+    int pose_capacity, interval_capacity, obstacle_capacity;
+};
+
+/* The seven-joint arm's part of sm_request_validate (srs_request.c): the
+ * arm, path, joints, limits and obstacles; then the end poses on the path. */
+sm_status sm_srs_request_validate(const sm_request *req, char *msg, size_t len);
+sm_status sm_srs_poses_validate(const sm_request *req, char *msg, size_t len);
+
+/* Sets up the seven-joint part of a validated request; 0 when out of memory. */
+int sm_srs_setup(sm_problem *prob, sm_srs_problem *srs, const sm_request *req);
+void sm_srs_problem_free(sm_srs_problem *srs);
 
 /* The part of a sample the flags need: no atan2, since the elbow point
  * follows from c1 = cos q1, s1 = sin q1 directly (SPEC §1). */

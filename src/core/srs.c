@@ -4,6 +4,7 @@
  * ../shared/SPEC-SRS.md).  The seven-joint counterpart of kinematics.c. */
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "sm_internal.h"
 #include "vec3.h"
@@ -77,28 +78,13 @@ static sm_mat3 r03(double q1, double q2, double q3)
     return sm_m3_mul(&ab, &c);
 }
 
-/* The joints as functions of psi at one flange pose.  R03(psi) = A sin psi +
- * B cos psi + C, with A = [u]x R03ref, B = -[u]x^2 R03ref and C = u u^T
- * R03ref: R03ref turned by psi about u (Rodrigues).  R47(psi) = R34^T
- * R03(psi)^T R is then linear in sin psi and cos psi too; q4, and so
- * reach, do not depend on psi. */
-typedef struct {
-    sm_mat3 r03[3], r47[3]; /* the sin psi, cos psi and constant parts */
-    double c4, q4;
-} arm_angle_form;
-
-static sm_mat3 combine(const sm_mat3 m[3], double s, double c)
-{
-    sm_mat3 out;
-    for (int i = 0; i < 3; i++)
-        for (int j = 0; j < 3; j++)
-            out.m[i][j] = m[0].m[i][j] * s + m[1].m[i][j] * c + m[2].m[i][j];
-    return out;
-}
-
-/* SPEC-SRS steps 1 to 4.  Out of reach, c4 is clamped to +-1 for the angles:
- * the elbow stretched (or folded) toward the wrist. */
-static void arm_angle_form_of(const sm_srs *arm, const sm_pose3 *flange, int gc4, arm_angle_form *f)
+/* SPEC-SRS steps 1 to 4.  R03(psi) = A sin psi + B cos psi + C, with A =
+ * [u]x R03ref, B = -[u]x^2 R03ref and C = u u^T R03ref: R03ref turned by psi
+ * about u (Rodrigues).  R47(psi) = R34^T R03(psi)^T R is then linear in sin
+ * psi and cos psi too; q4, and so reach, do not depend on psi.  Out of
+ * reach, c4 is clamped to +-1 for the angles: the elbow stretched (or
+ * folded) toward the wrist. */
+void sm_srs_form_of(const sm_srs *arm, const sm_pose3 *flange, int gc4, sm_srs_form *f)
 {
     sm_vec3 shoulder = sm_v3(0, 0, arm->d_bs);
     sm_vec3 wrist = sm_v3_sub(flange->p, sm_v3_scale(sm_m3_column(&flange->R, 2), arm->d_wf));
@@ -149,26 +135,35 @@ static const joint_reading readings[7] = {
 
 static double reading_sign(const joint_reading *r, sm_srs_config gc) { return r->of_r47 ? gc.gc6 : gc.gc2; }
 
-static void joints_at(const arm_angle_form *f, double psi, sm_srs_config gc, double q[7])
+/* Entry (i, j) of a form's matrix at sin psi = s, cos psi = c. */
+static double entry_at(const sm_mat3 m[3], int i, int j, double s, double c)
+{
+    return m[0].m[i][j] * s + m[1].m[i][j] * c + m[2].m[i][j];
+}
+
+/* Joint j (not q4) at psi, from the two entries its reading needs. */
+static double joint_at(const sm_srs_form *f, sm_srs_config gc, int j, double s, double c)
+{
+    const joint_reading *r = &readings[j];
+    const sm_mat3 *m = r->of_r47 ? f->r47 : f->r03;
+    double g = reading_sign(r, gc), v = entry_at(m, r->n_row, r->n_col, s, c);
+    if (r->cosine)
+        return g * clamped_acos(v);
+    return atan2(g * r->n_sign * v, g * r->d_sign * entry_at(m, r->d_row, r->d_col, s, c));
+}
+
+void sm_srs_joints_at(const sm_srs_form *f, double psi, sm_srs_config gc, double q[7])
 {
     double s = sin(psi), c = cos(psi);
-    sm_mat3 R03 = combine(f->r03, s, c), R47 = combine(f->r47, s, c);
-    q[3] = f->q4;
-    for (int j = 0; j < 7; j++) {
-        if (j == 3)
-            continue;
-        const joint_reading *r = &readings[j];
-        const sm_mat3 *m = r->of_r47 ? &R47 : &R03;
-        double g = reading_sign(r, gc), v = m->m[r->n_row][r->n_col];
-        q[j] = r->cosine ? g * clamped_acos(v) : atan2(g * r->n_sign * v, g * r->d_sign * m->m[r->d_row][r->d_col]);
-    }
+    for (int j = 0; j < 7; j++)
+        q[j] = j == 3 ? f->q4 : joint_at(f, gc, j, s, c);
 }
 
 double sm_srs_ik(const sm_srs *arm, const sm_pose3 *flange, double psi, sm_srs_config gc, double q[7])
 {
-    arm_angle_form f;
-    arm_angle_form_of(arm, flange, gc.gc4, &f);
-    joints_at(&f, psi, gc, q);
+    sm_srs_form f;
+    sm_srs_form_of(arm, flange, gc.gc4, &f);
+    sm_srs_joints_at(&f, psi, gc, q);
     return f.c4;
 }
 
@@ -220,7 +215,7 @@ static int zeros(sinusoid w, double *out)
  * neighbouring tangent-type joints jump by pi; their N and D both vanish
  * there, so their own crossings hold that point already, and it is listed
  * again lest rounding lose it.  Extra points (q = theta + pi) are harmless. */
-static int joint_crossings(const arm_angle_form *f, sm_srs_config gc, int j, const double theta[2], double *out)
+static int joint_crossings(const sm_srs_form *f, sm_srs_config gc, int j, const double theta[2], double *out)
 {
     const joint_reading *r = &readings[j];
     const sm_mat3 *m = r->of_r47 ? f->r47 : f->r03;
@@ -236,14 +231,6 @@ static int joint_crossings(const arm_angle_form *f, sm_srs_config gc, int j, con
     return n_out;
 }
 
-static int within(const double q[7], const double lo[7], const double hi[7])
-{
-    for (int j = 0; j < 7; j++)
-        if (!(q[j] >= lo[j] && q[j] <= hi[j]))
-            return 0;
-    return 1;
-}
-
 static int by_value(const void *a, const void *b)
 {
     double x = *(const double *)a, y = *(const double *)b;
@@ -252,13 +239,13 @@ static int by_value(const void *a, const void *b)
 
 /* Cuts closer than this are one point split by rounding: at a singular
  * pose several land together, each off by rounding over the slope of its
- * sinusoid there, and the joints read between them are noise.  What lies
+ * sinusoid there, and the joint read between them is noise.  What lies
  * between them decides nothing. */
 #define SLIVER 1e-10
 
-/* The tangent-type joints' two limits, two roots each; the cosine-type
- * joints' two limits and 0 and pi, two roots each; -pi and pi. */
-#define MAX_CUTS (4 * 2 * 2 + 2 * 4 * 2 + 2)
+/* A joint's two limits, two roots each, and for a cosine-type one 0 and
+ * pi too; -pi and pi. */
+#define MAX_CUTS (4 * 2 + 2)
 
 /* Sorted, each cluster of cuts within SLIVER one cut; -pi and pi, the
  * first and the last, kept as they are. */
@@ -275,46 +262,68 @@ static int sorted_cuts(double *cuts, int n)
     return kept;
 }
 
-static int add_interval(sm_interval *out, int count, int max, double a, double b, int *truncated)
+/* The psi in [-pi, pi] where joint j is within [lo, hi], as sorted
+ * intervals (at most MAX_CUTS - 1): between two neighbouring crossings
+ * the joint is continuous and clear of its limits, or past one
+ * throughout, so its midpoint decides. */
+static int joint_intervals(const sm_srs_form *f, sm_srs_config gc, int j, double lo, double hi, sm_interval *out)
 {
-    if (count > 0 && out[count - 1].hi == a) {
-        out[count - 1].hi = b;
-        return count;
+    double cuts[MAX_CUTS];
+    int n = joint_crossings(f, gc, j, (const double[2]){lo, hi}, cuts), count = 0;
+    cuts[n++] = -SM_PI;
+    cuts[n++] = SM_PI;
+    n = sorted_cuts(cuts, n);
+    for (int k = 0; k + 1 < n; k++) {
+        double mid = 0.5 * (cuts[k] + cuts[k + 1]), q = joint_at(f, gc, j, sin(mid), cos(mid));
+        if (!(q >= lo && q <= hi))
+            continue;
+        if (count > 0 && out[count - 1].hi == cuts[k])
+            out[count - 1].hi = cuts[k + 1];
+        else
+            out[count++] = (sm_interval){cuts[k], cuts[k + 1]};
     }
-    if (count == max) {
-        *truncated = 1;
-        return count;
+    return count;
+}
+
+/* a := a ∩ b, both sorted; pieces narrower than SLIVER, where two joints'
+ * cuts met split by rounding, are dropped. */
+static int intersect(sm_interval *a, int na, const sm_interval *b, int nb)
+{
+    sm_interval out[2 * MAX_CUTS * 7];
+    int n = 0;
+    for (int i = 0, k = 0; i < na && k < nb;) {
+        double lo = fmax(a[i].lo, b[k].lo), hi = fmin(a[i].hi, b[k].hi);
+        if (hi - lo >= SLIVER && n < (int)(sizeof out / sizeof out[0]))
+            out[n++] = (sm_interval){lo, hi};
+        if (a[i].hi < b[k].hi)
+            i++;
+        else
+            k++;
     }
-    out[count] = (sm_interval){a, b};
-    return count + 1;
+    memcpy(a, out, sizeof *out * (size_t)n);
+    return n;
 }
 
 int sm_srs_limit_intervals(const sm_srs *arm, const sm_pose3 *flange, sm_srs_config gc, const double lo[7],
                            const double hi[7], sm_interval *out, int max, int *truncated)
 {
-    arm_angle_form f;
-    arm_angle_form_of(arm, flange, gc.gc4, &f);
+    sm_srs_form f;
+    sm_srs_form_of(arm, flange, gc.gc4, &f);
     *truncated = 0;
     if (!(fabs(f.c4) <= 1.0) || !(f.q4 >= lo[3] && f.q4 <= hi[3]))
         return 0;
-    /* Between two neighbouring crossings every joint is continuous and
-     * clear of its limits, or past one throughout: its midpoint decides. */
-    double cuts[MAX_CUTS];
-    int n = 0;
-    for (int j = 0; j < 7; j++)
+    sm_interval all[2 * MAX_CUTS * 7], one[MAX_CUTS];
+    int n = 1;
+    all[0] = (sm_interval){-SM_PI, SM_PI};
+    for (int j = 0; j < 7 && n > 0; j++)
         if (j != 3)
-            n += joint_crossings(&f, gc, j, (const double[2]){lo[j], hi[j]}, cuts + n);
-    cuts[n++] = -SM_PI;
-    cuts[n++] = SM_PI;
-    n = sorted_cuts(cuts, n);
-    int count = 0;
-    for (int k = 0; k + 1 < n; k++) {
-        double q[7];
-        joints_at(&f, 0.5 * (cuts[k] + cuts[k + 1]), gc, q);
-        if (within(q, lo, hi))
-            count = add_interval(out, count, max, cuts[k], cuts[k + 1], truncated);
+            n = intersect(all, n, one, joint_intervals(&f, gc, j, lo[j], hi[j], one));
+    if (n > max) {
+        *truncated = 1;
+        n = max;
     }
-    return count;
+    memcpy(out, all, sizeof *out * (size_t)n);
+    return n;
 }
 
 /* The component of v normal to the unit vector u. */

@@ -299,7 +299,7 @@ static unsigned pose_rate_flags(const sm_problem *pb, const pose *s)
 {
     double sc[4], qd[3], qdd[3];
     sm_time_scaling(pb->timing, s->tau, sc);
-    sm_rates_in_time(sc, pb->duration, s->rate.q_d, s->rate.q_dd, qd, qdd);
+    sm_rates_in_time(sc, pb->duration, 3, s->rate.q_d, s->rate.q_dd, qd, qdd);
     return sm_rate_flags(pb, qd, qdd);
 }
 
@@ -708,13 +708,15 @@ static int swept_evaluate(const sm_problem *pb, double a6, sm_sample *samples, i
     return violations;
 }
 
-int sm_trajectory_evaluate(const sm_problem *pb, double a6, sm_sample *samples, int give_up_after,
-                           unsigned *flags)
+static int planar_evaluate(const sm_problem *pb, double a6, sm_sample *samples, int give_up_after, unsigned *flags,
+                           int swept)
 {
-    if (pb->swept)
+    if (swept)
         return swept_evaluate(pb, a6, samples, give_up_after, flags);
-    return sm_samples_evaluate(pb, a6, samples, give_up_after, flags);
+    return sm_planar_samples_evaluate(pb, a6, samples, give_up_after, flags);
 }
+
+const sm_arm_model SM_PLANAR_MODEL = {"theta_g", 3, planar_evaluate, sm_planar_violation};
 
 /* ---- the shortest duration ----
  *
@@ -748,7 +750,7 @@ static void need_at(const sm_problem *pb, const pose *s, duration_search *d)
 {
     double sc[4], qd[3], qdd[3];
     sm_time_scaling(pb->timing, s->tau, sc);
-    sm_rates_in_time(sc, 1.0, s->rate.q_d, s->rate.q_dd, qd, qdd);
+    sm_rates_in_time(sc, 1.0, 3, s->rate.q_d, s->rate.q_dd, qd, qdd);
     for (int j = 0; j < 3; j++) {
         double v = pb->has_velocity_limits ? fabs(qd[j]) / pb->velocity_max[j] : 0.0;
         double a = pb->has_acceleration_limits ? sqrt(fabs(qdd[j]) / pb->acceleration_max[j]) : 0.0;

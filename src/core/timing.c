@@ -58,11 +58,11 @@ void sm_time_scaling_bounds(sm_timing timing, double tau_a, double tau_b, double
     sup[3] = 360.0;
 }
 
-void sm_rates_in_time(const double s[4], double duration, const double q_d[3], const double q_dd[3],
-                      double qd[3], double qdd[3])
+void sm_rates_in_time(const double s[4], double duration, int joints, const double *q_d, const double *q_dd,
+                      double *qd, double *qdd)
 {
     double inv_t = 1.0 / duration;
-    for (int j = 0; j < 3; j++) {
+    for (int j = 0; j < joints; j++) {
         qd[j] = q_d[j] * s[1] * inv_t;
         qdd[j] = (q_dd[j] * s[1] * s[1] + q_d[j] * s[2]) * inv_t * inv_t;
     }

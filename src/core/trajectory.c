@@ -279,7 +279,7 @@ static void joint_rates(const sm_problem *pb, const sm_wrist *ws, int i, double 
         return;
     }
     sm_time_scaling(pb->timing, pb->tau[i], sc);
-    sm_rates_in_time(sc, pb->duration, q_d, q_dd, s->qd, s->qdd);
+    sm_rates_in_time(sc, pb->duration, 3, q_d, q_dd, s->qd, s->qdd);
 }
 
 static void fill_sample(const sm_problem *pb, const sm_wrist *ws, int i, double th_d,
@@ -368,8 +368,8 @@ int sm_probe_applies(const sm_problem *pb, const sm_sample *samples, int give_up
            !pb->has_acceleration_limits && pb->probe_start;
 }
 
-int sm_samples_evaluate(const sm_problem *pb, double a6, sm_sample *samples, int give_up_after,
-                        unsigned *flags)
+int sm_planar_samples_evaluate(const sm_problem *pb, double a6, sm_sample *samples, int give_up_after,
+                               unsigned *flags)
 {
     if (!samples && !flags && sm_deadline_passed(pb->deadline))
         return pb->num_samples; /* the deadline's pessimistic answer */
@@ -452,7 +452,7 @@ double sm_sample_violation(const sm_problem *pb, int i, double a6)
 /* The swept checks add no term: a violation between samples only, where
  * this is zero, is caught by the flag check that confirms every point the
  * refinement keeps. */
-double sm_trajectory_violation(const sm_problem *pb, double a6)
+double sm_planar_violation(const sm_problem *pb, double a6)
 {
     sm_theta_poly poly = sm_theta_g_coeffs(a6, pb->theta_i, pb->theta_f);
     int rates = pb->has_velocity_limits || pb->has_acceleration_limits;

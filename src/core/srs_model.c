@@ -1,0 +1,542 @@
+/* The seven-joint SRS arm behind the planner's arm interface
+ * (../shared/SPEC-SRS.md): the arm angle psi takes theta_g's place.
+ *
+ * What does not depend on psi is computed once per pose of the path (the
+ * samples, and the middles of the spans between them): the flange, the
+ * wrist, reach, q4, the base's and the hand's links, and psi's forms.  The
+ * shoulder and the wrist do not move with psi; the elbow turns about the
+ * line between them, E(psi) = S + e1 sin psi + e2 cos psi + e3, so a
+ * candidate's collisions need neither IK nor FK.  The joint limits are
+ * closed-form psi intervals per pose (srs.c), when every limit lies inside
+ * (-pi, pi): there an angle within its limits is within them unwrapped too.
+ *
+ * Between samples (swept checks) each span is checked at its middle pose,
+ * and each moving link as the hull of its capsules at the span's ends,
+ * grown by twice the distance of the middle pose's joint points from their
+ * chords.  A link point's path within a span is near a parabola, whose
+ * distance from its chord is largest at the middle; the factor two is a
+ * margin for the rest.  That is a close check, not the planar arm's proof. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "sm_internal.h"
+#include "vec3.h"
+
+static int grow(void **p, int *capacity, int need, size_t size)
+{
+    if (need <= *capacity)
+        return 1;
+    void *bigger = realloc(*p, size * (size_t)need);
+    if (!bigger)
+        return 0;
+    *p = bigger;
+    *capacity = need;
+    return 1;
+}
+
+void sm_srs_problem_free(sm_srs_problem *sp)
+{
+    free(sp->pose);
+    free(sp->intervals);
+    free(sp->obstacles);
+    free(sp->bound_radius);
+    free(sp->bound_center);
+    memset(sp, 0, sizeof *sp);
+}
+
+static const sm_srs *robot_arm(const sm_request *req)
+{
+    return req->robot == SM_ROBOT_IIWA14 ? &SM_IIWA14 : req->robot == SM_ROBOT_IIWA7 ? &SM_IIWA7 : NULL;
+}
+
+/* ---- collisions ---- */
+
+/* The broadphase: the spheres about the link and about obstacle j meet. */
+static int near_link(const sm_srs_problem *sp, int j, const sm_capsule3 *c)
+{
+    sm_vec3 mid = sm_v3_scale(sm_v3_add(c->a, c->b), 0.5), d = sm_v3_sub(sp->bound_center[j], mid);
+    sm_vec3 ab = sm_v3_sub(c->b, c->a);
+    double reach = 0.5 * sqrt(sm_v3_dot(ab, ab)) + c->radius + sp->bound_radius[j];
+    return sm_v3_dot(d, d) <= reach * reach * (1.0 + 1e-9);
+}
+
+static int link_hits(const sm_srs_problem *sp, const sm_capsule3 *c)
+{
+    for (int j = 0; j < sp->num_obstacles; j++)
+        if (near_link(sp, j, c) && sm_capsule3_hits(c, &sp->obstacles[j]))
+            return 1;
+    return 0;
+}
+
+static double link_depth(const sm_srs_problem *sp, const sm_capsule3 *c)
+{
+    double depth = 0.0;
+    for (int j = 0; j < sp->num_obstacles; j++)
+        if (near_link(sp, j, c))
+            depth = fmax(depth, sm_capsule3_penetration(c, &sp->obstacles[j]));
+    return depth;
+}
+
+/* The hull of a link's capsules at a span's ends, both grown; culled by
+ * the sphere about their four points. */
+static int sweep_hits(const sm_srs_problem *sp, sm_capsule3 from, sm_capsule3 to, double grown)
+{
+    if (sp->num_obstacles == 0)
+        return 0;
+    from.radius += grown;
+    to.radius += grown;
+    sm_vec3 pts[4] = {from.a, from.b, to.a, to.b};
+    sm_vec3 c = sm_v3_scale(sm_v3_add(sm_v3_add(pts[0], pts[1]), sm_v3_add(pts[2], pts[3])), 0.25);
+    double bound = 0.0;
+    for (int k = 0; k < 4; k++) {
+        sm_vec3 d = sm_v3_sub(pts[k], c);
+        bound = fmax(bound, sqrt(sm_v3_dot(d, d)));
+    }
+    for (int j = 0; j < sp->num_obstacles; j++) {
+        sm_vec3 d = sm_v3_sub(sp->bound_center[j], c);
+        double reach = bound + from.radius + sp->bound_radius[j];
+        if (sm_v3_dot(d, d) <= reach * reach * (1.0 + 1e-9) && sm_sweep3_hits(&from, &to, &sp->obstacles[j]))
+            return 1;
+    }
+    return 0;
+}
+
+/* ---- the poses ---- */
+
+static sm_vec3 elbow_at(const sm_srs_pose *ps, double s, double c)
+{
+    return sm_v3_add(sm_v3_add(sm_v3_scale(ps->elbow[0], s), sm_v3_scale(ps->elbow[1], c)), ps->elbow[2]);
+}
+
+/* The links that do not move with psi: base to shoulder, wrist to flange. */
+static sm_capsule3 base_link(const sm_srs_problem *sp) { return (sm_capsule3){sm_v3(0, 0, 0), sp->shoulder, sp->radius[0]}; }
+static sm_capsule3 hand_link(const sm_srs_problem *sp, const sm_srs_pose *ps)
+{
+    return (sm_capsule3){ps->wrist, ps->flange.p, sp->radius[3]};
+}
+
+static void pose_setup(const sm_problem *pb, sm_srs_problem *sp, double r, sm_srs_pose *ps)
+{
+    const sm_srs *arm = &sp->arm;
+    ps->flange.p = sm_path3_eval(&sp->path, r);
+    ps->flange.R = sm_orientation_at(&sp->R_i, &sp->R_f, r);
+    sm_srs_form f;
+    sm_srs_form_of(arm, &ps->flange, sp->gc.gc4, &f);
+    ps->wrist = sm_v3_sub(ps->flange.p, sm_v3_scale(sm_m3_column(&ps->flange.R, 2), arm->d_wf));
+    for (int k = 0; k < 3; k++) {
+        ps->elbow[k] = sm_v3_scale(sm_m3_column(&f.r03[k], 1), arm->d_se);
+        ps->cos_q6[k] = f.r47[k].m[2][2];
+    }
+    ps->elbow[2] = sm_v3_add(ps->elbow[2], sp->shoulder);
+    ps->c4 = f.c4;
+    sm_vec3 x = sm_v3_sub(ps->wrist, sp->shoulder);
+    double L = sqrt(sm_v3_dot(x, x));
+    ps->fixed = fabs(f.c4) <= 1.0 ? 0u : SM_FLAG_UNREACHABLE;
+    if (!ps->fixed && (fabs(f.q4) < SM_SRS_SINGULAR || !(hypot(x.x, x.y) >= SM_SRS_SINGULAR * L)))
+        ps->fixed = SM_FLAG_SINGULAR;
+    sm_capsule3 base = base_link(sp), hand = hand_link(sp, ps);
+    if (link_hits(sp, &base) || link_hits(sp, &hand))
+        ps->fixed |= SM_FLAG_COLLISION;
+    ps->fixed_depth = fmax(link_depth(sp, &base), link_depth(sp, &hand));
+    ps->num_intervals = 0;
+    (void)pb;
+}
+
+/* The psi within the joint limits at the pose, into the problem's list. */
+static int pose_intervals(sm_srs_problem *sp, sm_srs_pose *ps)
+{
+    sm_interval v[SM_SRS_MAX_LIMIT_INTERVALS];
+    int truncated;
+    int n = sm_srs_limit_intervals(&sp->arm, &ps->flange, sp->gc, sp->joint_min, sp->joint_max, v,
+                                   SM_SRS_MAX_LIMIT_INTERVALS, &truncated);
+    if (truncated || !grow((void **)&sp->intervals, &sp->interval_capacity, sp->num_intervals + n, sizeof *v))
+        return 0;
+    memcpy(sp->intervals + sp->num_intervals, v, sizeof *v * (size_t)n);
+    ps->first_interval = sp->num_intervals;
+    ps->num_intervals = n;
+    sp->num_intervals += n;
+    return 1;
+}
+
+/* The link to the hand over span i: the hull of its ends grown as the
+ * moving links' are (it does not move with psi). */
+static void hand_sweep(sm_srs_problem *sp, const sm_srs_pose *a, const sm_srs_pose *b, sm_srs_pose *mid)
+{
+    sm_vec3 dw = sm_v3_sub(mid->wrist, sm_v3_scale(sm_v3_add(a->wrist, b->wrist), 0.5));
+    sm_vec3 dp = sm_v3_sub(mid->flange.p, sm_v3_scale(sm_v3_add(a->flange.p, b->flange.p), 0.5));
+    double grown = 2.0 * sqrt(fmax(sm_v3_dot(dw, dw), sm_v3_dot(dp, dp)));
+    if (sweep_hits(sp, hand_link(sp, a), hand_link(sp, b), grown))
+        mid->fixed |= SM_FLAG_SWEPT_COLLISION;
+}
+
+static int obstacles_setup(sm_srs_problem *sp, const sm_srs_request *in)
+{
+    int n = in->num_obstacles;
+    if (!grow((void **)&sp->obstacles, &sp->obstacle_capacity, n, sizeof *sp->obstacles))
+        return 0;
+    int cap = sp->obstacle_capacity;
+    double *radius = realloc(sp->bound_radius, sizeof *radius * (size_t)(cap ? cap : 1));
+    if (radius)
+        sp->bound_radius = radius;
+    sm_vec3 *center = realloc(sp->bound_center, sizeof *center * (size_t)(cap ? cap : 1));
+    if (center)
+        sp->bound_center = center;
+    if (!radius || !center)
+        return 0;
+    sp->num_obstacles = n;
+    for (int j = 0; j < n; j++) {
+        sm_shape3_of(&in->obstacles[j], &sp->obstacles[j]);
+        sp->bound_radius[j] = sm_shape3_bound(&sp->obstacles[j], &sp->bound_center[j]);
+    }
+    return 1;
+}
+
+static void arm_setup(sm_problem *pb, sm_srs_problem *sp, const sm_request *req)
+{
+    const sm_srs_request *in = &req->srs;
+    const sm_srs *known = robot_arm(req);
+    sp->arm = known ? *known : (sm_srs){in->d_bs, in->d_se, in->d_ew, in->d_wf};
+    sp->gc = sm_srs_config_of(in->q_initial);
+    sp->shoulder = sm_v3(0, 0, sp->arm.d_bs);
+    for (int k = 0; k < 4; k++)
+        sp->radius[k] = in->link_radius[k] + req->clearance;
+    sp->reach = sp->arm.d_bs + sp->arm.d_se + sp->arm.d_ew + sp->arm.d_wf;
+    memcpy(sp->q_initial, in->q_initial, sizeof sp->q_initial);
+    memcpy(sp->joint_min, in->joint_min, sizeof sp->joint_min);
+    memcpy(sp->joint_max, in->joint_max, sizeof sp->joint_max);
+    memcpy(sp->velocity_max, in->velocity_max, sizeof sp->velocity_max);
+    memcpy(sp->acceleration_max, in->acceleration_max, sizeof sp->acceleration_max);
+    sp->limits_by_intervals = req->has_joint_limits;
+    for (int j = 0; j < 7; j++)
+        if (!(sp->joint_min[j] > -SM_PI && sp->joint_max[j] < SM_PI))
+            sp->limits_by_intervals = 0;
+    sm_srs_skeleton a, b;
+    sm_srs_fk(&sp->arm, in->q_initial, &a);
+    sm_srs_fk(&sp->arm, in->q_final, &b);
+    sp->R_i = a.flange.R;
+    sp->R_f = b.flange.R;
+    sm_path3_init(&sp->path, req->path_kind, in->points, in->num_points);
+    pb->theta_i = sm_srs_arm_angle(&sp->arm, in->q_initial);
+    pb->theta_f = sm_srs_arm_angle(&sp->arm, in->q_final);
+}
+
+int sm_srs_setup(sm_problem *pb, sm_srs_problem *sp, const sm_request *req)
+{
+    int n = pb->num_samples, poses = 2 * n - 1;
+    arm_setup(pb, sp, req);
+    if (!obstacles_setup(sp, &req->srs) || !grow((void **)&sp->pose, &sp->pose_capacity, poses, sizeof *sp->pose))
+        return 0;
+    sp->num_intervals = 0;
+    for (int i = 0; i < poses; i++) {
+        double r = i < n ? pb->r[i] : 0.5 * (pb->r[i - n] + pb->r[i - n + 1]);
+        pose_setup(pb, sp, r, &sp->pose[i]);
+        if (sp->limits_by_intervals && !pose_intervals(sp, &sp->pose[i]))
+            sp->limits_by_intervals = 0; /* more intervals than kept: the angles decide */
+        if (i >= n)
+            hand_sweep(sp, &sp->pose[i - n], &sp->pose[i - n + 1], &sp->pose[i]);
+    }
+    return 1;
+}
+
+/* ---- one candidate ---- */
+
+/* psi in [-pi, pi] (remainder is a slow call, and psi mostly is already). */
+static double wrapped(double psi) { return psi >= -SM_PI && psi <= SM_PI ? psi : remainder(psi, SM_TWO_PI); }
+
+static int psi_allowed(const sm_srs_problem *sp, const sm_srs_pose *ps, double psi)
+{
+    double w = wrapped(psi);
+    const sm_interval *v = sp->intervals + ps->first_interval;
+    for (int k = 0; k < ps->num_intervals; k++)
+        if (w >= v[k].lo && w <= v[k].hi)
+            return 1;
+    return 0;
+}
+
+/* How far psi is from the nearest psi within the limits (pi: none). */
+static double psi_excess(const sm_srs_problem *sp, const sm_srs_pose *ps, double psi)
+{
+    double w = wrapped(psi), best = SM_PI;
+    const sm_interval *v = sp->intervals + ps->first_interval;
+    for (int k = 0; k < ps->num_intervals; k++) {
+        if (w >= v[k].lo && w <= v[k].hi)
+            return 0.0;
+        best = fmin(best, fmin(fabs(remainder(w - v[k].lo, SM_TWO_PI)), fabs(remainder(w - v[k].hi, SM_TWO_PI))));
+    }
+    return best;
+}
+
+/* A pose at psi: the flags that need no joint angle. */
+static unsigned pose_flags(const sm_problem *pb, const sm_srs_pose *ps, double psi, sm_vec3 *elbow)
+{
+    const sm_srs_problem *sp = pb->srs;
+    unsigned f = ps->fixed;
+    double s = sin(psi), c = cos(psi), guard = cos(SM_SRS_SINGULAR);
+    *elbow = elbow_at(ps, s, c);
+    if (f & SM_FLAG_UNREACHABLE)
+        return f;
+    double cos_q2 = (elbow->z - sp->shoulder.z) / sp->arm.d_se;
+    double cos_q6 = ps->cos_q6[0] * s + ps->cos_q6[1] * c + ps->cos_q6[2];
+    if (cos_q2 > guard || cos_q6 > guard)
+        f |= SM_FLAG_SINGULAR;
+    if (pb->has_joint_limits && sp->limits_by_intervals && !psi_allowed(sp, ps, psi))
+        f |= SM_FLAG_JOINT_LIMIT;
+    sm_capsule3 upper = {sp->shoulder, *elbow, sp->radius[1]}, fore = {*elbow, ps->wrist, sp->radius[2]};
+    if (link_hits(sp, &upper) || link_hits(sp, &fore))
+        f |= SM_FLAG_COLLISION;
+    return f;
+}
+
+/* The joints at pose ps and psi, each carried to the turn nearest near's. */
+static void joints_near(const sm_srs_problem *sp, const sm_pose3 *flange, double psi, const double near[7],
+                        double q[7])
+{
+    sm_srs_form f;
+    sm_srs_form_of(&sp->arm, flange, sp->gc.gc4, &f);
+    sm_srs_joints_at(&f, psi, sp->gc, q);
+    for (int j = 0; j < 7; j++)
+        q[j] += sm_nearest_turn(near[j], q[j]);
+}
+
+static unsigned limit_flags(const sm_problem *pb, const double q[7])
+{
+    for (int j = 0; pb->has_joint_limits && j < 7; j++)
+        if (!(q[j] >= pb->srs->joint_min[j] && q[j] <= pb->srs->joint_max[j]))
+            return SM_FLAG_JOINT_LIMIT;
+    return 0;
+}
+
+/* The joints' r-derivatives at r by central differences of the IK: its
+ * closed form has no compact derivative, and at h = 1e-4 the error is
+ * some 1e-8 of the third derivative. */
+#define RATE_STEP 1e-4
+
+static void joint_derivs(const sm_problem *pb, const sm_theta_poly *poly, double r, const double q[7],
+                         double q_d[7], double q_dd[7])
+{
+    const sm_srs_problem *sp = pb->srs;
+    double side[2][7], h = RATE_STEP;
+    for (int k = 0; k < 2; k++) {
+        double rk = r + (k ? h : -h);
+        sm_pose3 flange = {sm_orientation_at(&sp->R_i, &sp->R_f, rk), sm_path3_eval(&sp->path, rk)};
+        joints_near(sp, &flange, sm_theta_g_eval(poly, rk, NULL, NULL), q, side[k]);
+    }
+    for (int j = 0; j < 7; j++) {
+        q_d[j] = (side[1][j] - side[0][j]) / (2.0 * h);
+        q_dd[j] = (side[1][j] - 2.0 * q[j] + side[0][j]) / (h * h);
+    }
+}
+
+static unsigned rate_flags(const sm_problem *pb, const double qd[7], const double qdd[7])
+{
+    unsigned f = 0;
+    for (int j = 0; j < 7; j++) {
+        if (pb->has_velocity_limits && fabs(qd[j]) > pb->srs->velocity_max[j])
+            f |= SM_FLAG_VELOCITY_LIMIT;
+        if (pb->has_acceleration_limits && fabs(qdd[j]) > pb->srs->acceleration_max[j])
+            f |= SM_FLAG_ACCEL_LIMIT;
+    }
+    return f;
+}
+
+static void quaternion_of(const sm_mat3 *R, double q[4])
+{
+    const double(*m)[3] = R->m;
+    double t = m[0][0] + m[1][1] + m[2][2];
+    if (t > 0.0) {
+        double s = 2.0 * sqrt(1.0 + t);
+        q[0] = 0.25 * s, q[1] = (m[2][1] - m[1][2]) / s, q[2] = (m[0][2] - m[2][0]) / s, q[3] = (m[1][0] - m[0][1]) / s;
+    } else if (m[0][0] > m[1][1] && m[0][0] > m[2][2]) {
+        double s = 2.0 * sqrt(1.0 + m[0][0] - m[1][1] - m[2][2]);
+        q[0] = (m[2][1] - m[1][2]) / s, q[1] = 0.25 * s, q[2] = (m[0][1] + m[1][0]) / s, q[3] = (m[0][2] + m[2][0]) / s;
+    } else if (m[1][1] > m[2][2]) {
+        double s = 2.0 * sqrt(1.0 + m[1][1] - m[0][0] - m[2][2]);
+        q[0] = (m[0][2] - m[2][0]) / s, q[1] = (m[0][1] + m[1][0]) / s, q[2] = 0.25 * s, q[3] = (m[1][2] + m[2][1]) / s;
+    } else {
+        double s = 2.0 * sqrt(1.0 + m[2][2] - m[0][0] - m[1][1]);
+        q[0] = (m[1][0] - m[0][1]) / s, q[1] = (m[0][2] + m[2][0]) / s, q[2] = (m[1][2] + m[2][1]) / s, q[3] = 0.25 * s;
+    }
+}
+
+/* A sample of the plan in full: pose, joints in time, how far FK is from
+ * the path. */
+static void fill_sample(const sm_problem *pb, const sm_theta_poly *poly, int i, double psi, const double q[7],
+                        sm_sample *s)
+{
+    const sm_srs_problem *sp = pb->srs;
+    const sm_srs_pose *ps = &sp->pose[i];
+    double q_d[7], q_dd[7], sc[4];
+    s->t = pb->tau[i] * pb->duration;
+    s->r = pb->r[i];
+    s->x = ps->flange.p.x, s->y = ps->flange.p.y, s->z = ps->flange.p.z;
+    quaternion_of(&ps->flange.R, s->orientation);
+    s->theta_g = psi;
+    memcpy(s->q, q, 7 * sizeof *q);
+    joint_derivs(pb, poly, pb->r[i], q, q_d, q_dd);
+    sm_time_scaling(pb->timing, pb->tau[i], sc);
+    sm_rates_in_time(sc, pb->duration, 7, q_d, q_dd, s->qd, s->qdd);
+    sm_srs_skeleton sk;
+    sm_srs_fk(&sp->arm, q, &sk);
+    sm_vec3 miss = sm_v3_sub(sk.flange.p, ps->flange.p);
+    s->position_error = sqrt(sm_v3_dot(miss, miss));
+}
+
+/* Everything about sample i at psi; q (when not NULL) gets its unwrapped
+ * joints, carried on from prev (q_initial's at sample 0). */
+static unsigned sample_flags(const sm_problem *pb, const sm_theta_poly *poly, int i, const double *prev, double *q,
+                             sm_sample *fill, sm_vec3 *elbow)
+{
+    const sm_srs_problem *sp = pb->srs;
+    double psi = sm_theta_g_eval(poly, pb->r[i], NULL, NULL);
+    unsigned f = pose_flags(pb, &sp->pose[i], psi, elbow);
+    if (!q)
+        return f;
+    joints_near(sp, &sp->pose[i].flange, psi, prev, q);
+    if (!sp->limits_by_intervals)
+        f |= limit_flags(pb, q);
+    if (fill || pb->has_velocity_limits || pb->has_acceleration_limits) {
+        sm_sample scratch, *s = fill ? fill : &scratch;
+        fill_sample(pb, poly, i, psi, q, s);
+        f |= rate_flags(pb, s->qd, s->qdd);
+    }
+    return f;
+}
+
+/* The motion from sample i (elbow at ea, joints qa when known) to i + 1. */
+static unsigned span_flags(const sm_problem *pb, const sm_theta_poly *poly, int i, sm_vec3 ea, sm_vec3 eb,
+                           const double *qa)
+{
+    const sm_srs_problem *sp = pb->srs;
+    int n = pb->num_samples;
+    const sm_srs_pose *a = &sp->pose[i], *b = &sp->pose[i + 1], *m = &sp->pose[n + i];
+    sm_vec3 em;
+    double psi = sm_theta_g_eval(poly, 0.5 * (pb->r[i] + pb->r[i + 1]), NULL, NULL);
+    unsigned f = pose_flags(pb, m, psi, &em);
+    if (f & SM_FLAG_COLLISION)
+        f = (f & ~(unsigned)SM_FLAG_COLLISION) | SM_FLAG_SWEPT_COLLISION;
+    if (qa && !sp->limits_by_intervals) {
+        double q[7];
+        joints_near(sp, &m->flange, psi, qa, q);
+        f |= limit_flags(pb, q);
+    }
+    if ((a->fixed | b->fixed) & SM_FLAG_UNREACHABLE || sp->num_obstacles == 0)
+        return f;
+    sm_vec3 de = sm_v3_sub(em, sm_v3_scale(sm_v3_add(ea, eb), 0.5));
+    sm_vec3 dw = sm_v3_sub(m->wrist, sm_v3_scale(sm_v3_add(a->wrist, b->wrist), 0.5));
+    double dev_e = sqrt(sm_v3_dot(de, de)), dev_w = sqrt(sm_v3_dot(dw, dw));
+    sm_capsule3 upper_a = {sp->shoulder, ea, sp->radius[1]}, upper_b = {sp->shoulder, eb, sp->radius[1]};
+    sm_capsule3 fore_a = {ea, a->wrist, sp->radius[2]}, fore_b = {eb, b->wrist, sp->radius[2]};
+    if (sweep_hits(sp, upper_a, upper_b, 2.0 * dev_e) || sweep_hits(sp, fore_a, fore_b, 2.0 * fmax(dev_e, dev_w)))
+        f |= SM_FLAG_SWEPT_COLLISION;
+    return f;
+}
+
+/* Sample i and (swept) its span alone, for the feasibility probe. */
+static unsigned probe_at(const sm_problem *pb, const sm_theta_poly *poly, int i, int swept)
+{
+    sm_vec3 ea, eb;
+    unsigned f = sample_flags(pb, poly, i, NULL, NULL, NULL, &ea);
+    if (f || !swept || i + 1 >= pb->num_samples)
+        return f;
+    sample_flags(pb, poly, i + 1, NULL, NULL, NULL, &eb);
+    return span_flags(pb, poly, i, ea, eb, NULL);
+}
+
+/* Whether the angles themselves are needed: output, rates, or limits
+ * the intervals do not hold. */
+static int needs_angles(const sm_problem *pb, const sm_sample *samples)
+{
+    return samples || pb->has_velocity_limits || pb->has_acceleration_limits ||
+           (pb->has_joint_limits && !pb->srs->limits_by_intervals);
+}
+
+/* A feasibility probe needs no angles, so it may visit the samples in any
+ * order: outward from where the last one failed, where a neighbouring a6
+ * most likely fails too, as the obstacle the elbow meets moves along the
+ * path with a6.  Returns 1 at the first flagged sample or span. */
+static int probe(const sm_problem *pb, const sm_theta_poly *poly, int swept)
+{
+    int n = pb->num_samples, start = *pb->probe_start < n ? *pb->probe_start : 0;
+    for (int d = 0; d < n; d++)
+        for (int side = 0; side < (d ? 2 : 1); side++) {
+            int i = side ? start - d : start + d;
+            if (i < 0 || i >= n)
+                continue;
+            if (probe_at(pb, poly, i, swept)) {
+                *pb->probe_start = i;
+                return 1;
+            }
+            if (SM_DEADLINE_CHECK_DUE(d, NULL, NULL) && sm_deadline_passed(pb->deadline))
+                return n;
+        }
+    return 0;
+}
+
+static int srs_evaluate(const sm_problem *pb, double a6, sm_sample *samples, int give_up_after, unsigned *flags,
+                        int swept)
+{
+    if (!samples && !flags && sm_deadline_passed(pb->deadline))
+        return pb->num_samples; /* the deadline's pessimistic answer */
+    sm_theta_poly poly = sm_theta_g_coeffs(a6, pb->theta_i, pb->theta_f);
+    int n = pb->num_samples, angles = needs_angles(pb, samples), violations = 0;
+    if (!angles && !flags && give_up_after == 0 && pb->probe_start)
+        return probe(pb, &poly, swept);
+    double q[2][7];
+    sm_vec3 elbow[2];
+    unsigned all = 0, f = sample_flags(pb, &poly, 0, pb->srs->q_initial, angles ? q[0] : NULL,
+                                       samples ? &samples[0] : NULL, &elbow[0]);
+    for (int i = 0; i < n; i++) {
+        int now = i & 1, next = now ^ 1;
+        unsigned f_next = 0;
+        if (i + 1 < n)
+            f_next = sample_flags(pb, &poly, i + 1, q[now], angles ? q[next] : NULL, samples ? &samples[i + 1] : NULL,
+                                  &elbow[next]);
+        if (swept && i + 1 < n)
+            f |= span_flags(pb, &poly, i, elbow[now], elbow[next], angles ? q[now] : NULL);
+        if (samples)
+            samples[i].flags = f;
+        violations += f != 0;
+        all |= f;
+        if (violations > give_up_after && !samples)
+            break;
+        if (SM_DEADLINE_CHECK_DUE(i, samples, flags) && sm_deadline_passed(pb->deadline))
+            return n;
+        f = f_next;
+    }
+    if (flags)
+        *flags = all;
+    return violations;
+}
+
+/* The largest, over the samples, of how far the wrist is out of reach
+ * (c4 past 1, times the arm's length), how deep a link is in an obstacle,
+ * and how far psi is from the joint limits' intervals, or a joint past
+ * its limit (times the arm's length).  Zero where no sample is flagged,
+ * SINGULAR aside. */
+static double srs_violation(const sm_problem *pb, double a6)
+{
+    const sm_srs_problem *sp = pb->srs;
+    sm_theta_poly poly = sm_theta_g_coeffs(a6, pb->theta_i, pb->theta_f);
+    double worst = 0.0, q[7], prev[7];
+    memcpy(prev, sp->q_initial, sizeof prev);
+    for (int i = 0; i < pb->num_samples; i++) {
+        const sm_srs_pose *ps = &sp->pose[i];
+        double psi = sm_theta_g_eval(&poly, pb->r[i], NULL, NULL);
+        sm_vec3 e = elbow_at(ps, sin(psi), cos(psi));
+        sm_capsule3 upper = {sp->shoulder, e, sp->radius[1]}, fore = {e, ps->wrist, sp->radius[2]};
+        worst = fmax(worst, fmax(0.0, fabs(ps->c4) - 1.0) * sp->reach);
+        worst = fmax(worst, fmax(ps->fixed_depth, fmax(link_depth(sp, &upper), link_depth(sp, &fore))));
+        if (pb->has_joint_limits && sp->limits_by_intervals) {
+            worst = fmax(worst, sp->reach * psi_excess(sp, ps, psi));
+        } else if (pb->has_joint_limits) {
+            joints_near(sp, &ps->flange, psi, prev, q);
+            for (int j = 0; j < 7; j++)
+                worst = fmax(worst, sp->reach * fmax(sp->joint_min[j] - q[j], q[j] - sp->joint_max[j]));
+            memcpy(prev, q, sizeof prev);
+        }
+    }
+    return worst;
+}
+
+const sm_arm_model SM_SRS_MODEL = {"psi", 7, srs_evaluate, srs_violation};
