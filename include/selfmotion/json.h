@@ -14,6 +14,7 @@ extern "C" {
 typedef struct {
     sm_request req;
     sm_obstacle *obstacles; /* malloc'd; sm_json_request_free */
+    sm_obstacle3 *obstacles3; /* a seven-joint arm's, likewise */
     char name[SM_NAME_LEN];
 } sm_json_request;
 

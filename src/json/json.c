@@ -137,6 +137,91 @@ static int read_obstacle(const cJSON *item, int i, sm_obstacle *o, errbuf *e)
     FAIL(e, "%s.kind: must be \"circle\" or \"polygon\"", path);
 }
 
+static int read_point3(const cJSON *item, const char *path, sm_vec3 *p, errbuf *e)
+{
+    double v[3];
+    if (!read_numbers(item, path, v, 3, e))
+        return 0;
+    *p = (sm_vec3){v[0], v[1], v[2]};
+    return 1;
+}
+
+static int read_points3(const cJSON *item, const char *path, int max, sm_vec3 *pts, int *count, errbuf *e)
+{
+    int n = cJSON_GetArraySize(item);
+    if (!cJSON_IsArray(item))
+        FAIL(e, "%s: must be an array of [x, y, z] points", path);
+    if (n > max)
+        FAIL(e, "%s: at most %d points, got %d", path, max, n);
+    char sub[96];
+    for (int i = 0; i < n; i++) {
+        snprintf(sub, sizeof sub, "%s[%d]", path, i);
+        if (!read_point3(cJSON_GetArrayItem(item, i), sub, &pts[i], e))
+            return 0;
+    }
+    *count = n;
+    return 1;
+}
+
+/* A 3-D obstacle's key, when the object has it: read_point3 into *p. */
+static int point3_key(const cJSON *obj, const char *key, const char *path, int required, sm_vec3 *p, errbuf *e)
+{
+    char sub[96];
+    const cJSON *item = cJSON_GetObjectItemCaseSensitive(obj, key);
+    snprintf(sub, sizeof sub, "%s.%s", path, key);
+    if (!item && required)
+        FAIL(e, "%s: missing", sub);
+    return !item || read_point3(item, sub, p, e);
+}
+
+static int read_obstacle3(const cJSON *item, int i, sm_obstacle3 *o, errbuf *e)
+{
+    static const char *const sphere_keys[] = {"kind", "center", "radius", NULL};
+    static const char *const box_keys[] = {"kind", "center", "half_extents", "rpy", NULL};
+    static const char *const hull_keys[] = {"kind", "vertices", NULL};
+    char path[64], sub[96];
+    snprintf(path, sizeof path, "obstacles[%d]", i);
+    if (!cJSON_IsObject(item))
+        FAIL(e, "%s: must be an object", path);
+    const cJSON *kind = need(item, "kind", path, e), *it;
+    if (!kind)
+        return 0;
+    const char *k = cJSON_GetStringValue(kind);
+    memset(o, 0, sizeof *o);
+    if (k && strcmp(k, "sphere") == 0) {
+        o->kind = SM_OBSTACLE3_SPHERE;
+        snprintf(sub, sizeof sub, "%s.radius", path);
+        return check_keys(item, path, sphere_keys, e) && point3_key(item, "center", path, 1, &o->center, e) &&
+               (it = need(item, "radius", path, e)) && read_number(it, sub, &o->radius, e);
+    }
+    if (k && strcmp(k, "box") == 0) {
+        o->kind = SM_OBSTACLE3_BOX;
+        return check_keys(item, path, box_keys, e) && point3_key(item, "center", path, 1, &o->center, e) &&
+               point3_key(item, "half_extents", path, 1, &o->half_extents, e) &&
+               point3_key(item, "rpy", path, 0, &o->rpy, e);
+    }
+    if (k && strcmp(k, "hull") == 0) {
+        o->kind = SM_OBSTACLE3_HULL;
+        snprintf(sub, sizeof sub, "%s.vertices", path);
+        return check_keys(item, path, hull_keys, e) && (it = need(item, "vertices", path, e)) &&
+               read_points3(it, sub, SM_MAX_VERTICES, o->vertices, &o->num_vertices, e);
+    }
+    FAIL(e, "%s.kind: must be \"sphere\", \"box\" or \"hull\" (a seven-joint arm's obstacles)", path);
+}
+
+static int read_obstacles3(const cJSON *arr, int n, sm_json_request *out, errbuf *e)
+{
+    out->obstacles3 = calloc((size_t)n, sizeof *out->obstacles3);
+    if (!out->obstacles3)
+        FAIL(e, "obstacles: out of memory");
+    for (int i = 0; i < n; i++)
+        if (!read_obstacle3(cJSON_GetArrayItem(arr, i), i, &out->obstacles3[i], e))
+            return 0;
+    out->req.srs.obstacles = out->obstacles3;
+    out->req.srs.num_obstacles = n;
+    return 1;
+}
+
 static int read_obstacles(const cJSON *arr, sm_json_request *out, errbuf *e)
 {
     int n = cJSON_GetArraySize(arr);
@@ -146,6 +231,8 @@ static int read_obstacles(const cJSON *arr, sm_json_request *out, errbuf *e)
         FAIL(e, "obstacles: at most %d, got %d", SM_MAX_OBSTACLES, n);
     if (n == 0)
         return 1;
+    if (out->req.robot != SM_ROBOT_PLANAR3R)
+        return read_obstacles3(arr, n, out, e);
     out->obstacles = calloc((size_t)n, sizeof *out->obstacles);
     if (!out->obstacles)
         FAIL(e, "obstacles: out of memory");
@@ -286,6 +373,10 @@ static int read_path(const field *f, const cJSON *path, const reading *r)
     (void)f;
     if (path && cJSON_GetObjectItemCaseSensitive(r->obj, "control_points"))
         FAIL(e, "path: give path or control_points, not both");
+    int seven = req->robot != SM_ROBOT_PLANAR3R;
+    if (!path && seven)
+        return (it = need(r->obj, "control_points", "", e)) &&
+               read_points3(it, "control_points", SM_MAX_CONTROL_POINTS, req->srs.points, &req->srs.num_points, e);
     if (!path)
         return (it = need(r->obj, "control_points", "", e)) &&
                read_points(it, "control_points", SM_MAX_CONTROL_POINTS, req->control_points,
@@ -295,6 +386,17 @@ static int read_path(const field *f, const cJSON *path, const reading *r)
     const char *kind = cJSON_GetStringValue(need(path, "kind", "path", e));
     if (!kind)
         FAIL(e, "path.kind: must be \"bezier\" or \"spline\"");
+    if (!strcmp(kind, "bezier") && seven) {
+        req->path_kind = SM_PATH_BEZIER;
+        return check_keys(path, "path", bezier_keys, e) && (it = need(path, "control_points", "path", e)) &&
+               read_points3(it, "path.control_points", SM_MAX_CONTROL_POINTS, req->srs.points, &req->srs.num_points,
+                            e);
+    }
+    if (!strcmp(kind, "spline") && seven) {
+        req->path_kind = SM_PATH_SPLINE;
+        return check_keys(path, "path", spline_keys, e) && (it = need(path, "points", "path", e)) &&
+               read_points3(it, "path.points", SM_MAX_WAYPOINTS, req->srs.points, &req->srs.num_points, e);
+    }
     if (!strcmp(kind, "bezier")) {
         req->path_kind = SM_PATH_BEZIER;
         return check_keys(path, "path", bezier_keys, e) && (it = need(path, "control_points", "path", e)) &&
@@ -309,10 +411,73 @@ static int read_path(const field *f, const cJSON *path, const reading *r)
     FAIL(e, "path.kind: must be \"bezier\" or \"spline\"");
 }
 
-/* Three numbers, when given. */
+/* Where a per-joint key's values go: the planar member, or for a
+ * seven-joint arm the same one of srs. */
+static double *joint_values(const field *f, const reading *r)
+{
+    sm_request *req = &r->out->req;
+    if (req->robot == SM_ROBOT_PLANAR3R)
+        return member(r, f);
+    sm_srs_request *s = &req->srs;
+    return f->at == AT(q_initial)          ? s->q_initial
+           : f->at == AT(q_final)          ? s->q_final
+           : f->at == AT(velocity_max)     ? s->velocity_max
+           : f->at == AT(acceleration_max) ? s->acceleration_max
+           : f->at == AT(joint_min)        ? s->joint_min
+                                           : s->joint_max;
+}
+
+/* One number per joint, when given. */
 static int three_numbers(const field *f, const cJSON *item, const reading *r)
 {
-    return !item || read_numbers(item, r->path, member(r, f), 3, r->e);
+    return !item || read_numbers(item, r->path, joint_values(f, r), sm_robot_joints(r->out->req.robot), r->e);
+}
+
+/* Keys of one arm only. */
+static int planar_only(const field *f, const cJSON *item, const reading *r)
+{
+    if (item && r->out->req.robot != SM_ROBOT_PLANAR3R)
+        FAIL(r->e, "%s: only for robot \"planar3r\"; robot %s has its own (robot, link_radii)", r->path,
+             sm_robot_name(r->out->req.robot));
+    return f->max ? three_numbers(f, item, r) : plain_number(f, item, r);
+}
+
+static int read_link_radii(const field *f, const cJSON *item, const reading *r)
+{
+    (void)f;
+    if (item && r->out->req.robot == SM_ROBOT_PLANAR3R)
+        FAIL(r->e, "link_radii: only for a seven-joint robot; the planar arm has link_radius");
+    return !item || read_numbers(item, "link_radii", r->out->req.srs.link_radius, 4, r->e);
+}
+
+static const field robot_fields[] = {
+    {"d_bs", plain_number, AT(srs.d_bs), 0},
+    {"d_se", plain_number, AT(srs.d_se), 0},
+    {"d_ew", plain_number, AT(srs.d_ew), 0},
+    {"d_wf", plain_number, AT(srs.d_wf), 0},
+    {NULL, NULL, 0, 0}};
+
+/* "robot": "planar3r", "iiwa14", "iiwa7", or an SRS arm's own lengths
+ * {d_bs, d_se, d_ew, d_wf}; read first, since it decides the other keys. */
+static int read_robot(const field *f, const cJSON *item, const reading *r)
+{
+    (void)f;
+    const char *name = cJSON_GetStringValue(item);
+    static const sm_robot named[] = {SM_ROBOT_PLANAR3R, SM_ROBOT_IIWA14, SM_ROBOT_IIWA7};
+    if (!item)
+        return 1;
+    for (size_t k = 0; name && k < sizeof named / sizeof named[0]; k++)
+        if (!strcmp(name, sm_robot_name(named[k]))) {
+            sm_request_set_robot(&r->out->req, named[k]);
+            return 1;
+        }
+    if (!cJSON_IsObject(item))
+        FAIL(r->e, "robot: must be \"planar3r\", \"iiwa14\", \"iiwa7\" or an SRS arm's lengths {d_bs, d_se, d_ew, d_wf}");
+    sm_request_set_robot(&r->out->req, SM_ROBOT_SRS);
+    for (const field *k = robot_fields; k->key; k++)
+        if (!need(item, k->key, "robot", r->e))
+            return 0;
+    return read_fields(item, "robot", robot_fields, r->out, r->e);
 }
 
 static int required_three(const field *f, const cJSON *item, const reading *r)
@@ -371,8 +536,9 @@ static int read_joint_limits(const field *f, const cJSON *obj, const reading *r)
         !(hi = need(obj, "max", "joint_limits", e)))
         return 0;
     req->has_joint_limits = 1;
-    return read_numbers(lo, "joint_limits.min", req->joint_min, 3, e) &&
-           read_numbers(hi, "joint_limits.max", req->joint_max, 3, e);
+    int n = sm_robot_joints(req->robot), seven = req->robot != SM_ROBOT_PLANAR3R;
+    return read_numbers(lo, "joint_limits.min", seven ? req->srs.joint_min : req->joint_min, n, e) &&
+           read_numbers(hi, "joint_limits.max", seven ? req->srs.joint_max : req->joint_max, n, e);
 }
 
 static int read_solver(const field *f, const cJSON *item, const reading *r)
@@ -396,13 +562,15 @@ static int read_fixed_a6(const field *f, const cJSON *item, const reading *r)
 /* The request's keys, in the order they are read. */
 static const field root_fields[] = {
     {"name", read_name, 0, 0},
+    {"robot", read_robot, 0, 0},
     {"path", read_path, 0, 0},
     {"control_points", NULL, 0, 0}, /* read with path */
     {"q_initial", required_three, AT(q_initial), 0},
     {"q_final", required_three, AT(q_final), 0},
-    {"links", three_numbers, AT(link_length), 0},
+    {"links", planar_only, AT(link_length), 3},
     {"num_samples", plain_int, AT(num_samples), 1 << 30},
-    {"link_radius", plain_number, AT(link_radius), 0},
+    {"link_radius", planar_only, AT(link_radius), 0},
+    {"link_radii", read_link_radii, 0, 0},
     {"clearance", plain_number, AT(clearance), 0},
     {"pose_tolerance", plain_number, AT(pose_tolerance), 0},
     {"scan_resolution", plain_number, AT(scan_resolution), 0},
@@ -462,7 +630,11 @@ sm_status sm_json_read_request(const char *text, sm_json_request *out, char *msg
 void sm_json_request_free(sm_json_request *r)
 {
     free(r->obstacles);
+    free(r->obstacles3);
     r->obstacles = NULL;
+    r->obstacles3 = NULL;
+    r->req.srs.obstacles = NULL;
+    r->req.srs.num_obstacles = 0;
     r->req.obstacles = NULL;
     r->req.num_obstacles = 0;
 }
@@ -531,35 +703,42 @@ static cJSON *number(double v)
     return cJSON_CreateRaw(text);
 }
 
-static cJSON *vector3(const double v[3])
+static cJSON *vector(const double *v, int n)
 {
     cJSON *a = cJSON_CreateArray();
-    for (int j = 0; j < 3; j++)
+    for (int j = 0; j < n; j++)
         cJSON_AddItemToArray(a, number(v[j]));
     return a;
 }
 
-static cJSON *sample_json(const sm_sample *s)
+/* A seven-joint arm's samples add z and the flange's orientation, and
+ * name the redundancy psi; the planar arm's are as they always were. */
+static cJSON *sample_json(const sm_sample *s, int joints)
 {
     cJSON *o = cJSON_CreateObject();
+    int seven = joints == 7;
     cJSON_AddItemToObject(o, "t", number(s->t));
     cJSON_AddItemToObject(o, "r", number(s->r));
     cJSON_AddItemToObject(o, "x", number(s->x));
     cJSON_AddItemToObject(o, "y", number(s->y));
-    cJSON_AddItemToObject(o, "theta_g", number(s->theta_g));
-    cJSON_AddItemToObject(o, "q", vector3(s->q));
-    cJSON_AddItemToObject(o, "qd", vector3(s->qd));
-    cJSON_AddItemToObject(o, "qdd", vector3(s->qdd));
+    if (seven) {
+        cJSON_AddItemToObject(o, "z", number(s->z));
+        cJSON_AddItemToObject(o, "orientation", vector(s->orientation, 4));
+    }
+    cJSON_AddItemToObject(o, seven ? "psi" : "theta_g", number(s->theta_g));
+    cJSON_AddItemToObject(o, "q", vector(s->q, joints));
+    cJSON_AddItemToObject(o, "qd", vector(s->qd, joints));
+    cJSON_AddItemToObject(o, "qdd", vector(s->qdd, joints));
     cJSON_AddItemToObject(o, "position_error", number(s->position_error));
     cJSON_AddItemToObject(o, "flags", number(s->flags));
     return o;
 }
 
-static void add_samples(cJSON *o, const char *key, const sm_sample *s, int n)
+static void add_samples(cJSON *o, const char *key, const sm_sample *s, int n, int joints)
 {
     cJSON *list = cJSON_AddArrayToObject(o, key);
     for (int i = 0; i < n; i++)
-        cJSON_AddItemToArray(list, sample_json(&s[i]));
+        cJSON_AddItemToArray(list, sample_json(&s[i], joints));
 }
 
 static void add_intervals(cJSON *o, const sm_result *res)
@@ -592,6 +771,8 @@ char *sm_json_write_result(const sm_result *res, const char *name, int compact)
 {
     cJSON *o = cJSON_CreateObject();
     char names[128];
+    /* results not from the core's planner (a reply decoded) may leave it 0 */
+    int joints = res->num_joints == 7 ? 7 : 3, seven = joints == 7;
     if (!o)
         return NULL;
     if (name && *name)
@@ -608,10 +789,12 @@ char *sm_json_write_result(const sm_result *res, const char *name, int compact)
         cJSON_AddItemToObject(o, "violations", number(res->violations));
         cJSON_AddItemToObject(o, "a6", number(res->a6));
         cJSON_AddItemToObject(o, "objective", number(res->objective));
-        cJSON_AddItemToObject(o, "theta_g_initial", number(res->theta_g_initial));
-        cJSON_AddItemToObject(o, "theta_g_final", number(res->theta_g_final));
-        cJSON_AddItemToObject(o, "q_initial", vector3(res->q_initial));
-        cJSON_AddItemToObject(o, "q_final", vector3(res->q_final));
+        if (seven)
+            cJSON_AddStringToObject(o, "robot", sm_robot_name(res->robot));
+        cJSON_AddItemToObject(o, seven ? "psi_initial" : "theta_g_initial", number(res->theta_g_initial));
+        cJSON_AddItemToObject(o, seven ? "psi_final" : "theta_g_final", number(res->theta_g_final));
+        cJSON_AddItemToObject(o, "q_initial", vector(res->q_initial, joints));
+        cJSON_AddItemToObject(o, "q_final", vector(res->q_final, joints));
         cJSON_AddStringToObject(o, "goal", goal_name(res->goal));
         cJSON_AddStringToObject(o, "solver", sm_solver_name(res->solver));
         cJSON_AddItemToObject(o, "evaluations", number((double)res->evaluations));
@@ -625,9 +808,9 @@ char *sm_json_write_result(const sm_result *res, const char *name, int compact)
             add_intervals(o, res);
         cJSON_AddBoolToObject(o, "repaired", res->repaired);
         cJSON_AddStringToObject(o, "repair", sm_repair_name(res->repair));
-        add_samples(o, "pre_samples", res->pre_samples, res->num_pre_samples);
-        add_samples(o, "samples", res->samples, res->num_samples);
-        add_samples(o, "post_samples", res->post_samples, res->num_post_samples);
+        add_samples(o, "pre_samples", res->pre_samples, res->num_pre_samples, joints);
+        add_samples(o, "samples", res->samples, res->num_samples, joints);
+        add_samples(o, "post_samples", res->post_samples, res->num_post_samples, joints);
     }
     char *text = compact ? cJSON_PrintUnformatted(o) : cJSON_Print(o);
     cJSON_Delete(o);
