@@ -1,0 +1,760 @@
+/* The seven-joint arm through the planner, against references of the
+ * test's own (support/srs_reference.h): SPEC-SRS's reference cases, 100
+ * random iiwa14 problems re-checked densely with sphere distances by
+ * projection (no libccd), `exact` against a scan and bisection over an
+ * independent feasibility check, the flange on the path, psi as the arm
+ * angle, rates against differences, every request field seen to arrive,
+ * and bad input refused with the field named. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "sm_internal.h"
+#include "support.h"
+#include "srs_reference.h"
+#include "planner_fixture.h"
+
+static int read_request(const char *text, sm_json_request *out, char *msg, size_t len)
+{
+    return sm_json_read_request(text, out, msg, len) == SM_OK;
+}
+
+static int load_srs_case(const char *name, sm_json_request *out)
+{
+    char path[512], msg[SM_MESSAGE_LEN];
+    snprintf(path, sizeof path, "%s/%s.json", SM_SRS_CASES_DIR, name);
+    char *text = sm_json_read_file(path, NULL, msg, sizeof msg);
+    int ok = text && read_request(text, out, msg, sizeof msg);
+    if (!ok)
+        fprintf(stderr, "%s: %s\n", name, msg);
+    free(text);
+    return ok;
+}
+
+static sm_srs arm_of(const sm_request *req)
+{
+    const sm_srs_request *s = &req->srs;
+    return (sm_srs){s->d_bs, s->d_se, s->d_ew, s->d_wf};
+}
+
+/* ---- the independent check ---- */
+
+/* r at sample i: the time scaling written out. */
+static double sample_r(const sm_request *req, int i)
+{
+    double t = (double)i / (req->num_samples - 1);
+    return req->timing == SM_TIMING_LINEAR ? t : t * t * t * (10.0 - 15.0 * t + 6.0 * t * t);
+}
+
+static sm_pose3 path_pose(const sm_request *req, double r)
+{
+    sm_srs arm = arm_of(req);
+    sm_pose3 a = reference_flange(&arm, req->srs.q_initial), b = reference_flange(&arm, req->srs.q_final);
+    return (sm_pose3){sm_orientation_at(&a.R, &b.R, r), bezier3(req->srs.points, req->srs.num_points, r)};
+}
+
+/* What one configuration at a pose breaks: reach, the singular set, the
+ * limits, a sphere; and by how much it clears the spheres and limits. */
+typedef struct {
+    int unreachable, singular, limit, collision;
+    double clearance, limit_margin;
+} verdict;
+
+static void judge(const sm_request *req, const sm_pose3 *pose, double psi, double prev[7], verdict *v)
+{
+    sm_srs arm = arm_of(req);
+    double q[7];
+    sm_srs_config gc = sm_srs_config_of(req->srs.q_initial);
+    double c4 = sm_srs_ik(&arm, pose, psi, gc, q);
+    for (int j = 0; j < 7; j++) {
+        q[j] += SM_TWO_PI * nearbyint((prev[j] - q[j]) / SM_TWO_PI);
+        prev[j] = q[j];
+    }
+    v->unreachable |= fabs(c4) > 1.0;
+    sm_vec3 pts[5];
+    reference_points(&arm, q, pts);
+    sm_vec3 x = minus(pts[3], pts[1]);
+    v->singular |= fabs(q[1]) < 1e-3 || fabs(q[3]) < 1e-3 || fabs(q[5]) < 1e-3 ||
+                   hypot(x.x, x.y) < 1e-3 * sqrt(dot3(x, x));
+    for (int j = 0; j < 7 && req->has_joint_limits; j++) {
+        double m = fmin(q[j] - req->srs.joint_min[j], req->srs.joint_max[j] - q[j]);
+        v->limit_margin = fmin(v->limit_margin, m);
+        v->limit |= m < 0.0;
+    }
+    for (int k = 0; k < req->srs.num_obstacles; k++) {
+        const sm_obstacle3 *o = &req->srs.obstacles[k];
+        if (o->kind != SM_OBSTACLE3_SPHERE)
+            continue;
+        for (int l = 0; l < 4; l++) {
+            double gap = point_segment_distance(o->center, pts[l], pts[l + 1]) - o->radius -
+                         req->srs.link_radius[l] - req->clearance;
+            v->clearance = fmin(v->clearance, gap);
+            v->collision |= gap < 0.0;
+        }
+    }
+}
+
+static void verdict_init(verdict *v) { *v = (verdict){0, 0, 0, 0, INFINITY, INFINITY}; }
+
+/* Every sample of the plan: its flange on the path and with the path's
+ * orientation, psi its arm angle, the flags the samples' own; then each
+ * span at `dense` points between the samples (0: none). */
+static void dense_check(const sm_request *req, const sm_result *res, int dense, verdict *v)
+{
+    sm_srs arm = arm_of(req);
+    double prev[7];
+    memcpy(prev, req->srs.q_initial, sizeof prev);
+    verdict_init(v);
+    for (int i = 0; i < res->num_samples; i++) {
+        const sm_sample *s = &res->samples[i];
+        double r = sample_r(req, i);
+        assert_true(fabs(s->r - r) < 1e-14);
+        sm_pose3 want = path_pose(req, r), got = reference_flange(&arm, s->q);
+        assert_true(dist3(got.p, want.p) < 1e-9);
+        assert_true(fabs(s->x - want.p.x) + fabs(s->y - want.p.y) + fabs(s->z - want.p.z) < 1e-12);
+        for (int a = 0; a < 3; a++)
+            for (int b = 0; b < 3; b++)
+                assert_true(fabs(got.R.m[a][b] - want.R.m[a][b]) < 1e-9);
+        double psi = psi_at(res->theta_g_initial, res->theta_g_final, res->a6, r);
+        assert_true(fabs(s->theta_g - psi) < 1e-12);
+        assert_true(fabs(remainder(reference_arm_angle(&arm, s->q) - psi, SM_TWO_PI)) < 1e-9);
+        for (int j = 0; j < 7; j++) /* the plan's labels are the check's */
+            assert_true(fabs(s->q[j] - prev[j]) < 0.5);
+        verdict at = {0};
+        verdict_init(&at);
+        judge(req, &want, psi, prev, &at);
+        assert_int_equal(at.collision || at.limit || at.unreachable || at.singular, s->flags != 0);
+        for (int k = 1; i + 1 < res->num_samples && k < dense; k++) {
+            double rk = r + (sample_r(req, i + 1) - r) * k / dense;
+            sm_pose3 pose = path_pose(req, rk);
+            double mid[7];
+            memcpy(mid, prev, sizeof mid);
+            judge(req, &pose, psi_at(res->theta_g_initial, res->theta_g_final, res->a6, rk), mid, v);
+        }
+        judge(req, &want, psi, prev, v);
+    }
+}
+
+static void assert_clear(const verdict *v)
+{
+    assert_false(v->unreachable);
+    assert_false(v->singular);
+    assert_false(v->limit);
+    assert_false(v->collision);
+}
+
+/* ---- the reference cases (SPEC-SRS's table) ---- */
+
+static void solve_case(const char *name, sm_solver solver, int swept, sm_timing timing, sm_json_request *in,
+                       sm_result *res)
+{
+    assert_true(load_srs_case(name, in));
+    in->req.solver = solver;
+    in->req.swept_checks = swept;
+    in->req.timing = timing;
+    sm_planner_solve(planner, &in->req, res);
+}
+
+/* The table's optima are of the samples alone, at r = t / T. */
+static void test_reference_optima(void **state)
+{
+    (void)state;
+    static const struct {
+        const char *name;
+        double a6, arc, a6_tol;
+    } table[] = {{"srs-free", 0.0, 1.252283, 1e-6}, {"srs-elbow-obstacle", -36.6208, 1.914723, 5e-5}};
+    for (size_t k = 0; k < sizeof table / sizeof table[0]; k++) {
+        sm_json_request in;
+        sm_result res;
+        solve_case(table[k].name, SM_SOLVER_EXACT, 0, SM_TIMING_LINEAR, &in, &res);
+        assert_int_equal(res.status, SM_OK);
+        assert_int_equal(res.num_joints, 7);
+        assert_true(fabs(res.a6 - table[k].a6) < table[k].a6_tol);
+        assert_true(fabs(res.objective - table[k].arc) < 5e-7);
+        verdict v;
+        dense_check(&in.req, &res, 0, &v);
+        assert_clear(&v);
+        sm_result_free(&res);
+        sm_json_request_free(&in);
+    }
+    sm_json_request in;
+    sm_result res;
+    solve_case("srs-joint-limit", SM_SOLVER_EXACT, 0, SM_TIMING_LINEAR, &in, &res);
+    assert_int_equal(res.status, SM_INFEASIBLE);
+    assert_int_equal(res.flags, SM_FLAG_JOINT_LIMIT);
+    sm_result_free(&res);
+    sm_json_request_free(&in);
+}
+
+/* As the cases come (swept checks, rest to rest), every solver; each ok
+ * plan re-checked at 16 points a span; the GA refined meets exact. */
+static void test_reference_cases_in_full(void **state)
+{
+    (void)state;
+    const char *names[] = {"srs-free", "srs-elbow-obstacle", "srs-joint-limit"};
+    const sm_solver solvers[] = {SM_SOLVER_EXACT, SM_SOLVER_GA_NLOPT, SM_SOLVER_GA};
+    for (int k = 0; k < 3; k++) {
+        double exact = NAN;
+        for (int s = 0; s < 3; s++) {
+            sm_json_request in;
+            sm_result res;
+            assert_true(load_srs_case(names[k], &in));
+            in.req.solver = solvers[s];
+            sm_planner_solve(planner, &in.req, &res);
+            assert_int_equal(res.status, k == 2 ? SM_INFEASIBLE : SM_OK);
+            if (res.status == SM_OK) {
+                verdict v;
+                dense_check(&in.req, &res, 16, &v);
+                assert_clear(&v);
+                if (s == 0)
+                    exact = res.objective;
+                assert_true(res.objective <= exact + (solvers[s] == SM_SOLVER_GA ? 1e-3 : 1e-7));
+                assert_true(res.objective >= exact - 1e-9);
+            }
+            assert_true(res.checks & SM_CHECK_SWEPT);
+            sm_result_free(&res);
+            sm_json_request_free(&in);
+        }
+    }
+}
+
+/* ---- random iiwa14 problems ---- */
+
+#define RANDOM_PROBLEMS 100
+
+static double uniform_in(double lo, double hi) { return lo + (hi - lo) * rand() / (double)RAND_MAX; }
+
+/* A random problem: ends clear of the singular set and within the limits,
+ * a curved Bézier between their flanges; and for two in three up to two
+ * spheres that the upper arm of the plan at the unconstrained optimum
+ * runs into near the middle of the path, so that a plan must go around. */
+static void random_problem(int seed, sm_request *req, sm_obstacle3 obstacles[2])
+{
+    srand((unsigned)seed);
+    sm_request_init(req);
+    sm_request_set_robot(req, SM_ROBOT_IIWA14);
+    sm_srs_request *s = &req->srs;
+    req->num_samples = 101;
+    req->timing = seed % 2 ? SM_TIMING_LINEAR : SM_TIMING_REST_TO_REST;
+    req->clearance = 0.01;
+    const double radii[4] = {0.06, 0.06, 0.05, 0.04};
+    memcpy(s->link_radius, radii, sizeof radii);
+    for (int j = 0; j < 7; j++) {
+        double sign = rand() % 2 ? 1.0 : -1.0, m = j % 2 ? uniform_in(0.3, 1.6) : uniform_in(-2.4, 2.4);
+        s->q_initial[j] = j % 2 ? sign * m : m;
+        double next = s->q_initial[j] + uniform_in(-0.5, 0.5);
+        s->q_final[j] = j % 2 ? copysign(fmax(0.2, fmin(1.9, fabs(next))), s->q_initial[j]) : next;
+    }
+    sm_srs arm = arm_of(req);
+    sm_vec3 a = reference_flange(&arm, s->q_initial).p, b = reference_flange(&arm, s->q_final).p;
+    s->num_points = 4;
+    s->points[0] = a;
+    s->points[3] = b;
+    for (int k = 1; k <= 2; k++)
+        s->points[k] = (sm_vec3){a.x + (b.x - a.x) * k / 3.0 + uniform_in(-0.05, 0.05),
+                                 a.y + (b.y - a.y) * k / 3.0 + uniform_in(-0.05, 0.05),
+                                 a.z + (b.z - a.z) * k / 3.0 + uniform_in(-0.05, 0.05)};
+    int count = seed % 3;
+    s->obstacles = obstacles;
+    s->num_obstacles = 0;
+    if (!count)
+        return;
+    sm_result res;
+    double best = sm_theta_g_best_a6(sm_srs_arm_angle(&arm, s->q_initial), sm_srs_arm_angle(&arm, s->q_final), -200, 200);
+    if (sm_planner_evaluate(planner, req, best, &res) == SM_INVALID) {
+        sm_result_free(&res);
+        return;
+    }
+    for (int k = 0, tries = 0; k < count && tries < 50; tries++) {
+        sm_vec3 pts[5];
+        reference_points(&arm, res.samples[(int)(uniform_in(0.35, 0.65) * req->num_samples)].q, pts);
+        sm_vec3 along = minus(pts[2], pts[1]), dir = {uniform_in(-1, 1), uniform_in(-1, 1), uniform_in(-1, 1)};
+        double t = dot3(dir, along) / dot3(along, along), radius = uniform_in(0.01, 0.03);
+        dir = (sm_vec3){dir.x - t * along.x, dir.y - t * along.y, dir.z - t * along.z};
+        double len = sqrt(dot3(dir, dir)), d = radii[1] + req->clearance + radius - uniform_in(0.001, 0.004);
+        double at = uniform_in(0.6, 0.95);
+        obstacles[k] = (sm_obstacle3){.kind = SM_OBSTACLE3_SPHERE, .radius = radius,
+                                      .center = {pts[1].x + at * along.x + d * dir.x / len,
+                                                 pts[1].y + at * along.y + d * dir.y / len,
+                                                 pts[1].z + at * along.z + d * dir.z / len}};
+        /* kept when it leaves the ends clear and flags under a third of the path */
+        s->num_obstacles = k + 1;
+        sm_result with;
+        sm_planner_evaluate(planner, req, best, &with);
+        int n = with.num_samples, ends = with.samples[0].flags | with.samples[n - 1].flags;
+        k += !ends && with.violations < n / 3;
+        s->num_obstacles = k;
+        sm_result_free(&with);
+    }
+    sm_result_free(&res);
+}
+
+/* Feasibility of a6 at the samples by the independent check alone. */
+static int reference_feasible(const sm_request *req, double psi_i, double psi_f, double a6)
+{
+    double prev[7];
+    memcpy(prev, req->srs.q_initial, sizeof prev);
+    for (int i = 0; i < req->num_samples; i++) {
+        double r = sample_r(req, i);
+        sm_pose3 pose = path_pose(req, r);
+        verdict v;
+        verdict_init(&v);
+        judge(req, &pose, psi_at(psi_i, psi_f, a6, r), prev, &v);
+        if (v.unreachable || v.singular || v.limit || v.collision)
+            return 0;
+    }
+    return 1;
+}
+
+static double reference_boundary(const sm_request *req, double psi_i, double psi_f, double good, double bad)
+{
+    while (fabs(good - bad) > 1e-11) {
+        double mid = 0.5 * (good + bad);
+        *(reference_feasible(req, psi_i, psi_f, mid) ? &good : &bad) = mid;
+    }
+    return good;
+}
+
+static double arc_length(double psi_i, double psi_f, double a6)
+{
+    sm_theta_poly p = sm_theta_g_coeffs(a6, psi_i, psi_f);
+    return sm_theta_g_arc_length(&p);
+}
+
+/* The optimum by a scan from the unconstrained optimum outward on the
+ * request's grid, each side to its first feasible point, then bisection:
+ * NAN when nothing in [a6_min, a6_max] is feasible. */
+static double reference_optimum(const sm_request *req, double psi_i, double psi_f)
+{
+    double best = sm_theta_g_best_a6(psi_i, psi_f, req->ga.a6_min, req->ga.a6_max), found = NAN;
+    if (reference_feasible(req, psi_i, psi_f, best))
+        return best;
+    for (int side = -1; side <= 1; side += 2)
+        for (int k = 1;; k++) {
+            double x = best + side * k * req->scan_resolution, limit = side < 0 ? req->ga.a6_min : req->ga.a6_max;
+            if (side * (x - limit) > 0.0)
+                x = limit;
+            if (reference_feasible(req, psi_i, psi_f, x)) {
+                double b = reference_boundary(req, psi_i, psi_f, x, x - side * req->scan_resolution);
+                if (isnan(found) || arc_length(psi_i, psi_f, b) < arc_length(psi_i, psi_f, found))
+                    found = b;
+                break;
+            }
+            if (x == limit)
+                break;
+        }
+    return found;
+}
+
+static void test_random_problems(void **state)
+{
+    (void)state;
+    int ok = 0, avoided = 0, compared = 0;
+    for (int k = 0; k < RANDOM_PROBLEMS; k++) {
+        sm_request req;
+        sm_obstacle3 obstacles[2];
+        sm_result res;
+        random_problem(1000 + k, &req, obstacles);
+        req.solver = SM_SOLVER_EXACT;
+        sm_status st = sm_planner_solve(planner, &req, &res);
+        assert_true(st == SM_OK || st == SM_INFEASIBLE);
+        if (getenv("SRS_DEBUG")) {
+            char names[128];
+            sm_flag_names(res.flags, names, sizeof names);
+            printf("%d: %s obstacles %d a6 %g %s %s\n", k, sm_status_name(st), req.srs.num_obstacles, res.a6, names, res.message);
+        }
+        if (st == SM_OK) {
+            verdict v;
+            dense_check(&req, &res, 8, &v);
+            assert_clear(&v);
+            ok++;
+            avoided += fabs(res.a6 - sm_theta_g_best_a6(res.theta_g_initial, res.theta_g_final, -200, 200)) > 1e-6;
+        }
+        double psi_i = res.theta_g_initial, psi_f = res.theta_g_final;
+        sm_result_free(&res);
+        /* exact at the samples against the scan and bisection */
+        req.swept_checks = 0;
+        st = sm_planner_solve(planner, &req, &res);
+        double want = reference_optimum(&req, psi_i, psi_f);
+        if (st == SM_OK || !isnan(want)) {
+            assert_int_equal(st, SM_OK);
+            assert_false(isnan(want));
+            assert_true(fabs(res.a6 - want) < 1e-9);
+            compared++;
+        }
+        sm_result_free(&res);
+    }
+    printf("random iiwa14 problems: %d of %d ok with swept checks (%d avoiding), %d optima compared\n", ok,
+           RANDOM_PROBLEMS, avoided, compared);
+    assert_true(ok >= RANDOM_PROBLEMS / 3);
+    assert_true(avoided >= 10);
+    assert_true(compared >= ok);
+}
+
+/* ---- rates, fields and front-end input ---- */
+
+static double largest(const double *v, int n)
+{
+    double m = 0.0;
+    for (int j = 0; j < n; j++)
+        m = fmax(m, fabs(v[j]));
+    return m;
+}
+
+/* qd and qdd against central differences of the samples in time, at the
+ * plan's a6 sampled ten times as densely, where the differences' own
+ * error (dt^2 times the fourth derivative) is a hundredth. */
+static void test_rates_against_differences(void **state)
+{
+    (void)state;
+    sm_json_request in;
+    sm_result res;
+    solve_case("srs-elbow-obstacle", SM_SOLVER_EXACT, 1, SM_TIMING_REST_TO_REST, &in, &res);
+    assert_int_equal(res.status, SM_OK);
+    in.req.solver = SM_SOLVER_FIXED;
+    in.req.a6 = res.a6;
+    in.req.num_samples = 2001;
+    sm_result_free(&res);
+    sm_planner_solve(planner, &in.req, &res);
+    const sm_sample *s = res.samples;
+    for (int i = 1; i + 1 < res.num_samples; i++) {
+        double dt = s[i + 1].t - s[i - 1].t, vel = largest(s[i].qd, 7), acc = largest(s[i].qdd, 7);
+        for (int j = 0; j < 7; j++) {
+            double qd = (s[i + 1].q[j] - s[i - 1].q[j]) / dt, qdd = (s[i + 1].qd[j] - s[i - 1].qd[j]) / dt;
+            assert_true(fabs(qd - s[i].qd[j]) < 1e-4 * (1.0 + vel));
+            assert_true(fabs(qdd - s[i].qdd[j]) < 1e-3 * (1.0 + acc));
+        }
+    }
+    for (int j = 0; j < 7; j++) /* rest to rest */
+        assert_true(fabs(s[0].qd[j]) < 1e-6 && fabs(s[res.num_samples - 1].qd[j]) < 1e-6);
+    sm_result_free(&res);
+    sm_json_request_free(&in);
+}
+
+static void plan_json(const char *text, sm_json_request *in, sm_result *res)
+{
+    char msg[SM_MESSAGE_LEN];
+    if (!read_request(text, in, msg, sizeof msg))
+        fail_msg("%s", msg);
+    sm_planner_solve(planner, &in->req, res);
+}
+
+#define ELBOW_CASE_KEYS                                                                                          \
+    "\"q_initial\": [-0.9829817561622243, -1.4410252929187748, -1.041646062573479, -0.7169768146206923, "      \
+    "-1.547099827829204, -1.386698615502283, 0.17249640917686948], "                                            \
+    "\"q_final\": [-0.4412421144821339, -0.47934889430125005, -1.4269687245505578, -1.0192909845250906, "       \
+    "-0.9857338023849764, -0.66530935648076, 0.6487798941618432], "                                             \
+    "\"path\": {\"kind\": \"bezier\", \"control_points\": [[-0.5357993512352516, 0.4874464930634324, "          \
+    "0.6999170570247238], [-0.4723748148193959, 0.24315129970786437, 0.7002294555762159], "                     \
+    "[-0.3723817417491142, -0.054498653348886913, 0.7970098989160224], [-0.36788511426573334, "                 \
+    "-0.256637260250856, 1.0533910402891578]]}, \"clearance\": 0.01, \"link_radii\": [0.06, 0.06, 0.05, 0.04], " \
+    "\"solver\": \"exact\""
+
+#define ELBOW_SPHERE "{\"kind\": \"sphere\", \"center\": [-0.17345578894003144, 0.3982439296174395, " \
+                     "0.5365245461968996], \"radius\": 0.02151405072544902}"
+
+/* A custom SRS arm of the iiwa14's lengths and limits plans as "iiwa14"
+ * does, bit for bit; other lengths do not: robot's fields arrive. */
+static void test_custom_robot(void **state)
+{
+    (void)state;
+    const char *limits = "\"joint_limits\": {\"min\": [-2.9670597283903604, -2.0943951023931953, -2.9670597283903604, "
+                         "-2.0943951023931953, -2.9670597283903604, -2.0943951023931953, -3.0543261909900767], "
+                         "\"max\": [2.9670597283903604, 2.0943951023931953, 2.9670597283903604, 2.0943951023931953, "
+                         "2.9670597283903604, 2.0943951023931953, 3.0543261909900767]}";
+    char text[4096];
+    sm_json_request a, b, c;
+    sm_result ra, rb, rc;
+    snprintf(text, sizeof text, "{\"robot\": \"iiwa14\", %s, \"obstacles\": [%s]}", ELBOW_CASE_KEYS, ELBOW_SPHERE);
+    plan_json(text, &a, &ra);
+    snprintf(text, sizeof text,
+             "{\"robot\": {\"d_bs\": 0.36, \"d_se\": 0.42, \"d_ew\": 0.4, \"d_wf\": 0.126}, %s, %s, \"obstacles\": [%s]}",
+             ELBOW_CASE_KEYS, limits, ELBOW_SPHERE);
+    plan_json(text, &b, &rb);
+    assert_int_equal(ra.status, SM_OK);
+    assert_int_equal(rb.status, SM_OK);
+    assert_memory_equal(&ra.a6, &rb.a6, sizeof ra.a6);
+    for (int i = 0; i < ra.num_samples; i++)
+        assert_memory_equal(ra.samples[i].q, rb.samples[i].q, sizeof ra.samples[i].q);
+    /* a longer wrist-flange link: the same flange path needs another arm angle profile */
+    snprintf(text, sizeof text,
+             "{\"robot\": {\"d_bs\": 0.36, \"d_se\": 0.42, \"d_ew\": 0.4, \"d_wf\": 0.136}, %s, %s, "
+             "\"pose_tolerance\": 0.02, \"obstacles\": [%s]}", ELBOW_CASE_KEYS, limits, ELBOW_SPHERE);
+    plan_json(text, &c, &rc);
+    assert_true(rc.a6 != ra.a6);
+    verdict v;
+    dense_check(&c.req, &rc, 4, &v);
+    if (rc.status == SM_OK)
+        assert_clear(&v);
+    sm_result_free(&ra);
+    sm_result_free(&rb);
+    sm_result_free(&rc);
+    sm_json_request_free(&a);
+    sm_json_request_free(&b);
+    sm_json_request_free(&c);
+}
+
+/* Limits past +-pi are checked on the unwrapped angles instead of the
+ * intervals: where neither binds, the same plan. */
+static void test_limits_either_way(void **state)
+{
+    (void)state;
+    sm_json_request a, b;
+    sm_result ra, rb;
+    assert_true(load_srs_case("srs-elbow-obstacle", &a));
+    assert_true(load_srs_case("srs-elbow-obstacle", &b));
+    a.req.solver = b.req.solver = SM_SOLVER_EXACT;
+    b.req.srs.joint_max[6] = 3.5; /* q7 stays near 0.2..0.7 */
+    sm_planner_solve(planner, &a.req, &ra);
+    sm_planner_solve(planner, &b.req, &rb);
+    assert_int_equal(ra.status, SM_OK);
+    assert_int_equal(rb.status, SM_OK);
+    assert_true(fabs(ra.a6 - rb.a6) < 1e-9);
+    /* and a limit that binds, on q1, is seen both ways */
+    a.req.srs.joint_max[0] = b.req.srs.joint_max[0] = -0.6;
+    sm_result_free(&ra);
+    sm_result_free(&rb);
+    sm_planner_solve(planner, &a.req, &ra);
+    sm_planner_solve(planner, &b.req, &rb);
+    assert_int_equal(ra.status, SM_INFEASIBLE);
+    assert_int_equal(rb.status, SM_INFEASIBLE);
+    assert_true(ra.flags & SM_FLAG_JOINT_LIMIT && rb.flags & SM_FLAG_JOINT_LIMIT);
+    sm_result_free(&ra);
+    sm_result_free(&rb);
+    sm_json_request_free(&a);
+    sm_json_request_free(&b);
+}
+
+/* Velocity and acceleration limits, per joint, flag the samples past them. */
+static void test_rate_limits(void **state)
+{
+    (void)state;
+    char text[4096];
+    sm_json_request in;
+    sm_result res;
+    snprintf(text, sizeof text,
+             "{\"robot\": \"iiwa7\", %s, \"pose_tolerance\": 0.05, \"duration\": 0.5, \"num_samples\": 51, "
+             "\"velocity_limits\": [9, 9, 9, 9, 9, 9, 0.01], \"acceleration_limits\": [90, 90, 90, 90, 90, 90, 90]}",
+             ELBOW_CASE_KEYS);
+    plan_json(text, &in, &res);
+    assert_int_equal(res.status, SM_INFEASIBLE);
+    assert_true(res.flags & SM_FLAG_VELOCITY_LIMIT);
+    assert_true(res.checks & SM_CHECK_VELOCITY && res.checks & SM_CHECK_ACCELERATION);
+    for (int i = 0; i < res.num_samples; i++)
+        assert_int_equal(!!(res.samples[i].flags & SM_FLAG_VELOCITY_LIMIT), fabs(res.samples[i].qd[6]) > 0.01);
+    sm_result_free(&res);
+    sm_json_request_free(&in);
+}
+
+/* Distance from p to a box (center c, half extents h, axes R's columns). */
+static double point_box_distance(sm_vec3 p, const sm_obstacle3 *o, const sm_mat3 *R)
+{
+    sm_vec3 d = minus(p, o->center);
+    const double h[3] = {o->half_extents.x, o->half_extents.y, o->half_extents.z};
+    double out2 = 0.0;
+    for (int k = 0; k < 3; k++) {
+        double along = d.x * R->m[0][k] + d.y * R->m[1][k] + d.z * R->m[2][k], excess = fabs(along) - h[k];
+        out2 += excess > 0.0 ? excess * excess : 0.0;
+    }
+    return sqrt(out2);
+}
+
+/* A rotated box where the case's sphere is: the plan avoids it (points
+ * every millimetre of each link, at 8 points a span, clear of it), and
+ * the hull of the box's eight corners gives the same plan. */
+static void test_box_and_hull(void **state)
+{
+    (void)state;
+    char text[8192], hull[2048];
+    const double c[3] = {-0.17345578894003144, 0.3982439296174395, 0.5365245461968996}, h[3] = {0.02, 0.015, 0.01};
+    const double rpy[3] = {0.3, -0.2, 0.7};
+    sm_obstacle3 box = {.kind = SM_OBSTACLE3_BOX, .center = {c[0], c[1], c[2]}, .half_extents = {h[0], h[1], h[2]},
+                        .rpy = {rpy[0], rpy[1], rpy[2]}};
+    sm_shape3 shape;
+    sm_shape3_of(&box, &shape);
+    size_t used = (size_t)snprintf(hull, sizeof hull, "{\"kind\": \"hull\", \"vertices\": [");
+    for (int k = 0; k < 8; k++) {
+        double s[3] = {k & 1 ? 1 : -1, k & 2 ? 1 : -1, k & 4 ? 1 : -1}, v[3];
+        for (int a = 0; a < 3; a++)
+            v[a] = c[a] + shape.R.m[a][0] * s[0] * h[0] + shape.R.m[a][1] * s[1] * h[1] + shape.R.m[a][2] * s[2] * h[2];
+        used += (size_t)snprintf(hull + used, sizeof hull - used, "%s[%.17g, %.17g, %.17g]", k ? ", " : "", v[0], v[1], v[2]);
+    }
+    snprintf(hull + used, sizeof hull - used, "]}");
+    sm_json_request a, b;
+    sm_result ra, rb;
+    snprintf(text, sizeof text,
+             "{\"robot\": \"iiwa14\", %s, \"obstacles\": [{\"kind\": \"box\", \"center\": [%.17g, %.17g, %.17g], "
+             "\"half_extents\": [%g, %g, %g], \"rpy\": [%g, %g, %g]}]}",
+             ELBOW_CASE_KEYS, c[0], c[1], c[2], h[0], h[1], h[2], rpy[0], rpy[1], rpy[2]);
+    plan_json(text, &a, &ra);
+    snprintf(text, sizeof text, "{\"robot\": \"iiwa14\", %s, \"obstacles\": [%s]}", ELBOW_CASE_KEYS, hull);
+    plan_json(text, &b, &rb);
+    assert_int_equal(ra.status, SM_OK);
+    assert_int_equal(rb.status, SM_OK);
+    assert_true(fabs(ra.a6) > 1.0); /* it had to go around */
+    assert_true(fabs(ra.a6 - rb.a6) < 1e-6);
+    sm_srs arm = arm_of(&a.req);
+    double prev[7];
+    memcpy(prev, a.req.srs.q_initial, sizeof prev);
+    for (int i = 0; i + 1 < ra.num_samples; i++)
+        for (int k = 0; k < 8; k++) {
+            double r = sample_r(&a.req, i) + (sample_r(&a.req, i + 1) - sample_r(&a.req, i)) * k / 8.0, q[7];
+            sm_pose3 pose = path_pose(&a.req, r);
+            sm_srs_ik(&arm, &pose, psi_at(ra.theta_g_initial, ra.theta_g_final, ra.a6, r),
+                      sm_srs_config_of(a.req.srs.q_initial), q);
+            sm_vec3 pts[5];
+            reference_points(&arm, q, pts);
+            for (int l = 0; l < 4; l++) {
+                double len = dist3(pts[l], pts[l + 1]);
+                for (double t = 0; t <= len; t += 1e-3) {
+                    sm_vec3 p = {pts[l].x + (pts[l + 1].x - pts[l].x) * t / len,
+                                 pts[l].y + (pts[l + 1].y - pts[l].y) * t / len,
+                                 pts[l].z + (pts[l + 1].z - pts[l].z) * t / len};
+                    assert_true(point_box_distance(p, &box, &shape.R) > a.req.srs.link_radius[l] + a.req.clearance - 1e-9);
+                }
+            }
+        }
+    (void)prev;
+    sm_result_free(&ra);
+    sm_result_free(&rb);
+    sm_json_request_free(&a);
+    sm_json_request_free(&b);
+}
+
+/* Through the natural spline's waypoints, by their 3-D chord-length knots. */
+static void test_spline_path(void **state)
+{
+    (void)state;
+    sm_json_request in;
+    sm_result res;
+    assert_true(load_srs_case("srs-free", &in));
+    sm_srs_request *s = &in.req.srs;
+    sm_vec3 w[4] = {s->points[0], bezier3(s->points, 4, 0.3), bezier3(s->points, 4, 0.7), s->points[3]};
+    memcpy(s->points, w, sizeof w);
+    in.req.path_kind = SM_PATH_SPLINE;
+    in.req.solver = SM_SOLVER_EXACT;
+    sm_planner_solve(planner, &in.req, &res);
+    assert_int_equal(res.status, SM_OK);
+    double knot[4] = {0}, total = 0;
+    for (int k = 1; k < 4; k++)
+        knot[k] = total += dist3(w[k - 1], w[k]);
+    sm_path3 path;
+    sm_path3_init(&path, SM_PATH_SPLINE, w, 4);
+    for (int k = 0; k < 4; k++)
+        assert_true(dist3(sm_path3_eval(&path, knot[k] / total), w[k]) < 1e-12);
+    sm_srs arm = arm_of(&in.req);
+    for (int i = 0; i < res.num_samples; i++) {
+        sm_vec3 at = reference_flange(&arm, res.samples[i].q).p;
+        assert_true(dist3(at, sm_path3_eval(&path, res.samples[i].r)) < 1e-9);
+    }
+    sm_result_free(&res);
+    sm_json_request_free(&in);
+}
+
+/* The same request and seed: the same bits. */
+static void test_deterministic(void **state)
+{
+    (void)state;
+    sm_json_request in;
+    sm_result a, b;
+    assert_true(load_srs_case("srs-elbow-obstacle", &in));
+    in.req.solver = SM_SOLVER_GA_NLOPT;
+    in.req.ga.seed = 77;
+    sm_planner_solve(planner, &in.req, &a);
+    sm_planner_solve(planner, &in.req, &b);
+    assert_memory_equal(&a.a6, &b.a6, sizeof a.a6);
+    assert_int_equal(a.evaluations, b.evaluations);
+    for (int i = 0; i < a.num_samples; i++)
+        assert_memory_equal(&a.samples[i], &b.samples[i], sizeof a.samples[i]);
+    sm_result_free(&a);
+    sm_result_free(&b);
+    sm_json_request_free(&in);
+}
+
+static void assert_refused(const char *text, const char *field)
+{
+    sm_json_request in;
+    sm_result res;
+    char msg[SM_MESSAGE_LEN];
+    if (read_request(text, &in, msg, sizeof msg)) {
+        sm_planner_solve(planner, &in.req, &res);
+        assert_int_equal(res.status, SM_INVALID);
+        snprintf(msg, sizeof msg, "%s", res.message);
+        sm_result_free(&res);
+        sm_json_request_free(&in);
+    }
+    if (strncmp(msg, field, strlen(field)) != 0)
+        fail_msg("expected a message about %s, got: %s", field, msg);
+}
+
+static void test_bad_input(void **state)
+{
+    (void)state;
+    char text[4096];
+    const char *six = "\"q_initial\": [0.1, 0.5, 0.1, 0.9, 0.1, 0.5], \"q_final\": [0.1, 0.5, 0.1, 0.9, 0.1, 0.5, 0], "
+                      "\"control_points\": [[0, 0, 1], [0, 0, 0.9]]";
+    snprintf(text, sizeof text, "{\"robot\": \"iiwa14\", %s}", six);
+    assert_refused(text, "q_initial");
+    assert_refused("{\"robot\": \"iiwa14\", \"q_initial\": [0, 0.5, 0, 0.9, 0, 0.5, 0, 0], "
+                   "\"q_final\": [0, 0.5, 0, 0.9, 0, 0.5, 0], \"control_points\": [[0, 0, 1], [0, 0, 0.9]]}",
+                   "q_initial");
+    /* another global configuration at the goal: q4's sign flipped */
+    assert_refused("{\"robot\": \"iiwa14\", \"q_initial\": [-0.98, -1.44, -1.04, -0.72, -1.55, -1.39, 0.17], "
+                   "\"q_final\": [-0.44, -0.48, -1.43, 1.02, -0.99, -0.67, 0.65], "
+                   "\"control_points\": [[0, 0, 1], [0, 0, 0.9]]}",
+                   "q_final");
+    /* the start pose off the path: q1 turned a little */
+    snprintf(text, sizeof text, "{\"robot\": \"iiwa14\", %s}", ELBOW_CASE_KEYS);
+    char *q1 = strstr(text, "-0.9829817561622243");
+    memcpy(q1, "-0.9729817561622243", 19);
+    assert_refused(text, "q_initial: puts the flange at");
+    snprintf(text, sizeof text, "{\"robot\": \"iiwa14\", %s, \"links\": [1, 1, 1]}", ELBOW_CASE_KEYS);
+    assert_refused(text, "links");
+    snprintf(text, sizeof text, "{\"robot\": \"iiwa14\", %s, \"obstacles\": [{\"kind\": \"circle\", \"center\": [0, 0], "
+                                "\"radius\": 1}]}", ELBOW_CASE_KEYS);
+    assert_refused(text, "obstacles[0].kind");
+    snprintf(text, sizeof text, "{\"robot\": \"iiwa14\", %s, \"obstacles\": [{\"kind\": \"sphere\", \"center\": [0, 0, 1], "
+                                "\"radius\": -1}]}", ELBOW_CASE_KEYS);
+    assert_refused(text, "obstacles[0].radius");
+    snprintf(text, sizeof text, "{\"robot\": \"iiwa14\", %s, \"obstacles\": [{\"kind\": \"hull\", \"vertices\": [[0, 0, 1], "
+                                "[0, 1, 1], [1, 0, 1]]}]}", ELBOW_CASE_KEYS);
+    assert_refused(text, "obstacles[0].vertices");
+    snprintf(text, sizeof text, "{\"robot\": \"iiwa14\", %s, \"repair\": true}", ELBOW_CASE_KEYS);
+    assert_refused(text, "repair");
+    snprintf(text, sizeof text, "{\"robot\": \"iiwa14\", %s, \"duration\": \"auto\", \"velocity_limits\": [1, 1, 1, 1, "
+                                "1, 1, 1]}", ELBOW_CASE_KEYS);
+    assert_refused(text, "duration");
+    snprintf(text, sizeof text, "{\"robot\": \"iiwa14\", %s}", ELBOW_CASE_KEYS);
+    memcpy(strstr(text, "0.05, 0.04]"), "-0.05,0.04", 10);
+    assert_refused(text, "link_radii[2]");
+    assert_refused("{\"robot\": \"kuka\", \"q_initial\": [0, 0, 0], \"q_final\": [0, 0, 0], \"control_points\": [[0, 0], [1, 1]]}",
+                   "robot");
+    assert_refused("{\"robot\": {\"d_bs\": 0.3, \"d_se\": 0.4, \"d_ew\": 0.4}, \"q_initial\": [0, 0.5, 0, 0.9, 0, 0.5, 0], "
+                   "\"q_final\": [0, 0.5, 0, 0.9, 0, 0.5, 0], \"control_points\": [[0, 0, 1], [0, 0, 0.9]]}",
+                   "robot.d_wf");
+    assert_refused("{\"link_radii\": [0.1, 0.1, 0.1, 0.1], \"q_initial\": [0, 0, 0], \"q_final\": [0, 0, 0], "
+                   "\"control_points\": [[0, 0], [1, 1]]}",
+                   "link_radii");
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_reference_optima),
+        cmocka_unit_test(test_reference_cases_in_full),
+        cmocka_unit_test(test_random_problems),
+        cmocka_unit_test(test_rates_against_differences),
+        cmocka_unit_test(test_custom_robot),
+        cmocka_unit_test(test_limits_either_way),
+        cmocka_unit_test(test_rate_limits),
+        cmocka_unit_test(test_box_and_hull),
+        cmocka_unit_test(test_spline_path),
+        cmocka_unit_test(test_deterministic),
+        cmocka_unit_test(test_bad_input),
+    };
+    return cmocka_run_group_tests(tests, setup, teardown);
+}
