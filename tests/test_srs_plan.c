@@ -395,6 +395,52 @@ static void test_random_problems(void **state)
     assert_true(compared >= ok);
 }
 
+/* The map's proofs for this arm: every check's largest ball holds at
+ * points across it, every sample's blocked radius keeps it flagged; and
+ * exact with the map finds what it finds without, swept or not. */
+static void test_map_proofs(void **state)
+{
+    (void)state;
+    long balls = 0, blocked = 0, compared = 0;
+    for (int k = 0; k < 30; k++) {
+        sm_request req;
+        sm_obstacle3 obstacles[2];
+        random_problem(2000 + k, &req, obstacles);
+        req.swept_checks = k % 2;
+        sm_result scratch;
+        const sm_problem *pb = sm_planner_problem(planner, &req, &scratch);
+        assert_non_null(pb);
+        assert_non_null(pb->map);
+        for (int t = 0; t < 4; t++) {
+            double a6 = -200.0 + 400.0 * uniform_in(0, 1);
+            for (int c = 0; c < sm_map_check_count(pb); c++) {
+                double rho = pb->swept ? sm_span_radius(pb, c, a6, 50.0) : sm_sample_radius(pb, c, a6, 50.0);
+                for (double u = -1.0; rho > 0.0 && u <= 1.0; u += 0.25, balls++)
+                    assert_true(pb->swept ? sm_span_ball(pb, c, a6 + u * rho, 0.0) : sm_sample_ball(pb, c, a6 + u * rho, 0.0));
+            }
+            for (int i = 0; i < pb->num_samples; i++) {
+                double rho = fmin(sm_sample_blocked(pb, i, a6), 400.0);
+                for (double u = -1.0; rho > 0.0 && u <= 1.0; u += 0.25, blocked++)
+                    assert_false(sm_sample_ball(pb, i, a6 + u * rho * (1.0 - 1e-12), 0.0));
+            }
+        }
+        sm_result with, without;
+        req.solver = SM_SOLVER_EXACT;
+        sm_planner_solve(planner, &req, &with);
+        sm_planner_set_map(planner, 0);
+        sm_planner_solve(planner, &req, &without);
+        sm_planner_set_map(planner, 1);
+        assert_int_equal(with.status, without.status);
+        assert_true(fabs(with.a6 - without.a6) < 1e-9);
+        compared += with.status == SM_OK;
+        sm_result_free(&with);
+        sm_result_free(&without);
+    }
+    printf("map: %ld points in balls, %ld in blocked radii, %ld optima the same with and without\n", balls, blocked,
+           compared);
+    assert_true(balls > 1000 && blocked > 1000 && compared > 10);
+}
+
 /* ---- rates, fields and front-end input ---- */
 
 static double largest(const double *v, int n)
@@ -747,6 +793,7 @@ int main(void)
         cmocka_unit_test(test_reference_optima),
         cmocka_unit_test(test_reference_cases_in_full),
         cmocka_unit_test(test_random_problems),
+        cmocka_unit_test(test_map_proofs),
         cmocka_unit_test(test_rates_against_differences),
         cmocka_unit_test(test_custom_robot),
         cmocka_unit_test(test_limits_either_way),

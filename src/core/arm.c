@@ -1,6 +1,7 @@
-/* The arm interface's entry points: the solvers and the final plan ask an
- * arm only through these, so that the planar 3R arm and the seven-joint
- * SRS arm share every solver, the deadline and the plan's summary. */
+/* The arm interface's entry points: the solvers, the map and the final
+ * plan ask an arm only through these, so that the planar 3R arm and the
+ * seven-joint SRS arm share every solver, the map, the deadline and the
+ * plan's summary. */
 #include "sm_internal.h"
 
 int sm_trajectory_evaluate(const sm_problem *pb, double a6, sm_sample *samples, int give_up_after,
@@ -15,3 +16,18 @@ int sm_samples_evaluate(const sm_problem *pb, double a6, sm_sample *samples, int
 }
 
 double sm_trajectory_violation(const sm_problem *pb, double a6) { return pb->model->violation(pb, a6); }
+
+int sm_sample_ball(const sm_problem *pb, int i, double a6, double rho) { return pb->model->sample_ball(pb, i, a6, rho); }
+int sm_span_ball(const sm_problem *pb, int i, double a6, double rho) { return pb->model->span_ball(pb, i, a6, rho); }
+
+double sm_sample_radius(const sm_problem *pb, int i, double a6, double rho_max)
+{
+    return pb->model->sample_radius(pb, i, a6, rho_max);
+}
+
+double sm_span_radius(const sm_problem *pb, int i, double a6, double rho_max)
+{
+    return pb->model->span_radius(pb, i, a6, rho_max);
+}
+
+double sm_sample_blocked(const sm_problem *pb, int i, double a6) { return pb->model->sample_blocked(pb, i, a6); }

@@ -284,3 +284,14 @@ double sm_shape3_bound(const sm_shape3 *o, sm_vec3 *center)
     *center = c;
     return r * (1.0 + 1e-12);
 }
+
+double sm_capsule3_sphere_gap(const sm_capsule3 *link, const sm_shape3 *sphere)
+{
+    return sqrt(segment_distance2(sphere->center, link->a, link->b)) - link->radius - sphere->radius;
+}
+
+double sm_sweep3_sphere_gap(const sm_capsule3 *from, const sm_capsule3 *to, const sm_shape3 *sphere)
+{
+    const sm_vec3 v[4] = {from->a, from->b, to->a, to->b};
+    return sqrt(hull4_distance2(sphere->center, v)) - from->radius - sphere->radius;
+}

@@ -22,9 +22,11 @@
  * stretch narrower than the resolution can be missed.  exact needs no
  * region: the boundary it finds is bisected on the check that flags it.
  *
- * Joint limits act on unwrapped angles and rate limits on derivatives, not
- * on (r, θg) alone: with either, the map is off and every candidate is
- * evaluated in full, as before.
+ * The proofs are the arm's (sm_arm_model), and so is when they hold: for
+ * the planar arm not with joint or rate limits, which act on unwrapped
+ * angles and derivatives, not on (r, θg) alone; for the seven-joint arm
+ * with its limits as arm-angle intervals, but not with rate limits.  Where
+ * the map is off every candidate is evaluated in full.
  */
 #include <math.h>
 #include <stdlib.h>
@@ -525,7 +527,7 @@ int sm_map_reset(sm_map *map, const sm_problem *pb, double lo, double hi, double
     map->lo = lo;
     map->hi = hi;
     map->checks = sm_map_check_count(pb);
-    return !pb->has_joint_limits && !pb->has_velocity_limits && !pb->has_acceleration_limits;
+    return pb->model->map_applies(pb);
 }
 
 /* ---- feasibility of one a6, through the map ---- */

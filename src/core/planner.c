@@ -241,7 +241,7 @@ static void reach_band(sm_problem *pb)
 }
 
 /* The planar arm's part of the problem: its path sampled, its obstacles
- * culled per link, and the map. */
+ * culled per link. */
 static void planar_setup(sm_planner *pl, const sm_request *req)
 {
     sm_problem *pb = &pl->prob;
@@ -267,8 +267,6 @@ static void planar_setup(sm_planner *pl, const sm_request *req)
     for (int j = 0; j < req->num_obstacles; j++)
         sm_collider_init(&pb->obstacles[j], &req->obstacles[j]);
     cull_obstacles(pb);
-    if (!pl->map_off && sm_map_reset(&pl->map, pb, req->ga.a6_min, req->ga.a6_max, req->scan_resolution))
-        pb->map = &pl->map;
 }
 
 /* Everything that does not depend on a6: the path is sampled once. */
@@ -313,6 +311,8 @@ static sm_status setup(sm_planner *pl, const sm_request *req, sm_result *res)
         snprintf(res->message, sizeof res->message, "out of memory");
         return res->status = SM_INTERNAL;
     }
+    if (!pl->map_off && sm_map_reset(&pl->map, pb, req->ga.a6_min, req->ga.a6_max, req->scan_resolution))
+        pb->map = &pl->map;
     return SM_OK;
 }
 

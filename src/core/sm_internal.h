@@ -113,6 +113,10 @@ double sm_capsule3_penetration(const sm_capsule3 *link, const sm_shape3 *obstacl
 /* The sweep of a link over a stretch of motion: the convex hull of its
  * capsules at the two ends (their radii the same), by MPR. */
 int sm_sweep3_hits(const sm_capsule3 *from, const sm_capsule3 *to, const sm_shape3 *obstacle);
+/* For a sphere: how far it is from the link (or the sweep), less the
+ * radii; negative when they overlap. */
+double sm_capsule3_sphere_gap(const sm_capsule3 *link, const sm_shape3 *sphere);
+double sm_sweep3_sphere_gap(const sm_capsule3 *from, const sm_capsule3 *to, const sm_shape3 *sphere);
 /* The shape of a request's obstacle; a hull's vertices stay the request's. */
 void sm_shape3_of(const sm_obstacle3 *o, sm_shape3 *out);
 /* A sphere about the shape: its center and radius. */
@@ -393,6 +397,14 @@ struct sm_arm_model {
     int (*evaluate)(const sm_problem *prob, double a6, sm_sample *samples, int give_up_after, unsigned *flags,
                     int swept);
     double (*violation)(const sm_problem *prob, double a6); /* sm_trajectory_violation */
+    /* The map's proofs (sm_sample_ball and the rest, below) and whether
+     * they hold for the problem at all (what its limits allow). */
+    int (*sample_ball)(const sm_problem *prob, int i, double a6, double rho);
+    int (*span_ball)(const sm_problem *prob, int i, double a6, double rho);
+    double (*sample_radius)(const sm_problem *prob, int i, double a6, double rho_max);
+    double (*span_radius)(const sm_problem *prob, int i, double a6, double rho_max);
+    double (*sample_blocked)(const sm_problem *prob, int i, double a6);
+    int (*map_applies)(const sm_problem *prob);
 };
 
 extern const sm_arm_model SM_PLANAR_MODEL, SM_SRS_MODEL;
@@ -401,6 +413,9 @@ extern const sm_arm_model SM_PLANAR_MODEL, SM_SRS_MODEL;
 int sm_planar_samples_evaluate(const sm_problem *prob, double a6, sm_sample *samples, int give_up_after,
                                unsigned *flags);
 double sm_planar_violation(const sm_problem *prob, double a6);
+int sm_planar_sample_ball(const sm_problem *prob, int i, double a6, double rho);
+double sm_planar_sample_radius(const sm_problem *prob, int i, double a6, double rho_max);
+double sm_planar_sample_blocked(const sm_problem *prob, int i, double a6);
 
 /* ---- the seven-joint arm behind the planner (srs_model.c) ---- */
 
@@ -436,6 +451,7 @@ typedef struct {
      * its z over d_se, and cos q6 = R47[2][2] is cos_q6 likewise. */
     sm_vec3 elbow[3];
     double cos_q6[3];
+    double amp_q2, amp_q6; /* the amplitudes of cos q2 and cos q6 in psi, grown by SM_BALL_SLACK */
     double c4;
     unsigned fixed; /* flags whatever psi: reach, q4 or rho / L singular, the base's and the hand's links */
     double fixed_depth; /* how deep those two links are in an obstacle */

@@ -23,6 +23,9 @@
 #include "sm_internal.h"
 #include "vec3.h"
 
+/* cos(SM_SRS_SINGULAR): |q2| or |q6| below the guard is cos q2 or cos q6 above it. */
+#define SINGULAR_COS 0.99999950000004167
+
 static int grow(void **p, int *capacity, int need, size_t size)
 {
     if (need <= *capacity)
@@ -52,9 +55,13 @@ static const sm_srs *robot_arm(const sm_request *req)
 
 /* ---- collisions ---- */
 
-/* The broadphase: the spheres about the link and about obstacle j meet. */
-static int near_link(const sm_srs_problem *sp, int j, const sm_capsule3 *c)
+/* The broadphase: whether the capsule may touch obstacle j.  A sphere's
+ * test is exact and as cheap as any bound (collision3.c); for the others,
+ * the spheres about the two. */
+static int may_touch(const sm_srs_problem *sp, int j, const sm_capsule3 *c)
 {
+    if (sp->obstacles[j].kind == SM_SHAPE3_SPHERE)
+        return sm_capsule3_hits(c, &sp->obstacles[j]);
     sm_vec3 mid = sm_v3_scale(sm_v3_add(c->a, c->b), 0.5), d = sm_v3_sub(sp->bound_center[j], mid);
     sm_vec3 ab = sm_v3_sub(c->b, c->a);
     double reach = 0.5 * sqrt(sm_v3_dot(ab, ab)) + c->radius + sp->bound_radius[j];
@@ -64,7 +71,7 @@ static int near_link(const sm_srs_problem *sp, int j, const sm_capsule3 *c)
 static int link_hits(const sm_srs_problem *sp, const sm_capsule3 *c)
 {
     for (int j = 0; j < sp->num_obstacles; j++)
-        if (near_link(sp, j, c) && sm_capsule3_hits(c, &sp->obstacles[j]))
+        if (may_touch(sp, j, c) && (sp->obstacles[j].kind == SM_SHAPE3_SPHERE || sm_capsule3_hits(c, &sp->obstacles[j])))
             return 1;
     return 0;
 }
@@ -73,32 +80,28 @@ static double link_depth(const sm_srs_problem *sp, const sm_capsule3 *c)
 {
     double depth = 0.0;
     for (int j = 0; j < sp->num_obstacles; j++)
-        if (near_link(sp, j, c))
+        if (may_touch(sp, j, c))
             depth = fmax(depth, sm_capsule3_penetration(c, &sp->obstacles[j]));
     return depth;
 }
 
-/* The hull of a link's capsules at a span's ends, both grown; culled by
- * the sphere about their four points. */
+static sm_vec3 midpoint(sm_vec3 a, sm_vec3 b) { return sm_v3_scale(sm_v3_add(a, b), 0.5); }
+
+/* The hull of a link's capsules at a span's ends, both grown.  It lies
+ * within the capsule between the middles of the ends' chords, grown by
+ * half the longer chord: the broadphase's capsule. */
 static int sweep_hits(const sm_srs_problem *sp, sm_capsule3 from, sm_capsule3 to, double grown)
 {
     if (sp->num_obstacles == 0)
         return 0;
     from.radius += grown;
     to.radius += grown;
-    sm_vec3 pts[4] = {from.a, from.b, to.a, to.b};
-    sm_vec3 c = sm_v3_scale(sm_v3_add(sm_v3_add(pts[0], pts[1]), sm_v3_add(pts[2], pts[3])), 0.25);
-    double bound = 0.0;
-    for (int k = 0; k < 4; k++) {
-        sm_vec3 d = sm_v3_sub(pts[k], c);
-        bound = fmax(bound, sqrt(sm_v3_dot(d, d)));
-    }
-    for (int j = 0; j < sp->num_obstacles; j++) {
-        sm_vec3 d = sm_v3_sub(sp->bound_center[j], c);
-        double reach = bound + from.radius + sp->bound_radius[j];
-        if (sm_v3_dot(d, d) <= reach * reach * (1.0 + 1e-9) && sm_sweep3_hits(&from, &to, &sp->obstacles[j]))
+    sm_vec3 da = sm_v3_sub(to.a, from.a), db = sm_v3_sub(to.b, from.b);
+    double half = 0.5 * sqrt(fmax(sm_v3_dot(da, da), sm_v3_dot(db, db))) * (1.0 + 1e-9);
+    sm_capsule3 around = {midpoint(from.a, to.a), midpoint(from.b, to.b), from.radius + half};
+    for (int j = 0; j < sp->num_obstacles; j++)
+        if (may_touch(sp, j, &around) && sm_sweep3_hits(&from, &to, &sp->obstacles[j]))
             return 1;
-    }
     return 0;
 }
 
@@ -129,6 +132,8 @@ static void pose_setup(const sm_problem *pb, sm_srs_problem *sp, double r, sm_sr
         ps->cos_q6[k] = f.r47[k].m[2][2];
     }
     ps->elbow[2] = sm_v3_add(ps->elbow[2], sp->shoulder);
+    ps->amp_q2 = SM_BALL_SLACK * hypot(ps->elbow[0].z, ps->elbow[1].z) / arm->d_se;
+    ps->amp_q6 = SM_BALL_SLACK * hypot(ps->cos_q6[0], ps->cos_q6[1]);
     ps->c4 = f.c4;
     sm_vec3 x = sm_v3_sub(ps->wrist, sp->shoulder);
     double L = sqrt(sm_v3_dot(x, x));
@@ -268,11 +273,11 @@ static double psi_excess(const sm_srs_problem *sp, const sm_srs_pose *ps, double
 }
 
 /* A pose at psi: the flags that need no joint angle. */
-static unsigned pose_flags(const sm_problem *pb, const sm_srs_pose *ps, double psi, sm_vec3 *elbow)
+static unsigned pose_flags(const sm_problem *pb, const sm_srs_pose *ps, double psi, int collide, sm_vec3 *elbow)
 {
     const sm_srs_problem *sp = pb->srs;
     unsigned f = ps->fixed;
-    double s = sin(psi), c = cos(psi), guard = cos(SM_SRS_SINGULAR);
+    double s = sin(psi), c = cos(psi), guard = SINGULAR_COS;
     *elbow = elbow_at(ps, s, c);
     if (f & SM_FLAG_UNREACHABLE)
         return f;
@@ -283,7 +288,7 @@ static unsigned pose_flags(const sm_problem *pb, const sm_srs_pose *ps, double p
     if (pb->has_joint_limits && sp->limits_by_intervals && !psi_allowed(sp, ps, psi))
         f |= SM_FLAG_JOINT_LIMIT;
     sm_capsule3 upper = {sp->shoulder, *elbow, sp->radius[1]}, fore = {*elbow, ps->wrist, sp->radius[2]};
-    if (link_hits(sp, &upper) || link_hits(sp, &fore))
+    if (collide && (link_hits(sp, &upper) || link_hits(sp, &fore)))
         f |= SM_FLAG_COLLISION;
     return f;
 }
@@ -385,11 +390,11 @@ static void fill_sample(const sm_problem *pb, const sm_theta_poly *poly, int i, 
 /* Everything about sample i at psi; q (when not NULL) gets its unwrapped
  * joints, carried on from prev (q_initial's at sample 0). */
 static unsigned sample_flags(const sm_problem *pb, const sm_theta_poly *poly, int i, const double *prev, double *q,
-                             sm_sample *fill, sm_vec3 *elbow)
+                             sm_sample *fill, int collide, sm_vec3 *elbow)
 {
     const sm_srs_problem *sp = pb->srs;
     double psi = sm_theta_g_eval(poly, pb->r[i], NULL, NULL);
-    unsigned f = pose_flags(pb, &sp->pose[i], psi, elbow);
+    unsigned f = pose_flags(pb, &sp->pose[i], psi, collide, elbow);
     if (!q)
         return f;
     joints_near(sp, &sp->pose[i].flange, psi, prev, q);
@@ -403,16 +408,25 @@ static unsigned sample_flags(const sm_problem *pb, const sm_theta_poly *poly, in
     return f;
 }
 
+/* Whether a span's sweeps run: they hold its middle pose's links (each
+ * within the larger deviation of the hull of the ends' links, which grow
+ * by twice it) and its ends' links, so those need no tests of their own. */
+static int sweeps_run(const sm_problem *pb, int i)
+{
+    const sm_srs_problem *sp = pb->srs;
+    return sp->num_obstacles > 0 && !((sp->pose[i].fixed | sp->pose[i + 1].fixed) & SM_FLAG_UNREACHABLE);
+}
+
 /* The motion from sample i (elbow at ea, joints qa when known) to i + 1. */
 static unsigned span_flags(const sm_problem *pb, const sm_theta_poly *poly, int i, sm_vec3 ea, sm_vec3 eb,
                            const double *qa)
 {
     const sm_srs_problem *sp = pb->srs;
-    int n = pb->num_samples;
+    int n = pb->num_samples, sweeps = sweeps_run(pb, i);
     const sm_srs_pose *a = &sp->pose[i], *b = &sp->pose[i + 1], *m = &sp->pose[n + i];
     sm_vec3 em;
     double psi = sm_theta_g_eval(poly, 0.5 * (pb->r[i] + pb->r[i + 1]), NULL, NULL);
-    unsigned f = pose_flags(pb, m, psi, &em);
+    unsigned f = pose_flags(pb, m, psi, !sweeps, &em);
     if (f & SM_FLAG_COLLISION)
         f = (f & ~(unsigned)SM_FLAG_COLLISION) | SM_FLAG_SWEPT_COLLISION;
     if (qa && !sp->limits_by_intervals) {
@@ -420,7 +434,7 @@ static unsigned span_flags(const sm_problem *pb, const sm_theta_poly *poly, int 
         joints_near(sp, &m->flange, psi, qa, q);
         f |= limit_flags(pb, q);
     }
-    if ((a->fixed | b->fixed) & SM_FLAG_UNREACHABLE || sp->num_obstacles == 0)
+    if (!sweeps)
         return f;
     sm_vec3 de = sm_v3_sub(em, sm_v3_scale(sm_v3_add(ea, eb), 0.5));
     sm_vec3 dw = sm_v3_sub(m->wrist, sm_v3_scale(sm_v3_add(a->wrist, b->wrist), 0.5));
@@ -436,10 +450,10 @@ static unsigned span_flags(const sm_problem *pb, const sm_theta_poly *poly, int 
 static unsigned probe_at(const sm_problem *pb, const sm_theta_poly *poly, int i, int swept)
 {
     sm_vec3 ea, eb;
-    unsigned f = sample_flags(pb, poly, i, NULL, NULL, NULL, &ea);
+    unsigned f = sample_flags(pb, poly, i, NULL, NULL, NULL, !swept, &ea);
     if (f || !swept || i + 1 >= pb->num_samples)
         return f;
-    sample_flags(pb, poly, i + 1, NULL, NULL, NULL, &eb);
+    sample_flags(pb, poly, i + 1, NULL, NULL, NULL, 0, &eb);
     return span_flags(pb, poly, i, ea, eb, NULL);
 }
 
@@ -482,16 +496,18 @@ static int srs_evaluate(const sm_problem *pb, double a6, sm_sample *samples, int
     int n = pb->num_samples, angles = needs_angles(pb, samples), violations = 0;
     if (!angles && !flags && give_up_after == 0 && pb->probe_start)
         return probe(pb, &poly, swept);
+    /* a search with swept checks leaves the samples' links to the sweeps */
+    int collide = !swept || samples || flags;
     double q[2][7];
     sm_vec3 elbow[2];
     unsigned all = 0, f = sample_flags(pb, &poly, 0, pb->srs->q_initial, angles ? q[0] : NULL,
-                                       samples ? &samples[0] : NULL, &elbow[0]);
+                                       samples ? &samples[0] : NULL, collide, &elbow[0]);
     for (int i = 0; i < n; i++) {
         int now = i & 1, next = now ^ 1;
         unsigned f_next = 0;
         if (i + 1 < n)
             f_next = sample_flags(pb, &poly, i + 1, q[now], angles ? q[next] : NULL, samples ? &samples[i + 1] : NULL,
-                                  &elbow[next]);
+                                  collide, &elbow[next]);
         if (swept && i + 1 < n)
             f |= span_flags(pb, &poly, i, elbow[now], elbow[next], angles ? q[now] : NULL);
         if (samples)
@@ -539,4 +555,216 @@ static double srs_violation(const sm_problem *pb, double a6)
     return worst;
 }
 
-const sm_arm_model SM_SRS_MODEL = {"psi", 7, srs_evaluate, srs_violation};
+/* ---- balls of a6: the map's proofs (map.c) ----
+ *
+ * psi(r; a6) = b(r) + a6 phi(r), phi(r) = r^3 (r - 1)^3: within rho of a6,
+ * psi at r moves by |phi(r)| rho at most (dpsi), the elbow, and so every
+ * point of the upper arm and the forearm, by at most rho_e dpsi, rho_e
+ * the radius of the elbow's circle about the shoulder-wrist axis; cos q2
+ * and cos q6 by their sinusoids' amplitudes times dpsi.  A check proven
+ * with its links grown by that (and a margin above rounding), with those
+ * margins to the singular guard, and psi's interval inside one of the
+ * limits' intervals, holds for every a6 of the ball. */
+
+static double elbow_circle(const sm_srs_pose *ps)
+{
+    return SM_BALL_SLACK * sqrt(fmax(sm_v3_dot(ps->elbow[0], ps->elbow[0]), sm_v3_dot(ps->elbow[1], ps->elbow[1])));
+}
+
+/* The psi of [w - d, w + d] (w in [-pi, pi]) all within one interval, or
+ * two that meet at +-pi. */
+static int interval_holds(const sm_srs_problem *sp, const sm_srs_pose *ps, double lo, double hi)
+{
+    if (lo < -SM_PI)
+        return interval_holds(sp, ps, lo + SM_TWO_PI, SM_PI) && interval_holds(sp, ps, -SM_PI, hi);
+    if (hi > SM_PI)
+        return interval_holds(sp, ps, lo, SM_PI) && interval_holds(sp, ps, -SM_PI, hi - SM_TWO_PI);
+    const sm_interval *v = sp->intervals + ps->first_interval;
+    for (int k = 0; k < ps->num_intervals; k++)
+        if (lo >= v[k].lo && hi <= v[k].hi)
+            return 1;
+    return 0;
+}
+
+/* How far psi may move before the singular guard (cos q2 or cos q6 up to
+ * cos 1e-3): each a sinusoid, so at most its amplitude per radian. */
+static double singular_margin(const sm_srs_problem *sp, const sm_srs_pose *ps, double s, double c)
+{
+    const double guard = SINGULAR_COS;
+    double v2 = (ps->elbow[0].z * s + ps->elbow[1].z * c + ps->elbow[2].z - sp->shoulder.z) / sp->arm.d_se;
+    double v6 = ps->cos_q6[0] * s + ps->cos_q6[1] * c + ps->cos_q6[2];
+    double m2 = ps->amp_q2 > 0.0 ? (guard - v2) / ps->amp_q2 : (v2 <= guard ? INFINITY : -1.0);
+    double m6 = ps->amp_q6 > 0.0 ? (guard - v6) / ps->amp_q6 : (v6 <= guard ? INFINITY : -1.0);
+    return fmin(m2, m6);
+}
+
+/* A pose's checks over psi +- dpsi; its links (when collide) grown by how
+ * far they can move. */
+static int pose_ball(const sm_problem *pb, const sm_srs_pose *ps, double psi, double dpsi, int collide)
+{
+    const sm_srs_problem *sp = pb->srs;
+    if (ps->fixed)
+        return 0;
+    double s = sin(psi), c = cos(psi), w = wrapped(psi);
+    if (!(singular_margin(sp, ps, s, c) >= dpsi))
+        return 0;
+    if (pb->has_joint_limits && !interval_holds(sp, ps, w - dpsi, w + dpsi))
+        return 0;
+    if (!collide || sp->num_obstacles == 0)
+        return 1;
+    sm_vec3 e = elbow_at(ps, s, c);
+    double grow = dpsi > 0.0 ? elbow_circle(ps) * dpsi + SM_BALL_MARGIN * sp->reach : 0.0;
+    sm_capsule3 upper = {sp->shoulder, e, sp->radius[1] + grow}, fore = {e, ps->wrist, sp->radius[2] + grow};
+    return !link_hits(sp, &upper) && !link_hits(sp, &fore);
+}
+
+static double phi_of(double r) { return fabs(r * r * r * (r - 1.0) * (r - 1.0) * (r - 1.0)); }
+
+static int srs_sample_ball(const sm_problem *pb, int i, double a6, double rho)
+{
+    sm_theta_poly poly = sm_theta_g_coeffs(a6, pb->theta_i, pb->theta_f);
+    double r = pb->r[i];
+    return pose_ball(pb, &pb->srs->pose[i], sm_theta_g_eval(&poly, r, NULL, NULL), SM_BALL_SLACK * phi_of(r) * rho, 1);
+}
+
+/* A span over the ball: its ends' and middle's own checks, and the sweeps
+ * grown by how far the ends' links and the middle's deviation can move. */
+static int srs_span_ball(const sm_problem *pb, int i, double a6, double rho)
+{
+    const sm_srs_problem *sp = pb->srs;
+    int n = pb->num_samples, sweeps = sweeps_run(pb, i);
+    const sm_srs_pose *a = &sp->pose[i], *b = &sp->pose[i + 1], *m = &sp->pose[n + i];
+    sm_theta_poly poly = sm_theta_g_coeffs(a6, pb->theta_i, pb->theta_f);
+    double r[3] = {pb->r[i], 0.5 * (pb->r[i] + pb->r[i + 1]), pb->r[i + 1]}, psi[3], d[3];
+    for (int k = 0; k < 3; k++) {
+        psi[k] = sm_theta_g_eval(&poly, r[k], NULL, NULL);
+        d[k] = SM_BALL_SLACK * phi_of(r[k]) * rho;
+    }
+    if (!pose_ball(pb, a, psi[0], d[0], !sweeps) || !pose_ball(pb, b, psi[2], d[2], !sweeps) ||
+        !pose_ball(pb, m, psi[1], d[1], !sweeps))
+        return 0;
+    if (!sweeps)
+        return 1;
+    sm_vec3 ea = elbow_at(a, sin(psi[0]), cos(psi[0])), eb = elbow_at(b, sin(psi[2]), cos(psi[2]));
+    sm_vec3 em = elbow_at(m, sin(psi[1]), cos(psi[1]));
+    double circle = fmax(elbow_circle(a), fmax(elbow_circle(b), elbow_circle(m)));
+    double move = rho > 0.0 ? circle * fmax(d[0], d[2]) + SM_BALL_MARGIN * sp->reach : 0.0;
+    double drift = circle * (d[1] + 0.5 * (d[0] + d[2]));
+    sm_vec3 de = sm_v3_sub(em, midpoint(ea, eb)), dw = sm_v3_sub(m->wrist, midpoint(a->wrist, b->wrist));
+    double dev_e = sqrt(sm_v3_dot(de, de)) + drift, dev_w = sqrt(sm_v3_dot(dw, dw));
+    sm_capsule3 upper_a = {sp->shoulder, ea, sp->radius[1]}, upper_b = {sp->shoulder, eb, sp->radius[1]};
+    sm_capsule3 fore_a = {ea, a->wrist, sp->radius[2]}, fore_b = {eb, b->wrist, sp->radius[2]};
+    return !sweep_hits(sp, upper_a, upper_b, 2.0 * dev_e + move) &&
+           !sweep_hits(sp, fore_a, fore_b, 2.0 * fmax(dev_e, dev_w) + move);
+}
+
+/* How far w may move within its limit interval, which goes on past +-pi
+ * when the first starts at -pi and the last ends at pi (a whole turn
+ * allowed: no end). */
+static double interval_room(const sm_srs_problem *sp, const sm_srs_pose *ps, double w)
+{
+    const sm_interval *v = sp->intervals + ps->first_interval;
+    int n = ps->num_intervals, wraps = n > 0 && v[0].lo == -SM_PI && v[n - 1].hi == SM_PI;
+    if (wraps && n == 1)
+        return INFINITY;
+    for (int k = 0; k < n; k++)
+        if (w >= v[k].lo && w <= v[k].hi) {
+            double below = w - v[k].lo, above = v[k].hi - w;
+            if (wraps && k == 0)
+                below += v[n - 1].hi - v[n - 1].lo;
+            if (wraps && k == n - 1)
+                above += v[0].hi - v[0].lo;
+            return fmin(below, above);
+        }
+    return 0.0;
+}
+
+/* How far psi may move at a pose before a sphere meets a moving link, the
+ * guard or a limit: the start of the search for the largest ball. */
+static double pose_room(const sm_problem *pb, const sm_srs_pose *ps, double psi)
+{
+    const sm_srs_problem *sp = pb->srs;
+    double s = sin(psi), c = cos(psi), w = wrapped(psi), room = singular_margin(sp, ps, s, c);
+    if (pb->has_joint_limits)
+        room = fmin(room, interval_room(sp, ps, w));
+    sm_vec3 e = elbow_at(ps, s, c);
+    sm_capsule3 upper = {sp->shoulder, e, sp->radius[1]}, fore = {e, ps->wrist, sp->radius[2]};
+    for (int j = 0; j < sp->num_obstacles; j++)
+        if (sp->obstacles[j].kind == SM_SHAPE3_SPHERE)
+            room = fmin(room, fmin(sm_capsule3_sphere_gap(&upper, &sp->obstacles[j]),
+                                   sm_capsule3_sphere_gap(&fore, &sp->obstacles[j])) / elbow_circle(ps));
+    return room;
+}
+
+/* The largest ball a check's test proves, at most rho_max: half what the
+ * room allows, then halvings (the sweeps' growth being some five times
+ * the ends' moves), as the planar arm's. */
+static double largest(const sm_problem *pb, int i, double a6, double rho, int span)
+{
+    for (int tries = 0; tries < 6 && rho >= SM_BOUNDARY_TOL; tries++, rho *= 0.5)
+        if (span ? srs_span_ball(pb, i, a6, rho) : srs_sample_ball(pb, i, a6, rho))
+            return rho;
+    return 0.0;
+}
+
+static double srs_sample_radius(const sm_problem *pb, int i, double a6, double rho_max)
+{
+    sm_theta_poly poly = sm_theta_g_coeffs(a6, pb->theta_i, pb->theta_f);
+    double r = pb->r[i], phi = phi_of(r), psi = sm_theta_g_eval(&poly, r, NULL, NULL);
+    if (!srs_sample_ball(pb, i, a6, 0.0))
+        return 0.0;
+    if (phi == 0.0) /* the ends: psi does not depend on a6 */
+        return rho_max;
+    return largest(pb, i, a6, fmin(rho_max, 0.5 * pose_room(pb, &pb->srs->pose[i], psi) / phi), 0);
+}
+
+static double srs_span_radius(const sm_problem *pb, int i, double a6, double rho_max)
+{
+    const sm_srs_problem *sp = pb->srs;
+    sm_theta_poly poly = sm_theta_g_coeffs(a6, pb->theta_i, pb->theta_f);
+    double r[3] = {pb->r[i], 0.5 * (pb->r[i] + pb->r[i + 1]), pb->r[i + 1]}, rho = rho_max;
+    const sm_srs_pose *ps[3] = {&sp->pose[i], &sp->pose[pb->num_samples + i], &sp->pose[i + 1]};
+    if (!srs_span_ball(pb, i, a6, 0.0))
+        return 0.0;
+    for (int k = 0; k < 3; k++)
+        if (phi_of(r[k]) > 0.0)
+            rho = fmin(rho, pose_room(pb, ps[k], sm_theta_g_eval(&poly, r[k], NULL, NULL)) / (5.0 * phi_of(r[k])));
+    return largest(pb, i, a6, rho, 1);
+}
+
+/* A radius within which sample i stays flagged: what does not depend on
+ * psi for ever, psi outside every limit interval until it reaches one, a
+ * moving link in a sphere until it has moved by its depth. */
+static double srs_sample_blocked(const sm_problem *pb, int i, double a6)
+{
+    const sm_srs_problem *sp = pb->srs;
+    const sm_srs_pose *ps = &sp->pose[i];
+    sm_theta_poly poly = sm_theta_g_coeffs(a6, pb->theta_i, pb->theta_f);
+    double r = pb->r[i], phi = SM_BALL_SLACK * phi_of(r), psi = sm_theta_g_eval(&poly, r, NULL, NULL);
+    if (ps->fixed)
+        return INFINITY;
+    double stuck = 0.0; /* in psi */
+    if (pb->has_joint_limits && !psi_allowed(sp, ps, psi))
+        stuck = psi_excess(sp, ps, psi) / SM_BALL_SLACK;
+    sm_vec3 e = elbow_at(ps, sin(psi), cos(psi));
+    sm_capsule3 upper = {sp->shoulder, e, sp->radius[1]}, fore = {e, ps->wrist, sp->radius[2]};
+    for (int j = 0; j < sp->num_obstacles; j++)
+        if (sp->obstacles[j].kind == SM_SHAPE3_SPHERE) {
+            double depth = -fmin(sm_capsule3_sphere_gap(&upper, &sp->obstacles[j]),
+                                 sm_capsule3_sphere_gap(&fore, &sp->obstacles[j])) - SM_BALL_MARGIN * sp->reach;
+            stuck = fmax(stuck, depth / elbow_circle(ps));
+        }
+    if (stuck <= 0.0)
+        return 0.0;
+    return phi > 0.0 ? stuck / phi : INFINITY;
+}
+
+/* With the limits as intervals the proofs cover them; rates they do not. */
+static int srs_map_applies(const sm_problem *pb)
+{
+    return !pb->has_velocity_limits && !pb->has_acceleration_limits &&
+           (!pb->has_joint_limits || pb->srs->limits_by_intervals);
+}
+
+const sm_arm_model SM_SRS_MODEL = {"psi", 7, srs_evaluate, srs_violation, srs_sample_ball, srs_span_ball,
+                                   srs_sample_radius, srs_span_radius, srs_sample_blocked, srs_map_applies};

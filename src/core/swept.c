@@ -569,7 +569,7 @@ static int span_ends(motion *m, const sm_problem *pb, int i, double a6, pose *a,
     return 1;
 }
 
-int sm_span_ball(const sm_problem *pb, int i, double a6, double rho)
+static int planar_span_ball(const sm_problem *pb, int i, double a6, double rho)
 {
     motion m;
     pose a, b;
@@ -607,7 +607,7 @@ static double end_radius(const sm_problem *pb, const pose *s, int i, double rho)
     return rho;
 }
 
-double sm_span_radius(const sm_problem *pb, int i, double a6, double rho_max)
+static double planar_span_radius(const sm_problem *pb, int i, double a6, double rho_max)
 {
     motion m;
     pose a, b;
@@ -716,7 +716,16 @@ static int planar_evaluate(const sm_problem *pb, double a6, sm_sample *samples, 
     return sm_planar_samples_evaluate(pb, a6, samples, give_up_after, flags);
 }
 
-const sm_arm_model SM_PLANAR_MODEL = {"theta_g", 3, planar_evaluate, sm_planar_violation};
+/* Joint limits act on unwrapped angles and rate limits on derivatives, not
+ * on (r, θg) alone: with either, the planar map is off. */
+static int planar_map_applies(const sm_problem *pb)
+{
+    return !pb->has_joint_limits && !pb->has_velocity_limits && !pb->has_acceleration_limits;
+}
+
+const sm_arm_model SM_PLANAR_MODEL = {"theta_g", 3, planar_evaluate, sm_planar_violation, sm_planar_sample_ball,
+                                      planar_span_ball, sm_planar_sample_radius, planar_span_radius,
+                                      sm_planar_sample_blocked, planar_map_applies};
 
 /* ---- the shortest duration ----
  *

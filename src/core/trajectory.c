@@ -120,7 +120,7 @@ int sm_pose_spread(const sm_problem *pb, const sm_wrist *ws, sm_vec2 p, double d
     return isfinite(spread[0]);
 }
 
-int sm_sample_ball(const sm_problem *pb, int i, double a6, double rho)
+int sm_planar_sample_ball(const sm_problem *pb, int i, double a6, double rho)
 {
     sm_theta_poly poly = sm_theta_g_coeffs(a6, pb->theta_i, pb->theta_f);
     sm_wrist ws = sm_solve_wrist(pb, pb->p[i], sm_theta_g_eval(&poly, pb->r[i], NULL, NULL));
@@ -130,7 +130,7 @@ int sm_sample_ball(const sm_problem *pb, int i, double a6, double rho)
     return !spread_collision_flags(pb, i, &ws, spread);
 }
 
-double sm_sample_radius(const sm_problem *pb, int i, double a6, double rho_max)
+double sm_planar_sample_radius(const sm_problem *pb, int i, double a6, double rho_max)
 {
     sm_theta_poly poly = sm_theta_g_coeffs(a6, pb->theta_i, pb->theta_f);
     sm_wrist ws = sm_solve_wrist(pb, pb->p[i], sm_theta_g_eval(&poly, pb->r[i], NULL, NULL));
@@ -182,7 +182,7 @@ static double collision_depth_lower(const sm_problem *pb, int i, const sm_wrist 
  * |W|^2 by 2 l3 |P| per radian: out of the reach band by more than that, it
  * stays out; inside, a collision deeper than the farthest any point of the
  * arm can move (l3 / |s2| per radian, |s2| bounded over the move) stays. */
-double sm_sample_blocked(const sm_problem *pb, int i, double a6)
+double sm_planar_sample_blocked(const sm_problem *pb, int i, double a6)
 {
     sm_theta_poly poly = sm_theta_g_coeffs(a6, pb->theta_i, pb->theta_f);
     sm_wrist ws = sm_solve_wrist(pb, pb->p[i], sm_theta_g_eval(&poly, pb->r[i], NULL, NULL));
