@@ -65,6 +65,7 @@ if(BUILD_TESTING)
   add_executable(selfmotion-bench bench.c bench_daemon.c)
   target_link_libraries(selfmotion-bench PRIVATE selfmotion::json selfmotion::lcm cjson Threads::Threads)
   target_compile_definitions(selfmotion-bench PRIVATE SM_CASES_DIR="${SM_SHARED_DIR}/cases"
+    SM_SRS_CASES_DIR="${SM_SHARED_DIR}/cases-srs"
     SM_TEST_CASES_DIR="${PROJECT_SOURCE_DIR}/tests/cases")
 
   add_executable(selfmotion-quality quality.c)

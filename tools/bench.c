@@ -55,8 +55,9 @@ typedef struct {
 /* Times runs plans of in after one untimed warm-up. */
 static plan_row time_plans(const sm_json_request *in, int runs, sm_planner *pl)
 {
+    int obstacles = in->req.robot == SM_ROBOT_PLANAR3R ? in->req.num_obstacles : in->req.srs.num_obstacles;
     plan_row row = {in->name, sm_solver_name(in->req.solver), in->req.swept_checks ? "swept" : "samples",
-                    in->req.num_samples, in->req.num_obstacles, SM_OK, 0, 0, 0};
+                    in->req.num_samples, obstacles, SM_OK, 0, 0, 0};
     double *ms = malloc(sizeof *ms * (size_t)runs);
     sm_result res;
     sm_planner_solve(pl, &in->req, &res);
@@ -364,7 +365,7 @@ static int list_cases(const char *dir, char paths[][512])
 static const char usage[] =
     "usage: selfmotion-bench [--runs N] [--json] [--no-scaling]\n"
     "                        [--daemon SELFMOTIOND [--requests N] [--daemon-case CASE.json]]\n"
-    "                        [CASE.json ...]   (default: the shared cases)\n";
+    "                        [CASE.json ...]   (default: the shared cases, planar and seven-joint)\n";
 
 int main(int argc, char **argv)
 {
@@ -389,8 +390,12 @@ int main(int argc, char **argv)
         else
             snprintf(paths[n++], 512, "%s", argv[i]);
     }
-    if (n == 0)
+    static char srs_paths[MAX_CASES][512];
+    int srs = 0;
+    if (n == 0) {
         n = list_cases(SM_CASES_DIR, paths);
+        srs = list_cases(SM_SRS_CASES_DIR, srs_paths);
+    }
     if (runs < 1 || requests < 1 || n == 0) {
         fputs(usage, stderr);
         return 2;
@@ -407,6 +412,10 @@ int main(int argc, char **argv)
     int ok = 1;
     for (int i = 0; i < n; i++)
         ok &= bench_case(paths[i], runs, pl, &rep);
+    if (srs)
+        section(&rep, "plans_srs", "plans for the seven-joint arm (iiwa14, ../shared/cases-srs)");
+    for (int i = 0; i < srs; i++)
+        ok &= bench_case(srs_paths[i], runs, pl, &rep);
     if (scaling)
         ok &= bench_timing(runs, pl, &rep) & bench_scaling(runs, pl, &rep);
     if (daemon)
