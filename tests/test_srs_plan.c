@@ -206,6 +206,10 @@ static void test_reference_cases_in_full(void **state)
             in.req.solver = solvers[s];
             sm_planner_solve(planner, &in.req, &res);
             assert_int_equal(res.status, k == 2 ? SM_INFEASIBLE : SM_OK);
+            for (int i = 0; i < res.num_samples; i++) /* past a limit unwrapped: flagged, whatever psi's interval */
+                for (int j = 0; j < 7; j++)
+                    if (res.samples[i].q[j] < in.req.srs.joint_min[j] || res.samples[i].q[j] > in.req.srs.joint_max[j])
+                        assert_true(res.samples[i].flags & SM_FLAG_JOINT_LIMIT);
             if (res.status == SM_OK) {
                 verdict v;
                 dense_check(&in.req, &res, 16, &v);

@@ -397,9 +397,11 @@ static unsigned sample_flags(const sm_problem *pb, const sm_theta_poly *poly, in
     unsigned f = pose_flags(pb, &sp->pose[i], psi, collide, elbow);
     if (!q)
         return f;
+    /* the intervals decide a search; angles, once computed, are checked
+     * unwrapped too, as a controller will run them (a joint past +-pi
+     * between two samples is within its interval again after it) */
     joints_near(sp, &sp->pose[i].flange, psi, prev, q);
-    if (!sp->limits_by_intervals)
-        f |= limit_flags(pb, q);
+    f |= limit_flags(pb, q);
     if (fill || pb->has_velocity_limits || pb->has_acceleration_limits) {
         sm_sample scratch, *s = fill ? fill : &scratch;
         fill_sample(pb, poly, i, psi, q, s);
@@ -429,7 +431,7 @@ static unsigned span_flags(const sm_problem *pb, const sm_theta_poly *poly, int 
     unsigned f = pose_flags(pb, m, psi, !sweeps, &em);
     if (f & SM_FLAG_COLLISION)
         f = (f & ~(unsigned)SM_FLAG_COLLISION) | SM_FLAG_SWEPT_COLLISION;
-    if (qa && !sp->limits_by_intervals) {
+    if (qa) {
         double q[7];
         joints_near(sp, &m->flange, psi, qa, q);
         f |= limit_flags(pb, q);
