@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 """selfmotion-plot (tools/selfmotion_plot.py): every shared case renders
-its three figures at the size asked for; the arm it draws is the planner's
-(forward kinematics lands on the samples' path points); flagged samples,
-and only they, are red; overlays, SVG and LCM logs (requests in one log, replies in another) work.
+its three figures at the size asked for, the iiwa14 cases theirs in 3-D; the
+arm it draws is the planner's (forward kinematics lands on the samples' path
+points); flagged samples, and only they, are red; overlays, SVG and LCM logs
+(requests in one log, replies in another) work.
 
 CTest runs it; the build's programs come from sm_build."""
 import json
@@ -17,7 +18,7 @@ import unittest
 import numpy as np
 
 import selfmotion_plot as plot
-from sm_build import CASES, PLAN, TEST_CASES
+from sm_build import CASES, PLAN, SRS_CASES, TEST_CASES
 from sm_build import PLOT as PLOT_LAUNCHER
 
 PLOT = [PLOT_LAUNCHER]
@@ -103,6 +104,34 @@ class Plot(unittest.TestCase):
                 tip = plot.arm_points(s["q"], links)[-1]
                 self.assertLess(np.hypot(tip[0] - s["x"], tip[1] - s["y"]), 1e-9, (name, s["r"]))
             np.testing.assert_allclose(plot.infer_links(res), links, atol=1e-9)
+
+    def test_seven_joint_figures(self):
+        """The iiwa14 cases: a 3-D envelope, the seven joints with psi and the
+        error figure at the size asked; the flange of the arm drawn (the
+        plot's own DH product) on each sample's path point; red only where a
+        sample is flagged."""
+        for name in ("srs-free", "srs-joint-limit"):
+            case = os.path.join(SRS_CASES, name + ".json")
+            path = os.path.join(self.dir, name + ".json")
+            with open(path, "w") as f:
+                subprocess.run([PLAN, case], stdout=f, timeout=60)
+            with open(path) as f:
+                res = json.load(f)
+            self.assertEqual(len(res["samples"][0]["q"]), 7)
+            out, _ = self.render("--case", case, "--out-dir", self.dir, "--size", "900x700", path)
+            self.assertEqual(len(out), 3)
+            for png in out:
+                self.assertEqual(png_size(png), (900, 700), png)
+                self.assertGreater(os.path.getsize(png), 10000, png)
+            lengths = plot.srs_lengths(res, None)
+            for s in res["samples"]:
+                flange = plot.srs_points(s["q"], lengths)[-1]
+                self.assertLess(np.linalg.norm(flange - [s["x"], s["y"], s["z"]]), 1e-9, (name, s["r"]))
+            red = red_pixels(os.path.join(self.dir, name + "-envelope.png"))
+            if res["flags"]:
+                self.assertGreater(red, 100, name)
+            else:
+                self.assertEqual(red, 0, name)
 
     def test_overlay_and_svg(self):
         case = os.path.join(CASES, "paper-I.json")

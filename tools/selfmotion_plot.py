@@ -3,7 +3,10 @@
 drawn along the path, obstacles filled, start and goal postures emphasised,
 flagged samples in red), the joint angles, theta_g and the joint rates
 (velocity and acceleration, with the request's limits dashed) against time, and the
-position error against r with the UNREACHABLE stretches shaded.
+position error against r with the UNREACHABLE stretches shaded.  A
+seven-joint plan (robot iiwa14, iiwa7 or an SRS arm's own lengths) gets a 3-D
+envelope (the arm at about 25 samples, the path, spheres, boxes and hulls),
+its seven joints with their limits dashed, psi over r, and the rates.
 
     selfmotion-plot [--case CASE.json] [--overlay] [--out-dir DIR] [--name NAME]
                     [--format png|svg] [--size WxH] [--every K] INPUT [INPUT ...]
@@ -71,6 +74,155 @@ def infer_links(result):
         raise PlotError("%s: too few reachable samples to recover the links; give --case" % result.get("name", "plan"))
     links, *_ = np.linalg.lstsq(np.array(rows), np.array(rhs), rcond=None)
     return [float(v) for v in links]
+
+
+# ---- the seven-joint arm (SPEC-SRS: DH, standard convention, all a_i = 0) ----
+
+SRS_ROBOTS = {"iiwa14": (0.360, 0.420, 0.400, 0.126), "iiwa7": (0.340, 0.400, 0.400, 0.126)}
+IIWA_LIMITS = [math.radians(d) for d in (170, 120, 170, 120, 170, 120, 175)]
+SRS_TWIST = (-math.pi / 2, math.pi / 2, math.pi / 2, -math.pi / 2, -math.pi / 2, math.pi / 2, 0.0)
+
+
+def is_seven(result):
+    return "psi" in result["samples"][0]
+
+
+def srs_lengths(result, case):
+    """d_bs, d_se, d_ew, d_wf: the case's own robot, else the named one."""
+    robot = (case or {}).get("robot", result.get("robot"))
+    if isinstance(robot, dict):
+        return tuple(robot[k] for k in ("d_bs", "d_se", "d_ew", "d_wf"))
+    if robot in SRS_ROBOTS:
+        return SRS_ROBOTS[robot]
+    raise PlotError("%s: a seven-joint plan of robot %r: give --case with its lengths" % (
+        result.get("name", "plan"), robot))
+
+
+def srs_points(q, lengths):
+    """Base, shoulder, elbow, wrist and flange at q: frames 1, 3, 5 and 7
+    of the product T1 ... T7, Ti = Rz(qi) Tz(di) Rx(alpha_i)."""
+    d_bs, d_se, d_ew, d_wf = lengths
+    d = (d_bs, 0.0, d_se, 0.0, d_ew, 0.0, d_wf)
+    t, pts = np.eye(4), [np.zeros(3)]
+    for i in range(7):
+        c, s, ca, sa = math.cos(q[i]), math.sin(q[i]), math.cos(SRS_TWIST[i]), math.sin(SRS_TWIST[i])
+        t = t @ np.array([[c, -s * ca, s * sa, 0], [s, c * ca, -c * sa, 0], [0, sa, ca, d[i]], [0, 0, 0, 1]])
+        if i % 2 == 0:
+            pts.append(t[:3, 3].copy())
+    return np.array(pts)
+
+
+def srs_limits(result, case):
+    limits = (case or {}).get("joint_limits")
+    if limits:
+        return limits["min"], limits["max"]
+    if (case or {}).get("robot", result.get("robot")) in SRS_ROBOTS:
+        return [-v for v in IIWA_LIMITS], IIWA_LIMITS
+    return None
+
+
+def _rpy_matrix(rpy):
+    r, p, y = rpy
+    rx = np.array([[1, 0, 0], [0, math.cos(r), -math.sin(r)], [0, math.sin(r), math.cos(r)]])
+    ry = np.array([[math.cos(p), 0, math.sin(p)], [0, 1, 0], [-math.sin(p), 0, math.cos(p)]])
+    rz = np.array([[math.cos(y), -math.sin(y), 0], [math.sin(y), math.cos(y), 0], [0, 0, 1]])
+    return rz @ ry @ rx
+
+
+def _draw_obstacles3(ax, case):
+    for o in (case or {}).get("obstacles", []):
+        if o["kind"] == "sphere":
+            u, v = np.meshgrid(np.linspace(0, 2 * math.pi, 24), np.linspace(0, math.pi, 12))
+            c, r = o["center"], o["radius"]
+            ax.plot_surface(c[0] + r * np.cos(u) * np.sin(v), c[1] + r * np.sin(u) * np.sin(v),
+                            c[2] + r * np.cos(v), color="#9a9a9a", alpha=0.6, linewidth=0)
+            continue
+        if o["kind"] == "box":
+            R, h = _rpy_matrix(o.get("rpy", [0, 0, 0])), np.array(o["half_extents"])
+            corners = [np.array(o["center"]) + R @ (h * np.array([sx, sy, sz]))
+                       for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)]
+        else:
+            corners = [np.array(v) for v in o["vertices"]]
+        # the edges between corners one step apart (a box's twelve; a hull's all pairs, light)
+        for a in range(len(corners)):
+            for b in range(a + 1, len(corners)):
+                if o["kind"] == "box" and bin(a ^ b).count("1") != 1:
+                    continue
+                seg = np.array([corners[a], corners[b]])
+                ax.plot(seg[:, 0], seg[:, 1], seg[:, 2], "-", color="#404040", lw=1 if o["kind"] == "box" else 0.4)
+
+
+def envelope3(ax, pairs, every=None):
+    """The seven-joint arm's skeleton at about 25 samples, the path, the
+    obstacles; flagged samples red, start and goal emphasised."""
+    result0, case0 = pairs[0]
+    _draw_obstacles3(ax, case0)
+    everything = []
+    for k, (result, case) in enumerate(pairs):
+        lengths, samples = srs_lengths(result, case), result["samples"]
+        step = every or max(1, round(len(samples) / 25))
+        colour = PLAN_COLOURS[k % len(PLAN_COLOURS)] if len(pairs) > 1 else POSTURE
+        for i in sorted(set(range(0, len(samples), step)) | {len(samples) - 1}):
+            p = srs_points(_q(samples[i]), lengths)
+            ax.plot(p[:, 0], p[:, 1], p[:, 2], "-o", color=FLAGGED if samples[i]["flags"] else colour, lw=1.0,
+                    ms=2.5, alpha=0.75)
+            everything.append(p)
+        bad = [s for s in samples if s["flags"]]
+        if bad:
+            ax.plot([s["x"] for s in bad], [s["y"] for s in bad], [s["z"] for s in bad], "x", color=FLAGGED,
+                    ms=6, mew=1.5, label="flagged samples" if k == 0 else None)
+    path = np.array([[s["x"], s["y"], s["z"]] for s in result0["samples"]])
+    ax.plot(path[:, 0], path[:, 1], path[:, 2], "-", color="black", lw=1.5, label="path")
+    lengths0 = srs_lengths(result0, case0)
+    for s, colour, name in ((result0["samples"][0], START, "start"), (result0["samples"][-1], GOAL, "goal")):
+        p = srs_points(_q(s), lengths0)
+        ax.plot(p[:, 0], p[:, 1], p[:, 2], "-o", color=colour, lw=3.0, ms=4, label=name)
+    pts = np.concatenate(everything + [path])
+    mid, half = (pts.max(0) + pts.min(0)) / 2, (pts.max(0) - pts.min(0)).max() / 2 + 0.05
+    ax.set_xlim(mid[0] - half, mid[0] + half)
+    ax.set_ylim(mid[1] - half, mid[1] + half)
+    ax.set_zlim(max(0.0, mid[2] - half), mid[2] + half)
+    ax.set_box_aspect((1, 1, 1) if mid[2] - half >= 0 else (1, 1, (mid[2] + half) / (2 * half)))
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_zlabel("z (m)")
+    ax.legend(loc="upper left", fontsize="small")
+    ax.set_title(_title(result0).replace("θg", "ψ"))
+
+
+def joints7(axes, pairs):
+    """The seven joints against t with their limits as lines, ψ against r,
+    and the rates with the request's limits."""
+    top, middle = axes[:2]
+    overlay = len(pairs) > 1
+    rates(axes[2:], pairs, joints=7)
+    for k, (result, case) in enumerate(pairs):
+        samples = result["samples"]
+        t, q = [s["t"] for s in samples], np.array([_q(s) for s in samples])
+        for j in range(7):
+            colour = PLAN_COLOURS[(k if overlay else j) % len(PLAN_COLOURS)]
+            top.plot(t, q[:, j], "-", color=colour, lw=1.5, label=("q%d" % (j + 1)) if not overlay or k == 0 else None)
+        limits = srs_limits(result, case)
+        if limits and k == 0:
+            for j in range(7):
+                for v in (limits[0][j], limits[1][j]):
+                    top.axhline(v, color=PLAN_COLOURS[j % len(PLAN_COLOURS)], ls="--", lw=0.8, alpha=0.6)
+        r, psi = [s["r"] for s in samples], [s["psi"] for s in samples]
+        middle.plot(r, psi, "-", color=PLAN_COLOURS[k % len(PLAN_COLOURS)] if overlay else "black", lw=1.5,
+                    label=_label(result) if overlay else "ψ")
+        bad = [s for s in samples if s["flags"]]
+        if bad:
+            middle.plot([s["r"] for s in bad], [s["psi"] for s in bad], ".", color=FLAGGED, ms=5,
+                        label="flagged samples" if k == 0 else None)
+    top.set_ylabel("joint angle (rad)")
+    top.set_xlabel("t (s)")
+    middle.set_ylabel("ψ, the arm angle (rad)")
+    middle.set_xlabel("r (normalised time)")
+    axes[-1].set_xlabel("t (s)")
+    for ax in axes:
+        ax.grid(True, alpha=0.3)
+        ax.legend(loc="best", fontsize="x-small", ncol=4)
+    top.set_title(_title(pairs[0][0]).replace("θg", "ψ") + "; limits dashed")
 
 
 def links_of(result, case):
@@ -214,13 +366,13 @@ def _limits(ax, case, key, overlay):
     if not limits:
         return
     for j, v in enumerate(limits):
-        colour = "grey" if overlay else PLAN_COLOURS[j]
+        colour = "grey" if overlay else PLAN_COLOURS[j % len(PLAN_COLOURS)]
         for sign in (1, -1):
             ax.axhline(sign * v, color=colour, ls="--", lw=1, alpha=0.8,
                        label=("limit q%d" % (j + 1)) if sign > 0 and not overlay else None)
 
 
-def rates(axes, pairs):
+def rates(axes, pairs, joints=3):
     """q̇ and q̈ against t, with the limits when the request sets them."""
     overlay = len(pairs) > 1
     for k, (result, _) in enumerate(pairs):
@@ -228,9 +380,9 @@ def rates(axes, pairs):
         t = [s["t"] for s in samples]
         for ax, key in zip(axes, ("qd", "qdd")):
             v = np.array([_rates(s, key) for s in samples])
-            for j in range(3):
-                colour = PLAN_COLOURS[k % len(PLAN_COLOURS)] if overlay else PLAN_COLOURS[j]
-                style = ("-", "--", ":")[j] if overlay else "-"
+            for j in range(joints):
+                colour = PLAN_COLOURS[k % len(PLAN_COLOURS)] if overlay else PLAN_COLOURS[j % len(PLAN_COLOURS)]
+                style = ("-", "--", ":")[j % 3] if overlay else "-"
                 ax.plot(t, v[:, j], style, color=colour, lw=1.5,
                         label=("q%d" % (j + 1)) if not overlay else (_label(result) if j == 0 else None))
     for ax, key, limits, unit in zip(axes, ("qd", "qdd"), ("velocity_limits", "acceleration_limits"),
@@ -313,10 +465,19 @@ def write_figures(pairs, prefix, fmt="png", size=(1200, 900), every=None):
     PREFIX-envelope.FMT, -joints and -error; returns their paths."""
     figsize = (size[0] / DPI, size[1] / DPI)
     out = []
+    seven = is_seven(pairs[0][0])
+    if any(is_seven(r) != seven for r, _ in pairs):
+        raise PlotError("--overlay: plans of a planar and a seven-joint arm do not share axes")
     for kind in ("envelope", "joints", "error"):
-        if kind == "joints":
+        if kind == "joints" and seven:
+            fig, axes = plt.subplots(4, 1, figsize=figsize, dpi=DPI)
+            joints7(axes, pairs)
+        elif kind == "joints":
             fig, axes = plt.subplots(4, 1, figsize=figsize, dpi=DPI, sharex=True)
             joints(axes, pairs)
+        elif kind == "envelope" and seven:
+            fig = plt.figure(figsize=figsize, dpi=DPI)
+            envelope3(fig.add_subplot(projection="3d"), pairs, every)
         else:
             fig, ax = plt.subplots(figsize=figsize, dpi=DPI)
             (envelope(ax, pairs, every) if kind == "envelope" else position_error(ax, pairs))
