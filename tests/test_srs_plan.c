@@ -400,7 +400,8 @@ static void test_random_problems(void **state)
 }
 
 /* The map's proofs for this arm: every check's largest ball holds at
- * points across it, every sample's blocked radius keeps it flagged; and
+ * points across it, every sample's blocked radius keeps it (or with swept
+ * checks its span) flagged; and
  * exact with the map finds what it finds without, swept or not. */
 static void test_map_proofs(void **state)
 {
@@ -422,10 +423,13 @@ static void test_map_proofs(void **state)
                 for (double u = -1.0; rho > 0.0 && u <= 1.0; u += 0.25, balls++)
                     assert_true(pb->swept ? sm_span_ball(pb, c, a6 + u * rho, 0.0) : sm_sample_ball(pb, c, a6 + u * rho, 0.0));
             }
-            for (int i = 0; i < pb->num_samples; i++) {
+            for (int i = 0; i < pb->num_samples; i++) { /* the sample flagged, or its span */
                 double rho = fmin(sm_sample_blocked(pb, i, a6), 400.0);
-                for (double u = -1.0; rho > 0.0 && u <= 1.0; u += 0.25, blocked++)
-                    assert_false(sm_sample_ball(pb, i, a6 + u * rho * (1.0 - 1e-12), 0.0));
+                for (double u = -1.0; rho > 0.0 && u <= 1.0; u += 0.25, blocked++) {
+                    double x = a6 + u * rho * (1.0 - 1e-12);
+                    int span = pb->swept && i + 1 < pb->num_samples;
+                    assert_false(sm_sample_ball(pb, i, x, 0.0) && (!span || sm_span_ball(pb, i, x, 0.0)));
+                }
             }
         }
         sm_result with, without;

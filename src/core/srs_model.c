@@ -734,15 +734,13 @@ static double srs_span_radius(const sm_problem *pb, int i, double a6, double rho
     return largest(pb, i, a6, rho, 1);
 }
 
-/* A radius within which sample i stays flagged: what does not depend on
- * psi for ever, psi outside every limit interval until it reaches one, a
- * moving link in a sphere until it has moved by its depth. */
-static double srs_sample_blocked(const sm_problem *pb, int i, double a6)
+/* A radius within which a pose at r stays flagged: what does not depend
+ * on psi for ever, psi outside every limit interval until it reaches one,
+ * a moving link in a sphere until it has moved by its depth. */
+static double pose_blocked(const sm_problem *pb, const sm_srs_pose *ps, double r, const sm_theta_poly *poly)
 {
     const sm_srs_problem *sp = pb->srs;
-    const sm_srs_pose *ps = &sp->pose[i];
-    sm_theta_poly poly = sm_theta_g_coeffs(a6, pb->theta_i, pb->theta_f);
-    double r = pb->r[i], phi = SM_BALL_SLACK * phi_of(r), psi = sm_theta_g_eval(&poly, r, NULL, NULL);
+    double phi = SM_BALL_SLACK * phi_of(r), psi = sm_theta_g_eval(poly, r, NULL, NULL);
     if (ps->fixed)
         return INFINITY;
     double stuck = 0.0; /* in psi */
@@ -759,6 +757,19 @@ static double srs_sample_blocked(const sm_problem *pb, int i, double a6)
     if (stuck <= 0.0)
         return 0.0;
     return phi > 0.0 ? stuck / phi : INFINITY;
+}
+
+/* Sample i's, and with swept checks its span's middle pose's too: a span
+ * flags its first sample, and a limit passed between two samples is often
+ * passed at the middle alone. */
+static double srs_sample_blocked(const sm_problem *pb, int i, double a6)
+{
+    const sm_srs_problem *sp = pb->srs;
+    sm_theta_poly poly = sm_theta_g_coeffs(a6, pb->theta_i, pb->theta_f);
+    double rho = pose_blocked(pb, &sp->pose[i], pb->r[i], &poly);
+    if (pb->swept && i + 1 < pb->num_samples)
+        rho = fmax(rho, pose_blocked(pb, &sp->pose[pb->num_samples + i], 0.5 * (pb->r[i] + pb->r[i + 1]), &poly));
+    return rho;
 }
 
 /* With the limits as intervals the proofs cover them; rates they do not. */
