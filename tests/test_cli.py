@@ -11,7 +11,7 @@ import unittest
 
 import invalid_requests
 
-from sm_build import CASES, PLAN
+from sm_build import CASES, PLAN, SRS_CASES
 RESULT_KEYS = {"status", "message", "flags", "a6", "objective", "theta_g_initial",
                "theta_g_final", "q_initial", "q_final", "evaluations", "solve_seconds", "samples"}
 SAMPLE_KEYS = {"t", "r", "x", "y", "theta_g", "q", "qd", "qdd", "position_error", "flags"}
@@ -322,6 +322,58 @@ class BadRequests(unittest.TestCase):
         rc, out, err = run(None, path="/nonexistent/request.json")
         self.assertEqual(rc, 2)
         self.assertEqual(json.loads(out)["status"], "invalid")
+
+
+def srs_case(name):
+    with open(os.path.join(SRS_CASES, name + ".json")) as f:
+        return json.load(f)
+
+
+class SevenJoint(unittest.TestCase):
+    """The iiwa14 cases through the CLI: exit codes, the seven-joint keys,
+    determinism, overrides, and bad requests named."""
+
+    def test_cases_keys_and_exit_codes(self):
+        for name, code in {"srs-free": 0, "srs-elbow-obstacle": 0, "srs-joint-limit": 1}.items():
+            rc, out, err = run(path=os.path.join(SRS_CASES, name + ".json"))
+            self.assertEqual(rc, code, err)
+            res = json.loads(out)
+            self.assertEqual(res["robot"], "iiwa14")
+            self.assertTrue({"psi_initial", "psi_final", "q_initial", "q_final", "a6", "objective"} <= res.keys())
+            self.assertNotIn("theta_g_initial", res)
+            self.assertEqual(len(res["q_final"]), 7)
+            for s in res["samples"]:
+                self.assertTrue({"z", "orientation", "psi"} <= s.keys())
+                self.assertEqual(len(s["q"]), 7)
+                self.assertAlmostEqual(sum(v * v for v in s["orientation"]), 1.0, places=12)
+
+    def test_deterministic_and_overrides(self):
+        path = os.path.join(SRS_CASES, "srs-elbow-obstacle.json")
+        outs = [json.loads(run(None, "--solver", "ga", "--seed", "5", "--samples", "101", path=path)[1])
+                for _ in range(2)]
+        for res in outs:
+            del res["solve_seconds"]
+        self.assertEqual(outs[0], outs[1])  # every number read back to the same double
+        res = outs[0]
+        self.assertEqual(len(res["samples"]), 101)
+        rc, out, _ = run(None, "--a6", "-40", path=path)
+        self.assertEqual((rc, json.loads(out)["a6"]), (0, -40))
+
+    def test_bad_requests_name_the_field(self):
+        def bad(change, field):
+            req = srs_case("srs-elbow-obstacle")
+            change(req)
+            rc, out, err = run(req)
+            self.assertEqual(rc, 2, (field, out))
+            self.assertTrue(json.loads(out)["message"].startswith(field), (field, out))
+        bad(lambda r: r.update(q_initial=r["q_initial"][:6]), "q_initial")
+        bad(lambda r: r.update(q_final=r["q_final"] + [0.0]), "q_final")
+        bad(lambda r: r.update(robot={"d_bs": 0.36, "d_se": 0.42, "d_ew": 0.4, "d_wf": 0.126, "d_x": 1}), "robot.d_x")
+        bad(lambda r: r.update(robot="ur5"), "robot")
+        bad(lambda r: r["obstacles"].append({"kind": "box", "center": [0, 0, 1]}), "obstacles[1].half_extents")
+        bad(lambda r: r["obstacles"][0].update(radius=1e300), "obstacles[0].radius")
+        bad(lambda r: r.update(link_radius=0.1), "link_radius")
+        bad(lambda r: r["path"]["control_points"][1].pop(), "path.control_points[1]")
 
 
 if __name__ == "__main__":
