@@ -50,10 +50,22 @@ static double sample_r(const sm_request *req, int i)
     return req->timing == SM_TIMING_LINEAR ? t : t * t * t * (10.0 - 15.0 * t + 6.0 * t * t);
 }
 
+/* The path's pose at r; the ends' orientations are kept for the last arm
+ * and ends asked about (the reference FK is the checks' costliest part). */
 static sm_pose3 path_pose(const sm_request *req, double r)
 {
+    static double key[18];
+    static sm_pose3 a, b;
+    double now[18];
     sm_srs arm = arm_of(req);
-    sm_pose3 a = reference_flange(&arm, req->srs.q_initial), b = reference_flange(&arm, req->srs.q_final);
+    memcpy(now, req->srs.q_initial, 7 * sizeof *now);
+    memcpy(now + 7, req->srs.q_final, 7 * sizeof *now);
+    memcpy(now + 14, &arm, sizeof arm);
+    if (memcmp(now, key, sizeof key) != 0) {
+        a = reference_flange(&arm, req->srs.q_initial);
+        b = reference_flange(&arm, req->srs.q_final);
+        memcpy(key, now, sizeof key);
+    }
     return (sm_pose3){sm_orientation_at(&a.R, &b.R, r), bezier3(req->srs.points, req->srs.num_points, r)};
 }
 
@@ -297,10 +309,30 @@ static void random_problem(int seed, sm_request *req, sm_obstacle3 obstacles[2])
     sm_result_free(&res);
 }
 
-/* Feasibility of a6 at the samples by the independent check alone. */
+/* Whether sample i at a6 breaks a check with its angles as the IK gives
+ * them, in [-pi, pi]: the limits lie inside (-pi, pi), so an angle past
+ * one there is past it with any label. */
+static int reference_flagged_at(const sm_request *req, double psi_i, double psi_f, double a6, int i)
+{
+    double r = sample_r(req, i), raw[7];
+    sm_pose3 pose = path_pose(req, r);
+    sm_srs arm = arm_of(req);
+    sm_srs_ik(&arm, &pose, psi_at(psi_i, psi_f, a6, r), sm_srs_config_of(req->srs.q_initial), raw);
+    verdict v;
+    verdict_init(&v);
+    judge(req, &pose, psi_at(psi_i, psi_f, a6, r), raw, &v);
+    return v.unreachable || v.singular || v.limit || v.collision;
+}
+
+/* Feasibility of a6 at the samples by the independent check alone; the
+ * sample that failed last is looked at first (a quick no), then all of
+ * them in order with the angles unwrapped. */
 static int reference_feasible(const sm_request *req, double psi_i, double psi_f, double a6)
 {
+    static int last;
     double prev[7];
+    if (last < req->num_samples && reference_flagged_at(req, psi_i, psi_f, a6, last))
+        return 0;
     memcpy(prev, req->srs.q_initial, sizeof prev);
     for (int i = 0; i < req->num_samples; i++) {
         double r = sample_r(req, i);
@@ -308,8 +340,10 @@ static int reference_feasible(const sm_request *req, double psi_i, double psi_f,
         verdict v;
         verdict_init(&v);
         judge(req, &pose, psi_at(psi_i, psi_f, a6, r), prev, &v);
-        if (v.unreachable || v.singular || v.limit || v.collision)
+        if (v.unreachable || v.singular || v.limit || v.collision) {
+            last = i;
             return 0;
+        }
     }
     return 1;
 }
@@ -581,6 +615,30 @@ static void test_limits_either_way(void **state)
     sm_result_free(&rb);
     sm_json_request_free(&a);
     sm_json_request_free(&b);
+    /* Sampled coarsely, srs-joint-limit's joints pass +-pi between checked
+     * poses, where the intervals cannot see it: the search runs again on
+     * the angles, and so answers as a search on the angles alone does. */
+    for (int n = 11; n <= 31; n += 10)
+        for (int t = 0; t < 2; t++) {
+            assert_true(load_srs_case("srs-joint-limit", &a));
+            assert_true(load_srs_case("srs-joint-limit", &b));
+            a.req.num_samples = b.req.num_samples = n;
+            a.req.timing = b.req.timing = t ? SM_TIMING_LINEAR : SM_TIMING_REST_TO_REST;
+            a.req.solver = b.req.solver = SM_SOLVER_EXACT;
+            b.req.srs.joint_max[6] = 3.5; /* past pi: the angles decide throughout */
+            sm_planner_solve(planner, &a.req, &ra);
+            sm_planner_solve(planner, &b.req, &rb);
+            assert_int_equal(ra.status, rb.status);
+            assert_true(fabs(ra.a6 - rb.a6) < 1e-9);
+            for (int i = 0; i < ra.num_samples; i++)
+                for (int j = 0; j < 7; j++)
+                    if (ra.samples[i].q[j] < a.req.srs.joint_min[j] || ra.samples[i].q[j] > a.req.srs.joint_max[j])
+                        assert_true(ra.samples[i].flags & SM_FLAG_JOINT_LIMIT);
+            sm_result_free(&ra);
+            sm_result_free(&rb);
+            sm_json_request_free(&a);
+            sm_json_request_free(&b);
+        }
 }
 
 /* Velocity and acceleration limits, per joint, flag the samples past them. */
@@ -724,8 +782,48 @@ static void test_deterministic(void **state)
     assert_int_equal(a.evaluations, b.evaluations);
     for (int i = 0; i < a.num_samples; i++)
         assert_memory_equal(&a.samples[i], &b.samples[i], sizeof a.samples[i]);
+    /* a planner that last planned for the planar arm plans the same bits */
+    sm_json_request planar;
+    sm_result p;
+    assert_true(load_case("paper-I-obstacles", &planar));
+    sm_planner_solve(planner, &planar.req, &p);
+    sm_planner_solve(planner, &in.req, &b);
+    assert_memory_equal(&a.a6, &b.a6, sizeof a.a6);
+    assert_int_equal(a.evaluations, b.evaluations);
+    sm_planner *fresh = sm_planner_create();
+    sm_result c;
+    sm_planner_solve(fresh, &in.req, &c);
+    assert_memory_equal(&a.a6, &c.a6, sizeof a.a6);
+    sm_planner_destroy(fresh);
+    sm_result_free(&p);
+    sm_result_free(&c);
+    sm_json_request_free(&planar);
     sm_result_free(&a);
     sm_result_free(&b);
+    sm_json_request_free(&in);
+}
+
+/* Labels 2 pi away are the same joints: q6 given as 2 pi - |q6| keeps its
+ * global configuration (q6's sign in [-pi, pi]), and the plan starts on it. */
+static void test_wrapped_labels(void **state)
+{
+    (void)state;
+    sm_json_request in;
+    sm_result res;
+    assert_true(load_srs_case("srs-elbow-obstacle", &in));
+    in.req.has_joint_limits = 0;
+    in.req.robot = SM_ROBOT_SRS; /* its lengths are the iiwa14's, set from the case */
+    in.req.srs.q_initial[5] += SM_TWO_PI;
+    in.req.srs.q_final[5] += SM_TWO_PI;
+    in.req.solver = SM_SOLVER_EXACT;
+    sm_planner_solve(planner, &in.req, &res);
+    assert_int_equal(res.status, SM_OK);
+    assert_int_equal(res.goal, SM_GOAL_REACHED);
+    for (int j = 0; j < 7; j++) {
+        assert_true(fabs(res.samples[0].q[j] - in.req.srs.q_initial[j]) < 1e-3);
+        assert_true(fabs(res.q_final[j] - in.req.srs.q_final[j]) < 1e-3);
+    }
+    sm_result_free(&res);
     sm_json_request_free(&in);
 }
 
@@ -809,6 +907,7 @@ int main(void)
         cmocka_unit_test(test_box_and_hull),
         cmocka_unit_test(test_spline_path),
         cmocka_unit_test(test_deterministic),
+        cmocka_unit_test(test_wrapped_labels),
         cmocka_unit_test(test_bad_input),
     };
     return cmocka_run_group_tests(tests, setup, teardown);

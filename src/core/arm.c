@@ -17,6 +17,8 @@ int sm_samples_evaluate(const sm_problem *pb, double a6, sm_sample *samples, int
 
 double sm_trajectory_violation(const sm_problem *pb, double a6) { return pb->model->violation(pb, a6); }
 
+double sm_sample_violation(const sm_problem *pb, int i, double a6) { return pb->model->sample_violation(pb, i, a6); }
+
 int sm_sample_ball(const sm_problem *pb, int i, double a6, double rho) { return pb->model->sample_ball(pb, i, a6, rho); }
 int sm_span_ball(const sm_problem *pb, int i, double a6, double rho) { return pb->model->span_ball(pb, i, a6, rho); }
 

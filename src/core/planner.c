@@ -368,15 +368,18 @@ static void describe_flags(const sm_result *res, char *buf, size_t len)
 }
 
 /* A seven-joint plan keeps q_initial's global configuration, q_final's too
- * (validated), so it reaches q_final or the same pose with other labels. */
+ * (validated), so it ends on q_final or on the same pose with other labels,
+ * up to what pose_tolerance lets FK(q_final) differ from the path's end;
+ * anything further (0.05 rad) is not q_final. */
 static sm_goal_match srs_goal_of(const double q_end[7], const double q_final[7], int turns[7])
 {
-    int wrapped = 0;
+    int wrapped = 0, other = 0;
     for (int j = 0; j < 7; j++) {
         turns[j] = (int)nearbyint((q_end[j] - q_final[j]) / SM_TWO_PI);
         wrapped |= turns[j] != 0;
+        other |= !(fabs(q_end[j] - q_final[j] - SM_TWO_PI * turns[j]) <= 0.05);
     }
-    return wrapped ? SM_GOAL_WRAPPED : SM_GOAL_REACHED;
+    return other ? SM_GOAL_OTHER_BRANCH : wrapped ? SM_GOAL_WRAPPED : SM_GOAL_REACHED;
 }
 
 static void describe_turns(const int *turns, int n, char *buf, size_t len)
@@ -407,6 +410,12 @@ static void summarise(const sm_problem *pb, const sm_request *req, int searched,
         else
             snprintf(res->message, sizeof res->message, "a6 = %.9g is infeasible: %s", res->a6,
                      detail);
+    } else if (res->goal == SM_GOAL_OTHER_BRANCH && pb->srs) {
+        res->status = SM_INFEASIBLE;
+        snprintf(res->message, sizeof res->message,
+                 "q_final: not reached: the plan ends at q = (%.6g, %.6g, %.6g, %.6g, %.6g, %.6g, %.6g), more than "
+                 "0.05 rad from it in some joint", res->q_final[0], res->q_final[1], res->q_final[2], res->q_final[3],
+                 res->q_final[4], res->q_final[5], res->q_final[6]);
     } else if (res->goal == SM_GOAL_OTHER_BRANCH) {
         res->status = SM_INFEASIBLE;
         snprintf(res->message, sizeof res->message,
@@ -568,25 +577,57 @@ void sm_planner_progress(const sm_planner *pl, sm_progress_fn *fn, void **ctx)
     *ctx = pl->progress_ctx;
 }
 
+/* The request's solver's a6, with its evaluations added to *evaluations. */
+static sm_status search(sm_planner *pl, const sm_request *req, double *a6, long *evaluations)
+{
+    long used = 0;
+    if (req->solver == SM_SOLVER_FIXED) {
+        *a6 = req->a6;
+        used = 1;
+    } else if (req->solver == SM_SOLVER_EXACT) {
+        sm_exact_outcome ex;
+        sm_exact_minimize(&pl->prob, req->ga.a6_min, req->ga.a6_max, req->scan_resolution, &ex);
+        *a6 = ex.a6;
+        used = ex.evaluations;
+    } else if (solve_ga(pl, req, a6, &used) != SM_OK) {
+        return SM_INTERNAL;
+    }
+    *evaluations += used;
+    return SM_OK;
+}
+
+/* A seven-joint search on the limits' psi intervals can miss a joint that
+ * passes +-pi, and so its limits, between two checked poses; the plan's
+ * unwrapped angles then flag it.  When the search's own test passed what
+ * the plan flags, the search runs once more on the angles themselves (no
+ * map: it needs the intervals). */
+static int search_again_on_angles(sm_planner *pl, const sm_request *req, double a6, sm_result *res)
+{
+    sm_problem *pb = &pl->prob;
+    if (!pb->srs || !pb->srs->limits_by_intervals || req->solver == SM_SOLVER_FIXED ||
+        !(res->flags & SM_FLAG_JOINT_LIMIT) || sm_trajectory_evaluate(pb, a6, NULL, 0, NULL) != 0)
+        return 0;
+    pb->srs->limits_by_intervals = 0;
+    pb->map = NULL;
+    pl->probe_start = 0;
+    sm_result_free(res);
+    memset(res, 0, sizeof *res);
+    return 1;
+}
+
 sm_status sm_planner_solve_plain(sm_planner *pl, const sm_request *req, sm_result *res)
 {
     double start = sm_seconds_now(), a6 = 0.0;
     long evaluations = 0;
     if (setup(pl, req, res) != SM_OK)
         return res->status;
-    if (req->solver == SM_SOLVER_FIXED) {
-        a6 = req->a6;
-        evaluations = 1;
-    } else if (req->solver == SM_SOLVER_EXACT) {
-        sm_exact_outcome ex;
-        sm_exact_minimize(&pl->prob, req->ga.a6_min, req->ga.a6_max, req->scan_resolution, &ex);
-        a6 = ex.a6;
-        evaluations = ex.evaluations;
-    } else if (solve_ga(pl, req, &a6, &evaluations) != SM_OK) {
-        snprintf(res->message, sizeof res->message, "out of memory");
-        return res->status = SM_INTERNAL;
-    }
-    finish(pl, req, a6, req->solver != SM_SOLVER_FIXED, res);
+    do {
+        if (search(pl, req, &a6, &evaluations) != SM_OK) {
+            snprintf(res->message, sizeof res->message, "out of memory");
+            return res->status = SM_INTERNAL;
+        }
+        finish(pl, req, a6, req->solver != SM_SOLVER_FIXED, res);
+    } while (search_again_on_angles(pl, req, a6, res));
     res->solver = req->solver;
     res->evaluations = evaluations;
     if (req->feasible_intervals)

@@ -366,7 +366,7 @@ static sm_status validate_planar(const sm_request *req, char *msg, size_t len)
         FAIL("q_initial: must be finite, within +-%g rad", MAX_ANGLE);
     if (!all_within(req->q_final, 3, MAX_ANGLE))
         FAIL("q_final: must be finite, within +-%g rad", MAX_ANGLE);
-    return sm_obstacles_validate(req->obstacles, req->num_obstacles, msg, len);
+    return SM_OK;
 }
 
 static sm_status validate_planar_poses(const sm_request *req, char *msg, size_t len)
@@ -401,6 +401,8 @@ sm_status sm_request_validate(const sm_request *req, char *msg, size_t len)
         FAIL("duration: \"auto\" needs velocity_limits or acceleration_limits to bound it");
     if (!req->auto_duration && !(req->duration >= 1e-6 && req->duration <= 1e6))
         FAIL("duration: must be 1e-6 to 1e6 s, got %g", req->duration);
+    if (planar && (st = sm_obstacles_validate(req->obstacles, req->num_obstacles, msg, len)) != SM_OK)
+        return st;
     if ((st = validate_solver(req, msg, len)) != SM_OK)
         return st;
     if ((st = validate_ga(&req->ga, msg, len)) != SM_OK)

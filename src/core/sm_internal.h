@@ -47,7 +47,8 @@ typedef struct {
 
 extern const sm_srs SM_IIWA14, SM_IIWA7;
 
-/* The global configuration: the signs of q2, q4 and q6, each +1 or -1. */
+/* The global configuration: the signs of q2, q4 and q6 (taken in [-pi,
+ * pi]), each +1 or -1. */
 typedef struct {
     int gc2, gc4, gc6;
 } sm_srs_config;
@@ -397,6 +398,7 @@ struct sm_arm_model {
     int (*evaluate)(const sm_problem *prob, double a6, sm_sample *samples, int give_up_after, unsigned *flags,
                     int swept);
     double (*violation)(const sm_problem *prob, double a6); /* sm_trajectory_violation */
+    double (*sample_violation)(const sm_problem *prob, int i, double a6); /* sm_sample_violation */
     /* The map's proofs (sm_sample_ball and the rest, below) and whether
      * they hold for the problem at all (what its limits allow). */
     int (*sample_ball)(const sm_problem *prob, int i, double a6, double rho);
@@ -413,6 +415,7 @@ extern const sm_arm_model SM_PLANAR_MODEL, SM_SRS_MODEL;
 int sm_planar_samples_evaluate(const sm_problem *prob, double a6, sm_sample *samples, int give_up_after,
                                unsigned *flags);
 double sm_planar_violation(const sm_problem *prob, double a6);
+double sm_planar_sample_violation(const sm_problem *prob, int i, double a6);
 int sm_planar_sample_ball(const sm_problem *prob, int i, double a6, double rho);
 double sm_planar_sample_radius(const sm_problem *prob, int i, double a6, double rho_max);
 double sm_planar_sample_blocked(const sm_problem *prob, int i, double a6);

@@ -53,9 +53,13 @@ void sm_srs_fk(const sm_srs *arm, const double q[7], sm_srs_skeleton *out)
 
 static double sign_of(double v) { return v < 0.0 ? -1.0 : 1.0; }
 
+/* The signs of the angles as the IK gives them, in [-pi, pi]: a label 2 pi
+ * away is the same joint (q6 = 2 pi - 1 is -1). */
+static double wrapped_sign(double q) { return sign_of(remainder(q, 2.0 * SM_PI)); }
+
 sm_srs_config sm_srs_config_of(const double q[7])
 {
-    return (sm_srs_config){(int)sign_of(q[1]), (int)sign_of(q[3]), (int)sign_of(q[5])};
+    return (sm_srs_config){(int)wrapped_sign(q[1]), (int)wrapped_sign(q[3]), (int)wrapped_sign(q[5])};
 }
 
 /* acos with rounding past +-1 taken back, and NaN kept (fmin would drop it). */
@@ -340,7 +344,7 @@ double sm_srs_arm_angle(const sm_srs *arm, const double q[7])
     if (!(L > 0.0)) /* the wrist on the shoulder: no axis, no arm angle */
         return 0.0;
     sm_vec3 u = sm_v3_scale(x, 1.0 / L);
-    reference_arm(arm, x, (int)sign_of(q[3]), &q1_ref, &q2_ref);
+    reference_arm(arm, x, (int)wrapped_sign(q[3]), &q1_ref, &q2_ref);
     sm_mat3 a = joint_rotation(0, q1_ref), b = joint_rotation(1, q2_ref), R02 = sm_m3_mul(&a, &b);
     sm_vec3 v_ref = normal_part(sm_v3_scale(sm_m3_column(&R02, 2), arm->d_se), u);
     sm_vec3 v = normal_part(sm_v3_sub(sk.elbow, sk.shoulder), u);

@@ -138,7 +138,7 @@ static void pose_setup(const sm_problem *pb, sm_srs_problem *sp, double r, sm_sr
     sm_vec3 x = sm_v3_sub(ps->wrist, sp->shoulder);
     double L = sqrt(sm_v3_dot(x, x));
     ps->fixed = fabs(f.c4) <= 1.0 ? 0u : SM_FLAG_UNREACHABLE;
-    if (!ps->fixed && (fabs(f.q4) < SM_SRS_SINGULAR || !(hypot(x.x, x.y) >= SM_SRS_SINGULAR * L)))
+    if (!ps->fixed && (fabs(f.q4) < SM_SRS_SINGULAR || !(L > 0.0) || !(hypot(x.x, x.y) >= SM_SRS_SINGULAR * L)))
         ps->fixed = SM_FLAG_SINGULAR;
     sm_capsule3 base = base_link(sp), hand = hand_link(sp, ps);
     if (link_hits(sp, &base) || link_hits(sp, &hand))
@@ -157,7 +157,8 @@ static int pose_intervals(sm_srs_problem *sp, sm_srs_pose *ps)
                                    SM_SRS_MAX_LIMIT_INTERVALS, &truncated);
     if (truncated || !grow((void **)&sp->intervals, &sp->interval_capacity, sp->num_intervals + n, sizeof *v))
         return 0;
-    memcpy(sp->intervals + sp->num_intervals, v, sizeof *v * (size_t)n);
+    if (n > 0) /* none: the list may still be NULL */
+        memcpy(sp->intervals + sp->num_intervals, v, sizeof *v * (size_t)n);
     ps->first_interval = sp->num_intervals;
     ps->num_intervals = n;
     sp->num_intervals += n;
@@ -532,6 +533,26 @@ static int srs_evaluate(const sm_problem *pb, double a6, sm_sample *samples, int
  * and how far psi is from the joint limits' intervals, or a joint past
  * its limit (times the arm's length).  Zero where no sample is flagged,
  * SINGULAR aside. */
+/* Sample i's terms that need no joint angle: reach, collisions and (as
+ * intervals) the limits; the map's measure at a region's edge. */
+static double pose_violation(const sm_problem *pb, const sm_srs_pose *ps, double psi)
+{
+    const sm_srs_problem *sp = pb->srs;
+    sm_vec3 e = elbow_at(ps, sin(psi), cos(psi));
+    sm_capsule3 upper = {sp->shoulder, e, sp->radius[1]}, fore = {e, ps->wrist, sp->radius[2]};
+    double worst = fmax(0.0, fabs(ps->c4) - 1.0) * sp->reach;
+    worst = fmax(worst, fmax(ps->fixed_depth, fmax(link_depth(sp, &upper), link_depth(sp, &fore))));
+    if (pb->has_joint_limits && sp->limits_by_intervals)
+        worst = fmax(worst, sp->reach * psi_excess(sp, ps, psi));
+    return worst;
+}
+
+static double srs_sample_violation(const sm_problem *pb, int i, double a6)
+{
+    sm_theta_poly poly = sm_theta_g_coeffs(a6, pb->theta_i, pb->theta_f);
+    return pose_violation(pb, &pb->srs->pose[i], sm_theta_g_eval(&poly, pb->r[i], NULL, NULL));
+}
+
 static double srs_violation(const sm_problem *pb, double a6)
 {
     const sm_srs_problem *sp = pb->srs;
@@ -541,13 +562,8 @@ static double srs_violation(const sm_problem *pb, double a6)
     for (int i = 0; i < pb->num_samples; i++) {
         const sm_srs_pose *ps = &sp->pose[i];
         double psi = sm_theta_g_eval(&poly, pb->r[i], NULL, NULL);
-        sm_vec3 e = elbow_at(ps, sin(psi), cos(psi));
-        sm_capsule3 upper = {sp->shoulder, e, sp->radius[1]}, fore = {e, ps->wrist, sp->radius[2]};
-        worst = fmax(worst, fmax(0.0, fabs(ps->c4) - 1.0) * sp->reach);
-        worst = fmax(worst, fmax(ps->fixed_depth, fmax(link_depth(sp, &upper), link_depth(sp, &fore))));
-        if (pb->has_joint_limits && sp->limits_by_intervals) {
-            worst = fmax(worst, sp->reach * psi_excess(sp, ps, psi));
-        } else if (pb->has_joint_limits) {
+        worst = fmax(worst, pose_violation(pb, ps, psi));
+        if (pb->has_joint_limits && !sp->limits_by_intervals) {
             joints_near(sp, &ps->flange, psi, prev, q);
             for (int j = 0; j < 7; j++)
                 worst = fmax(worst, sp->reach * fmax(sp->joint_min[j] - q[j], q[j] - sp->joint_max[j]));
@@ -622,11 +638,15 @@ static int pose_ball(const sm_problem *pb, const sm_srs_pose *ps, double psi, do
 
 static double phi_of(double r) { return fabs(r * r * r * (r - 1.0) * (r - 1.0) * (r - 1.0)); }
 
+/* How far psi at r moves within rho of a6, with an absolute margin above
+ * psi's own rounding, which a relative slack alone misses for small balls. */
+static double swing(double r, double rho) { return rho > 0.0 ? SM_BALL_SLACK * phi_of(r) * rho + 1e-12 : 0.0; }
+
 static int srs_sample_ball(const sm_problem *pb, int i, double a6, double rho)
 {
     sm_theta_poly poly = sm_theta_g_coeffs(a6, pb->theta_i, pb->theta_f);
     double r = pb->r[i];
-    return pose_ball(pb, &pb->srs->pose[i], sm_theta_g_eval(&poly, r, NULL, NULL), SM_BALL_SLACK * phi_of(r) * rho, 1);
+    return pose_ball(pb, &pb->srs->pose[i], sm_theta_g_eval(&poly, r, NULL, NULL), swing(r, rho), 1);
 }
 
 /* A span over the ball: its ends' and middle's own checks, and the sweeps
@@ -640,7 +660,7 @@ static int srs_span_ball(const sm_problem *pb, int i, double a6, double rho)
     double r[3] = {pb->r[i], 0.5 * (pb->r[i] + pb->r[i + 1]), pb->r[i + 1]}, psi[3], d[3];
     for (int k = 0; k < 3; k++) {
         psi[k] = sm_theta_g_eval(&poly, r[k], NULL, NULL);
-        d[k] = SM_BALL_SLACK * phi_of(r[k]) * rho;
+        d[k] = swing(r[k], rho);
     }
     if (!pose_ball(pb, a, psi[0], d[0], !sweeps) || !pose_ball(pb, b, psi[2], d[2], !sweeps) ||
         !pose_ball(pb, m, psi[1], d[1], !sweeps))
@@ -779,5 +799,6 @@ static int srs_map_applies(const sm_problem *pb)
            (!pb->has_joint_limits || pb->srs->limits_by_intervals);
 }
 
-const sm_arm_model SM_SRS_MODEL = {"psi", 7, srs_evaluate, srs_violation, srs_sample_ball, srs_span_ball,
+const sm_arm_model SM_SRS_MODEL = {"psi", 7, srs_evaluate, srs_violation, srs_sample_violation, srs_sample_ball,
+                                   srs_span_ball,
                                    srs_sample_radius, srs_span_radius, srs_sample_blocked, srs_map_applies};

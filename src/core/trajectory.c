@@ -442,7 +442,7 @@ static double rate_excess(const sm_problem *pb, const sm_sample *s)
     return excess;
 }
 
-double sm_sample_violation(const sm_problem *pb, int i, double a6)
+double sm_planar_sample_violation(const sm_problem *pb, int i, double a6)
 {
     sm_theta_poly poly = sm_theta_g_coeffs(a6, pb->theta_i, pb->theta_f);
     sm_wrist ws = sm_solve_wrist(pb, pb->p[i], sm_theta_g_eval(&poly, pb->r[i], NULL, NULL));
