@@ -737,7 +737,24 @@ static void test_box_and_hull(void **state)
     sm_json_request_free(&b);
 }
 
-/* Through the natural spline's waypoints, by their 3-D chord-length knots. */
+/* The natural cubic spline through four values at knots u, in its
+ * textbook form: second derivatives M1, M2 from the two continuity
+ * equations (M0 = M3 = 0), then each piece from its ends' values and M. */
+static double natural_spline4(const double y[4], const double u[4], double x)
+{
+    double h[3] = {u[1] - u[0], u[2] - u[1], u[3] - u[2]};
+    double b1 = 6.0 * ((y[2] - y[1]) / h[1] - (y[1] - y[0]) / h[0]);
+    double b2 = 6.0 * ((y[3] - y[2]) / h[2] - (y[2] - y[1]) / h[1]);
+    double a11 = 2.0 * (h[0] + h[1]), a12 = h[1], a22 = 2.0 * (h[1] + h[2]), det = a11 * a22 - a12 * a12;
+    double M[4] = {0.0, (b1 * a22 - a12 * b2) / det, (a11 * b2 - a12 * b1) / det, 0.0};
+    int j = x < u[1] ? 0 : x < u[2] ? 1 : 2;
+    double hj = h[j], l = u[j + 1] - x, rgt = x - u[j];
+    return M[j] * l * l * l / (6.0 * hj) + M[j + 1] * rgt * rgt * rgt / (6.0 * hj) +
+           (y[j] / hj - M[j] * hj / 6.0) * l + (y[j + 1] / hj - M[j + 1] * hj / 6.0) * rgt;
+}
+
+/* Through the natural spline's waypoints, by their 3-D chord-length knots:
+ * every sample's flange on the spline written out here. */
 static void test_spline_path(void **state)
 {
     (void)state;
@@ -759,9 +776,14 @@ static void test_spline_path(void **state)
     for (int k = 0; k < 4; k++)
         assert_true(dist3(sm_path3_eval(&path, knot[k] / total), w[k]) < 1e-12);
     sm_srs arm = arm_of(&in.req);
+    double u[4], xs[4], ys[4], zs[4];
+    for (int k = 0; k < 4; k++)
+        u[k] = knot[k] / total, xs[k] = w[k].x, ys[k] = w[k].y, zs[k] = w[k].z;
     for (int i = 0; i < res.num_samples; i++) {
-        sm_vec3 at = reference_flange(&arm, res.samples[i].q).p;
-        assert_true(dist3(at, sm_path3_eval(&path, res.samples[i].r)) < 1e-9);
+        double r = res.samples[i].r;
+        sm_vec3 want = {natural_spline4(xs, u, r), natural_spline4(ys, u, r), natural_spline4(zs, u, r)};
+        assert_true(dist3(reference_flange(&arm, res.samples[i].q).p, want) < 1e-9);
+        assert_true(dist3((sm_vec3){res.samples[i].x, res.samples[i].y, res.samples[i].z}, want) < 1e-12);
     }
     sm_result_free(&res);
     sm_json_request_free(&in);
