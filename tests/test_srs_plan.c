@@ -809,6 +809,7 @@ static void test_deterministic(void **state)
     sm_result p;
     assert_true(load_case("paper-I-obstacles", &planar));
     sm_planner_solve(planner, &planar.req, &p);
+    sm_result_free(&b);
     sm_planner_solve(planner, &in.req, &b);
     assert_memory_equal(&a.a6, &b.a6, sizeof a.a6);
     assert_int_equal(a.evaluations, b.evaluations);
