@@ -599,15 +599,16 @@ static sm_status search(sm_planner *pl, const sm_request *req, double *a6, long 
 /* A seven-joint search on the limits' psi intervals can miss a joint that
  * passes +-pi, and so its limits, between two checked poses; the plan's
  * unwrapped angles then flag it.  When the search's own test passed what
- * the plan flags, the search runs once more on the angles themselves (no
- * map: it needs the intervals). */
+ * the plan flags, the search runs once more checking the unwrapped angles
+ * as well (the intervals first, a quick no), without the map, whose
+ * proofs do not cover them. */
 static int search_again_on_angles(sm_planner *pl, const sm_request *req, double a6, sm_result *res)
 {
     sm_problem *pb = &pl->prob;
-    if (!pb->srs || !pb->srs->limits_by_intervals || req->solver == SM_SOLVER_FIXED ||
+    if (!pb->srs || !pb->srs->limits_by_intervals || pb->srs->limits_unwrapped || req->solver == SM_SOLVER_FIXED ||
         !(res->flags & SM_FLAG_JOINT_LIMIT) || sm_trajectory_evaluate(pb, a6, NULL, 0, NULL) != 0)
         return 0;
-    pb->srs->limits_by_intervals = 0;
+    pb->srs->limits_unwrapped = 1;
     pb->map = NULL;
     pl->probe_start = 0;
     sm_result_free(res);

@@ -449,6 +449,7 @@ sm_vec3 sm_path3_eval(const sm_path3 *path, double r);
 /* One pose of the path: all that does not depend on psi. */
 typedef struct {
     sm_pose3 flange;
+    sm_srs_form form; /* the joints as functions of psi */
     sm_vec3 wrist;
     /* E(psi) = S + elbow[0] sin psi + elbow[1] cos psi + elbow[2]; cos q2 is
      * its z over d_se, and cos q6 = R47[2][2] is cos_q6 likewise. */
@@ -471,6 +472,10 @@ struct sm_srs_problem {
      * of them inside (-pi, pi), where an angle within them needs no
      * unwrapping), else on the unwrapped angles. */
     int limits_by_intervals;
+    /* Set when a plan found its unwrapped angles past a limit the
+     * intervals passed (a joint through +-pi between checked poses): the
+     * search then checks the unwrapped angles too, the intervals first. */
+    int limits_unwrapped;
     double q_initial[7], joint_min[7], joint_max[7], velocity_max[7], acceleration_max[7];
     sm_mat3 R_i, R_f; /* the orientation path's ends */
     sm_path3 path;

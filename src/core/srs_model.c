@@ -8,7 +8,9 @@
  * line between them, E(psi) = S + e1 sin psi + e2 cos psi + e3, so a
  * candidate's collisions need neither IK nor FK.  The joint limits are
  * closed-form psi intervals per pose (srs.c), when every limit lies inside
- * (-pi, pi): there an angle within its limits is within them unwrapped too.
+ * (-pi, pi): there an angle within its limits is within them unwrapped too,
+ * unless it passed +-pi between two checked poses, which the plan's
+ * unwrapped angles show (planner.c then has the search check them too).
  *
  * Between samples (swept checks) each span is checked at its middle pose,
  * and each moving link as the hull of its capsules at the span's ends,
@@ -124,8 +126,8 @@ static void pose_setup(const sm_problem *pb, sm_srs_problem *sp, double r, sm_sr
     const sm_srs *arm = &sp->arm;
     ps->flange.p = sm_path3_eval(&sp->path, r);
     ps->flange.R = sm_orientation_at(&sp->R_i, &sp->R_f, r);
-    sm_srs_form f;
-    sm_srs_form_of(arm, &ps->flange, sp->gc.gc4, &f);
+    sm_srs_form_of(arm, &ps->flange, sp->gc.gc4, &ps->form);
+    const sm_srs_form f = ps->form;
     ps->wrist = sm_v3_sub(ps->flange.p, sm_v3_scale(sm_m3_column(&ps->flange.R, 2), arm->d_wf));
     for (int k = 0; k < 3; k++) {
         ps->elbow[k] = sm_v3_scale(sm_m3_column(&f.r03[k], 1), arm->d_se);
@@ -214,6 +216,7 @@ static void arm_setup(sm_problem *pb, sm_srs_problem *sp, const sm_request *req)
     memcpy(sp->velocity_max, in->velocity_max, sizeof sp->velocity_max);
     memcpy(sp->acceleration_max, in->acceleration_max, sizeof sp->acceleration_max);
     sp->limits_by_intervals = req->has_joint_limits;
+    sp->limits_unwrapped = 0;
     for (int j = 0; j < 7; j++)
         if (!(sp->joint_min[j] > -SM_PI && sp->joint_max[j] < SM_PI))
             sp->limits_by_intervals = 0;
@@ -294,13 +297,10 @@ static unsigned pose_flags(const sm_problem *pb, const sm_srs_pose *ps, double p
     return f;
 }
 
-/* The joints at pose ps and psi, each carried to the turn nearest near's. */
-static void joints_near(const sm_srs_problem *sp, const sm_pose3 *flange, double psi, const double near[7],
-                        double q[7])
+/* The joints of form f at psi, each carried to the turn nearest near's. */
+static void joints_near(const sm_srs_problem *sp, const sm_srs_form *f, double psi, const double near[7], double q[7])
 {
-    sm_srs_form f;
-    sm_srs_form_of(&sp->arm, flange, sp->gc.gc4, &f);
-    sm_srs_joints_at(&f, psi, sp->gc, q);
+    sm_srs_joints_at(f, psi, sp->gc, q);
     for (int j = 0; j < 7; j++)
         q[j] += sm_nearest_turn(near[j], q[j]);
 }
@@ -326,7 +326,9 @@ static void joint_derivs(const sm_problem *pb, const sm_theta_poly *poly, double
     for (int k = 0; k < 2; k++) {
         double rk = r + (k ? h : -h);
         sm_pose3 flange = {sm_orientation_at(&sp->R_i, &sp->R_f, rk), sm_path3_eval(&sp->path, rk)};
-        joints_near(sp, &flange, sm_theta_g_eval(poly, rk, NULL, NULL), q, side[k]);
+        sm_srs_form f;
+        sm_srs_form_of(&sp->arm, &flange, sp->gc.gc4, &f);
+        joints_near(sp, &f, sm_theta_g_eval(poly, rk, NULL, NULL), q, side[k]);
     }
     for (int j = 0; j < 7; j++) {
         q_d[j] = (side[1][j] - side[0][j]) / (2.0 * h);
@@ -401,7 +403,7 @@ static unsigned sample_flags(const sm_problem *pb, const sm_theta_poly *poly, in
     /* the intervals decide a search; angles, once computed, are checked
      * unwrapped too, as a controller will run them (a joint past +-pi
      * between two samples is within its interval again after it) */
-    joints_near(sp, &sp->pose[i].flange, psi, prev, q);
+    joints_near(sp, &sp->pose[i].form, psi, prev, q);
     f |= limit_flags(pb, q);
     if (fill || pb->has_velocity_limits || pb->has_acceleration_limits) {
         sm_sample scratch, *s = fill ? fill : &scratch;
@@ -434,7 +436,7 @@ static unsigned span_flags(const sm_problem *pb, const sm_theta_poly *poly, int 
         f = (f & ~(unsigned)SM_FLAG_COLLISION) | SM_FLAG_SWEPT_COLLISION;
     if (qa) {
         double q[7];
-        joints_near(sp, &m->flange, psi, qa, q);
+        joints_near(sp, &m->form, psi, qa, q);
         f |= limit_flags(pb, q);
     }
     if (!sweeps)
@@ -461,11 +463,11 @@ static unsigned probe_at(const sm_problem *pb, const sm_theta_poly *poly, int i,
 }
 
 /* Whether the angles themselves are needed: output, rates, or limits
- * the intervals do not hold. */
+ * the intervals do not hold (alone). */
 static int needs_angles(const sm_problem *pb, const sm_sample *samples)
 {
     return samples || pb->has_velocity_limits || pb->has_acceleration_limits ||
-           (pb->has_joint_limits && !pb->srs->limits_by_intervals);
+           (pb->has_joint_limits && (!pb->srs->limits_by_intervals || pb->srs->limits_unwrapped));
 }
 
 /* A feasibility probe needs no angles, so it may visit the samples in any
@@ -497,8 +499,13 @@ static int srs_evaluate(const sm_problem *pb, double a6, sm_sample *samples, int
         return pb->num_samples; /* the deadline's pessimistic answer */
     sm_theta_poly poly = sm_theta_g_coeffs(a6, pb->theta_i, pb->theta_f);
     int n = pb->num_samples, angles = needs_angles(pb, samples), violations = 0;
-    if (!angles && !flags && give_up_after == 0 && pb->probe_start)
-        return probe(pb, &poly, swept);
+    /* A probe's no stands whatever else is checked: a search that needs
+     * the angles takes it first, and goes on to them only past it. */
+    if (!samples && !flags && give_up_after == 0 && pb->probe_start) {
+        int hit = probe(pb, &poly, swept);
+        if (hit || !angles)
+            return hit;
+    }
     /* a search with swept checks leaves the samples' links to the sweeps */
     int collide = !swept || samples || flags;
     double q[2][7];
@@ -563,8 +570,8 @@ static double srs_violation(const sm_problem *pb, double a6)
         const sm_srs_pose *ps = &sp->pose[i];
         double psi = sm_theta_g_eval(&poly, pb->r[i], NULL, NULL);
         worst = fmax(worst, pose_violation(pb, ps, psi));
-        if (pb->has_joint_limits && !sp->limits_by_intervals) {
-            joints_near(sp, &ps->flange, psi, prev, q);
+        if (pb->has_joint_limits && (!sp->limits_by_intervals || sp->limits_unwrapped)) {
+            joints_near(sp, &ps->form, psi, prev, q);
             for (int j = 0; j < 7; j++)
                 worst = fmax(worst, sp->reach * fmax(sp->joint_min[j] - q[j], q[j] - sp->joint_max[j]));
             memcpy(prev, q, sizeof prev);
