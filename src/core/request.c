@@ -140,10 +140,6 @@ void sm_result_free(sm_result *res)
 
 #define FAIL(...) return snprintf(msg, len, __VA_ARGS__), SM_INVALID
 
-/* Magnitudes past these overflow somewhere (squared lengths, sums of
- * angles) long before they mean anything for an arm. */
-#define MAX_LENGTH 1e6
-#define MAX_ANGLE 1e3
 #define MAX_A6 1e6
 /* Work one request may ask for, in sample evaluations weighted by what the
  * obstacles add to a sample (see request_work): about two minutes on the
@@ -153,26 +149,25 @@ void sm_result_free(sm_result *res)
  * three GA runs over the ends, and all of it again on the other branch. */
 #define REPAIR_PLANS 16.0
 
-static int within(double v, double limit) { return fabs(v) <= limit; } /* false for NaN */
 
 static int all_within(const double *v, int n, double limit)
 {
     for (int i = 0; i < n; i++)
-        if (!within(v[i], limit))
+        if (!sm_within(v[i], limit))
             return 0;
     return 1;
 }
 
-static int point_within(sm_vec2 p) { return within(p.x, MAX_LENGTH) && within(p.y, MAX_LENGTH); }
+static int point_within(sm_vec2 p) { return sm_within(p.x, SM_MAX_LENGTH) && sm_within(p.y, SM_MAX_LENGTH); }
 
 static sm_status validate_obstacle(const sm_obstacle *o, int i, char *msg, size_t len)
 {
     char why[160];
     if (o->kind == SM_OBSTACLE_CIRCLE) {
         if (!point_within(o->center))
-            FAIL("obstacles[%d].center: must be finite, at most %g in size", i, MAX_LENGTH);
-        if (!within(o->radius, MAX_LENGTH) || o->radius <= 0.0)
-            FAIL("obstacles[%d].radius: must be > 0 and at most %g, got %g", i, MAX_LENGTH, o->radius);
+            FAIL("obstacles[%d].center: must be finite, at most %g in size", i, SM_MAX_LENGTH);
+        if (!sm_within(o->radius, SM_MAX_LENGTH) || o->radius <= 0.0)
+            FAIL("obstacles[%d].radius: must be > 0 and at most %g, got %g", i, SM_MAX_LENGTH, o->radius);
         return SM_OK;
     }
     if (o->kind != SM_OBSTACLE_POLYGON)
@@ -182,7 +177,7 @@ static sm_status validate_obstacle(const sm_obstacle *o, int i, char *msg, size_
              o->num_vertices);
     for (int k = 0; k < o->num_vertices; k++)
         if (!point_within(o->vertices[k]))
-            FAIL("obstacles[%d].vertices[%d]: must be finite, at most %g in size", i, k, MAX_LENGTH);
+            FAIL("obstacles[%d].vertices[%d]: must be finite, at most %g in size", i, k, SM_MAX_LENGTH);
     if (!sm_polygon_is_convex(o->vertices, o->num_vertices, why, sizeof why))
         FAIL("obstacles[%d].vertices: %s", i, why);
     return SM_OK;
@@ -216,9 +211,9 @@ static sm_status validate_ga(const sm_ga_params *ga, char *msg, size_t len)
         FAIL("ga.selection_rate: must be in (0, 1], got %g", ga->selection_rate);
     if (!(ga->mutation_rate >= 0.0 && ga->mutation_rate <= 1.0))
         FAIL("ga.mutation_rate: must be in [0, 1], got %g", ga->mutation_rate);
-    if (!within(ga->a6_max, MAX_A6) && within(ga->a6_min, MAX_A6))
+    if (!sm_within(ga->a6_max, MAX_A6) && sm_within(ga->a6_min, MAX_A6))
         FAIL("ga.a6_max: a6_min < a6_max, both within +-%g, got %g", MAX_A6, ga->a6_max);
-    if (!within(ga->a6_min, MAX_A6) || !(ga->a6_min < ga->a6_max))
+    if (!sm_within(ga->a6_min, MAX_A6) || !(ga->a6_min < ga->a6_max))
         FAIL("ga.a6_min: a6_min < a6_max, both within +-%g, got %g", MAX_A6, ga->a6_min);
     return SM_OK;
 }
@@ -230,7 +225,7 @@ static sm_status validate_solver(const sm_request *req, char *msg, size_t len)
         FAIL("solver: unknown solver %d", (int)req->solver);
     if (req->solver != SM_SOLVER_FIXED)
         return SM_OK;
-    if (!within(req->a6, MAX_A6))
+    if (!sm_within(req->a6, MAX_A6))
         FAIL("a6: must be finite, within +-%g, got %g", MAX_A6, req->a6);
     /* A repair searches the ends together with a6; a fixed a6 leaves it
      * nothing to search with, so asking for both is a contradiction. */
@@ -302,7 +297,7 @@ static sm_status validate_path(const sm_request *req, char *msg, size_t len)
              SM_MAX_CONTROL_POINTS - 1, req->num_control_points);
     for (int k = 0; k < req->num_control_points; k++)
         if (!point_within(req->control_points[k]))
-            FAIL("control_points[%d]: must be finite, at most %g in size", k, MAX_LENGTH);
+            FAIL("control_points[%d]: must be finite, at most %g in size", k, SM_MAX_LENGTH);
     return SM_OK;
 }
 
@@ -324,25 +319,25 @@ static sm_status validate_pose(const sm_request *req, const double q[3], sm_vec2
 static sm_status validate_rate_limits(const char *field, const double *max, char *msg, size_t len)
 {
     for (int j = 0; j < 3; j++)
-        if (!(max[j] > 0.0) || !within(max[j], MAX_LENGTH))
-            FAIL("%s[%d]: must be > 0 and at most %g, got %g", field, j, MAX_LENGTH, max[j]);
+        if (!(max[j] > 0.0) || !sm_within(max[j], SM_MAX_LENGTH))
+            FAIL("%s[%d]: must be > 0 and at most %g, got %g", field, j, SM_MAX_LENGTH, max[j]);
     return SM_OK;
 }
 
 static sm_status validate_arm(const sm_request *req, char *msg, size_t len)
 {
     for (int j = 0; j < 3; j++)
-        if (!within(req->link_length[j], MAX_LENGTH) || req->link_length[j] <= 0.0)
-            FAIL("links[%d]: must be > 0 and at most %g, got %g", j, MAX_LENGTH, req->link_length[j]);
-    if (!within(req->link_radius, MAX_LENGTH) || req->link_radius < 0.0)
-        FAIL("link_radius: must be >= 0 and at most %g, got %g", MAX_LENGTH, req->link_radius);
-    if (!within(req->clearance, MAX_LENGTH) || req->clearance < 0.0)
-        FAIL("clearance: must be >= 0 and at most %g, got %g", MAX_LENGTH, req->clearance);
+        if (!sm_within(req->link_length[j], SM_MAX_LENGTH) || req->link_length[j] <= 0.0)
+            FAIL("links[%d]: must be > 0 and at most %g, got %g", j, SM_MAX_LENGTH, req->link_length[j]);
+    if (!sm_within(req->link_radius, SM_MAX_LENGTH) || req->link_radius < 0.0)
+        FAIL("link_radius: must be >= 0 and at most %g, got %g", SM_MAX_LENGTH, req->link_radius);
+    if (!sm_within(req->clearance, SM_MAX_LENGTH) || req->clearance < 0.0)
+        FAIL("clearance: must be >= 0 and at most %g, got %g", SM_MAX_LENGTH, req->clearance);
     for (int j = 0; j < 3 && req->has_joint_limits; j++) {
-        if (!within(req->joint_min[j], MAX_ANGLE))
-            FAIL("joint_limits.min[%d]: must be finite, within +-%g rad, got %g", j, MAX_ANGLE, req->joint_min[j]);
-        if (!within(req->joint_max[j], MAX_ANGLE))
-            FAIL("joint_limits.max[%d]: must be finite, within +-%g rad, got %g", j, MAX_ANGLE, req->joint_max[j]);
+        if (!sm_within(req->joint_min[j], SM_MAX_ANGLE))
+            FAIL("joint_limits.min[%d]: must be finite, within +-%g rad, got %g", j, SM_MAX_ANGLE, req->joint_min[j]);
+        if (!sm_within(req->joint_max[j], SM_MAX_ANGLE))
+            FAIL("joint_limits.max[%d]: must be finite, within +-%g rad, got %g", j, SM_MAX_ANGLE, req->joint_max[j]);
         if (!(req->joint_min[j] < req->joint_max[j]))
             FAIL("joint_limits.min[%d]: must be below joint_limits.max[%d]", j, j);
     }
@@ -362,10 +357,10 @@ static sm_status validate_planar(const sm_request *req, char *msg, size_t len)
         return st;
     if ((st = validate_path(req, msg, len)) != SM_OK)
         return st;
-    if (!all_within(req->q_initial, 3, MAX_ANGLE))
-        FAIL("q_initial: must be finite, within +-%g rad", MAX_ANGLE);
-    if (!all_within(req->q_final, 3, MAX_ANGLE))
-        FAIL("q_final: must be finite, within +-%g rad", MAX_ANGLE);
+    if (!all_within(req->q_initial, 3, SM_MAX_ANGLE))
+        FAIL("q_initial: must be finite, within +-%g rad", SM_MAX_ANGLE);
+    if (!all_within(req->q_final, 3, SM_MAX_ANGLE))
+        FAIL("q_final: must be finite, within +-%g rad", SM_MAX_ANGLE);
     return SM_OK;
 }
 
@@ -391,8 +386,8 @@ sm_status sm_request_validate(const sm_request *req, char *msg, size_t len)
     int planar = req->robot == SM_ROBOT_PLANAR3R;
     if ((st = planar ? validate_planar(req, msg, len) : sm_srs_request_validate(req, msg, len)) != SM_OK)
         return st;
-    if (!within(req->pose_tolerance, MAX_LENGTH) || req->pose_tolerance <= 0.0)
-        FAIL("pose_tolerance: must be > 0 and at most %g, got %g", MAX_LENGTH, req->pose_tolerance);
+    if (!sm_within(req->pose_tolerance, SM_MAX_LENGTH) || req->pose_tolerance <= 0.0)
+        FAIL("pose_tolerance: must be > 0 and at most %g, got %g", SM_MAX_LENGTH, req->pose_tolerance);
     if (req->num_samples < 2 || req->num_samples > SM_MAX_SAMPLES)
         FAIL("num_samples: must be 2 to %d, got %d", SM_MAX_SAMPLES, req->num_samples);
     if (req->timing != SM_TIMING_REST_TO_REST && req->timing != SM_TIMING_LINEAR)
@@ -407,7 +402,7 @@ sm_status sm_request_validate(const sm_request *req, char *msg, size_t len)
         return st;
     if ((st = validate_ga(&req->ga, msg, len)) != SM_OK)
         return st;
-    if (!(req->scan_resolution > 0.0) || !within(req->scan_resolution, MAX_A6))
+    if (!(req->scan_resolution > 0.0) || !sm_within(req->scan_resolution, MAX_A6))
         FAIL("scan_resolution: must be > 0, got %g", req->scan_resolution);
     if (req->deadline_ms < 0 || req->deadline_ms > SM_MAX_DEADLINE_MS)
         FAIL("deadline_ms: must be 0 (none) to %d ms, got %d", SM_MAX_DEADLINE_MS, req->deadline_ms);

@@ -2,6 +2,7 @@
 #ifndef SM_INTERNAL_H
 #define SM_INTERNAL_H
 
+#include <math.h>
 #include <stdatomic.h>
 
 #include <selfmotion/selfmotion.h>
@@ -164,6 +165,13 @@ typedef struct {
 void sm_rng_seed(sm_rng *rng, uint64_t seed);
 uint64_t sm_rng_next(sm_rng *rng);
 double sm_rng_uniform(sm_rng *rng); /* [0, 1) with 53 random bits */
+
+/* Validation's bounds (request.c, srs_request.c): magnitudes past these
+ * overflow somewhere (squared lengths, sums of angles) long before they
+ * mean anything for an arm. */
+#define SM_MAX_LENGTH 1e6
+#define SM_MAX_ANGLE 1e3
+static inline int sm_within(double v, double limit) { return fabs(v) <= limit; } /* false for NaN */
 
 #define SM_PI 3.14159265358979323846
 #define SM_TWO_PI (2.0 * SM_PI)

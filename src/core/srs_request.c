@@ -8,11 +8,7 @@
 
 #define FAIL(...) return snprintf(msg, len, __VA_ARGS__), SM_INVALID
 
-#define MAX_LENGTH 1e6
-#define MAX_ANGLE 1e3
-
-static int within(double v, double limit) { return fabs(v) <= limit; } /* false for NaN */
-static int point_within(sm_vec3 p) { return within(p.x, MAX_LENGTH) && within(p.y, MAX_LENGTH) && within(p.z, MAX_LENGTH); }
+static int point_within(sm_vec3 p) { return sm_within(p.x, SM_MAX_LENGTH) && sm_within(p.y, SM_MAX_LENGTH) && sm_within(p.z, SM_MAX_LENGTH); }
 
 static sm_status validate_lengths(const sm_request *req, char *msg, size_t len)
 {
@@ -20,14 +16,14 @@ static sm_status validate_lengths(const sm_request *req, char *msg, size_t len)
     const double d[4] = {s->d_bs, s->d_se, s->d_ew, s->d_wf};
     static const char *const names[4] = {"d_bs", "d_se", "d_ew", "d_wf"};
     for (int k = 0; k < 4 && req->robot == SM_ROBOT_SRS; k++)
-        if (!within(d[k], MAX_LENGTH) || d[k] < 0.0 || (d[k] == 0.0 && (k == 1 || k == 2)))
+        if (!sm_within(d[k], SM_MAX_LENGTH) || d[k] < 0.0 || (d[k] == 0.0 && (k == 1 || k == 2)))
             FAIL("robot.%s: must be %s and at most %g, got %g", names[k], k == 1 || k == 2 ? "> 0" : ">= 0",
-                 MAX_LENGTH, d[k]);
+                 SM_MAX_LENGTH, d[k]);
     for (int k = 0; k < 4; k++)
-        if (!within(s->link_radius[k], MAX_LENGTH) || s->link_radius[k] < 0.0)
-            FAIL("link_radii[%d]: must be >= 0 and at most %g, got %g", k, MAX_LENGTH, s->link_radius[k]);
-    if (!within(req->clearance, MAX_LENGTH) || req->clearance < 0.0)
-        FAIL("clearance: must be >= 0 and at most %g, got %g", MAX_LENGTH, req->clearance);
+        if (!sm_within(s->link_radius[k], SM_MAX_LENGTH) || s->link_radius[k] < 0.0)
+            FAIL("link_radii[%d]: must be >= 0 and at most %g, got %g", k, SM_MAX_LENGTH, s->link_radius[k]);
+    if (!sm_within(req->clearance, SM_MAX_LENGTH) || req->clearance < 0.0)
+        FAIL("clearance: must be >= 0 and at most %g, got %g", SM_MAX_LENGTH, req->clearance);
     return SM_OK;
 }
 
@@ -47,7 +43,7 @@ static sm_status validate_path3(const sm_request *req, char *msg, size_t len)
         FAIL("%s: need 2 to %d [x, y, z] points, got %d", points_key(req), max, s->num_points);
     for (int k = 0; k < s->num_points; k++)
         if (!point_within(s->points[k]))
-            FAIL("%s[%d]: must be finite, at most %g in size", points_key(req), k, MAX_LENGTH);
+            FAIL("%s[%d]: must be finite, at most %g in size", points_key(req), k, SM_MAX_LENGTH);
     int bad = spline ? sm_waypoints3_check(s->points, s->num_points, why, sizeof why) : -2;
     if (bad >= 0)
         FAIL("path.points[%d]: %s", bad, why);
@@ -58,7 +54,7 @@ static sm_status validate_limits(const char *field, const double *v, int positiv
                                  size_t len)
 {
     for (int j = 0; j < 7; j++) {
-        if (!within(v[j], positive ? MAX_LENGTH : MAX_ANGLE) || (positive && !(v[j] > 0.0)))
+        if (!sm_within(v[j], positive ? SM_MAX_LENGTH : SM_MAX_ANGLE) || (positive && !(v[j] > 0.0)))
             FAIL("%s[%d]: must be %s, got %g", field, j, positive ? "> 0 and finite" : "finite, within +-1e3 rad",
                  v[j]);
         if (below && !(below[j] < v[j]))
@@ -71,19 +67,19 @@ static sm_status validate_obstacle3(const sm_obstacle3 *o, int i, char *msg, siz
 {
     if (o->kind == SM_OBSTACLE3_SPHERE || o->kind == SM_OBSTACLE3_BOX) {
         if (!point_within(o->center))
-            FAIL("obstacles[%d].center: must be finite, at most %g in size", i, MAX_LENGTH);
+            FAIL("obstacles[%d].center: must be finite, at most %g in size", i, SM_MAX_LENGTH);
     }
     if (o->kind == SM_OBSTACLE3_SPHERE) {
-        if (!within(o->radius, MAX_LENGTH) || !(o->radius > 0.0))
-            FAIL("obstacles[%d].radius: must be > 0 and at most %g, got %g", i, MAX_LENGTH, o->radius);
+        if (!sm_within(o->radius, SM_MAX_LENGTH) || !(o->radius > 0.0))
+            FAIL("obstacles[%d].radius: must be > 0 and at most %g, got %g", i, SM_MAX_LENGTH, o->radius);
         return SM_OK;
     }
     if (o->kind == SM_OBSTACLE3_BOX) {
         sm_vec3 h = o->half_extents;
         if (!point_within(h) || !(h.x > 0.0 && h.y > 0.0 && h.z > 0.0))
-            FAIL("obstacles[%d].half_extents: must be > 0 and at most %g", i, MAX_LENGTH);
-        if (!(within(o->rpy.x, MAX_ANGLE) && within(o->rpy.y, MAX_ANGLE) && within(o->rpy.z, MAX_ANGLE)))
-            FAIL("obstacles[%d].rpy: must be finite, within +-%g rad", i, MAX_ANGLE);
+            FAIL("obstacles[%d].half_extents: must be > 0 and at most %g", i, SM_MAX_LENGTH);
+        if (!(sm_within(o->rpy.x, SM_MAX_ANGLE) && sm_within(o->rpy.y, SM_MAX_ANGLE) && sm_within(o->rpy.z, SM_MAX_ANGLE)))
+            FAIL("obstacles[%d].rpy: must be finite, within +-%g rad", i, SM_MAX_ANGLE);
         return SM_OK;
     }
     if (o->kind != SM_OBSTACLE3_HULL)
@@ -92,7 +88,7 @@ static sm_status validate_obstacle3(const sm_obstacle3 *o, int i, char *msg, siz
         FAIL("obstacles[%d].vertices: a hull has 4 to %d vertices, got %d", i, SM_MAX_VERTICES, o->num_vertices);
     for (int k = 0; k < o->num_vertices; k++)
         if (!point_within(o->vertices[k]))
-            FAIL("obstacles[%d].vertices[%d]: must be finite, at most %g in size", i, k, MAX_LENGTH);
+            FAIL("obstacles[%d].vertices[%d]: must be finite, at most %g in size", i, k, SM_MAX_LENGTH);
     return SM_OK;
 }
 
@@ -135,10 +131,10 @@ sm_status sm_srs_request_validate(const sm_request *req, char *msg, size_t len)
     if ((st = validate_lengths(req, msg, len)) != SM_OK || (st = validate_path3(req, msg, len)) != SM_OK)
         return st;
     for (int j = 0; j < 7; j++) {
-        if (!within(s->q_initial[j], MAX_ANGLE))
-            FAIL("q_initial[%d]: must be finite, within +-%g rad", j, MAX_ANGLE);
-        if (!within(s->q_final[j], MAX_ANGLE))
-            FAIL("q_final[%d]: must be finite, within +-%g rad", j, MAX_ANGLE);
+        if (!sm_within(s->q_initial[j], SM_MAX_ANGLE))
+            FAIL("q_initial[%d]: must be finite, within +-%g rad", j, SM_MAX_ANGLE);
+        if (!sm_within(s->q_final[j], SM_MAX_ANGLE))
+            FAIL("q_final[%d]: must be finite, within +-%g rad", j, SM_MAX_ANGLE);
     }
     sm_srs_config a = sm_srs_config_of(s->q_initial), b = sm_srs_config_of(s->q_final);
     if (a.gc2 != b.gc2 || a.gc4 != b.gc4 || a.gc6 != b.gc6)
