@@ -121,7 +121,7 @@ static sm_capsule3 hand_link(const sm_srs_problem *sp, const sm_srs_pose *ps)
     return (sm_capsule3){ps->wrist, ps->flange.p, sp->radius[3]};
 }
 
-static void pose_setup(const sm_problem *pb, sm_srs_problem *sp, double r, sm_srs_pose *ps)
+static void pose_setup(sm_srs_problem *sp, double r, sm_srs_pose *ps)
 {
     const sm_srs *arm = &sp->arm;
     ps->flange.p = sm_path3_eval(&sp->path, r);
@@ -147,7 +147,6 @@ static void pose_setup(const sm_problem *pb, sm_srs_problem *sp, double r, sm_sr
         ps->fixed |= SM_FLAG_COLLISION;
     ps->fixed_depth = fmax(link_depth(sp, &base), link_depth(sp, &hand));
     ps->num_intervals = 0;
-    (void)pb;
 }
 
 /* The psi within the joint limits at the pose, into the problem's list. */
@@ -239,7 +238,7 @@ int sm_srs_setup(sm_problem *pb, sm_srs_problem *sp, const sm_request *req)
     sp->num_intervals = 0;
     for (int i = 0; i < poses; i++) {
         double r = i < n ? pb->r[i] : 0.5 * (pb->r[i - n] + pb->r[i - n + 1]);
-        pose_setup(pb, sp, r, &sp->pose[i]);
+        pose_setup(sp, r, &sp->pose[i]);
         if (sp->limits_by_intervals && !pose_intervals(sp, &sp->pose[i]))
             sp->limits_by_intervals = 0; /* more intervals than kept: the angles decide */
         if (i >= n)
