@@ -245,6 +245,8 @@ sm_vec2 sm_path_end(const sm_request *req);
 sm_status sm_request_validate(const sm_request *req, char *msg, size_t len);
 /* The obstacle part of that check, for a set received on its own. */
 sm_status sm_obstacles_validate(const sm_obstacle *obstacles, int count, char *msg, size_t len);
+/* The same for a seven-joint arm's obstacles. */
+sm_status sm_obstacles3_validate(const sm_obstacle3 *obstacles, int count, char *msg, size_t len);
 
 typedef struct {
     double t, r; /* r = t / T (linear) or s(t / T) (rest to rest) */

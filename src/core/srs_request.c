@@ -92,22 +92,26 @@ static sm_status validate_obstacle3(const sm_obstacle3 *o, int i, char *msg, siz
     return SM_OK;
 }
 
-static sm_status validate_obstacles3(const sm_request *req, char *msg, size_t len)
+sm_status sm_obstacles3_validate(const sm_obstacle3 *obstacles, int count, char *msg, size_t len)
 {
-    const sm_srs_request *s = &req->srs;
-    if (req->num_obstacles)
-        FAIL("obstacles: robot %s takes spheres, boxes and hulls (sm_srs_request.obstacles), not the planar "
-             "arm's circles and polygons", sm_robot_name(req->robot));
-    if (s->num_obstacles < 0 || s->num_obstacles > SM_MAX_OBSTACLES)
-        FAIL("obstacles: at most %d, got %d", SM_MAX_OBSTACLES, s->num_obstacles);
-    if (s->num_obstacles > 0 && !s->obstacles)
+    if (count < 0 || count > SM_MAX_OBSTACLES)
+        FAIL("obstacles: at most %d, got %d", SM_MAX_OBSTACLES, count);
+    if (count > 0 && !obstacles)
         FAIL("obstacles: missing");
-    for (int i = 0; i < s->num_obstacles; i++) {
-        sm_status st = validate_obstacle3(&s->obstacles[i], i, msg, len);
+    for (int i = 0; i < count; i++) {
+        sm_status st = validate_obstacle3(&obstacles[i], i, msg, len);
         if (st != SM_OK)
             return st;
     }
     return SM_OK;
+}
+
+static sm_status validate_obstacles3(const sm_request *req, char *msg, size_t len)
+{
+    if (req->num_obstacles)
+        FAIL("obstacles: robot %s takes spheres, boxes and hulls (sm_srs_request.obstacles), not the planar "
+             "arm's circles and polygons", sm_robot_name(req->robot));
+    return sm_obstacles3_validate(req->srs.obstacles, req->srs.num_obstacles, msg, len);
 }
 
 static char sign_char(int g) { return g < 0 ? '-' : '+'; }
