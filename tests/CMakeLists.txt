@@ -22,6 +22,11 @@ target_compile_definitions(test_srs_plan PRIVATE SM_SRS_CASES_DIR="${SM_SHARED_D
 add_executable(test_lcm_glue test_lcm_glue.c)
 target_link_libraries(test_lcm_glue PRIVATE selfmotion_test_support selfmotion::lcm)
 add_test(NAME lcm_glue COMMAND test_lcm_glue)
+add_executable(test_lcm_arm test_lcm_arm.c)
+target_link_libraries(test_lcm_arm PRIVATE selfmotion_test_support selfmotion::lcm)
+target_include_directories(test_lcm_arm PRIVATE ${PROJECT_SOURCE_DIR}/src/lcm)
+target_compile_definitions(test_lcm_arm PRIVATE SM_SRS_CASES_DIR="${SM_SHARED_DIR}/cases-srs")
+add_test(NAME lcm_arm COMMAND test_lcm_arm)
 
 add_executable(test_daemon_parts test_daemon_parts.c)
 target_link_libraries(test_daemon_parts PRIVATE selfmotion_test_support selfmotion::daemon)
@@ -175,8 +180,8 @@ set_tests_properties(soak restart PROPERTIES TIMEOUT 300)
 
 # What crosses the LCM boundary, to run again in other builds (tools/test.sh:
 # GCC -O3 -flto, whose inlining of LCM's generated code differs from -O2's).
-set_property(TEST lcm_glue cli daemon daemon_python lcm_contract log_check client fuzz_corpus_lcm supervised
-  fleet APPEND PROPERTY LABELS lcm)
+set_property(TEST lcm_glue lcm_arm cli daemon daemon_python lcm_contract log_check client fuzz_corpus_lcm
+  supervised fleet APPEND PROPERTY LABELS lcm)
 # What takes longer than about 20 s here (ctest -LE slow leaves it out).
 set_property(TEST client fleet supervised fuzz_corpus_json options APPEND PROPERTY LABELS slow)
 if(TEST daemon_memcheck)

@@ -18,6 +18,16 @@ extern "C" {
 #define SM_LCM_CHANNEL_TRAJECTORY "SELFMOTION_TRAJECTORY"
 #define SM_LCM_CHANNEL_PROGRESS "SELFMOTION_PROGRESS"
 #define SM_LCM_CHANNEL_STATUS "SELFMOTION_STATUS"
+/* The seven-joint arms' requests, obstacles and replies. */
+#define SM_LCM_CHANNEL_ARM_PATH "SELFMOTION_ARM_PATH"
+#define SM_LCM_CHANNEL_ARM_OBSTACLES "SELFMOTION_ARM_OBSTACLES"
+#define SM_LCM_CHANNEL_ARM_TRAJECTORY "SELFMOTION_ARM_TRAJECTORY"
+
+/* Which types a request came in and is answered in: path_request_t,
+ * obstacle_set_t and joint_trajectory_t (the planar arm), or
+ * arm_path_request_t, obstacle3_set_t and arm_trajectory_t (the seven-joint
+ * arms). */
+typedef enum { SM_LCM_PLANAR = 0, SM_LCM_ARM = 1 } sm_lcm_family;
 
 /* joint_trajectory_t.status */
 enum {
@@ -41,6 +51,9 @@ typedef struct sm_lcm_obstacles sm_lcm_obstacles;
 /* NULL when the bytes are not an obstacle_set_t (or out of memory).  A set
  * that decodes but is not valid is returned with its reason. */
 sm_lcm_obstacles *sm_lcm_obstacles_decode(const void *buf, int size);
+/* The same for an obstacle3_set_t. */
+sm_lcm_obstacles *sm_lcm_arm_obstacles_decode(const void *buf, int size);
+sm_lcm_family sm_lcm_obstacles_family(const sm_lcm_obstacles *set);
 const char *sm_lcm_obstacles_error(const sm_lcm_obstacles *set); /* NULL if valid */
 int64_t sm_lcm_obstacles_utime(const sm_lcm_obstacles *set);
 int sm_lcm_obstacles_count(const sm_lcm_obstacles *set);
@@ -49,6 +62,7 @@ void sm_lcm_obstacles_release(sm_lcm_obstacles *set);
 
 /* A decoded path request. */
 typedef struct {
+    sm_lcm_family family;
     int64_t request_id, utime;
     uint64_t digest; /* of the content, utime left out: spots a client's retry */
     char name[128];
@@ -64,6 +78,9 @@ int sm_lcm_path_decode(const void *buf, int size, sm_lcm_path *out);
  * that is none of this version's types.  Bytes that neither call takes are
  * garbage. */
 int sm_lcm_path_other_version(const void *buf, int size, sm_lcm_path *out);
+/* The same two for arm_path_request_t. */
+int sm_lcm_arm_path_decode(const void *buf, int size, sm_lcm_path *out);
+int sm_lcm_arm_path_other_version(const void *buf, int size, sm_lcm_path *out);
 
 /* An encoded message, malloc'd. */
 typedef struct {
@@ -75,8 +92,9 @@ void sm_lcm_bytes_free(sm_lcm_bytes *b);
 /* A copy of b (no bytes: out of memory). */
 sm_lcm_bytes sm_lcm_bytes_copy(const sm_lcm_bytes *b);
 
-/* Plans path against obstacles (NULL for none) and encodes the reply, which
- * says the request waited queue_seconds first.  Returns the
+/* Plans path against obstacles (NULL for none; a set of path's family) and
+ * encodes the reply of its family, which says the request waited
+ * queue_seconds first.  Returns the
  * joint_trajectory_t status; out->data is NULL only when out of memory.
  * final, if not NULL, gets the finished plan's figures for a last progress
  * message. */
@@ -87,9 +105,13 @@ int sm_lcm_answer(sm_planner *planner, const sm_lcm_path *path, const sm_lcm_obs
 int sm_lcm_encode_result(int64_t request_id, int64_t obstacles_utime, int64_t utime, const sm_result *res,
                          sm_lcm_bytes *out);
 
-/* A reply without a plan (STATUS_BUSY, STATUS_INTERNAL). */
+/* A reply without a plan (STATUS_BUSY, STATUS_INTERNAL): a
+ * joint_trajectory_t, or with sm_lcm_encode_refusal the type of path's
+ * family. */
 int sm_lcm_encode_bare_reply(int64_t request_id, int64_t obstacles_utime, int64_t utime, int status,
                              const char *message, sm_lcm_bytes *out);
+int sm_lcm_encode_refusal(const sm_lcm_path *path, int64_t obstacles_utime, int64_t utime, int status,
+                          const char *message, sm_lcm_bytes *out);
 
 int sm_lcm_encode_progress(int64_t request_id, int64_t utime, const sm_progress *progress, int done,
                            sm_lcm_bytes *out);
@@ -100,12 +122,18 @@ int sm_lcm_encode_progress(int64_t request_id, int64_t utime, const sm_progress 
 int sm_lcm_encode_request(int64_t request_id, int64_t utime, const char *name, const sm_request *req,
                           sm_lcm_bytes *out);
 int sm_lcm_encode_obstacles(int64_t utime, const sm_obstacle *obstacles, int count, sm_lcm_bytes *out);
+/* A seven-joint arm's request (req->robot not SM_ROBOT_PLANAR3R) as an
+ * arm_path_request_t, and its obstacles as an obstacle3_set_t. */
+int sm_lcm_encode_arm_request(int64_t request_id, int64_t utime, const char *name, const sm_request *req,
+                              sm_lcm_bytes *out);
+int sm_lcm_encode_arm_obstacles(int64_t utime, const sm_obstacle3 *obstacles, int count, sm_lcm_bytes *out);
 typedef struct {
     int64_t request_id;
     int status;
     double solve_seconds;
     int64_t obstacles_utime;
     int deadline_reached;
+    sm_lcm_family family; /* a joint_trajectory_t or an arm_trajectory_t */
 } sm_lcm_reply_info;
 
 int sm_lcm_reply_peek(const void *buf, int size, sm_lcm_reply_info *info);
@@ -115,9 +143,10 @@ int sm_lcm_reply_peek(const void *buf, int size, sm_lcm_reply_info *info);
 /* A decoded joint_trajectory_t. */
 typedef struct sm_lcm_reply sm_lcm_reply;
 
-/* NULL when the bytes are not a joint_trajectory_t (its counts checked
- * against the bytes first, as a request's are) or out of memory.  info, if
- * not NULL, gets what sm_lcm_reply_peek reads. */
+/* NULL when the bytes are neither a joint_trajectory_t nor an
+ * arm_trajectory_t (their counts checked against the bytes first, as a
+ * request's are) or out of memory.  info, if not NULL, gets what
+ * sm_lcm_reply_peek reads.  Replies of two families differ in "type". */
 sm_lcm_reply *sm_lcm_reply_decode(const void *buf, int size, sm_lcm_reply_info *info);
 void sm_lcm_reply_free(sm_lcm_reply *reply);
 

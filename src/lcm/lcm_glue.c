@@ -2,7 +2,6 @@
  * else encodes or decodes them. */
 #include <math.h>
 #include <pthread.h>
-#include <stdatomic.h>
 #include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -15,13 +14,8 @@
 #include "selfmotion_plan_progress_t.h"
 #include <selfmotion/lcm.h>
 
-struct sm_lcm_obstacles {
-    atomic_int refs;
-    int64_t utime;
-    int count;
-    sm_obstacle *items;
-    char error[SM_MESSAGE_LEN];
-};
+#include "lcm_internal.h"
+#include "wire.h"
 
 static void measure_layout_once(void);
 
@@ -33,6 +27,7 @@ void sm_lcm_prepare(void)
     (void)__selfmotion_joint_trajectory_t_get_hash();
     (void)__selfmotion_plan_progress_t_get_hash();
     (void)__selfmotion_daemon_status_t_get_hash();
+    sm_lcm_arm_prepare();
 }
 
 void sm_lcm_bytes_free(sm_lcm_bytes *b)
@@ -52,62 +47,12 @@ sm_lcm_bytes sm_lcm_bytes_copy(const sm_lcm_bytes *b)
     return copy;
 }
 
-/* ---- untrusted bytes ----
- * The generated decoders allocate count x element bytes before they check
- * that the message holds that many elements, and write through the pointer
- * even when that allocation failed: a packet announcing 2^31 points crashes
- * them.  So the counts are read off the wire first, and a count that is
- * negative or cannot fit in the bytes left is refused as undecodable. */
-
-typedef struct {
-    const unsigned char *p;
-    int size, pos;
-} wire;
-
-static int wire_skip(wire *w, int64_t n)
-{
-    if (n < 0 || w->size - w->pos < n)
-        return 0;
-    w->pos += (int)n;
-    return 1;
-}
-
-static int wire_int32(wire *w, int32_t *v)
-{
-    if (w->size - w->pos < 4)
-        return 0;
-    const unsigned char *b = w->p + w->pos;
-    *v = (int32_t)((uint32_t)b[0] << 24 | (uint32_t)b[1] << 16 | (uint32_t)b[2] << 8 | b[3]);
-    w->pos += 4;
-    return 1;
-}
-
-static int wire_int64(wire *w, int64_t *v)
-{
-    int32_t hi, lo;
-    if (!wire_int32(w, &hi) || !wire_int32(w, &lo))
-        return 0;
-    *v = (int64_t)((uint64_t)(uint32_t)hi << 32 | (uint32_t)lo);
-    return 1;
-}
-
-/* A count of elements that take at least element_size bytes each. */
-static int wire_count(wire *w, int element_size, int32_t *n)
-{
-    return wire_int32(w, n) && *n >= 0 && *n <= (w->size - w->pos) / element_size;
-}
-
 /* Where the counts sit is measured from the generated encoders, so that
  * it follows the .lcm files: encode two messages that differ only in one
  * count (0 and 1, big-endian: the first byte that differs is the count's
  * last) or in the name's length, and the offsets and element sizes fall
  * out.  A message is then a run of stretches: a fixed head, a count (or
  * the name's length) and its elements. */
-typedef struct {
-    int head;    /* bytes before the count: fixed fields */
-    int element; /* bytes per element (1 for the name) */
-} stretch;
-
 /* path_request_t: the name, the control points, the waypoints, then a
  * fixed tail.  obstacle_set_t: the obstacles, each an obstacle_t of a
  * fixed head, its vertices and a fixed tail.  joint_trajectory_t: the
@@ -117,25 +62,11 @@ enum { PATH_STRETCHES = 3, REPLY_STRETCHES = 5 };
 static struct {
     stretch path[PATH_STRETCHES];
     int path_tail;
-    stretch set, obstacle;
-    int set_tail, obstacle_tail;
+    nested set;
+    int set_tail;
     stretch reply[REPLY_STRETCHES];
     int reply_tail;
 } layout;
-
-/* The first byte at which a and b differ, of n. */
-static int first_difference(const unsigned char *a, const unsigned char *b, int n)
-{
-    int i = 0;
-    while (i < n && a[i] == b[i])
-        i++;
-    return i;
-}
-
-typedef struct {
-    unsigned char bytes[512];
-    int size;
-} probe;
 
 static void encode_path(const selfmotion_path_request_t *m, probe *out)
 {
@@ -157,12 +88,6 @@ static void encode_trajectory(const selfmotion_joint_trajectory_t *m, probe *out
     if (out->size > (int)sizeof out->bytes ||
         selfmotion_joint_trajectory_t_encode(out->bytes, 0, out->size, m) < 0)
         abort();
-}
-
-/* The offset of the count in which b differs from a (a: 0, b: 1). */
-static int count_at(const probe *a, const probe *b)
-{
-    return first_difference(a->bytes, b->bytes, a->size < b->size ? a->size : b->size) - 3;
 }
 
 static void measure_path(void)
@@ -207,11 +132,8 @@ static void measure_set(void)
     o.num_vertices = 1;
     o.vertices = &pt;
     encode_set(&m, &one_vertex);
-    int obstacles_at = count_at(&none, &one), vertices_at = count_at(&one, &one_vertex);
-    layout.set = (stretch){obstacles_at, one.size - none.size};
-    layout.set_tail = none.size - (obstacles_at + 4);
-    layout.obstacle = (stretch){vertices_at - (obstacles_at + 4), one_vertex.size - one.size};
-    layout.obstacle_tail = one.size - (vertices_at + 4);
+    layout.set = nested_measure(&none, &one, &one_vertex, 0);
+    layout.set_tail = none.size - (layout.set.outer.head + 4);
 }
 
 /* Probe k holds one element more than the base in stretch k (the message
@@ -259,36 +181,6 @@ static void measure_layout(void)
 
 static void measure_layout_once(void) { pthread_once(&layout_once, measure_layout); }
 
-/* A stretch: its head, then a count of elements that fit in what is left
- * (each takes at least s->element bytes), and with skip_elements their
- * bytes (an obstacle's own vary: the caller walks them). */
-static int wire_stretch(wire *w, const stretch *s, int skip_elements, int32_t *n)
-{
-    return wire_skip(w, s->head) && wire_count(w, s->element, n) &&
-           (!skip_elements || wire_skip(w, (int64_t)s->element * *n));
-}
-
-/* A string's stretch: its length counts the NUL, which must be there. */
-static int wire_string(wire *w, const stretch *s)
-{
-    int32_t n;
-    return wire_stretch(w, s, 1, &n) && n >= 1 && w->p[w->pos - 1] == 0;
-}
-
-/* A message laid out as a string, count - 1 arrays of fixed-size
- * elements, and a fixed tail: a request and a reply both. */
-static int stretches_fit(const void *buf, int size, const stretch *s, int count, int tail)
-{
-    wire w = {buf, size, 0};
-    int32_t n;
-    if (!wire_string(&w, &s[0]))
-        return 0;
-    for (int k = 1; k < count; k++)
-        if (!wire_stretch(&w, &s[k], 1, &n))
-            return 0;
-    return wire_skip(&w, tail);
-}
-
 /* The decoder does not check that the name ends in a NUL, and leaks what
  * it allocated when the tail is cut short: both are refused here (and a
  * decode that fails anyway is cleaned up; test_lcm_glue cuts every message
@@ -300,7 +192,7 @@ static int path_counts_fit(const void *buf, int size)
 }
 
 /* A reply read from a log is as untrusted as a request from the bus. */
-static int reply_counts_fit(const void *buf, int size)
+int sm_lcm_planar_reply_fits(const void *buf, int size)
 {
     measure_layout_once();
     return stretches_fit(buf, size, layout.reply, REPLY_STRETCHES, layout.reply_tail);
@@ -309,15 +201,8 @@ static int reply_counts_fit(const void *buf, int size)
 static int obstacle_counts_fit(const void *buf, int size)
 {
     wire w = {buf, size, 0};
-    int32_t n, v;
     measure_layout_once();
-    if (!wire_stretch(&w, &layout.set, 0, &n))
-        return 0;
-    for (int32_t i = 0; i < n; i++)
-        if (!wire_stretch(&w, &layout.obstacle, 1, &v) ||
-            !wire_skip(&w, layout.obstacle_tail))
-            return 0;
-    return wire_skip(&w, layout.set_tail);
+    return wire_nested(&w, &layout.set) && wire_skip(&w, layout.set_tail);
 }
 
 /* ---- obstacle sets ---- */
@@ -357,15 +242,13 @@ sm_lcm_obstacles *sm_lcm_obstacles_decode(const void *buf, int size)
      * the unset pointers of the obstacles it had not reached. */
     if (!obstacle_counts_fit(buf, size) || selfmotion_obstacle_set_t_decode(buf, 0, size, &m) < 0)
         return NULL;
-    sm_lcm_obstacles *set = calloc(1, sizeof *set);
+    sm_lcm_obstacles *set = sm_lcm_obstacles_new(SM_LCM_PLANAR, m.utime);
     int n = m.num_obstacles;
     if (set && n > 0 && n <= SM_MAX_OBSTACLES && !(set->items = calloc((size_t)n, sizeof *set->items))) {
         free(set);
         set = NULL;
     }
     if (set) {
-        atomic_init(&set->refs, 1);
-        set->utime = m.utime;
         if (n > SM_MAX_OBSTACLES)
             snprintf(set->error, sizeof set->error, "obstacles: at most %d, got %d", SM_MAX_OBSTACLES, n);
         for (int i = 0; i < n && !set->error[0]; i++)
@@ -378,6 +261,19 @@ sm_lcm_obstacles *sm_lcm_obstacles_decode(const void *buf, int size)
     selfmotion_obstacle_set_t_decode_cleanup(&m);
     return set;
 }
+
+sm_lcm_obstacles *sm_lcm_obstacles_new(sm_lcm_family family, int64_t utime)
+{
+    sm_lcm_obstacles *set = calloc(1, sizeof *set);
+    if (set) {
+        atomic_init(&set->refs, 1);
+        set->family = family;
+        set->utime = utime;
+    }
+    return set;
+}
+
+sm_lcm_family sm_lcm_obstacles_family(const sm_lcm_obstacles *set) { return set->family; }
 
 const char *sm_lcm_obstacles_error(const sm_lcm_obstacles *set)
 {
@@ -398,29 +294,14 @@ void sm_lcm_obstacles_release(sm_lcm_obstacles *set)
 {
     if (set && atomic_fetch_sub(&set->refs, 1) == 1) {
         free(set->items);
+        free(set->items3);
         free(set);
     }
 }
 
 /* ---- path requests ---- */
 
-/* FNV-1a over the message with its utime (bytes 8..15, after the
- * fingerprint) taken as zero: a retry carries a new utime. */
-static uint64_t content_digest(const unsigned char *buf, int size)
-{
-    uint64_t h = 0xcbf29ce484222325ull;
-    for (int i = 0; i < size; i++) {
-        h ^= (i >= 8 && i < 16) ? 0u : buf[i];
-        h *= 0x100000001b3ull;
-    }
-    return h;
-}
-
-/* Zero means the default wherever zero is not meaningful itself (see
- * path_request_t.lcm). */
-static double or_default(double v, double dflt) { return v == 0.0 ? dflt : v; }
-
-static void convert_ga(const selfmotion_path_request_t *m, sm_ga_params *ga, char *err, size_t len)
+static void convert_ga(const sm_lcm_shared_fields *m, sm_ga_params *ga, char *err, size_t len)
 {
     ga->population = m->population ? m->population : ga->population;
     ga->generations = m->generations ? m->generations : ga->generations;
@@ -436,10 +317,12 @@ static void convert_ga(const selfmotion_path_request_t *m, sm_ga_params *ga, cha
         ga->seed = (uint64_t)m->seed;
 }
 
-static void convert_solver(const selfmotion_path_request_t *m, sm_request *req, char *err, size_t len)
+void sm_lcm_convert_solver(const sm_lcm_shared_fields *m, sm_request *req, char *err, size_t len)
 {
-    if (m->solver != SELFMOTION_PATH_REQUEST_T_SOLVER_GA && m->solver != SELFMOTION_PATH_REQUEST_T_SOLVER_GA_NLOPT &&
-        m->solver != SELFMOTION_PATH_REQUEST_T_SOLVER_EXACT && m->solver != SELFMOTION_PATH_REQUEST_T_SOLVER_FIXED)
+    if (err[0])
+        ;
+    else if (m->solver != SELFMOTION_PATH_REQUEST_T_SOLVER_GA && m->solver != SELFMOTION_PATH_REQUEST_T_SOLVER_GA_NLOPT &&
+             m->solver != SELFMOTION_PATH_REQUEST_T_SOLVER_EXACT && m->solver != SELFMOTION_PATH_REQUEST_T_SOLVER_FIXED)
         snprintf(err, len, "solver: unknown value %d", m->solver);
     else if (m->solver != SELFMOTION_PATH_REQUEST_T_SOLVER_FIXED && m->a6 != 0.0)
         snprintf(err, len, "a6: only with SOLVER_FIXED (the other solvers choose a6), got %g", m->a6);
@@ -449,9 +332,31 @@ static void convert_solver(const selfmotion_path_request_t *m, sm_request *req, 
     req->deadline_ms = m->deadline_ms;
 }
 
+/* The error goes to err only if it holds none yet. */
+void sm_lcm_convert_run(const sm_lcm_shared_fields *m, sm_request *req, char *err, size_t len)
+{
+    req->pose_tolerance = or_default(m->pose_tolerance, req->pose_tolerance);
+    req->num_samples = m->num_samples ? m->num_samples : req->num_samples;
+    req->duration = or_default(m->duration, req->duration);
+    req->auto_duration = m->duration_auto || (m->duration < 0.0 && isfinite(m->duration));
+    req->timing = (sm_timing)m->timing;
+    req->scan_resolution = or_default(m->scan_resolution, req->scan_resolution);
+    req->feasible_intervals = m->feasible_intervals;
+    req->swept_checks = m->swept_checks != SELFMOTION_PATH_REQUEST_T_SWEPT_OFF;
+    if (!err[0] && m->timing != SELFMOTION_PATH_REQUEST_T_TIMING_REST_TO_REST &&
+        m->timing != SELFMOTION_PATH_REQUEST_T_TIMING_LINEAR)
+        snprintf(err, len, "timing: unknown value %d", m->timing);
+    if (!err[0] && (m->swept_checks < SELFMOTION_PATH_REQUEST_T_SWEPT_DEFAULT ||
+                    m->swept_checks > SELFMOTION_PATH_REQUEST_T_SWEPT_OFF))
+        snprintf(err, len, "swept_checks: unknown value %d", m->swept_checks);
+    if (!err[0])
+        convert_ga(m, &req->ga, err, len);
+}
+
 static void convert_path(const selfmotion_path_request_t *m, sm_lcm_path *out)
 {
     sm_request *req = &out->req;
+    const sm_lcm_shared_fields shared = SHARED_FIELDS(m);
     sm_request_init(req);
     if (m->link_length[0] != 0.0 || m->link_length[1] != 0.0 || m->link_length[2] != 0.0)
         memcpy(req->link_length, m->link_length, sizeof req->link_length);
@@ -478,15 +383,7 @@ static void convert_path(const selfmotion_path_request_t *m, sm_lcm_path *out)
     }
     memcpy(req->q_initial, m->q_initial, sizeof req->q_initial);
     memcpy(req->q_final, m->q_final, sizeof req->q_final);
-    req->pose_tolerance = or_default(m->pose_tolerance, req->pose_tolerance);
-    req->num_samples = m->num_samples ? m->num_samples : req->num_samples;
-    req->duration = or_default(m->duration, req->duration);
-    req->auto_duration = m->duration_auto || (m->duration < 0.0 && isfinite(m->duration));
-    req->timing = (sm_timing)m->timing;
-    req->scan_resolution = or_default(m->scan_resolution, req->scan_resolution);
-    req->feasible_intervals = m->feasible_intervals;
-    req->swept_checks = m->swept_checks != SELFMOTION_PATH_REQUEST_T_SWEPT_OFF;
-    convert_solver(m, req, out->error, sizeof out->error);
+    sm_lcm_convert_solver(&shared, req, out->error, sizeof out->error);
     if (!out->error[0] && m->path_kind != SELFMOTION_PATH_REQUEST_T_PATH_BEZIER &&
         m->path_kind != SELFMOTION_PATH_REQUEST_T_PATH_SPLINE)
         snprintf(out->error, sizeof out->error, "path_kind: unknown value %d", m->path_kind);
@@ -494,38 +391,44 @@ static void convert_path(const selfmotion_path_request_t *m, sm_lcm_path *out)
         snprintf(out->error, sizeof out->error, "control_points: must be empty with PATH_SPLINE (the path is the waypoints)");
     if (!out->error[0] && m->path_kind != SELFMOTION_PATH_REQUEST_T_PATH_SPLINE && m->num_waypoints)
         snprintf(out->error, sizeof out->error, "waypoints: only with PATH_SPLINE");
-    if (!out->error[0] && m->timing != SELFMOTION_PATH_REQUEST_T_TIMING_REST_TO_REST &&
-        m->timing != SELFMOTION_PATH_REQUEST_T_TIMING_LINEAR)
-        snprintf(out->error, sizeof out->error, "timing: unknown value %d", m->timing);
-    if (!out->error[0] && (m->swept_checks < SELFMOTION_PATH_REQUEST_T_SWEPT_DEFAULT ||
-                           m->swept_checks > SELFMOTION_PATH_REQUEST_T_SWEPT_OFF))
-        snprintf(out->error, sizeof out->error, "swept_checks: unknown value %d", m->swept_checks);
-    if (!out->error[0])
-        convert_ga(m, &req->ga, out->error, sizeof out->error);
+    sm_lcm_convert_run(&shared, req, out->error, sizeof out->error);
 }
 
-int sm_lcm_path_other_version(const void *buf, int size, sm_lcm_path *out)
+/* One of this version's types. */
+static int own_fingerprint(int64_t hash)
+{
+    return hash == __selfmotion_path_request_t_get_hash() || hash == __selfmotion_obstacle_set_t_get_hash() ||
+           hash == __selfmotion_joint_trajectory_t_get_hash() || hash == __selfmotion_plan_progress_t_get_hash() ||
+           hash == __selfmotion_daemon_status_t_get_hash() || sm_lcm_arm_own_fingerprint(hash);
+}
+
+int sm_lcm_other_version(const void *buf, int size, sm_lcm_family family, sm_lcm_path *out)
 {
     wire w = {buf, size, 0};
     int64_t hash;
     memset(out, 0, sizeof *out);
+    out->family = family;
     if (!wire_int64(&w, &hash) || !wire_int64(&w, &out->utime) || !wire_int64(&w, &out->request_id))
         return 0;
     /* One of this version's other types is a client on the wrong channel,
      * not an older client: garbage. */
-    if (hash == __selfmotion_path_request_t_get_hash() || hash == __selfmotion_obstacle_set_t_get_hash() ||
-        hash == __selfmotion_joint_trajectory_t_get_hash() || hash == __selfmotion_plan_progress_t_get_hash() ||
-        hash == __selfmotion_daemon_status_t_get_hash()) {
+    if (own_fingerprint(hash)) {
         out->utime = out->request_id = 0;
         return 0;
     }
+    const char *type = family == SM_LCM_ARM ? "arm_path_request_t" : "path_request_t";
+    int64_t ours = family == SM_LCM_ARM ? sm_lcm_arm_request_fingerprint() : __selfmotion_path_request_t_get_hash();
     snprintf(out->error, sizeof out->error,
-             "path_request_t: fingerprint %016llx is another version of the type: this daemon reads "
-             "selfmotion.path_request_t of selfmotion %s (fingerprint %016llx); regenerate the types "
+             "%s: fingerprint %016llx is another version of the type: this daemon reads "
+             "selfmotion.%s of selfmotion %s (fingerprint %016llx); regenerate the types "
              "from its .lcm files",
-             (unsigned long long)hash, SM_VERSION,
-             (unsigned long long)__selfmotion_path_request_t_get_hash());
+             type, (unsigned long long)hash, type, SM_VERSION, (unsigned long long)ours);
     return 1;
+}
+
+int sm_lcm_path_other_version(const void *buf, int size, sm_lcm_path *out)
+{
+    return sm_lcm_other_version(buf, size, SM_LCM_PLANAR, out);
 }
 
 int sm_lcm_path_decode(const void *buf, int size, sm_lcm_path *out)
@@ -663,9 +566,7 @@ int sm_lcm_encode_bare_reply(int64_t request_id, int64_t obstacles_utime, int64_
 
 /* The core's messages name a field as JSON spells it; a client over LCM
  * reads the names of its own message.  Where they differ: */
-static const struct {
-    const char *json, *lcm;
-} lcm_field_names[] = {
+static const sm_lcm_field_name planar_field_names[] = {
     {"links[", "link_length["},
     {"joint_limits.min", "joint_min"},
     {"joint_limits.max", "joint_max"},
@@ -680,28 +581,29 @@ static int name_char(char c) { return c == '_' || c == '.' || (c >= 'a' && c <= 
 
 /* The LCM name of the JSON name that starts at c (its length in *skip), or
  * NULL: none starts there, or c is inside a longer name. */
-static const char *lcm_name_at(const char *msg, const char *c, size_t *skip)
+static const char *lcm_name_at(const char *msg, const char *c, const sm_lcm_field_name *names, size_t n,
+                               size_t *skip)
 {
     if (c > msg && name_char(c[-1]))
         return NULL;
-    for (size_t k = 0; k < sizeof lcm_field_names / sizeof lcm_field_names[0]; k++) {
-        const char *json = lcm_field_names[k].json;
+    for (size_t k = 0; k < n; k++) {
+        const char *json = names[k].json;
         *skip = strlen(json);
         if (strncmp(c, json, *skip) != 0)
             continue;
         /* a name ending in '[' or '.' goes on; any other must end here */
         if (json[*skip - 1] == '[' || json[*skip - 1] == '.' || !name_char(c[*skip]))
-            return lcm_field_names[k].lcm;
+            return names[k].lcm;
     }
     return NULL;
 }
 
-static void name_lcm_fields(char *msg, size_t len)
+void sm_lcm_name_fields(char *msg, size_t len, const sm_lcm_field_name *names, size_t n)
 {
     char out[SM_MESSAGE_LEN];
     size_t o = 0, skip;
     for (const char *c = msg; *c && o + 1 < sizeof out;) {
-        const char *lcm = lcm_name_at(msg, c, &skip);
+        const char *lcm = lcm_name_at(msg, c, names, n, &skip);
         if (!lcm) {
             out[o++] = *c++;
             continue;
@@ -714,51 +616,73 @@ static void name_lcm_fields(char *msg, size_t len)
     snprintf(msg, len, "%s", out);
 }
 
+int sm_lcm_encode_refusal(const sm_lcm_path *path, int64_t obstacles_utime, int64_t utime, int status,
+                          const char *message, sm_lcm_bytes *out)
+{
+    sm_result res;
+    memset(&res, 0, sizeof res);
+    snprintf(res.message, sizeof res.message, "%s", message);
+    if (path->family == SM_LCM_ARM)
+        return sm_lcm_arm_encode_reply(path->request_id, obstacles_utime, utime, status, &res, 0.0, out);
+    return encode_reply(path->request_id, obstacles_utime, utime, status, &res, 0.0, out);
+}
+
+/* The request with its obstacles attached; 0 when the set is of the other
+ * family (a caller's mistake). */
+static int attach_obstacles(const sm_lcm_path *path, const sm_lcm_obstacles *obstacles, sm_request *req)
+{
+    *req = path->req;
+    if (obstacles && obstacles->family != path->family)
+        return 0;
+    if (path->family == SM_LCM_ARM) {
+        req->srs.obstacles = obstacles ? obstacles->items3 : NULL;
+        req->srs.num_obstacles = obstacles ? obstacles->count : 0;
+    } else {
+        req->obstacles = obstacles ? obstacles->items : NULL;
+        req->num_obstacles = obstacles ? obstacles->count : 0;
+    }
+    return 1;
+}
+
 int sm_lcm_answer(sm_planner *planner, const sm_lcm_path *path, const sm_lcm_obstacles *obstacles,
                   int64_t utime, double queue_seconds, sm_lcm_bytes *out, sm_progress *final)
 {
     int64_t obstacles_utime = obstacles ? obstacles->utime : 0;
     char msg[SM_MESSAGE_LEN];
+    sm_request req;
     if (path->error[0])
-        return sm_lcm_encode_bare_reply(path->request_id, obstacles_utime, utime, SM_LCM_INVALID,
-                                        path->error, out);
+        return sm_lcm_encode_refusal(path, obstacles_utime, utime, SM_LCM_INVALID, path->error, out);
     if (obstacles && obstacles->error[0]) {
         snprintf(msg, sizeof msg, "%.300s (obstacle set utime %lld)", obstacles->error,
                  (long long)obstacles->utime);
-        return sm_lcm_encode_bare_reply(path->request_id, obstacles_utime, utime, SM_LCM_INVALID, msg,
-                                        out);
+        return sm_lcm_encode_refusal(path, obstacles_utime, utime, SM_LCM_INVALID, msg, out);
     }
-    sm_request req = path->req;
-    req.obstacles = obstacles ? obstacles->items : NULL;
-    req.num_obstacles = obstacles ? obstacles->count : 0;
+    if (!attach_obstacles(path, obstacles, &req))
+        return sm_lcm_encode_refusal(path, obstacles_utime, utime, SM_LCM_INTERNAL,
+                                     "internal: an obstacle set of the other arm's types was attached", out);
     sm_result res;
     sm_status st = sm_planner_solve(planner, &req, &res);
-    if (st == SM_INVALID)
-        name_lcm_fields(res.message, sizeof res.message);
+    int arm = path->family == SM_LCM_ARM;
+    if (st == SM_INVALID && arm)
+        sm_lcm_arm_name_fields(res.message, sizeof res.message);
+    else if (st == SM_INVALID)
+        sm_lcm_name_fields(res.message, sizeof res.message, planar_field_names,
+                           sizeof planar_field_names / sizeof *planar_field_names);
     if (final) {
         final->generation = final->generations = req.ga.generations;
         final->best_objective = res.objective;
         final->best_violations = res.violations;
         final->evaluations = res.evaluations;
     }
-    int status = encode_reply(path->request_id, obstacles_utime, utime, lcm_status(res.status), &res,
-                              queue_seconds, out);
+    int status = arm ? sm_lcm_arm_encode_reply(path->request_id, obstacles_utime, utime, lcm_status(res.status),
+                                               &res, queue_seconds, out)
+                     : encode_reply(path->request_id, obstacles_utime, utime, lcm_status(res.status), &res,
+                                    queue_seconds, out);
     sm_result_free(&res);
     return status;
 }
 
 /* ---- progress and status ---- */
-
-#define ENCODE_INTO(type, msg, out)                                                              \
-    do {                                                                                          \
-        int size_ = type##_encoded_size(msg);                                                     \
-        (out)->data = malloc((size_t)size_);                                                      \
-        (out)->size = 0;                                                                          \
-        if ((out)->data && type##_encode((out)->data, 0, size_, msg) == size_)                    \
-            (out)->size = size_;                                                                  \
-        else                                                                                      \
-            sm_lcm_bytes_free(out);                                                               \
-    } while (0)
 
 int sm_lcm_encode_progress(int64_t request_id, int64_t utime, const sm_progress *p, int done,
                            sm_lcm_bytes *out)
@@ -914,253 +838,4 @@ int sm_lcm_encode_obstacles(int64_t utime, const sm_obstacle *obstacles, int cou
     free(items);
     free(verts);
     return out->data != NULL;
-}
-
-/* Through sm_lcm_reply_decode, so that bytes from the bus have their
- * counts checked before the generated decoder allocates for them. */
-int sm_lcm_reply_peek(const void *buf, int size, sm_lcm_reply_info *info)
-{
-    sm_lcm_reply *reply = sm_lcm_reply_decode(buf, size, info);
-    int decoded = reply != NULL;
-    sm_lcm_reply_free(reply);
-    return decoded;
-}
-
-/* ---- replies compared ---- */
-
-struct sm_lcm_reply {
-    selfmotion_joint_trajectory_t m;
-};
-
-sm_lcm_reply *sm_lcm_reply_decode(const void *buf, int size, sm_lcm_reply_info *info)
-{
-    if (!reply_counts_fit(buf, size))
-        return NULL;
-    sm_lcm_reply *r = calloc(1, sizeof *r); /* zeros: a failed decode is safe to clean up */
-    if (r && selfmotion_joint_trajectory_t_decode(buf, 0, size, &r->m) < 0) {
-        selfmotion_joint_trajectory_t_decode_cleanup(&r->m);
-        free(r);
-        r = NULL;
-    }
-    if (r && info)
-        *info = (sm_lcm_reply_info){r->m.request_id, r->m.status, r->m.solve_seconds, r->m.obstacles_utime,
-                                    r->m.deadline_reached != 0};
-    return r;
-}
-
-void sm_lcm_reply_free(sm_lcm_reply *reply)
-{
-    if (reply) {
-        selfmotion_joint_trajectory_t_decode_cleanup(&reply->m);
-        free(reply);
-    }
-}
-
-/* The fields compared, in the .lcm files' order, so that nothing is left
- * out unnoticed: a field added to a type belongs in its table (test_lcm_glue
- * flips every byte of a reply and expects each flip to show). */
-typedef enum { F_INT64, F_INT32, F_INT8, F_DOUBLE, F_STRING, F_SAMPLES, F_INTERVALS } field_kind;
-
-typedef struct {
-    const char *name;
-    size_t offset;
-    field_kind kind;
-    int n;        /* a fixed array's length, 1 for a scalar */
-    size_t count; /* F_SAMPLES, F_INTERVALS: the offset of their count */
-} field;
-
-#define SAMPLE(f, kind, n) {#f, offsetof(selfmotion_trajectory_sample_t, f), kind, n, 0}
-static const field sample_fields[] = {
-    SAMPLE(t, F_DOUBLE, 1),        SAMPLE(r, F_DOUBLE, 1),  SAMPLE(position.x, F_DOUBLE, 1),
-    SAMPLE(position.y, F_DOUBLE, 1), SAMPLE(theta_g, F_DOUBLE, 1), SAMPLE(q, F_DOUBLE, 3),
-    SAMPLE(qd, F_DOUBLE, 3),       SAMPLE(qdd, F_DOUBLE, 3), SAMPLE(position_error, F_DOUBLE, 1),
-    SAMPLE(flags, F_INT32, 1),
-};
-
-#define INTERVAL(f) {#f, offsetof(selfmotion_a6_interval_t, f), F_DOUBLE, 1, 0}
-static const field interval_fields[] = {INTERVAL(lo), INTERVAL(hi)};
-
-/* utime, solve_seconds and queue_seconds are left out: they differ from one
- * run to the next. */
-#define REPLY(f, kind, n) {#f, offsetof(selfmotion_joint_trajectory_t, f), kind, n, 0}
-#define REPLY_ARRAY(f, kind, count) \
-    {#f, offsetof(selfmotion_joint_trajectory_t, f), kind, 1, offsetof(selfmotion_joint_trajectory_t, count)}
-static const field reply_fields[] = {
-    REPLY(request_id, F_INT64, 1),
-    REPLY(obstacles_utime, F_INT64, 1),
-    REPLY(status, F_INT32, 1),
-    REPLY(message, F_STRING, 1),
-    REPLY(flags, F_INT32, 1),
-    REPLY(violations, F_INT32, 1),
-    REPLY(checks, F_INT32, 1),
-    REPLY(goal, F_INT8, 1),
-    REPLY(a6, F_DOUBLE, 1),
-    REPLY(objective, F_DOUBLE, 1),
-    REPLY(theta_g_initial, F_DOUBLE, 1),
-    REPLY(theta_g_final, F_DOUBLE, 1),
-    REPLY(q_initial, F_DOUBLE, 3),
-    REPLY(q_final, F_DOUBLE, 3),
-    REPLY(evaluations, F_INT64, 1),
-    REPLY(deadline_reached, F_INT8, 1),
-    REPLY(solver, F_INT8, 1),
-    REPLY(duration, F_DOUBLE, 1),
-    REPLY(timing, F_INT8, 1),
-    REPLY(duration_joint, F_INT8, 1),
-    REPLY(duration_limit, F_INT32, 1),
-    REPLY(num_samples, F_INT32, 1),
-    REPLY_ARRAY(samples, F_SAMPLES, num_samples),
-    REPLY(repaired, F_INT8, 1),
-    REPLY(repair, F_INT8, 1),
-    REPLY(num_pre_samples, F_INT32, 1),
-    REPLY_ARRAY(pre_samples, F_SAMPLES, num_pre_samples),
-    REPLY(num_post_samples, F_INT32, 1),
-    REPLY_ARRAY(post_samples, F_SAMPLES, num_post_samples),
-    REPLY(interval_resolution, F_DOUBLE, 1),
-    REPLY(intervals_truncated, F_INT8, 1),
-    REPLY(num_intervals, F_INT32, 1),
-    REPLY_ARRAY(feasible_intervals, F_INTERVALS, num_intervals),
-};
-
-typedef struct {
-    double tolerance;
-    sm_lcm_difference *diffs;
-    int max;
-    long count;
-} comparison;
-
-static int same_double(double a, double b, double tolerance)
-{
-    if (isnan(a) || isnan(b))
-        return isnan(a) && isnan(b); /* whatever their payloads */
-    if (tolerance == 0.0) {
-        uint64_t x, y;
-        memcpy(&x, &a, sizeof x);
-        memcpy(&y, &b, sizeof y);
-        return x == y;
-    }
-    if (a == b) /* infinities, and -0 and 0 */
-        return 1;
-    return isfinite(a) && isfinite(b) && fabs(a - b) <= tolerance * fmax(fabs(a), fabs(b));
-}
-
-static int64_t read_int(const unsigned char *p, field_kind kind)
-{
-    int64_t v64;
-    int32_t v32;
-    int8_t v8;
-    if (kind == F_INT64)
-        return memcpy(&v64, p, sizeof v64), v64;
-    if (kind == F_INT32)
-        return memcpy(&v32, p, sizeof v32), v32;
-    return memcpy(&v8, p, sizeof v8), v8;
-}
-
-/* A string as a value: quoted, cut at 100 characters. */
-static void quote(char *out, size_t len, const char *s)
-{
-    snprintf(out, len, "\"%.100s\"%s", s, strlen(s) > 100 ? "..." : "");
-}
-
-static void note_difference(comparison *c, const char *prefix, const field *f, int k, const char *a,
-                            const char *b)
-{
-    if (c->count < c->max) {
-        sm_lcm_difference *d = &c->diffs[c->count];
-        char index[16] = "";
-        if (f->n > 1)
-            snprintf(index, sizeof index, "[%d]", k);
-        snprintf(d->field, sizeof d->field, "%s%s%s", prefix, f->name, index);
-        snprintf(d->a, sizeof d->a, "%s", a);
-        snprintf(d->b, sizeof d->b, "%s", b);
-    }
-    c->count++;
-}
-
-static void compare_fields(comparison *c, const char *prefix, const unsigned char *a, const unsigned char *b,
-                           const field *fields, size_t n);
-
-/* Elements as far as both have them: their counts were compared before. */
-static void compare_elements(comparison *c, const field *f, const unsigned char *a, const unsigned char *b)
-{
-    int32_t na, nb;
-    memcpy(&na, a + f->count, sizeof na);
-    memcpy(&nb, b + f->count, sizeof nb);
-    const unsigned char *ea, *eb;
-    memcpy(&ea, a + f->offset, sizeof ea);
-    memcpy(&eb, b + f->offset, sizeof eb);
-    int samples = f->kind == F_SAMPLES;
-    size_t size = samples ? sizeof(selfmotion_trajectory_sample_t) : sizeof(selfmotion_a6_interval_t);
-    for (int32_t i = 0; i < na && i < nb; i++) {
-        char prefix[48];
-        snprintf(prefix, sizeof prefix, "%s[%d].", f->name, (int)i);
-        compare_fields(c, prefix, ea + size * (size_t)i, eb + size * (size_t)i,
-                       samples ? sample_fields : interval_fields,
-                       samples ? sizeof sample_fields / sizeof *sample_fields
-                               : sizeof interval_fields / sizeof *interval_fields);
-    }
-}
-
-static void compare_value(comparison *c, const char *prefix, const field *f, int k, const unsigned char *a,
-                          const unsigned char *b)
-{
-    char ta[128], tb[128];
-    if (f->kind == F_DOUBLE) {
-        double x, y;
-        memcpy(&x, a, sizeof x);
-        memcpy(&y, b, sizeof y);
-        if (same_double(x, y, c->tolerance))
-            return;
-        snprintf(ta, sizeof ta, "%.17g", x);
-        snprintf(tb, sizeof tb, "%.17g", y);
-    } else if (f->kind == F_STRING) {
-        const char *x, *y;
-        memcpy(&x, a, sizeof x);
-        memcpy(&y, b, sizeof y);
-        if (strcmp(x, y) == 0)
-            return;
-        quote(ta, sizeof ta, x);
-        quote(tb, sizeof tb, y);
-    } else {
-        int64_t x = read_int(a, f->kind), y = read_int(b, f->kind);
-        if (x == y)
-            return;
-        snprintf(ta, sizeof ta, "%lld", (long long)x);
-        snprintf(tb, sizeof tb, "%lld", (long long)y);
-    }
-    note_difference(c, prefix, f, k, ta, tb);
-}
-
-static size_t value_size(field_kind kind)
-{
-    switch (kind) {
-    case F_INT64: return sizeof(int64_t);
-    case F_INT32: return sizeof(int32_t);
-    case F_INT8: return sizeof(int8_t);
-    case F_DOUBLE: return sizeof(double);
-    default: return sizeof(char *);
-    }
-}
-
-static void compare_fields(comparison *c, const char *prefix, const unsigned char *a, const unsigned char *b,
-                           const field *fields, size_t n)
-{
-    for (size_t i = 0; i < n; i++) {
-        const field *f = &fields[i];
-        if (f->kind == F_SAMPLES || f->kind == F_INTERVALS) {
-            compare_elements(c, f, a, b);
-            continue;
-        }
-        size_t size = value_size(f->kind);
-        for (int k = 0; k < f->n; k++)
-            compare_value(c, prefix, f, k, a + f->offset + size * (size_t)k, b + f->offset + size * (size_t)k);
-    }
-}
-
-long sm_lcm_reply_compare(const sm_lcm_reply *a, const sm_lcm_reply *b, double tolerance,
-                          sm_lcm_difference *diffs, int max)
-{
-    comparison c = {tolerance, diffs, max, 0};
-    compare_fields(&c, "", (const unsigned char *)&a->m, (const unsigned char *)&b->m, reply_fields,
-                   sizeof reply_fields / sizeof *reply_fields);
-    return c.count;
 }

@@ -1,0 +1,102 @@
+/* What the planar arm's glue (lcm_glue.c) and the seven-joint arms'
+ * (lcm_arm.c) share. */
+#ifndef SM_LCM_INTERNAL_H
+#define SM_LCM_INTERNAL_H
+
+#include <stdatomic.h>
+#include <stdlib.h>
+
+#include <selfmotion/lcm.h>
+
+/* An obstacle set of either family: items for the planar arm's, items3 for
+ * the seven-joint arms'. */
+struct sm_lcm_obstacles {
+    atomic_int refs;
+    sm_lcm_family family;
+    int64_t utime;
+    int count;
+    sm_obstacle *items;
+    sm_obstacle3 *items3;
+    char error[SM_MESSAGE_LEN];
+};
+
+/* A set with one reference and no items; NULL when out of memory. */
+sm_lcm_obstacles *sm_lcm_obstacles_new(sm_lcm_family family, int64_t utime);
+
+/* The request fields path_request_t and arm_path_request_t share, as the
+ * messages hold them (the constants of both types have the same values). */
+typedef struct {
+    int32_t num_samples;
+    double duration;
+    int duration_auto;
+    double pose_tolerance;
+    int8_t timing, solver, swept_checks;
+    double a6;
+    int repair;
+    int32_t deadline_ms, population, generations;
+    double selection_rate, mutation_rate, a6_min, a6_max;
+    int64_t seed;
+    double scan_resolution;
+    int feasible_intervals;
+} sm_lcm_shared_fields;
+
+/* The solver's fields (solver, a6, repair, deadline_ms), then the run's
+ * (samples, duration, timing, the checks, the GA); an error goes to err
+ * only when it holds none yet. */
+void sm_lcm_convert_solver(const sm_lcm_shared_fields *m, sm_request *req, char *err, size_t len);
+void sm_lcm_convert_run(const sm_lcm_shared_fields *m, sm_request *req, char *err, size_t len);
+
+/* A message's shared fields (both types name them alike). */
+#define SHARED_FIELDS(m)                                                                                  \
+    {(m)->num_samples,     (m)->duration,        (m)->duration_auto,  (m)->pose_tolerance,               \
+     (m)->timing,          (m)->solver,          (m)->swept_checks,   (m)->a6,                           \
+     (m)->repair,          (m)->deadline_ms,     (m)->population,     (m)->generations,                  \
+     (m)->selection_rate,  (m)->mutation_rate,   (m)->a6_min,         (m)->a6_max,                       \
+     (m)->seed,            (m)->scan_resolution, (m)->feasible_intervals}
+
+/* A JSON name a core message may start a field's name with, and the LCM
+ * type's name for it. */
+typedef struct {
+    const char *json, *lcm;
+} sm_lcm_field_name;
+
+/* Renames the fields a core message names as JSON spells them (names: n
+ * of them) to the LCM type's names. */
+void sm_lcm_name_fields(char *msg, size_t len, const sm_lcm_field_name *names, size_t n);
+
+/* Another version's request of family (sm_lcm_path_other_version). */
+int sm_lcm_other_version(const void *buf, int size, sm_lcm_family family, sm_lcm_path *out);
+
+/* sm_lcm_prepare's part for the seven-joint arms' types. */
+void sm_lcm_arm_prepare(void);
+
+/* The seven-joint arms' types' fingerprints. */
+int sm_lcm_arm_own_fingerprint(int64_t hash);
+int64_t sm_lcm_arm_request_fingerprint(void);
+
+/* Whether a joint_trajectory_t's (an arm_trajectory_t's) counts fit in its
+ * bytes: then the generated decoder can take them. */
+int sm_lcm_planar_reply_fits(const void *buf, int size);
+int sm_lcm_arm_reply_fits(const void *buf, int size);
+
+/* The arm_trajectory_t of a plan (status: joint_trajectory_t's value) or
+ * of a refusal (res holding its message alone). */
+int sm_lcm_arm_encode_reply(int64_t request_id, int64_t obstacles_utime, int64_t utime, int status,
+                            const sm_result *res, double queue_seconds, sm_lcm_bytes *out);
+
+/* A core message's JSON names as arm_path_request_t's. */
+void sm_lcm_arm_name_fields(char *msg, size_t len);
+
+/* Encodes msg of the generated type into out (no bytes when out of memory). */
+#define ENCODE_INTO(type, msg, out)                                                              \
+    do {                                                                                          \
+        int size_ = type##_encoded_size(msg);                                                     \
+        (out)->data = malloc((size_t)size_);                                                      \
+        (out)->size = 0;                                                                          \
+        if ((out)->data && type##_encode((out)->data, 0, size_, msg) == size_)                    \
+            (out)->size = size_;                                                                  \
+        else                                                                                      \
+            sm_lcm_bytes_free(out);                                                               \
+    } while (0)
+
+#endif /* SM_LCM_INTERNAL_H */
