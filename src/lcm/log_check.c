@@ -16,8 +16,10 @@ typedef struct {
     int deadline_reached; /* cut short: where a search stops depends on the machine */
 } recorded_reply;
 
-/* One request_id of the log. */
+/* One request_id of the log, of one family (the planar arm's types or the
+ * seven-joint arms'). */
 typedef struct {
+    sm_lcm_family family;
     int64_t request_id;
     int logged; /* its request is in the log, not only replies to it */
     char name[128];
@@ -32,8 +34,8 @@ typedef struct {
 typedef struct {
     entry *items;
     long count, capacity;
-    sm_lcm_obstacles *current;
-    sm_lcm_obstacles **sets; /* every set of the log, one per utime: the newest */
+    sm_lcm_obstacles *current[2]; /* each family's */
+    sm_lcm_obstacles **sets; /* every set of the log, one per family and utime: the newest */
     long num_sets, sets_capacity;
     sm_lcm_path *path; /* room to decode a request in: an sm_lcm_path is large */
     long decode_errors, reply_decode_errors;
@@ -41,17 +43,17 @@ typedef struct {
 } contents;
 
 /* Replies follow their requests closely: the search starts at the newest. */
-static entry *find_entry(contents *c, int64_t id)
+static entry *find_entry(contents *c, sm_lcm_family family, int64_t id)
 {
     for (long i = c->count - 1; i >= 0; i--)
-        if (c->items[i].request_id == id)
+        if (c->items[i].request_id == id && c->items[i].family == family)
             return &c->items[i];
     return NULL;
 }
 
-static entry *entry_for(contents *c, int64_t id)
+static entry *entry_for(contents *c, sm_lcm_family family, int64_t id)
 {
-    entry *e = find_entry(c, id);
+    entry *e = find_entry(c, family, id);
     if (e)
         return e;
     if (c->count == c->capacity) {
@@ -64,14 +66,15 @@ static entry *entry_for(contents *c, int64_t id)
     }
     e = &c->items[c->count++];
     memset(e, 0, sizeof *e);
+    e->family = family;
     e->request_id = id;
     return e;
 }
 
-static sm_lcm_obstacles **find_set(const contents *c, int64_t utime)
+static sm_lcm_obstacles **find_set(const contents *c, sm_lcm_family family, int64_t utime)
 {
     for (long i = c->num_sets - 1; i >= 0; i--)
-        if (sm_lcm_obstacles_utime(c->sets[i]) == utime)
+        if (sm_lcm_obstacles_utime(c->sets[i]) == utime && sm_lcm_obstacles_family(c->sets[i]) == family)
             return &c->sets[i];
     return NULL;
 }
@@ -79,7 +82,7 @@ static sm_lcm_obstacles **find_set(const contents *c, int64_t utime)
 /* Kept by utime, the name a reply gives the set it was planned against. */
 static int keep_set(contents *c, sm_lcm_obstacles *set)
 {
-    sm_lcm_obstacles **slot = find_set(c, sm_lcm_obstacles_utime(set));
+    sm_lcm_obstacles **slot = find_set(c, sm_lcm_obstacles_family(set), sm_lcm_obstacles_utime(set));
     if (!slot && c->num_sets == c->sets_capacity) {
         long capacity = c->sets_capacity ? 2 * c->sets_capacity : 16;
         sm_lcm_obstacles **sets = realloc(c->sets, sizeof *sets * (size_t)capacity);
@@ -96,26 +99,26 @@ static int keep_set(contents *c, sm_lcm_obstacles *set)
     return 1;
 }
 
-static void read_obstacles(contents *c, const lcm_eventlog_event_t *ev)
+static void read_obstacles(contents *c, sm_lcm_family family, const lcm_eventlog_event_t *ev)
 {
-    sm_lcm_obstacles *set = sm_lcm_obstacles_decode(ev->data, ev->datalen);
+    sm_lcm_obstacles *set = sm_replay_decode_obstacles(family, ev->data, ev->datalen);
     if (!set) {
         c->decode_errors++;
         return;
     }
-    sm_lcm_obstacles_release(c->current);
-    c->current = set;
+    sm_lcm_obstacles_release(c->current[family]);
+    c->current[family] = set;
     c->out_of_memory |= !keep_set(c, set);
 }
 
-static void read_request(contents *c, const lcm_eventlog_event_t *ev)
+static void read_request(contents *c, sm_lcm_family family, const lcm_eventlog_event_t *ev)
 {
-    if (!sm_lcm_path_decode(ev->data, ev->datalen, c->path)) {
+    if (!sm_replay_decode_request(family, ev->data, ev->datalen, c->path)) {
         c->decode_errors++;
         return;
     }
     sm_lcm_bytes bytes = {ev->data, ev->datalen};
-    entry *e = entry_for(c, c->path->request_id);
+    entry *e = entry_for(c, family, c->path->request_id);
     sm_lcm_bytes copy = sm_lcm_bytes_copy(&bytes);
     if (!e || !copy.data) {
         sm_lcm_bytes_free(&copy);
@@ -128,7 +131,7 @@ static void read_request(contents *c, const lcm_eventlog_event_t *ev)
     snprintf(e->name, sizeof e->name, "%s", c->path->name);
     e->request = copy;
     e->timestamp = ev->timestamp;
-    e->set = sm_lcm_obstacles_retain(c->current);
+    e->set = sm_lcm_obstacles_retain(c->current[family]);
 }
 
 static int has_reply_for(const entry *e, int64_t obstacles_utime)
@@ -139,16 +142,21 @@ static int has_reply_for(const entry *e, int64_t obstacles_utime)
     return 0;
 }
 
-static void read_reply(contents *c, const lcm_eventlog_event_t *ev)
+static void read_reply(contents *c, sm_lcm_family family, const lcm_eventlog_event_t *ev)
 {
     sm_lcm_reply_info info;
     sm_lcm_reply *reply = sm_lcm_reply_decode(ev->data, ev->datalen, &info);
+    /* the other family's type on this channel is not a reply either */
+    if (reply && info.family != family) {
+        sm_lcm_reply_free(reply);
+        reply = NULL;
+    }
     if (!reply) {
         c->decode_errors++;
         c->reply_decode_errors++;
         return;
     }
-    entry *e = entry_for(c, info.request_id);
+    entry *e = entry_for(c, family, info.request_id);
     recorded_reply *more = NULL;
     int planned = info.status != SM_LCM_BUSY && info.status != SM_LCM_UNAVAILABLE;
     int keep = e && planned && !has_reply_for(e, info.obstacles_utime);
@@ -167,12 +175,13 @@ static void read_reply(contents *c, const lcm_eventlog_event_t *ev)
 
 static void read_event(contents *c, const sm_replay_channels *ch, const lcm_eventlog_event_t *ev)
 {
-    if (strcmp(ev->channel, ch->obstacles) == 0)
-        read_obstacles(c, ev);
-    else if (strcmp(ev->channel, ch->path) == 0)
-        read_request(c, ev);
-    else if (strcmp(ev->channel, ch->trajectory) == 0)
-        read_reply(c, ev);
+    int f;
+    if ((f = sm_replay_family(ch->obstacles, ev->channel)) >= 0)
+        read_obstacles(c, (sm_lcm_family)f, ev);
+    else if ((f = sm_replay_family(ch->path, ev->channel)) >= 0)
+        read_request(c, (sm_lcm_family)f, ev);
+    else if ((f = sm_replay_family(ch->trajectory, ev->channel)) >= 0)
+        read_reply(c, (sm_lcm_family)f, ev);
 }
 
 static int file_is_empty(const char *path)
@@ -218,7 +227,8 @@ static void contents_free(contents *c)
     for (long i = 0; i < c->num_sets; i++)
         sm_lcm_obstacles_release(c->sets[i]);
     free(c->sets);
-    sm_lcm_obstacles_release(c->current);
+    sm_lcm_obstacles_release(c->current[0]);
+    sm_lcm_obstacles_release(c->current[1]);
     free(c->path);
 }
 
@@ -241,7 +251,7 @@ static const recorded_reply *recorded_for(const contents *c, const entry *e, con
         }
     for (int i = 0; i < e->num_replies; i++) {
         int64_t utime = e->replies[i].obstacles_utime;
-        sm_lcm_obstacles **held = utime ? find_set(c, utime) : NULL;
+        sm_lcm_obstacles **held = utime ? find_set(c, e->family, utime) : NULL;
         if (!utime || held) {
             *set = held ? *held : NULL;
             return &e->replies[i];
@@ -296,13 +306,13 @@ static void report_uncompared(checker *k, const entry *e)
 static sm_lcm_reply *replay(checker *k, const entry *e, const sm_lcm_obstacles *set)
 {
     sm_lcm_bytes bytes;
-    if (!sm_lcm_path_decode(e->request.data, e->request.size, k->path)) /* it decoded before */
+    if (!sm_replay_decode_request(e->family, e->request.data, e->request.size, k->path)) /* it decoded before */
         return NULL;
     sm_lcm_answer(k->planner, k->path, set, e->timestamp, 0.0, &bytes, NULL);
     if (!bytes.data)
         return NULL;
     if (k->out)
-        sm_replay_write_reply(k->out, k->ch->trajectory, e->timestamp, &bytes);
+        sm_replay_write_reply(k->out, k->ch->trajectory[e->family], e->timestamp, &bytes);
     sm_lcm_reply *reply = sm_lcm_reply_decode(bytes.data, bytes.size, NULL);
     sm_lcm_bytes_free(&bytes);
     return reply;

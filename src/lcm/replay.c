@@ -7,9 +7,30 @@
 
 void sm_replay_channels_init(sm_replay_channels *ch, const char *prefix)
 {
-    snprintf(ch->path, sizeof ch->path, "%s%s", prefix, SM_LCM_CHANNEL_PATH);
-    snprintf(ch->obstacles, sizeof ch->obstacles, "%s%s", prefix, SM_LCM_CHANNEL_OBSTACLES);
-    snprintf(ch->trajectory, sizeof ch->trajectory, "%s%s", prefix, SM_LCM_CHANNEL_TRAJECTORY);
+    snprintf(ch->path[SM_LCM_PLANAR], sizeof ch->path[0], "%s%s", prefix, SM_LCM_CHANNEL_PATH);
+    snprintf(ch->obstacles[SM_LCM_PLANAR], sizeof ch->obstacles[0], "%s%s", prefix, SM_LCM_CHANNEL_OBSTACLES);
+    snprintf(ch->trajectory[SM_LCM_PLANAR], sizeof ch->trajectory[0], "%s%s", prefix, SM_LCM_CHANNEL_TRAJECTORY);
+    snprintf(ch->path[SM_LCM_ARM], sizeof ch->path[0], "%s%s", prefix, SM_LCM_CHANNEL_ARM_PATH);
+    snprintf(ch->obstacles[SM_LCM_ARM], sizeof ch->obstacles[0], "%s%s", prefix, SM_LCM_CHANNEL_ARM_OBSTACLES);
+    snprintf(ch->trajectory[SM_LCM_ARM], sizeof ch->trajectory[0], "%s%s", prefix, SM_LCM_CHANNEL_ARM_TRAJECTORY);
+}
+
+int sm_replay_family(const char (*kind)[256], const char *channel)
+{
+    for (int f = SM_LCM_PLANAR; f <= SM_LCM_ARM; f++)
+        if (strcmp(kind[f], channel) == 0)
+            return f;
+    return -1;
+}
+
+int sm_replay_decode_request(sm_lcm_family family, const void *buf, int size, sm_lcm_path *out)
+{
+    return family == SM_LCM_ARM ? sm_lcm_arm_path_decode(buf, size, out) : sm_lcm_path_decode(buf, size, out);
+}
+
+sm_lcm_obstacles *sm_replay_decode_obstacles(sm_lcm_family family, const void *buf, int size)
+{
+    return family == SM_LCM_ARM ? sm_lcm_arm_obstacles_decode(buf, size) : sm_lcm_obstacles_decode(buf, size);
 }
 
 void sm_replay_write_reply(lcm_eventlog_t *out, const char *channel, int64_t timestamp, const sm_lcm_bytes *b)
@@ -24,32 +45,34 @@ void sm_replay_write_reply(lcm_eventlog_t *out, const char *channel, int64_t tim
     lcm_eventlog_write_event(out, &ev);
 }
 
+/* current: each family's newest obstacle set. */
 static void handle_event(const lcm_eventlog_event_t *ev, const sm_replay_channels *ch, sm_planner *planner,
-                         sm_lcm_obstacles **current, lcm_eventlog_t *out, sm_replay_stats *st)
+                         sm_lcm_obstacles *current[2], lcm_eventlog_t *out, sm_replay_stats *st)
 {
     static sm_lcm_path path;
-    if (strcmp(ev->channel, ch->obstacles) == 0) {
-        sm_lcm_obstacles *set = sm_lcm_obstacles_decode(ev->data, ev->datalen);
+    int f = sm_replay_family(ch->obstacles, ev->channel);
+    if (f >= 0) {
+        sm_lcm_obstacles *set = sm_replay_decode_obstacles((sm_lcm_family)f, ev->data, ev->datalen);
         if (!set) {
             st->decode_errors++;
             return;
         }
-        sm_lcm_obstacles_release(*current);
-        *current = set;
+        sm_lcm_obstacles_release(current[f]);
+        current[f] = set;
         return;
     }
-    if (strcmp(ev->channel, ch->path) != 0)
+    if ((f = sm_replay_family(ch->path, ev->channel)) < 0)
         return;
-    if (!sm_lcm_path_decode(ev->data, ev->datalen, &path)) {
+    if (!sm_replay_decode_request((sm_lcm_family)f, ev->data, ev->datalen, &path)) {
         st->decode_errors++;
         return;
     }
     st->requests++;
     sm_lcm_bytes reply;
     /* The reply's utime is the request's log time, so a replay repeats. */
-    sm_lcm_answer(planner, &path, *current, ev->timestamp, 0.0, &reply, NULL);
+    sm_lcm_answer(planner, &path, current[f], ev->timestamp, 0.0, &reply, NULL);
     if (reply.data) {
-        sm_replay_write_reply(out, ch->trajectory, ev->timestamp, &reply);
+        sm_replay_write_reply(out, ch->trajectory[f], ev->timestamp, &reply);
         st->replies++;
     }
     sm_lcm_bytes_free(&reply);
@@ -70,12 +93,13 @@ int sm_replay_log(const char *in_path, const char *out_path, const char *prefix,
         return snprintf(msg, len, "--lcm-log-out: cannot write %s", out_path), 0;
     }
     sm_planner *planner = sm_planner_create();
-    sm_lcm_obstacles *current = NULL;
+    sm_lcm_obstacles *current[2] = {NULL, NULL};
     for (lcm_eventlog_event_t *ev; planner && (ev = lcm_eventlog_read_next_event(in));) {
-        handle_event(ev, &ch, planner, &current, out, stats);
+        handle_event(ev, &ch, planner, current, out, stats);
         lcm_eventlog_free_event(ev);
     }
-    sm_lcm_obstacles_release(current);
+    sm_lcm_obstacles_release(current[0]);
+    sm_lcm_obstacles_release(current[1]);
     sm_planner_destroy(planner);
     lcm_eventlog_destroy(out);
     lcm_eventlog_destroy(in);
