@@ -42,6 +42,8 @@
 #define REPLY_AGAIN_AFTER 0.5
 #define LCM_QUEUE_MESSAGES 8192
 #define MAX_WORKERS 64
+/* the two families' requests and obstacle sets */
+#define SUBSCRIPTIONS 4
 
 static const char usage[] =
     "usage: selfmotiond [options]\n"
@@ -59,8 +61,10 @@ static const char usage[] =
     "                        (default host:pid)\n"
     "  --log-level L         error, warn, info or debug (default info)\n"
     "  --version, --help\n"
-    "Channels: SELFMOTION_PATH and SELFMOTION_OBSTACLES in; SELFMOTION_TRAJECTORY,\n"
-    "SELFMOTION_PROGRESS and SELFMOTION_STATUS (once a second) out.  Daemons on one\n"
+    "Channels: SELFMOTION_PATH and SELFMOTION_OBSTACLES in, SELFMOTION_TRAJECTORY\n"
+    "out (the planar arm); SELFMOTION_ARM_PATH and SELFMOTION_ARM_OBSTACLES in,\n"
+    "SELFMOTION_ARM_TRAJECTORY out (the seven-joint arms); SELFMOTION_PROGRESS and\n"
+    "SELFMOTION_STATUS (once a second) out for both.  Daemons on one\n"
     "bus share the requests: each plans those its instance wins among the\n"
     "heartbeats heard on SELFMOTION_STATUS in the last 2.5 s.\n"
     "SIGINT or SIGTERM: stop taking requests, answer those queued\n"
@@ -112,7 +116,9 @@ typedef struct {
 typedef struct {
     options opt;
     lcm_t *lcm;
-    char ch_path[256], ch_obstacles[256], ch_trajectory[256], ch_progress[256], ch_status[256];
+    /* per sm_lcm_family: the planar arm's channels, then the seven-joint arms' */
+    char ch_path[2][256], ch_obstacles[2][256], ch_trajectory[2][256];
+    char ch_progress[256], ch_status[256];
     int wake[2]; /* workers and signals write a byte here */
     sm_planner *planners[MAX_WORKERS]; /* one per worker; sm_planner_stop from here */
     sm_fleet fleet;                    /* the LCM thread's alone */
@@ -125,8 +131,8 @@ typedef struct {
     double other_version_heard; /* a heartbeat of another version's daemon (the LCM thread's) */
     sm_reply_cache cache;
     sm_outbox outbox;
-    sm_lcm_obstacles *obstacles; /* the newest set; NULL before any */
-    unsigned long obstacle_set;  /* how many sets have arrived */
+    sm_lcm_obstacles *obstacles[2];  /* each family's newest set; NULL before any */
+    unsigned long obstacle_set[2];   /* how many sets of each have arrived */
     sm_lcm_counters counters;
     double plan_ms_total;
     int64_t plans;
@@ -158,10 +164,11 @@ static void log_lost(const char *channel)
 }
 
 /* Both called with the lock held. */
-static void queue_reply(daemon_state *d, sm_lcm_bytes bytes, int64_t request_id)
+static void queue_reply(daemon_state *d, const sm_lcm_path *path, sm_lcm_bytes bytes)
 {
-    if (!sm_outbox_push_reply(&d->outbox, d->ch_trajectory, bytes, request_id))
-        log_lost(d->ch_trajectory);
+    const char *channel = d->ch_trajectory[path->family];
+    if (!sm_outbox_push_reply(&d->outbox, channel, bytes, path->request_id))
+        log_lost(channel);
 }
 
 static void queue_progress(daemon_state *d, sm_lcm_bytes bytes, int64_t request_id, int done)
@@ -215,8 +222,7 @@ static int encode_unavailable(const sm_job *jb, const char *why, sm_lcm_bytes *o
     char msg[256];
     snprintf(msg, sizeof msg, "unavailable: daemon stopping: %s; resend it to another daemon or after "
                               "the restart", why);
-    return sm_lcm_encode_bare_reply(jb->path.request_id, job_obstacles_utime(jb), utime_now(),
-                                    SM_LCM_UNAVAILABLE, msg, out);
+    return sm_lcm_encode_refusal(&jb->path, job_obstacles_utime(jb), utime_now(), SM_LCM_UNAVAILABLE, msg, out);
 }
 
 static void finish_job(daemon_state *d, sm_job *jb, sm_lcm_bytes reply, plan_end end, progress_ctx *pc)
@@ -228,7 +234,7 @@ static void finish_job(daemon_state *d, sm_job *jb, sm_lcm_bytes reply, plan_end
     if (done.data)
         queue_progress(d, done, jb->path.request_id, 1);
     sm_cache_done(&d->cache, jb->entry, reply, sm_seconds_now());
-    queue_reply(d, sm_lcm_bytes_copy(&reply), jb->path.request_id);
+    queue_reply(d, &jb->path, sm_lcm_bytes_copy(&reply));
     d->in_flight--;
     d->plans++;
     d->plan_ms_total += end.ms;
@@ -259,8 +265,7 @@ static sm_lcm_bytes plan_job(sm_planner *planner, const sm_job *jb, progress_ctx
         end->deadline_reached = 0;
     }
     if (!reply.data)
-        end->status = sm_lcm_encode_bare_reply(jb->path.request_id, 0, utime_now(), SM_LCM_INTERNAL,
-                                               "out of memory", &reply);
+        end->status = sm_lcm_encode_refusal(&jb->path, 0, utime_now(), SM_LCM_INTERNAL, "out of memory", &reply);
     return reply;
 }
 
@@ -311,9 +316,9 @@ static int publish(daemon_state *d, const char *channel, const sm_lcm_bytes *b)
 }
 
 /* Publishes a reply from the LCM thread, frees it and counts it. */
-static void publish_reply(daemon_state *d, sm_lcm_bytes *b, int busy)
+static void publish_reply(daemon_state *d, const sm_lcm_path *path, sm_lcm_bytes *b, int busy)
 {
-    int sent = publish(d, d->ch_trajectory, b);
+    int sent = publish(d, d->ch_trajectory[path->family], b);
     sm_lcm_bytes_free(b);
     pthread_mutex_lock(&d->lock);
     d->counters.replies_sent += sent;
@@ -334,8 +339,8 @@ static void reply_busy(daemon_state *d, const sm_lcm_path *path, int64_t obstacl
     char msg[128];
     sm_lcm_bytes b;
     snprintf(msg, sizeof msg, "busy: %d requests already queued; retry later", d->opt.queue_capacity);
-    sm_lcm_encode_bare_reply(path->request_id, obstacles_utime, utime_now(), SM_LCM_BUSY, msg, &b);
-    publish_reply(d, &b, 1);
+    sm_lcm_encode_refusal(path, obstacles_utime, utime_now(), SM_LCM_BUSY, msg, &b);
+    publish_reply(d, path, &b, 1);
 }
 
 /* A client built from another version of the types: told so, by the
@@ -356,8 +361,8 @@ static void reply_other_version(daemon_state *d, const sm_lcm_path *path, const 
     }
     logf_(LOG_WARN, "%s: request %lld: %s", channel, (long long)path->request_id, path->error);
     sm_lcm_bytes b;
-    sm_lcm_encode_bare_reply(path->request_id, 0, utime_now(), SM_LCM_INVALID, path->error, &b);
-    publish_reply(d, &b, 0);
+    sm_lcm_encode_refusal(path, 0, utime_now(), SM_LCM_INVALID, path->error, &b);
+    publish_reply(d, path, &b, 0);
 }
 
 /* 1 when another member of the fleet wins the request: it is theirs. */
@@ -372,17 +377,28 @@ static int for_another(daemon_state *d, const sm_lcm_path *path)
     return 1;
 }
 
+/* A request of either family, decoded; 0 when it is not one (handled). */
+static int decode_request(daemon_state *d, const lcm_recv_buf_t *rbuf, const char *channel, sm_lcm_path *path)
+{
+    int arm = strcmp(channel, d->ch_path[SM_LCM_ARM]) == 0, size = (int)rbuf->data_size;
+    if (arm ? sm_lcm_arm_path_decode(rbuf->data, size, path) : sm_lcm_path_decode(rbuf->data, size, path))
+        return 1;
+    if (arm ? sm_lcm_arm_path_other_version(rbuf->data, size, path)
+            : sm_lcm_path_other_version(rbuf->data, size, path))
+        reply_other_version(d, path, channel);
+    else
+        count_decode_error(d, channel, rbuf->data_size, arm ? "an arm_path_request_t" : "a path_request_t");
+    return 0;
+}
+
 static void on_path(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
 {
     daemon_state *d = user;
     static sm_lcm_path path; /* large; the LCM thread is the only user */
-    if (!sm_lcm_path_decode(rbuf->data, (int)rbuf->data_size, &path)) {
-        if (sm_lcm_path_other_version(rbuf->data, (int)rbuf->data_size, &path))
-            reply_other_version(d, &path, channel);
-        else
-            count_decode_error(d, channel, rbuf->data_size, "a path_request_t");
+    if (!decode_request(d, rbuf, channel, &path))
         return;
-    }
+    sm_lcm_obstacles **newest = &d->obstacles[path.family];
+    unsigned long set = d->obstacle_set[path.family];
     if (for_another(d, &path))
         return;
     sm_lcm_bytes cached = {NULL, 0};
@@ -390,18 +406,18 @@ static void on_path(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
     int64_t obstacles_utime = 0;
     pthread_mutex_lock(&d->lock);
     d->counters.requests_received++;
-    sm_cache_entry *e = sm_cache_find(&d->cache, path.request_id, path.digest, d->obstacle_set);
+    sm_cache_entry *e = sm_cache_find(&d->cache, path.request_id, path.digest, set);
     sm_job *jb = e ? NULL : sm_queue_push(&d->queue);
     if (e) {
         d->counters.duplicate_requests++;
         d->counters.joined_retries += sm_cache_retry(&d->cache, e, sm_seconds_now(), &cached) == SM_RETRY_JOINED;
     } else if (!jb) {
         busy = 1;
-        obstacles_utime = d->obstacles ? sm_lcm_obstacles_utime(d->obstacles) : 0;
+        obstacles_utime = *newest ? sm_lcm_obstacles_utime(*newest) : 0;
     } else {
         jb->path = path;
-        jb->obstacles = sm_lcm_obstacles_retain(d->obstacles);
-        jb->entry = sm_cache_claim(&d->cache, path.request_id, path.digest, d->obstacle_set);
+        jb->obstacles = sm_lcm_obstacles_retain(*newest);
+        jb->entry = sm_cache_claim(&d->cache, path.request_id, path.digest, set);
         jb->queued_at = sm_seconds_now();
         pthread_cond_signal(&d->work);
     }
@@ -410,7 +426,7 @@ static void on_path(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
         logf_(LOG_DEBUG, "request %lld again: %s", (long long)path.request_id,
               cached.data ? "cached reply" : "joined to its reply");
     if (cached.data)
-        publish_reply(d, &cached, 0);
+        publish_reply(d, &path, &cached, 0);
     if (busy)
         reply_busy(d, &path, obstacles_utime);
 }
@@ -418,9 +434,11 @@ static void on_path(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
 static void on_obstacles(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
 {
     daemon_state *d = user;
-    sm_lcm_obstacles *set = sm_lcm_obstacles_decode(rbuf->data, (int)rbuf->data_size);
+    int arm = strcmp(channel, d->ch_obstacles[SM_LCM_ARM]) == 0;
+    sm_lcm_obstacles *set = arm ? sm_lcm_arm_obstacles_decode(rbuf->data, (int)rbuf->data_size)
+                                : sm_lcm_obstacles_decode(rbuf->data, (int)rbuf->data_size);
     if (!set) {
-        count_decode_error(d, channel, rbuf->data_size, "an obstacle_set_t");
+        count_decode_error(d, channel, rbuf->data_size, arm ? "an obstacle3_set_t" : "an obstacle_set_t");
         return;
     }
     const char *err = sm_lcm_obstacles_error(set);
@@ -432,9 +450,9 @@ static void on_obstacles(const lcm_recv_buf_t *rbuf, const char *channel, void *
         logf_(LOG_DEBUG, "obstacle set utime %lld: %d obstacles", (long long)sm_lcm_obstacles_utime(set),
               sm_lcm_obstacles_count(set));
     pthread_mutex_lock(&d->lock);
-    sm_lcm_obstacles *old = d->obstacles;
-    d->obstacles = set;
-    d->obstacle_set++;
+    sm_lcm_obstacles *old = d->obstacles[arm];
+    d->obstacles[arm] = set;
+    d->obstacle_set[arm]++;
     d->counters.obstacle_sets++;
     d->counters.invalid_obstacle_sets += err != NULL;
     pthread_mutex_unlock(&d->lock);
@@ -540,7 +558,7 @@ static void answer_queued_unavailable(daemon_state *d)
         sm_lcm_bytes b;
         encode_unavailable(&jb, "not planned", &b);
         sm_cache_done(&d->cache, jb.entry, b, sm_seconds_now());
-        queue_reply(d, sm_lcm_bytes_copy(&b), jb.path.request_id);
+        queue_reply(d, &jb.path, sm_lcm_bytes_copy(&b));
         d->counters.unavailable_replies++;
         sm_lcm_obstacles_release(jb.obstacles);
     }
@@ -561,12 +579,12 @@ typedef struct {
 
 /* The stop's steps, as their times come; the heartbeat goes out at once so
  * that the fleet takes over this daemon's share now. */
-static void drain_step(daemon_state *d, lcm_subscription_t *subs[2], drain *dr, double now, double *next_status)
+static void drain_step(daemon_state *d, lcm_subscription_t *subs[SUBSCRIPTIONS], drain *dr, double now, double *next_status)
 {
     if (stop_requested && !dr->stopping) {
         dr->stopping = 1;
-        lcm_unsubscribe(d->lcm, subs[0]);
-        lcm_unsubscribe(d->lcm, subs[1]);
+        for (int k = 0; k < SUBSCRIPTIONS; k++)
+            lcm_unsubscribe(d->lcm, subs[k]);
         answer_queued_unavailable(d);
         dr->stop_at = now + d->opt.drain_seconds;
         *next_status = now;
@@ -580,7 +598,7 @@ static void drain_step(daemon_state *d, lcm_subscription_t *subs[2], drain *dr, 
     }
 }
 
-static int run_loop(daemon_state *d, lcm_subscription_t *subs[2])
+static int run_loop(daemon_state *d, lcm_subscription_t *subs[SUBSCRIPTIONS])
 {
     double started = sm_seconds_now(), next_status = started;
     int lcm_fd = lcm_get_fileno(d->lcm);
@@ -703,9 +721,12 @@ static int parse_args(int argc, char **argv, options *o)
 static int init_state(daemon_state *d)
 {
     const char *p = d->opt.prefix;
-    snprintf(d->ch_path, sizeof d->ch_path, "%s%s", p, SM_LCM_CHANNEL_PATH);
-    snprintf(d->ch_obstacles, sizeof d->ch_obstacles, "%s%s", p, SM_LCM_CHANNEL_OBSTACLES);
-    snprintf(d->ch_trajectory, sizeof d->ch_trajectory, "%s%s", p, SM_LCM_CHANNEL_TRAJECTORY);
+    snprintf(d->ch_path[SM_LCM_PLANAR], sizeof d->ch_path[0], "%s%s", p, SM_LCM_CHANNEL_PATH);
+    snprintf(d->ch_obstacles[SM_LCM_PLANAR], sizeof d->ch_obstacles[0], "%s%s", p, SM_LCM_CHANNEL_OBSTACLES);
+    snprintf(d->ch_trajectory[SM_LCM_PLANAR], sizeof d->ch_trajectory[0], "%s%s", p, SM_LCM_CHANNEL_TRAJECTORY);
+    snprintf(d->ch_path[SM_LCM_ARM], sizeof d->ch_path[0], "%s%s", p, SM_LCM_CHANNEL_ARM_PATH);
+    snprintf(d->ch_obstacles[SM_LCM_ARM], sizeof d->ch_obstacles[0], "%s%s", p, SM_LCM_CHANNEL_ARM_OBSTACLES);
+    snprintf(d->ch_trajectory[SM_LCM_ARM], sizeof d->ch_trajectory[0], "%s%s", p, SM_LCM_CHANNEL_ARM_TRAJECTORY);
     snprintf(d->ch_progress, sizeof d->ch_progress, "%s%s", p, SM_LCM_CHANNEL_PROGRESS);
     snprintf(d->ch_status, sizeof d->ch_status, "%s%s", p, SM_LCM_CHANNEL_STATUS);
     pthread_mutex_init(&d->lock, NULL);
@@ -726,6 +747,20 @@ static int init_state(daemon_state *d)
         return 0;
     fcntl(d->wake[0], F_SETFL, O_NONBLOCK);
     fcntl(d->wake[1], F_SETFL, O_NONBLOCK);
+    return 1;
+}
+
+/* Both families' requests and obstacle sets, each with room for a burst. */
+static int subscribe_requests(daemon_state *d, lcm_subscription_t *subs[SUBSCRIPTIONS])
+{
+    for (int f = 0; f < 2; f++) {
+        subs[2 * f] = lcm_subscribe(d->lcm, d->ch_path[f], on_path, d);
+        subs[2 * f + 1] = lcm_subscribe(d->lcm, d->ch_obstacles[f], on_obstacles, d);
+        if (!subs[2 * f] || !subs[2 * f + 1])
+            return 0;
+        lcm_subscription_set_queue_capacity(subs[2 * f], LCM_QUEUE_MESSAGES);
+        lcm_subscription_set_queue_capacity(subs[2 * f + 1], LCM_QUEUE_MESSAGES);
+    }
     return 1;
 }
 
@@ -791,14 +826,12 @@ int main(int argc, char **argv)
         explain_open_failure(d.opt.url);
         return 2;
     }
-    lcm_subscription_t *subs[2] = {lcm_subscribe(d.lcm, d.ch_path, on_path, &d),
-                                   lcm_subscribe(d.lcm, d.ch_obstacles, on_obstacles, &d)};
-    if (!subs[0] || !subs[1] || !lcm_subscribe(d.lcm, d.ch_status, on_status, &d)) {
-        logf_(LOG_ERROR, "cannot subscribe to %s, %s and %s", d.ch_path, d.ch_obstacles, d.ch_status);
+    lcm_subscription_t *subs[SUBSCRIPTIONS];
+    if (!subscribe_requests(&d, subs) || !lcm_subscribe(d.lcm, d.ch_status, on_status, &d)) {
+        logf_(LOG_ERROR, "cannot subscribe to the request, obstacle and status channels (%s, ...)",
+              d.ch_path[SM_LCM_PLANAR]);
         return 3;
     }
-    lcm_subscription_set_queue_capacity(subs[0], LCM_QUEUE_MESSAGES);
-    lcm_subscription_set_queue_capacity(subs[1], LCM_QUEUE_MESSAGES);
     sm_lcm_prepare(); /* before any thread encodes */
 
     pthread_t threads[MAX_WORKERS];
