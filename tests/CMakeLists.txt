@@ -82,6 +82,8 @@ sm_add_network_test(daemon_python ${SM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_
 # and through the log replay, equal to selfmotion-plan's JSON to the bit;
 # every invalid value refused with the field named.
 sm_add_network_test(lcm_contract ${SM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_lcm_contract.py)
+# The same for the seven-joint arms' types (arm_path_request_t and its reply).
+sm_add_network_test(lcm_arm_contract ${SM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_lcm_arm_contract.py)
 # A session recorded with lcm-logger, checked by selfmotion-plan
 # --lcm-log-check as recorded (it passes) and altered (it names what changed).
 sm_add_network_test(log_check ${SM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_log_check.py)
@@ -89,7 +91,8 @@ sm_add_network_test(log_check ${SM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_log_
 # diagnostics.  Several daemons on one bus sharing the requests.
 sm_add_network_test(supervised ${SM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_supervised.py)
 sm_add_network_test(fleet ${SM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_fleet.py)
-set_tests_properties(daemon daemon_python lcm_contract log_check supervised fleet PROPERTIES TIMEOUT 180)
+set_tests_properties(daemon daemon_python lcm_contract lcm_arm_contract log_check supervised fleet PROPERTIES
+  TIMEOUT 180)
 # The same C daemon test with every daemon it starts under valgrind's
 # memcheck: an invalid access or a definite or indirect leak is exit code
 # 99, which the test's every stop checks.  Not in the sanitizer build
@@ -180,13 +183,13 @@ set_tests_properties(soak restart PROPERTIES TIMEOUT 300)
 
 # What crosses the LCM boundary, to run again in other builds (tools/test.sh:
 # GCC -O3 -flto, whose inlining of LCM's generated code differs from -O2's).
-set_property(TEST lcm_glue lcm_arm cli daemon daemon_python lcm_contract log_check client fuzz_corpus_lcm
-  supervised fleet APPEND PROPERTY LABELS lcm)
+set_property(TEST lcm_glue lcm_arm cli daemon daemon_python lcm_contract lcm_arm_contract log_check client
+  fuzz_corpus_lcm supervised fleet APPEND PROPERTY LABELS lcm)
 # What takes longer than about 20 s here (ctest -LE slow leaves it out).
 set_property(TEST client fleet supervised fuzz_corpus_json options APPEND PROPERTY LABELS slow)
 if(TEST daemon_memcheck)
   set_property(TEST daemon_memcheck APPEND PROPERTY LABELS slow)
 endif()
 
-set_tests_properties(cli daemon_python lcm_contract log_check plot client spline soak restart supervised fleet
-  PROPERTIES ENVIRONMENT "${SM_PYTHON_ENV}")
+set_tests_properties(cli daemon_python lcm_contract lcm_arm_contract log_check plot client spline soak restart
+  supervised fleet PROPERTIES ENVIRONMENT "${SM_PYTHON_ENV}")

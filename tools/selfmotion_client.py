@@ -141,17 +141,18 @@ class Exchange:
     def __init__(self, client, case, request_id, args, progress):
         self.client, self.id, self.args, self.progress = client, request_id, args, progress
         self.set_utime = time.time_ns() // 1000
-        self.obstacles = sml.obstacles_from_case(case, self.set_utime).encode()
-        self.request = sml.request_from_case(case, request_id).encode()
+        self.path_channel, request, self.obstacles_channel, obstacles = sml.messages_for(case, request_id,
+                                                                                       self.set_utime)
+        self.obstacles, self.request = obstacles.encode(), request.encode()
         self.sends, self.why = 0, "no reply"
 
     def send(self, with_obstacles):
         # One socket and one daemon thread keep the set ahead of the request.
         c = self.client
         if with_obstacles and not self.args.bus_obstacles:
-            c.lc.publish(c.prefix + sml.OBSTACLES, self.obstacles)
+            c.lc.publish(c.prefix + self.obstacles_channel, self.obstacles)
             self.set_sent = time.monotonic()
-        c.lc.publish(c.prefix + sml.PATH, self.request)
+        c.lc.publish(c.prefix + self.path_channel, self.request)
         self.sends += 1
         self.last_send = time.monotonic()
 
@@ -227,15 +228,16 @@ def timing_lines(result, case):
     b = result.get("duration_binding")
     how = ", the shortest: joint %d's %s limit binds" % (b["joint"], b["limit"]) if b else ""
     out = ["duration %.6g s (%s%s)" % (result["duration"], result["timing"], how)]
+    joints = range(len(result["q_initial"]))
     for key, name, unit, limits in (("qd", "|qd|", "rad/s", "velocity_limits"),
                                     ("qdd", "|qdd|", "rad/s^2", "acceleration_limits")):
         peaks = [max((abs(s[key][j]) for s in result["samples"] if s[key][j] is not None), default=0.0)
-                 for j in range(3)]
+                 for j in joints]
         if limits in case:
-            j = max(range(3), key=lambda j: peaks[j] / case[limits][j])
+            j = max(joints, key=lambda j: peaks[j] / case[limits][j])
             out.append("peak %s %.4g of its limit %.4g %s (joint %d)" % (name, peaks[j], case[limits][j], unit, j))
         else:
-            j = max(range(3), key=lambda j: peaks[j])
+            j = max(joints, key=lambda j: peaks[j])
             out.append("peak %s %.4g %s (joint %d, no limit)" % (name, peaks[j], unit, j))
     return ["   ".join(out)]
 
@@ -245,8 +247,9 @@ def summary(result, reply_seconds, request_id, case=None):
         result.get("name", "plan"), result["status"], request_id, 1e3 * result.get("solve_seconds", 0.0),
         1e3 * reply_seconds)]
     if result.get("samples"):
-        out.append("  a6 %.9g   arc length of θg %.9g   solver %s   %d evaluations" % (
-            result["a6"], result["objective"], result["solver"], result["evaluations"]))
+        out.append("  a6 %.9g   arc length of %s %.9g   solver %s   %d evaluations" % (
+            result["a6"], "ψ" if "psi_initial" in result else "θg", result["objective"], result["solver"],
+            result["evaluations"]))
         out.append("  flags %s   %d flagged samples   checks %s   goal %s   repair %s%s" % (
             result["flag_names"] or "none", result["violations"], result["check_names"], result["goal"],
             result["repair"], " (applied)" if result["repaired"] else ""))

@@ -20,8 +20,9 @@ import time
 
 import lcm
 try:
-    from selfmotion import (daemon_status_t, joint_trajectory_t, obstacle_set_t, obstacle_t,
-                            path_request_t, plan_progress_t, point2_t)
+    from selfmotion import (arm_path_request_t, arm_trajectory_t, daemon_status_t, joint_trajectory_t,
+                            obstacle3_set_t, obstacle3_t, obstacle_set_t, obstacle_t, path_request_t,
+                            plan_progress_t, point2_t, point3_t)
 except ImportError as e:
     raise ImportError("selfmotion's LCM types are not importable (%s): put an installed prefix's "
                       "site-packages or a build's lcmtypes/python on PYTHONPATH, or run the "
@@ -31,6 +32,13 @@ DEFAULT_URL = os.environ.get("LCM_DEFAULT_URL", "udpm://239.255.76.67:7667?ttl=0
 PATH, OBSTACLES, TRAJECTORY, PROGRESS, STATUS = (
     "SELFMOTION_PATH", "SELFMOTION_OBSTACLES", "SELFMOTION_TRAJECTORY", "SELFMOTION_PROGRESS",
     "SELFMOTION_STATUS")
+# The seven-joint arms' requests, obstacles and replies (arm_path_request_t,
+# obstacle3_set_t, arm_trajectory_t); progress and heartbeats are shared.
+ARM_PATH, ARM_OBSTACLES, ARM_TRAJECTORY = (
+    "SELFMOTION_ARM_PATH", "SELFMOTION_ARM_OBSTACLES", "SELFMOTION_ARM_TRAJECTORY")
+ROBOTS = {"iiwa14": arm_path_request_t.ROBOT_IIWA14, "iiwa7": arm_path_request_t.ROBOT_IIWA7,
+          "srs": arm_path_request_t.ROBOT_SRS}
+ROBOT_NAMES = {v: k for k, v in ROBOTS.items()}
 
 SOLVERS = {"ga": path_request_t.SOLVER_GA, "ga+nlopt": path_request_t.SOLVER_GA_NLOPT,
            "exact": path_request_t.SOLVER_EXACT, "fixed": path_request_t.SOLVER_FIXED}
@@ -149,6 +157,44 @@ def request_from_case(case, request_id):
         r.num_control_points = len(r.control_points)
     r.q_initial = [float(v) for v in case["q_initial"]]
     r.q_final = [float(v) for v in case["q_final"]]
+    _shared_fields(case, r)
+    return r
+
+
+def is_arm(case):
+    """Whether a JSON request is for a seven-joint arm ("robot" other than planar3r)."""
+    return case.get("robot", "planar3r") != "planar3r"
+
+
+def point3(xyz):
+    p = point3_t()
+    p.x, p.y, p.z = (float(v) for v in xyz)
+    return p
+
+
+def arm_obstacles_from_case(case, utime):
+    msg = obstacle3_set_t()
+    msg.utime = utime
+    for o in case.get("obstacles", []):
+        m = obstacle3_t()
+        m.kind = {"sphere": obstacle3_t.SPHERE, "box": obstacle3_t.BOX, "hull": obstacle3_t.HULL}[o["kind"]]
+        if o["kind"] == "hull":
+            m.vertices = [point3(v) for v in o["vertices"]]
+            m.num_vertices = len(m.vertices)
+        else:
+            m.center = point3(o["center"])
+        if o["kind"] == "sphere":
+            m.radius = float(o["radius"])
+        if o["kind"] == "box":
+            m.half_extents = point3(o["half_extents"])
+            m.rpy = [float(v) for v in o.get("rpy", [0, 0, 0])]
+        msg.obstacles.append(m)
+    msg.num_obstacles = len(msg.obstacles)
+    return msg
+
+
+def _shared_fields(case, r):
+    """The fields path_request_t and arm_path_request_t share, from a case."""
     r.pose_tolerance = float(case.get("pose_tolerance", 0))
     r.num_samples = int(case.get("num_samples", 0))
     if case.get("duration") == "auto":
@@ -173,7 +219,53 @@ def request_from_case(case, request_id):
     r.deadline_ms = int(case.get("deadline_ms", 0))
     if "swept_checks" in case:
         r.swept_checks = path_request_t.SWEPT_ON if case["swept_checks"] else path_request_t.SWEPT_OFF
+
+
+def arm_request_from_case(case, request_id):
+    """An arm_path_request_t for a seven-joint arm's JSON request; absent
+    keys stay 0 (the default; the robot's own joint limits)."""
+    r = arm_path_request_t()
+    r.utime = int(time.time() * 1e6)
+    r.request_id = request_id
+    r.name = case.get("name", "")
+    robot = case["robot"]
+    if isinstance(robot, dict):
+        r.robot = arm_path_request_t.ROBOT_SRS
+        r.link_length = [float(robot[k]) for k in ("d_bs", "d_se", "d_ew", "d_wf")]
+    else:
+        r.robot = ROBOTS[robot]
+    r.link_radius = [float(v) for v in case.get("link_radii", [0, 0, 0, 0])]
+    r.clearance = float(case.get("clearance", 0))
+    n = r.num_joints = 7
+    r.joint_min = r.joint_max = r.velocity_max = r.acceleration_max = [0.0] * n
+    if "joint_limits" in case:
+        r.joint_limits = arm_path_request_t.JOINT_LIMITS_GIVEN
+        r.joint_min = [float(v) for v in case["joint_limits"]["min"]]
+        r.joint_max = [float(v) for v in case["joint_limits"]["max"]]
+    if "velocity_limits" in case:
+        r.has_velocity_limits = True
+        r.velocity_max = [float(v) for v in case["velocity_limits"]]
+    if "acceleration_limits" in case:
+        r.has_acceleration_limits = True
+        r.acceleration_max = [float(v) for v in case["acceleration_limits"]]
+    path = case.get("path", {"kind": "bezier", "control_points": case.get("control_points")})
+    spline = path.get("kind") == "spline"
+    r.path_kind = arm_path_request_t.PATH_SPLINE if spline else arm_path_request_t.PATH_BEZIER
+    r.points = [point3(p) for p in path["points" if spline else "control_points"]]
+    r.num_points = len(r.points)
+    r.q_initial = [float(v) for v in case["q_initial"]]
+    r.q_final = [float(v) for v in case["q_final"]]
+    _shared_fields(case, r)
     return r
+
+
+def messages_for(case, request_id, set_utime):
+    """The channels and messages of a JSON request of either arm: (path
+    channel, request, obstacles channel, obstacle set)."""
+    if is_arm(case):
+        return (ARM_PATH, arm_request_from_case(case, request_id), ARM_OBSTACLES,
+                arm_obstacles_from_case(case, set_utime))
+    return PATH, request_from_case(case, request_id), OBSTACLES, obstacles_from_case(case, set_utime)
 
 
 # ---- messages -> JSON ----
@@ -184,15 +276,21 @@ def _number(v):
 
 
 def _sample(s):
-    return {"t": s.t, "r": s.r, "x": s.position.x, "y": s.position.y, "theta_g": s.theta_g,
-            "q": [_number(v) for v in s.q], "qd": [_number(v) for v in s.qd],
-            "qdd": [_number(v) for v in s.qdd], "position_error": _number(s.position_error),
-            "flags": s.flags}
+    if hasattr(s, "psi"):  # an arm_sample_t
+        out = {"t": s.t, "r": s.r, "x": s.position.x, "y": s.position.y, "z": s.position.z,
+               "orientation": list(s.orientation), "psi": s.psi}
+    else:
+        out = {"t": s.t, "r": s.r, "x": s.position.x, "y": s.position.y, "theta_g": s.theta_g}
+    out.update({"q": [_number(v) for v in s.q], "qd": [_number(v) for v in s.qd],
+                "qdd": [_number(v) for v in s.qdd], "position_error": _number(s.position_error),
+                "flags": s.flags})
+    return out
 
 
 def result_from_reply(m, name=""):
-    """A joint_trajectory_t as the JSON selfmotion-plan prints for the same
-    request: the same keys in the same order, the same numbers."""
+    """A joint_trajectory_t or arm_trajectory_t as the JSON selfmotion-plan
+    prints for the same request: the same keys in the same order, the same
+    numbers."""
     out = {"name": name} if name else {}
     out["status"] = STATUS_NAMES.get(m.status, str(m.status))
     out["message"] = m.message
@@ -200,8 +298,13 @@ def result_from_reply(m, name=""):
         return out
     out.update({"flags": m.flags, "flag_names": flag_names(m.flags), "checks": m.checks,
                 "check_names": flag_names(m.checks, CHECK_NAMES), "violations": m.violations,
-                "a6": m.a6, "objective": m.objective, "theta_g_initial": m.theta_g_initial,
-                "theta_g_final": m.theta_g_final, "q_initial": list(m.q_initial),
+                "a6": m.a6, "objective": m.objective})
+    if hasattr(m, "psi_initial"):
+        out.update({"robot": ROBOT_NAMES.get(m.robot, str(m.robot)), "psi_initial": m.psi_initial,
+                    "psi_final": m.psi_final})
+    else:
+        out.update({"theta_g_initial": m.theta_g_initial, "theta_g_final": m.theta_g_final})
+    out.update({"q_initial": list(m.q_initial),
                 "q_final": list(m.q_final), "goal": GOAL_NAMES.get(m.goal, str(m.goal)),
                 "solver": SOLVER_NAMES.get(m.solver, str(m.solver)), "evaluations": m.evaluations,
                 "deadline_reached": bool(m.deadline_reached), "solve_seconds": m.solve_seconds, "duration": m.duration,
@@ -314,11 +417,16 @@ class Client:
         # LCM drops what a subscription has queued beyond its capacity (30 by
         # default) before handle() takes it: a burst of replies needs more.
         self.lc.subscribe(prefix + TRAJECTORY, self._on_reply).set_queue_capacity(REPLY_QUEUE)
+        self.lc.subscribe(prefix + ARM_TRAJECTORY, self._on_arm_reply).set_queue_capacity(REPLY_QUEUE)
         self.lc.subscribe(prefix + PROGRESS, self._on_progress).set_queue_capacity(REPLY_QUEUE)
         self.lc.subscribe(prefix + STATUS, self._on_status)
 
     def _on_reply(self, channel, data):
         m = joint_trajectory_t.decode(data)
+        self.replies.setdefault(m.request_id, []).append(m)
+
+    def _on_arm_reply(self, channel, data):
+        m = arm_trajectory_t.decode(data)
         self.replies.setdefault(m.request_id, []).append(m)
 
     def _on_progress(self, channel, data):
@@ -335,10 +443,11 @@ class Client:
         """Sends the case's obstacles and request once; returns the reply and
         the seconds from request to reply (the tests' simple round trip;
         selfmotion-client retries)."""
-        self.publish(OBSTACLES, obstacles_from_case(case, request_id))
+        path, request, obstacles, obstacle_set = messages_for(case, request_id, request_id)
+        self.publish(obstacles, obstacle_set)
         self.pump(0.05)
         start = time.monotonic()
-        self.publish(PATH, request_from_case(case, request_id))
+        self.publish(path, request)
         while request_id not in self.replies:
             if time.monotonic() - start > timeout:
                 raise TimeoutError("no reply to request %d within %g s" % (request_id, timeout))
