@@ -1,6 +1,7 @@
 /* Fuzz harness: the LCM path, as selfmotiond takes it.  An input is an
- * obstacle_set_t and a path_request_t as raw bytes: two bytes (little-endian)
- * give the obstacle set's length (0: none), the rest is the request.  Decode
+ * obstacle_set_t and a path_request_t (or an obstacle3_set_t and an
+ * arm_path_request_t) as raw bytes: two bytes (little-endian) give the
+ * obstacle set's length (0: none), the rest is the request.  Decode
  * both, plan through sm_lcm_answer (with a small budget), and the reply must
  * decode again; a request that does not decode is read as another
  * version's, whose refusal must decode with its request_id. */
@@ -23,9 +24,14 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     size_t set_len = (size_t)data[0] | (size_t)data[1] << 8;
     if (set_len > size - 2)
         set_len = size - 2;
-    sm_lcm_obstacles *set = set_len ? sm_lcm_obstacles_decode(data + 2, (int)set_len) : NULL;
     const uint8_t *req = data + 2 + set_len;
-    if (sm_lcm_path_decode(req, (int)(size - 2 - set_len), &path)) {
+    int req_len = (int)(size - 2 - set_len);
+    /* a planar request, else a seven-joint arm's; the set read as its family's */
+    int decoded = sm_lcm_path_decode(req, req_len, &path) || sm_lcm_arm_path_decode(req, req_len, &path);
+    sm_lcm_obstacles *set = !set_len ? NULL
+                            : path.family == SM_LCM_ARM ? sm_lcm_arm_obstacles_decode(data + 2, (int)set_len)
+                                                        : sm_lcm_obstacles_decode(data + 2, (int)set_len);
+    if (decoded) {
         fuzz_small_budget(&path.req);
         sm_lcm_bytes reply;
         sm_lcm_reply_info info;
@@ -36,7 +42,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         if (fuzz_echo_on())
             fuzz_echo_bytes(reply.data, reply.size);
         sm_lcm_bytes_free(&reply);
-    } else if (sm_lcm_path_other_version(req, (int)(size - 2 - set_len), &path)) {
+    } else if (sm_lcm_path_other_version(req, req_len, &path)) {
         sm_lcm_bytes reply;
         sm_lcm_reply_info info;
         int status = sm_lcm_encode_bare_reply(path.request_id, 0, 1, SM_LCM_INVALID, path.error, &reply);

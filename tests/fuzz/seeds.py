@@ -2,8 +2,10 @@
 """Writes the fuzzers' seed corpus, tests/fuzz/corpus/{json,lcm}/, from the
 shared cases and tests/cases: each request as JSON, and as the LCM
 harness's input (two bytes giving the obstacle set's length, the
-obstacle_set_t, then the path_request_t), plus a few requests each limit
-or check refuses.  Run again after a message type changes.
+obstacle_set_t, then the path_request_t; for the seven-joint cases of
+../shared/cases-srs the obstacle3_set_t and the arm_path_request_t), plus
+a few requests each limit or check refuses.  Run again after a message
+type changes.
 
     .venv/bin/python tests/fuzz/seeds.py [../shared/cases]"""
 import glob
@@ -37,6 +39,33 @@ def lcm_input(case, request_id):
     return struct.pack("<H", len(obstacles)) + obstacles + sml.request_from_case(case, request_id).encode()
 
 
+def arm_variants(case):
+    yield "", case
+    yield "-fixed", dict(case, solver="fixed", a6=-30.0)
+    yield "-exact", dict(case, solver="exact", feasible_intervals=True)
+    yield "-spline", dict(case, path={"kind": "spline", "points": case["path"]["control_points"]})
+    yield "-off-path", dict(case, q_initial=[0.0] * 7)
+    yield "-hull", dict(case, obstacles=[{"kind": "hull", "vertices": [[0, 0, 0], [1, 0, 0], [0, 1, 0]]}])
+
+
+def arm_lcm_input(case, request_id):
+    obstacles = sml.arm_obstacles_from_case(case, 1).encode()
+    return struct.pack("<H", len(obstacles)) + obstacles + sml.arm_request_from_case(case, request_id).encode()
+
+
+def write_arm_seeds(shared_srs, out, first_id):
+    """The seven-joint cases' seeds: the LCM harness's only (their JSON is
+    the planar cases' reader's too)."""
+    for path in sorted(glob.glob(os.path.join(shared_srs, "*.json"))):
+        with open(path) as f:
+            base = json.load(f)
+        name = os.path.splitext(os.path.basename(path))[0]
+        for suffix, case in arm_variants(base):
+            with open(os.path.join(out, name + suffix + ".bin"), "wb") as f:
+                f.write(arm_lcm_input(case, first_id))
+            first_id += 1
+
+
 def main():
     shared = sys.argv[1] if len(sys.argv) > 1 else os.path.join(ROOT, "..", "shared", "cases")
     out = {k: os.path.join(ROOT, "tests", "fuzz", "corpus", k) for k in ("json", "lcm")}
@@ -59,6 +88,7 @@ def main():
                             ("list", "[1, 2, 3]"), ("unknown-key", '{"colour": 1}')):
         with open(os.path.join(out["json"], text_name + ".json"), "w") as f:
             f.write(text)
+    write_arm_seeds(os.path.join(shared, "..", "cases-srs"), out["lcm"], n)
     with open(os.path.join(out["lcm"], "garbage.bin"), "wb") as f:
         f.write(b"\x05\x00garbage and then some more garbage")
     print("%d JSON and %d LCM seeds" % (len(os.listdir(out["json"])), len(os.listdir(out["lcm"]))))
