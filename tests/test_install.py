@@ -225,7 +225,7 @@ class Install(unittest.TestCase):
             readme = f.read()
         self.assertIn("fingerprints of the types of selfmotion %s." % VERSION, readme)
         for name in ("path_request_t", "obstacle_set_t", "joint_trajectory_t", "plan_progress_t",
-                     "daemon_status_t"):
+                     "daemon_status_t", "arm_path_request_t", "obstacle3_set_t", "arm_trajectory_t"):
             fingerprint = getattr(selfmotion, name)._get_packed_fingerprint().hex()
             self.assertIn("| `selfmotion.%s` | `%s` |" % (name, fingerprint), readme)
 

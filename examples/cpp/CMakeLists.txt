@@ -2,7 +2,7 @@
 # find_package(selfmotion) (configure with -DCMAKE_PREFIX_PATH=<prefix>).
 cmake_minimum_required(VERSION 3.16)
 project(selfmotion_examples LANGUAGES C CXX)
-find_package(selfmotion 0.4 REQUIRED)
+find_package(selfmotion 0.5 REQUIRED)
 
 # Over LCM, with the C++ types: ask a running selfmotiond for a plan.
 add_executable(plan_over_lcm plan_over_lcm.cpp)
