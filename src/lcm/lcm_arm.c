@@ -52,27 +52,6 @@ static struct {
     int reply_tail;
 } layout;
 
-static void encode_request_probe(const selfmotion_arm_path_request_t *m, probe *out)
-{
-    out->size = selfmotion_arm_path_request_t_encoded_size(m);
-    if (out->size > (int)sizeof out->bytes || selfmotion_arm_path_request_t_encode(out->bytes, 0, out->size, m) < 0)
-        abort(); /* the types changed beyond this probe's room: make it larger */
-}
-
-static void encode_set_probe(const selfmotion_obstacle3_set_t *m, probe *out)
-{
-    out->size = selfmotion_obstacle3_set_t_encoded_size(m);
-    if (out->size > (int)sizeof out->bytes || selfmotion_obstacle3_set_t_encode(out->bytes, 0, out->size, m) < 0)
-        abort();
-}
-
-static void encode_reply_probe(const selfmotion_arm_trajectory_t *m, probe *out)
-{
-    out->size = selfmotion_arm_trajectory_t_encoded_size(m);
-    if (out->size > (int)sizeof out->bytes || selfmotion_arm_trajectory_t_encode(out->bytes, 0, out->size, m) < 0)
-        abort();
-}
-
 static void measure_request(void)
 {
     selfmotion_point3_t pt = {0.0, 0.0, 0.0};
@@ -81,14 +60,14 @@ static void measure_request(void)
     memset(&m, 0, sizeof m);
     m.name = "";
     probe base, named, one_point, one_joint;
-    encode_request_probe(&m, &base);
+    ENCODE_PROBE(selfmotion_arm_path_request_t, &m, &base);
     o = m, o.name = "x";
-    encode_request_probe(&o, &named);
+    ENCODE_PROBE(selfmotion_arm_path_request_t, &o, &named);
     o = m, o.num_points = 1, o.points = &pt;
-    encode_request_probe(&o, &one_point);
+    ENCODE_PROBE(selfmotion_arm_path_request_t, &o, &one_point);
     o = m, o.num_joints = 1;
     o.q_initial = o.q_final = o.joint_min = o.joint_max = o.velocity_max = o.acceleration_max = &v;
-    encode_request_probe(&o, &one_joint);
+    ENCODE_PROBE(selfmotion_arm_path_request_t, &o, &one_joint);
     int name_at = count_at(&base, &named), points_at = count_at(&base, &one_point),
         joints_at = count_at(&base, &one_joint);
     layout.request[0] = (stretch){name_at, 1};
@@ -105,13 +84,13 @@ static void measure_set(void)
     memset(&o, 0, sizeof o);
     memset(&m, 0, sizeof m);
     probe none, one, one_vertex;
-    encode_set_probe(&m, &none);
+    ENCODE_PROBE(selfmotion_obstacle3_set_t, &m, &none);
     m.num_obstacles = 1;
     m.obstacles = &o;
-    encode_set_probe(&m, &one);
+    ENCODE_PROBE(selfmotion_obstacle3_set_t, &m, &one);
     o.num_vertices = 1;
     o.vertices = &pt;
-    encode_set_probe(&m, &one_vertex);
+    ENCODE_PROBE(selfmotion_obstacle3_set_t, &m, &one_vertex);
     layout.set = nested_measure(&none, &one, &one_vertex, 0);
     layout.set_tail = none.size - (layout.set.outer.head + 4);
 }
@@ -136,28 +115,28 @@ static void measure_reply(void)
     jointed = bare, jointed.num_joints = 1, jointed.q = jointed.qd = jointed.qdd = &v;
     m.message = "";
     probe base, p, q;
-    encode_reply_probe(&m, &base);
+    ENCODE_PROBE(selfmotion_arm_trajectory_t, &m, &base);
     o = m, o.message = "x";
-    encode_reply_probe(&o, &p);
+    ENCODE_PROBE(selfmotion_arm_trajectory_t, &o, &p);
     int at = count_at(&base, &p);
     layout.message = (stretch){at, 1};
     int end = at + 4 + 1;
     o = m, o.num_joints = 1, o.q_initial = o.q_final = &v;
-    encode_reply_probe(&o, &p);
+    ENCODE_PROBE(selfmotion_arm_trajectory_t, &o, &p);
     at = count_at(&base, &p);
     layout.joints = (stretch){at - end, p.size - base.size};
     end = at + 4;
     for (int k = 0; k < SAMPLE_SETS; k++) {
         o = m;
         with_sample(&o, k, &bare);
-        encode_reply_probe(&o, &p);
+        ENCODE_PROBE(selfmotion_arm_trajectory_t, &o, &p);
         with_sample(&o, k, &jointed);
-        encode_reply_probe(&o, &q);
+        ENCODE_PROBE(selfmotion_arm_trajectory_t, &o, &q);
         layout.samples[k] = nested_measure(&base, &p, &q, end);
         end += layout.samples[k].outer.head + 4;
     }
     o = m, o.num_intervals = 1, o.feasible_intervals = &interval;
-    encode_reply_probe(&o, &p);
+    ENCODE_PROBE(selfmotion_arm_trajectory_t, &o, &p);
     at = count_at(&base, &p);
     layout.intervals = (stretch){at - end, p.size - base.size};
     layout.reply_tail = base.size - (at + 4);
@@ -246,28 +225,20 @@ static void convert_obstacle(const selfmotion_obstacle3_t *m, int i, sm_obstacle
         o->vertices[k] = vec3_of(m->vertices[k]);
 }
 
+static void convert_item(const void *items, int i, sm_lcm_obstacles *set)
+{
+    const selfmotion_obstacle3_t *m = items;
+    convert_obstacle(&m[i], i, &set->items3[i], set->error, sizeof set->error);
+}
+
 sm_lcm_obstacles *sm_lcm_arm_obstacles_decode(const void *buf, int size)
 {
     selfmotion_obstacle3_set_t m;
     /* Once every count fits only the fingerprint can fail, before any allocation. */
     if (!set_counts_fit(buf, size) || selfmotion_obstacle3_set_t_decode(buf, 0, size, &m) < 0)
         return NULL;
-    sm_lcm_obstacles *set = sm_lcm_obstacles_new(SM_LCM_ARM, m.utime);
-    int n = m.num_obstacles;
-    if (set && n > 0 && n <= SM_MAX_OBSTACLES && !(set->items3 = calloc((size_t)n, sizeof *set->items3))) {
-        free(set);
-        set = NULL;
-    }
-    if (set) {
-        if (n > SM_MAX_OBSTACLES)
-            snprintf(set->error, sizeof set->error, "obstacles: at most %d, got %d", SM_MAX_OBSTACLES, n);
-        for (int i = 0; i < n && !set->error[0]; i++)
-            convert_obstacle(&m.obstacles[i], i, &set->items3[i], set->error, sizeof set->error);
-        if (!set->error[0]) {
-            set->count = n;
-            sm_obstacles3_validate(set->items3, n, set->error, sizeof set->error);
-        }
-    }
+    sm_lcm_obstacles *set = sm_lcm_obstacles_convert(SM_LCM_ARM, m.utime, m.num_obstacles, m.obstacles,
+                                                     convert_item);
     selfmotion_obstacle3_set_t_decode_cleanup(&m);
     return set;
 }

@@ -68,28 +68,6 @@ static struct {
     int reply_tail;
 } layout;
 
-static void encode_path(const selfmotion_path_request_t *m, probe *out)
-{
-    out->size = selfmotion_path_request_t_encoded_size(m);
-    if (out->size > (int)sizeof out->bytes || selfmotion_path_request_t_encode(out->bytes, 0, out->size, m) < 0)
-        abort(); /* the types changed beyond this probe's room: make it larger */
-}
-
-static void encode_set(const selfmotion_obstacle_set_t *m, probe *out)
-{
-    out->size = selfmotion_obstacle_set_t_encoded_size(m);
-    if (out->size > (int)sizeof out->bytes || selfmotion_obstacle_set_t_encode(out->bytes, 0, out->size, m) < 0)
-        abort();
-}
-
-static void encode_trajectory(const selfmotion_joint_trajectory_t *m, probe *out)
-{
-    out->size = selfmotion_joint_trajectory_t_encoded_size(m);
-    if (out->size > (int)sizeof out->bytes ||
-        selfmotion_joint_trajectory_t_encode(out->bytes, 0, out->size, m) < 0)
-        abort();
-}
-
 static void measure_path(void)
 {
     selfmotion_point2_t pt = {0.0, 0.0};
@@ -97,17 +75,17 @@ static void measure_path(void)
     memset(&m, 0, sizeof m);
     probe base, named, one_point, one_waypoint;
     m.name = "";
-    encode_path(&m, &base);
+    ENCODE_PROBE(selfmotion_path_request_t, &m, &base);
     m.name = "x";
-    encode_path(&m, &named);
+    ENCODE_PROBE(selfmotion_path_request_t, &m, &named);
     m.name = "";
     m.num_control_points = 1;
     m.control_points = &pt;
-    encode_path(&m, &one_point);
+    ENCODE_PROBE(selfmotion_path_request_t, &m, &one_point);
     m.num_control_points = 0;
     m.num_waypoints = 1;
     m.waypoints = &pt;
-    encode_path(&m, &one_waypoint);
+    ENCODE_PROBE(selfmotion_path_request_t, &m, &one_waypoint);
     int name_at = count_at(&base, &named), points_at = count_at(&base, &one_point),
         waypoints_at = count_at(&base, &one_waypoint);
     int empty_name = 4 + 1; /* its length and the NUL */
@@ -125,13 +103,13 @@ static void measure_set(void)
     memset(&o, 0, sizeof o);
     memset(&m, 0, sizeof m);
     probe none, one, one_vertex;
-    encode_set(&m, &none);
+    ENCODE_PROBE(selfmotion_obstacle_set_t, &m, &none);
     m.num_obstacles = 1;
     m.obstacles = &o;
-    encode_set(&m, &one);
+    ENCODE_PROBE(selfmotion_obstacle_set_t, &m, &one);
     o.num_vertices = 1;
     o.vertices = &pt;
-    encode_set(&m, &one_vertex);
+    ENCODE_PROBE(selfmotion_obstacle_set_t, &m, &one_vertex);
     layout.set = nested_measure(&none, &one, &one_vertex, 0);
     layout.set_tail = none.size - (layout.set.outer.head + 4);
 }
@@ -149,7 +127,7 @@ static void measure_reply(void)
     memset(&m, 0, sizeof m);
     m.message = "";
     probe base, one[REPLY_STRETCHES];
-    encode_trajectory(&m, &base);
+    ENCODE_PROBE(selfmotion_joint_trajectory_t, &m, &base);
     for (int k = 0; k < REPLY_STRETCHES; k++) {
         selfmotion_joint_trajectory_t o = m;
         if (k == 0)
@@ -159,7 +137,7 @@ static void measure_reply(void)
             *count[k] = 1;
         o.samples = o.pre_samples = o.post_samples = &sample;
         o.feasible_intervals = &interval;
-        encode_trajectory(&o, &one[k]);
+        ENCODE_PROBE(selfmotion_joint_trajectory_t, &o, &one[k]);
     }
     int end = 0;
     for (int k = 0; k < REPLY_STRETCHES; k++) {
@@ -234,6 +212,13 @@ static void convert_obstacle(const selfmotion_obstacle_t *m, int i, sm_obstacle 
     }
 }
 
+/* Converts a decoded obstacle_set_t's obstacle i into the set. */
+static void convert_item(const void *items, int i, sm_lcm_obstacles *set)
+{
+    const selfmotion_obstacle_t *m = items;
+    convert_obstacle(&m[i], i, &set->items[i], set->error, sizeof set->error);
+}
+
 sm_lcm_obstacles *sm_lcm_obstacles_decode(const void *buf, int size)
 {
     selfmotion_obstacle_set_t m;
@@ -242,23 +227,40 @@ sm_lcm_obstacles *sm_lcm_obstacles_decode(const void *buf, int size)
      * the unset pointers of the obstacles it had not reached. */
     if (!obstacle_counts_fit(buf, size) || selfmotion_obstacle_set_t_decode(buf, 0, size, &m) < 0)
         return NULL;
-    sm_lcm_obstacles *set = sm_lcm_obstacles_new(SM_LCM_PLANAR, m.utime);
-    int n = m.num_obstacles;
-    if (set && n > 0 && n <= SM_MAX_OBSTACLES && !(set->items = calloc((size_t)n, sizeof *set->items))) {
-        free(set);
-        set = NULL;
-    }
-    if (set) {
-        if (n > SM_MAX_OBSTACLES)
-            snprintf(set->error, sizeof set->error, "obstacles: at most %d, got %d", SM_MAX_OBSTACLES, n);
-        for (int i = 0; i < n && !set->error[0]; i++)
-            convert_obstacle(&m.obstacles[i], i, &set->items[i], set->error, sizeof set->error);
-        if (!set->error[0]) {
-            set->count = n;
-            sm_obstacles_validate(set->items, n, set->error, sizeof set->error);
-        }
-    }
+    sm_lcm_obstacles *set = sm_lcm_obstacles_convert(SM_LCM_PLANAR, m.utime, m.num_obstacles, m.obstacles,
+                                                     convert_item);
     selfmotion_obstacle_set_t_decode_cleanup(&m);
+    return set;
+}
+
+/* An obstacle set as it arrived: at most SM_MAX_OBSTACLES, each converted,
+ * then the whole set validated; the first error is kept as the set's. */
+sm_lcm_obstacles *sm_lcm_obstacles_convert(sm_lcm_family family, int64_t utime, int n, const void *items,
+                                           sm_lcm_convert_fn convert)
+{
+    sm_lcm_obstacles *set = sm_lcm_obstacles_new(family, utime);
+    int arm = family == SM_LCM_ARM;
+    if (!set)
+        return NULL;
+    if (n > SM_MAX_OBSTACLES) {
+        snprintf(set->error, sizeof set->error, "obstacles: at most %d, got %d", SM_MAX_OBSTACLES, n);
+        return set;
+    }
+    int held = n <= 0 || (arm ? (set->items3 = calloc((size_t)n, sizeof *set->items3)) != NULL
+                              : (set->items = calloc((size_t)n, sizeof *set->items)) != NULL);
+    if (!held) {
+        free(set);
+        return NULL;
+    }
+    for (int i = 0; i < n && !set->error[0]; i++)
+        convert(items, i, set);
+    if (!set->error[0]) {
+        set->count = n;
+        if (arm)
+            sm_obstacles3_validate(set->items3, n, set->error, sizeof set->error);
+        else
+            sm_obstacles_validate(set->items, n, set->error, sizeof set->error);
+    }
     return set;
 }
 

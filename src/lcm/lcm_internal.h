@@ -23,6 +23,15 @@ struct sm_lcm_obstacles {
 /* A set with one reference and no items; NULL when out of memory. */
 sm_lcm_obstacles *sm_lcm_obstacles_new(sm_lcm_family family, int64_t utime);
 
+/* Converts a message's obstacle i into set's items (items3), or writes
+ * set's error. */
+typedef void (*sm_lcm_convert_fn)(const void *items, int i, sm_lcm_obstacles *set);
+
+/* A set of n obstacles of family converted from the message's items, and
+ * validated; NULL when out of memory. */
+sm_lcm_obstacles *sm_lcm_obstacles_convert(sm_lcm_family family, int64_t utime, int n, const void *items,
+                                           sm_lcm_convert_fn convert);
+
 /* The request fields path_request_t and arm_path_request_t share, as the
  * messages hold them (the constants of both types have the same values). */
 typedef struct {

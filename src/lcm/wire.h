@@ -4,6 +4,7 @@
 #define SM_LCM_WIRE_H
 
 #include <stdint.h>
+#include <stdlib.h>
 
 /* ---- untrusted bytes ----
  * The generated decoders allocate count x element bytes before they check
@@ -68,6 +69,15 @@ typedef struct {
     unsigned char bytes[512];
     int size;
 } probe;
+
+/* m of the generated type encoded into a probe; abort()s when the types
+ * grew beyond its room (make it larger). */
+#define ENCODE_PROBE(type, m, out)                                                                         \
+    do {                                                                                                   \
+        (out)->size = type##_encoded_size(m);                                                              \
+        if ((out)->size > (int)sizeof (out)->bytes || type##_encode((out)->bytes, 0, (out)->size, m) < 0)  \
+            abort();                                                                                       \
+    } while (0)
 
 /* The offset of the count in which b differs from a (a: 0, b: 1). */
 static inline int count_at(const probe *a, const probe *b)
