@@ -128,6 +128,22 @@ def obstacles_from_case(case, utime):
     return msg
 
 
+def _limits(case, r):
+    """The rate limits and, if given, the joint limits (both request types
+    name them alike); True when the joint limits are given."""
+    if "velocity_limits" in case:
+        r.has_velocity_limits = True
+        r.velocity_max = [float(v) for v in case["velocity_limits"]]
+    if "acceleration_limits" in case:
+        r.has_acceleration_limits = True
+        r.acceleration_max = [float(v) for v in case["acceleration_limits"]]
+    if "joint_limits" not in case:
+        return False
+    r.joint_min = [float(v) for v in case["joint_limits"]["min"]]
+    r.joint_max = [float(v) for v in case["joint_limits"]["max"]]
+    return True
+
+
 def request_from_case(case, request_id):
     """A path_request_t for a JSON request; absent keys stay 0 (the default)."""
     r = path_request_t()
@@ -137,16 +153,7 @@ def request_from_case(case, request_id):
     r.link_length = [float(v) for v in case.get("links", [0, 0, 0])]
     r.link_radius = float(case.get("link_radius", 0))
     r.clearance = float(case.get("clearance", 0))
-    if "joint_limits" in case:
-        r.has_joint_limits = True
-        r.joint_min = [float(v) for v in case["joint_limits"]["min"]]
-        r.joint_max = [float(v) for v in case["joint_limits"]["max"]]
-    if "velocity_limits" in case:
-        r.has_velocity_limits = True
-        r.velocity_max = [float(v) for v in case["velocity_limits"]]
-    if "acceleration_limits" in case:
-        r.has_acceleration_limits = True
-        r.acceleration_max = [float(v) for v in case["acceleration_limits"]]
+    r.has_joint_limits = _limits(case, r)
     path = case.get("path", {"kind": "bezier", "control_points": case.get("control_points")})
     if path.get("kind") == "spline":
         r.path_kind = path_request_t.PATH_SPLINE
@@ -238,16 +245,8 @@ def arm_request_from_case(case, request_id):
     r.clearance = float(case.get("clearance", 0))
     n = r.num_joints = 7
     r.joint_min = r.joint_max = r.velocity_max = r.acceleration_max = [0.0] * n
-    if "joint_limits" in case:
+    if _limits(case, r):
         r.joint_limits = arm_path_request_t.JOINT_LIMITS_GIVEN
-        r.joint_min = [float(v) for v in case["joint_limits"]["min"]]
-        r.joint_max = [float(v) for v in case["joint_limits"]["max"]]
-    if "velocity_limits" in case:
-        r.has_velocity_limits = True
-        r.velocity_max = [float(v) for v in case["velocity_limits"]]
-    if "acceleration_limits" in case:
-        r.has_acceleration_limits = True
-        r.acceleration_max = [float(v) for v in case["acceleration_limits"]]
     path = case.get("path", {"kind": "bezier", "control_points": case.get("control_points")})
     spline = path.get("kind") == "spline"
     r.path_kind = arm_path_request_t.PATH_SPLINE if spline else arm_path_request_t.PATH_BEZIER
