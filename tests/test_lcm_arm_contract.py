@@ -28,9 +28,10 @@ import unittest
 import lcm
 import lcm_logger
 import selfmotion_lcm as sml
-from plans import load, plan_json, same
+from live_daemon import LiveDaemonCase, nonzero
+from plans import load, plan_json
 from selfmotion import arm_path_request_t, arm_sample_t, arm_trajectory_t
-from sm_build import DAEMON, PLAN, SRS_CASES
+from sm_build import PLAN, SRS_CASES
 
 URL = "udpm://239.255.76.67:%d?ttl=0&recv_buf_size=4194304" % (5000 + os.getpid() % 1000)  # CONTRIBUTING.md
 SET_UTIME = 1765900000123456
@@ -142,65 +143,9 @@ LOST = {
 IDENTITY = {"utime", "request_id", "name", "a6", "deadline_ms", "duration_auto", "repair"}
 
 
-def nonzero(v):
-    if isinstance(v, (list, tuple)):
-        return any(nonzero(x) for x in v)
-    if hasattr(v, "__slots__"):
-        return any(nonzero(getattr(v, f)) for f in v.__slots__)
-    return bool(v)
-
-
-class ArmContract(unittest.TestCase):
-    @classmethod
-    def setUpClass(cls):
-        cls.cases = requests()
-        cls.want = [plan_json(c) for c in cls.cases]
-        cls.proc = subprocess.Popen([DAEMON, "--lcm-url", URL, "--log-level", "error"])
-        cls.addClassCleanup(cls.stop_daemon)
-        cls.client = sml.Client(URL)
-        cls.last_set, cls.set_utime, cls.next_id = None, 0, FIRST_ID
-        end = time.monotonic() + 10
-        while cls.client.status is None and time.monotonic() < end and cls.proc.poll() is None:
-            cls.client.lc.handle_timeout(50)
-        assert cls.client.status is not None, "the daemon did not start"
-
-    @classmethod
-    def stop_daemon(cls):
-        if cls.proc.poll() is None:
-            cls.proc.terminate()
-        assert cls.proc.wait(timeout=30) == 0, "selfmotiond exited %s" % cls.proc.returncode
-
-    def wait_reply(self, request_id, what):
-        end = time.monotonic() + 60
-        while request_id not in self.client.replies:
-            self.assertIsNone(self.proc.poll(), "selfmotiond exited")
-            self.assertLess(time.monotonic(), end, "no reply to %s" % what)
-            self.client.lc.handle_timeout(20)
-        return self.client.replies[request_id][0]
-
-    def ask(self, case, request=None, obstacles=None):
-        cls = type(self)
-        cls.next_id += 1
-        obstacles = obstacles or sml.arm_obstacles_from_case(case, 0)
-        obstacles.utime = 0
-        if obstacles.encode() != cls.last_set:
-            cls.last_set = obstacles.encode()
-            obstacles.utime = cls.set_utime = SET_UTIME + cls.next_id
-            self.client.publish(sml.ARM_OBSTACLES, obstacles)
-        msg = request or sml.arm_request_from_case(case, 0)
-        msg.request_id = cls.next_id
-        self.client.publish(sml.ARM_PATH, msg)
-        reply = self.wait_reply(msg.request_id, case.get("name"))
-        self.assertIsInstance(reply, arm_trajectory_t)
-        self.assertEqual(reply.obstacles_utime, cls.set_utime)
-        return reply
-
-    def assert_same(self, reply, case, want):
-        got = sml.result_from_reply(reply, case["name"])
-        got.pop("solve_seconds", None)
-        self.assertEqual(list(got.keys()), list(want.keys()), case["name"])
-        for key in want:
-            self.assertTrue(same(got[key], want[key]), (case["name"], key, got[key], want[key]))
+class ArmContract(LiveDaemonCase):
+    URL, FIRST_ID, SET_UTIME = URL, FIRST_ID, SET_UTIME
+    requests = staticmethod(requests)
 
     def test_every_field_is_set_and_matters(self):
         self.assertEqual(set(LOST) | IDENTITY, set(arm_path_request_t.__slots__))
@@ -233,6 +178,7 @@ class ArmContract(unittest.TestCase):
         replies = []
         for case, want in zip(self.cases, self.want):
             reply = self.ask(case)
+            self.assertIsInstance(reply, arm_trajectory_t)
             self.assertEqual((reply.request_id, reply.num_joints), (type(self).next_id, 7))
             self.assert_same(reply, case, want)
             replies.append(reply)

@@ -22,14 +22,14 @@ import os
 import subprocess
 import sys
 import tempfile
-import time
 import unittest
 
 import lcm
 import selfmotion_lcm as sml
-from plans import load, plan_json, same
+from live_daemon import LiveDaemonCase, nonzero
+from plans import load, plan_json
 from selfmotion import joint_trajectory_t, obstacle_t, path_request_t, trajectory_sample_t
-from sm_build import DAEMON, PLAN
+from sm_build import PLAN
 
 import invalid_requests  # noqa: E402
 
@@ -131,63 +131,9 @@ LOST_OBSTACLE = {
 }
 
 
-def nonzero(value):
-    if isinstance(value, (list, tuple)):
-        return any(nonzero(v) for v in value)
-    if hasattr(value, "x"):
-        return value.x != 0 or value.y != 0
-    return bool(value)
-
-
-class Contract(unittest.TestCase):
-    @classmethod
-    def setUpClass(cls):
-        cls.cases = requests()
-        cls.want = [plan_json(c) for c in cls.cases]
-        cls.proc = subprocess.Popen([DAEMON, "--lcm-url", URL, "--log-level", "error"])
-        cls.addClassCleanup(cls.stop_daemon)
-        cls.client = sml.Client(URL)
-        cls.last_set, cls.set_utime, cls.next_id = None, 0, FIRST_ID
-        end = time.monotonic() + 10
-        while cls.client.status is None and time.monotonic() < end and cls.proc.poll() is None:
-            cls.client.lc.handle_timeout(50)
-        assert cls.client.status is not None, "the daemon did not start"
-
-    @classmethod
-    def stop_daemon(cls):
-        if cls.proc.poll() is None:
-            cls.proc.terminate()
-        assert cls.proc.wait(timeout=30) == 0, "selfmotiond exited %s" % cls.proc.returncode
-
-    def ask(self, case, request=None, obstacles=None):
-        """The daemon's reply to the case, or to messages made from it: its
-        obstacle set is published first when it differs from the last."""
-        cls = type(self)
-        cls.next_id += 1
-        obstacles = obstacles or sml.obstacles_from_case(case, 0)
-        obstacles.utime = 0
-        if obstacles.encode() != cls.last_set:
-            cls.last_set = obstacles.encode()
-            obstacles.utime = cls.set_utime = SET_UTIME + cls.next_id
-            self.client.publish(sml.OBSTACLES, obstacles)
-        msg = request or sml.request_from_case(case, 0)
-        msg.request_id = cls.next_id
-        self.client.publish(sml.PATH, msg)
-        end = time.monotonic() + 60
-        while msg.request_id not in self.client.replies:
-            self.assertIsNone(self.proc.poll(), "selfmotiond exited")
-            self.assertLess(time.monotonic(), end, "no reply to %s" % case.get("name"))
-            self.client.lc.handle_timeout(20)
-        reply = self.client.replies[msg.request_id][0]
-        self.assertEqual(reply.obstacles_utime, cls.set_utime)
-        return reply
-
-    def assert_same(self, reply, case, want):
-        got = sml.result_from_reply(reply, case["name"])
-        got.pop("solve_seconds", None)
-        self.assertEqual(got.keys(), want.keys(), case["name"])
-        for key in want:
-            self.assertTrue(same(got[key], want[key]), (case["name"], key, got[key], want[key]))
+class Contract(LiveDaemonCase):
+    URL, FIRST_ID, SET_UTIME = URL, FIRST_ID, SET_UTIME
+    requests = staticmethod(requests)
 
     def test_every_field_is_set_and_matters(self):
         """Each field of path_request_t is away from its default in one of

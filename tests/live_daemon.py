@@ -1,0 +1,85 @@
+"""A live selfmotiond for a test class, and requests asked of it: what the
+LCM contract tests (the planar types' and the seven-joint arms') share."""
+import subprocess
+import time
+import unittest
+
+import selfmotion_lcm as sml
+from plans import plan_json, same
+from sm_build import DAEMON
+
+
+def nonzero(value):
+    """Whether a message field (a number, a list, a nested struct) is away
+    from its zero."""
+    if isinstance(value, (list, tuple)):
+        return any(nonzero(v) for v in value)
+    if hasattr(value, "__slots__"):
+        return any(nonzero(getattr(value, f)) for f in value.__slots__)
+    return bool(value)
+
+
+class LiveDaemonCase(unittest.TestCase):
+    """Plans cls.cases as JSON (cls.want), starts a daemon on URL for the
+    class and asks it; a subclass sets URL, FIRST_ID, SET_UTIME and a
+    requests() that gives the cases."""
+    URL = FIRST_ID = SET_UTIME = None
+
+    @classmethod
+    def requests(cls):
+        raise NotImplementedError
+
+    @classmethod
+    def setUpClass(cls):
+        cls.cases = cls.requests()
+        cls.want = [plan_json(c) for c in cls.cases]
+        cls.proc = subprocess.Popen([DAEMON, "--lcm-url", cls.URL, "--log-level", "error"])
+        cls.addClassCleanup(cls.stop_daemon)
+        cls.client = sml.Client(cls.URL)
+        cls.last_set, cls.set_utime, cls.next_id = None, 0, cls.FIRST_ID
+        end = time.monotonic() + 10
+        while cls.client.status is None and time.monotonic() < end and cls.proc.poll() is None:
+            cls.client.lc.handle_timeout(50)
+        assert cls.client.status is not None, "the daemon did not start"
+
+    @classmethod
+    def stop_daemon(cls):
+        if cls.proc.poll() is None:
+            cls.proc.terminate()
+        assert cls.proc.wait(timeout=30) == 0, "selfmotiond exited %s" % cls.proc.returncode
+
+    def wait_reply(self, request_id, what):
+        end = time.monotonic() + 60
+        while request_id not in self.client.replies:
+            self.assertIsNone(self.proc.poll(), "selfmotiond exited")
+            self.assertLess(time.monotonic(), end, "no reply to %s" % what)
+            self.client.lc.handle_timeout(20)
+        return self.client.replies[request_id][0]
+
+    def ask(self, case, request=None, obstacles=None):
+        """The daemon's reply to the case, or to messages made from it, on
+        the channels of its arm: its obstacle set is published first when
+        it differs from the last."""
+        cls = type(self)
+        cls.next_id += 1
+        path, msg, obstacles_channel, case_set = sml.messages_for(case, 0, 0)
+        obstacles = obstacles or case_set
+        obstacles.utime = 0
+        if obstacles.encode() != cls.last_set:
+            cls.last_set = obstacles.encode()
+            obstacles.utime = cls.set_utime = cls.SET_UTIME + cls.next_id
+            self.client.publish(obstacles_channel, obstacles)
+        msg = request or msg
+        msg.request_id = cls.next_id
+        self.client.publish(path, msg)
+        reply = self.wait_reply(msg.request_id, case.get("name"))
+        self.assertEqual(reply.obstacles_utime, cls.set_utime)
+        return reply
+
+    def assert_same(self, reply, case, want):
+        """The reply is selfmotion-plan's JSON for the case, to the bit."""
+        got = sml.result_from_reply(reply, case["name"])
+        got.pop("solve_seconds", None)
+        self.assertEqual(list(got.keys()), list(want.keys()), case["name"])
+        for key in want:
+            self.assertTrue(same(got[key], want[key]), (case["name"], key, got[key], want[key]))
