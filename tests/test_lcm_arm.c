@@ -336,8 +336,8 @@ static void test_mistakes_are_named_as_the_type_spells_them(void **state)
     r.joints[1][3] = -r.joints[1][3]; /* another global configuration at the goal */
     expect_invalid(&r, "q_final: its global configuration");
     raw_from_case(&in, &r, 7);
-    r.m.duration_auto = 1;
-    expect_invalid(&r, "duration_auto:");
+    r.m.duration_auto = 1; /* and no rate limit */
+    expect_invalid(&r, "duration:");
     raw_from_case(&in, &r, 7);
     r.m.repair = 1;
     expect_invalid(&r, "repair:");

@@ -79,7 +79,9 @@ def every_field():
 
 
 def requests():
-    cases = [every_field()]
+    # the shortest duration its rate limits allow, rest to rest
+    shortest = dict(every_field(), name="every-arm-field-shortest", duration="auto", timing="rest_to_rest")
+    cases = [every_field(), shortest]
     for name in ("srs-free", "srs-elbow-obstacle", "srs-joint-limit"):
         for solver in ("exact", "ga", "fixed"):
             case = dict(srs_case(name), name="%s-%s" % (name, solver), solver=solver)
@@ -134,13 +136,13 @@ LOST = {
     "selection_rate": drop("ga.selection_rate"), "mutation_rate": drop("ga.mutation_rate"),
     "a6_min": zero("ga.a6_min", 0.0), "a6_max": zero("ga.a6_max", 0.0), "seed": drop("ga.seed"),
     "scan_resolution": drop("scan_resolution"), "feasible_intervals": drop("feasible_intervals"),
-    "swept_checks": drop("swept_checks"),
+    "swept_checks": drop("swept_checks"), "duration_auto": drop("duration"),
 }
 # Not planning inputs, or not settable on a plan: the ids and name; a6
 # (SOLVER_FIXED's, shown by the fixed cases), deadline_ms (where a plan is
-# cut), and duration_auto and repair, which this version refuses for these
-# arms (test_invalid_values).
-IDENTITY = {"utime", "request_id", "name", "a6", "deadline_ms", "duration_auto", "repair"}
+# cut), and repair, which this version refuses for these arms
+# (test_invalid_values).
+IDENTITY = {"utime", "request_id", "name", "a6", "deadline_ms", "repair"}
 
 
 class ArmContract(LiveDaemonCase):
@@ -148,15 +150,23 @@ class ArmContract(LiveDaemonCase):
     requests = staticmethod(requests)
 
     def test_every_field_is_set_and_matters(self):
+        """Each field of arm_path_request_t is away from its default in
+        every-arm-field or its shortest-duration twin, and there the plan
+        depends on it; the same for each field of the obstacles."""
         self.assertEqual(set(LOST) | IDENTITY, set(arm_path_request_t.__slots__))
+        shown = set()
+        for case, want in zip(self.cases[:2], self.want[:2]):
+            self.assertEqual(want["status"], "ok", case["name"])
+            msg = sml.arm_request_from_case(case, 1)
+            for field, lose in LOST.items():
+                if field in shown or not nonzero(getattr(msg, field)):
+                    continue
+                changed = copy.deepcopy(case)
+                lose(changed)
+                if plan_json(changed) != want:
+                    shown.add(field)
+        self.assertEqual(set(LOST) - shown, set(), "fields no request shows")
         case, want = self.cases[0], self.want[0]
-        self.assertEqual(want["status"], "ok")
-        msg = sml.arm_request_from_case(case, 1)
-        for field, lose in LOST.items():
-            self.assertTrue(nonzero(getattr(msg, field)), field)
-            changed = copy.deepcopy(case)
-            lose(changed)
-            self.assertNotEqual(plan_json(changed), want, "lost %s changes nothing" % field)
         for i, o in enumerate(case["obstacles"]):
             for key in [k for k in o if k != "kind"]:
                 changed = copy.deepcopy(case)
@@ -172,6 +182,9 @@ class ArmContract(LiveDaemonCase):
         self.assertEqual(len(self.want[0]["feasible_intervals"]), 1)
         self.assertAlmostEqual(self.want[0]["feasible_intervals"][0][0], -80.1785, places=3)
         self.assertEqual(self.want[0]["check_names"], "samples|joint_limits|velocity|acceleration")
+        shortest = self.want[1]
+        self.assertIn("duration_binding", shortest)
+        self.assertNotEqual(shortest["duration"], self.want[0]["duration"])
         self.assertEqual(by_name["srs-free-fixed"]["a6"], -20.5)
 
     def test_daemon_replies_equal_selfmotion_plan(self):
@@ -185,7 +198,7 @@ class ArmContract(LiveDaemonCase):
         # every field of the reply set by some plan, but those no plan of
         # these arms sets yet (repair) or that need a plan cut short
         unset = {f for f in arm_trajectory_t.__slots__ if not any(nonzero(getattr(r, f)) for r in replies)}
-        self.assertEqual(unset, {"intervals_truncated", "deadline_reached", "repaired", "repair", "duration_limit",
+        self.assertEqual(unset, {"intervals_truncated", "deadline_reached", "repaired", "repair",
                                  "num_pre_samples", "pre_samples", "num_post_samples", "post_samples"})
         samples = [s for r in replies for s in r.samples]
         unset = {f for f in arm_sample_t.__slots__ if not any(nonzero(getattr(s, f)) for s in samples)}
@@ -267,8 +280,8 @@ class ArmContract(LiveDaemonCase):
         for attr, value, field in (("robot", 0, "robot"), ("robot", 4, "robot"), ("joint_limits", 3, "joint_limits"),
                                    ("path_kind", 2, "path_kind"), ("solver", 9, "solver"), ("timing", 2, "timing"),
                                    ("swept_checks", 3, "swept_checks"), ("seed", -1, "seed"),
-                                   ("duration_auto", True, "duration_auto"), ("repair", True, "repair"),
-                                   ("duration", -1.0, "duration_auto")):
+                                   ("duration_auto", True, "duration"), ("repair", True, "repair"),
+                                   ("duration", -1.0, "duration")):
             msg = sml.arm_request_from_case(case, 0)
             setattr(msg, attr, value)
             self.expect_invalid(case, field, msg)

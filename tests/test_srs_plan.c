@@ -662,6 +662,72 @@ static void test_rate_limits(void **state)
     sm_json_request_free(&in);
 }
 
+/* The largest ratio of a rate to its limit over samples s, by the rates
+ * the plan gives, or (differences) by central differences of q and qd in
+ * time; inner: the first and last sample left out (they have no central
+ * difference). */
+static double rate_ratio(const sm_sample *s, int n, const double *vmax, const double *amax, int inner,
+                         int differences)
+{
+    double worst = 0.0;
+    for (int i = inner; i + inner < n; i++)
+        for (int j = 0; j < 7; j++) {
+            double qd = s[i].qd[j], qdd = s[i].qdd[j];
+            if (differences) {
+                double dt = s[i + 1].t - s[i - 1].t;
+                qd = (s[i + 1].q[j] - s[i - 1].q[j]) / dt, qdd = (s[i + 1].qd[j] - s[i - 1].qd[j]) / dt;
+            }
+            worst = fmax(worst, fmax(fabs(qd) / vmax[j], sqrt(fabs(qdd) / amax[j])));
+        }
+    return worst;
+}
+
+/* duration "auto": the shortest duration under the rate limits.  At it,
+ * every sample holds; the binding limit is met (to 1e-6) where a plan of
+ * the same a6 eight times denser looks, and so are the rates by
+ * differences of that plan's angles; a duration 1e-4 shorter breaks a
+ * limit there.  Both timings. */
+static void test_shortest_duration(void **state)
+{
+    (void)state;
+    static const double vmax[7] = {1.48, 1.48, 1.75, 1.31, 2.27, 2.36, 2.36}, amax[7] = {8, 8, 8, 8, 9, 9, 9};
+    char text[4096];
+    for (int linear = 0; linear <= 1; linear++) {
+        sm_json_request in;
+        sm_result res, dense;
+        snprintf(text, sizeof text,
+                 "{\"robot\": \"iiwa14\", %s, \"obstacles\": [%s], \"duration\": \"auto\", \"num_samples\": 101, "
+                 "\"timing\": \"%s\", \"velocity_limits\": [1.48, 1.48, 1.75, 1.31, 2.27, 2.36, 2.36], "
+                 "\"acceleration_limits\": [8, 8, 8, 8, 9, 9, 9]}",
+                 ELBOW_CASE_KEYS, ELBOW_SPHERE, linear ? "linear" : "rest_to_rest");
+        plan_json(text, &in, &res);
+        assert_int_equal(res.status, SM_OK);
+        assert_true(res.duration_joint >= 0 && res.duration > 0.5);
+        assert_true(res.duration_limit == SM_FLAG_VELOCITY_LIMIT || res.duration_limit == SM_FLAG_ACCEL_LIMIT);
+        assert_true(res.checks & SM_CHECK_VELOCITY && !(res.checks & SM_CHECK_SWEPT_RATES));
+        assert_true(rate_ratio(res.samples, res.num_samples, vmax, amax, 0, 0) <= 1.0);
+        in.req.auto_duration = 0;
+        in.req.solver = SM_SOLVER_FIXED;
+        in.req.a6 = res.a6;
+        in.req.duration = res.duration;
+        in.req.num_samples = 8 * (res.num_samples - 1) + 1;
+        sm_planner_solve(planner, &in.req, &dense);
+        double worst = rate_ratio(dense.samples, dense.num_samples, vmax, amax, 0, 0);
+        assert_true(worst <= 1.0 && worst > 1.0 - 1e-6);
+        double inner = rate_ratio(dense.samples, dense.num_samples, vmax, amax, 1, 0);
+        assert_true(fabs(rate_ratio(dense.samples, dense.num_samples, vmax, amax, 1, 1) - inner) < 2e-3);
+        sm_result_free(&dense);
+        in.req.duration = res.duration * (1.0 - 1e-4);
+        sm_planner_solve(planner, &in.req, &dense);
+        assert_int_equal(dense.status, SM_INFEASIBLE);
+        assert_true(dense.flags & (SM_FLAG_VELOCITY_LIMIT | SM_FLAG_ACCEL_LIMIT));
+        assert_true(rate_ratio(dense.samples, dense.num_samples, vmax, amax, 0, 0) > 1.0);
+        sm_result_free(&dense);
+        sm_result_free(&res);
+        sm_json_request_free(&in);
+    }
+}
+
 /* Distance from p to a box (center c, half extents h, axes R's columns). */
 static double point_box_distance(sm_vec3 p, const sm_obstacle3 *o, const sm_mat3 *R)
 {
@@ -900,9 +966,8 @@ static void test_bad_input(void **state)
     assert_refused(text, "obstacles[0].vertices");
     snprintf(text, sizeof text, "{\"robot\": \"iiwa14\", %s, \"repair\": true}", ELBOW_CASE_KEYS);
     assert_refused(text, "repair");
-    snprintf(text, sizeof text, "{\"robot\": \"iiwa14\", %s, \"duration\": \"auto\", \"velocity_limits\": [1, 1, 1, 1, "
-                                "1, 1, 1]}", ELBOW_CASE_KEYS);
-    assert_refused(text, "duration");
+    snprintf(text, sizeof text, "{\"robot\": \"iiwa14\", %s, \"duration\": \"auto\"}", ELBOW_CASE_KEYS);
+    assert_refused(text, "duration"); /* needs a rate limit */
     snprintf(text, sizeof text, "{\"robot\": \"iiwa14\", %s}", ELBOW_CASE_KEYS);
     memcpy(strstr(text, "0.05, 0.04]"), "-0.05,0.04", 10);
     assert_refused(text, "link_radii[2]");
@@ -923,6 +988,7 @@ int main(void)
         cmocka_unit_test(test_reference_cases_in_full),
         cmocka_unit_test(test_random_problems),
         cmocka_unit_test(test_map_proofs),
+        cmocka_unit_test(test_shortest_duration),
         cmocka_unit_test(test_rates_against_differences),
         cmocka_unit_test(test_custom_robot),
         cmocka_unit_test(test_limits_either_way),

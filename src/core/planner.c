@@ -442,9 +442,10 @@ static int shortest_duration(sm_problem *pb, const sm_request *req, double a6, s
     double duration;
     pb->has_velocity_limits = req->has_velocity_limits;
     pb->has_acceleration_limits = req->has_acceleration_limits;
-    pb->rates_proven = sm_shortest_duration(pb, a6, &duration, lower, &res->duration_joint, &res->duration_limit);
+    pb->rates_proven = pb->model->shortest_duration(pb, a6, &duration, lower, &res->duration_joint,
+                                                    &res->duration_limit);
     pb->duration = fmax(duration, 1e-6);
-    return pb->rates_proven;
+    return pb->rates_proven || !pb->model->proves_rates;
 }
 
 /* The proof holds, but could not close on what the poses need: say so. */

@@ -415,6 +415,14 @@ struct sm_arm_model {
     double (*span_radius)(const sm_problem *prob, int i, double a6, double rho_max);
     double (*sample_blocked)(const sm_problem *prob, int i, double a6);
     int (*map_applies)(const sm_problem *prob);
+    /* With auto_duration: the shortest duration under the rate limits at
+     * a6, the largest need found (lower), and the joint and limit that set
+     * it.  Returns 1 when it is proven for the whole motion; where the arm
+     * proves rates (proves_rates), 0 is a proof that failed, else the
+     * duration is the arm's own estimate. */
+    int (*shortest_duration)(const sm_problem *prob, double a6, double *duration, double *lower, int *joint,
+                             unsigned *limit);
+    int proves_rates;
 };
 
 extern const sm_arm_model SM_PLANAR_MODEL, SM_SRS_MODEL;

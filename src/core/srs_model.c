@@ -805,6 +805,62 @@ static int srs_map_applies(const sm_problem *pb)
            (!pb->has_joint_limits || pb->srs->limits_by_intervals);
 }
 
+/* ---- the shortest duration ----
+ * The planar arm's is proven between the samples by bounds on its closed
+ * form's derivatives; this IK has no compact derivative, so the duration
+ * is the largest need at the samples and at DURATION_POINTS - 1 instants
+ * evenly spaced in time between each two, with a margin of DURATION_TOL:
+ * the limits hold at the samples, and between them as closely as that
+ * re-sampling sees (checks never say swept_rates). */
+#define DURATION_POINTS 8
+#define DURATION_TOL 1e-7
+
+typedef struct {
+    double need; /* the largest duration an instant needs so far */
+    int joint;
+    unsigned limit;
+} duration_need;
+
+static void need_at(const sm_problem *pb, const sm_theta_poly *poly, double tau, duration_need *d)
+{
+    const sm_srs_problem *sp = pb->srs;
+    double sc[4], q[7], q_d[7], q_dd[7], qd[7], qdd[7];
+    sm_time_scaling(pb->timing, tau, sc);
+    sm_pose3 flange = {sm_orientation_at(&sp->R_i, &sp->R_f, sc[0]), sm_path3_eval(&sp->path, sc[0])};
+    sm_srs_form f;
+    sm_srs_form_of(&sp->arm, &flange, sp->gc.gc4, &f);
+    if (!(fabs(f.c4) <= 1.0)) /* out of reach: no rates, and the plan is infeasible anyway */
+        return;
+    sm_srs_joints_at(&f, sm_theta_g_eval(poly, sc[0], NULL, NULL), sp->gc, q);
+    joint_derivs(pb, poly, sc[0], q, q_d, q_dd);
+    sm_rates_in_time(sc, 1.0, 7, q_d, q_dd, qd, qdd);
+    for (int j = 0; j < 7; j++) {
+        double v = pb->has_velocity_limits ? fabs(qd[j]) / sp->velocity_max[j] : 0.0;
+        double a = pb->has_acceleration_limits ? sqrt(fabs(qdd[j]) / sp->acceleration_max[j]) : 0.0;
+        if (v > d->need)
+            *d = (duration_need){v, j, SM_FLAG_VELOCITY_LIMIT};
+        if (a > d->need)
+            *d = (duration_need){a, j, SM_FLAG_ACCEL_LIMIT};
+    }
+}
+
+static int srs_shortest_duration(const sm_problem *pb, double a6, double *duration, double *lower, int *joint,
+                                 unsigned *limit)
+{
+    sm_theta_poly poly = sm_theta_g_coeffs(a6, pb->theta_i, pb->theta_f);
+    duration_need d = {0.0, 0, SM_FLAG_VELOCITY_LIMIT};
+    for (int i = 0; i < pb->num_samples; i++) {
+        need_at(pb, &poly, pb->tau[i], &d);
+        for (int k = 1; k < DURATION_POINTS && i + 1 < pb->num_samples; k++)
+            need_at(pb, &poly, pb->tau[i] + (pb->tau[i + 1] - pb->tau[i]) * k / DURATION_POINTS, &d);
+    }
+    *lower = d.need;
+    *duration = d.need * (1.0 + DURATION_TOL);
+    *joint = d.joint;
+    *limit = d.limit;
+    return 0;
+}
+
 const sm_arm_model SM_SRS_MODEL = {"psi", 7, srs_evaluate, srs_violation, srs_sample_violation, srs_sample_ball,
-                                   srs_span_ball,
-                                   srs_sample_radius, srs_span_radius, srs_sample_blocked, srs_map_applies};
+                                   srs_span_ball, srs_sample_radius, srs_span_radius, srs_sample_blocked,
+                                   srs_map_applies, srs_shortest_duration, 0};

@@ -122,9 +122,6 @@ static sm_status validate_unsupported(const sm_request *req, char *msg, size_t l
 {
     if (req->repair)
         FAIL("repair: not available for robot %s in this version (the planar arm's only)", sm_robot_name(req->robot));
-    if (req->auto_duration)
-        FAIL("duration: \"auto\" is not available for robot %s in this version; give a number of seconds",
-             sm_robot_name(req->robot));
     return SM_OK;
 }
 

@@ -723,10 +723,6 @@ static int planar_map_applies(const sm_problem *pb)
     return !pb->has_joint_limits && !pb->has_velocity_limits && !pb->has_acceleration_limits;
 }
 
-const sm_arm_model SM_PLANAR_MODEL = {"theta_g", 3, planar_evaluate, sm_planar_violation,
-                                      sm_planar_sample_violation, sm_planar_sample_ball,
-                                      planar_span_ball, sm_planar_sample_radius, planar_span_radius,
-                                      sm_planar_sample_blocked, planar_map_applies};
 
 /* ---- the shortest duration ----
  *
@@ -882,3 +878,8 @@ int sm_shortest_duration(const sm_problem *pb, double a6, double *duration, doub
     *duration = ok ? max_of(d.need * (1.0 + DURATION_TOL), left) : d.need * (1.0 + DURATION_TOL);
     return ok;
 }
+
+const sm_arm_model SM_PLANAR_MODEL = {"theta_g", 3, planar_evaluate, sm_planar_violation,
+                                      sm_planar_sample_violation, sm_planar_sample_ball,
+                                      planar_span_ball, sm_planar_sample_radius, planar_span_radius,
+                                      sm_planar_sample_blocked, planar_map_applies, sm_shortest_duration, 1};

@@ -315,9 +315,6 @@ static void convert_request(const selfmotion_arm_path_request_t *m, sm_lcm_path 
     req->srs.num_points = m->num_points;
     for (int k = 0; k < m->num_points && k < SM_MAX_WAYPOINTS; k++)
         req->srs.points[k] = vec3_of(m->points[k]);
-    ERROR_IF(m->duration_auto || (m->duration < 0.0 && isfinite(m->duration)),
-             "duration_auto: not available for robot %s in this version; give duration in seconds",
-             sm_robot_name(req->robot));
     sm_lcm_convert_solver(&shared, req, out->error, sizeof out->error);
     sm_lcm_convert_run(&shared, req, out->error, sizeof out->error);
 }
