@@ -145,7 +145,10 @@ endif()
 add_test(NAME plot COMMAND ${SM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_plot.py)
 sm_add_network_test(client ${SM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_client.py)
 add_test(NAME spline COMMAND ${SM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_spline.py)
-set_tests_properties(plot client spline PROPERTIES TIMEOUT 180)
+# plot draws some forty figures (3-D ones among them), which the sanitizer
+# build takes a few minutes over.
+set_tests_properties(plot PROPERTIES TIMEOUT 420)
+set_tests_properties(client spline PROPERTIES TIMEOUT 180)
 
 # The fuzz harnesses over their seed corpus (and whatever the fuzzers added
 # to it), with any compiler: replay.c stands in for libFuzzer.  In the

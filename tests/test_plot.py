@@ -179,6 +179,40 @@ class Plot(unittest.TestCase):
         _, err = self.render("--out-dir", self.dir, "--request-id", "42", replies)
         self.assertIn("obstacles not drawn", err)
 
+    def test_seven_joint_lcm_logs(self):
+        """A seven-joint request in a log, the replay's reply in another (and
+        a planar one with the same request_id beside it): each figure has its
+        request's name and geometry, the arm's with its obstacles, custom
+        lengths and limits read back from the messages."""
+        import lcm
+        import selfmotion_lcm as sml
+        with open(os.path.join(SRS_CASES, "srs-elbow-obstacle.json")) as f:
+            case = json.load(f)
+        case.update(robot={"d_bs": 0.36, "d_se": 0.42, "d_ew": 0.4, "d_wf": 0.126},
+                    joint_limits={"min": [-3.0] * 7, "max": [3.0] * 7})
+        planar = load("paper-I")
+        requests = os.path.join(self.dir, "arm-requests.lcmlog")
+        replies = os.path.join(self.dir, "arm-replies.lcmlog")
+        log = lcm.EventLog(requests, "w", overwrite=True)
+        log.write_event(1, sml.ARM_OBSTACLES, sml.arm_obstacles_from_case(case, 9).encode())
+        log.write_event(2, sml.ARM_PATH, sml.arm_request_from_case(case, 42).encode())
+        log.write_event(3, sml.PATH, sml.request_from_case(planar, 42).encode())
+        log.close()
+        p = subprocess.run([PLAN, "--lcm-log-in", requests, "--lcm-log-out", replies], capture_output=True,
+                           text=True, timeout=60)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        pairs = plot.load_inputs([requests, replies])
+        self.assertEqual(sorted((r["name"], r["request_id"]) for r, _ in pairs),
+                         [("paper-I", 42), ("srs-elbow-obstacle", 42)])
+        result, geometry = next(pair for pair in pairs if "psi_initial" in pair[0])
+        self.assertEqual((geometry["robot"], geometry["joint_limits"]), (case["robot"], case["joint_limits"]))
+        self.assertEqual(geometry["obstacles"], case["obstacles"])
+        self.assertEqual(geometry["path"], case["path"])
+        out, err = self.render("--out-dir", self.dir, "--size", "640x480", "--request-id", "42", requests, replies)
+        self.assertEqual(err, "")
+        self.assertIn(os.path.join(self.dir, "srs-elbow-obstacle-envelope.png"), out)
+        self.assertIn(os.path.join(self.dir, "paper-I-envelope.png"), out)
+
     def test_repair_segments(self):
         """A self-motion repair: pre- and post-samples drawn too."""
         case = os.path.join(TEST_CASES, "repair-self-motion.json")

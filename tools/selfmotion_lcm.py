@@ -359,10 +359,50 @@ def _events(paths):
     return [(channel, data) for _, _, _, channel, data in events]
 
 
+def arm_case_from_messages(req, obstacles):
+    """A logged arm_path_request_t's geometry as a JSON request, enough to
+    draw it (the robot, path, poses, capsules, limits and obstacles)."""
+    robot = ROBOT_NAMES.get(req.robot, "srs")
+    if req.robot == arm_path_request_t.ROBOT_SRS:
+        robot = dict(zip(("d_bs", "d_se", "d_ew", "d_wf"), req.link_length))
+    points = [[p.x, p.y, p.z] for p in req.points]
+    spline = req.path_kind == arm_path_request_t.PATH_SPLINE
+    case = {"name": req.name, "robot": robot,
+            "path": {"kind": "spline", "points": points} if spline else {"kind": "bezier", "control_points": points},
+            "q_initial": list(req.q_initial), "q_final": list(req.q_final), "clearance": req.clearance,
+            "obstacles": []}
+    if any(req.link_radius):
+        case["link_radii"] = list(req.link_radius)
+    if req.joint_limits == arm_path_request_t.JOINT_LIMITS_GIVEN:
+        case["joint_limits"] = {"min": list(req.joint_min), "max": list(req.joint_max)}
+    if req.has_velocity_limits:
+        case["velocity_limits"] = list(req.velocity_max)
+    if req.has_acceleration_limits:
+        case["acceleration_limits"] = list(req.acceleration_max)
+    for o in (obstacles.obstacles if obstacles else []):
+        p3 = lambda p: [p.x, p.y, p.z]  # noqa: E731
+        if o.kind == obstacle3_t.SPHERE:
+            case["obstacles"].append({"kind": "sphere", "center": p3(o.center), "radius": o.radius})
+        elif o.kind == obstacle3_t.BOX:
+            case["obstacles"].append({"kind": "box", "center": p3(o.center), "half_extents": p3(o.half_extents),
+                                      "rpy": list(o.rpy)})
+        else:
+            case["obstacles"].append({"kind": "hull", "vertices": [p3(v) for v in o.vertices]})
+    return case
+
+
+# Each family's channels (request, obstacles, reply) and types, and how a
+# logged request becomes a case.
+FAMILIES = ((PATH, OBSTACLES, TRAJECTORY, path_request_t, obstacle_set_t, joint_trajectory_t, case_from_messages),
+            (ARM_PATH, ARM_OBSTACLES, ARM_TRAJECTORY, arm_path_request_t, obstacle3_set_t, arm_trajectory_t,
+             arm_case_from_messages))
+
+
 def read_log(paths, prefix=""):
     """The plans in one or more LCM logs, in time order, as (result, case)
     pairs: the result as selfmotion-plan's JSON (plus its request_id), the
-    case (or None) from the request it answers.
+    case (or None) from the request it answers.  Both families' channels
+    are read, each with its own requests and obstacle sets.
 
     A reply answers the latest request before it with its request_id.  Of
     the replies to one request only the first is kept whose obstacles_utime
@@ -371,27 +411,35 @@ def read_log(paths, prefix=""):
     a set the daemon had when it should have had another (after a restart,
     say).  Without that set in the log, the first reply is kept.  Messages
     that do not decode are skipped."""
-    sets, current, requests, out = {}, None, {}, []
+    channels = {}
+    for family, (path, obstacles, trajectory, *types) in enumerate(FAMILIES):
+        for kind, name in enumerate((path, obstacles, trajectory)):
+            channels[prefix + name] = (family, kind)
+    sets, current, requests, out = {}, [None, None], {}, []
     for channel, data in _events(paths):
+        if channel not in channels:
+            continue
+        family, kind = channels[channel]
+        request_type, set_type, reply_type, to_case = FAMILIES[family][3:]
         try:
-            if channel == prefix + PATH:
-                m = path_request_t.decode(data)
-                requests[m.request_id] = {"msg": m, "set": current, "answered": False}
-            elif channel == prefix + OBSTACLES:
-                current = obstacle_set_t.decode(data)
-                sets[current.utime] = current
-            elif channel == prefix + TRAJECTORY:
-                m = joint_trajectory_t.decode(data)
-                req = requests.get(m.request_id)
+            if kind == 0:
+                m = request_type.decode(data)
+                requests[family, m.request_id] = {"msg": m, "set": current[family], "answered": False}
+            elif kind == 1:
+                current[family] = set_type.decode(data)
+                sets[family, current[family].utime] = current[family]
+            else:
+                m = reply_type.decode(data)
+                req = requests.get((family, m.request_id))
                 if req is None:
-                    requests[m.request_id] = req = {"msg": None, "set": None, "answered": False}
+                    requests[family, m.request_id] = req = {"msg": None, "set": None, "answered": False}
                 expected = req["set"].utime if req["set"] is not None else m.obstacles_utime
                 unplanned = m.status in (joint_trajectory_t.STATUS_BUSY, joint_trajectory_t.STATUS_UNAVAILABLE)
                 if req["answered"] or unplanned or m.obstacles_utime != expected:
                     continue
                 req["answered"] = True
                 r = req["msg"]
-                case = case_from_messages(r, sets.get(m.obstacles_utime)) if r else None
+                case = to_case(r, sets.get((family, m.obstacles_utime))) if r else None
                 result = result_from_reply(m, r.name if r and r.name else "request-%d" % m.request_id)
                 result["request_id"] = m.request_id
                 out.append((result, case))
