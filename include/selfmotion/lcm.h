@@ -29,6 +29,17 @@ extern "C" {
  * arms). */
 typedef enum { SM_LCM_PLANAR = 0, SM_LCM_ARM = 1 } sm_lcm_family;
 
+/* Each family's request, obstacle and reply channel behind a prefix
+ * (indexed by sm_lcm_family). */
+typedef struct {
+    char path[2][256], obstacles[2][256], trajectory[2][256];
+} sm_lcm_channels;
+
+void sm_lcm_channels_init(sm_lcm_channels *ch, const char *prefix);
+/* The family whose channel in names (ch->path, ch->obstacles or
+ * ch->trajectory) is channel, or -1. */
+int sm_lcm_channel_family(const char (*names)[256], const char *channel);
+
 /* joint_trajectory_t.status */
 enum {
     SM_LCM_OK = 0,

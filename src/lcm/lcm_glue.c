@@ -30,6 +30,26 @@ void sm_lcm_prepare(void)
     sm_lcm_arm_prepare();
 }
 
+void sm_lcm_channels_init(sm_lcm_channels *ch, const char *prefix)
+{
+    static const char *const names[2][3] = {
+        {SM_LCM_CHANNEL_PATH, SM_LCM_CHANNEL_OBSTACLES, SM_LCM_CHANNEL_TRAJECTORY},
+        {SM_LCM_CHANNEL_ARM_PATH, SM_LCM_CHANNEL_ARM_OBSTACLES, SM_LCM_CHANNEL_ARM_TRAJECTORY}};
+    for (int f = SM_LCM_PLANAR; f <= SM_LCM_ARM; f++) {
+        snprintf(ch->path[f], sizeof ch->path[f], "%s%s", prefix, names[f][0]);
+        snprintf(ch->obstacles[f], sizeof ch->obstacles[f], "%s%s", prefix, names[f][1]);
+        snprintf(ch->trajectory[f], sizeof ch->trajectory[f], "%s%s", prefix, names[f][2]);
+    }
+}
+
+int sm_lcm_channel_family(const char (*names)[256], const char *channel)
+{
+    for (int f = SM_LCM_PLANAR; f <= SM_LCM_ARM; f++)
+        if (strcmp(names[f], channel) == 0)
+            return f;
+    return -1;
+}
+
 void sm_lcm_bytes_free(sm_lcm_bytes *b)
 {
     free(b->data);

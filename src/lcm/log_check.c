@@ -176,11 +176,11 @@ static void read_reply(contents *c, sm_lcm_family family, const lcm_eventlog_eve
 static void read_event(contents *c, const sm_replay_channels *ch, const lcm_eventlog_event_t *ev)
 {
     int f;
-    if ((f = sm_replay_family(ch->obstacles, ev->channel)) >= 0)
+    if ((f = sm_lcm_channel_family(ch->obstacles, ev->channel)) >= 0)
         read_obstacles(c, (sm_lcm_family)f, ev);
-    else if ((f = sm_replay_family(ch->path, ev->channel)) >= 0)
+    else if ((f = sm_lcm_channel_family(ch->path, ev->channel)) >= 0)
         read_request(c, (sm_lcm_family)f, ev);
-    else if ((f = sm_replay_family(ch->trajectory, ev->channel)) >= 0)
+    else if ((f = sm_lcm_channel_family(ch->trajectory, ev->channel)) >= 0)
         read_reply(c, (sm_lcm_family)f, ev);
 }
 
@@ -388,7 +388,7 @@ sm_status sm_replay_check(const char *in_path, const char *out_path, const char 
                           FILE *report, sm_replay_check_stats *stats, char *msg, size_t len)
 {
     sm_replay_channels ch;
-    sm_replay_channels_init(&ch, prefix);
+    sm_lcm_channels_init(&ch, prefix);
     memset(stats, 0, sizeof *stats);
     contents c;
     memset(&c, 0, sizeof c);

@@ -5,24 +5,6 @@
 
 #include "replay_internal.h"
 
-void sm_replay_channels_init(sm_replay_channels *ch, const char *prefix)
-{
-    snprintf(ch->path[SM_LCM_PLANAR], sizeof ch->path[0], "%s%s", prefix, SM_LCM_CHANNEL_PATH);
-    snprintf(ch->obstacles[SM_LCM_PLANAR], sizeof ch->obstacles[0], "%s%s", prefix, SM_LCM_CHANNEL_OBSTACLES);
-    snprintf(ch->trajectory[SM_LCM_PLANAR], sizeof ch->trajectory[0], "%s%s", prefix, SM_LCM_CHANNEL_TRAJECTORY);
-    snprintf(ch->path[SM_LCM_ARM], sizeof ch->path[0], "%s%s", prefix, SM_LCM_CHANNEL_ARM_PATH);
-    snprintf(ch->obstacles[SM_LCM_ARM], sizeof ch->obstacles[0], "%s%s", prefix, SM_LCM_CHANNEL_ARM_OBSTACLES);
-    snprintf(ch->trajectory[SM_LCM_ARM], sizeof ch->trajectory[0], "%s%s", prefix, SM_LCM_CHANNEL_ARM_TRAJECTORY);
-}
-
-int sm_replay_family(const char (*kind)[256], const char *channel)
-{
-    for (int f = SM_LCM_PLANAR; f <= SM_LCM_ARM; f++)
-        if (strcmp(kind[f], channel) == 0)
-            return f;
-    return -1;
-}
-
 int sm_replay_decode_request(sm_lcm_family family, const void *buf, int size, sm_lcm_path *out)
 {
     return family == SM_LCM_ARM ? sm_lcm_arm_path_decode(buf, size, out) : sm_lcm_path_decode(buf, size, out);
@@ -50,7 +32,7 @@ static void handle_event(const lcm_eventlog_event_t *ev, const sm_replay_channel
                          sm_lcm_obstacles *current[2], lcm_eventlog_t *out, sm_replay_stats *st)
 {
     static sm_lcm_path path;
-    int f = sm_replay_family(ch->obstacles, ev->channel);
+    int f = sm_lcm_channel_family(ch->obstacles, ev->channel);
     if (f >= 0) {
         sm_lcm_obstacles *set = sm_replay_decode_obstacles((sm_lcm_family)f, ev->data, ev->datalen);
         if (!set) {
@@ -61,7 +43,7 @@ static void handle_event(const lcm_eventlog_event_t *ev, const sm_replay_channel
         current[f] = set;
         return;
     }
-    if ((f = sm_replay_family(ch->path, ev->channel)) < 0)
+    if ((f = sm_lcm_channel_family(ch->path, ev->channel)) < 0)
         return;
     if (!sm_replay_decode_request((sm_lcm_family)f, ev->data, ev->datalen, &path)) {
         st->decode_errors++;
@@ -82,7 +64,7 @@ int sm_replay_log(const char *in_path, const char *out_path, const char *prefix,
                   sm_replay_stats *stats, char *msg, size_t len)
 {
     sm_replay_channels ch;
-    sm_replay_channels_init(&ch, prefix);
+    sm_lcm_channels_init(&ch, prefix);
     memset(stats, 0, sizeof *stats);
     lcm_eventlog_t *in = lcm_eventlog_create(in_path, "r");
     if (!in)

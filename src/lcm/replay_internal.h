@@ -8,17 +8,8 @@
 
 #include <selfmotion/lcm.h>
 
-/* The channels a log is read and written on, behind a prefix: each
- * family's (sm_lcm_family) three. */
-typedef struct {
-    char path[2][256], obstacles[2][256], trajectory[2][256];
-} sm_replay_channels;
-
-void sm_replay_channels_init(sm_replay_channels *ch, const char *prefix);
-
-/* The family whose channel of kind (ch->path, ch->obstacles or
- * ch->trajectory) is channel, or -1. */
-int sm_replay_family(const char (*kind)[256], const char *channel);
+/* The channels a log is read and written on, behind a prefix. */
+typedef sm_lcm_channels sm_replay_channels;
 
 /* A request of family decoded (sm_lcm_path_decode or sm_lcm_arm_path_decode). */
 int sm_replay_decode_request(sm_lcm_family family, const void *buf, int size, sm_lcm_path *out);

@@ -116,8 +116,7 @@ typedef struct {
 typedef struct {
     options opt;
     lcm_t *lcm;
-    /* per sm_lcm_family: the planar arm's channels, then the seven-joint arms' */
-    char ch_path[2][256], ch_obstacles[2][256], ch_trajectory[2][256];
+    sm_lcm_channels ch; /* each family's */
     char ch_progress[256], ch_status[256];
     int wake[2]; /* workers and signals write a byte here */
     sm_planner *planners[MAX_WORKERS]; /* one per worker; sm_planner_stop from here */
@@ -166,7 +165,7 @@ static void log_lost(const char *channel)
 /* Both called with the lock held. */
 static void queue_reply(daemon_state *d, const sm_lcm_path *path, sm_lcm_bytes bytes)
 {
-    const char *channel = d->ch_trajectory[path->family];
+    const char *channel = d->ch.trajectory[path->family];
     if (!sm_outbox_push_reply(&d->outbox, channel, bytes, path->request_id))
         log_lost(channel);
 }
@@ -318,7 +317,7 @@ static int publish(daemon_state *d, const char *channel, const sm_lcm_bytes *b)
 /* Publishes a reply from the LCM thread, frees it and counts it. */
 static void publish_reply(daemon_state *d, const sm_lcm_path *path, sm_lcm_bytes *b, int busy)
 {
-    int sent = publish(d, d->ch_trajectory[path->family], b);
+    int sent = publish(d, d->ch.trajectory[path->family], b);
     sm_lcm_bytes_free(b);
     pthread_mutex_lock(&d->lock);
     d->counters.replies_sent += sent;
@@ -380,7 +379,7 @@ static int for_another(daemon_state *d, const sm_lcm_path *path)
 /* A request of either family, decoded; 0 when it is not one (handled). */
 static int decode_request(daemon_state *d, const lcm_recv_buf_t *rbuf, const char *channel, sm_lcm_path *path)
 {
-    int arm = strcmp(channel, d->ch_path[SM_LCM_ARM]) == 0, size = (int)rbuf->data_size;
+    int arm = strcmp(channel, d->ch.path[SM_LCM_ARM]) == 0, size = (int)rbuf->data_size;
     if (arm ? sm_lcm_arm_path_decode(rbuf->data, size, path) : sm_lcm_path_decode(rbuf->data, size, path))
         return 1;
     if (arm ? sm_lcm_arm_path_other_version(rbuf->data, size, path)
@@ -434,7 +433,7 @@ static void on_path(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
 static void on_obstacles(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
 {
     daemon_state *d = user;
-    int arm = strcmp(channel, d->ch_obstacles[SM_LCM_ARM]) == 0;
+    int arm = strcmp(channel, d->ch.obstacles[SM_LCM_ARM]) == 0;
     sm_lcm_obstacles *set = arm ? sm_lcm_arm_obstacles_decode(rbuf->data, (int)rbuf->data_size)
                                 : sm_lcm_obstacles_decode(rbuf->data, (int)rbuf->data_size);
     if (!set) {
@@ -721,12 +720,7 @@ static int parse_args(int argc, char **argv, options *o)
 static int init_state(daemon_state *d)
 {
     const char *p = d->opt.prefix;
-    snprintf(d->ch_path[SM_LCM_PLANAR], sizeof d->ch_path[0], "%s%s", p, SM_LCM_CHANNEL_PATH);
-    snprintf(d->ch_obstacles[SM_LCM_PLANAR], sizeof d->ch_obstacles[0], "%s%s", p, SM_LCM_CHANNEL_OBSTACLES);
-    snprintf(d->ch_trajectory[SM_LCM_PLANAR], sizeof d->ch_trajectory[0], "%s%s", p, SM_LCM_CHANNEL_TRAJECTORY);
-    snprintf(d->ch_path[SM_LCM_ARM], sizeof d->ch_path[0], "%s%s", p, SM_LCM_CHANNEL_ARM_PATH);
-    snprintf(d->ch_obstacles[SM_LCM_ARM], sizeof d->ch_obstacles[0], "%s%s", p, SM_LCM_CHANNEL_ARM_OBSTACLES);
-    snprintf(d->ch_trajectory[SM_LCM_ARM], sizeof d->ch_trajectory[0], "%s%s", p, SM_LCM_CHANNEL_ARM_TRAJECTORY);
+    sm_lcm_channels_init(&d->ch, p);
     snprintf(d->ch_progress, sizeof d->ch_progress, "%s%s", p, SM_LCM_CHANNEL_PROGRESS);
     snprintf(d->ch_status, sizeof d->ch_status, "%s%s", p, SM_LCM_CHANNEL_STATUS);
     pthread_mutex_init(&d->lock, NULL);
@@ -754,8 +748,8 @@ static int init_state(daemon_state *d)
 static int subscribe_requests(daemon_state *d, lcm_subscription_t *subs[SUBSCRIPTIONS])
 {
     for (int f = 0; f < 2; f++) {
-        subs[2 * f] = lcm_subscribe(d->lcm, d->ch_path[f], on_path, d);
-        subs[2 * f + 1] = lcm_subscribe(d->lcm, d->ch_obstacles[f], on_obstacles, d);
+        subs[2 * f] = lcm_subscribe(d->lcm, d->ch.path[f], on_path, d);
+        subs[2 * f + 1] = lcm_subscribe(d->lcm, d->ch.obstacles[f], on_obstacles, d);
         if (!subs[2 * f] || !subs[2 * f + 1])
             return 0;
         lcm_subscription_set_queue_capacity(subs[2 * f], LCM_QUEUE_MESSAGES);
@@ -829,7 +823,7 @@ int main(int argc, char **argv)
     lcm_subscription_t *subs[SUBSCRIPTIONS];
     if (!subscribe_requests(&d, subs) || !lcm_subscribe(d.lcm, d.ch_status, on_status, &d)) {
         logf_(LOG_ERROR, "cannot subscribe to the request, obstacle and status channels (%s, ...)",
-              d.ch_path[SM_LCM_PLANAR]);
+              d.ch.path[SM_LCM_PLANAR]);
         return 3;
     }
     sm_lcm_prepare(); /* before any thread encodes */
