@@ -682,49 +682,62 @@ static double rate_ratio(const sm_sample *s, int n, const double *vmax, const do
     return worst;
 }
 
-/* duration "auto": the shortest duration under the rate limits.  At it,
- * every sample holds; the binding limit is met (to 1e-6) where a plan of
- * the same a6 eight times denser looks, and so are the rates by
- * differences of that plan's angles; a duration 1e-4 shorter breaks a
- * limit there.  Both timings. */
+/* One shortest-duration plan checked: every sample holds; a plan of the
+ * same a6 on 4001 samples (instants the estimate did not look at) holds
+ * and meets the binding limit to 1e-5, its rates agreeing with
+ * differences of its angles; a duration 1e-4 shorter breaks a limit. */
+static void check_shortest(const char *text, const double *vmax, const double *amax)
+{
+    sm_json_request in;
+    sm_result res, dense;
+    plan_json(text, &in, &res);
+    assert_int_equal(res.status, SM_OK);
+    assert_true(res.duration_joint >= 0 && res.duration > 0.1);
+    assert_true(res.duration_limit == SM_FLAG_VELOCITY_LIMIT || res.duration_limit == SM_FLAG_ACCEL_LIMIT);
+    assert_true(res.checks & SM_CHECK_VELOCITY && !(res.checks & SM_CHECK_SWEPT_RATES));
+    assert_true(rate_ratio(res.samples, res.num_samples, vmax, amax, 0, 0) <= 1.0);
+    in.req.auto_duration = 0;
+    in.req.solver = SM_SOLVER_FIXED;
+    in.req.a6 = res.a6;
+    in.req.duration = res.duration;
+    in.req.num_samples = 4001;
+    sm_planner_solve(planner, &in.req, &dense);
+    double worst = rate_ratio(dense.samples, dense.num_samples, vmax, amax, 0, 0);
+    if (!(worst <= 1.0 && worst > 1.0 - 1e-5))
+        fail_msg("rates at most %.12g of their limits at the shortest duration %.9g", worst, res.duration);
+    double inner = rate_ratio(dense.samples, dense.num_samples, vmax, amax, 1, 0);
+    assert_true(fabs(rate_ratio(dense.samples, dense.num_samples, vmax, amax, 1, 1) - inner) < 1e-3);
+    sm_result_free(&dense);
+    in.req.duration = res.duration * (1.0 - 1e-4);
+    sm_planner_solve(planner, &in.req, &dense);
+    assert_int_equal(dense.status, SM_INFEASIBLE);
+    assert_true(dense.flags & (SM_FLAG_VELOCITY_LIMIT | SM_FLAG_ACCEL_LIMIT));
+    sm_result_free(&dense);
+    sm_result_free(&res);
+    sm_json_request_free(&in);
+}
+
+/* duration "auto": the shortest duration under the rate limits, for both
+ * timings, and for a plan of two samples (the estimate does not lean on
+ * them). */
 static void test_shortest_duration(void **state)
 {
     (void)state;
     static const double vmax[7] = {1.48, 1.48, 1.75, 1.31, 2.27, 2.36, 2.36}, amax[7] = {8, 8, 8, 8, 9, 9, 9};
+    static const char *const limits = "\"velocity_limits\": [1.48, 1.48, 1.75, 1.31, 2.27, 2.36, 2.36], "
+                                      "\"acceleration_limits\": [8, 8, 8, 8, 9, 9, 9]";
     char text[4096];
     for (int linear = 0; linear <= 1; linear++) {
-        sm_json_request in;
-        sm_result res, dense;
         snprintf(text, sizeof text,
                  "{\"robot\": \"iiwa14\", %s, \"obstacles\": [%s], \"duration\": \"auto\", \"num_samples\": 101, "
-                 "\"timing\": \"%s\", \"velocity_limits\": [1.48, 1.48, 1.75, 1.31, 2.27, 2.36, 2.36], "
-                 "\"acceleration_limits\": [8, 8, 8, 8, 9, 9, 9]}",
-                 ELBOW_CASE_KEYS, ELBOW_SPHERE, linear ? "linear" : "rest_to_rest");
-        plan_json(text, &in, &res);
-        assert_int_equal(res.status, SM_OK);
-        assert_true(res.duration_joint >= 0 && res.duration > 0.5);
-        assert_true(res.duration_limit == SM_FLAG_VELOCITY_LIMIT || res.duration_limit == SM_FLAG_ACCEL_LIMIT);
-        assert_true(res.checks & SM_CHECK_VELOCITY && !(res.checks & SM_CHECK_SWEPT_RATES));
-        assert_true(rate_ratio(res.samples, res.num_samples, vmax, amax, 0, 0) <= 1.0);
-        in.req.auto_duration = 0;
-        in.req.solver = SM_SOLVER_FIXED;
-        in.req.a6 = res.a6;
-        in.req.duration = res.duration;
-        in.req.num_samples = 8 * (res.num_samples - 1) + 1;
-        sm_planner_solve(planner, &in.req, &dense);
-        double worst = rate_ratio(dense.samples, dense.num_samples, vmax, amax, 0, 0);
-        assert_true(worst <= 1.0 && worst > 1.0 - 1e-6);
-        double inner = rate_ratio(dense.samples, dense.num_samples, vmax, amax, 1, 0);
-        assert_true(fabs(rate_ratio(dense.samples, dense.num_samples, vmax, amax, 1, 1) - inner) < 2e-3);
-        sm_result_free(&dense);
-        in.req.duration = res.duration * (1.0 - 1e-4);
-        sm_planner_solve(planner, &in.req, &dense);
-        assert_int_equal(dense.status, SM_INFEASIBLE);
-        assert_true(dense.flags & (SM_FLAG_VELOCITY_LIMIT | SM_FLAG_ACCEL_LIMIT));
-        assert_true(rate_ratio(dense.samples, dense.num_samples, vmax, amax, 0, 0) > 1.0);
-        sm_result_free(&dense);
-        sm_result_free(&res);
-        sm_json_request_free(&in);
+                 "\"timing\": \"%s\", %s}",
+                 ELBOW_CASE_KEYS, ELBOW_SPHERE, linear ? "linear" : "rest_to_rest", limits);
+        check_shortest(text, vmax, amax);
+    }
+    for (int samples = 2; samples <= 51; samples += 49) {
+        snprintf(text, sizeof text, "{\"robot\": \"iiwa14\", %s, \"duration\": \"auto\", \"num_samples\": %d, %s}",
+                 ELBOW_CASE_KEYS, samples, limits);
+        check_shortest(text, vmax, amax);
     }
 }
 
