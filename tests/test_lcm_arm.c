@@ -339,9 +339,6 @@ static void test_mistakes_are_named_as_the_type_spells_them(void **state)
     r.m.duration_auto = 1; /* and no rate limit */
     expect_invalid(&r, "duration:");
     raw_from_case(&in, &r, 7);
-    r.m.repair = 1;
-    expect_invalid(&r, "repair:");
-    raw_from_case(&in, &r, 7);
     r.m.mutation_rate = 1.5;
     expect_invalid(&r, "mutation_rate:");
     sm_json_request_free(&in);

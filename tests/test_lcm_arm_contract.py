@@ -81,7 +81,13 @@ def every_field():
 def requests():
     # the shortest duration its rate limits allow, rest to rest
     shortest = dict(every_field(), name="every-arm-field-shortest", duration="auto", timing="rest_to_rest")
-    cases = [every_field(), shortest]
+    # srs-joint-limit's path without its limits and a sphere where the elbow
+    # passes: repaired by taking psi_final a turn up (the short way is blocked)
+    relabel = dict(srs_case("srs-joint-limit"), name="srs-relabel", solver="exact", repair=True,
+                   joint_limits={"min": [-100.0] * 7, "max": [100.0] * 7}, ga={"a6_min": -20.0, "a6_max": 20.0},
+                   obstacles=[{"kind": "sphere", "center": [0.09457241595377387, -0.2123775992610864,
+                                                            0.7097882409012112], "radius": 0.1}])
+    cases = [every_field(), shortest, relabel]
     for name in ("srs-free", "srs-elbow-obstacle", "srs-joint-limit"):
         for solver in ("exact", "ga", "fixed"):
             case = dict(srs_case(name), name="%s-%s" % (name, solver), solver=solver)
@@ -136,13 +142,11 @@ LOST = {
     "selection_rate": drop("ga.selection_rate"), "mutation_rate": drop("ga.mutation_rate"),
     "a6_min": zero("ga.a6_min", 0.0), "a6_max": zero("ga.a6_max", 0.0), "seed": drop("ga.seed"),
     "scan_resolution": drop("scan_resolution"), "feasible_intervals": drop("feasible_intervals"),
-    "swept_checks": drop("swept_checks"), "duration_auto": drop("duration"),
+    "swept_checks": drop("swept_checks"), "duration_auto": drop("duration"), "repair": drop("repair"),
 }
-# Not planning inputs, or not settable on a plan: the ids and name; a6
-# (SOLVER_FIXED's, shown by the fixed cases), deadline_ms (where a plan is
-# cut), and repair, which this version refuses for these arms
-# (test_invalid_values).
-IDENTITY = {"utime", "request_id", "name", "a6", "deadline_ms", "repair"}
+# Not planning inputs: the ids and name; a6 (SOLVER_FIXED's, shown by the
+# fixed cases) and deadline_ms (where a plan is cut).
+IDENTITY = {"utime", "request_id", "name", "a6", "deadline_ms"}
 
 
 class ArmContract(LiveDaemonCase):
@@ -155,7 +159,7 @@ class ArmContract(LiveDaemonCase):
         depends on it; the same for each field of the obstacles."""
         self.assertEqual(set(LOST) | IDENTITY, set(arm_path_request_t.__slots__))
         shown = set()
-        for case, want in zip(self.cases[:2], self.want[:2]):
+        for case, want in zip(self.cases[:3], self.want[:3]):
             self.assertEqual(want["status"], "ok", case["name"])
             msg = sml.arm_request_from_case(case, 1)
             for field, lose in LOST.items():
@@ -186,6 +190,7 @@ class ArmContract(LiveDaemonCase):
         self.assertIn("duration_binding", shortest)
         self.assertNotEqual(shortest["duration"], self.want[0]["duration"])
         self.assertEqual(by_name["srs-free-fixed"]["a6"], -20.5)
+        self.assertEqual((by_name["srs-relabel"]["repaired"], by_name["srs-relabel"]["repair"]), (True, "labels"))
 
     def test_daemon_replies_equal_selfmotion_plan(self):
         replies = []
@@ -198,7 +203,7 @@ class ArmContract(LiveDaemonCase):
         # every field of the reply set by some plan, but those no plan of
         # these arms sets yet (repair) or that need a plan cut short
         unset = {f for f in arm_trajectory_t.__slots__ if not any(nonzero(getattr(r, f)) for r in replies)}
-        self.assertEqual(unset, {"intervals_truncated", "deadline_reached", "repaired", "repair",
+        self.assertEqual(unset, {"intervals_truncated", "deadline_reached",
                                  "num_pre_samples", "pre_samples", "num_post_samples", "post_samples"})
         samples = [s for r in replies for s in r.samples]
         unset = {f for f in arm_sample_t.__slots__ if not any(nonzero(getattr(s, f)) for s in samples)}
@@ -280,8 +285,7 @@ class ArmContract(LiveDaemonCase):
         for attr, value, field in (("robot", 0, "robot"), ("robot", 4, "robot"), ("joint_limits", 3, "joint_limits"),
                                    ("path_kind", 2, "path_kind"), ("solver", 9, "solver"), ("timing", 2, "timing"),
                                    ("swept_checks", 3, "swept_checks"), ("seed", -1, "seed"),
-                                   ("duration_auto", True, "duration"), ("repair", True, "repair"),
-                                   ("duration", -1.0, "duration")):
+                                   ("duration_auto", True, "duration"), ("duration", -1.0, "duration")):
             msg = sml.arm_request_from_case(case, 0)
             setattr(msg, attr, value)
             self.expect_invalid(case, field, msg)

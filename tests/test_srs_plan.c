@@ -741,6 +741,74 @@ static void test_shortest_duration(void **state)
     }
 }
 
+/* srs-joint-limit's path without its limits, a 10 cm sphere where the
+ * elbow passes mid-path (at a6 = 0), and a6 kept to +-20: the elbow cannot
+ * get past it the short way.  Repair relabels psi_final a turn up, the
+ * same goal pose, and the elbow goes round the other way: clear when
+ * re-checked at 8 points a span with the test's own kinematics, ending on
+ * q_final's flange.  A sphere there that blocks both ways is no repair,
+ * with the reason; a feasible request's plan is the same with repair on. */
+static void test_repair_by_relabelling(void **state)
+{
+    (void)state;
+    char text[4096];
+    sm_json_request in, again;
+    sm_result res, plain;
+    sm_obstacle3 sphere = {.kind = SM_OBSTACLE3_SPHERE, .center = {0.09457241595377387, -0.2123775992610864,
+                                                                   0.7097882409012112}, .radius = 0.1};
+    assert_true(load_srs_case("srs-joint-limit", &in));
+    in.req.has_joint_limits = 0;
+    in.req.solver = SM_SOLVER_EXACT;
+    in.req.ga.a6_min = -20.0, in.req.ga.a6_max = 20.0;
+    in.req.srs.obstacles = &sphere;
+    in.req.srs.num_obstacles = 1;
+    sm_planner_solve(planner, &in.req, &plain);
+    assert_int_equal(plain.status, SM_INFEASIBLE);
+    in.req.repair = 1;
+    sm_planner_solve(planner, &in.req, &res);
+    assert_int_equal(res.status, SM_OK);
+    assert_true(res.repaired && res.repair == SM_REPAIR_LABELS);
+    assert_non_null(strstr(res.message, "psi_final taken as"));
+    sm_srs arm = arm_of(&in.req);
+    double psi_f = reference_arm_angle(&arm, in.req.srs.q_final);
+    assert_true(fabs(res.theta_g_final - (psi_f + SM_TWO_PI)) < 1e-9);
+    assert_true(res.theta_g_initial == plain.theta_g_initial);
+    verdict v;
+    dense_check(&in.req, &res, 8, &v);
+    assert_clear(&v);
+    assert_true(v.clearance > 0.0);
+    sm_pose3 end = reference_flange(&arm, res.samples[res.num_samples - 1].q);
+    sm_pose3 want = reference_flange(&arm, in.req.srs.q_final);
+    assert_true(dist3(end.p, want.p) < 1e-9);
+    assert_true(res.goal == SM_GOAL_REACHED || res.goal == SM_GOAL_WRAPPED);
+    sm_result_free(&res);
+    sm_result_free(&plain);
+    sm_json_request_free(&in);
+
+    snprintf(text, sizeof text,
+             "{\"robot\": \"iiwa14\", %s, \"obstacles\": [{\"kind\": \"sphere\", \"center\": [-0.139, 0.3514, "
+             "0.5432], \"radius\": 0.1}], \"ga\": {\"a6_min\": -20, \"a6_max\": 20}, \"repair\": true}",
+             ELBOW_CASE_KEYS);
+    plan_json(text, &in, &res);
+    assert_int_equal(res.status, SM_INFEASIBLE);
+    assert_false(res.repaired);
+    assert_non_null(strstr(res.message, "no repair found: labels:"));
+    sm_result_free(&res);
+    sm_json_request_free(&in);
+
+    assert_true(load_srs_case("srs-elbow-obstacle", &in) && load_srs_case("srs-elbow-obstacle", &again));
+    again.req.repair = 1;
+    sm_planner_solve(planner, &in.req, &plain);
+    sm_planner_solve(planner, &again.req, &res);
+    assert_true(plain.status == SM_OK && res.status == SM_OK && !res.repaired);
+    assert_memory_equal(&plain.a6, &res.a6, sizeof res.a6);
+    assert_memory_equal(res.samples, plain.samples, sizeof *res.samples * (size_t)res.num_samples);
+    sm_result_free(&res);
+    sm_result_free(&plain);
+    sm_json_request_free(&in);
+    sm_json_request_free(&again);
+}
+
 /* Distance from p to a box (center c, half extents h, axes R's columns). */
 static double point_box_distance(sm_vec3 p, const sm_obstacle3 *o, const sm_mat3 *R)
 {
@@ -977,8 +1045,6 @@ static void test_bad_input(void **state)
     snprintf(text, sizeof text, "{\"robot\": \"iiwa14\", %s, \"obstacles\": [{\"kind\": \"hull\", \"vertices\": [[0, 0, 1], "
                                 "[0, 1, 1], [1, 0, 1]]}]}", ELBOW_CASE_KEYS);
     assert_refused(text, "obstacles[0].vertices");
-    snprintf(text, sizeof text, "{\"robot\": \"iiwa14\", %s, \"repair\": true}", ELBOW_CASE_KEYS);
-    assert_refused(text, "repair");
     snprintf(text, sizeof text, "{\"robot\": \"iiwa14\", %s, \"duration\": \"auto\"}", ELBOW_CASE_KEYS);
     assert_refused(text, "duration"); /* needs a rate limit */
     snprintf(text, sizeof text, "{\"robot\": \"iiwa14\", %s}", ELBOW_CASE_KEYS);
@@ -1002,6 +1068,7 @@ int main(void)
         cmocka_unit_test(test_random_problems),
         cmocka_unit_test(test_map_proofs),
         cmocka_unit_test(test_shortest_duration),
+        cmocka_unit_test(test_repair_by_relabelling),
         cmocka_unit_test(test_rates_against_differences),
         cmocka_unit_test(test_custom_robot),
         cmocka_unit_test(test_limits_either_way),

@@ -23,9 +23,16 @@ struct sm_planner {
     sm_deadline deadline;
     atomic_int stop; /* sm_planner_stop: set from another thread */
     int was_stopped, deadline_reached;
+    int end_turns[2]; /* sm_planner_set_end_turns: the seven-joint arm's psi_i, psi_f labels */
 };
 
 void sm_planner_set_map(sm_planner *pl, int on) { pl->map_off = !on; }
+
+void sm_planner_set_end_turns(sm_planner *pl, int at_start, int at_goal)
+{
+    pl->end_turns[0] = at_start;
+    pl->end_turns[1] = at_goal;
+}
 const sm_map *sm_planner_map(const sm_planner *pl) { return pl->prob.map; }
 const sm_problem *sm_planner_last_problem(const sm_planner *pl) { return &pl->prob; }
 
@@ -310,6 +317,9 @@ static sm_status setup(sm_planner *pl, const sm_request *req, sm_result *res)
     } else if (!sm_srs_setup(pb, &pl->srs, req)) {
         snprintf(res->message, sizeof res->message, "out of memory");
         return res->status = SM_INTERNAL;
+    } else {
+        pb->theta_i += SM_TWO_PI * pl->end_turns[0];
+        pb->theta_f += SM_TWO_PI * pl->end_turns[1];
     }
     if (!pl->map_off && sm_map_reset(&pl->map, pb, req->ga.a6_min, req->ga.a6_max, req->scan_resolution))
         pb->map = &pl->map;

@@ -574,6 +574,24 @@ static int try_other_branch(attempt *at, sm_result *res)
     return 1;
 }
 
+/* The repairs of the seven-joint arm (srs_repair.c), and the message that
+ * says why none was found. */
+static sm_status srs_repair(sm_planner *pl, const sm_request *req, sm_result *res, double start)
+{
+    long evaluations = res->evaluations;
+    char why[SM_MESSAGE_LEN] = "";
+    if (!sm_srs_repair(pl, req, res, &evaluations, why, sizeof why)) {
+        size_t used = strlen(res->message), n = strlen(why);
+        if (n >= 2)
+            why[n - 2] = '\0'; /* the last reason's "; " */
+        if (used + 2 < sizeof res->message)
+            snprintf(res->message + used, sizeof res->message - used, "; no repair found: %s", why);
+    }
+    res->evaluations = evaluations;
+    res->solve_seconds = sm_seconds_now() - start;
+    return res->status;
+}
+
 sm_status sm_repair_solve(sm_planner *pl, const sm_request *req, sm_result *res)
 {
     double start = sm_seconds_now();
@@ -585,6 +603,8 @@ sm_status sm_repair_solve(sm_planner *pl, const sm_request *req, sm_result *res)
         return res->status;
     if (sm_planner_solve_plain(pl, &plain, res) != SM_INFEASIBLE || sm_planner_deadline_passed(pl))
         return res->status;
+    if (req->robot != SM_ROBOT_PLANAR3R)
+        return srs_repair(pl, &plain, res, start);
     attempt at;
     if (!attempt_start(&at, pl, &plain, res->evaluations)) {
         attempt_end(&at);

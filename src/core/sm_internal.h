@@ -728,6 +728,11 @@ sm_status sm_planner_solve_plain(sm_planner *planner, const sm_request *req, sm_
 /* Validates req and sets up the planner's problem for it (NULL, with
  * res->message, when invalid): for tools that probe a6 directly. */
 const sm_problem *sm_planner_problem(sm_planner *planner, const sm_request *req, sm_result *res);
+/* A seven-joint arm's arm angle at the path's start and end, from
+ * q_initial and q_final, is taken in (-pi, pi]; these whole turns are added
+ * to them in every later plan of the planner (repair's relabelling and
+ * self-motions) until set back to 0. */
+void sm_planner_set_end_turns(sm_planner *planner, int at_start, int at_goal);
 /* Whether solves use the map (the default) or the per-candidate route
  * alone, the tests' reference. */
 void sm_planner_set_map(sm_planner *planner, int on);
@@ -781,6 +786,13 @@ int sm_reorientation_crossing(const sm_problem *prob, const sm_reorientation *ro
  * that is infeasible the repairs of sm_repair_kind in turn.  It plans only
  * through sm_planner_solve_plain and sm_planner_evaluate. */
 sm_status sm_repair_solve(sm_planner *planner, const sm_request *req, sm_result *res);
+
+/* The seven-joint arm's repairs (srs_repair.c), for the request (repair
+ * off) whose plain plan res is infeasible: 1 with res replaced by the
+ * repaired plan (or an internal error), else 0 with the reasons appended
+ * to why, each ending in "; ". */
+int sm_srs_repair(sm_planner *planner, const sm_request *req, sm_result *res, long *evaluations, char *why,
+                  size_t len);
 
 /* ---- exact.c ---- */
 

@@ -116,15 +116,6 @@ static sm_status validate_obstacles3(const sm_request *req, char *msg, size_t le
 
 static char sign_char(int g) { return g < 0 ? '-' : '+'; }
 
-/* What this version does not do for a seven-joint arm yet, refused by
- * name rather than planned as something else. */
-static sm_status validate_unsupported(const sm_request *req, char *msg, size_t len)
-{
-    if (req->repair)
-        FAIL("repair: not available for robot %s in this version (the planar arm's only)", sm_robot_name(req->robot));
-    return SM_OK;
-}
-
 sm_status sm_srs_request_validate(const sm_request *req, char *msg, size_t len)
 {
     const sm_srs_request *s = &req->srs;
@@ -150,9 +141,7 @@ sm_status sm_srs_request_validate(const sm_request *req, char *msg, size_t len)
     if (req->has_acceleration_limits &&
         (st = validate_limits("acceleration_limits", s->acceleration_max, 1, NULL, msg, len)) != SM_OK)
         return st;
-    if ((st = validate_obstacles3(req, msg, len)) != SM_OK)
-        return st;
-    return validate_unsupported(req, msg, len);
+    return validate_obstacles3(req, msg, len);
 }
 
 static sm_srs arm_of(const sm_request *req)
