@@ -10,6 +10,19 @@
 #include "fuzz.h"
 #include <selfmotion/lcm.h>
 
+/* The refusal of another version's request must decode, in its family's
+ * type, with its request_id. */
+static void refuse_other_version(const sm_lcm_path *path)
+{
+    sm_lcm_bytes reply;
+    sm_lcm_reply_info info;
+    int status = sm_lcm_encode_refusal(path, 0, 1, SM_LCM_INVALID, path->error, &reply);
+    if (!reply.data || !sm_lcm_reply_peek(reply.data, reply.size, &info) || info.request_id != path->request_id ||
+        status != SM_LCM_INVALID || info.family != path->family)
+        abort();
+    sm_lcm_bytes_free(&reply);
+}
+
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     static sm_planner *planner;
@@ -43,15 +56,13 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             fuzz_echo_bytes(reply.data, reply.size);
         sm_lcm_bytes_free(&reply);
     } else if (sm_lcm_path_other_version(req, req_len, &path)) {
-        sm_lcm_bytes reply;
-        sm_lcm_reply_info info;
-        int status = sm_lcm_encode_bare_reply(path.request_id, 0, 1, SM_LCM_INVALID, path.error, &reply);
-        if (!reply.data || !sm_lcm_reply_peek(reply.data, reply.size, &info) ||
-            info.request_id != path.request_id || status != SM_LCM_INVALID)
+        /* another version's request, as either family's channel reads it */
+        refuse_other_version(&path);
+        if (!sm_lcm_arm_path_other_version(req, req_len, &path))
             abort();
+        refuse_other_version(&path);
         if (fuzz_echo_on())
             puts("another version");
-        sm_lcm_bytes_free(&reply);
     } else if (fuzz_echo_on()) {
         puts("not a request");
     }
