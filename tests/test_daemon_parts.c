@@ -264,6 +264,23 @@ static void test_outbox_keeps_the_newest_progress(void **state)
     sm_out_item_free(sm_outbox_take(&o));
 }
 
+/* One request_id on both families' progress channels: neither report
+ * takes the other's place. */
+static void test_outbox_keeps_each_channels_progress(void **state)
+{
+    (void)state;
+    sm_outbox o = {NULL, NULL};
+    assert_true(sm_outbox_push_progress(&o, SM_LCM_CHANNEL_PROGRESS, progress_bytes(7, 1, 0), 7, 0));
+    assert_true(sm_outbox_push_progress(&o, SM_LCM_CHANNEL_ARM_PROGRESS, progress_bytes(7, 2, 0), 7, 0));
+    assert_true(sm_outbox_push_progress(&o, SM_LCM_CHANNEL_ARM_PROGRESS, progress_bytes(7, 3, 0), 7, 0));
+    sm_out_item *all = sm_outbox_take(&o);
+    assert_string_equal(all->channel, SM_LCM_CHANNEL_PROGRESS);
+    assert_string_equal(all->next->channel, SM_LCM_CHANNEL_ARM_PROGRESS);
+    assert_null(all->next->next);
+    sm_out_item_free(all->next);
+    sm_out_item_free(all);
+}
+
 /* ---- the fleet ---- */
 
 #define IDS 30000
@@ -449,6 +466,7 @@ int main(void)
         cmocka_unit_test(test_a_request_in_flight_keeps_its_entry),
         cmocka_unit_test(test_queue_is_first_in_first_out_and_bounded),
         cmocka_unit_test(test_outbox_keeps_the_newest_progress),
+        cmocka_unit_test(test_outbox_keeps_each_channels_progress),
         cmocka_unit_test(test_fleet_shares_by_weight_with_one_owner_each),
         cmocka_unit_test(test_fleet_moves_only_the_lost_members_share),
         cmocka_unit_test(test_fleet_table_reuses_silent_places),

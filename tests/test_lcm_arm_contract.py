@@ -193,6 +193,11 @@ class ArmContract(LiveDaemonCase):
         self.assertEqual((by_name["srs-relabel"]["repaired"], by_name["srs-relabel"]["repair"]), (True, "labels"))
 
     def test_daemon_replies_equal_selfmotion_plan(self):
+        """...and each plan's progress comes on SELFMOTION_ARM_PROGRESS, none
+        on the planar arm's channel."""
+        planar_progress = set()
+        self.client.lc.subscribe(sml.PROGRESS, lambda c, d: planar_progress.add(
+            sml.plan_progress_t.decode(d).request_id))
         replies = []
         for case, want in zip(self.cases, self.want):
             reply = self.ask(case)
@@ -208,6 +213,11 @@ class ArmContract(LiveDaemonCase):
         samples = [s for r in replies for s in r.samples]
         unset = {f for f in arm_sample_t.__slots__ if not any(nonzero(getattr(s, f)) for s in samples)}
         self.assertEqual(unset, set())
+        self.client.pump(0.2)
+        ids = [r.request_id for r in replies]
+        self.assertEqual(planar_progress & set(ids), set())
+        for r in replies:
+            self.assertTrue(self.client.progress.get(r.request_id) and self.client.progress[r.request_id][-1].done)
 
     def test_same_request_id_on_both_arms(self):
         """One request_id, a planar and an arm request: each answered on its

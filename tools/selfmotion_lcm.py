@@ -32,10 +32,11 @@ DEFAULT_URL = os.environ.get("LCM_DEFAULT_URL", "udpm://239.255.76.67:7667?ttl=0
 PATH, OBSTACLES, TRAJECTORY, PROGRESS, STATUS = (
     "SELFMOTION_PATH", "SELFMOTION_OBSTACLES", "SELFMOTION_TRAJECTORY", "SELFMOTION_PROGRESS",
     "SELFMOTION_STATUS")
-# The seven-joint arms' requests, obstacles and replies (arm_path_request_t,
-# obstacle3_set_t, arm_trajectory_t); progress and heartbeats are shared.
-ARM_PATH, ARM_OBSTACLES, ARM_TRAJECTORY = (
-    "SELFMOTION_ARM_PATH", "SELFMOTION_ARM_OBSTACLES", "SELFMOTION_ARM_TRAJECTORY")
+# The seven-joint arms' requests, obstacles, replies and progress
+# (arm_path_request_t, obstacle3_set_t, arm_trajectory_t, plan_progress_t);
+# the heartbeats are shared.
+ARM_PATH, ARM_OBSTACLES, ARM_TRAJECTORY, ARM_PROGRESS = (
+    "SELFMOTION_ARM_PATH", "SELFMOTION_ARM_OBSTACLES", "SELFMOTION_ARM_TRAJECTORY", "SELFMOTION_ARM_PROGRESS")
 ROBOTS = {"iiwa14": arm_path_request_t.ROBOT_IIWA14, "iiwa7": arm_path_request_t.ROBOT_IIWA7,
           "srs": arm_path_request_t.ROBOT_SRS}
 ROBOT_NAMES = {v: k for k, v in ROBOTS.items()}
@@ -466,6 +467,7 @@ class Client:
         self.lc.subscribe(prefix + TRAJECTORY, self._on_reply).set_queue_capacity(REPLY_QUEUE)
         self.lc.subscribe(prefix + ARM_TRAJECTORY, self._on_arm_reply).set_queue_capacity(REPLY_QUEUE)
         self.lc.subscribe(prefix + PROGRESS, self._on_progress).set_queue_capacity(REPLY_QUEUE)
+        self.lc.subscribe(prefix + ARM_PROGRESS, self._on_progress).set_queue_capacity(REPLY_QUEUE)
         self.lc.subscribe(prefix + STATUS, self._on_status)
 
     def _on_reply(self, channel, data):

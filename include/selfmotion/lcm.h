@@ -18,10 +18,13 @@ extern "C" {
 #define SM_LCM_CHANNEL_TRAJECTORY "SELFMOTION_TRAJECTORY"
 #define SM_LCM_CHANNEL_PROGRESS "SELFMOTION_PROGRESS"
 #define SM_LCM_CHANNEL_STATUS "SELFMOTION_STATUS"
-/* The seven-joint arms' requests, obstacles and replies. */
+/* The seven-joint arms' requests, obstacles, replies and progress (a
+ * channel of its own, so that a client of one family never reads the other
+ * family's reports for a request_id both use). */
 #define SM_LCM_CHANNEL_ARM_PATH "SELFMOTION_ARM_PATH"
 #define SM_LCM_CHANNEL_ARM_OBSTACLES "SELFMOTION_ARM_OBSTACLES"
 #define SM_LCM_CHANNEL_ARM_TRAJECTORY "SELFMOTION_ARM_TRAJECTORY"
+#define SM_LCM_CHANNEL_ARM_PROGRESS "SELFMOTION_ARM_PROGRESS"
 
 /* Which types a request came in and is answered in: path_request_t,
  * obstacle_set_t and joint_trajectory_t (the planar arm), or
@@ -29,10 +32,10 @@ extern "C" {
  * arms). */
 typedef enum { SM_LCM_PLANAR = 0, SM_LCM_ARM = 1 } sm_lcm_family;
 
-/* Each family's request, obstacle and reply channel behind a prefix
- * (indexed by sm_lcm_family). */
+/* Each family's request, obstacle, reply and progress channel behind a
+ * prefix (indexed by sm_lcm_family). */
 typedef struct {
-    char path[2][256], obstacles[2][256], trajectory[2][256];
+    char path[2][256], obstacles[2][256], trajectory[2][256], progress[2][256];
 } sm_lcm_channels;
 
 void sm_lcm_channels_init(sm_lcm_channels *ch, const char *prefix);

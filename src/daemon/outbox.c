@@ -1,5 +1,6 @@
 /* The daemon's outbox (see sm_outbox.h). */
 #include <stdlib.h>
+#include <string.h>
 
 #include "outbox.h"
 
@@ -32,7 +33,7 @@ int sm_outbox_push_progress(sm_outbox *o, const char *channel, sm_lcm_bytes byte
     /* Short: besides the replies and closing reports not yet published, the
      * outbox holds at most one report per request_id. */
     for (sm_out_item *it = o->head; it; it = it->next)
-        if (it->kind == SM_OUT_PROGRESS && it->request_id == request_id) {
+        if (it->kind == SM_OUT_PROGRESS && it->request_id == request_id && strcmp(it->channel, channel) == 0) {
             sm_lcm_bytes_free(&it->bytes);
             it->bytes = bytes;
             it->channel = channel;

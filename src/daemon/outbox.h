@@ -3,7 +3,7 @@
  * its lock around every call.
  *
  * Progress is a latest-value stream, so a report still waiting is replaced,
- * in place, by a newer one for the same request_id.  When the LCM thread
+ * in place, by a newer one for the same request_id on the same channel.  When the LCM thread
  * falls behind (a loaded host, valgrind) it then publishes at most one
  * report per request instead of a burst, which would overflow its
  * subscribers' queues: lcm-logger keeps LCM's default of 30 messages and
@@ -36,8 +36,8 @@ typedef struct {
 
 /* Both take ownership of bytes and free them if they fail (0: out of
  * memory).  A reply is always appended; a progress report takes the place
- * of the one still waiting for the same request_id, unless that one closed
- * its request (done). */
+ * of the one still waiting for the same request_id on the same channel,
+ * unless that one closed its request (done). */
 int sm_outbox_push_reply(sm_outbox *o, const char *channel, sm_lcm_bytes bytes, int64_t request_id);
 int sm_outbox_push_progress(sm_outbox *o, const char *channel, sm_lcm_bytes bytes, int64_t request_id,
                             int done);

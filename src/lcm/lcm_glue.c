@@ -32,13 +32,15 @@ void sm_lcm_prepare(void)
 
 void sm_lcm_channels_init(sm_lcm_channels *ch, const char *prefix)
 {
-    static const char *const names[2][3] = {
-        {SM_LCM_CHANNEL_PATH, SM_LCM_CHANNEL_OBSTACLES, SM_LCM_CHANNEL_TRAJECTORY},
-        {SM_LCM_CHANNEL_ARM_PATH, SM_LCM_CHANNEL_ARM_OBSTACLES, SM_LCM_CHANNEL_ARM_TRAJECTORY}};
+    static const char *const names[2][4] = {
+        {SM_LCM_CHANNEL_PATH, SM_LCM_CHANNEL_OBSTACLES, SM_LCM_CHANNEL_TRAJECTORY, SM_LCM_CHANNEL_PROGRESS},
+        {SM_LCM_CHANNEL_ARM_PATH, SM_LCM_CHANNEL_ARM_OBSTACLES, SM_LCM_CHANNEL_ARM_TRAJECTORY,
+         SM_LCM_CHANNEL_ARM_PROGRESS}};
     for (int f = SM_LCM_PLANAR; f <= SM_LCM_ARM; f++) {
         snprintf(ch->path[f], sizeof ch->path[f], "%s%s", prefix, names[f][0]);
         snprintf(ch->obstacles[f], sizeof ch->obstacles[f], "%s%s", prefix, names[f][1]);
         snprintf(ch->trajectory[f], sizeof ch->trajectory[f], "%s%s", prefix, names[f][2]);
+        snprintf(ch->progress[f], sizeof ch->progress[f], "%s%s", prefix, names[f][3]);
     }
 }
 

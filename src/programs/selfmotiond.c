@@ -62,9 +62,10 @@ static const char usage[] =
     "  --log-level L         error, warn, info or debug (default info)\n"
     "  --version, --help\n"
     "Channels: SELFMOTION_PATH and SELFMOTION_OBSTACLES in, SELFMOTION_TRAJECTORY\n"
-    "out (the planar arm); SELFMOTION_ARM_PATH and SELFMOTION_ARM_OBSTACLES in,\n"
-    "SELFMOTION_ARM_TRAJECTORY out (the seven-joint arms); SELFMOTION_PROGRESS and\n"
-    "SELFMOTION_STATUS (once a second) out for both.  Daemons on one\n"
+    "and SELFMOTION_PROGRESS out (the planar arm); SELFMOTION_ARM_PATH and\n"
+    "SELFMOTION_ARM_OBSTACLES in, SELFMOTION_ARM_TRAJECTORY and\n"
+    "SELFMOTION_ARM_PROGRESS out (the seven-joint arms); SELFMOTION_STATUS (once\n"
+    "a second) out for both.  Daemons on one\n"
     "bus share the requests: each plans those its instance wins among the\n"
     "heartbeats heard on SELFMOTION_STATUS in the last 2.5 s.\n"
     "SIGINT or SIGTERM: stop taking requests, answer those queued\n"
@@ -117,7 +118,7 @@ typedef struct {
     options opt;
     lcm_t *lcm;
     sm_lcm_channels ch; /* each family's */
-    char ch_progress[256], ch_status[256];
+    char ch_status[256];
     int wake[2]; /* workers and signals write a byte here */
     sm_planner *planners[MAX_WORKERS]; /* one per worker; sm_planner_stop from here */
     sm_fleet fleet;                    /* the LCM thread's alone */
@@ -170,17 +171,18 @@ static void queue_reply(daemon_state *d, const sm_lcm_path *path, sm_lcm_bytes b
         log_lost(channel);
 }
 
-static void queue_progress(daemon_state *d, sm_lcm_bytes bytes, int64_t request_id, int done)
+static void queue_progress(daemon_state *d, const sm_lcm_path *path, sm_lcm_bytes bytes, int done)
 {
-    if (!sm_outbox_push_progress(&d->outbox, d->ch_progress, bytes, request_id, done))
-        log_lost(d->ch_progress);
+    const char *channel = d->ch.progress[path->family];
+    if (!sm_outbox_push_progress(&d->outbox, channel, bytes, path->request_id, done))
+        log_lost(channel);
 }
 
 /* ---- workers ---- */
 
 typedef struct {
     daemon_state *d;
-    int64_t request_id;
+    const sm_lcm_path *path; /* the job's: its request_id and family */
     double last_sent;
     sm_progress last;
     int reported;
@@ -196,10 +198,10 @@ static void on_progress(void *ctx, const sm_progress *p)
         return;
     pc->last_sent = now;
     sm_lcm_bytes b;
-    if (!sm_lcm_encode_progress(pc->request_id, utime_now(), p, 0, &b))
+    if (!sm_lcm_encode_progress(pc->path->request_id, utime_now(), p, 0, &b))
         return;
     pthread_mutex_lock(&pc->d->lock);
-    queue_progress(pc->d, b, pc->request_id, 0);
+    queue_progress(pc->d, pc->path, b, 0);
     pthread_mutex_unlock(&pc->d->lock);
     wake_lcm_thread(pc->d);
 }
@@ -231,7 +233,7 @@ static void finish_job(daemon_state *d, sm_job *jb, sm_lcm_bytes reply, plan_end
         sm_lcm_encode_progress(jb->path.request_id, utime_now(), &pc->last, 1, &done);
     pthread_mutex_lock(&d->lock);
     if (done.data)
-        queue_progress(d, done, jb->path.request_id, 1);
+        queue_progress(d, &jb->path, done, 1);
     sm_cache_done(&d->cache, jb->entry, reply, sm_seconds_now());
     queue_reply(d, &jb->path, sm_lcm_bytes_copy(&reply));
     d->in_flight--;
@@ -286,7 +288,7 @@ static void *worker_main(void *arg)
         d->in_flight++;
         pthread_mutex_unlock(&d->lock);
 
-        progress_ctx pc = {d, jb.path.request_id, sm_seconds_now(), {0}, 0};
+        progress_ctx pc = {d, &jb.path, sm_seconds_now(), {0}, 0};
         sm_planner_set_progress(planner, on_progress, &pc);
         plan_end end;
         sm_lcm_bytes reply = plan_job(planner, &jb, &pc, &end);
@@ -721,7 +723,6 @@ static int init_state(daemon_state *d)
 {
     const char *p = d->opt.prefix;
     sm_lcm_channels_init(&d->ch, p);
-    snprintf(d->ch_progress, sizeof d->ch_progress, "%s%s", p, SM_LCM_CHANNEL_PROGRESS);
     snprintf(d->ch_status, sizeof d->ch_status, "%s%s", p, SM_LCM_CHANNEL_STATUS);
     pthread_mutex_init(&d->lock, NULL);
     pthread_cond_init(&d->work, NULL);
