@@ -264,6 +264,16 @@ class ArmContract(LiveDaemonCase):
                                timeout=300)
             self.assertEqual(p.returncode, 0, p.stdout + p.stderr)
             self.assertIn("%d compared, %d equal" % (len(self.cases), len(self.cases)), p.stdout + p.stderr)
+            # one sample's psi an ulp away in a recorded reply: named, as an arm request's
+            altered = arm_trajectory_t.decode(events[2].data)
+            altered.samples[3].psi = math.nextafter(altered.samples[3].psi, math.inf)
+            lcm_logger.write_events(combined, [(e.timestamp, e.channel, e.data) for e in lcm.EventLog(log_in, "r")]
+                                    + [(e.timestamp + 1, e.channel, altered.encode() if k == 2 else e.data)
+                                       for k, e in enumerate(events)])
+            p = subprocess.run([PLAN, "--lcm-log-in", combined, "--lcm-log-check"], capture_output=True, text=True,
+                               timeout=300)
+            self.assertEqual(p.returncode, 1, p.stdout + p.stderr)
+            self.assertIn("arm request 79 (%s): samples[3].psi: " % self.cases[2]["name"], p.stdout)
         self.assertEqual([r.request_id for r in replies], [77 + k for k in range(len(self.cases))])
         for k, (reply, case, want) in enumerate(zip(replies, self.cases, self.want)):
             self.assertEqual(reply.obstacles_utime, SET_UTIME + k)

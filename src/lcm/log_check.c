@@ -274,7 +274,8 @@ typedef struct {
  * ID (NAME): ...") is printed as '?'. */
 static void print_request(FILE *f, const entry *e)
 {
-    fprintf(f, "request %lld", (long long)e->request_id);
+    /* an arm request may share its request_id with a planar one */
+    fprintf(f, "%s %lld", e->family == SM_LCM_ARM ? "arm request" : "request", (long long)e->request_id);
     if (!e->name[0])
         return;
     fputs(" (", f);
