@@ -115,11 +115,11 @@ static void verdict_init(verdict *v) { *v = (verdict){0, 0, 0, 0, INFINITY, INFI
 /* Every sample of the plan: its flange on the path and with the path's
  * orientation, psi its arm angle, the flags the samples' own; then each
  * span at `dense` points between the samples (0: none). */
-static void dense_check(const sm_request *req, const sm_result *res, int dense, verdict *v)
+static void dense_check_from(const sm_request *req, const sm_result *res, const double q0[7], int dense, verdict *v)
 {
     sm_srs arm = arm_of(req);
     double prev[7];
-    memcpy(prev, req->srs.q_initial, sizeof prev);
+    memcpy(prev, q0, sizeof prev);
     verdict_init(v);
     for (int i = 0; i < res->num_samples; i++) {
         const sm_sample *s = &res->samples[i];
@@ -149,6 +149,12 @@ static void dense_check(const sm_request *req, const sm_result *res, int dense, 
         }
         judge(req, &want, psi, prev, v);
     }
+}
+
+/* The same from q_initial's labels. */
+static void dense_check(const sm_request *req, const sm_result *res, int dense, verdict *v)
+{
+    dense_check_from(req, res, req->srs.q_initial, dense, v);
 }
 
 static void assert_clear(const verdict *v)
@@ -809,6 +815,87 @@ static void test_repair_by_relabelling(void **state)
     sm_json_request_free(&again);
 }
 
+/* A self-motion's samples (pre or post): every flange on the fixed pose,
+ * psi its arm angle and clear of everything (at 8 points between samples
+ * too, by the test's own kinematics), from q_from to q_to (with the same
+ * labels, or any of q_to's: wrapped). */
+static void check_self_motion(const sm_request *req, const sm_sample *s, int n, const sm_pose3 *pose,
+                              const double q_from[7], const double q_to[7], int wrapped)
+{
+    sm_srs arm = arm_of(req);
+    double prev[7];
+    verdict v;
+    memcpy(prev, q_from, sizeof prev);
+    verdict_init(&v);
+    assert_true(n >= 2);
+    for (int j = 0; j < 7; j++) {
+        assert_true(fabs(s[0].q[j] - q_from[j]) < 1e-9);
+        double miss = s[n - 1].q[j] - q_to[j];
+        assert_true(fabs(wrapped ? remainder(miss, SM_TWO_PI) : miss) < 1e-9);
+        assert_true(fabs(s[0].qd[j]) < 1e-9 && fabs(s[n - 1].qd[j]) < 1e-9); /* at rest at both ends */
+    }
+    for (int i = 0; i < n; i++) {
+        sm_pose3 got = reference_flange(&arm, s[i].q);
+        assert_true(dist3(got.p, pose->p) < 1e-9);
+        for (int a = 0; a < 3; a++)
+            for (int b = 0; b < 3; b++)
+                assert_true(fabs(got.R.m[a][b] - pose->R.m[a][b]) < 1e-9);
+        assert_true(fabs(remainder(reference_arm_angle(&arm, s[i].q) - s[i].theta_g, SM_TWO_PI)) < 1e-9);
+        assert_int_equal(s[i].flags, 0u);
+        for (int k = 0; k < 8 && i + 1 < n; k++) {
+            double r = s[i].r + (s[i + 1].r - s[i].r) * k / 8.0;
+            judge(req, pose, psi_at(s[0].theta_g, s[n - 1].theta_g, 0.0, r), prev, &v);
+        }
+    }
+    assert_clear(&v);
+}
+
+/* A 2 cm sphere the forearm meets a third of the way along
+ * srs-elbow-obstacle's path (without its own sphere or limits) at the
+ * start's arm angle, whatever a6 within +-40: neither the plan as asked
+ * nor another label of psi_final clears it.  (With a6 kept to +-20 the one
+ * repair there passes q6 within 0.009 of zero, where q7 swings 1.1 rad
+ * between two samples: the label check below would fail it.)  Repair turns the elbow at B0
+ * first and at Bn last: both self-motions hold the flange and are clear,
+ * the path between them re-checked densely, all by the test's own
+ * kinematics, one clock from the first pre-sample to the last post-sample. */
+static void test_repair_by_self_motion(void **state)
+{
+    (void)state;
+    sm_json_request in;
+    sm_result res, plain;
+    sm_obstacle3 sphere = {.kind = SM_OBSTACLE3_SPHERE, .center = {-0.4131836561028464, 0.2769626020504754,
+                                                                   0.5460528815375433}, .radius = 0.02};
+    assert_true(load_srs_case("srs-elbow-obstacle", &in));
+    in.req.has_joint_limits = 0;
+    in.req.solver = SM_SOLVER_EXACT;
+    in.req.ga.a6_min = -40.0, in.req.ga.a6_max = 40.0;
+    in.req.srs.obstacles = &sphere;
+    in.req.srs.num_obstacles = 1;
+    sm_planner_solve(planner, &in.req, &plain);
+    assert_int_equal(plain.status, SM_INFEASIBLE);
+    in.req.repair = 1;
+    sm_planner_solve(planner, &in.req, &res);
+    assert_int_equal(res.status, SM_OK);
+    assert_true(res.repaired && res.repair == SM_REPAIR_SELF_MOTION);
+    assert_true(res.num_pre_samples > 0 && res.num_post_samples > 0 && res.violations == 0);
+    assert_non_null(strstr(res.message, "repaired by self-motion"));
+    assert_true(res.theta_g_initial != plain.theta_g_initial);
+    sm_pose3 b0 = path_pose(&in.req, 0.0), bn = path_pose(&in.req, 1.0);
+    check_self_motion(&in.req, res.pre_samples, res.num_pre_samples, &b0, in.req.srs.q_initial, res.samples[0].q, 0);
+    check_self_motion(&in.req, res.post_samples, res.num_post_samples, &bn, res.samples[res.num_samples - 1].q,
+                      in.req.srs.q_final, 1);
+    assert_true(fabs(res.pre_samples[0].theta_g - plain.theta_g_initial) < 1e-12);
+    assert_true(fabs(res.post_samples[res.num_post_samples - 1].theta_g - plain.theta_g_final) < 1e-12);
+    verdict v;
+    dense_check_from(&in.req, &res, res.pre_samples[res.num_pre_samples - 1].q, 8, &v);
+    assert_clear(&v);
+    assert_true(res.pre_samples[res.num_pre_samples - 1].t == 0.0 && res.post_samples[0].t == res.duration);
+    sm_result_free(&res);
+    sm_result_free(&plain);
+    sm_json_request_free(&in);
+}
+
 /* Distance from p to a box (center c, half extents h, axes R's columns). */
 static double point_box_distance(sm_vec3 p, const sm_obstacle3 *o, const sm_mat3 *R)
 {
@@ -1069,6 +1156,7 @@ int main(void)
         cmocka_unit_test(test_map_proofs),
         cmocka_unit_test(test_shortest_duration),
         cmocka_unit_test(test_repair_by_relabelling),
+        cmocka_unit_test(test_repair_by_self_motion),
         cmocka_unit_test(test_rates_against_differences),
         cmocka_unit_test(test_custom_robot),
         cmocka_unit_test(test_limits_either_way),

@@ -381,7 +381,7 @@ static void describe_flags(const sm_result *res, char *buf, size_t len)
  * (validated), so it ends on q_final or on the same pose with other labels,
  * up to what pose_tolerance lets FK(q_final) differ from the path's end;
  * anything further (0.05 rad) is not q_final. */
-static sm_goal_match srs_goal_of(const double q_end[7], const double q_final[7], int turns[7])
+sm_goal_match sm_srs_goal_of(const double q_end[7], const double q_final[7], int turns[7])
 {
     int wrapped = 0, other = 0;
     for (int j = 0; j < 7; j++) {
@@ -403,7 +403,7 @@ static void summarise(const sm_problem *pb, const sm_request *req, int searched,
 {
     int turns[SM_MAX_JOINTS];
     char detail[256];
-    res->goal = pb->srs ? srs_goal_of(res->q_final, req->srs.q_final, turns)
+    res->goal = pb->srs ? sm_srs_goal_of(res->q_final, req->srs.q_final, turns)
                         : sm_goal_of(pb->sigma, res->q_final, req->q_final, turns);
     if (res->violations) {
         describe_flags(res, detail, sizeof detail);

@@ -53,9 +53,15 @@ typedef struct {
 } search;
 
 /* x = (θi, θf, a6).  θi and θf are taken as the sums of the labels, as
- * the planner takes them from a request, so the final plan's bits match. */
+ * the planner takes them from a request, so the final plan's bits match.
+ * A seven-joint arm's ends are the arm angles themselves. */
 static void set_ends(search *s, const double *x)
 {
+    if (s->pb->srs) {
+        s->work.theta_i = x[0];
+        s->work.theta_f = x[1];
+        return;
+    }
     sm_reorientation_labels(s->pb, s->start, x[0], s->q_start);
     sm_reorientation_labels(s->pb, s->goal, x[1], s->q_goal);
     memcpy(s->work.q_initial, s->q_start, sizeof s->q_start);
@@ -185,6 +191,23 @@ static int search_ends(sm_planner *pl, const sm_request *req, const sm_problem *
     return 1;
 }
 
+int sm_repair_search_ends(sm_planner *pl, const sm_request *req, const sm_problem *pb,
+                          const sm_reorientation *start, const sm_reorientation *goal, double best_x[3],
+                          sm_cost *ga_best, long *evaluations)
+{
+    search *s = calloc(1, sizeof *s);
+    if (!s)
+        return -1;
+    s->start = start;
+    s->goal = goal;
+    int found = search_ends(pl, req, pb, s, ga_best);
+    *evaluations += s->evaluations + s->ref.evaluations;
+    if (found)
+        memcpy(best_x, s->ref.best_x, 3 * sizeof *best_x);
+    free(s);
+    return found;
+}
+
 /* ---- segments and results ---- */
 
 /* The self-motion from q_from to q_to holding `at`: a path of one point
@@ -222,7 +245,7 @@ static void shift_times(sm_sample *s, int n, double dt)
  * elbow changes branch where the two meet, which is flagged SINGULAR on the
  * sample before (a sample's flags cover the motion to the next).  0 when
  * out of memory. */
-static int attach_segment(sm_result *res, sm_result *seg, int before, int crossing)
+int sm_repair_attach(sm_result *res, sm_result *seg, int before, int crossing)
 {
     int n = seg->num_samples, m = before ? res->num_pre_samples : res->num_post_samples;
     sm_sample *old = before ? res->pre_samples : res->post_samples, *junction;
@@ -264,7 +287,7 @@ static int add_segment(sm_planner *pl, const sm_request *req, sm_vec2 at, const 
 {
     sm_result seg;
     int ok = plan_segment(pl, req, at, q_from, q_to, &seg) >= 0 && seg.num_samples > 0 &&
-             attach_segment(res, &seg, before, crossing);
+             sm_repair_attach(res, &seg, before, crossing);
     sm_result_free(&seg);
     if (!ok) {
         snprintf(res->message, sizeof res->message, "out of memory planning a self-motion");

@@ -447,6 +447,10 @@ typedef struct {
 } sm_srs_form;
 
 void sm_srs_form_of(const sm_srs *arm, const sm_pose3 *flange, int gc4, sm_srs_form *f);
+/* The flags of sample i's pose held at arm angle psi: reach, the singular
+ * set, the joint limits (where they are psi intervals) and collisions
+ * (srs_model.c). */
+unsigned sm_srs_pose_flags(const sm_problem *prob, int i, double psi);
 void sm_srs_joints_at(const sm_srs_form *f, double psi, sm_srs_config gc, double q[7]);
 /* SPEC-SRS's guard on |q2|, |q4|, |q6| and rho / L: SINGULAR below it. */
 #define SM_SRS_SINGULAR 1e-3
@@ -745,6 +749,8 @@ void sm_planner_progress(const sm_planner *planner, sm_progress_fn *fn, void **c
 /* How a plan ending at q_end on elbow branch sigma compares with q_final;
  * turns gets q_end - q_final in whole turns. */
 sm_goal_match sm_goal_of(int sigma, const double q_end[3], const double q_final[3], int turns[3]);
+/* The same for a seven-joint arm (its global configuration is kept). */
+sm_goal_match sm_srs_goal_of(const double q_end[7], const double q_final[7], int turns[7]);
 
 /* ---- reorient.c ---- */
 
@@ -786,6 +792,17 @@ int sm_reorientation_crossing(const sm_problem *prob, const sm_reorientation *ro
  * that is infeasible the repairs of sm_repair_kind in turn.  It plans only
  * through sm_planner_solve_plain and sm_planner_evaluate. */
 sm_status sm_repair_solve(sm_planner *planner, const sm_request *req, sm_result *res);
+
+/* repair.c's search over (θi, θf, a6) within the ends' intervals (start's
+ * and goal's lo, hi, theta0; for a seven-joint arm the arm angles): 1 with
+ * the best feasible x, 0 when none is found, -1 when out of memory. */
+int sm_repair_search_ends(sm_planner *planner, const sm_request *req, const sm_problem *prob,
+                          const sm_reorientation *start, const sm_reorientation *goal, double best_x[3],
+                          sm_cost *ga_best, long *evaluations);
+/* Moves seg's samples into res beside the path, on one clock: before its
+ * pre-samples (at B0) or after its post-samples (at Bn); crossing flags
+ * the junction SINGULAR.  0 when out of memory. */
+int sm_repair_attach(sm_result *res, sm_result *seg, int before, int crossing);
 
 /* The seven-joint arm's repairs (srs_repair.c), for the request (repair
  * off) whose plain plan res is infeasible: 1 with res replaced by the

@@ -296,6 +296,12 @@ static unsigned pose_flags(const sm_problem *pb, const sm_srs_pose *ps, double p
     return f;
 }
 
+unsigned sm_srs_pose_flags(const sm_problem *pb, int i, double psi)
+{
+    sm_vec3 elbow;
+    return pose_flags(pb, &pb->srs->pose[i], psi, 1, &elbow);
+}
+
 /* The joints of form f at psi, each carried to the turn nearest near's. */
 static void joints_near(const sm_srs_problem *sp, const sm_srs_form *f, double psi, const double near[7], double q[7])
 {
