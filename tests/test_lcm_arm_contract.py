@@ -87,7 +87,13 @@ def requests():
                    joint_limits={"min": [-100.0] * 7, "max": [100.0] * 7}, ga={"a6_min": -20.0, "a6_max": 20.0},
                    obstacles=[{"kind": "sphere", "center": [0.09457241595377387, -0.2123775992610864,
                                                             0.7097882409012112], "radius": 0.1}])
-    cases = [every_field(), shortest, relabel]
+    # a sphere the forearm meets a third of the way along at every a6 in
+    # +-40: repaired by turning the elbow at both ends (pre and post samples)
+    turned = dict(srs_case("srs-elbow-obstacle"), name="srs-self-motion", solver="exact", repair=True,
+                  joint_limits={"min": [-100.0] * 7, "max": [100.0] * 7}, ga={"a6_min": -40.0, "a6_max": 40.0},
+                  obstacles=[{"kind": "sphere", "center": [-0.4131836561028464, 0.2769626020504754,
+                                                           0.5460528815375433], "radius": 0.02}])
+    cases = [every_field(), shortest, relabel, turned]
     for name in ("srs-free", "srs-elbow-obstacle", "srs-joint-limit"):
         for solver in ("exact", "ga", "fixed"):
             case = dict(srs_case(name), name="%s-%s" % (name, solver), solver=solver)
@@ -191,6 +197,9 @@ class ArmContract(LiveDaemonCase):
         self.assertNotEqual(shortest["duration"], self.want[0]["duration"])
         self.assertEqual(by_name["srs-free-fixed"]["a6"], -20.5)
         self.assertEqual((by_name["srs-relabel"]["repaired"], by_name["srs-relabel"]["repair"]), (True, "labels"))
+        turned = by_name["srs-self-motion"]
+        self.assertEqual((turned["repaired"], turned["repair"]), (True, "self_motion"))
+        self.assertTrue(turned["pre_samples"] and turned["post_samples"])
 
     def test_daemon_replies_equal_selfmotion_plan(self):
         """...and each plan's progress comes on SELFMOTION_ARM_PROGRESS, none
@@ -208,9 +217,8 @@ class ArmContract(LiveDaemonCase):
         # every field of the reply set by some plan, but those no plan of
         # these arms sets yet (repair) or that need a plan cut short
         unset = {f for f in arm_trajectory_t.__slots__ if not any(nonzero(getattr(r, f)) for r in replies)}
-        self.assertEqual(unset, {"intervals_truncated", "deadline_reached",
-                                 "num_pre_samples", "pre_samples", "num_post_samples", "post_samples"})
-        samples = [s for r in replies for s in r.samples]
+        self.assertEqual(unset, {"intervals_truncated", "deadline_reached"})
+        samples = [s for r in replies for s in r.samples + r.pre_samples + r.post_samples]
         unset = {f for f in arm_sample_t.__slots__ if not any(nonzero(getattr(s, f)) for s in samples)}
         self.assertEqual(unset, set())
         self.client.pump(0.2)
