@@ -381,6 +381,18 @@ static void note_why(attempt *at, const char *reason)
         snprintf(at->why + used, sizeof at->why - used, "%s", reason);
 }
 
+void sm_repair_label_turns(double d, int turns[SM_LABEL_TURNS])
+{
+    static const int tried[SM_LABEL_TURNS] = {1, -1, 2, -2};
+    memcpy(turns, tried, sizeof tried);
+    for (int a = 1; a < SM_LABEL_TURNS; a++) /* insertion sort on the sweep */
+        for (int b = a; b > 0 && fabs(d + SM_TWO_PI * turns[b]) < fabs(d + SM_TWO_PI * turns[b - 1]); b--) {
+            int t = turns[b];
+            turns[b] = turns[b - 1];
+            turns[b - 1] = t;
+        }
+}
+
 /* The end whose θg lands nearer zero carries the turn. */
 static int try_labels(attempt *at, sm_result *res)
 {
@@ -390,14 +402,9 @@ static int try_labels(attempt *at, sm_result *res)
         return 0;
     }
     double ti = angle_sum(req->q_initial), tf = angle_sum(req->q_final), d = tf - ti;
-    int turns[4] = {1, -1, 2, -2};
-    for (int a = 1; a < 4; a++) /* by the sweep they give, least first */
-        for (int b = a; b > 0 && fabs(d + SM_TWO_PI * turns[b]) < fabs(d + SM_TWO_PI * turns[b - 1]); b--) {
-            int t = turns[b];
-            turns[b] = turns[b - 1];
-            turns[b - 1] = t;
-        }
-    for (int k = 0; k < 4; k++) {
+    int turns[SM_LABEL_TURNS];
+    sm_repair_label_turns(d, turns);
+    for (int k = 0; k < SM_LABEL_TURNS; k++) {
         double turn = SM_TWO_PI * turns[k];
         int at_goal = fabs(ti) + fabs(tf + turn) < fabs(ti - turn) + fabs(tf);
         sm_request r = *req;

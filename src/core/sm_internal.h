@@ -793,6 +793,11 @@ int sm_reorientation_crossing(const sm_problem *prob, const sm_reorientation *ro
  * through sm_planner_solve_plain and sm_planner_evaluate. */
 sm_status sm_repair_solve(sm_planner *planner, const sm_request *req, sm_result *res);
 
+/* The whole turns a relabelling tries (±1, ±2), ordered by the sweep
+ * d + 2π turns they give, least first. */
+#define SM_LABEL_TURNS 4
+void sm_repair_label_turns(double d, int turns[SM_LABEL_TURNS]);
+
 /* repair.c's search over (θi, θf, a6) within the ends' intervals (start's
  * and goal's lo, hi, theta0; for a seven-joint arm the arm angles): 1 with
  * the best feasible x, 0 when none is found, -1 when out of memory. */

@@ -53,14 +53,9 @@ static sm_status plan_with_turns(sm_planner *pl, const sm_request *req, int turn
 static int try_psi_labels(sm_planner *pl, const sm_request *req, double d, sm_result *res, long *evaluations,
                           char *why, size_t len)
 {
-    int turns[4] = {1, -1, 2, -2};
-    for (int a = 1; a < 4; a++) /* by the sweep they give, least first */
-        for (int b = a; b > 0 && fabs(d + SM_TWO_PI * turns[b]) < fabs(d + SM_TWO_PI * turns[b - 1]); b--) {
-            int t = turns[b];
-            turns[b] = turns[b - 1];
-            turns[b - 1] = t;
-        }
-    for (int k = 0; k < 4 && !sm_planner_deadline_passed(pl); k++) {
+    int turns[SM_LABEL_TURNS];
+    sm_repair_label_turns(d, turns);
+    for (int k = 0; k < SM_LABEL_TURNS && !sm_planner_deadline_passed(pl); k++) {
         sm_result t;
         if (plan_with_turns(pl, req, turns[k], &t, evaluations) != SM_OK) {
             sm_result_free(&t);
