@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Writes every answer a refactoring must leave alone into a directory, so
-that two builds can be compared with diff -r: each request of ../shared/cases
-and tests/cases planned by every solver, with and without repair, and solver
+that two builds can be compared with diff -r: each request of ../shared/cases,
+tests/cases and ../shared/cases-srs planned by every solver, with and without repair, and solver
 fixed at a6 = -75 and +75 (selfmotion-plan's JSON); and each seed input of
 the fuzz corpus through its harness (SM_FUZZ_ECHO).  Only solve_seconds and
 the reply's utime, which are not functions of the input, are blanked.
@@ -30,6 +30,7 @@ def variants():
 def plan_cases(build, out, shared):
     plan = os.path.join(build, "selfmotion-plan")
     cases = sorted(glob.glob(os.path.join(shared, "*.json"))) + sorted(glob.glob(os.path.join(HERE, "cases", "*.json")))
+    cases += sorted(glob.glob(os.path.join(shared, "..", "cases-srs", "*.json")))  # the seven-joint arm's
     for path in cases:
         with open(path) as f:
             base = json.load(f)
@@ -44,10 +45,16 @@ def plan_cases(build, out, shared):
                 f.write(f"exit {run.returncode}\n{json.dumps(res, indent=1)}\n")
 
 
-def blank_reply(line, joint_trajectory_t):
-    if line == "not a request":
+def blank_reply(line, reply_types):
+    if line in ("not a request", "another version"):
         return line
-    msg = joint_trajectory_t.decode(binascii.unhexlify(line))
+    data = binascii.unhexlify(line)
+    for reply_type in reply_types:  # the planar arm's reply, or a seven-joint arm's
+        try:
+            msg = reply_type.decode(data)
+            break
+        except ValueError:
+            continue
     msg.utime = 0
     msg.solve_seconds = 0.0
     msg.queue_seconds = 0.0
@@ -56,7 +63,7 @@ def blank_reply(line, joint_trajectory_t):
 
 def replay_corpus(build, out):
     sys.path.insert(0, os.path.join(build, "lcmtypes", "python"))
-    from selfmotion import joint_trajectory_t
+    from selfmotion import arm_trajectory_t, joint_trajectory_t
     env = dict(os.environ, SM_FUZZ_ECHO="1")
     for name in ("json", "lcm"):
         replay = os.path.join(build, f"fuzz_{name}_replay")
@@ -65,7 +72,7 @@ def replay_corpus(build, out):
                 run = subprocess.run([replay, seed], capture_output=True, env=env)
                 lines = run.stdout.decode(errors="backslashreplace").splitlines()[:-1]  # the last: "1 inputs, no crash"
                 if name == "lcm":
-                    lines = [blank_reply(x, joint_trajectory_t) for x in lines]
+                    lines = [blank_reply(x, (joint_trajectory_t, arm_trajectory_t)) for x in lines]
                 f.write(f"{os.path.basename(seed)} exit {run.returncode}\n" + "".join(x + "\n" for x in lines))
 
 
