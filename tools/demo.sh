@@ -7,15 +7,16 @@
 # (tests/cases/waypoints-shortest.json).  Prints the table, writes each
 # plan's reply (out/results) and figures (out/NAME-envelope.png, -joints.png
 # with the joint rates, -error.png), the overlay of paper-I's optimum with
-# a6 = +-75, and paper-I under both timings side by side, then stops the
-# daemon; then plans the seven-joint iiwa14 cases (../shared/cases-srs) and
-# writes their 3-D figures.
+# a6 = +-75, and paper-I under both timings side by side; with them the
+# seven-joint iiwa14 cases (../shared/cases-srs), over the arm channels,
+# with their 3-D figures.  Then stops the daemon.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 "$root/tools/setup.sh"
 "$root/tools/build.sh" >/dev/null
 url=${SM_DEMO_URL:-udpm://239.255.76.67:7667?ttl=0}
 cases=${SM_CASES_DIR:-$root/../shared/cases}
+srs_cases=${SM_SRS_CASES_DIR:-$root/../shared/cases-srs}
 out=$root/out
 py=$root/.venv/bin/python
 mkdir -p "$out/cases" "$out/results"
@@ -41,10 +42,11 @@ cp "$root/tests/cases/waypoints-shortest.json" "$out/cases/"
 "$root/build/selfmotiond" --lcm-url "$url" --log-level warn &
 daemon=$!
 trap 'kill "$daemon" 2>/dev/null || true' EXIT
-# Exit code 1 (some plan infeasible) is expected: the bad cases as given are.
+# Exit code 1 (some plan infeasible) is expected: the bad cases as given
+# are, and srs-joint-limit is.
 rc=0
 "$root/build/selfmotion-client" --lcm-url "$url" --retry-after 0.5 --save "$out/results" --plot "$out" \
-  "$cases"/*.json "$out"/cases/*.json || rc=$?
+  "$cases"/*.json "$out"/cases/*.json "$srs_cases"/*.json || rc=$?
 kill -TERM "$daemon"
 wait "$daemon"
 trap - EXIT
@@ -54,18 +56,4 @@ trap - EXIT
 # The same plan under both timings: rest to rest starts and stops at rest.
 "$root/build/selfmotion-plot" --overlay --case "$cases/paper-I.json" --out-dir "$out" --name paper-I-timings \
   "$out/results/paper-I.json" "$out/results/paper-I-linear.json" >/dev/null
-# The seven-joint iiwa14 cases (../shared/cases-srs), with selfmotion-plan:
-# this version's daemon takes planar requests only.  Their 3-D figures too.
-srs_cases=${SM_SRS_CASES_DIR:-$root/../shared/cases-srs}
-echo "iiwa14 (selfmotion-plan):"
-for case in "$srs_cases"/*.json; do
-  name=$(basename "$case" .json)
-  rc=0
-  "$root/build/selfmotion-plan" "$case" >"$out/results/$name.json" || rc=$?
-  ((rc <= 1)) || exit "$rc" # 1: infeasible, as srs-joint-limit is
-  "$root/build/selfmotion-plot" --case "$case" --out-dir "$out" "$out/results/$name.json" >/dev/null
-  "$py" -c 'import json, sys; r = json.load(open(sys.argv[1]))
-print("  %-20s %-10s a6 %10.4f  arc length of psi %.6f  %6.2f ms  %s" % (r["name"], r["status"], r["a6"],
-      r["objective"], 1e3 * r["solve_seconds"], r["message"][:60]))' "$out/results/$name.json"
-done
 echo "figures: $out/*.png ($(ls "$out"/*.png | wc -l) files), replies: $out/results/"
