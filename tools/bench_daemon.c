@@ -107,6 +107,7 @@ static int session_start(session *s, const char *daemon, int daemons, int worker
     if (!(s->lcm = lcm_create(url)))
         return 0;
     lcm_subscribe(s->lcm, SM_LCM_CHANNEL_TRAJECTORY, on_reply, s);
+    lcm_subscribe(s->lcm, SM_LCM_CHANNEL_ARM_TRAJECTORY, on_reply, s);
     lcm_subscribe(s->lcm, SM_LCM_CHANNEL_STATUS, on_status, s);
     s->daemons = daemons < MAX_DAEMONS ? daemons : MAX_DAEMONS;
     for (int k = 0; k < s->daemons; k++)
@@ -147,18 +148,31 @@ static void publish(session *s, const char *channel, sm_lcm_bytes *b)
     sm_lcm_bytes_free(b);
 }
 
+/* A seven-joint arm's request goes on the arm channels. */
+static int is_arm(const sm_json_request *in) { return in->req.robot != SM_ROBOT_PLANAR3R; }
+
 static void send_obstacles(session *s, const sm_json_request *in)
 {
     sm_lcm_bytes b;
-    sm_lcm_encode_obstacles(1, in->obstacles, in->req.num_obstacles, &b);
-    publish(s, SM_LCM_CHANNEL_OBSTACLES, &b);
+    if (is_arm(in)) {
+        sm_lcm_encode_arm_obstacles(1, in->obstacles3, in->req.srs.num_obstacles, &b);
+        publish(s, SM_LCM_CHANNEL_ARM_OBSTACLES, &b);
+    } else {
+        sm_lcm_encode_obstacles(1, in->obstacles, in->req.num_obstacles, &b);
+        publish(s, SM_LCM_CHANNEL_OBSTACLES, &b);
+    }
 }
 
 static void send_request(session *s, const sm_json_request *in, int64_t id)
 {
     sm_lcm_bytes b;
-    sm_lcm_encode_request(id, 0, in->name, &in->req, &b);
-    publish(s, SM_LCM_CHANNEL_PATH, &b);
+    if (is_arm(in)) {
+        sm_lcm_encode_arm_request(id, 0, in->name, &in->req, &b);
+        publish(s, SM_LCM_CHANNEL_ARM_PATH, &b);
+    } else {
+        sm_lcm_encode_request(id, 0, in->name, &in->req, &b);
+        publish(s, SM_LCM_CHANNEL_PATH, &b);
+    }
 }
 
 static void wait_replies(session *s, double timeout)
