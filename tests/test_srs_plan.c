@@ -893,6 +893,28 @@ static void test_repair_by_self_motion(void **state)
     assert_true(res.pre_samples[res.num_pre_samples - 1].t == 0.0 && res.post_samples[0].t == res.duration);
     sm_result_free(&res);
     sm_result_free(&plain);
+
+    /* With the iiwa's velocity limits and the shortest duration: each
+     * self-motion runs at its own shortest, every sample of all three
+     * within the limits.  With a duration too short for a turn's share
+     * (2e-6 s), a plan still, not "out of memory". */
+    static const double vmax[7] = {1.48, 1.48, 1.75, 1.31, 2.27, 2.36, 2.36}, amax[7] = {1e9, 1e9, 1e9, 1e9, 1e9, 1e9, 1e9};
+    in.req.auto_duration = 1;
+    in.req.has_velocity_limits = 1;
+    memcpy(in.req.srs.velocity_max, vmax, sizeof vmax);
+    sm_planner_solve(planner, &in.req, &res);
+    assert_int_equal(res.status, SM_OK);
+    assert_true(res.repair == SM_REPAIR_SELF_MOTION && res.num_pre_samples > 0);
+    assert_true(rate_ratio(res.pre_samples, res.num_pre_samples, vmax, amax, 0, 0) <= 1.0);
+    assert_true(rate_ratio(res.samples, res.num_samples, vmax, amax, 0, 0) <= 1.0);
+    assert_true(rate_ratio(res.post_samples, res.num_post_samples, vmax, amax, 0, 0) <= 1.0);
+    sm_result_free(&res);
+    in.req.auto_duration = 0;
+    in.req.has_velocity_limits = 0;
+    in.req.duration = 2e-6;
+    sm_planner_solve(planner, &in.req, &res);
+    assert_true(res.status == SM_OK || res.status == SM_INFEASIBLE);
+    sm_result_free(&res);
     sm_json_request_free(&in);
 }
 

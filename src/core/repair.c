@@ -53,13 +53,13 @@ typedef struct {
 } search;
 
 /* x = (θi, θf, a6).  θi and θf are taken as the sums of the labels, as
- * the planner takes them from a request, so the final plan's bits match.
- * A seven-joint arm's ends are the arm angles themselves. */
+ * the planner takes them from a request, so the final plan's bits match;
+ * a seven-joint arm's as the arm angles of the ends' joints. */
 static void set_ends(search *s, const double *x)
 {
     if (s->pb->srs) {
-        s->work.theta_i = x[0];
-        s->work.theta_f = x[1];
+        s->work.theta_i = sm_srs_end_psi(s->pb, 0, x[0]);
+        s->work.theta_f = sm_srs_end_psi(s->pb, 1, x[1]);
         return;
     }
     sm_reorientation_labels(s->pb, s->start, x[0], s->q_start);

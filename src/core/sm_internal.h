@@ -809,6 +809,11 @@ int sm_repair_search_ends(sm_planner *planner, const sm_request *req, const sm_p
  * the junction SINGULAR.  0 when out of memory. */
 int sm_repair_attach(sm_result *res, sm_result *seg, int before, int crossing);
 
+/* The arm angle a plan reads at its start (goal 0) or goal held at psi:
+ * that of the joints there, the turns that take it to psi added, as the
+ * final plan takes it, so that the search's ends are the plan's bits. */
+double sm_srs_end_psi(const sm_problem *prob, int goal, double psi);
+
 /* The seven-joint arm's repairs (srs_repair.c), for the request (repair
  * off) whose plain plan res is infeasible: 1 with res replaced by the
  * repaired plan (or an internal error), else 0 with the reasons appended

@@ -816,12 +816,12 @@ static int srs_map_applies(const sm_problem *pb)
  * form's derivatives; this IK has no compact derivative.  So the duration
  * is found on the motion itself, whatever the samples: the need (the
  * largest over the joints of |q̇| / v_max and √(|q̈| / a_max) at T = 1) on
- * a grid of DURATION_GRID instants and at the samples, then each peak of
- * the grid within DURATION_NEAR of the highest refined by golden-section
- * search between its neighbours, with a margin of DURATION_TOL.  A close
+ * a grid of DURATION_GRID instants and at the samples, then the
+ * DURATION_PEAKS highest peaks of the grid refined by golden-section search
+ * between their neighbours (a narrow one, near a singular pose, can rise
+ * far above its grid points), with a margin of DURATION_TOL.  A close
  * estimate, not a proof: checks never say swept_rates. */
 #define DURATION_GRID 2048
-#define DURATION_NEAR 0.98
 #define DURATION_PEAKS 64
 #define DURATION_ITERATIONS 48
 #define DURATION_TOL 1e-6
@@ -888,14 +888,20 @@ static int srs_shortest_duration(const sm_problem *pb, double a6, double *durati
         need_at(pb, &poly, pb->tau[i], &d);
     for (int k = 0; k <= DURATION_GRID; k++)
         grid[k] = need_at(pb, &poly, (double)k / DURATION_GRID, &d);
-    double bar = DURATION_NEAR * d.need;
-    for (int k = 0, peaks = 0; k <= DURATION_GRID && peaks < DURATION_PEAKS; k++) {
+    int peak[DURATION_PEAKS], peaks = 0;
+    for (int k = 0; k <= DURATION_GRID; k++) { /* the highest local maxima, highest first */
         int up = k == 0 || grid[k] >= grid[k - 1], down = k == DURATION_GRID || grid[k] >= grid[k + 1];
-        if (!(up && down && grid[k] >= bar))
+        if (!(up && down) || (peaks == DURATION_PEAKS && grid[k] <= grid[peak[peaks - 1]]))
             continue;
+        int at = peaks < DURATION_PEAKS ? peaks++ : peaks - 1;
+        for (; at > 0 && grid[peak[at - 1]] < grid[k]; at--)
+            peak[at] = peak[at - 1];
+        peak[at] = k;
+    }
+    for (int p = 0; p < peaks; p++) {
+        int k = peak[p];
         refine_peak(pb, &poly, (double)(k > 0 ? k - 1 : 0) / DURATION_GRID,
                     (double)(k < DURATION_GRID ? k + 1 : DURATION_GRID) / DURATION_GRID, &d);
-        peaks++;
     }
     *lower = d.need;
     *duration = d.need * (1.0 + DURATION_TOL);

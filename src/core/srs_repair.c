@@ -137,11 +137,21 @@ static int turns_to(const sm_problem *pb, const double q[7], double psi)
     return (int)nearbyint((psi - sm_srs_arm_angle(&pb->srs->arm, q)) / SM_TWO_PI);
 }
 
+double sm_srs_end_psi(const sm_problem *pb, int goal, double psi)
+{
+    double q[7];
+    if (psi == (goal ? pb->theta_f : pb->theta_i))
+        return psi;
+    joints_at(pb, goal ? pb->num_samples - 1 : 0, psi, pb->srs->q_initial, q);
+    return sm_srs_arm_angle(&pb->srs->arm, q) + SM_TWO_PI * turns_to(pb, q, psi);
+}
+
 /* The self-motion from q_from (arm angle psi_from) to q_to (psi_to),
  * holding `at`: a path of one point with a6 = 0, so ψ follows the same
  * smooth profile, at rest at both ends; its duration the request's scaled
- * by the turn over π (at least MIN_SEGMENT_SHARE of it), at the request's
- * sample density. */
+ * by the turn over π (at least MIN_SEGMENT_SHARE of it, and 1e-6 s), or
+ * with rate limits the shortest they allow it, at the request's sample
+ * density. */
 static sm_status plan_segment(sm_planner *pl, const sm_request *base, const sm_problem *pb, sm_vec3 at,
                               const double q_from[7], double psi_from, const double q_to[7], double psi_to,
                               sm_result *seg)
@@ -153,12 +163,12 @@ static sm_status plan_segment(sm_planner *pl, const sm_request *base, const sm_p
     r.srs.points[0] = r.srs.points[1] = at;
     memcpy(r.srs.q_initial, q_from, sizeof r.srs.q_initial);
     memcpy(r.srs.q_final, q_to, sizeof r.srs.q_final);
-    r.duration = base->duration * fmax(MIN_SEGMENT_SHARE, turn / SM_PI);
+    r.duration = fmax(base->duration * fmax(MIN_SEGMENT_SHARE, turn / SM_PI), 1e-6);
     double n = ceil((base->num_samples - 1) * r.duration / base->duration) + 1.0;
     r.num_samples = n < MIN_SEGMENT_SAMPLES ? MIN_SEGMENT_SAMPLES : n > SM_MAX_SAMPLES ? SM_MAX_SAMPLES : (int)n;
     r.feasible_intervals = 0;
     r.repair = 0;
-    r.auto_duration = 0;
+    r.auto_duration = base->has_velocity_limits || base->has_acceleration_limits;
     r.ga.population = 2; /* nothing is searched: keeps the work estimate small */
     r.ga.generations = 1;
     sm_planner_set_end_turns(pl, turns_to(pb, q_from, psi_from), turns_to(pb, q_to, psi_to));
@@ -172,13 +182,16 @@ static int add_segment(sm_planner *pl, const sm_request *req, const sm_problem *
                        sm_result *res)
 {
     sm_result seg;
-    int ok = plan_segment(pl, req, pb, at, q_from, psi_from, q_to, psi_to, &seg) >= 0 && seg.num_samples > 0 &&
-             sm_repair_attach(res, &seg, before, 0);
-    sm_result_free(&seg);
-    if (!ok) {
+    sm_status st = plan_segment(pl, req, pb, at, q_from, psi_from, q_to, psi_to, &seg);
+    int ok = st >= 0 && seg.num_samples > 0 && sm_repair_attach(res, &seg, before, 0);
+    if (!ok && st < 0 && st != SM_INTERNAL) { /* not planned: say why, as the segment's plan does */
+        snprintf(res->message, sizeof res->message, "self-motion at %s: %.400s", before ? "B0" : "Bn", seg.message);
+        res->status = st;
+    } else if (!ok) {
         snprintf(res->message, sizeof res->message, "out of memory planning a self-motion");
         res->status = SM_INTERNAL;
     }
+    sm_result_free(&seg);
     return ok;
 }
 
@@ -191,8 +204,10 @@ static void plan_repaired(sm_planner *pl, const sm_request *req, const sm_proble
     const sm_srs_request *s = &req->srs;
     sm_request main_req = *req;
     int n = pb->num_samples;
-    joints_at(pb, 0, x[0], s->q_initial, main_req.srs.q_initial);
-    joints_at(pb, n - 1, x[1], s->q_final, main_req.srs.q_final);
+    if (x[0] != pb->theta_i) /* an end that does not turn keeps the request's joints */
+        joints_at(pb, 0, x[0], s->q_initial, main_req.srs.q_initial);
+    if (x[1] != pb->theta_f)
+        joints_at(pb, n - 1, x[1], s->q_final, main_req.srs.q_final);
     sm_planner_set_end_turns(pl, turns_to(pb, main_req.srs.q_initial, x[0]), turns_to(pb, main_req.srs.q_final, x[1]));
     sm_planner_evaluate(pl, &main_req, x[2], out);
     sm_planner_set_end_turns(pl, 0, 0);
@@ -264,6 +279,12 @@ static int search_and_plan(sm_planner *pl, const sm_request *req, const sm_probl
     sm_result t;
     plan_repaired(pl, req, pb, x, &t);
     *evaluations += t.evaluations;
+    if (t.status == SM_INVALID) { /* a self-motion that cannot be planned: its own message says why */
+        snprintf(detail, sizeof detail, "%.700s; ", t.message);
+        append(why, len, detail);
+        sm_result_free(&t);
+        return 0;
+    }
     if (t.status != SM_OK && t.status != SM_INTERNAL) {
         sm_flag_names(t.flags, names, sizeof names);
         snprintf(detail, sizeof detail, "self-motion: the best ends found give a plan flagged %s (%d samples); ",
@@ -297,9 +318,10 @@ static int try_psi_self_motion(sm_planner *pl, const sm_request *req, sm_result 
         scan_psi(pb, pb->num_samples - 1, pb->theta_f, &ro[1]);
         if (ro[0].flags0 || ro[1].flags0) {
             char detail[160], names[96];
-            sm_flag_names(ro[0].flags0 | ro[1].flags0, names, sizeof names);
-            snprintf(detail, sizeof detail, "self-motion: %s itself is flagged %s; ",
-                     ro[0].flags0 ? "q_initial" : "q_final", names);
+            int bad = ro[0].flags0 ? 0 : 1;
+            sm_flag_names(ro[bad].flags0, names, sizeof names);
+            snprintf(detail, sizeof detail, "self-motion: %s itself is flagged %s; ", bad ? "q_final" : "q_initial",
+                     names);
             append(why, len, detail);
         } else {
             ok = search_and_plan(pl, req, pb, ro, res, evaluations, why, len);
