@@ -1,12 +1,15 @@
 """A live selfmotiond for a test class, and requests asked of it: what the
 LCM contract tests (the planar types' and the seven-joint arms') share."""
+import os
 import subprocess
 import time
 import unittest
 
+import lcm
+
 import selfmotion_lcm as sml
 from plans import plan_json, same
-from sm_build import DAEMON
+from sm_build import DAEMON, PLAN
 
 
 def nonzero(value):
@@ -75,6 +78,22 @@ class LiveDaemonCase(unittest.TestCase):
         reply = self.wait_reply(msg.request_id, case.get("name"))
         self.assertEqual(reply.obstacles_utime, cls.set_utime)
         return reply
+
+    def replay_cases(self, tmp, set_utime, first_id):
+        """The cases' sets and requests (each case's on its arm's channels,
+        a millisecond apart) in a log under tmp, answered by selfmotion-plan
+        --lcm-log-in: the request log's path and the reply events."""
+        log_in, log_out = os.path.join(tmp, "in.lcmlog"), os.path.join(tmp, "out.lcmlog")
+        log = lcm.EventLog(log_in, "w", overwrite=True)
+        for k, case in enumerate(self.cases):
+            path, request, obstacles, obstacle_set = sml.messages_for(case, first_id + k, set_utime + k)
+            log.write_event(1000 * (k + 1), obstacles, obstacle_set.encode())
+            log.write_event(1000 * (k + 1) + 1, path, request.encode())
+        log.close()
+        p = subprocess.run([PLAN, "--lcm-log-in", log_in, "--lcm-log-out", log_out], capture_output=True, text=True,
+                           timeout=300)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        return log_in, list(lcm.EventLog(log_out, "r"))
 
     def assert_same(self, reply, case, want):
         """The reply is selfmotion-plan's JSON for the case, to the bit."""

@@ -250,18 +250,7 @@ class ArmContract(LiveDaemonCase):
 
     def test_log_replay_and_check(self):
         with tempfile.TemporaryDirectory() as tmp:
-            log_in, log_out = os.path.join(tmp, "in.lcmlog"), os.path.join(tmp, "out.lcmlog")
-            log = lcm.EventLog(log_in, "w", overwrite=True)
-            t = 1000
-            for k, case in enumerate(self.cases):
-                log.write_event(t, sml.ARM_OBSTACLES, sml.arm_obstacles_from_case(case, SET_UTIME + k).encode())
-                log.write_event(t + 1, sml.ARM_PATH, sml.arm_request_from_case(case, 77 + k).encode())
-                t += 1000
-            log.close()
-            p = subprocess.run([PLAN, "--lcm-log-in", log_in, "--lcm-log-out", log_out], capture_output=True,
-                               text=True, timeout=300)
-            self.assertEqual(p.returncode, 0, p.stderr)
-            events = list(lcm.EventLog(log_out, "r"))
+            log_in, events = self.replay_cases(tmp, SET_UTIME, 77)
             self.assertEqual({e.channel for e in events}, {sml.ARM_TRAJECTORY})
             replies = [arm_trajectory_t.decode(e.data) for e in events]
             # the replayed replies, logged beside their requests, check

@@ -19,17 +19,14 @@ CTest runs it; the build's programs come from sm_build."""
 import copy
 import math
 import os
-import subprocess
 import sys
 import tempfile
 import unittest
 
-import lcm
 import selfmotion_lcm as sml
 from live_daemon import LiveDaemonCase, nonzero
 from plans import load, plan_json
 from selfmotion import joint_trajectory_t, obstacle_t, path_request_t, trajectory_sample_t
-from sm_build import PLAN
 
 import invalid_requests  # noqa: E402
 
@@ -203,18 +200,8 @@ class Contract(LiveDaemonCase):
 
     def test_log_replay_equals_selfmotion_plan(self):
         with tempfile.TemporaryDirectory() as tmp:
-            log_in, log_out = os.path.join(tmp, "in.lcmlog"), os.path.join(tmp, "out.lcmlog")
-            log = lcm.EventLog(log_in, "w", overwrite=True)
-            t = 1000
-            for k, case in enumerate(self.cases):
-                log.write_event(t, sml.OBSTACLES, sml.obstacles_from_case(case, SET_UTIME + k).encode())
-                log.write_event(t + 1, sml.PATH, sml.request_from_case(case, 77 + k).encode())
-                t += 1000
-            log.close()
-            p = subprocess.run([PLAN, "--lcm-log-in", log_in, "--lcm-log-out", log_out], capture_output=True,
-                               text=True, timeout=300)
-            self.assertEqual(p.returncode, 0, p.stderr)
-            replies = [joint_trajectory_t.decode(e.data) for e in lcm.EventLog(log_out, "r")]
+            _, events = self.replay_cases(tmp, SET_UTIME, 77)
+            replies = [joint_trajectory_t.decode(e.data) for e in events]
         self.assertEqual([r.request_id for r in replies], [77 + k for k in range(len(self.cases))])
         for k, (reply, case, want) in enumerate(zip(replies, self.cases, self.want)):
             self.assertEqual(reply.obstacles_utime, SET_UTIME + k)
