@@ -454,7 +454,7 @@ static int shortest_duration(sm_problem *pb, const sm_request *req, double a6, s
     pb->has_acceleration_limits = req->has_acceleration_limits;
     pb->rates_proven = pb->model->shortest_duration(pb, a6, &duration, lower, &res->duration_joint,
                                                     &res->duration_limit);
-    pb->duration = fmax(duration, 1e-6);
+    pb->duration = fmax(duration, SM_MIN_DURATION);
     return pb->rates_proven || !pb->model->proves_rates;
 }
 

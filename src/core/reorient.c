@@ -113,13 +113,14 @@ void sm_reorientation_labels(const sm_problem *pb, const sm_reorientation *ro, d
     sm_unwrap_angles(pb, &u, 0, &ws, q);
 }
 
-void sm_reorientation_describe(const sm_reorientation *ro, const char *point, char *buf, size_t len)
+void sm_reorientation_describe(const sm_reorientation *ro, const char *point, const char *redundancy,
+                               const char *uncut, char *buf, size_t len)
 {
     char lo[96], hi[96]; /* every flag's name, joined */
     sm_flag_names(ro->cut_lo, lo, sizeof lo);
     sm_flag_names(ro->cut_hi, hi, sizeof hi);
-    snprintf(buf, len, "at %s theta_g can turn within [%.6g, %.6g] (%s below, %s above)", point,
-             ro->lo, ro->hi, ro->cut_lo ? lo : "a whole turn", ro->cut_hi ? hi : "a whole turn");
+    snprintf(buf, len, "at %s %s can turn within [%.6g, %.6g] (%s below, %s above)", point, redundancy,
+             ro->lo, ro->hi, ro->cut_lo ? lo : uncut, ro->cut_hi ? hi : uncut);
 }
 
 #define REACH_FLAGS (SM_FLAG_UNREACHABLE | SM_FLAG_SINGULAR)

@@ -212,25 +212,28 @@ int sm_repair_search_ends(sm_planner *pl, const sm_request *req, const sm_proble
 
 /* The self-motion from q_from to q_to holding `at`: a path of one point
  * with a6 = 0, so θg follows the same smooth profile, zero rates at both
- * ends.  Its duration is the request's, scaled by the turn over π (at least
- * MIN_SEGMENT_SHARE of it), at the request's sample density. */
+ * ends, timed by sm_repair_segment_timing. */
+void sm_repair_segment_timing(const sm_request *base, double turn, double min_duration, sm_request *r)
+{
+    r->duration = fmax(base->duration * fmax(MIN_SEGMENT_SHARE, turn / SM_PI), min_duration);
+    double n = ceil((base->num_samples - 1) * r->duration / base->duration) + 1.0;
+    r->num_samples = n < MIN_SEGMENT_SAMPLES ? MIN_SEGMENT_SAMPLES : n > SM_MAX_SAMPLES ? SM_MAX_SAMPLES : (int)n;
+    r->feasible_intervals = 0;
+    r->repair = 0;
+    r->ga.population = 2; /* nothing is searched: keeps the work estimate small */
+    r->ga.generations = 1;
+}
+
 static sm_status plan_segment(sm_planner *pl, const sm_request *base, sm_vec2 at, const double q_from[3],
                               const double q_to[3], sm_result *seg)
 {
     sm_request r = *base;
-    double turn = fabs(angle_sum(q_to) - angle_sum(q_from));
     r.path_kind = SM_PATH_BEZIER;
     r.num_control_points = 2;
     r.control_points[0] = r.control_points[1] = at;
     memcpy(r.q_initial, q_from, sizeof r.q_initial);
     memcpy(r.q_final, q_to, sizeof r.q_final);
-    r.duration = base->duration * fmax(MIN_SEGMENT_SHARE, turn / SM_PI);
-    double n = ceil((base->num_samples - 1) * r.duration / base->duration) + 1.0;
-    r.num_samples = n < MIN_SEGMENT_SAMPLES ? MIN_SEGMENT_SAMPLES : n > SM_MAX_SAMPLES ? SM_MAX_SAMPLES : (int)n;
-    r.feasible_intervals = 0;
-    r.repair = 0;
-    r.ga.population = 2; /* nothing is searched: keeps the work estimate small */
-    r.ga.generations = 1;
+    sm_repair_segment_timing(base, fabs(angle_sum(q_to) - angle_sum(q_from)), 0.0, &r);
     return sm_planner_evaluate(pl, &r, 0.0, seg);
 }
 
@@ -320,13 +323,14 @@ static void plan_repaired(sm_planner *pl, const sm_request *req, search *s, cons
     out->status = out->violations || out->goal == SM_GOAL_OTHER_BRANCH ? SM_INFEASIBLE : SM_OK;
 }
 
-static void describe_self_motion(const sm_result *res, char *buf, size_t len)
+void sm_repair_describe_self_motion(sm_result *res, const char *redundancy)
 {
-    size_t used = (size_t)snprintf(buf, len, "repaired by self-motion:");
+    char *buf = res->message;
+    size_t len = sizeof res->message, used = (size_t)snprintf(buf, len, "repaired by self-motion:");
     if (res->num_pre_samples) {
         const sm_sample *a = &res->pre_samples[0], *b = &res->pre_samples[res->num_pre_samples - 1];
         used += (size_t)snprintf(buf + used, len - used,
-                                 " first theta_g turns from %.6g to %.6g at B0 (pre_samples, %.3g s);",
+                                 " first %s turns from %.6g to %.6g at B0 (pre_samples, %.3g s);", redundancy,
                                  a->theta_g, b->theta_g, b->t - a->t);
     }
     if (res->num_post_samples && used < len) {
@@ -490,8 +494,8 @@ static int try_self_motion(attempt *at, sm_result *res)
     at->evaluations += s->evaluations + s->ref.evaluations;
     if (!found) {
         char a[320], b[320];
-        sm_reorientation_describe(&ro[0], "B0", a, sizeof a);
-        sm_reorientation_describe(&ro[1], "Bn", b, sizeof b);
+        sm_reorientation_describe(&ro[0], "B0", "theta_g", "a whole turn", a, sizeof a);
+        sm_reorientation_describe(&ro[1], "Bn", "theta_g", "a whole turn", b, sizeof b);
         snprintf(detail, sizeof detail,
                  "self-motion: %s, %s, and no theta_i, theta_f, a6 there is feasible (the best has %d "
                  "flagged samples); ", a, b, ga_best.violations);
@@ -520,7 +524,7 @@ static int try_self_motion(attempt *at, sm_result *res)
     *res = t;
     res->repaired = 1;
     res->repair = SM_REPAIR_SELF_MOTION;
-    describe_self_motion(res, res->message, sizeof res->message);
+    sm_repair_describe_self_motion(res, "theta_g");
     ok = 1;
 done:
     free(s);

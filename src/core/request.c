@@ -394,7 +394,7 @@ sm_status sm_request_validate(const sm_request *req, char *msg, size_t len)
         FAIL("timing: must be rest_to_rest or linear, got %d", (int)req->timing);
     if (req->auto_duration && !req->has_velocity_limits && !req->has_acceleration_limits)
         FAIL("duration: \"auto\" needs velocity_limits or acceleration_limits to bound it");
-    if (!req->auto_duration && !(req->duration >= 1e-6 && req->duration <= 1e6))
+    if (!req->auto_duration && !(req->duration >= SM_MIN_DURATION && req->duration <= 1e6))
         FAIL("duration: must be 1e-6 to 1e6 s, got %g", req->duration);
     if (planar && (st = sm_obstacles_validate(req->obstacles, req->num_obstacles, msg, len)) != SM_OK)
         return st;

@@ -171,6 +171,7 @@ double sm_rng_uniform(sm_rng *rng); /* [0, 1) with 53 random bits */
  * mean anything for an arm. */
 #define SM_MAX_LENGTH 1e6
 #define SM_MAX_ANGLE 1e3
+#define SM_MIN_DURATION 1e-6 /* s: the shortest a request may ask for */
 static inline int sm_within(double v, double limit) { return fabs(v) <= limit; } /* false for NaN */
 
 #define SM_PI 3.14159265358979323846
@@ -778,8 +779,10 @@ void sm_reorientation_scan(const sm_problem *prob, sm_vec2 at, const double q[3]
 /* The pose at theta inside the interval, with the labels the self-motion
  * from q0 arrives with; q0 itself at theta0. */
 void sm_reorientation_labels(const sm_problem *prob, const sm_reorientation *ro, double theta, double q[3]);
-/* "at POINT theta_g can turn within [lo, hi] (what cuts each end)". */
-void sm_reorientation_describe(const sm_reorientation *ro, const char *point, char *buf, size_t len);
+/* "at POINT REDUNDANCY can turn within [lo, hi] (what cuts each end, or
+ * uncut: how far the scan went)". */
+void sm_reorientation_describe(const sm_reorientation *ro, const char *point, const char *redundancy,
+                               const char *uncut, char *buf, size_t len);
 /* Where the branch meets the other one: the end nearest theta0 that reach
  * cuts; the pose just inside it on both branches, with matching labels, and
  * c2 there.  0 when reach cuts neither end. */
@@ -804,6 +807,12 @@ void sm_repair_label_turns(double d, int turns[SM_LABEL_TURNS]);
 int sm_repair_search_ends(sm_planner *planner, const sm_request *req, const sm_problem *prob,
                           const sm_reorientation *start, const sm_reorientation *goal, double best_x[3],
                           sm_cost *ga_best, long *evaluations);
+/* A self-motion's request r, from base: its duration base's scaled by the
+ * turn over π (at least MIN_SEGMENT_SHARE of it, and min_duration), at
+ * base's sample density, nothing searched, no band, no repair. */
+void sm_repair_segment_timing(const sm_request *base, double turn, double min_duration, sm_request *r);
+/* res's message for a self-motion repair, the redundancy named. */
+void sm_repair_describe_self_motion(sm_result *res, const char *redundancy);
 /* Moves seg's samples into res beside the path, on one clock: before its
  * pre-samples (at B0) or after its post-samples (at Bn); crossing flags
  * the junction SINGULAR.  0 when out of memory. */

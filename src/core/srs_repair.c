@@ -79,8 +79,6 @@ static int try_psi_labels(sm_planner *pl, const sm_request *req, double d, sm_re
 
 #define PSI_STEPS 360   /* scan points over half a turn, each way */
 #define PSI_TOL 1e-9    /* an interval's ends are bisected to this */
-#define MIN_SEGMENT_SHARE 0.1
-#define MIN_SEGMENT_SAMPLES 11
 
 /* One way from psi0 until the first flagged scan point, whose boundary is
  * then bisected. */
@@ -148,29 +146,21 @@ double sm_srs_end_psi(const sm_problem *pb, int goal, double psi)
 
 /* The self-motion from q_from (arm angle psi_from) to q_to (psi_to),
  * holding `at`: a path of one point with a6 = 0, so ψ follows the same
- * smooth profile, at rest at both ends; its duration the request's scaled
- * by the turn over π (at least MIN_SEGMENT_SHARE of it, and 1e-6 s), or
- * with rate limits the shortest they allow it, at the request's sample
- * density. */
+ * smooth profile, at rest at both ends; timed by sm_repair_segment_timing
+ * (at least the shortest duration a request may have), or with rate
+ * limits the shortest they allow it. */
 static sm_status plan_segment(sm_planner *pl, const sm_request *base, const sm_problem *pb, sm_vec3 at,
                               const double q_from[7], double psi_from, const double q_to[7], double psi_to,
                               sm_result *seg)
 {
     sm_request r = *base;
-    double turn = fabs(psi_to - psi_from);
     r.path_kind = SM_PATH_BEZIER;
     r.srs.num_points = 2;
     r.srs.points[0] = r.srs.points[1] = at;
     memcpy(r.srs.q_initial, q_from, sizeof r.srs.q_initial);
     memcpy(r.srs.q_final, q_to, sizeof r.srs.q_final);
-    r.duration = fmax(base->duration * fmax(MIN_SEGMENT_SHARE, turn / SM_PI), 1e-6);
-    double n = ceil((base->num_samples - 1) * r.duration / base->duration) + 1.0;
-    r.num_samples = n < MIN_SEGMENT_SAMPLES ? MIN_SEGMENT_SAMPLES : n > SM_MAX_SAMPLES ? SM_MAX_SAMPLES : (int)n;
-    r.feasible_intervals = 0;
-    r.repair = 0;
+    sm_repair_segment_timing(base, fabs(psi_to - psi_from), SM_MIN_DURATION, &r);
     r.auto_duration = base->has_velocity_limits || base->has_acceleration_limits;
-    r.ga.population = 2; /* nothing is searched: keeps the work estimate small */
-    r.ga.generations = 1;
     sm_planner_set_end_turns(pl, turns_to(pb, q_from, psi_from), turns_to(pb, q_to, psi_to));
     sm_status st = sm_planner_evaluate(pl, &r, 0.0, seg);
     sm_planner_set_end_turns(pl, 0, 0);
@@ -229,33 +219,6 @@ static void plan_repaired(sm_planner *pl, const sm_request *req, const sm_proble
     out->status = out->violations || out->goal == SM_GOAL_OTHER_BRANCH ? SM_INFEASIBLE : SM_OK;
 }
 
-static void describe_self_motion(sm_result *res)
-{
-    char *buf = res->message;
-    size_t len = sizeof res->message, used = (size_t)snprintf(buf, len, "repaired by self-motion:");
-    if (res->num_pre_samples) {
-        const sm_sample *a = &res->pre_samples[0], *b = &res->pre_samples[res->num_pre_samples - 1];
-        used += (size_t)snprintf(buf + used, len - used, " first psi turns from %.6g to %.6g at B0 (pre_samples, %.3g s);",
-                                 a->theta_g, b->theta_g, b->t - a->t);
-    }
-    if (res->num_post_samples && used < len) {
-        const sm_sample *a = &res->post_samples[0], *b = &res->post_samples[res->num_post_samples - 1];
-        used += (size_t)snprintf(buf + used, len - used, " last it turns from %.6g to %.6g at Bn (post_samples, %.3g s);",
-                                 a->theta_g, b->theta_g, b->t - a->t);
-    }
-    if (used < len)
-        snprintf(buf + used, len - used, " the path runs with a6 = %.9g, arc length %.7g", res->a6, res->objective);
-}
-
-static void describe_interval(const sm_reorientation *ro, const char *point, char *buf, size_t len)
-{
-    char lo[96], hi[96];
-    sm_flag_names(ro->cut_lo, lo, sizeof lo);
-    sm_flag_names(ro->cut_hi, hi, sizeof hi);
-    snprintf(buf, len, "at %s psi can turn within [%.6g, %.6g] (%s below, %s above)", point, ro->lo, ro->hi,
-             ro->cut_lo ? lo : "half a turn", ro->cut_hi ? hi : "half a turn");
-}
-
 /* The search and the plan, given the request's problem pb (on a planner
  * of repair's own) and the two intervals; 1 when res is replaced. */
 static int search_and_plan(sm_planner *pl, const sm_request *req, const sm_problem *pb, const sm_reorientation *ro,
@@ -269,8 +232,8 @@ static int search_and_plan(sm_planner *pl, const sm_request *req, const sm_probl
         return 0;
     if (!found) {
         char a[320], b[320];
-        describe_interval(&ro[0], "B0", a, sizeof a);
-        describe_interval(&ro[1], "Bn", b, sizeof b);
+        sm_reorientation_describe(&ro[0], "B0", "psi", "half a turn", a, sizeof a);
+        sm_reorientation_describe(&ro[1], "Bn", "psi", "half a turn", b, sizeof b);
         snprintf(detail, sizeof detail, "self-motion: %s, %s, and no psi_initial, psi_final, a6 there is feasible "
                  "(the best has %d flagged samples); ", a, b, ga_best.violations);
         append(why, len, detail);
@@ -298,7 +261,7 @@ static int search_and_plan(sm_planner *pl, const sm_request *req, const sm_probl
     if (t.status == SM_OK) {
         res->repaired = 1;
         res->repair = SM_REPAIR_SELF_MOTION;
-        describe_self_motion(res);
+        sm_repair_describe_self_motion(res, SM_SRS_MODEL.redundancy);
     }
     return 1;
 }
