@@ -381,7 +381,8 @@ static int for_another(daemon_state *d, const sm_lcm_path *path)
 /* A request of either family, decoded; 0 when it is not one (handled). */
 static int decode_request(daemon_state *d, const lcm_recv_buf_t *rbuf, const char *channel, sm_lcm_path *path)
 {
-    int arm = strcmp(channel, d->ch.path[SM_LCM_ARM]) == 0, size = (int)rbuf->data_size;
+    const sm_lcm_channels *ch = &d->ch;
+    int arm = sm_lcm_channel_family(ch->path, channel) == SM_LCM_ARM, size = (int)rbuf->data_size;
     if (arm ? sm_lcm_arm_path_decode(rbuf->data, size, path) : sm_lcm_path_decode(rbuf->data, size, path))
         return 1;
     if (arm ? sm_lcm_arm_path_other_version(rbuf->data, size, path)
@@ -435,7 +436,8 @@ static void on_path(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
 static void on_obstacles(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
 {
     daemon_state *d = user;
-    int arm = strcmp(channel, d->ch.obstacles[SM_LCM_ARM]) == 0;
+    const sm_lcm_channels *ch = &d->ch;
+    int arm = sm_lcm_channel_family(ch->obstacles, channel) == SM_LCM_ARM;
     sm_lcm_obstacles *set = arm ? sm_lcm_arm_obstacles_decode(rbuf->data, (int)rbuf->data_size)
                                 : sm_lcm_obstacles_decode(rbuf->data, (int)rbuf->data_size);
     if (!set) {
