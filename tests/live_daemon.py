@@ -1,5 +1,6 @@
 """A live selfmotiond for a test class, and requests asked of it: what the
 LCM contract tests (the planar types' and the seven-joint arms') share."""
+import math
 import os
 import subprocess
 import time
@@ -20,6 +21,33 @@ def nonzero(value):
     if hasattr(value, "__slots__"):
         return any(nonzero(getattr(value, f)) for f in value.__slots__)
     return bool(value)
+
+
+def bezier(control, r):
+    """The Bezier curve of control points (of any dimension) at r."""
+    n = len(control) - 1
+    return [sum(math.comb(n, k) * (1 - r) ** (n - k) * r ** k * p[i] for k, p in enumerate(control))
+            for i in range(len(control[0]))]
+
+
+def drop(*keys):
+    """The case as it reads with keys (paths "ga.seed") absent: their defaults."""
+    def change(case):
+        for key in keys:
+            owner, _, leaf = key.rpartition(".")
+            (case[owner] if owner else case).pop(leaf, None)
+    return change
+
+
+def zero(key, value):
+    """The case as it reads with key (a path "ga.a6_min") set to value."""
+    def change(case):
+        owner, _, leaf = key.rpartition(".")
+        if owner and owner in case:
+            case[owner][leaf] = value
+        elif not owner:
+            case[leaf] = value
+    return change
 
 
 class LiveDaemonCase(unittest.TestCase):

@@ -28,7 +28,7 @@ import unittest
 import lcm
 import lcm_logger
 import selfmotion_lcm as sml
-from live_daemon import LiveDaemonCase, nonzero
+from live_daemon import LiveDaemonCase, bezier, drop, nonzero, zero
 from plans import load, plan_json
 from selfmotion import arm_path_request_t, arm_sample_t, arm_trajectory_t
 from sm_build import PLAN, SRS_CASES
@@ -41,12 +41,6 @@ FIRST_ID = (os.getpid() << 24) + 5000
 def srs_case(name):
     with open(os.path.join(SRS_CASES, name + ".json")) as f:
         return json.load(f)
-
-
-def bezier(control, r):
-    n = len(control) - 1
-    return [sum(math.comb(n, k) * (1 - r) ** (n - k) * r ** k * p[i] for k, p in enumerate(control))
-            for i in range(3)]
 
 
 def every_field():
@@ -101,21 +95,6 @@ def requests():
                 case["a6"] = -20.5
             cases.append(case)
     return cases
-
-
-def drop(*keys):
-    def change(case):
-        for key in keys:
-            owner, _, leaf = key.rpartition(".")
-            (case[owner] if owner else case).pop(leaf, None)
-    return change
-
-
-def zero(key, value):
-    def change(case):
-        owner, _, leaf = key.rpartition(".")
-        (case[owner] if owner else case)[leaf] = value
-    return change
 
 
 def lost_robot(case):

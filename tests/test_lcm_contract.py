@@ -24,7 +24,7 @@ import tempfile
 import unittest
 
 import selfmotion_lcm as sml
-from live_daemon import LiveDaemonCase, nonzero
+from live_daemon import LiveDaemonCase, bezier, drop, nonzero, zero
 from plans import load, plan_json
 from selfmotion import joint_trajectory_t, obstacle_t, path_request_t, trajectory_sample_t
 
@@ -34,11 +34,6 @@ URL = "udpm://239.255.76.67:%d?ttl=0&recv_buf_size=4194304" % (10000 + os.getpid
 SET_UTIME = 1765800000123456
 # request_ids of this run's own, should another run's daemon share the port
 FIRST_ID = (os.getpid() << 24) + 1000
-
-
-def bezier(control, r):
-    n = len(control) - 1
-    return [sum(math.comb(n, k) * (1 - r) ** (n - k) * r ** k * p[i] for k, p in enumerate(control)) for i in (0, 1)]
 
 
 def requests():
@@ -62,25 +57,6 @@ def requests():
     spline["path"] = {"kind": "spline", "points": [bezier(control, k / 6) for k in range(7)]}
     infeasible = dict(load("paper-II-bad1"), num_samples=101, duration=3.0, solver="exact")
     return [base, exact, fixed, repair, shortest, spline, infeasible, load("repair-self-motion")]
-
-
-def drop(*keys):
-    """The case as it reads with keys (paths "ga.seed") absent: their defaults."""
-    def change(case):
-        for key in keys:
-            owner, _, leaf = key.rpartition(".")
-            (case[owner] if owner else case).pop(leaf, None)
-    return change
-
-
-def zero(key, value):
-    def change(case):
-        owner, _, leaf = key.rpartition(".")
-        if owner and owner in case:
-            case[owner][leaf] = value
-        elif not owner:
-            case[leaf] = value
-    return change
 
 
 def drop_path(case):
