@@ -747,6 +747,27 @@ static void test_shortest_duration(void **state)
     }
 }
 
+/* A reference case without its limits and its own obstacles, with one
+ * sphere in the way and a6 kept to +-a6_max: infeasible as asked (plain),
+ * and repaired as the kind says (res, ok); the request in in, its sphere
+ * in *sphere (which in refers to). */
+static void plan_blocked(const char *name, sm_obstacle3 *sphere, double a6_max, sm_repair_kind kind,
+                         sm_json_request *in, sm_result *plain, sm_result *res)
+{
+    assert_true(load_srs_case(name, in));
+    in->req.has_joint_limits = 0;
+    in->req.solver = SM_SOLVER_EXACT;
+    in->req.ga.a6_min = -a6_max, in->req.ga.a6_max = a6_max;
+    in->req.srs.obstacles = sphere;
+    in->req.srs.num_obstacles = 1;
+    sm_planner_solve(planner, &in->req, plain);
+    assert_int_equal(plain->status, SM_INFEASIBLE);
+    in->req.repair = 1;
+    sm_planner_solve(planner, &in->req, res);
+    assert_int_equal(res->status, SM_OK);
+    assert_true(res->repaired && res->repair == kind);
+}
+
 /* srs-joint-limit's path without its limits, a 10 cm sphere where the
  * elbow passes mid-path (at a6 = 0), and a6 kept to +-20: the elbow cannot
  * get past it the short way.  Repair relabels psi_final a turn up, the
@@ -762,18 +783,7 @@ static void test_repair_by_relabelling(void **state)
     sm_result res, plain;
     sm_obstacle3 sphere = {.kind = SM_OBSTACLE3_SPHERE, .center = {0.09457241595377387, -0.2123775992610864,
                                                                    0.7097882409012112}, .radius = 0.1};
-    assert_true(load_srs_case("srs-joint-limit", &in));
-    in.req.has_joint_limits = 0;
-    in.req.solver = SM_SOLVER_EXACT;
-    in.req.ga.a6_min = -20.0, in.req.ga.a6_max = 20.0;
-    in.req.srs.obstacles = &sphere;
-    in.req.srs.num_obstacles = 1;
-    sm_planner_solve(planner, &in.req, &plain);
-    assert_int_equal(plain.status, SM_INFEASIBLE);
-    in.req.repair = 1;
-    sm_planner_solve(planner, &in.req, &res);
-    assert_int_equal(res.status, SM_OK);
-    assert_true(res.repaired && res.repair == SM_REPAIR_LABELS);
+    plan_blocked("srs-joint-limit", &sphere, 20.0, SM_REPAIR_LABELS, &in, &plain, &res);
     assert_non_null(strstr(res.message, "psi_final taken as"));
     sm_srs arm = arm_of(&in.req);
     double psi_f = reference_arm_angle(&arm, in.req.srs.q_final);
@@ -866,18 +876,7 @@ static void test_repair_by_self_motion(void **state)
     sm_result res, plain;
     sm_obstacle3 sphere = {.kind = SM_OBSTACLE3_SPHERE, .center = {-0.4131836561028464, 0.2769626020504754,
                                                                    0.5460528815375433}, .radius = 0.02};
-    assert_true(load_srs_case("srs-elbow-obstacle", &in));
-    in.req.has_joint_limits = 0;
-    in.req.solver = SM_SOLVER_EXACT;
-    in.req.ga.a6_min = -40.0, in.req.ga.a6_max = 40.0;
-    in.req.srs.obstacles = &sphere;
-    in.req.srs.num_obstacles = 1;
-    sm_planner_solve(planner, &in.req, &plain);
-    assert_int_equal(plain.status, SM_INFEASIBLE);
-    in.req.repair = 1;
-    sm_planner_solve(planner, &in.req, &res);
-    assert_int_equal(res.status, SM_OK);
-    assert_true(res.repaired && res.repair == SM_REPAIR_SELF_MOTION);
+    plan_blocked("srs-elbow-obstacle", &sphere, 40.0, SM_REPAIR_SELF_MOTION, &in, &plain, &res);
     assert_true(res.num_pre_samples > 0 && res.num_post_samples > 0 && res.violations == 0);
     assert_non_null(strstr(res.message, "repaired by self-motion"));
     assert_true(res.theta_g_initial != plain.theta_g_initial);
