@@ -206,6 +206,13 @@ typedef struct {
 
 int sm_lcm_status_sender(const void *buf, int size, sm_lcm_sender *out);
 
+/* Another version's heartbeat: 1 when the bytes carry a fingerprint none of
+ * this version's types has, then the first two fields every version of
+ * daemon_status_t keeps (utime, and version: a string of at most 63
+ * printable characters), which is copied into version (cap bytes); 0 for
+ * anything else, this version's types and junk included. */
+int sm_lcm_status_other_version(const void *buf, int size, char *version, size_t cap);
+
 /* ---- the LCM log replay (selfmotion-plan --lcm-log-in) ---- */
 
 typedef struct {

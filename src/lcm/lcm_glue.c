@@ -777,6 +777,26 @@ int sm_lcm_status_sender(const void *buf, int size, sm_lcm_sender *out)
     return 1;
 }
 
+/* Read as every version of daemon_status_t begins (docs/daemon.md,
+ * Versions): a routing decision, so only a well-formed start counts, and a
+ * stray byte on the channel is no daemon. */
+int sm_lcm_status_other_version(const void *buf, int size, char *version, size_t cap)
+{
+    wire w = {buf, size, 0};
+    int64_t hash, utime;
+    int32_t n;
+    if (!wire_int64(&w, &hash) || own_fingerprint(hash) || !wire_int64(&w, &utime) || !wire_int32(&w, &n))
+        return 0;
+    if (n < 1 || n > 64 || size - w.pos < n || w.p[w.pos + n - 1] != '\0')
+        return 0;
+    for (int k = 0; k < n - 1; k++)
+        if (w.p[w.pos + k] < 0x20 || w.p[w.pos + k] > 0x7e)
+            return 0;
+    if (cap)
+        snprintf(version, cap, "%s", (const char *)w.p + w.pos);
+    return 1;
+}
+
 /* ---- the client's side ---- */
 
 int sm_lcm_encode_request(int64_t request_id, int64_t utime, const char *name, const sm_request *req,

@@ -464,13 +464,18 @@ static void on_obstacles(const lcm_recv_buf_t *rbuf, const char *channel, void *
 
 static void on_status(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
 {
-    (void)channel;
     daemon_state *d = user;
     sm_lcm_sender from;
-    if (!sm_lcm_status_sender(rbuf->data, (int)rbuf->data_size, &from)) {
-        /* Most likely another version's heartbeat (it is not ours to count:
-         * the channel is the heartbeats'). */
+    char version[64];
+    if (sm_lcm_status_other_version(rbuf->data, (int)rbuf->data_size, version, sizeof version)) {
+        if (d->other_version_heard == 0.0 || sm_seconds_now() - d->other_version_heard > SM_FLEET_SILENCE)
+            logf_(LOG_INFO, "%s: a daemon of selfmotion %s is on the bus: its version's requests are left to it",
+                  channel, version);
         d->other_version_heard = sm_seconds_now();
+        return;
+    }
+    if (!sm_lcm_status_sender(rbuf->data, (int)rbuf->data_size, &from)) {
+        count_decode_error(d, channel, rbuf->data_size, "a daemon_status_t of any version");
         return;
     }
     int heard = sm_fleet_heard(&d->fleet, from.instance, from.workers, from.stopping, sm_seconds_now());
