@@ -91,6 +91,9 @@ sm_add_network_test(log_check ${SM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_log_
 # diagnostics.  Several daemons on one bus sharing the requests.
 sm_add_network_test(supervised ${SM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_supervised.py)
 sm_add_network_test(fleet ${SM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_fleet.py)
+# Another version's heartbeats and junk on every channel: the client, the
+# daemon's routing and the log reader go on.
+sm_add_network_test(foreign ${SM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_foreign.py)
 set_tests_properties(daemon daemon_python lcm_contract lcm_arm_contract log_check supervised fleet PROPERTIES
   TIMEOUT 180)
 # The same C daemon test with every daemon it starts under valgrind's
@@ -191,7 +194,7 @@ set_tests_properties(soak restart PROPERTIES TIMEOUT 300)
 # What crosses the LCM boundary, to run again in other builds (tools/test.sh:
 # GCC -O3 -flto, whose inlining of LCM's generated code differs from -O2's).
 set_property(TEST lcm_glue lcm_arm cli daemon daemon_python lcm_contract lcm_arm_contract log_check client
-  fuzz_corpus_lcm supervised fleet APPEND PROPERTY LABELS lcm)
+  fuzz_corpus_lcm supervised fleet foreign APPEND PROPERTY LABELS lcm)
 # What takes longer than about 20 s here (ctest -LE slow leaves it out).
 set_property(TEST client fleet supervised fuzz_corpus_json options APPEND PROPERTY LABELS slow)
 if(TEST daemon_memcheck)
@@ -199,4 +202,5 @@ if(TEST daemon_memcheck)
 endif()
 
 set_tests_properties(cli daemon_python lcm_contract lcm_arm_contract log_check plot client spline soak restart
-  supervised fleet PROPERTIES ENVIRONMENT "${SM_PYTHON_ENV}")
+  supervised fleet foreign PROPERTIES ENVIRONMENT "${SM_PYTHON_ENV}")
+set_tests_properties(foreign PROPERTIES TIMEOUT 300)

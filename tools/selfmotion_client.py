@@ -391,7 +391,7 @@ def answer(client, case, request_id, args):
 
 
 def run(args, cases):
-    client = sml.Client(args.lcm_url, args.channel_prefix)
+    client = sml.Client(args.lcm_url, args.channel_prefix, sml.Undecoded("selfmotion-client"))
     first_id = args.request_id if args.request_id is not None else time.time_ns() // 1000
     several = len(cases) > 1
     if several and not args.quiet:

@@ -14,8 +14,8 @@ import math
 import os
 import re
 import shutil
-import struct
 import subprocess
+import sys
 import time
 
 import lcm
@@ -392,6 +392,70 @@ def arm_case_from_messages(req, obstacles):
     return case
 
 
+# ---- what does not decode ----
+
+TYPES = (arm_path_request_t, arm_trajectory_t, daemon_status_t, joint_trajectory_t, obstacle3_set_t,
+         obstacle_set_t, path_request_t, plan_progress_t)
+OWN_FINGERPRINTS = {t._get_packed_fingerprint() for t in TYPES}
+
+
+def other_version_heartbeat(data):
+    """The version named by a heartbeat of another version's daemon, else
+    None: read as the daemon reads it (docs/daemon.md, Versions), by the
+    two fields every daemon_status_t begins with, utime and version (a
+    string of 1 to 63 printable characters), after a fingerprint that is
+    none of this version's types."""
+    if len(data) < 20 or bytes(data[:8]) in OWN_FINGERPRINTS:
+        return None
+    n = int.from_bytes(data[16:20], "big", signed=True)
+    if not 1 <= n <= 64 or len(data) < 20 + n or data[19 + n] != 0:
+        return None
+    text = bytes(data[20:19 + n])
+    return text.decode("ascii") if all(0x20 <= b <= 0x7e for b in text) else None
+
+
+def describe_undecoded(channel, message_type, data, error):
+    """What a message that did not decode as message_type most likely is."""
+    name = "selfmotion." + message_type.__name__
+    version = other_version_heartbeat(data) if message_type is daemon_status_t else None
+    if version is not None:
+        return "%s: a heartbeat of a selfmotion %s daemon (another version's daemon_status_t)" % (channel, version)
+    if len(data) >= 8 and bytes(data[:8]) not in OWN_FINGERPRINTS:
+        return "%s: %d bytes of fingerprint %s, not %s of this version (%s): another version's, or junk" % (
+            channel, len(data), bytes(data[:8]).hex(), name, message_type._get_packed_fingerprint().hex())
+    return "%s: %d bytes that do not decode as %s (%s)" % (channel, len(data), name, error or "too short")
+
+
+class Undecoded:
+    """Messages that did not decode, counted by channel.  The first on each
+    channel is named (on stderr, by default), the rest only counted: a bus
+    carrying another version's types, or junk, is told once, and whoever
+    listens goes on."""
+
+    def __init__(self, program=None, say=None):
+        self.program = program or os.path.basename(sys.argv[0] or "selfmotion")
+        self.say = say or (lambda text: print(text, file=sys.stderr, flush=True))
+        self.counts = {}
+
+    def note(self, channel, message_type, data, error=None):
+        self.counts[channel] = self.counts.get(channel, 0) + 1
+        if self.counts[channel] == 1:
+            self.say("%s: %s; ignored, and any more like it on the channel only counted" % (
+                self.program, describe_undecoded(channel, message_type, data, error)))
+
+    def decode(self, channel, message_type, data):
+        """The message, or None (noted) when it does not decode."""
+        try:
+            return message_type.decode(data)
+        except Exception as e:  # a generated decoder's ValueError, struct.error, UnicodeDecodeError...
+            self.note(channel, message_type, data, "%s: %s" % (type(e).__name__, e))
+            return None
+
+    @property
+    def total(self):
+        return sum(self.counts.values())
+
+
 # Each family's channels (request, obstacles, reply) and types, and how a
 # logged request becomes a case.
 FAMILIES = ((PATH, OBSTACLES, TRAJECTORY, path_request_t, obstacle_set_t, joint_trajectory_t, case_from_messages),
@@ -399,7 +463,7 @@ FAMILIES = ((PATH, OBSTACLES, TRAJECTORY, path_request_t, obstacle_set_t, joint_
              arm_case_from_messages))
 
 
-def read_log(paths, prefix=""):
+def read_log(paths, prefix="", undecoded=None):
     """The plans in one or more LCM logs, in time order, as (result, case)
     pairs: the result as selfmotion-plan's JSON (plus its request_id), the
     case (or None) from the request it answers.  Both families' channels
@@ -411,7 +475,9 @@ def read_log(paths, prefix=""):
     client waited for; the others are copies for retries, or plans against
     a set the daemon had when it should have had another (after a restart,
     say).  Without that set in the log, the first reply is kept.  Messages
-    that do not decode are skipped."""
+    that do not decode are skipped, counted in undecoded (an Undecoded: by
+    default one that names the first on each channel on stderr)."""
+    undecoded = undecoded if undecoded is not None else Undecoded()
     channels = {}
     for family, (path, obstacles, trajectory, *types) in enumerate(FAMILIES):
         for kind, name in enumerate((path, obstacles, trajectory)):
@@ -422,30 +488,28 @@ def read_log(paths, prefix=""):
             continue
         family, kind = channels[channel]
         request_type, set_type, reply_type, to_case = FAMILIES[family][3:]
-        try:
-            if kind == 0:
-                m = request_type.decode(data)
-                requests[family, m.request_id] = {"msg": m, "set": current[family], "answered": False}
-            elif kind == 1:
-                current[family] = set_type.decode(data)
-                sets[family, current[family].utime] = current[family]
-            else:
-                m = reply_type.decode(data)
-                req = requests.get((family, m.request_id))
-                if req is None:
-                    requests[family, m.request_id] = req = {"msg": None, "set": None, "answered": False}
-                expected = req["set"].utime if req["set"] is not None else m.obstacles_utime
-                unplanned = m.status in (joint_trajectory_t.STATUS_BUSY, joint_trajectory_t.STATUS_UNAVAILABLE)
-                if req["answered"] or unplanned or m.obstacles_utime != expected:
-                    continue
-                req["answered"] = True
-                r = req["msg"]
-                case = to_case(r, sets.get((family, m.obstacles_utime))) if r else None
-                result = result_from_reply(m, r.name if r and r.name else "request-%d" % m.request_id)
-                result["request_id"] = m.request_id
-                out.append((result, case))
-        except (ValueError, struct.error):
+        m = undecoded.decode(channel, (request_type, set_type, reply_type)[kind], data)
+        if m is None:
             continue
+        if kind == 0:
+            requests[family, m.request_id] = {"msg": m, "set": current[family], "answered": False}
+        elif kind == 1:
+            current[family] = m
+            sets[family, m.utime] = m
+        else:
+            req = requests.get((family, m.request_id))
+            if req is None:
+                requests[family, m.request_id] = req = {"msg": None, "set": None, "answered": False}
+            expected = req["set"].utime if req["set"] is not None else m.obstacles_utime
+            unplanned = m.status in (joint_trajectory_t.STATUS_BUSY, joint_trajectory_t.STATUS_UNAVAILABLE)
+            if req["answered"] or unplanned or m.obstacles_utime != expected:
+                continue
+            req["answered"] = True
+            r = req["msg"]
+            case = to_case(r, sets.get((family, m.obstacles_utime))) if r else None
+            result = result_from_reply(m, r.name if r and r.name else "request-%d" % m.request_id)
+            result["request_id"] = m.request_id
+            out.append((result, case))
     return out
 
 
@@ -455,35 +519,36 @@ REPLY_QUEUE = 4096
 
 
 class Client:
-    """Publishes requests and collects replies and progress by request_id."""
+    """Publishes requests and collects replies and progress by request_id.
+    What does not decode on its channels (another version's messages,
+    junk) is counted in undecoded, the first on each channel named."""
 
-    def __init__(self, url=DEFAULT_URL, prefix=""):
+    def __init__(self, url=DEFAULT_URL, prefix="", undecoded=None):
         self.lc = lcm.LCM(url)
         self.prefix = prefix
         self.replies, self.progress = {}, {}
         self.status, self.status_time = None, 0.0  # the daemon's last heartbeat
+        self.undecoded = undecoded if undecoded is not None else Undecoded()
         # LCM drops what a subscription has queued beyond its capacity (30 by
         # default) before handle() takes it: a burst of replies needs more.
-        self.lc.subscribe(prefix + TRAJECTORY, self._on_reply).set_queue_capacity(REPLY_QUEUE)
-        self.lc.subscribe(prefix + ARM_TRAJECTORY, self._on_arm_reply).set_queue_capacity(REPLY_QUEUE)
-        self.lc.subscribe(prefix + PROGRESS, self._on_progress).set_queue_capacity(REPLY_QUEUE)
-        self.lc.subscribe(prefix + ARM_PROGRESS, self._on_progress).set_queue_capacity(REPLY_QUEUE)
+        for channel, message_type, by_id in ((TRAJECTORY, joint_trajectory_t, self.replies),
+                                             (ARM_TRAJECTORY, arm_trajectory_t, self.replies),
+                                             (PROGRESS, plan_progress_t, self.progress),
+                                             (ARM_PROGRESS, plan_progress_t, self.progress)):
+            self.lc.subscribe(prefix + channel, self._collector(message_type, by_id)).set_queue_capacity(REPLY_QUEUE)
         self.lc.subscribe(prefix + STATUS, self._on_status)
 
-    def _on_reply(self, channel, data):
-        m = joint_trajectory_t.decode(data)
-        self.replies.setdefault(m.request_id, []).append(m)
-
-    def _on_arm_reply(self, channel, data):
-        m = arm_trajectory_t.decode(data)
-        self.replies.setdefault(m.request_id, []).append(m)
-
-    def _on_progress(self, channel, data):
-        m = plan_progress_t.decode(data)
-        self.progress.setdefault(m.request_id, []).append(m)
+    def _collector(self, message_type, by_id):
+        def collect(channel, data):
+            m = self.undecoded.decode(channel, message_type, data)
+            if m is not None:
+                by_id.setdefault(m.request_id, []).append(m)
+        return collect
 
     def _on_status(self, channel, data):
-        self.status, self.status_time = daemon_status_t.decode(data), time.monotonic()
+        m = self.undecoded.decode(channel, daemon_status_t, data)
+        if m is not None:
+            self.status, self.status_time = m, time.monotonic()
 
     def publish(self, channel, msg):
         self.lc.publish(self.prefix + channel, msg.encode())

@@ -267,7 +267,7 @@ def load_inputs(paths, case_path=None, prefix="", request_ids=None):
         pairs.append((result, case))
     if logs:
         import selfmotion_lcm  # needs the generated bindings; JSON inputs do not
-        for result, logged in selfmotion_lcm.read_log(logs, prefix):
+        for result, logged in selfmotion_lcm.read_log(logs, prefix, selfmotion_lcm.Undecoded("selfmotion-plot")):
             if (request_ids and result["request_id"] not in request_ids) or not result.get("samples"):
                 continue
             pairs.append((result, case or logged))

@@ -55,10 +55,17 @@ def request(request_id):
 def main():
     lc = lcm.LCM(sys.argv[1]) if len(sys.argv) > 1 else lcm.LCM()
     request_id = int(time.time() * 1e6)  # ours among other clients' ids
-    replies = []
+    replies, undecoded = [], []
 
     def on_reply(channel, data):
-        m = joint_trajectory_t.decode(data)
+        try:
+            m = joint_trajectory_t.decode(data)
+        except Exception as e:  # another version's reply, or junk: named once, then only counted
+            if not undecoded:
+                print("plan_over_lcm: %s: a message that does not decode (%r), ignored" % (channel, e),
+                      file=sys.stderr)
+            undecoded.append(channel)
+            return
         if m.request_id == request_id and m.status != joint_trajectory_t.STATUS_BUSY:
             replies.append(m)
 
