@@ -52,17 +52,27 @@ CMAKE = \"${CMAKE_COMMAND}\"
 CTEST = \"${CMAKE_CTEST_COMMAND}\"
 ")
 set(SM_PYTHON_ENV
-  "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR}/python:${PROJECT_SOURCE_DIR}/tools:${CMAKE_CURRENT_SOURCE_DIR}:${CMAKE_BINARY_DIR}/lcmtypes/python"
+  "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR}/python:${PROJECT_SOURCE_DIR}/tools:${CMAKE_CURRENT_SOURCE_DIR}:${CMAKE_CURRENT_SOURCE_DIR}/support:${CMAKE_BINARY_DIR}/lcmtypes/python"
   "SELFMOTION_PLAN=$<TARGET_FILE:selfmotion-plan>")
 set(SM_PYTHON ${Python3_EXECUTABLE})
 
 # A test over real multicast: run through support/needs_multicast.py, which
 # exits 77 (CTest reports "skipped", with the reason) where this host cannot
-# send LCM's multicast to itself, and labelled network.
+# send LCM's multicast to itself, and labelled network.  Under
+# SM_REQUIRE_ALL=1 (.ci/run) every skip fails instead (support/require.py).
 function(sm_add_network_test name)
   add_test(NAME ${name} COMMAND ${SM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/support/needs_multicast.py ${ARGN})
   set_tests_properties(${name} PROPERTIES SKIP_RETURN_CODE 77)
   set_property(TEST ${name} APPEND PROPERTY LABELS network)
+endfunction()
+
+# A test this configuration cannot build (a tool is missing): registered all
+# the same, so that CTest reports it skipped with the reason, and a run
+# under SM_REQUIRE_ALL fails it.
+function(sm_add_missing_test name reason)
+  add_test(NAME ${name} COMMAND ${SM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/support/missing.py "${reason}")
+  set_tests_properties(${name} PROPERTIES SKIP_RETURN_CODE 77)
+  message(STATUS "${reason}: the ${name} test is skipped")
 endfunction()
 
 add_test(NAME cli COMMAND ${SM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.py)
@@ -106,7 +116,7 @@ if(NOT SM_SANITIZE)
     sm_add_network_test(daemon_memcheck $<TARGET_FILE:test_daemon>)
     set_tests_properties(daemon_memcheck PROPERTIES ENVIRONMENT SM_MEMCHECK=1 TIMEOUT 900)
   else()
-    message(STATUS "No valgrind found: the daemon_memcheck test is skipped")
+    sm_add_missing_test(daemon_memcheck "No valgrind found")
   endif()
 endif()
 
@@ -117,6 +127,10 @@ set_tests_properties(options PROPERTIES TIMEOUT 300 ENVIRONMENT "${SM_PYTHON_ENV
 # Markdown link and cited section there, a short README.
 add_test(NAME repository COMMAND ${SM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_repository.py)
 set_tests_properties(repository PROPERTIES ENVIRONMENT "${SM_PYTHON_ENV}")
+# A test that cannot run skips, and under SM_REQUIRE_ALL=1 fails instead:
+# shown in a network namespace with no multicast route.
+add_test(NAME require COMMAND ${SM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_require.py)
+set_tests_properties(require PROPERTIES ENVIRONMENT "${SM_PYTHON_ENV}")
 
 # The install, as a downstream project sees it: a moved prefix, the
 # examples built against it with find_package(selfmotion) alone, its
@@ -144,8 +158,10 @@ if(TARGET selfmotion_spy_jar)
     set_tests_properties(spy_plugin PROPERTIES TIMEOUT 300 ENVIRONMENT
       "${SM_PYTHON_ENV};SM_JAVA=${Java_JAVA_EXECUTABLE};SM_JUNIT_CONSOLE=${SM_JUNIT_CONSOLE};SM_SPY_TEST_CLASSPATH=${SM_LCM_JAR}:$<TARGET_PROPERTY:selfmotion_lcmtypes_jar,JAR_FILE>:$<TARGET_PROPERTY:selfmotion_spy_jar,JAR_FILE>:$<TARGET_PROPERTY:selfmotion_spy_test,JAR_FILE>")
   else()
-    message(STATUS "No JUnit 5 (Debian's junit5): the spy_plugin test is skipped")
+    sm_add_missing_test(spy_plugin "No JUnit 5 (Debian's junit5)")
   endif()
+else()
+  sm_add_missing_test(spy_plugin "No JDK or no lcm-spy: no plugins for lcm-spy")
 endif()
 
 # The Python tools: figures, and the client against a live daemon.

@@ -33,6 +33,7 @@ import unittest
 
 import lcm
 import lcm_logger
+import require
 import selfmotion
 from selfmotion import joint_trajectory_t
 from sm_build import BUILD, CMAKE, CTEST, SOURCE, VERSION
@@ -186,7 +187,7 @@ class Install(unittest.TestCase):
         self.assertEqual(keys["Environment"], "LCM_DEFAULT_URL=udpm://239.255.76.67:7667?ttl=0")
         analyze = shutil.which("systemd-analyze")
         if not analyze:
-            self.skipTest("no systemd-analyze to verify the unit")
+            require.skip(self, "no systemd-analyze to verify the unit (Debian's systemd has it)")
         unit = os.path.join(self.tmp, "selfmotiond.service")
         with open(unit, "w") as f:
             f.write(text)
@@ -279,7 +280,7 @@ class Install(unittest.TestCase):
         self.assertEqual(sorted(os.path.basename(f) for f in p.stdout.split()),
                          ["example-envelope.png", "example-error.png", "example-joints.png"])
 
-    @unittest.skipUnless(HAVE_SPY, "no JDK or no lcm-spy: no selfmotion-spy")
+    @require.skip_unless(HAVE_SPY, "no JDK or no lcm-spy: no selfmotion-spy")
     def test_spy_class_path(self):
         p = run([os.path.join(self.bin, "selfmotion-spy"), "--class-path"])
         jar, plugins = p.stdout.strip().split(":")
@@ -287,11 +288,12 @@ class Install(unittest.TestCase):
         self.assertEqual(os.path.realpath(jar), os.path.realpath(os.path.join(java, "selfmotion_lcmtypes.jar")))
         self.assertEqual(os.path.realpath(plugins), os.path.realpath(os.path.join(java, "selfmotion_spy.jar")))
         javap = shutil.which("javap")
-        if javap:
-            p = run([javap, "-cp", jar, "selfmotion.joint_trajectory_t"])
-            self.assertIn("lcm.lcm.LCMEncodable", p.stdout)
-            p = run([javap, "-cp", plugins, "selfmotion.spy.TrajectoryPlugin"])
-            self.assertIn("implements lcm.spy.SpyPlugin", p.stdout)
+        if not javap:
+            require.skip(self, "no javap (a JDK has it) to read the jars' classes")
+        p = run([javap, "-cp", jar, "selfmotion.joint_trajectory_t"])
+        self.assertIn("lcm.lcm.LCMEncodable", p.stdout)
+        p = run([javap, "-cp", plugins, "selfmotion.spy.TrajectoryPlugin"])
+        self.assertIn("implements lcm.spy.SpyPlugin", p.stdout)
 
     def test_pip_package(self):
         """pip install gives the console scripts; they plan with the

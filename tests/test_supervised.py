@@ -14,6 +14,7 @@ import subprocess
 import time
 import unittest
 
+import require
 import selfmotion_lcm as sml
 from sm_build import CASES, DAEMON
 
@@ -181,7 +182,7 @@ class StartUp(unittest.TestCase):
         exit 2, the cause and the ip route line."""
         probe = subprocess.run(["unshare", "-rn", "true"], capture_output=True)
         if probe.returncode != 0:
-            self.skipTest("unshare -rn is not allowed here: %s" % probe.stderr.decode().strip())
+            require.skip(self, "unshare -rn is not allowed here: %s" % probe.stderr.decode().strip())
         p = subprocess.run(["unshare", "-rn", DAEMON, "--lcm-url", url(3)], capture_output=True, text=True,
                            timeout=30)
         self.assertEqual(p.returncode, 2, p.stderr)

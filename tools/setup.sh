@@ -7,7 +7,8 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 
 # Extra Debian packages may be named on the command line (tools/spy-shot.sh
 # asks for xvfb, x11-utils, xdotool and imagemagick).
-debs=(cmake ninja-build make gcc g++ libc6-dev libccd-dev libnlopt-dev libcjson-dev libcmocka-dev valgrind "$@")
+# systemd brings systemd-analyze, which verifies the installed unit file.
+debs=(cmake ninja-build make gcc g++ libc6-dev libccd-dev libnlopt-dev libcjson-dev libcmocka-dev valgrind systemd "$@")
 # A python3 that can make a virtual environment may come from elsewhere
 # (pyenv); only ask Debian for one when it cannot.
 python3 -c 'import ensurepip, venv' 2>/dev/null || debs+=(python3 python3-venv)

@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """needs_multicast.py CMD [ARG ...]: runs CMD when this host can send LCM's
 UDP multicast to itself, else exits 77, which CTest's SKIP_RETURN_CODE
-reports as skipped, with the reason.
+reports as skipped, with the reason (under SM_REQUIRE_ALL: exits 1, a
+failure that names it; require.py).
 
 The probe is what every LCM test needs: open a udpm URL (LCM refuses one it
 has no route for) and hear one's own message on it within 2 s.  Its port,
@@ -10,7 +11,7 @@ import os
 import sys
 import time
 
-SKIP = 77
+import require
 
 
 def probe():
@@ -42,8 +43,7 @@ def main():
         return 2
     why = probe()
     if why:
-        print("skipped: %s" % why)
-        return SKIP
+        return require.exit_code(why)
     os.execvp(sys.argv[1], sys.argv[1:])
 
 
