@@ -79,6 +79,9 @@ class Session:
 
 
 class Deadlines(unittest.TestCase):
+    def setUp(self):
+        require.receive_buffer(self, url(0))  # 2001 samples: some 250 KB a reply
+
     def test_deadline_and_cap_and_queue_time(self):
         """A request's 300 ms deadline and the daemon's 0.2 s cap each end a
         long plan with a feasible one (every sample clear); the request
@@ -131,6 +134,9 @@ DRAIN = 4.0
 
 
 class Stop(unittest.TestCase):
+    def setUp(self):
+        require.receive_buffer(self, url(0))  # 2001 samples: some 250 KB a reply
+
     def test_a_stop_answers_every_request_taken(self):
         """Two workers: one plan stopped at --drain-seconds, one that ends by
         its own deadline before that, three queued (as the heartbeat shows):
