@@ -101,11 +101,12 @@ sm_add_network_test(log_check ${SM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_log_
 # diagnostics.  Several daemons on one bus sharing the requests.
 sm_add_network_test(supervised ${SM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_supervised.py)
 sm_add_network_test(fleet ${SM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_fleet.py)
+sm_add_network_test(daemon_arm ${SM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_daemon_arm.py)
 # Another version's heartbeats and junk on every channel: the client, the
 # daemon's routing and the log reader go on.
 sm_add_network_test(foreign ${SM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_foreign.py)
-set_tests_properties(daemon daemon_python lcm_contract lcm_arm_contract log_check supervised fleet PROPERTIES
-  TIMEOUT 180)
+set_tests_properties(daemon daemon_python lcm_contract lcm_arm_contract log_check supervised fleet daemon_arm
+  PROPERTIES TIMEOUT 180)
 # The same C daemon test with every daemon it starts under valgrind's
 # memcheck: an invalid access or a definite or indirect leak is exit code
 # 99, which the test's every stop checks.  Not in the sanitizer build
@@ -210,13 +211,13 @@ set_tests_properties(soak restart PROPERTIES TIMEOUT 300)
 # What crosses the LCM boundary, to run again in other builds (tools/test.sh:
 # GCC -O3 -flto, whose inlining of LCM's generated code differs from -O2's).
 set_property(TEST lcm_glue lcm_arm cli daemon daemon_python lcm_contract lcm_arm_contract log_check client
-  fuzz_corpus_lcm supervised fleet foreign APPEND PROPERTY LABELS lcm)
+  fuzz_corpus_lcm supervised fleet foreign daemon_arm APPEND PROPERTY LABELS lcm)
 # What takes longer than about 20 s here (ctest -LE slow leaves it out).
-set_property(TEST client fleet supervised fuzz_corpus_json options APPEND PROPERTY LABELS slow)
+set_property(TEST client fleet supervised daemon_arm fuzz_corpus_json options APPEND PROPERTY LABELS slow)
 if(TEST daemon_memcheck)
   set_property(TEST daemon_memcheck APPEND PROPERTY LABELS slow)
 endif()
 
 set_tests_properties(cli daemon_python lcm_contract lcm_arm_contract log_check plot client spline soak restart
-  supervised fleet foreign PROPERTIES ENVIRONMENT "${SM_PYTHON_ENV}")
+  supervised fleet foreign daemon_arm PROPERTIES ENVIRONMENT "${SM_PYTHON_ENV}")
 set_tests_properties(foreign PROPERTIES TIMEOUT 300)
