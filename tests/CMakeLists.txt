@@ -144,7 +144,7 @@ if(NOT SM_SANITIZE)
   set_property(TEST install APPEND PROPERTY LABELS lcm slow)
 endif()
 
-# lcm-spy's plugins: their geometry and drawing without a display, by
+# lcm-spy's plugins: their geometry, drawing and channels without a display, by
 # JUnit 5 (Debian's junit5, which tools/setup.sh installs).
 if(TARGET selfmotion_spy_jar)
   find_file(SM_JUNIT_CONSOLE junit-platform-console-standalone.jar PATHS /usr/share/java)
@@ -152,7 +152,8 @@ if(TARGET selfmotion_spy_jar)
   if(SM_JUNIT_CONSOLE AND Java_FOUND)
     include(UseJava)
     get_target_property(SM_LCM_JAR lcm-java JAR_FILE)
-    add_jar(selfmotion_spy_test SOURCES spy/selfmotion/spy/SceneTest.java
+    add_jar(selfmotion_spy_test SOURCES spy/selfmotion/spy/SceneTest.java spy/selfmotion/spy/MonitorTest.java
+      spy/selfmotion/spy/Feed.java
       INCLUDE_JARS lcm-java selfmotion_lcmtypes_jar selfmotion_spy_jar ${SM_JUNIT_CONSOLE}
       OUTPUT_NAME selfmotion_spy_test)
     add_test(NAME spy_plugin COMMAND ${SM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_spy_plugin.py)

@@ -1,8 +1,10 @@
 #!/usr/bin/env python3
-"""lcm-spy's trajectory plugin without a display: three requests (obstacles;
-an infeasible path; a repair with self-motions) are planned by
-selfmotion-plan's log replay, and the plugin's JUnit test (tests/spy/)
-reads the request log and the replies and checks what it would draw.
+"""lcm-spy's plugins without a display: three requests (obstacles; an
+infeasible path; a repair with self-motions) are planned by
+selfmotion-plan's log replay, and the trajectory plugin's JUnit test
+(tests/spy/) reads the request log and the replies and checks what it would
+draw; the monitor plugin's checks its progress bars and heartbeat table.
+Both feed their channels junk and another version's messages too.
 
 CTest runs it; the build's programs come from sm_build, the Java class
 path and JUnit's console from the environment CTest sets."""
@@ -39,7 +41,8 @@ def main():
         p = subprocess.run([java, "-Djava.awt.headless=true", "-Dselfmotion.spy.requests=" + requests,
                             "-Dselfmotion.spy.replies=" + replies, "-jar", os.environ["SM_JUNIT_CONSOLE"],
                             "-cp", os.environ["SM_SPY_TEST_CLASSPATH"], "--select-class", "selfmotion.spy.SceneTest",
-                            "--fail-if-no-tests", "--disable-banner", "--details=tree"], timeout=300)
+                            "--select-class", "selfmotion.spy.MonitorTest", "--fail-if-no-tests",
+                            "--disable-banner", "--details=tree"], timeout=300)
         return p.returncode
 
 

@@ -1,6 +1,7 @@
 package selfmotion.spy;
 
 import static org.junit.jupiter.api.Assertions.assertEquals;
+import static org.junit.jupiter.api.Assertions.assertFalse;
 import static org.junit.jupiter.api.Assertions.assertNotNull;
 import static org.junit.jupiter.api.Assertions.assertNull;
 import static org.junit.jupiter.api.Assertions.assertTrue;
@@ -24,7 +25,9 @@ import selfmotion.path_request_t;
  * replies selfmotion-plan's log replay planned (tests/test_spy_plugin.py
  * records them: -Dselfmotion.spy.requests and .replies name the logs).
  * Checked against computations of its own: the Bézier path from the
- * request's control points, and pixels counted in a rendered frame.
+ * request's control points, and pixels counted in a rendered frame; and
+ * fed as LCM feeds it, junk and another version's messages among a reply
+ * and the obstacle set it names.
  */
 class SceneTest {
     static final Map<Long, path_request_t> requests = new HashMap<>();
@@ -149,6 +152,45 @@ class SceneTest {
         }
     }
 
+    @Test
+    void repliesShownThroughJunkAndAnotherVersion() throws Exception {
+        joint_trajectory_t m = replyWithObstacles();
+        assertNotNull(m);
+        Bus bus = new Bus(null);
+        TrajectoryView view = new TrajectoryView();
+        Undecodable undecodable = new Undecodable();
+        StatusBar status = new StatusBar(undecodable, bus.undecodable); /* as the plugin's frame has it */
+        bus.listen("SELFMOTION_TRAJECTORY", TrajectoryPlugin.follow(bus, view, undecodable));
+        byte[] otherSet = Feed.otherVersion(Feed.encoded(sets.get(m.obstacles_utime)));
+        Feed.deliver(bus, "SELFMOTION_OBSTACLES", otherSet);
+        Feed.deliver(bus, "SELFMOTION_OBSTACLES", Feed.encoded(sets.get(m.obstacles_utime)));
+        Feed.deliver(bus, "SELFMOTION_PATH", Feed.JUNK);
+        Feed.deliver(bus, "SELFMOTION_TRAJECTORY", Feed.JUNK);
+        Feed.deliver(bus, "SELFMOTION_TRAJECTORY", Feed.otherVersion(Feed.encoded(m)));
+        Feed.deliver(bus, "SELFMOTION_TRAJECTORY", Feed.encoded(m));
+        Scene shown = Feed.onSwing(view::scene);
+        assertNotNull(shown);
+        assertEquals(m.request_id, shown.reply.request_id);
+        assertNotNull(shown.obstacles); /* the good set after the other version's */
+        assertFalse(shown.linksFromRequest); /* the request was junk */
+        assertEquals(2, undecodable.count());
+        assertEquals(2, bus.undecodable.count());
+        String twice = "2 messages did not decode (another version's types?), the first on ";
+        String replyLine = twice + "SELFMOTION_TRAJECTORY: " + Feed.whyNot(joint_trajectory_t::new, Feed.JUNK);
+        String busLine = twice + "SELFMOTION_OBSTACLES: " + Feed.whyNot(obstacle_set_t::new, otherSet);
+        assertEquals(replyLine + "; " + busLine, Feed.onSwing(status::getText));
+        status.close();
+    }
+
+    /** The last reply that names a set with obstacles in it. */
+    static joint_trajectory_t replyWithObstacles() {
+        joint_trajectory_t last = null;
+        for (joint_trajectory_t m : replies)
+            if (m.obstacles_utime != 0 && sets.get(m.obstacles_utime).num_obstacles > 0)
+                last = m;
+        return last;
+    }
+
     static boolean contains(int[] a, int v) {
         for (int x : a)
             if (x == v)
@@ -160,10 +202,7 @@ class SceneTest {
      * against none in a frame with no reply. */
     @Test
     void theViewDrawsArmObstaclesAndPath() throws Exception {
-        joint_trajectory_t withObstacles = null;
-        for (joint_trajectory_t m : replies)
-            if (m.obstacles_utime != 0 && sets.get(m.obstacles_utime).num_obstacles > 0)
-                withObstacles = m;
+        joint_trajectory_t withObstacles = replyWithObstacles();
         assertNotNull(withObstacles);
         Scene s = scene(withObstacles);
         TrajectoryView empty = new TrajectoryView(), view = new TrajectoryView();

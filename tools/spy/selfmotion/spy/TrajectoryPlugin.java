@@ -1,10 +1,12 @@
 package selfmotion.spy;
 
+import java.awt.BorderLayout;
 import java.awt.event.ActionEvent;
 import javax.swing.AbstractAction;
 import javax.swing.Action;
 import javax.swing.JDesktopPane;
 import javax.swing.JInternalFrame;
+import javax.swing.JPanel;
 import javax.swing.SwingUtilities;
 
 import lcm.spy.ChannelData;
@@ -43,14 +45,24 @@ public class TrajectoryPlugin implements SpyPlugin {
         };
     }
 
-    static Scene sceneOf(String channel, joint_trajectory_t m) {
+    static Scene sceneOf(Bus bus, String channel, joint_trajectory_t m) {
         String prefix = Bus.prefixOf(channel, "SELFMOTION_TRAJECTORY");
-        Bus bus = Bus.get();
         return new Scene(m, bus.request(prefix, m.request_id), bus.set(prefix, m.obstacles_utime));
     }
 
-    /** A view in a frame of lcm-spy's plugin window, filling it. */
-    static JInternalFrame openFrame(JDesktopPane desktop, String title, java.awt.Component view) {
+    /** The listener that shows each reply of its channel in view, with the
+     * request and obstacle set the bus heard; a message that does not
+     * decode goes to undecodable. */
+    static Bus.Listener follow(Bus bus, TrajectoryView view, Undecodable undecodable) {
+        return Bus.decoding(joint_trajectory_t::new, undecodable, (channel, m) -> {
+            Scene s = sceneOf(bus, channel, m);
+            SwingUtilities.invokeLater(() -> view.show(s));
+        });
+    }
+
+    /** A view in a frame of lcm-spy's plugin window, filling it; closed
+     * runs when the frame closes. */
+    static JInternalFrame openFrame(JDesktopPane desktop, String title, java.awt.Component view, Runnable closed) {
         JInternalFrame frame = new JInternalFrame(title, true, true, true, true);
         frame.add(view);
         frame.setSize(760, 640);
@@ -61,24 +73,31 @@ public class TrajectoryPlugin implements SpyPlugin {
         } catch (java.beans.PropertyVetoException e) {
             /* keep the size above */
         }
+        frame.addInternalFrameListener(new javax.swing.event.InternalFrameAdapter() {
+            @Override
+            public void internalFrameClosed(javax.swing.event.InternalFrameEvent e) {
+                closed.run();
+            }
+        });
         return frame;
     }
 
     private static void open(JDesktopPane desktop, ChannelData cd) {
+        Bus bus = Bus.get();
         TrajectoryView view = new TrajectoryView();
-        JInternalFrame frame = openFrame(desktop, NAME + ": " + cd.name, view);
+        Undecodable undecodable = new Undecodable();
+        /* a reply drawn without its obstacles may be an obstacle set that did not decode */
+        StatusBar status = new StatusBar(undecodable, bus.undecodable);
+        JPanel framed = new JPanel(new BorderLayout());
+        framed.add(view, BorderLayout.CENTER);
+        framed.add(status, BorderLayout.SOUTH);
         if (cd.last instanceof joint_trajectory_t)
-            view.show(sceneOf(cd.name, (joint_trajectory_t) cd.last));
-        Bus.Listener l = (channel, in) -> {
-            Scene s = sceneOf(channel, new joint_trajectory_t(in));
-            SwingUtilities.invokeLater(() -> view.show(s));
-        };
-        Bus.get().listen(cd.name, l);
-        frame.addInternalFrameListener(new javax.swing.event.InternalFrameAdapter() {
-            @Override
-            public void internalFrameClosed(javax.swing.event.InternalFrameEvent e) {
-                Bus.get().forget(cd.name, l);
-            }
+            view.show(sceneOf(bus, cd.name, (joint_trajectory_t) cd.last));
+        Bus.Listener l = follow(bus, view, undecodable);
+        bus.listen(cd.name, l);
+        openFrame(desktop, NAME + ": " + cd.name, framed, () -> {
+            bus.forget(cd.name, l);
+            status.close();
         });
         view.slider().requestFocusInWindow();
     }

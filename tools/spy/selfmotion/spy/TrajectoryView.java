@@ -88,6 +88,11 @@ final class TrajectoryView extends JPanel {
         return slider;
     }
 
+    /** The reply shown, null before the first (Swing's thread). */
+    Scene scene() {
+        return scene;
+    }
+
     private final class Canvas extends JPanel {
         Canvas() {
             setBackground(Color.WHITE);
