@@ -80,6 +80,65 @@ def through_bezier(name, count):
     return c
 
 
+def theta_g(request, a6, r):
+    """θg(r) of docs/method.md §4 from the sums of q_initial and q_final."""
+    ti, tf = sum(request["q_initial"]), sum(request["q_final"])
+    return ti + (tf - ti) * r ** 3 * (10 - 15 * r + 6 * r * r) + a6 * r ** 3 * (r - 1) ** 3
+
+
+def ik_many(p, theta):
+    """ik over arrays: p of shape (..., 2), theta of shape (...)."""
+    w = p - LINKS[2] * np.stack([np.cos(theta), np.sin(theta)], axis=-1)
+    c2 = (w[..., 0] ** 2 + w[..., 1] ** 2 - LINKS[0] ** 2 - LINKS[1] ** 2) / (2 * LINKS[0] * LINKS[1])
+    q2 = np.arccos(c2)
+    q1 = np.arctan2(w[..., 1], w[..., 0]) - np.arctan2(LINKS[1] * np.sin(q2), LINKS[0] + LINKS[1] * c2)
+    return np.stack([q1, q2, theta - q1 - q2], axis=-1)
+
+
+STEP = 1e-3  # in r: the stencil's truncation (STEP^4 q⁽⁶⁾ / 90) and rounding (1e-15 / STEP^2) both below 1e-9
+
+
+def rates(request, a6, piece, r):
+    """q′ and q″ at r (arrays) on one piece of scipy's spline, continued
+    past its ends, by the five-point central stencils on the IK; with
+    linear timing at T = 1 they are q̇ and q̈."""
+    ref = reference(request["path"]["points"])
+    x0, c = ref.x[piece], ref.c[:, piece, :]
+    at = r[:, None] + STEP * np.array([-2, -1, 0, 1, 2])
+    p = sum(c[k] * (at[..., None] - x0) ** (3 - k) for k in range(4))
+    q = ik_many(p, theta_g(request, a6, at))
+    d = np.remainder(q - q[:, 2:3, :] + math.pi, 2 * math.pi) - math.pi  # each joint's turn from the centre
+    qd = (d[:, 0] - 8 * d[:, 1] + 8 * d[:, 3] - d[:, 4]) / (12 * STEP)
+    qdd = (-d[:, 0] + 16 * d[:, 1] + 16 * d[:, 3] - d[:, 4]) / (12 * STEP ** 2)
+    return qd, qdd
+
+
+def need_at(request, a6, piece, r):
+    """The duration the rates at r need: rates scale as 1/T and 1/T²."""
+    qd, qdd = rates(request, a6, piece, np.atleast_1d(np.asarray(r, dtype=float)))
+    v, a = np.array(request["velocity_limits"]), np.array(request["acceleration_limits"])
+    return np.maximum(np.abs(qd) / v, np.sqrt(np.abs(qdd) / a)).max(axis=1)
+
+
+def dense_need(request, a6, per_piece=3000):
+    """The largest need of a linear-timed plan on a spline path, from each
+    piece sampled at per_piece points (both ends: the knots), every sampled
+    peak within 1e-6 of the highest refined by golden section between its
+    neighbours."""
+    knots = reference(request["path"]["points"]).x
+    best = 0.0
+    for piece in range(len(knots) - 1):
+        r = np.linspace(knots[piece], knots[piece + 1], per_piece)
+        need = need_at(request, a6, piece, r)
+        for k in np.flatnonzero(need >= need.max() * (1 - 1e-6)):
+            lo, hi = r[max(k - 1, 0)], r[min(k + 1, per_piece - 1)]
+            for _ in range(60):
+                a, b = hi - 0.618033988749895 * (hi - lo), lo + 0.618033988749895 * (hi - lo)
+                lo, hi = (lo, b) if need_at(request, a6, piece, a)[0] >= need_at(request, a6, piece, b)[0] else (a, hi)
+            best = max(best, need[k], need_at(request, a6, piece, 0.5 * (lo + hi))[0])
+    return best
+
+
 class Spline(unittest.TestCase):
     def test_samples_are_on_scipys_spline(self):
         """Waypoints unevenly spaced, both timings, swept checks or not: the
@@ -148,11 +207,12 @@ class Spline(unittest.TestCase):
 
     def test_shortest_duration_on_a_spline(self):
         """duration "auto" reads the spline's derivatives, up to the third:
-        within 1e-6 of a dense scan of its rates.  q̈ has a kink at each
-        knot, where the third derivative of P jumps, and its largest value
-        may sit there, which a scan finds only at the knot itself: so the
-        waypoints are evenly spaced on an arc (knots at k / 7), and under
-        linear timing with 20000 samples every knot is a sample."""
+        within 1e-7 (its proof's margin) of the need its rates have, by
+        differences of this test's own IK along scipy's spline (dense_need).
+        q̈ has a kink at each knot, where the third derivative of P jumps,
+        and its largest value may sit there: the waypoints are evenly spaced
+        on an arc, and each piece is differenced on its own polynomial.
+        Measured: 9.6e-8 over."""
         arc = [[50.0 * math.cos(-0.3 + 0.2 * k), 50.0 * math.sin(-0.3 + 0.2 * k)] for k in range(8)]
         start, end = math.atan2(arc[0][1], arc[0][0]) + 1.2, math.atan2(arc[-1][1], arc[-1][0]) + 0.9
         c = {"path": {"kind": "spline", "points": arc}, "q_initial": ik(arc[0], start), "q_final": ik(arc[-1], end),
@@ -161,20 +221,13 @@ class Spline(unittest.TestCase):
         rc, res, err = plan(c)
         self.assertEqual(rc, 0, err)
         self.assertIn("swept_rates", res["check_names"])
-        dense = dict(c, duration=1.0, num_samples=20000, swept_checks=False)
-        for key in ("velocity_limits", "acceleration_limits"):
-            dense.pop(key)
-        rc, scan, err = plan(dense)
-        self.assertEqual(rc, 0, err)
-        need = max(max(abs(s["qd"][j]) / c["velocity_limits"][j],
-                       math.sqrt(abs(s["qdd"][j]) / c["acceleration_limits"][j]))
-                   for s in scan["samples"] for j in range(3))
+        need = dense_need(c, res["a6"])
+        print(f"spline: T {res['duration']:.12g}, dense {need:.12g} ({res['duration'] / need - 1:.3g} over)")
         self.assertGreaterEqual(res["duration"], need)
-        self.assertLess(res["duration"], need * (1 + 1e-6))
+        self.assertLess(res["duration"], need * (1 + 1e-7 + 1e-9))
         rc, slow, _ = plan(dict(c, duration=0.99 * res["duration"]))
         self.assertEqual(rc, 1)
         self.assertTrue(slow["flags"] & (32 | 64))
-
 
 if __name__ == "__main__":
     unittest.main(argv=sys.argv[:1], verbosity=2)

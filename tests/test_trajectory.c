@@ -127,8 +127,55 @@ static void test_rest_to_rest_starts_and_stops_at_rest(void **state)
     sm_json_request_free(&in);
 }
 
-/* The duration a6's motion needs under the request's limits, from a dense
- * sampling of its exact rates at T = 1: rates scale as 1/T and 1/T². */
+/* The most any joint's rates need of the duration (rates scale as 1/T and
+ * 1/T²), its joint and limit. */
+static double rates_need(const sm_request *req, const double qd[3], const double qdd[3], int *joint, unsigned *limit)
+{
+    double need = 0.0;
+    for (int j = 0; j < 3; j++) {
+        double v = req->has_velocity_limits ? fabs(qd[j]) / req->velocity_max[j] : 0.0;
+        double a = req->has_acceleration_limits ? sqrt(fabs(qdd[j]) / req->acceleration_max[j]) : 0.0;
+        if (v > need)
+            need = v, *joint = j, *limit = SM_FLAG_VELOCITY_LIMIT;
+        if (a > need)
+            need = a, *joint = j, *limit = SM_FLAG_ACCEL_LIMIT;
+    }
+    return need;
+}
+
+/* The need at t of the motion at T = 1, by differences of the IK alone. */
+static double need_by_differences(const sm_request *req, double a6, double t, const double near[3], int *joint,
+                                  unsigned *limit)
+{
+    sm_request at = *req;
+    double qd[3], qdd[3];
+    at.duration = 1.0;
+    differences(&at, a6, t, near, 1e-3, qd, qdd);
+    return rates_need(req, qd, qdd, joint, limit);
+}
+
+/* How far the need rises above that at time t between the times lo and
+ * hi, by golden section over differences of the IK: their own error,
+ * smooth in t, cancels in the rise. */
+static double rise_between(const sm_request *req, double a6, double t, double lo, double hi, const double near[3])
+{
+    const double g = 0.5 * (sqrt(5.0) - 1.0);
+    int j;
+    unsigned l;
+    for (int k = 0; k < 60; k++) {
+        double a = hi - g * (hi - lo), b = lo + g * (hi - lo);
+        if (need_by_differences(req, a6, a, near, &j, &l) >= need_by_differences(req, a6, b, near, &j, &l))
+            hi = b;
+        else
+            lo = a;
+    }
+    return need_by_differences(req, a6, 0.5 * (lo + hi), near, &j, &l) - need_by_differences(req, a6, t, near, &j, &l);
+}
+
+/* The duration a6's motion needs under the request's limits: a dense
+ * sampling of its exact rates at T = 1, each sampled peak within 1e-6 of
+ * the highest raised by how far the need rises between its neighbours,
+ * which the sampling alone misses (by up to 5e-8 of it in these cases). */
 static double dense_need(const sm_request *req, double a6, int *joint, unsigned *limit)
 {
     sm_request d = *req;
@@ -139,19 +186,31 @@ static double dense_need(const sm_request *req, double a6, int *joint, unsigned 
     d.has_velocity_limits = d.has_acceleration_limits = 0;
     d.swept_checks = 0;
     assert_true(evaluate(&d, a6, &res) >= SM_OK);
-    double need = 0.0;
-    for (int i = 0; i < res.num_samples; i++)
-        for (int j = 0; j < 3; j++) {
-            double v = req->has_velocity_limits ? fabs(res.samples[i].qd[j]) / req->velocity_max[j] : 0.0;
-            double a = req->has_acceleration_limits ? sqrt(fabs(res.samples[i].qdd[j]) / req->acceleration_max[j]) : 0.0;
-            if (v > need)
-                need = v, *joint = j, *limit = SM_FLAG_VELOCITY_LIMIT;
-            if (a > need)
-                need = a, *joint = j, *limit = SM_FLAG_ACCEL_LIMIT;
-        }
+    static double at[SM_MAX_SAMPLES];
+    static int joints[SM_MAX_SAMPLES];
+    static unsigned limits[SM_MAX_SAMPLES];
+    double need = 0.0, sampled = 0.0;
+    int n = res.num_samples;
+    for (int i = 0; i < n; i++)
+        sampled = fmax(sampled, at[i] = rates_need(req, res.samples[i].qd, res.samples[i].qdd, &joints[i], &limits[i]));
+    for (int i = 0; i < n; i++) {
+        int lo = i > 0 ? i - 1 : i, hi = i + 1 < n ? i + 1 : i;
+        if (at[i] < sampled * (1.0 - 1e-6) || at[i] < at[lo] || at[i] < at[hi])
+            continue;
+        double peak = at[i] + fmax(0.0, rise_between(req, a6, res.samples[i].t, res.samples[lo].t,
+                                                     res.samples[hi].t, res.samples[i].q));
+        if (peak > need)
+            need = peak, *joint = joints[i], *limit = limits[i];
+    }
     sm_result_free(&res);
     return need;
 }
+
+/* How far past dense_need the shortest duration may lie: the search's own
+ * margin over the need it finds (1e-7, docs/timing.md), and 1e-9 for
+ * dense_need's error (the rise by differences moves by some 5e-10 with
+ * their step).  Measured over the six cases below: 9.84e-8 to 1.0005e-7. */
+#define DURATION_MARGIN (1e-7 + 1e-9)
 
 /* At the result's duration, by differences of the IK alone at 4001 times:
  * every joint within its limits (to the differences' accuracy), and one
@@ -178,7 +237,7 @@ static void assert_at_limits(const sm_request *req, const sm_result *res)
 }
 
 /* duration "auto": the shortest T, proven for the whole motion, within
- * 1e-6 of what a dense scan finds; 0.99 T breaks a limit. */
+ * DURATION_MARGIN of what a dense scan finds; 0.99 T breaks a limit. */
 static void test_shortest_duration(void **state)
 {
     (void)state;
@@ -210,9 +269,10 @@ static void test_shortest_duration(void **state)
         int joint = -1;
         unsigned limit = 0;
         double need = dense_need(req, res.a6, &joint, &limit);
-        print_message("%s %s: T %.9g, dense %.9g (joint %d, %s)\n", cases[c].name, sm_timing_name(req->timing),
-                      res.duration, need, joint, limit == SM_FLAG_VELOCITY_LIMIT ? "velocity" : "acceleration");
-        assert_true(res.duration >= need && res.duration <= need * (1 + 1e-6));
+        print_message("%s %s: T %.9g, dense %.9g (%.4g over; joint %d, %s)\n", cases[c].name,
+                      sm_timing_name(req->timing), res.duration, need, res.duration / need - 1.0, joint,
+                      limit == SM_FLAG_VELOCITY_LIMIT ? "velocity" : "acceleration");
+        assert_true(res.duration >= need && res.duration <= need * (1 + DURATION_MARGIN));
         assert_int_equal(res.duration_joint, joint);
         assert_int_equal(res.duration_limit, limit);
         assert_at_limits(req, &res);
@@ -269,8 +329,8 @@ static void test_shortest_duration_hard_cases(void **state)
         int joint;
         unsigned limit;
         double need = dense_need(&req, res.a6, &joint, &limit);
-        print_message("hard case %zu: T %.9g, dense %.9g\n", c, res.duration, need);
-        assert_true(res.duration >= need && res.duration <= need * (1 + 1e-6));
+        print_message("hard case %zu: T %.9g, dense %.9g (%.4g over)\n", c, res.duration, need, res.duration / need - 1.0);
+        assert_true(res.duration >= need && res.duration <= need * (1 + DURATION_MARGIN));
         assert_at_limits(&req, &res);
         sm_result_free(&res);
     }
