@@ -237,6 +237,49 @@ static void test_orientation_path(void **state)
     }
 }
 
+/* The references the plan tests check against hold of themselves:
+ * reference_ik's joints put the flange at the pose, in the signs asked
+ * for, at the arm angle asked for (by reference_arm_angle); and
+ * reference_orientation starts at Ri, ends at Rf, and is a geodesic (its
+ * midpoint, turned by Ri^T and again, is Rf). */
+static void test_references_of_the_plan_tests(void **state)
+{
+    (void)state;
+    srand(28);
+    for (int k = 0; k < 8000; k++) {
+        const sm_srs *arm = arms[k % 2];
+        sm_srs_config gc = random_signs();
+        const int signs[3] = {gc.gc2, gc.gc4, gc.gc6};
+        double q[7], back[7];
+        random_configuration(gc, q);
+        mat4 f[7], again[7];
+        reference_fk(arm, q, f);
+        sm_pose3 target = pose_of(f[6]);
+        double psi = uniform(-SM_PI, SM_PI);
+        assert_true(fabs(reference_ik(arm, &target, psi, signs, back)) <= 1.0);
+        for (int j = 1; j < 7; j += 2)
+            assert_true(back[j] * signs[j / 2] > 0.0);
+        reference_fk(arm, back, again);
+        for (int i = 0; i < 3; i++)
+            for (int j = 0; j < 4; j++)
+                assert_true(fabs(again[6][i][j] - f[6][i][j]) < 1e-12);
+        assert_true(fabs(wrap(reference_arm_angle(arm, back) - psi)) < 1e-10);
+
+        sm_pose3 other = reference_flange(arm, back);
+        sm_mat3 Ri = target.R, Rf = other.R, r0 = reference_orientation(&Ri, &Rf, 0.0),
+                r1 = reference_orientation(&Ri, &Rf, 1.0), mid = reference_orientation(&Ri, &Rf, 0.5), twice;
+        mat3 a, b, m, out;
+        for (int i = 0; i < 3; i++)
+            for (int j = 0; j < 3; j++)
+                a[i][j] = Ri.m[i][j], b[i][j] = mid.m[i][j];
+        mul3(a, b, 1, m);   /* Ri^T mid: half the turn */
+        mul3(b, m, 0, out); /* mid, turned by it again */
+        memcpy(twice.m, out, sizeof out);
+        if (angle_between(&Ri, &Rf) < SM_PI - 1e-3) /* clear of the half turn, where the axis is lost */
+            assert_true(max_diff(&r0, &Ri) < 1e-14 && max_diff(&r1, &Rf) < 1e-12 && max_diff(&twice, &Rf) < 1e-12);
+    }
+}
+
 /* ---- joint limits as arm-angle intervals, against a scan and bisection ---- */
 
 static int inside_limits(const double q[7], const double lo[7], const double hi[7])
@@ -430,6 +473,7 @@ int main(void)
         cmocka_unit_test(test_fk_is_the_dh_product),
         cmocka_unit_test(test_ik_round_trip_every_configuration),
         cmocka_unit_test(test_ik_at_own_arm_angle),
+        cmocka_unit_test(test_references_of_the_plan_tests),
         cmocka_unit_test(test_reach),
         cmocka_unit_test(test_limit_intervals_against_bisection),
         cmocka_unit_test(test_limit_intervals_at_singular_poses),

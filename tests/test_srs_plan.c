@@ -43,12 +43,14 @@ static sm_srs arm_of(const sm_request *req)
 
 /* ---- the independent check ---- */
 
-/* r at sample i: the time scaling written out. */
-static double sample_r(const sm_request *req, int i)
+/* r at tau = t / T: the time scaling written out (docs/method.md §8). */
+static double r_of(const sm_request *req, double tau)
 {
-    double t = (double)i / (req->num_samples - 1);
-    return req->timing == SM_TIMING_LINEAR ? t : t * t * t * (10.0 - 15.0 * t + 6.0 * t * t);
+    return req->timing == SM_TIMING_LINEAR ? tau : tau * tau * tau * (10.0 - 15.0 * tau + 6.0 * tau * tau);
 }
+
+/* r at sample i. */
+static double sample_r(const sm_request *req, int i) { return r_of(req, (double)i / (req->num_samples - 1)); }
 
 /* The path's pose at r; the ends' orientations are kept for the last arm
  * and ends asked about (the reference FK is the checks' costliest part). */
@@ -66,7 +68,16 @@ static sm_pose3 path_pose(const sm_request *req, double r)
         b = reference_flange(&arm, req->srs.q_final);
         memcpy(key, now, sizeof key);
     }
-    return (sm_pose3){sm_orientation_at(&a.R, &b.R, r), bezier3(req->srs.points, req->srs.num_points, r)};
+    return (sm_pose3){reference_orientation(&a.R, &b.R, r), bezier3(req->srs.points, req->srs.num_points, r)};
+}
+
+/* The signs of q2, q4 and q6 of q_initial: the global configuration. */
+static const int *config_of(const sm_request *req)
+{
+    static int gc[3];
+    for (int k = 0; k < 3; k++)
+        gc[k] = remainder(req->srs.q_initial[2 * k + 1], SM_TWO_PI) > 0.0 ? 1 : -1;
+    return gc;
 }
 
 /* What one configuration at a pose breaks: reach, the singular set, the
@@ -80,8 +91,7 @@ static void judge(const sm_request *req, const sm_pose3 *pose, double psi, doubl
 {
     sm_srs arm = arm_of(req);
     double q[7];
-    sm_srs_config gc = sm_srs_config_of(req->srs.q_initial);
-    double c4 = sm_srs_ik(&arm, pose, psi, gc, q);
+    double c4 = reference_ik(&arm, pose, psi, config_of(req), q);
     for (int j = 0; j < 7; j++) {
         q[j] += SM_TWO_PI * nearbyint((prev[j] - q[j]) / SM_TWO_PI);
         prev[j] = q[j];
@@ -323,7 +333,7 @@ static int reference_flagged_at(const sm_request *req, double psi_i, double psi_
     double r = sample_r(req, i), raw[7];
     sm_pose3 pose = path_pose(req, r);
     sm_srs arm = arm_of(req);
-    sm_srs_ik(&arm, &pose, psi_at(psi_i, psi_f, a6, r), sm_srs_config_of(req->srs.q_initial), raw);
+    reference_ik(&arm, &pose, psi_at(psi_i, psi_f, a6, r), config_of(req), raw);
     verdict v;
     verdict_init(&v);
     judge(req, &pose, psi_at(psi_i, psi_f, a6, r), raw, &v);
@@ -439,10 +449,32 @@ static void test_random_problems(void **state)
     assert_true(compared >= ok);
 }
 
+/* Whether check c of pb holds at a6 by the independent check (judge): its
+ * sample, or with swept checks the motion to the next sample at nine
+ * points. */
+static int reference_check_holds(const sm_request *req, const sm_problem *pb, int c, double a6)
+{
+    int steps = pb->swept ? 8 : 0;
+    sm_srs arm = arm_of(req);
+    for (int k = 0; k <= steps; k++) {
+        double r = steps ? pb->r[c] + (pb->r[c + 1] - pb->r[c]) * k / steps : pb->r[c], raw[7];
+        double psi = psi_at(pb->theta_i, pb->theta_f, a6, r);
+        sm_pose3 pose = path_pose(req, r);
+        reference_ik(&arm, &pose, psi, config_of(req), raw);
+        verdict v;
+        verdict_init(&v);
+        judge(req, &pose, psi, raw, &v);
+        if (v.unreachable || v.singular || v.limit || v.collision)
+            return 0;
+    }
+    return 1;
+}
+
 /* The map's proofs for this arm: every check's largest ball holds at
  * points across it, every sample's blocked radius keeps it (or with swept
- * checks its span) flagged; and
- * exact with the map finds what it finds without, swept or not. */
+ * checks its span) flagged, both by the independent check rather than the
+ * planner's per-candidate test, which the proofs are built on; and exact
+ * with the map finds what it finds without, swept or not. */
 static void test_map_proofs(void **state)
 {
     (void)state;
@@ -461,14 +493,19 @@ static void test_map_proofs(void **state)
             for (int c = 0; c < sm_map_check_count(pb); c++) {
                 double rho = pb->swept ? sm_span_radius(pb, c, a6, 50.0) : sm_sample_radius(pb, c, a6, 50.0);
                 for (double u = -1.0; rho > 0.0 && u <= 1.0; u += 0.25, balls++)
-                    assert_true(pb->swept ? sm_span_ball(pb, c, a6 + u * rho, 0.0) : sm_sample_ball(pb, c, a6 + u * rho, 0.0));
+                    if (!reference_check_holds(&req, pb, c, a6 + u * rho))
+                        fail_msg("problem %d: check %d's ball of %.9g about %.12g fails at %.12g", k, c, rho, a6,
+                                 a6 + u * rho);
             }
             for (int i = 0; i < pb->num_samples; i++) { /* the sample flagged, or its span */
                 double rho = fmin(sm_sample_blocked(pb, i, a6), 400.0);
                 for (double u = -1.0; rho > 0.0 && u <= 1.0; u += 0.25, blocked++) {
                     double x = a6 + u * rho * (1.0 - 1e-12);
                     int span = pb->swept && i + 1 < pb->num_samples;
-                    assert_false(sm_sample_ball(pb, i, x, 0.0) && (!span || sm_span_ball(pb, i, x, 0.0)));
+                    if (!reference_flagged_at(&req, pb->theta_i, pb->theta_f, x, i) &&
+                        (!span || reference_check_holds(&req, pb, i, x)))
+                        fail_msg("problem %d: sample %d's blocked radius %.9g about %.12g holds at %.12g", k, i, rho,
+                                 a6, x);
                 }
             }
         }
@@ -499,9 +536,80 @@ static double largest(const double *v, int n)
     return m;
 }
 
-/* qd and qdd against central differences of the samples in time, at the
- * plan's a6 sampled ten times as densely, where the differences' own
- * error (dt^2 times the fourth derivative) is a hundredth. */
+/* A plan's motion as the test computes it: at time t the path's pose and
+ * psi's polynomial at r(t / T), the joints by the reference IK in the
+ * global configuration of q_initial. */
+typedef struct {
+    const sm_request *req;
+    double psi_i, psi_f, a6, duration;
+    int gc[3];
+} motion;
+
+static motion motion_of(const sm_request *req, const sm_result *res)
+{
+    motion m = {req, res->theta_g_initial, res->theta_g_final, res->a6, res->duration, {0}};
+    memcpy(m.gc, config_of(req), sizeof m.gc);
+    return m;
+}
+
+/* The joints at t, each carried to the 2 pi turn nearest near's. */
+static void motion_joints(const motion *m, double t, const double near[7], double q[7])
+{
+    double r = r_of(m->req, t / m->duration);
+    sm_pose3 pose = path_pose(m->req, r);
+    sm_srs arm = arm_of(m->req);
+    reference_ik(&arm, &pose, psi_at(m->psi_i, m->psi_f, m->a6, r), m->gc, q);
+    for (int j = 0; j < 7; j++)
+        q[j] += SM_TWO_PI * nearbyint((near[j] - q[j]) / SM_TWO_PI);
+}
+
+/* The rates at t by central differences of motion_joints at steps h and
+ * h / 2, combined by Richardson extrapolation: the truncation error is
+ * O(h^4), the rounding error that of the IK (about 1e-15 rad) over h and
+ * h^2 times a few. */
+static void motion_rates(const motion *m, double t, const double near[7], double h, double qd[7], double qdd[7])
+{
+    double d1[2][7], d2[2][7], mid[7];
+    motion_joints(m, t, near, mid);
+    for (int k = 0; k < 2; k++) {
+        double dt = h / (1 << k), up[7], dn[7];
+        motion_joints(m, t + dt, mid, up);
+        motion_joints(m, t - dt, mid, dn);
+        for (int j = 0; j < 7; j++) {
+            d1[k][j] = (up[j] - dn[j]) / (2 * dt);
+            d2[k][j] = (up[j] - 2 * mid[j] + dn[j]) / (dt * dt);
+        }
+    }
+    for (int j = 0; j < 7; j++) {
+        qd[j] = (4 * d1[1][j] - d1[0][j]) / 3;
+        qdd[j] = (4 * d2[1][j] - d2[0][j]) / 3;
+    }
+}
+
+/* The largest error of the plan's qd and qdd at its samples against
+ * motion_rates, each relative to 1 plus the largest rate of its kind at
+ * that sample.  At a step of 1e-3 T the differences' own error is some
+ * 1e-9 of that (rounding over h^2; truncation is far less): the rest is
+ * the plan's. */
+static void rate_errors(const sm_request *req, const sm_result *res, double *vel, double *acc)
+{
+    motion m = motion_of(req, res);
+    *vel = *acc = 0.0;
+    for (int i = 0; i < res->num_samples; i++) {
+        const sm_sample *s = &res->samples[i];
+        double qd[7], qdd[7], vmax = largest(s->qd, 7), amax = largest(s->qdd, 7);
+        motion_rates(&m, s->t, s->q, 1e-3 * res->duration, qd, qdd);
+        for (int j = 0; j < 7; j++) {
+            *vel = fmax(*vel, fabs(qd[j] - s->qd[j]) / (1.0 + vmax));
+            *acc = fmax(*acc, fabs(qdd[j] - s->qdd[j]) / (1.0 + amax));
+        }
+    }
+}
+
+/* qd and qdd against differences of the test's own IK along the path at
+ * the plan's timing, at every sample of a plan ten times as dense as the
+ * case's, to 1e-6.  Measured: 1.3e-7 (qd) and 2.2e-7 (qdd) of 1 plus the
+ * largest rate, the plan's own differences' error (a step of 1e-4 in r). */
 static void test_rates_against_differences(void **state)
 {
     (void)state;
@@ -514,17 +622,12 @@ static void test_rates_against_differences(void **state)
     in.req.num_samples = 2001;
     sm_result_free(&res);
     sm_planner_solve(planner, &in.req, &res);
-    const sm_sample *s = res.samples;
-    for (int i = 1; i + 1 < res.num_samples; i++) {
-        double dt = s[i + 1].t - s[i - 1].t, vel = largest(s[i].qd, 7), acc = largest(s[i].qdd, 7);
-        for (int j = 0; j < 7; j++) {
-            double qd = (s[i + 1].q[j] - s[i - 1].q[j]) / dt, qdd = (s[i + 1].qd[j] - s[i - 1].qd[j]) / dt;
-            assert_true(fabs(qd - s[i].qd[j]) < 1e-4 * (1.0 + vel));
-            assert_true(fabs(qdd - s[i].qdd[j]) < 1e-3 * (1.0 + acc));
-        }
-    }
+    double vel, acc;
+    rate_errors(&in.req, &res, &vel, &acc);
+    print_message("rates against the reference's differences: %.2g (qd), %.2g (qdd)\n", vel, acc);
+    assert_true(vel < 1e-6 && acc < 1e-6);
     for (int j = 0; j < 7; j++) /* rest to rest */
-        assert_true(fabs(s[0].qd[j]) < 1e-6 && fabs(s[res.num_samples - 1].qd[j]) < 1e-6);
+        assert_true(fabs(res.samples[0].qd[j]) < 1e-6 && fabs(res.samples[res.num_samples - 1].qd[j]) < 1e-6);
     sm_result_free(&res);
     sm_json_request_free(&in);
 }
@@ -669,29 +772,21 @@ static void test_rate_limits(void **state)
 }
 
 /* The largest ratio of a rate to its limit over samples s, by the rates
- * the plan gives, or (differences) by central differences of q and qd in
- * time; inner: the first and last sample left out (they have no central
- * difference). */
-static double rate_ratio(const sm_sample *s, int n, const double *vmax, const double *amax, int inner,
-                         int differences)
+ * the plan gives. */
+static double rate_ratio(const sm_sample *s, int n, const double *vmax, const double *amax)
 {
     double worst = 0.0;
-    for (int i = inner; i + inner < n; i++)
-        for (int j = 0; j < 7; j++) {
-            double qd = s[i].qd[j], qdd = s[i].qdd[j];
-            if (differences) {
-                double dt = s[i + 1].t - s[i - 1].t;
-                qd = (s[i + 1].q[j] - s[i - 1].q[j]) / dt, qdd = (s[i + 1].qd[j] - s[i - 1].qd[j]) / dt;
-            }
-            worst = fmax(worst, fmax(fabs(qd) / vmax[j], sqrt(fabs(qdd) / amax[j])));
-        }
+    for (int i = 0; i < n; i++)
+        for (int j = 0; j < 7; j++)
+            worst = fmax(worst, fmax(fabs(s[i].qd[j]) / vmax[j], sqrt(fabs(s[i].qdd[j]) / amax[j])));
     return worst;
 }
 
 /* One shortest-duration plan checked: every sample holds; a plan of the
  * same a6 on 4001 samples (instants the estimate did not look at) holds
- * and meets the binding limit to 1e-5, its rates agreeing with
- * differences of its angles; a duration 1e-4 shorter breaks a limit. */
+ * and meets the binding limit to 1e-5, its rates those of differences of
+ * the test's own IK to 1e-6 (measured: at most 1.4e-7 for qd, 3.2e-7 for
+ * qdd); a duration 1e-4 shorter breaks a limit. */
 static void check_shortest(const char *text, const double *vmax, const double *amax)
 {
     sm_json_request in;
@@ -701,18 +796,21 @@ static void check_shortest(const char *text, const double *vmax, const double *a
     assert_true(res.duration_joint >= 0 && res.duration > 0.1);
     assert_true(res.duration_limit == SM_FLAG_VELOCITY_LIMIT || res.duration_limit == SM_FLAG_ACCEL_LIMIT);
     assert_true(res.checks & SM_CHECK_VELOCITY && !(res.checks & SM_CHECK_SWEPT_RATES));
-    assert_true(rate_ratio(res.samples, res.num_samples, vmax, amax, 0, 0) <= 1.0);
+    assert_true(rate_ratio(res.samples, res.num_samples, vmax, amax) <= 1.0);
     in.req.auto_duration = 0;
     in.req.solver = SM_SOLVER_FIXED;
     in.req.a6 = res.a6;
     in.req.duration = res.duration;
     in.req.num_samples = 4001;
     sm_planner_solve(planner, &in.req, &dense);
-    double worst = rate_ratio(dense.samples, dense.num_samples, vmax, amax, 0, 0);
+    double worst = rate_ratio(dense.samples, dense.num_samples, vmax, amax);
     if (!(worst <= 1.0 && worst > 1.0 - 1e-5))
         fail_msg("rates at most %.12g of their limits at the shortest duration %.9g", worst, res.duration);
-    double inner = rate_ratio(dense.samples, dense.num_samples, vmax, amax, 1, 0);
-    assert_true(fabs(rate_ratio(dense.samples, dense.num_samples, vmax, amax, 1, 1) - inner) < 1e-3);
+    double vel, acc;
+    rate_errors(&in.req, &dense, &vel, &acc);
+    print_message("  T %.9g: rates at most %.12g of their limits; against the reference's differences %.2g (qd), "
+                  "%.2g (qdd)\n", res.duration, worst, vel, acc);
+    assert_true(vel < 1e-6 && acc < 1e-6);
     sm_result_free(&dense);
     in.req.duration = res.duration * (1.0 - 1e-4);
     sm_planner_solve(planner, &in.req, &dense);
@@ -904,9 +1002,9 @@ static void test_repair_by_self_motion(void **state)
     sm_planner_solve(planner, &in.req, &res);
     assert_int_equal(res.status, SM_OK);
     assert_true(res.repair == SM_REPAIR_SELF_MOTION && res.num_pre_samples > 0);
-    assert_true(rate_ratio(res.pre_samples, res.num_pre_samples, vmax, amax, 0, 0) <= 1.0);
-    assert_true(rate_ratio(res.samples, res.num_samples, vmax, amax, 0, 0) <= 1.0);
-    assert_true(rate_ratio(res.post_samples, res.num_post_samples, vmax, amax, 0, 0) <= 1.0);
+    assert_true(rate_ratio(res.pre_samples, res.num_pre_samples, vmax, amax) <= 1.0);
+    assert_true(rate_ratio(res.samples, res.num_samples, vmax, amax) <= 1.0);
+    assert_true(rate_ratio(res.post_samples, res.num_post_samples, vmax, amax) <= 1.0);
     sm_result_free(&res);
     in.req.auto_duration = 0;
     in.req.has_velocity_limits = 0;
@@ -963,16 +1061,14 @@ static void test_box_and_hull(void **state)
     assert_int_equal(ra.status, SM_OK);
     assert_int_equal(rb.status, SM_OK);
     assert_true(fabs(ra.a6) > 1.0); /* it had to go around */
-    assert_true(fabs(ra.a6 - rb.a6) < 1e-6);
+    assert_true(fabs(ra.a6 - rb.a6) < 1e-9); /* measured: the same bits */
     sm_srs arm = arm_of(&a.req);
-    double prev[7];
-    memcpy(prev, a.req.srs.q_initial, sizeof prev);
+    motion m = motion_of(&a.req, &ra);
     for (int i = 0; i + 1 < ra.num_samples; i++)
         for (int k = 0; k < 8; k++) {
             double r = sample_r(&a.req, i) + (sample_r(&a.req, i + 1) - sample_r(&a.req, i)) * k / 8.0, q[7];
             sm_pose3 pose = path_pose(&a.req, r);
-            sm_srs_ik(&arm, &pose, psi_at(ra.theta_g_initial, ra.theta_g_final, ra.a6, r),
-                      sm_srs_config_of(a.req.srs.q_initial), q);
+            reference_ik(&arm, &pose, psi_at(ra.theta_g_initial, ra.theta_g_final, ra.a6, r), m.gc, q);
             sm_vec3 pts[5];
             reference_points(&arm, q, pts);
             for (int l = 0; l < 4; l++) {
@@ -985,7 +1081,6 @@ static void test_box_and_hull(void **state)
                 }
             }
         }
-    (void)prev;
     sm_result_free(&ra);
     sm_result_free(&rb);
     sm_json_request_free(&a);

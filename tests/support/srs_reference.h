@@ -137,4 +137,109 @@ static inline double point_segment_distance(sm_vec3 p, sm_vec3 a, sm_vec3 b)
     return dist3(p, (sm_vec3){a.x + t * ab.x, a.y + t * ab.y, a.z + t * ab.z});
 }
 
+/* ---- the inverse kinematics at an arm angle, from docs/seven-joint.md §4 ---- */
+
+typedef double mat3[3][3];
+
+static inline void rotation_of(mat4 t, mat3 r)
+{
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+            r[i][j] = t[i][j];
+}
+
+/* out = a^T b when at, else a b. */
+static inline void mul3(mat3 a, mat3 b, int at, mat3 out)
+{
+    mat3 c;
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) {
+            c[i][j] = 0;
+            for (int k = 0; k < 3; k++)
+                c[i][j] += (at ? a[k][i] : a[i][k]) * b[k][j];
+        }
+    memcpy(out, c, sizeof c);
+}
+
+/* Rodrigues' rotation by angle about the unit axis u: I + sin [u]x + (1 - cos) [u]x^2. */
+static inline void axis_rotation(sm_vec3 u, double angle, mat3 out)
+{
+    double k[3][3] = {{0, -u.z, u.y}, {u.z, 0, -u.x}, {-u.y, u.x, 0}}, s = sin(angle), c = 1.0 - cos(angle);
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) {
+            double k2 = 0;
+            for (int m = 0; m < 3; m++)
+                k2 += k[i][m] * k[m][j];
+            out[i][j] = (i == j) + s * k[i][j] + c * k2;
+        }
+}
+
+/* The rotation of T1 T2 ... Tn at the first n of q. */
+static inline void chain_rotation(const sm_srs *arm, const double *q, int n, mat3 out)
+{
+    double all[7] = {0};
+    mat4 f[7];
+    memcpy(all, q, (size_t)n * sizeof *q);
+    reference_fk(arm, all, f);
+    rotation_of(f[n - 1], out);
+}
+
+/* The joints (each in [-pi, pi]) that put the flange at pose with arm angle
+ * psi, q2, q4 and q6 of the signs gc[0..2]; returns c4 (out of reach past
+ * +-1, the angles then those of c4 clamped).  The cosine-type angles come
+ * from atan2 of both their sine and cosine, which keeps them exact near 0. */
+static inline double reference_ik(const sm_srs *arm, const sm_pose3 *pose, double psi, const int gc[3], double q[7])
+{
+    sm_vec3 w = {pose->p.x - arm->d_wf * pose->R.m[0][2], pose->p.y - arm->d_wf * pose->R.m[1][2],
+                 pose->p.z - arm->d_wf * pose->R.m[2][2]};
+    sm_vec3 x = minus(w, (sm_vec3){0, 0, arm->d_bs});
+    double L = sqrt(dot3(x, x)), rho = hypot(x.x, x.y), se = arm->d_se, ew = arm->d_ew;
+    sm_vec3 u = {x.x / L, x.y / L, x.z / L};
+    double c4 = (L * L - se * se - ew * ew) / (2 * se * ew), cphi = (se * se + L * L - ew * ew) / (2 * se * L);
+    double q4 = gc[1] * acos(fmax(-1.0, fmin(1.0, c4))), phi = acos(fmax(-1.0, fmin(1.0, cphi)));
+    double plane[3] = {rho > 0 ? atan2(x.y, x.x) : 0.0, atan2(rho, x.z) + gc[1] * phi, 0.0};
+    mat3 r03, turn, r34, r47, flange;
+    mat4 t34;
+    chain_rotation(arm, plane, 3, r03);
+    axis_rotation(u, psi, turn);
+    mul3(turn, r03, 0, r03);
+    dh(q4, 0.0, -SM_PI / 2, t34);
+    rotation_of(t34, r34);
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+            flange[i][j] = pose->R.m[i][j];
+    mul3(r03, flange, 1, r47);
+    mul3(r34, r47, 1, r47);
+    double g2 = gc[0], g6 = gc[2];
+    q[0] = atan2(g2 * r03[1][1], g2 * r03[0][1]);
+    q[1] = g2 * atan2(hypot(r03[0][1], r03[1][1]), r03[2][1]);
+    q[2] = atan2(-g2 * r03[2][2], -g2 * r03[2][0]);
+    q[3] = q4;
+    q[4] = atan2(g6 * r47[1][2], g6 * r47[0][2]);
+    q[5] = g6 * atan2(hypot(r47[0][2], r47[1][2]), r47[2][2]);
+    q[6] = atan2(g6 * r47[2][1], -g6 * r47[2][0]);
+    return c4;
+}
+
+/* The orientation path of docs/seven-joint.md §5, Ri Exp(r Log(Ri^T Rf)):
+ * Log's angle by atan2 of the skew part's length and the trace, Exp by
+ * Rodrigues' formula.  The ends' turn must stay clear of pi, where the
+ * skew part no longer gives the axis (the tests' paths turn far less). */
+static inline sm_mat3 reference_orientation(const sm_mat3 *Ri, const sm_mat3 *Rf, double r)
+{
+    mat3 a, b, m, turn, out;
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+            a[i][j] = Ri->m[i][j], b[i][j] = Rf->m[i][j];
+    mul3(a, b, 1, m);
+    sm_vec3 v = {0.5 * (m[2][1] - m[1][2]), 0.5 * (m[0][2] - m[2][0]), 0.5 * (m[1][0] - m[0][1])};
+    double s = sqrt(dot3(v, v)), angle = atan2(s, 0.5 * (m[0][0] + m[1][1] + m[2][2] - 1.0));
+    sm_vec3 u = s > 0 ? (sm_vec3){v.x / s, v.y / s, v.z / s} : (sm_vec3){1, 0, 0};
+    axis_rotation(u, r * angle, turn);
+    mul3(a, turn, 0, out);
+    sm_mat3 R;
+    memcpy(R.m, out, sizeof out);
+    return R;
+}
+
 #endif
