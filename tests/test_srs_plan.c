@@ -845,6 +845,80 @@ static void test_shortest_duration(void **state)
     }
 }
 
+/* The largest ratio of a joint's |qdd| to its limit over the motion, by
+ * second differences of motion_joints on n + 1 evenly spaced instants, at
+ * steps dt and 2 dt combined by Richardson extrapolation (the path and the
+ * timing run on smoothly two steps past each end). */
+static double dense_acceleration_ratio(const motion *m, int n, const double amax[7])
+{
+    double w[5][7] = {{0}}, dt = m->duration / n, worst = 0.0;
+    memcpy(w[4], m->req->srs.q_initial, sizeof w[4]);
+    for (int k = -2; k <= n + 2; k++) { /* w[4] is q at k, w[2] at the centre k - 2 */
+        memmove(w[0], w[1], 4 * sizeof w[0]);
+        motion_joints(m, k * dt, w[3], w[4]);
+        for (int j = 0; k >= 2 && j < 7; j++) {
+            double d1 = (w[3][j] - 2 * w[2][j] + w[1][j]) / (dt * dt);
+            double d2 = (w[4][j] - 2 * w[2][j] + w[0][j]) / (4 * dt * dt);
+            worst = fmax(worst, fabs(4 * d1 - d2) / 3 / amax[j]);
+        }
+    }
+    return worst;
+}
+
+/* A straight path, the flange pointing down, on which the wrist passes
+ * 1.7 mm from the vertical through the shoulder, at 0.45 m above it: there
+ * the arm angle's reference plane turns half a turn within a few
+ * millimetres, and q1 with it.  No joint limits: q1 starts near pi. */
+static void near_singular_request(sm_request *req)
+{
+    static const double amax[7] = {8, 8, 8, 8, 9, 9, 9};
+    static const int gc[3] = {1, 1, 1};
+    sm_request_init(req);
+    sm_request_set_robot(req, SM_ROBOT_IIWA14);
+    sm_srs arm = arm_of(req);
+    sm_pose3 a = {.R = {{{1, 0, 0}, {0, -1, 0}, {0, 0, -1}}}, .p = {-0.29925, 0.0017, 0.684}}, b = a;
+    b.p.x = 0.3;
+    reference_ik(&arm, &a, 0.5, gc, req->srs.q_initial);
+    reference_ik(&arm, &b, 0.9, gc, req->srs.q_final);
+    req->srs.num_points = 2;
+    req->srs.points[0] = a.p;
+    req->srs.points[1] = b.p;
+    req->has_joint_limits = 0;
+    req->num_samples = 11;
+    req->solver = SM_SOLVER_FIXED;
+    req->a6 = 0.0;
+    req->auto_duration = 1;
+    req->has_acceleration_limits = 1;
+    memcpy(req->srs.acceleration_max, amax, sizeof amax);
+}
+
+/* Near a singular pose q1's acceleration is a spike a few of the
+ * estimate's grid instants wide, whose two lobes the grid sees unequally.
+ * At the shortest duration every joint's acceleration, re-sampled on 65537
+ * instants (32 times the grid's density; at twice or four times that the
+ * worst moves by 1e-8), is within its limit to 1e-3.  Not to 1e-6: the
+ * plan's own rates are central differences at a step of 1e-4 in r, which
+ * this spike's curvature puts 4.6e-4 low (measured: 1.00046 of the limit;
+ * 1.0000015 at a step of 1e-5).  Refining only the grid peaks within 2 % of
+ * the highest, in grid order, as the estimate once did, missed the other
+ * lobe: 1.0039. */
+static void test_shortest_duration_near_a_singular_pose(void **state)
+{
+    (void)state;
+    sm_request req;
+    sm_result res;
+    near_singular_request(&req);
+    sm_planner_solve(planner, &req, &res);
+    assert_int_equal(res.status, SM_OK);
+    assert_int_equal(res.duration_limit, SM_FLAG_ACCEL_LIMIT);
+    assert_int_equal(res.duration_joint, 0);
+    motion m = motion_of(&req, &res);
+    double worst = dense_acceleration_ratio(&m, 65536, req.srs.acceleration_max);
+    print_message("near a singular pose: T %.9g s, accelerations at most %.9f of their limits\n", res.duration, worst);
+    assert_true(worst <= 1.0 + 1e-3 && worst >= 1.0 - 1e-3);
+    sm_result_free(&res);
+}
+
 /* A reference case without its limits and its own obstacles, with one
  * sphere in the way and a6 kept to +-a6_max: infeasible as asked (plain),
  * and repaired as the kind says (res, ok); the request in in, its sphere
@@ -1271,6 +1345,7 @@ int main(void)
         cmocka_unit_test(test_random_problems),
         cmocka_unit_test(test_map_proofs),
         cmocka_unit_test(test_shortest_duration),
+        cmocka_unit_test(test_shortest_duration_near_a_singular_pose),
         cmocka_unit_test(test_repair_by_relabelling),
         cmocka_unit_test(test_repair_by_self_motion),
         cmocka_unit_test(test_rates_against_differences),
