@@ -4,9 +4,10 @@
  * limits:
  * - what the map calls feasible (its regions, sampled densely) passes the
  *   per-candidate evaluation and, with swept checks, the independent dense
- *   re-check of tests/dense.h;
- * - a ball proof holds at every a6 of its ball, by the per-candidate test
- *   of that check, and a blocked radius flags its sample throughout;
+ *   re-check of tests/support/dense.h; every region's points re-checked;
+ * - a ball proof holds across its ball and a blocked radius flags its
+ *   sample throughout, by the tests' own IK and distances (not the
+ *   planner's per-candidate test, which the proofs are built on);
  * - exact agrees with the per-candidate search to SM_BOUNDARY_TOL in a6,
  *   and the feasible band interval by interval;
  * - the GA gives the same bits on every run, and an answer the
@@ -197,11 +198,42 @@ static void test_regions_hold(void **state)
     }
     print_message("%d regions, %d points of them re-checked\n", regions, points);
     assert_true(regions >= 50);
+    assert_int_equal(points, 33 * regions); /* 11 points in each of a region's three parts */
+}
+
+/* Whether the arm of req at r, with θg of a6, is as a check requires, by
+ * the tests' own IK and distances (support.h, dense.h): reachable, off the
+ * singular band, every link at least link_radius + clearance from every
+ * obstacle, to within slack (negative: a pose on the bar passes). */
+static int pose_holds(const sm_request *req, double a6, int sigma, double r, double slack)
+{
+    const double near[3] = {0.0, 0.0, 0.0};
+    double q[3];
+    if (!dense_pose(req, a6, sigma, r, near, q) || fabs(sin(q[1])) < SM_SINGULAR_S2)
+        return 0;
+    sm_arm arm = {req->link_length[0], req->link_length[1], req->link_length[2]};
+    return req->num_obstacles == 0 ||
+           arm_clearance(&arm, q, 0.0, req->obstacles, req->num_obstacles) >= req->link_radius + req->clearance + slack;
+}
+
+/* Check c of pb at a6, as pose_holds sees it: its sample, or with swept
+ * checks the motion to the next sample at DENSITY + 1 points. */
+static int check_holds_independently(const sm_request *req, const sm_problem *pb, int c, double a6)
+{
+    int sigma = sm_elbow_branch(req->q_initial), steps = pb->swept ? DENSITY : 0;
+    for (int k = 0; k <= steps; k++) {
+        double r = steps ? pb->r[c] + (pb->r[c + 1] - pb->r[c]) * k / steps : pb->r[c];
+        if (!pose_holds(req, a6, sigma, r, -1e-9))
+            return 0;
+    }
+    return 1;
 }
 
 /* A few a6 of each problem: every check's largest ball (a span's with
- * swept checks, else a sample's), its per-candidate test at points across
- * the ball; every sample's blocked radius, the sample flagged across it. */
+ * swept checks, else a sample's) holds at points across it, and every
+ * sample's blocked radius is flagged across it, both by pose_holds rather
+ * than by the planner's own per-candidate test, which the proofs are
+ * built on. */
 static void test_balls_hold(void **state)
 {
     (void)state;
@@ -215,19 +247,24 @@ static void test_balls_hold(void **state)
         sm_result scratch;
         const sm_problem *pb = sm_planner_problem(planner, &pr.req, &scratch);
         assert_non_null(pb);
+        int sigma = sm_elbow_branch(pr.req.q_initial);
         for (int t = 0; t < 5; t++) {
             double a6 = -200.0 + 400.0 * sm_rng_uniform(&rng);
             for (int c = 0; c < sm_map_check_count(pb); c++) {
                 double rho = pb->swept ? sm_span_radius(pb, c, a6, 50.0) : sm_sample_radius(pb, c, a6, 50.0);
                 for (double u = -1.0; rho > 0.0 && u <= 1.0; u += 0.25) {
-                    assert_true(pb->swept ? sm_span_ball(pb, c, a6 + u * rho, 0.0) : sm_sample_ball(pb, c, a6 + u * rho, 0.0));
+                    if (!check_holds_independently(&pr.req, pb, c, a6 + u * rho))
+                        fail_msg("problem %d: check %d's ball of %.9g about %.12g fails at %.12g", p, c, rho, a6,
+                                 a6 + u * rho);
                     balls++;
                 }
             }
             for (int i = 0; i < pb->num_samples; i++) {
                 double rho = fmin(sm_sample_blocked(pb, i, a6), 400.0);
                 for (double u = -1.0; rho > 0.0 && u <= 1.0; u += 0.25) {
-                    assert_false(sm_sample_ball(pb, i, a6 + u * rho * (1.0 - 1e-12), 0.0));
+                    if (pose_holds(&pr.req, a6 + u * rho * (1.0 - 1e-12), sigma, pb->r[i], 1e-9))
+                        fail_msg("problem %d: sample %d's blocked radius %.9g about %.12g holds at %.12g", p, i, rho,
+                                 a6, a6 + u * rho);
                     blocked++;
                 }
             }
@@ -269,6 +306,7 @@ static void test_shared_cases_agree(void **state)
     (void)state;
     static const char *const cases[] = {"paper-I", "paper-I-obstacles", "paper-II", "paper-II-bad1",
                                         "paper-II-bad2", "every-field", "two-intervals", "both-sides"};
+    int total = 0;
     for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
         sm_json_request in;
         assert_true(load_case(cases[c], &in));
@@ -280,11 +318,16 @@ static void test_shared_cases_agree(void **state)
         for (int i = 0; i < with.num_intervals; i++)
             assert_true(fabs(with.intervals[i].lo - without.intervals[i].lo) <= SM_BOUNDARY_TOL &&
                         fabs(with.intervals[i].hi - without.intervals[i].hi) <= SM_BOUNDARY_TOL);
-        check_regions(&in.req);
+        const sm_map *map = sm_planner_map(planner);
+        int regions = map ? map->num_regions : 0, checked = check_regions(&in.req);
+        assert_int_equal(checked, 33 * regions);
+        assert_true(regions > 0 || !map || with.status != SM_OK); /* a feasible answer's a6 lies in a region */
+        total += regions;
         sm_result_free(&with);
         sm_result_free(&without);
         sm_json_request_free(&in);
     }
+    assert_true(total >= 5);
 }
 
 /* The GA twice on a fresh planner and on one that planned others since:
