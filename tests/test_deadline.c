@@ -75,12 +75,14 @@ static double evaluation_step(const sm_request *slow, double a6)
     return took;
 }
 
-/* Answered within the deadline and one evaluation step: what comes after
- * the deadline is the rest of the evaluation under way (at most 64
- * samples), the answer's own evaluation (the step) and its result.  The
- * median of five runs against the median of five steps, each step right
- * after its run; half a step of room for the first and the last, and for
- * a shared machine's noise, which one run would not survive either way. */
+/* Answered within the deadline and one evaluation step, as the docs say:
+ * after the deadline come the rest of the candidate under way (a search
+ * evaluation looks at the clock every 64 samples, so at most 64 of this
+ * plan's 2001) and the answer's own evaluation, which a step (a whole
+ * fixed plan: set-up, evaluation, result) exceeds.  The median of five
+ * runs against the median of five steps, each step right after its run,
+ * in CPU time, which other load does not stretch.  Measured: 0.82 to
+ * 0.93 of a step past the deadline. */
 static void test_a_slow_plan_is_answered_at_its_deadline(void **state)
 {
     (void)state;
@@ -104,7 +106,7 @@ static void test_a_slow_plan_is_answered_at_its_deadline(void **state)
     print_message("deadline %d ms: answered in %.2f ms of CPU (median of 5), one evaluation step %.2f ms, "
                   "%ld evaluations of the 20000 asked for\n",
                   DEADLINE_MS, 1e3 * took[2], 1e3 * step, res.evaluations);
-    assert_true(took[2] <= 1e-3 * DEADLINE_MS + 1.5 * step);
+    assert_true(took[2] <= 1e-3 * DEADLINE_MS + step);
     assert_true(res.deadline_reached);
     assert_true(res.evaluations > 0 && res.evaluations < 20L * 1000);
     assert_non_null(strstr(res.message, "deadline reached"));
