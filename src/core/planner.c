@@ -5,7 +5,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "sm_internal.h"
 
@@ -44,17 +43,6 @@ void sm_planner_set_progress(sm_planner *pl, sm_progress_fn fn, void *ctx)
 
 void sm_planner_set_time_limit(sm_planner *pl, double seconds) { pl->time_limit = seconds > 0.0 ? seconds : 0.0; }
 
-int sm_deadline_passed(sm_deadline *d)
-{
-    if (!d)
-        return 0;
-    if (!d->passed && d->at > 0.0 && sm_seconds_now() >= d->at)
-        d->passed = 1;
-    if (!d->passed && d->stop && atomic_load_explicit(d->stop, memory_order_relaxed))
-        d->passed = 1;
-    return d->passed;
-}
-
 void sm_planner_share_deadline(sm_planner *to, const sm_planner *from) { to->deadline = from->deadline; }
 void sm_planner_return_deadline(sm_planner *to, sm_planner *from)
 {
@@ -68,7 +56,7 @@ void sm_planner_start_deadline(sm_planner *pl, const sm_request *req)
     double limit = pl->time_limit, asked = 1e-3 * req->deadline_ms;
     if (req->deadline_ms > 0 && (limit == 0.0 || asked < limit))
         limit = asked;
-    pl->deadline = (sm_deadline){limit > 0.0 ? sm_seconds_now() + limit : 0.0, 0, &pl->stop};
+    pl->deadline = sm_deadline_in(limit, &pl->stop);
 }
 
 void sm_planner_stop(sm_planner *pl) { atomic_store(&pl->stop, 1); }
@@ -534,13 +522,6 @@ static sm_status finish(sm_planner *pl, const sm_request *req, double a6, int se
     else if (req->auto_duration && res->status == SM_OK && res->duration > lower * (1.0 + 1e-6) && res->duration > 1e-6)
         duration_loose(res, lower);
     return res->status;
-}
-
-double sm_seconds_now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
 /* The paper's GA, optionally refined by NLopt: returns the chosen a6. */

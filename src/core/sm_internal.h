@@ -7,6 +7,8 @@
 
 #include <selfmotion/selfmotion.h>
 
+#include "deadline.h"
+
 /* ---- bezier.c, theta.c ---- */
 
 /* Bézier curve of degree n = count - 1 at r: position and first two
@@ -124,26 +126,8 @@ void sm_shape3_of(const sm_obstacle3 *o, sm_shape3 *out);
 /* A sphere about the shape: its center and radius. */
 double sm_shape3_bound(const sm_shape3 *o, sm_vec3 *center);
 
-/* ---- the deadline (planner.c) ---- */
+/* ---- the planner's deadline (planner.c; the deadline itself: deadline.h) ---- */
 
-/* When the plan must be answered by (sm_seconds_now's clock; 0: never) and
- * whether that time has come.  From then on every search evaluation
- * (sm_samples_evaluate and sm_trajectory_evaluate without samples or
- * flags) says "every sample flagged" at once.  The answer is pessimistic,
- * so whatever a solver calls feasible was evaluated in full before the
- * deadline; the solvers check it between steps and stop with the best
- * they had. */
-typedef struct {
-    double at;
-    int passed;
-    const atomic_int *stop; /* the planner's sm_planner_stop, or NULL */
-} sm_deadline;
-
-int sm_deadline_passed(sm_deadline *deadline); /* 0 for NULL */
-/* A search evaluation (no samples, no flags) looks at the clock every 64
- * samples too, so that the deadline cuts short the one under way: one
- * evaluation of a long path can take milliseconds. */
-#define SM_DEADLINE_CHECK_DUE(i, samples, flags) (((i) & 63) == 63 && !(samples) && !(flags))
 /* A repair's own planner keeps its caller's deadline (share), and gives
  * back whether it passed (return). */
 void sm_planner_share_deadline(sm_planner *to, const sm_planner *from);
