@@ -1,6 +1,6 @@
 /* The map: what is proven about a6 for one request, built as the solvers ask.
  *
- * θg depends on a6 linearly (θg = b(r) + a6 ψ(r)), so a check proven at one
+ * θg depends on a6 linearly (θg = b(r) + a6 w(r)), so a check proven at one
  * a6 with its bounds widened by how far θg moves within rho holds for every
  * a6 of that ball (sm_sample_ball, sm_span_ball).  A check is a sample, or
  * with swept checks the motion from one sample to the next, both included.
@@ -52,11 +52,11 @@ static int check_ball(const sm_problem *pb, int c, double a6, double rho)
 
 static int check_holds(const sm_problem *pb, int c, double a6) { return check_ball(pb, c, a6, 0.0); }
 
-/* |ψ| at its largest over the check. */
-static double check_psi(const sm_problem *pb, int c)
+/* The a6 weight |w(r)| at its largest over the check. */
+static double check_weight(const sm_problem *pb, int c)
 {
     double a = pb->r[c], b = pb->swept ? pb->r[c + 1] : a;
-    return a <= 0.5 && b >= 0.5 ? 1.0 / 64.0 : fmax(fabs(sm_psi(a)), fabs(sm_psi(b)));
+    return a <= 0.5 && b >= 0.5 ? 1.0 / 64.0 : fmax(fabs(sm_a6_weight(a)), fabs(sm_a6_weight(b)));
 }
 
 /* The largest ball about a6, at most guess, down to SM_BOUNDARY_TOL: its
@@ -68,8 +68,8 @@ static double largest_ball(const sm_problem *pb, int c, double a6, double guess)
 
 static double first_guess(const sm_problem *pb, int c)
 {
-    double psi = check_psi(pb, c), span = pb->map->hi - pb->map->lo;
-    return psi > 0.0 ? fmin(span, FIRST_SWING / psi) : span;
+    double weight = check_weight(pb, c), span = pb->map->hi - pb->map->lo;
+    return weight > 0.0 ? fmin(span, FIRST_SWING / weight) : span;
 }
 
 /* ---- regions ---- */

@@ -30,6 +30,9 @@ double sm_theta_g_arc_length(const sm_theta_poly *p);
 void sm_theta_g_arc_length_derivs(const sm_theta_poly *p, double *f, double *df, double *d2f);
 /* The a6 in [lo, hi] of least arc length (the objective is convex in a6). */
 double sm_theta_g_best_a6(double theta_i, double theta_f, double lo, double hi);
+/* w(r) = r^3 (r - 1)^3, the weight of a6 in θg (and in the arm angle ψ):
+ * θg(r) = b(r) + a6 w(r), so a6 moving by δ moves θg at r by |w(r)| δ. */
+double sm_a6_weight(double r);
 
 /* ---- srs.c: the seven-joint SRS arm (docs/seven-joint.md) ---- */
 
@@ -558,8 +561,8 @@ void sm_sample_solve(const sm_problem *prob, const sm_theta_poly *poly, int i, s
 
 /* ---- balls of a6 (trajectory.c, swept.c; the map's proofs) ----
  *
- * θg(r; a6) = θi + D (10r^3 - 15r^4 + 6r^5) + a6 ψ(r), ψ(r) = r^3 (r - 1)^3:
- * within rho of a6, θg at r moves by |ψ(r)| rho at most.  A ball proof says
+ * θg(r; a6) = θi + D (10r^3 - 15r^4 + 6r^5) + a6 w(r), w(r) = r^3 (r - 1)^3:
+ * within rho of a6, θg at r moves by |w(r)| rho at most.  A ball proof says
  * that a check holds for every a6 of [a6 - rho, a6 + rho]; rho = 0 is the
  * per-candidate test of that check at a6 itself. */
 
@@ -570,7 +573,6 @@ void sm_sample_solve(const sm_problem *prob, const sm_theta_poly *poly, int i, s
 #define SM_BALL_SLACK (1.0 + 1e-9)
 #define SM_BALL_MARGIN 1e-10
 
-double sm_psi(double r);
 /* How far each link's points can move (spread) when θg moves by up to
  * dtheta at the path point p from the pose ws; 0 when the move can leave
  * the reach band. */

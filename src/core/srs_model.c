@@ -648,6 +648,10 @@ static int pose_ball(const sm_problem *pb, const sm_srs_pose *ps, double psi, do
     return !link_hits(sp, &upper) && !link_hits(sp, &fore);
 }
 
+/* |sm_a6_weight(r)|, with the factors rounded in another order: kept, for
+ * the seven-joint map's radii and so exact's answers are those of this
+ * order to the bit (sm_a6_weight's moves srs-elbow-obstacle's exact a6 by
+ * 1.3e-13, within SM_BOUNDARY_TOL). */
 static double phi_of(double r) { return fabs(r * r * r * (r - 1.0) * (r - 1.0) * (r - 1.0)); }
 
 /* How far psi at r moves within rho of a6, with an absolute margin above

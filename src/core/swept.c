@@ -243,7 +243,7 @@ static void span_bounds_of(const motion *m, const pose *a, const pose *b, int ne
     double dev_w = w_dd * h2_8;
     /* A ball's motions differ from this one by dθ in θg at each r at most:
      * |W|^2 by 2 l3 |P| dθ and the last link's points by l3 dθ (sm_pose_spread) */
-    double dtheta = m->ball * max_of(fabs(sm_psi(a->r)), max_of(fabs(sm_psi(b->r)), a->r < 0.5 && b->r > 0.5 ? 1.0 / 64.0 : 0.0));
+    double dtheta = m->ball * max_of(fabs(sm_a6_weight(a->r)), max_of(fabs(sm_a6_weight(b->r)), a->r < 0.5 && b->r > 0.5 ? 1.0 / 64.0 : 0.0));
     double dg = 0.0, move = 0.0, margin = 0.0;
     if (dtheta > 0.0) {
         double p_max = max_of(sqrt(dot(a->p, a->p)), sqrt(dot(b->p, b->p))) + 0.5 * pb->dp_bound * h;
@@ -534,8 +534,8 @@ static int prove_ball(motion *m, int i, const pose *a, const pose *b, double rho
     const sm_problem *pb = m->pb;
     double spread_a[3] = {0.0, 0.0, 0.0}, spread_b[3] = {0.0, 0.0, 0.0};
     m->ball = rho;
-    if (rho > 0.0 && (!sm_pose_spread(pb, &a->ws, a->p, fabs(sm_psi(a->r)) * rho, spread_a) ||
-                      !sm_pose_spread(pb, &b->ws, b->p, fabs(sm_psi(b->r)) * rho, spread_b)))
+    if (rho > 0.0 && (!sm_pose_spread(pb, &a->ws, a->p, fabs(sm_a6_weight(a->r)) * rho, spread_a) ||
+                      !sm_pose_spread(pb, &b->ws, b->p, fabs(sm_a6_weight(b->r)) * rho, spread_b)))
         return 0;
     size_t row = (size_t)i * (size_t)pb->mask_words, bytes = sizeof(uint64_t) * (size_t)pb->mask_words;
     todo t = {1, 0, 0, {{0}}};
@@ -582,17 +582,17 @@ static int planar_span_ball(const sm_problem *pb, int i, double a6, double rho)
  * reach band's edges (2 l3 |P| per radian). */
 static double end_radius(const sm_problem *pb, const pose *s, int i, double rho)
 {
-    double psi = fabs(sm_psi(s->r)), l3 = pb->arm.l3;
-    if (psi == 0.0)
+    double weight = fabs(sm_a6_weight(s->r)), l3 = pb->arm.l3;
+    if (weight == 0.0)
         return rho;
     double band = min_of(s->g - pb->ball_g_lo, pb->ball_g_hi - s->g);
-    rho = min_of(rho, band / (2.0 * l3 * sqrt(dot(s->p, s->p)) * psi));
+    rho = min_of(rho, band / (2.0 * l3 * sqrt(dot(s->p, s->p)) * weight));
     size_t row = (size_t)i * (size_t)pb->mask_words;
     const uint64_t *masks[3] = {pb->near_base, pb->sweep_link2 + row, pb->sweep_link3 + row};
     sm_capsule links[3];
     sm_link_capsules(pb, s->elbow, s->ws.wrist, s->p, links);
     for (int k = 0; k < 3; k++) {
-        double per_a6 = l3 * psi / (k < 2 ? fabs(s->ws.s2) : 1.0);
+        double per_a6 = l3 * weight / (k < 2 ? fabs(s->ws.s2) : 1.0);
         sm_vec2 mid = {0.5 * (links[k].a.x + links[k].b.x), 0.5 * (links[k].a.y + links[k].b.y)};
         for (int w = 0; w < pb->mask_words; w++)
             for (uint64_t bits = masks[k][w]; bits; bits &= bits - 1) {

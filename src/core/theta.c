@@ -144,3 +144,9 @@ double sm_theta_g_best_a6(double theta_i, double theta_f, double lo, double hi)
     }
     return x;
 }
+
+double sm_a6_weight(double r)
+{
+    double u = r * (r - 1.0);
+    return u * u * u;
+}

@@ -93,12 +93,6 @@ static unsigned collision_flags(const sm_problem *pb, int i, const sm_wrist *ws)
     return spread_collision_flags(pb, i, ws, NULL);
 }
 
-double sm_psi(double r)
-{
-    double u = r * (r - 1.0);
-    return u * u * u;
-}
-
 /* 1 / |s2| at its least over wrists whose |W|^2 lies in [g_lo, g_hi] (|c2|
  * is largest at one end). */
 static double inverse_s2_bound(const sm_problem *pb, double g_lo, double g_hi)
@@ -125,7 +119,7 @@ int sm_planar_sample_ball(const sm_problem *pb, int i, double a6, double rho)
     sm_theta_poly poly = sm_theta_g_coeffs(a6, pb->theta_i, pb->theta_f);
     sm_wrist ws = sm_solve_wrist(pb, pb->p[i], sm_theta_g_eval(&poly, pb->r[i], NULL, NULL));
     double spread[3] = {0.0, 0.0, 0.0};
-    if (ws.flags || (rho > 0.0 && !sm_pose_spread(pb, &ws, pb->p[i], fabs(sm_psi(pb->r[i])) * rho, spread)))
+    if (ws.flags || (rho > 0.0 && !sm_pose_spread(pb, &ws, pb->p[i], fabs(sm_a6_weight(pb->r[i])) * rho, spread)))
         return 0;
     return !spread_collision_flags(pb, i, &ws, spread);
 }
@@ -134,19 +128,19 @@ double sm_planar_sample_radius(const sm_problem *pb, int i, double a6, double rh
 {
     sm_theta_poly poly = sm_theta_g_coeffs(a6, pb->theta_i, pb->theta_f);
     sm_wrist ws = sm_solve_wrist(pb, pb->p[i], sm_theta_g_eval(&poly, pb->r[i], NULL, NULL));
-    double psi = fabs(sm_psi(pb->r[i])), l3 = pb->arm.l3, rho = 2.0 * rho_max;
+    double weight = fabs(sm_a6_weight(pb->r[i])), l3 = pb->arm.l3, rho = 2.0 * rho_max;
     if (ws.flags)
         return 0.0;
-    if (psi == 0.0) /* the ends: θg does not depend on a6 */
+    if (weight == 0.0) /* the ends: θg does not depend on a6 */
         return spread_collision_flags(pb, i, &ws, NULL) ? 0.0 : rho_max;
     /* half what the clearances allow (as sm_span_radius), then halvings */
     double g = ws.wrist.x * ws.wrist.x + ws.wrist.y * ws.wrist.y;
-    rho = fmin(rho, fmin(g - pb->ball_g_lo, pb->ball_g_hi - g) / (2.0 * l3 * hypot(pb->p[i].x, pb->p[i].y) * psi));
+    rho = fmin(rho, fmin(g - pb->ball_g_lo, pb->ball_g_hi - g) / (2.0 * l3 * hypot(pb->p[i].x, pb->p[i].y) * weight));
     sm_capsule links[3];
     sm_link_capsules(pb, sm_elbow_point(pb, &ws), ws.wrist, pb->p[i], links);
     for (int k = 0; k < 3; k++) {
         const uint64_t *near = near_mask(pb, i, k);
-        double per_a6 = l3 * psi / (k < 2 ? fabs(ws.s2) : 1.0);
+        double per_a6 = l3 * weight / (k < 2 ? fabs(ws.s2) : 1.0);
         for (int w = 0; w < pb->mask_words; w++)
             for (uint64_t m = near[w]; m; m &= m - 1)
                 rho = fmin(rho, sm_capsule_clearance(&links[k], &pb->obstacles[64 * w + __builtin_ctzll(m)]) / per_a6);
@@ -154,7 +148,7 @@ double sm_planar_sample_radius(const sm_problem *pb, int i, double a6, double rh
     rho *= 0.5;
     for (int tries = 0; tries < 4 && rho >= SM_BOUNDARY_TOL; tries++, rho *= 0.5) {
         double spread[3];
-        if (sm_pose_spread(pb, &ws, pb->p[i], psi * rho, spread) && !spread_collision_flags(pb, i, &ws, spread))
+        if (sm_pose_spread(pb, &ws, pb->p[i], weight * rho, spread) && !spread_collision_flags(pb, i, &ws, spread))
             return rho;
     }
     return 0.0;
@@ -178,7 +172,7 @@ static double collision_depth_lower(const sm_problem *pb, int i, const sm_wrist 
     return depth;
 }
 
-/* A ball of a6 moves sample i by up to |ψ(r_i)| rho in θg, its wrist's
+/* A ball of a6 moves sample i by up to |w(r_i)| rho in θg, its wrist's
  * |W|^2 by 2 l3 |P| per radian: out of the reach band by more than that, it
  * stays out; inside, a collision deeper than the farthest any point of the
  * arm can move (l3 / |s2| per radian, |s2| bounded over the move) stays. */
@@ -186,9 +180,9 @@ double sm_planar_sample_blocked(const sm_problem *pb, int i, double a6)
 {
     sm_theta_poly poly = sm_theta_g_coeffs(a6, pb->theta_i, pb->theta_f);
     sm_wrist ws = sm_solve_wrist(pb, pb->p[i], sm_theta_g_eval(&poly, pb->r[i], NULL, NULL));
-    double psi = fabs(sm_psi(pb->r[i])), l3 = pb->arm.l3;
+    double weight = fabs(sm_a6_weight(pb->r[i])), l3 = pb->arm.l3;
     double g = ws.wrist.x * ws.wrist.x + ws.wrist.y * ws.wrist.y;
-    double per_a6 = SM_BALL_SLACK * 2.0 * l3 * hypot(pb->p[i].x, pb->p[i].y) * psi; /* |W|^2 per unit a6 */
+    double per_a6 = SM_BALL_SLACK * 2.0 * l3 * hypot(pb->p[i].x, pb->p[i].y) * weight; /* |W|^2 per unit a6 */
     double out = fmax(pb->reach_g_lo - g * SM_BALL_SLACK, g - pb->reach_g_hi * SM_BALL_SLACK);
     if (out > 0.0)
         return per_a6 > 0.0 ? out / per_a6 : INFINITY;
@@ -197,13 +191,13 @@ double sm_planar_sample_blocked(const sm_problem *pb, int i, double a6)
     double depth = collision_depth_lower(pb, i, &ws) - SM_BALL_MARGIN * (pb->arm.l1 + pb->arm.l2 + l3);
     if (depth <= 0.0)
         return 0.0;
-    if (psi == 0.0) /* the ends: θg does not depend on a6 */
+    if (weight == 0.0) /* the ends: θg does not depend on a6 */
         return INFINITY;
     /* the move's own reach shrinks |s2|: a few rounds settle the radius */
-    double rho = depth * sqrt(1.0 - fmin(1.0, ws.c2 * ws.c2)) / (SM_BALL_SLACK * l3 * psi);
+    double rho = depth * sqrt(1.0 - fmin(1.0, ws.c2 * ws.c2)) / (SM_BALL_SLACK * l3 * weight);
     for (int round = 0; round < 4; round++) {
         double dg = per_a6 * rho, inv_s = inverse_s2_bound(pb, g - dg, g + dg);
-        double fits = depth / (SM_BALL_SLACK * l3 * psi * inv_s);
+        double fits = depth / (SM_BALL_SLACK * l3 * weight * inv_s);
         if (fits >= rho)
             return rho;
         rho = fits;
