@@ -4,7 +4,7 @@
 # building blocks, and to nothing else.
 add_library(selfmotion STATIC
   deadline.c bezier.c path.c theta.c timing.c kinematics.c srs.c rotation.c collision.c collision3.c rng.c ga.c
-  trajectory.c swept.c srs_model.c srs_request.c srs_repair.c arm.c map.c exact.c refine.c reorient.c repair.c request.c planner.c
+  trajectory.c swept.c planar_problem.c srs_model.c srs_request.c srs_repair.c arm.c map.c exact.c refine.c reorient.c repair.c request.c planner.c
   solve.c)
 target_include_directories(selfmotion PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}> PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -1,8 +1,26 @@
-/* The arm interface's entry points: the solvers, the map and the final
- * plan ask an arm only through these, so that the planar 3R arm and the
- * seven-joint SRS arm share every solver, the map, the deadline and the
- * plan's summary. */
+/* The arm interface: the robot registry (which model plans a robot) and
+ * the entry points through which the solvers, the map and the final plan
+ * ask an arm, so that the planar 3R arm and the seven-joint SRS arm share
+ * every solver, the map, the deadline and the plan's summary. */
 #include "sm_internal.h"
+
+const sm_arm_model *sm_arm_model_of(sm_robot robot)
+{
+    return robot == SM_ROBOT_PLANAR3R ? &SM_PLANAR_MODEL : &SM_SRS_MODEL;
+}
+
+const char *sm_robot_name(sm_robot robot)
+{
+    switch (robot) {
+    case SM_ROBOT_PLANAR3R: return "planar3r";
+    case SM_ROBOT_IIWA14: return "iiwa14";
+    case SM_ROBOT_IIWA7: return "iiwa7";
+    case SM_ROBOT_SRS: return "srs";
+    default: return "unknown";
+    }
+}
+
+int sm_robot_joints(sm_robot robot) { return sm_arm_model_of(robot)->joints; }
 
 int sm_trajectory_evaluate(const sm_problem *pb, double a6, sm_sample *samples, int give_up_after,
                            unsigned *flags)

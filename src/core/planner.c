@@ -11,10 +11,14 @@
 struct sm_planner {
     sm_problem prob;
     int probe_start;
-    void *sample_block; /* every per-sample array of prob, in one allocation */
-    int sample_capacity, mask_capacity, obstacle_capacity;
+    void *sample_block; /* the per-sample arrays of prob and the map, in one allocation */
+    int sample_capacity;
     sm_map map;
-    sm_srs_problem srs; /* a seven-joint arm's part of prob */
+    /* each arm's state, created when a request first names that arm */
+    struct {
+        const sm_arm_model *model;
+        void *state;
+    } arms[SM_ARM_MODELS];
     int map_off; /* the per-candidate route only (the tests' reference) */
     sm_progress_fn progress;
     void *progress_ctx;
@@ -22,7 +26,7 @@ struct sm_planner {
     sm_deadline deadline;
     atomic_int stop; /* sm_planner_stop: set from another thread */
     int was_stopped, deadline_reached;
-    int end_turns[2]; /* sm_planner_set_end_turns: the seven-joint arm's psi_i, psi_f labels */
+    int end_turns[2]; /* sm_planner_set_end_turns: the redundancy's ends, turned */
 };
 
 void sm_planner_set_map(sm_planner *pl, int on) { pl->map_off = !on; }
@@ -96,172 +100,53 @@ void sm_planner_destroy(sm_planner *pl)
     if (!pl)
         return;
     free(pl->sample_block);
-    free(pl->prob.obstacles);
     free(pl->map.regions);
-    sm_srs_problem_free(&pl->srs);
+    for (int k = 0; k < SM_ARM_MODELS && pl->arms[k].model; k++)
+        pl->arms[k].model->destroy(pl->arms[k].state);
     free(pl);
 }
 
-/* The masks' words per sample: one bit per obstacle, at least one word. */
-static int mask_words(int obstacles) { return obstacles > 64 ? (obstacles + 63) / 64 : 1; }
-
-static int reserve(sm_planner *pl, int samples, int obstacles)
+static int reserve(sm_planner *pl, int samples)
 {
     sm_problem *pb = &pl->prob;
-    size_t words = (size_t)mask_words(obstacles);
-    if (samples > pl->sample_capacity || (int)words > pl->mask_capacity) {
-        /* set-up refills every array, so nothing needs carrying over; all
-         * the element types are 8-byte aligned */
-        size_t n = (size_t)(samples > pl->sample_capacity ? samples : pl->sample_capacity);
-        size_t w = words > (size_t)pl->mask_capacity ? words : (size_t)pl->mask_capacity;
-        char *block = malloc(n * (2 * sizeof *pb->r + 3 * sizeof *pb->p + 4 * w * sizeof *pb->near_link2 +
-                                  4 * sizeof *pl->map.radius + 2 * sizeof *pl->map.heap));
-        if (!block)
-            return 0;
-        free(pl->sample_block);
-        pl->sample_block = block;
-        pb->tau = (double *)block;
-        pb->r = pb->tau + n;
-        pb->p = (sm_vec2 *)(pb->r + n);
-        pb->dp = pb->p + n;
-        pb->ddp = pb->dp + n;
-        pb->near_link2 = (uint64_t *)(pb->ddp + n);
-        pb->near_link3 = pb->near_link2 + n * w;
-        pb->sweep_link2 = pb->near_link3 + n * w;
-        pb->sweep_link3 = pb->sweep_link2 + n * w;
-        pl->map.cover_lo = (double *)(pb->sweep_link3 + n * w);
-        pl->map.cover_hi = pl->map.cover_lo + n;
-        pl->map.radius = pl->map.cover_hi + n;
-        pl->map.seed_radius = pl->map.radius + n;
-        pl->map.heap = (int *)(pl->map.seed_radius + n);
-        pl->map.stalled = pl->map.heap + n;
-        pl->sample_capacity = (int)n;
-        pl->mask_capacity = (int)w;
-    }
-    if (obstacles > pl->obstacle_capacity) {
-        sm_collider *c = realloc(pb->obstacles, sizeof *c * (size_t)obstacles);
-        if (!c)
-            return 0;
-        pb->obstacles = c;
-        pl->obstacle_capacity = obstacles;
-    }
+    if (samples <= pl->sample_capacity)
+        return 1;
+    /* set-up refills every array, so nothing needs carrying over; all the
+     * element types are 8-byte aligned */
+    size_t n = (size_t)samples;
+    char *block = malloc(n * (2 * sizeof *pb->r + 4 * sizeof *pl->map.radius + 2 * sizeof *pl->map.heap));
+    if (!block)
+        return 0;
+    free(pl->sample_block);
+    pl->sample_block = block;
+    pb->tau = (double *)block;
+    pb->r = pb->tau + n;
+    pl->map.cover_lo = pb->r + n;
+    pl->map.cover_hi = pl->map.cover_lo + n;
+    pl->map.radius = pl->map.cover_hi + n;
+    pl->map.seed_radius = pl->map.radius + n;
+    pl->map.heap = (int *)(pl->map.seed_radius + n);
+    pl->map.stalled = pl->map.heap + n;
+    pl->sample_capacity = (int)n;
     return 1;
 }
 
-static int within_reach(sm_vec2 from, const sm_collider *c, double reach)
+/* The state of the request's arm, created the first time it is asked. */
+static void *arm_state(sm_planner *pl, const sm_arm_model *model)
 {
-    double dx = c->bound_center.x - from.x, dy = c->bound_center.y - from.y;
-    reach += c->bound_radius;
-    return dx * dx + dy * dy <= reach * reach;
-}
-
-/* The obstacles within reach of the box about the path's samples: the
- * only ones any sample's mask can hold, so that obstacles far from the
- * path cost the masks nothing per sample. */
-static int near_path(const sm_problem *pb, double reach, int *near)
-{
-    double lo_x = INFINITY, lo_y = INFINITY, hi_x = -INFINITY, hi_y = -INFINITY;
-    for (int i = 0; i < pb->num_samples; i++) {
-        lo_x = fmin(lo_x, pb->p[i].x), hi_x = fmax(hi_x, pb->p[i].x);
-        lo_y = fmin(lo_y, pb->p[i].y), hi_y = fmax(hi_y, pb->p[i].y);
+    int k = 0;
+    while (k < SM_ARM_MODELS && pl->arms[k].model && pl->arms[k].model != model)
+        k++;
+    if (k == SM_ARM_MODELS)
+        return NULL;
+    if (!pl->arms[k].model) {
+        void *state = model->create();
+        if (!state)
+            return NULL;
+        pl->arms[k].model = model;
+        pl->arms[k].state = state;
     }
-    int count = 0;
-    for (int j = 0; j < pb->num_obstacles; j++) {
-        const sm_collider *c = &pb->obstacles[j];
-        double dx = fmax(0.0, fmax(lo_x - c->bound_center.x, c->bound_center.x - hi_x));
-        double dy = fmax(0.0, fmax(lo_y - c->bound_center.y, c->bound_center.y - hi_y));
-        double d = reach + c->bound_radius;
-        if (dx * dx + dy * dy <= d * d)
-            near[count++] = j;
-    }
-    return count;
-}
-
-/* Sets in mask the obstacles of the list within reach of from. */
-static void mask_within(const sm_problem *pb, const int *list, int count, sm_vec2 from, double reach,
-                        uint64_t *mask)
-{
-    for (int k = 0; k < count; k++) {
-        int j = list[k];
-        mask[j / 64] |= (uint64_t)within_reach(from, &pb->obstacles[j], reach) << (j % 64);
-    }
-}
-
-/* The a6-independent culling masks of sm_problem; a slack of 1e-9 of the
- * arm's reach keeps them conservative through rounding. */
-static void cull_obstacles(sm_problem *pb)
-{
-    const sm_arm *a = &pb->arm;
-    double slack = 1e-9 * (a->l1 + a->l2 + a->l3), r = pb->capsule_radius + slack;
-    size_t w = (size_t)pb->mask_words, n = (size_t)pb->num_samples;
-    /* a span's mask is its two ends' masks widened by the travel, here
-     * that of the longest span */
-    double span = 0.0;
-    for (size_t i = 0; i + 1 < n; i++)
-        span = fmax(span, pb->r[i + 1] - pb->r[i]);
-    double travel = 0.5 * pb->dp_bound * span;
-    sm_vec2 base = {0.0, 0.0};
-    int all[SM_MAX_OBSTACLES], near[SM_MAX_OBSTACLES];
-    for (int j = 0; j < pb->num_obstacles; j++)
-        all[j] = j;
-    int count = near_path(pb, a->l2 + a->l3 + r + travel, near);
-    memset(pb->near_base, 0, sizeof pb->near_base);
-    uint64_t *masks[4] = {pb->near_link2, pb->near_link3, pb->sweep_link2, pb->sweep_link3};
-    for (int k = 0; k < 4; k++)
-        memset(masks[k], 0, n * w * sizeof *masks[k]);
-    mask_within(pb, all, pb->num_obstacles, base, a->l1 + r, pb->near_base);
-    for (size_t i = 0; i < n; i++) {
-        mask_within(pb, near, count, pb->p[i], a->l2 + a->l3 + r, pb->near_link2 + i * w);
-        mask_within(pb, near, count, pb->p[i], a->l3 + r, pb->near_link3 + i * w);
-        mask_within(pb, near, count, pb->p[i], a->l2 + a->l3 + r + travel, pb->sweep_link2 + i * w);
-        mask_within(pb, near, count, pb->p[i], a->l3 + r + travel, pb->sweep_link3 + i * w);
-    }
-    /* one travel for every span, so each end's is computed once */
-    for (size_t i = 0; i + 1 < n; i++)
-        for (size_t k = 0; k < w; k++) {
-            pb->sweep_link2[i * w + k] |= pb->sweep_link2[(i + 1) * w + k];
-            pb->sweep_link3[i * w + k] |= pb->sweep_link3[(i + 1) * w + k];
-        }
-}
-
-/* The wrist's |W|^2 where |s2| = SM_SINGULAR_S2 on either side. */
-static void reach_band(sm_problem *pb)
-{
-    double l1 = pb->arm.l1, l2 = pb->arm.l2, c2 = sqrt(1.0 - SM_SINGULAR_S2 * SM_SINGULAR_S2);
-    pb->reach_g_lo = l1 * l1 + l2 * l2 - 2.0 * l1 * l2 * c2;
-    pb->reach_g_hi = l1 * l1 + l2 * l2 + 2.0 * l1 * l2 * c2;
-    double eps = 1e-12 * (l1 + l2) * (l1 + l2);
-    pb->ball_g_lo = pb->reach_g_lo * SM_BALL_SLACK + eps;
-    pb->ball_g_hi = pb->reach_g_hi / SM_BALL_SLACK - eps;
-}
-
-/* The planar arm's part of the problem: its path sampled, its obstacles
- * culled per link. */
-static void planar_setup(sm_planner *pl, const sm_request *req)
-{
-    sm_problem *pb = &pl->prob;
-    pb->arm.l1 = req->link_length[0];
-    pb->arm.l2 = req->link_length[1];
-    pb->arm.l3 = req->link_length[2];
-    pb->sigma = sm_elbow_branch(req->q_initial);
-    pb->theta_i = req->q_initial[0] + req->q_initial[1] + req->q_initial[2];
-    pb->theta_f = req->q_final[0] + req->q_final[1] + req->q_final[2];
-    memcpy(pb->q_initial, req->q_initial, sizeof pb->q_initial);
-    pb->capsule_radius = req->link_radius + req->clearance;
-    memcpy(pb->joint_min, req->joint_min, sizeof pb->joint_min);
-    memcpy(pb->joint_max, req->joint_max, sizeof pb->joint_max);
-    memcpy(pb->velocity_max, req->velocity_max, sizeof pb->velocity_max);
-    memcpy(pb->acceleration_max, req->acceleration_max, sizeof pb->acceleration_max);
-    sm_path_init(&pb->path, req);
-    sm_path_bounds(&pb->path, &pb->dp_bound, &pb->dddp_bound, &pb->d4p_bound);
-    reach_band(pb);
-    for (int i = 0; i < req->num_samples; i++)
-        sm_path_eval(&pb->path, pb->r[i], &pb->p[i], &pb->dp[i], &pb->ddp[i]);
-    pb->num_obstacles = req->num_obstacles;
-    pb->mask_words = mask_words(req->num_obstacles);
-    for (int j = 0; j < req->num_obstacles; j++)
-        sm_collider_init(&pb->obstacles[j], &req->obstacles[j]);
-    cull_obstacles(pb);
+    return pl->arms[k].state;
 }
 
 /* Everything that does not depend on a6: the path is sampled once. */
@@ -271,14 +156,13 @@ static sm_status setup(sm_planner *pl, const sm_request *req, sm_result *res)
     res->status = sm_request_validate(req, res->message, sizeof res->message);
     if (res->status != SM_OK)
         return res->status;
-    if (!reserve(pl, req->num_samples, req->num_obstacles)) {
+    sm_problem *pb = &pl->prob;
+    pb->model = sm_arm_model_of(req->robot);
+    void *state = arm_state(pl, pb->model);
+    if (!state || !reserve(pl, req->num_samples)) {
         snprintf(res->message, sizeof res->message, "out of memory");
         return res->status = SM_INTERNAL;
     }
-    sm_problem *pb = &pl->prob;
-    int planar = req->robot == SM_ROBOT_PLANAR3R;
-    pb->model = planar ? &SM_PLANAR_MODEL : &SM_SRS_MODEL;
-    pb->srs = planar ? NULL : &pl->srs;
     pb->duration = req->auto_duration ? 1.0 : req->duration;
     pb->timing = req->timing;
     pb->rates_proven = 0;
@@ -299,16 +183,13 @@ static sm_status setup(sm_planner *pl, const sm_request *req, sm_result *res)
     pb->probe_start = &pl->probe_start;
     pb->deadline = &pl->deadline;
     pb->map = NULL;
-    pb->num_obstacles = 0;
-    if (planar) {
-        planar_setup(pl, req);
-    } else if (!sm_srs_setup(pb, &pl->srs, req)) {
+    if (!pb->model->setup(pb, state, req)) {
         snprintf(res->message, sizeof res->message, "out of memory");
         return res->status = SM_INTERNAL;
-    } else {
-        pb->theta_i += SM_TWO_PI * pl->end_turns[0];
-        pb->theta_f += SM_TWO_PI * pl->end_turns[1];
     }
+    for (int end = 0; end < 2; end++) /* a repair's segment, ending on other labels */
+        if (pl->end_turns[end])
+            *(end ? &pb->theta_f : &pb->theta_i) += SM_TWO_PI * pl->end_turns[end];
     if (!pl->map_off && sm_map_reset(&pl->map, pb, req->ga.a6_min, req->ga.a6_max, req->scan_resolution))
         pb->map = &pl->map;
     return SM_OK;
@@ -320,9 +201,9 @@ const sm_problem *sm_planner_problem(sm_planner *pl, const sm_request *req, sm_r
 }
 
 /* A candidate the map proves feasible costs no evaluation; one found
- * feasible otherwise grows the map about it.  With the map, or for the
- * seven-joint arm, an infeasible candidate is ranked by its flagged
- * samples alone, a fraction of the cost of checking the motion between
+ * feasible otherwise grows the map about it.  With the map, or for an arm
+ * that asks for it (samples_first), an infeasible candidate is ranked by
+ * its flagged samples alone, a fraction of the cost of checking the motion between
  * them too, which only a candidate whose samples are all clear needs. */
 static void a6_cost(void *ctx, const double *a6, const sm_cost *bar, sm_cost *cost)
 {
@@ -332,21 +213,12 @@ static void a6_cost(void *ctx, const double *a6, const sm_cost *bar, sm_cost *co
     cost->violations = 0;
     if (give_up_after < 0 || sm_map_count(pb, a6[0], &cost->violations))
         return;
-    if ((pb->map || pb->srs) && pb->swept)
+    if ((pb->map || pb->model->samples_first) && pb->swept)
         cost->violations = sm_samples_evaluate(pb, a6[0], NULL, give_up_after, NULL);
     if (cost->violations == 0)
         cost->violations = sm_trajectory_evaluate(pb, a6[0], NULL, give_up_after, NULL);
     if (cost->violations == 0)
         sm_map_note_feasible(pb, a6[0]);
-}
-
-sm_goal_match sm_goal_of(int sigma, const double q_end[3], const double q_final[3], int turns[3])
-{
-    for (int j = 0; j < 3; j++) /* |q| <= 1e3 after validation, so this fits */
-        turns[j] = (int)nearbyint((q_end[j] - q_final[j]) / SM_TWO_PI);
-    if (sm_elbow_branch(q_final) != sigma)
-        return SM_GOAL_OTHER_BRANCH;
-    return (turns[0] || turns[1] || turns[2]) ? SM_GOAL_WRAPPED : SM_GOAL_REACHED;
 }
 
 static void describe_flags(const sm_result *res, char *buf, size_t len)
@@ -365,21 +237,6 @@ static void describe_flags(const sm_result *res, char *buf, size_t len)
              res->samples[last].r);
 }
 
-/* A seven-joint plan keeps q_initial's global configuration, q_final's too
- * (validated), so it ends on q_final or on the same pose with other labels,
- * up to what pose_tolerance lets FK(q_final) differ from the path's end;
- * anything further (0.05 rad) is not q_final. */
-sm_goal_match sm_srs_goal_of(const double q_end[7], const double q_final[7], int turns[7])
-{
-    int wrapped = 0, other = 0;
-    for (int j = 0; j < 7; j++) {
-        turns[j] = (int)nearbyint((q_end[j] - q_final[j]) / SM_TWO_PI);
-        wrapped |= turns[j] != 0;
-        other |= !(fabs(q_end[j] - q_final[j] - SM_TWO_PI * turns[j]) <= 0.05);
-    }
-    return other ? SM_GOAL_OTHER_BRANCH : wrapped ? SM_GOAL_WRAPPED : SM_GOAL_REACHED;
-}
-
 static void describe_turns(const int *turns, int n, char *buf, size_t len)
 {
     size_t used = 0;
@@ -391,8 +248,7 @@ static void summarise(const sm_problem *pb, const sm_request *req, int searched,
 {
     int turns[SM_MAX_JOINTS];
     char detail[256];
-    res->goal = pb->srs ? sm_srs_goal_of(res->q_final, req->srs.q_final, turns)
-                        : sm_goal_of(pb->sigma, res->q_final, req->q_final, turns);
+    res->goal = pb->model->goal(pb, req, res->q_final, turns);
     if (res->violations) {
         describe_flags(res, detail, sizeof detail);
         res->status = SM_INFEASIBLE;
@@ -408,18 +264,9 @@ static void summarise(const sm_problem *pb, const sm_request *req, int searched,
         else
             snprintf(res->message, sizeof res->message, "a6 = %.9g is infeasible: %s", res->a6,
                      detail);
-    } else if (res->goal == SM_GOAL_OTHER_BRANCH && pb->srs) {
-        res->status = SM_INFEASIBLE;
-        snprintf(res->message, sizeof res->message,
-                 "q_final: not reached: the plan ends at q = (%.6g, %.6g, %.6g, %.6g, %.6g, %.6g, %.6g), more than "
-                 "0.05 rad from it in some joint", res->q_final[0], res->q_final[1], res->q_final[2], res->q_final[3],
-                 res->q_final[4], res->q_final[5], res->q_final[6]);
     } else if (res->goal == SM_GOAL_OTHER_BRANCH) {
         res->status = SM_INFEASIBLE;
-        snprintf(res->message, sizeof res->message,
-                 "q_final: on the other elbow branch (sign of sin q2) from q_initial; the path keeps "
-                 "the start's branch and ends at q = (%.6g, %.6g, %.6g)",
-                 res->q_final[0], res->q_final[1], res->q_final[2]);
+        pb->model->goal_missed(res, res->message, sizeof res->message);
     } else if (res->goal == SM_GOAL_WRAPPED) {
         res->status = SM_OK;
         char which[64];
@@ -480,7 +327,7 @@ static unsigned checks_of(const sm_problem *pb)
     return SM_CHECK_SAMPLES | (pb->has_joint_limits ? SM_CHECK_JOINT_LIMITS : 0u) |
            (pb->swept ? SM_CHECK_SWEPT : 0u) | (pb->has_velocity_limits ? SM_CHECK_VELOCITY : 0u) |
            (pb->has_acceleration_limits ? SM_CHECK_ACCELERATION : 0u) |
-           (rates && !pb->srs && (pb->swept || pb->rates_proven) ? SM_CHECK_SWEPT_RATES : 0u);
+           (rates && pb->model->proves_rates && (pb->swept || pb->rates_proven) ? SM_CHECK_SWEPT_RATES : 0u);
 }
 
 static sm_status finish(sm_planner *pl, const sm_request *req, double a6, int searched,
@@ -588,19 +435,14 @@ static sm_status search(sm_planner *pl, const sm_request *req, double *a6, long 
     return SM_OK;
 }
 
-/* A seven-joint search on the limits' psi intervals can miss a joint that
- * passes +-pi, and so its limits, between two checked poses; the plan's
- * unwrapped angles then flag it.  When the search's own test passed what
- * the plan flags, the search runs once more checking the unwrapped angles
- * as well (the intervals first, a quick no), without the map, whose
- * proofs do not cover them. */
-static int search_again_on_angles(sm_planner *pl, const sm_request *req, double a6, sm_result *res)
+/* When the arm finds that the plan's search tested less than the plan
+ * itself (recheck), the search runs once more, as the arm has set it to,
+ * without the map, whose proofs do not cover what the arm added. */
+static int search_again(sm_planner *pl, const sm_request *req, double a6, sm_result *res)
 {
     sm_problem *pb = &pl->prob;
-    if (!pb->srs || !pb->srs->limits_by_intervals || pb->srs->limits_unwrapped || req->solver == SM_SOLVER_FIXED ||
-        !(res->flags & SM_FLAG_JOINT_LIMIT) || sm_trajectory_evaluate(pb, a6, NULL, 0, NULL) != 0)
+    if (!pb->model->recheck || req->solver == SM_SOLVER_FIXED || !pb->model->recheck(pb, a6, res))
         return 0;
-    pb->srs->limits_unwrapped = 1;
     pb->map = NULL;
     pl->probe_start = 0;
     sm_result_free(res);
@@ -620,7 +462,7 @@ sm_status sm_planner_solve_plain(sm_planner *pl, const sm_request *req, sm_resul
             return res->status = SM_INTERNAL;
         }
         finish(pl, req, a6, req->solver != SM_SOLVER_FIXED, res);
-    } while (search_again_on_angles(pl, req, a6, res));
+    } while (search_again(pl, req, a6, res));
     res->solver = req->solver;
     res->evaluations = evaluations;
     if (req->feasible_intervals)

@@ -83,19 +83,6 @@ void sm_request_init(sm_request *req)
     req->ga.seed = 0;
 }
 
-const char *sm_robot_name(sm_robot robot)
-{
-    switch (robot) {
-    case SM_ROBOT_PLANAR3R: return "planar3r";
-    case SM_ROBOT_IIWA14: return "iiwa14";
-    case SM_ROBOT_IIWA7: return "iiwa7";
-    case SM_ROBOT_SRS: return "srs";
-    default: return "unknown";
-    }
-}
-
-int sm_robot_joints(sm_robot robot) { return robot == SM_ROBOT_PLANAR3R ? 3 : 7; }
-
 /* The default link radii and the iiwa's joint limits in degrees
  * (docs/seven-joint.md §2, §6). */
 static const double srs_link_radius[4] = {0.10, 0.10, 0.09, 0.07};

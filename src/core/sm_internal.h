@@ -382,13 +382,21 @@ typedef struct {
 
 /* ---- the arm model (arm.c) ----
  *
- * What is particular to an arm, behind one interface: the solvers (ga.c's
- * cost, refine.c, exact.c, the band), the deadline and the final plan read
- * an arm only through these, the problem's samples (tau, r) and its
+ * What is particular to an arm, behind one interface, as LCM's providers
+ * are: a const table of operations with designated initialisers, its
+ * per-request state opaque to the rest.  The planner, the solvers (ga.c's
+ * cost, refine.c, exact.c, the band), the map, the deadline and the final
+ * plan read an arm only through it, the problem's samples (tau, r) and its
  * redundancy's ends (theta_i, theta_f: θg's, or the arm angle's). */
 struct sm_arm_model {
+    const char *name;       /* the arm's family: "planar", "srs" */
     const char *redundancy; /* "theta_g" or "psi", as the JSON names it */
     int joints;
+    /* The arm's state across requests (one per planner), and its part of
+     * the problem for one request: 0 when out of memory. */
+    void *(*create)(void);
+    void (*destroy)(void *state);
+    int (*setup)(sm_problem *prob, void *state, const sm_request *req);
     /* sm_trajectory_evaluate for this arm, with the motion between the
      * samples checked when swept is non-zero. */
     int (*evaluate)(const sm_problem *prob, double a6, sm_sample *samples, int give_up_after, unsigned *flags,
@@ -410,10 +418,36 @@ struct sm_arm_model {
      * duration is the arm's own estimate. */
     int (*shortest_duration)(const sm_problem *prob, double a6, double *duration, double *lower, int *joint,
                              unsigned *limit);
-    int proves_rates;
+    /* How the plan's last joints q_end meet the request's goal (turns: the
+     * 2 pi turns of each joint from it), and what to say when they miss
+     * it (SM_GOAL_OTHER_BRANCH). */
+    sm_goal_match (*goal)(const sm_problem *prob, const sm_request *req, const double *q_end, int *turns);
+    void (*goal_missed)(const sm_result *res, char *buf, size_t len);
+    /* After a search's plan res at a6: 1 when the search tested less than
+     * the plan flags, the problem now set to test it too, so that the
+     * search runs again (without the map).  NULL: never. */
+    int (*recheck)(sm_problem *prob, double a6, const sm_result *res);
+    int proves_rates;  /* the rates between samples are proven, not estimated */
+    int samples_first; /* a candidate's samples are checked before its spans, even without the map */
 };
 
+/* The arm models a planner can hold at once, and the one of a robot. */
+#define SM_ARM_MODELS 2
 extern const sm_arm_model SM_PLANAR_MODEL, SM_SRS_MODEL;
+const sm_arm_model *sm_arm_model_of(sm_robot robot);
+
+/* The planar arm's state and set-up (planar_problem.c), its goal. */
+void *sm_planar_create(void);
+void sm_planar_destroy(void *state);
+int sm_planar_setup(sm_problem *prob, void *state, const sm_request *req);
+sm_goal_match sm_planar_goal(const sm_problem *prob, const sm_request *req, const double *q_end, int *turns);
+void sm_planar_goal_missed(const sm_result *res, char *buf, size_t len);
+/* How a plan ending at q_end on elbow branch sigma compares with q_final;
+ * turns gets q_end - q_final in whole turns (planar_problem.c). */
+sm_goal_match sm_goal_of(int sigma, const double q_end[3], const double q_final[3], int turns[3]);
+/* The same for a seven-joint arm, which keeps its global configuration
+ * (srs_model.c). */
+sm_goal_match sm_srs_goal_of(const double q_end[7], const double q_final[7], int turns[7]);
 
 /* The planar arm's evaluations (trajectory.c, swept.c), behind its model. */
 int sm_planar_samples_evaluate(const sm_problem *prob, double a6, sm_sample *samples, int give_up_after,
@@ -720,10 +754,10 @@ sm_status sm_planner_solve_plain(sm_planner *planner, const sm_request *req, sm_
 /* Validates req and sets up the planner's problem for it (NULL, with
  * res->message, when invalid): for tools that probe a6 directly. */
 const sm_problem *sm_planner_problem(sm_planner *planner, const sm_request *req, sm_result *res);
-/* A seven-joint arm's arm angle at the path's start and end, from
- * q_initial and q_final, is taken in (-pi, pi]; these whole turns are added
- * to them in every later plan of the planner (repair's relabelling and
- * self-motions) until set back to 0. */
+/* The redundancy's ends (a seven-joint arm's arm angle, taken in (-pi, pi]
+ * from q_initial and q_final) get these whole turns added in every later
+ * plan of the planner (repair's relabelling and self-motions) until set
+ * back to 0. */
 void sm_planner_set_end_turns(sm_planner *planner, int at_start, int at_goal);
 /* Whether solves use the map (the default) or the per-candidate route
  * alone, the tests' reference. */
@@ -734,11 +768,6 @@ const sm_map *sm_planner_map(const sm_planner *planner);
 const sm_problem *sm_planner_last_problem(const sm_planner *planner);
 /* The progress callback set on the planner (NULL for none). */
 void sm_planner_progress(const sm_planner *planner, sm_progress_fn *fn, void **ctx);
-/* How a plan ending at q_end on elbow branch sigma compares with q_final;
- * turns gets q_end - q_final in whole turns. */
-sm_goal_match sm_goal_of(int sigma, const double q_end[3], const double q_final[3], int turns[3]);
-/* The same for a seven-joint arm (its global configuration is kept). */
-sm_goal_match sm_srs_goal_of(const double q_end[7], const double q_final[7], int turns[7]);
 
 /* ---- reorient.c ---- */
 

@@ -19,6 +19,7 @@
  * distance from its chord is largest at the middle; the factor two is a
  * margin for the rest.  That is a close check, not the planar arm's proof. */
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -914,6 +915,88 @@ static int srs_shortest_duration(const sm_problem *pb, double a6, double *durati
     return 0;
 }
 
-const sm_arm_model SM_SRS_MODEL = {"psi", 7, srs_evaluate, srs_violation, srs_sample_violation, srs_sample_ball,
-                                   srs_span_ball, srs_sample_radius, srs_span_radius, srs_sample_blocked,
-                                   srs_map_applies, srs_shortest_duration, 0};
+/* ---- the model's remaining slots ---- */
+
+static void *srs_create(void) { return calloc(1, sizeof(sm_srs_problem)); }
+
+static void srs_destroy(void *state)
+{
+    if (!state)
+        return;
+    sm_srs_problem_free(state);
+    free(state);
+}
+
+static int srs_setup(sm_problem *pb, void *state, const sm_request *req)
+{
+    pb->srs = state;
+    return sm_srs_setup(pb, state, req);
+}
+
+/* A seven-joint plan keeps q_initial's global configuration, q_final's too
+ * (validated), so it ends on q_final or on the same pose with other labels,
+ * up to what pose_tolerance lets FK(q_final) differ from the path's end;
+ * anything further (0.05 rad) is not q_final. */
+sm_goal_match sm_srs_goal_of(const double q_end[7], const double q_final[7], int turns[7])
+{
+    int wrapped = 0, other = 0;
+    for (int j = 0; j < 7; j++) {
+        turns[j] = (int)nearbyint((q_end[j] - q_final[j]) / SM_TWO_PI);
+        wrapped |= turns[j] != 0;
+        other |= !(fabs(q_end[j] - q_final[j] - SM_TWO_PI * turns[j]) <= 0.05);
+    }
+    return other ? SM_GOAL_OTHER_BRANCH : wrapped ? SM_GOAL_WRAPPED : SM_GOAL_REACHED;
+}
+
+static sm_goal_match srs_goal(const sm_problem *pb, const sm_request *req, const double *q_end, int *turns)
+{
+    (void)pb;
+    return sm_srs_goal_of(q_end, req->srs.q_final, turns);
+}
+
+static void srs_goal_missed(const sm_result *res, char *buf, size_t len)
+{
+    const double *q = res->q_final;
+    snprintf(buf, len,
+             "q_final: not reached: the plan ends at q = (%.6g, %.6g, %.6g, %.6g, %.6g, %.6g, %.6g), more than "
+             "0.05 rad from it in some joint", q[0], q[1], q[2], q[3], q[4], q[5], q[6]);
+}
+
+/* A search on the limits' psi intervals can miss a joint that passes +-pi,
+ * and so its limits, between two checked poses; the plan's unwrapped
+ * angles then flag it.  When the search's own test passed what the plan
+ * flags, the search is to run again checking the unwrapped angles as well
+ * (the intervals first, a quick no). */
+static int srs_recheck(sm_problem *pb, double a6, const sm_result *res)
+{
+    sm_srs_problem *sp = pb->srs;
+    if (!sp->limits_by_intervals || sp->limits_unwrapped || !(res->flags & SM_FLAG_JOINT_LIMIT) ||
+        srs_evaluate(pb, a6, NULL, 0, NULL, pb->swept) != 0)
+        return 0;
+    sp->limits_unwrapped = 1;
+    return 1;
+}
+
+const sm_arm_model SM_SRS_MODEL = {
+    .name = "srs",
+    .redundancy = "psi",
+    .joints = 7,
+    .create = srs_create,
+    .destroy = srs_destroy,
+    .setup = srs_setup,
+    .evaluate = srs_evaluate,
+    .violation = srs_violation,
+    .sample_violation = srs_sample_violation,
+    .sample_ball = srs_sample_ball,
+    .span_ball = srs_span_ball,
+    .sample_radius = srs_sample_radius,
+    .span_radius = srs_span_radius,
+    .sample_blocked = srs_sample_blocked,
+    .map_applies = srs_map_applies,
+    .shortest_duration = srs_shortest_duration,
+    .goal = srs_goal,
+    .goal_missed = srs_goal_missed,
+    .recheck = srs_recheck,
+    .proves_rates = 0,
+    .samples_first = 1,
+};

@@ -879,7 +879,26 @@ int sm_shortest_duration(const sm_problem *pb, double a6, double *duration, doub
     return ok;
 }
 
-const sm_arm_model SM_PLANAR_MODEL = {"theta_g", 3, planar_evaluate, sm_planar_violation,
-                                      sm_planar_sample_violation, sm_planar_sample_ball,
-                                      planar_span_ball, sm_planar_sample_radius, planar_span_radius,
-                                      sm_planar_sample_blocked, planar_map_applies, sm_shortest_duration, 1};
+const sm_arm_model SM_PLANAR_MODEL = {
+    .name = "planar",
+    .redundancy = "theta_g",
+    .joints = 3,
+    .create = sm_planar_create,
+    .destroy = sm_planar_destroy,
+    .setup = sm_planar_setup,
+    .evaluate = planar_evaluate,
+    .violation = sm_planar_violation,
+    .sample_violation = sm_planar_sample_violation,
+    .sample_ball = sm_planar_sample_ball,
+    .span_ball = planar_span_ball,
+    .sample_radius = sm_planar_sample_radius,
+    .span_radius = planar_span_radius,
+    .sample_blocked = sm_planar_sample_blocked,
+    .map_applies = planar_map_applies,
+    .shortest_duration = sm_shortest_duration,
+    .goal = sm_planar_goal,
+    .goal_missed = sm_planar_goal_missed,
+    .recheck = NULL,
+    .proves_rates = 1,
+    .samples_first = 0,
+};
