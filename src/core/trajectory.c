@@ -283,6 +283,8 @@ static void fill_sample(const sm_problem *pb, const sm_wrist *ws, int i, double 
     s->t = pb->tau[i] * pb->duration;
     s->x = pb->p[i].x;
     s->y = pb->p[i].y;
+    s->z = 0.0;
+    s->orientation[0] = 1.0, s->orientation[1] = s->orientation[2] = s->orientation[3] = 0.0;
     s->theta_g = ws->theta;
     for (int j = 0; j < 3; j++)
         s->q[j] = q[j];
