@@ -12,12 +12,13 @@ target_compile_definitions(selfmotion_test_support INTERFACE SM_CASES_DIR="${SM_
   SM_TEST_CASES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/cases")
 
 foreach(name kinematics srs theta bezier collision collision3 trajectory cases solvers swept repair map deadline
-    srs_plan)
+    srs_plan arm_conformance)
   add_executable(test_${name} test_${name}.c)
   target_link_libraries(test_${name} PRIVATE selfmotion_test_support selfmotion::problems)
   add_test(NAME ${name} COMMAND test_${name})
 endforeach()
 target_compile_definitions(test_srs_plan PRIVATE SM_SRS_CASES_DIR="${SM_IIWA14_CASES_DIR}")
+target_compile_definitions(test_arm_conformance PRIVATE SM_SRS_CASES_DIR="${SM_IIWA14_CASES_DIR}")
 
 add_executable(test_lcm_glue test_lcm_glue.c)
 target_link_libraries(test_lcm_glue PRIVATE selfmotion_test_support selfmotion::lcm)

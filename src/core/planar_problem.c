@@ -196,6 +196,16 @@ sm_goal_match sm_planar_goal(const sm_problem *pb, const sm_request *req, const 
     return sm_goal_of(pb->sigma, q_end, req->q_final, turns);
 }
 
+void sm_planar_forward(const sm_problem *pb, const double *q, double position[3], double orientation[4],
+                       double *redundancy)
+{
+    sm_vec2 pts[4];
+    sm_fk_points(&pb->arm, q, pts);
+    position[0] = pts[3].x, position[1] = pts[3].y, position[2] = 0.0;
+    orientation[0] = 1.0, orientation[1] = orientation[2] = orientation[3] = 0.0;
+    *redundancy = q[0] + q[1] + q[2];
+}
+
 void sm_planar_goal_missed(const sm_result *res, char *buf, size_t len)
 {
     snprintf(buf, len,

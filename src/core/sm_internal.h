@@ -427,6 +427,12 @@ struct sm_arm_model {
      * the plan flags, the problem now set to test it too, so that the
      * search runs again (without the map).  NULL: never. */
     int (*recheck)(sm_problem *prob, double a6, const sm_result *res);
+    /* The flange pose of joints q (its position, and its orientation as a
+     * unit quaternion w, x, y, z: (1, 0, 0, 0) for an arm in the plane)
+     * and the redundancy's value there: what a plan's samples say of their
+     * joints, which the conformance test holds every arm to. */
+    void (*forward)(const sm_problem *prob, const double *q, double position[3], double orientation[4],
+                    double *redundancy);
     int proves_rates;  /* the rates between samples are proven, not estimated */
     int samples_first; /* a candidate's samples are checked before its spans, even without the map */
 };
@@ -442,6 +448,8 @@ void sm_planar_destroy(void *state);
 int sm_planar_setup(sm_problem *prob, void *state, const sm_request *req);
 sm_goal_match sm_planar_goal(const sm_problem *prob, const sm_request *req, const double *q_end, int *turns);
 void sm_planar_goal_missed(const sm_result *res, char *buf, size_t len);
+void sm_planar_forward(const sm_problem *prob, const double *q, double position[3], double orientation[4],
+                       double *redundancy);
 /* How a plan ending at q_end on elbow branch sigma compares with q_final;
  * turns gets q_end - q_final in whole turns (planar_problem.c). */
 sm_goal_match sm_goal_of(int sigma, const double q_end[3], const double q_final[3], int turns[3]);

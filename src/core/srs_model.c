@@ -977,6 +977,16 @@ static int srs_recheck(sm_problem *pb, double a6, const sm_result *res)
     return 1;
 }
 
+static void srs_forward(const sm_problem *pb, const double *q, double position[3], double orientation[4],
+                        double *redundancy)
+{
+    sm_srs_skeleton sk;
+    sm_srs_fk(&pb->srs->arm, q, &sk);
+    position[0] = sk.flange.p.x, position[1] = sk.flange.p.y, position[2] = sk.flange.p.z;
+    quaternion_of(&sk.flange.R, orientation);
+    *redundancy = sm_srs_arm_angle(&pb->srs->arm, q);
+}
+
 const sm_arm_model SM_SRS_MODEL = {
     .name = "srs",
     .redundancy = "psi",
@@ -997,6 +1007,7 @@ const sm_arm_model SM_SRS_MODEL = {
     .goal = srs_goal,
     .goal_missed = srs_goal_missed,
     .recheck = srs_recheck,
+    .forward = srs_forward,
     .proves_rates = 0,
     .samples_first = 1,
 };
