@@ -3,9 +3,13 @@
 # selfmotion::internal hands it to the tests and tools that probe the core's
 # building blocks, and to nothing else.
 add_library(selfmotion STATIC
-  deadline.c bezier.c path.c theta.c timing.c kinematics.c srs.c rotation.c collision.c collision3.c rng.c ga.c
-  trajectory.c swept.c planar_problem.c srs_model.c srs_request.c srs_repair.c arm.c map.c exact.c refine.c reorient.c repair.c request.c planner.c
-  solve.c)
+  deadline.c bezier.c path.c theta.c timing.c rng.c ga.c arm.c map.c exact.c refine.c repair.c request.c planner.c
+  solve.c
+  # the planar 3R arm
+  planar/kinematics.c planar/collision.c planar/trajectory.c planar/swept.c planar/planar_problem.c
+  planar/reorient.c
+  # the seven-joint SRS arm
+  srs/srs.c srs/rotation.c srs/collision3.c srs/srs_model.c srs/srs_request.c srs/srs_repair.c)
 target_include_directories(selfmotion PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}> PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(selfmotion PRIVATE ccd NLopt::nlopt PUBLIC m)
