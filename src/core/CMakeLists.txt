@@ -3,11 +3,12 @@
 # selfmotion::internal hands it to the tests and tools that probe the core's
 # building blocks, and to nothing else.
 add_library(selfmotion STATIC
-  deadline.c bezier.c path.c theta.c timing.c rng.c ga.c arm.c map.c exact.c refine.c repair.c request.c planner.c
+  deadline.c bezier.c path.c theta.c timing.c rng.c ga.c arm.c map.c exact.c refine.c repair.c repair_search.c request.c
+  planner.c
   solve.c
   # the planar 3R arm
   planar/kinematics.c planar/collision.c planar/trajectory.c planar/swept.c planar/planar_problem.c
-  planar/reorient.c
+  planar/reorient.c planar/planar_repair.c
   # the seven-joint SRS arm
   srs/srs.c srs/rotation.c srs/collision3.c srs/srs_model.c srs/srs_request.c srs/srs_repair.c)
 target_include_directories(selfmotion PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>

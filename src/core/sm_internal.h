@@ -427,6 +427,12 @@ struct sm_arm_model {
      * the plan flags, the problem now set to test it too, so that the
      * search runs again (without the map).  NULL: never. */
     int (*recheck)(sm_problem *prob, double a6, const sm_result *res);
+    /* The arm's repairs, for the request (repair off) whose plain plan res
+     * is infeasible: 1 when res is the answer (repaired, an internal error,
+     * or the deadline came first), else 0 with the reasons appended to why,
+     * each ending in "; "; evaluations counts on from res's. */
+    int (*repair)(sm_planner *planner, const sm_request *req, sm_result *res, long *evaluations, char *why,
+                  size_t len);
     /* The flange pose of joints q (its position, and its orientation as a
      * unit quaternion w, x, y, z: (1, 0, 0, 0) for an arm in the plane)
      * and the redundancy's value there: what a plan's samples say of their
@@ -777,6 +783,50 @@ const sm_problem *sm_planner_last_problem(const sm_planner *planner);
 /* The progress callback set on the planner (NULL for none). */
 void sm_planner_progress(const sm_planner *planner, sm_progress_fn *fn, void **ctx);
 
+/* ---- repair_search.c: what every arm's repairs share ---- */
+
+/* The interval [lo, hi] about theta0 that an end's redundancy (θg, or the
+ * arm angle) can turn through while the arm holds the path's end point. */
+typedef struct {
+    double theta0, lo, hi;
+    unsigned flags0;         /* non-zero: the configuration itself is flagged */
+    unsigned cut_lo, cut_hi; /* flags past each end; 0: the scan's whole range, no cut */
+} sm_end_interval;
+
+/* "at POINT REDUNDANCY can turn within [lo, hi] (what cuts each end, or
+ * uncut: how far the scan went)". */
+void sm_end_interval_describe(const sm_end_interval *e, const char *point, const char *redundancy, const char *uncut,
+                              char *buf, size_t len);
+
+/* Puts the ends x[0], x[1] of a candidate into the work problem (its
+ * theta_i, theta_f, and whatever else the arm's evaluation reads of them),
+ * as the arm's final plan will take them, so that the bits match. */
+typedef void (*sm_set_ends_fn)(void *ctx, sm_problem *work, const double *x);
+
+/* The search over (θi, θf, a6) within the ends' intervals and a6's range,
+ * for the least arc length plus the redundancy turned at the ends: 1 with
+ * the best feasible x, 0 when none is found, -1 when out of memory. */
+int sm_repair_search_ends(sm_planner *planner, const sm_request *req, const sm_problem *prob,
+                          const sm_end_interval ends[2], sm_set_ends_fn set_ends, void *ctx, double best_x[3],
+                          sm_cost *ga_best, long *evaluations);
+/* The whole turns a relabelling tries (±1, ±2), ordered by the sweep
+ * d + 2π turns they give, least first. */
+#define SM_LABEL_TURNS 4
+void sm_repair_label_turns(double d, int turns[SM_LABEL_TURNS]);
+/* A self-motion's request r, from base: its duration base's scaled by the
+ * turn over π (at least MIN_SEGMENT_SHARE of it, and min_duration), at
+ * base's sample density, nothing searched, no band, no repair. */
+void sm_repair_segment_timing(const sm_request *base, double turn, double min_duration, sm_request *r);
+/* res's message for a self-motion repair, the redundancy named. */
+void sm_repair_describe_self_motion(sm_result *res, const char *redundancy);
+/* Moves seg's samples into res beside the path, on one clock: before its
+ * pre-samples (at B0) or after its post-samples (at Bn); crossing flags
+ * the junction SINGULAR.  0 when out of memory. */
+int sm_repair_attach(sm_result *res, sm_result *seg, int before, int crossing);
+/* Appends "; no repair found: " and the reasons in why (each ending in
+ * "; ", the last one's cut) to res's message. */
+void sm_repair_none_found(sm_result *res, char *why);
+
 /* ---- reorient.c ---- */
 
 #define SM_REORIENT_STEPS 720 /* scan points per turn of θg, each way from the start */
@@ -789,9 +839,8 @@ void sm_planner_progress(const sm_planner *planner, sm_progress_fn *fn, void **c
 typedef struct {
     sm_vec2 at;
     uint64_t all[SM_MASK_WORDS]; /* every obstacle */
-    double q0[3], theta0, lo, hi;
-    unsigned flags0;         /* non-zero: the configuration itself is flagged */
-    unsigned cut_lo, cut_hi; /* flags past each end; 0: a whole turn, no cut */
+    double q0[3];
+    sm_end_interval span; /* of θg */
     double q2_offset;
     int n_lo, n_hi;
     double q1_lo[SM_REORIENT_STEPS + 1], q1_hi[SM_REORIENT_STEPS + 1]; /* at theta0 -/+ k steps */
@@ -803,10 +852,6 @@ void sm_reorientation_scan(const sm_problem *prob, sm_vec2 at, const double q[3]
 /* The pose at theta inside the interval, with the labels the self-motion
  * from q0 arrives with; q0 itself at theta0. */
 void sm_reorientation_labels(const sm_problem *prob, const sm_reorientation *ro, double theta, double q[3]);
-/* "at POINT REDUNDANCY can turn within [lo, hi] (what cuts each end, or
- * uncut: how far the scan went)". */
-void sm_reorientation_describe(const sm_reorientation *ro, const char *point, const char *redundancy,
-                               const char *uncut, char *buf, size_t len);
 /* Where the branch meets the other one: the end nearest theta0 that reach
  * cuts; the pose just inside it on both branches, with matching labels, and
  * c2 there.  0 when reach cuts neither end. */
@@ -820,37 +865,10 @@ int sm_reorientation_crossing(const sm_problem *prob, const sm_reorientation *ro
  * through sm_planner_solve_plain and sm_planner_evaluate. */
 sm_status sm_repair_solve(sm_planner *planner, const sm_request *req, sm_result *res);
 
-/* The whole turns a relabelling tries (±1, ±2), ordered by the sweep
- * d + 2π turns they give, least first. */
-#define SM_LABEL_TURNS 4
-void sm_repair_label_turns(double d, int turns[SM_LABEL_TURNS]);
-
-/* repair.c's search over (θi, θf, a6) within the ends' intervals (start's
- * and goal's lo, hi, theta0; for a seven-joint arm the arm angles): 1 with
- * the best feasible x, 0 when none is found, -1 when out of memory. */
-int sm_repair_search_ends(sm_planner *planner, const sm_request *req, const sm_problem *prob,
-                          const sm_reorientation *start, const sm_reorientation *goal, double best_x[3],
-                          sm_cost *ga_best, long *evaluations);
-/* A self-motion's request r, from base: its duration base's scaled by the
- * turn over π (at least MIN_SEGMENT_SHARE of it, and min_duration), at
- * base's sample density, nothing searched, no band, no repair. */
-void sm_repair_segment_timing(const sm_request *base, double turn, double min_duration, sm_request *r);
-/* res's message for a self-motion repair, the redundancy named. */
-void sm_repair_describe_self_motion(sm_result *res, const char *redundancy);
-/* Moves seg's samples into res beside the path, on one clock: before its
- * pre-samples (at B0) or after its post-samples (at Bn); crossing flags
- * the junction SINGULAR.  0 when out of memory. */
-int sm_repair_attach(sm_result *res, sm_result *seg, int before, int crossing);
-
-/* The arm angle a plan reads at its start (goal 0) or goal held at psi:
- * that of the joints there, the turns that take it to psi added, as the
- * final plan takes it, so that the search's ends are the plan's bits. */
-double sm_srs_end_psi(const sm_problem *prob, int goal, double psi);
-
-/* The seven-joint arm's repairs (srs_repair.c), for the request (repair
- * off) whose plain plan res is infeasible: 1 with res replaced by the
- * repaired plan (or an internal error), else 0 with the reasons appended
- * to why, each ending in "; ". */
+/* Each arm's repairs (planar/planar_repair.c, srs/srs_repair.c), its
+ * model's repair slot. */
+int sm_planar_repair(sm_planner *planner, const sm_request *req, sm_result *res, long *evaluations, char *why,
+                     size_t len);
 int sm_srs_repair(sm_planner *planner, const sm_request *req, sm_result *res, long *evaluations, char *why,
                   size_t len);
 

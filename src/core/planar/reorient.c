@@ -35,12 +35,12 @@ static unsigned pose_flags(const sm_problem *pb, const sm_reorientation *ro, dou
  * then bisected; u holds theta0's labels. */
 static void scan_side(const sm_problem *pb, sm_reorientation *ro, sm_unwrapper u, int dir)
 {
-    double *table = dir > 0 ? ro->q1_hi : ro->q1_lo, good = ro->theta0, q[3];
+    double *table = dir > 0 ? ro->q1_hi : ro->q1_lo, good = ro->span.theta0, q[3];
     unsigned cut = 0;
     int k;
     table[0] = u.q1_prev;
     for (k = 1; k <= SM_REORIENT_STEPS; k++) {
-        double theta = ro->theta0 + dir * k * SM_REORIENT_STEP;
+        double theta = ro->span.theta0 + dir * k * SM_REORIENT_STEP;
         sm_unwrapper v = u;
         if ((cut = pose_flags(pb, ro, theta, &v, q)) != 0) {
             double bad = theta;
@@ -64,12 +64,12 @@ static void scan_side(const sm_problem *pb, sm_reorientation *ro, sm_unwrapper u
         good = theta;
     }
     if (dir > 0) {
-        ro->hi = good;
-        ro->cut_hi = cut;
+        ro->span.hi = good;
+        ro->span.cut_hi = cut;
         ro->n_hi = k;
     } else {
-        ro->lo = good;
-        ro->cut_lo = cut;
+        ro->span.lo = good;
+        ro->span.cut_lo = cut;
         ro->n_lo = k;
     }
 }
@@ -82,14 +82,14 @@ void sm_reorientation_scan(const sm_problem *pb, sm_vec2 at, const double q[3], 
     memset(ro->all, 0, sizeof ro->all);
     for (int j = 0; j < pb->num_obstacles; j++)
         ro->all[j / 64] |= (uint64_t)1 << (j % 64);
-    ro->theta0 = ro->lo = ro->hi = angle_sum(q);
+    ro->span.theta0 = ro->span.lo = ro->span.hi = angle_sum(q);
     ro->n_lo = ro->n_hi = 1;
     ro->q1_lo[0] = ro->q1_hi[0] = q[0];
-    sm_wrist ws = sm_solve_wrist(pb, at, ro->theta0);
+    sm_wrist ws = sm_solve_wrist(pb, at, ro->span.theta0);
     sm_unwrapper u = {q[0], sm_nearest_turn(q[1], atan2(ws.s2, ws.c2))};
     ro->q2_offset = u.q2_offset;
-    ro->flags0 = ro->cut_lo = ro->cut_hi = pose_flags(pb, ro, ro->theta0, &u, q_here);
-    if (ro->flags0)
+    ro->span.flags0 = ro->span.cut_lo = ro->span.cut_hi = pose_flags(pb, ro, ro->span.theta0, &u, q_here);
+    if (ro->span.flags0)
         return;
     scan_side(pb, ro, u, 1);
     scan_side(pb, ro, u, -1);
@@ -97,30 +97,20 @@ void sm_reorientation_scan(const sm_problem *pb, sm_vec2 at, const double q[3], 
 
 void sm_reorientation_labels(const sm_problem *pb, const sm_reorientation *ro, double theta, double q[3])
 {
-    if (theta == ro->theta0) {
+    if (theta == ro->span.theta0) {
         memcpy(q, ro->q0, sizeof ro->q0);
         return;
     }
     /* The steps from theta0, clamped to the table before any conversion: a
      * non-finite theta (COBYLA fed a non-finite cost) must not become a
      * long it cannot hold. */
-    double steps = (theta - ro->theta0) / SM_REORIENT_STEP;
+    double steps = (theta - ro->span.theta0) / SM_REORIENT_STEP;
     long k = !(steps > -ro->n_lo) ? -ro->n_lo : steps >= ro->n_hi ? ro->n_hi : lround(steps);
     double q1 = k >= 0 ? ro->q1_hi[k < ro->n_hi ? k : ro->n_hi - 1]
                        : ro->q1_lo[-k < ro->n_lo ? -k : ro->n_lo - 1];
     sm_unwrapper u = {q1, ro->q2_offset};
     sm_wrist ws = sm_solve_wrist(pb, ro->at, theta);
     sm_unwrap_angles(pb, &u, 0, &ws, q);
-}
-
-void sm_reorientation_describe(const sm_reorientation *ro, const char *point, const char *redundancy,
-                               const char *uncut, char *buf, size_t len)
-{
-    char lo[96], hi[96]; /* every flag's name, joined */
-    sm_flag_names(ro->cut_lo, lo, sizeof lo);
-    sm_flag_names(ro->cut_hi, hi, sizeof hi);
-    snprintf(buf, len, "at %s %s can turn within [%.6g, %.6g] (%s below, %s above)", point, redundancy,
-             ro->lo, ro->hi, ro->cut_lo ? lo : uncut, ro->cut_hi ? hi : uncut);
 }
 
 #define REACH_FLAGS (SM_FLAG_UNREACHABLE | SM_FLAG_SINGULAR)
@@ -132,12 +122,12 @@ void sm_reorientation_describe(const sm_reorientation *ro, const char *point, co
 int sm_reorientation_crossing(const sm_problem *pb, const sm_reorientation *ro, double q_this[3],
                            double q_other[3], double *c2)
 {
-    int lo = (ro->cut_lo & REACH_FLAGS) != 0, hi = (ro->cut_hi & REACH_FLAGS) != 0;
+    int lo = (ro->span.cut_lo & REACH_FLAGS) != 0, hi = (ro->span.cut_hi & REACH_FLAGS) != 0;
     if (!lo && !hi)
         return 0;
-    int use_hi = hi && (!lo || ro->hi - ro->theta0 <= ro->theta0 - ro->lo);
-    double end = use_hi ? ro->hi : ro->lo, inside = end + (use_hi ? -BRANCH_MARGIN : BRANCH_MARGIN);
-    double theta = (inside - ro->theta0) * (end - ro->theta0) > 0.0 ? inside : ro->theta0;
+    int use_hi = hi && (!lo || ro->span.hi - ro->span.theta0 <= ro->span.theta0 - ro->span.lo);
+    double end = use_hi ? ro->span.hi : ro->span.lo, inside = end + (use_hi ? -BRANCH_MARGIN : BRANCH_MARGIN);
+    double theta = (inside - ro->span.theta0) * (end - ro->span.theta0) > 0.0 ? inside : ro->span.theta0;
     sm_reorientation_labels(pb, ro, theta, q_this);
     *c2 = sm_ik(&pb->arm, ro->at, theta, -pb->sigma, q_other);
     q_other[0] += sm_nearest_turn(q_this[0], q_other[0]);

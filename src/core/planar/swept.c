@@ -899,6 +899,7 @@ const sm_arm_model SM_PLANAR_MODEL = {
     .goal = sm_planar_goal,
     .goal_missed = sm_planar_goal_missed,
     .recheck = NULL,
+    .repair = sm_planar_repair,
     .forward = sm_planar_forward,
     .proves_rates = 1,
     .samples_first = 0,

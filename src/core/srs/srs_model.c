@@ -1007,6 +1007,7 @@ const sm_arm_model SM_SRS_MODEL = {
     .goal = srs_goal,
     .goal_missed = srs_goal_missed,
     .recheck = srs_recheck,
+    .repair = sm_srs_repair,
     .forward = srs_forward,
     .proves_rates = 0,
     .samples_first = 1,

@@ -1,5 +1,5 @@
 /* Repair for the seven-joint arm, once the plan as requested is infeasible
- * (repair.c calls it).  Its relabelling and its end self-motions are turns
+ * (repair.c calls it, through the arm's model).  Its relabelling and its end self-motions are turns
  * of the arm angle ψ at a fixed flange pose:
  *
  * 1. Labels.  ψ is an angle, so ψf + 2πk is the same goal pose, and the
@@ -7,8 +7,8 @@
  *    first).
  * 2. Self-motion.  At B0 (Bn) the arm can turn ψ while holding the flange;
  *    the interval it can turn through clear of obstacles, limits and the
- *    singular set, up to half a turn each way, is scanned.  repair.c's
- *    search finds (ψi, ψf, a6) there with the least arc length plus the ψ
+ *    singular set, up to half a turn each way, is scanned.  The shared
+ *    search (repair_search.c) finds (ψi, ψf, a6) there with the least arc length plus the ψ
  *    turned at the ends, and the two turns are planned as paths of their
  *    own: one point, a6 = 0, checked like any plan.
  *
@@ -82,7 +82,7 @@ static int try_psi_labels(sm_planner *pl, const sm_request *req, double d, sm_re
 
 /* One way from psi0 until the first flagged scan point, whose boundary is
  * then bisected. */
-static void scan_side(const sm_problem *pb, int i, sm_reorientation *ro, int dir)
+static void scan_side(const sm_problem *pb, int i, sm_end_interval *ro, int dir)
 {
     double good = ro->theta0, step = SM_PI / PSI_STEPS;
     unsigned cut = 0;
@@ -110,7 +110,7 @@ static void scan_side(const sm_problem *pb, int i, sm_reorientation *ro, int dir
 }
 
 /* The interval of ψ about psi0 at sample i's pose (its theta0, lo, hi). */
-static void scan_psi(const sm_problem *pb, int i, double psi0, sm_reorientation *ro)
+static void scan_psi(const sm_problem *pb, int i, double psi0, sm_end_interval *ro)
 {
     ro->theta0 = ro->lo = ro->hi = psi0;
     ro->flags0 = ro->cut_lo = ro->cut_hi = sm_srs_pose_flags(pb, i, psi0);
@@ -135,7 +135,10 @@ static int turns_to(const sm_problem *pb, const double q[7], double psi)
     return (int)nearbyint((psi - sm_srs_arm_angle(&pb->srs->arm, q)) / SM_TWO_PI);
 }
 
-double sm_srs_end_psi(const sm_problem *pb, int goal, double psi)
+/* The arm angle a plan reads at its start (goal 0) or goal held at psi:
+ * that of the joints there, the turns that take it to psi added, as the
+ * final plan takes it, so that the search's ends are the plan's bits. */
+static double end_psi(const sm_problem *pb, int goal, double psi)
 {
     double q[7];
     if (psi == (goal ? pb->theta_f : pb->theta_i))
@@ -219,21 +222,29 @@ static void plan_repaired(sm_planner *pl, const sm_request *req, const sm_proble
     out->status = out->violations || out->goal == SM_GOAL_OTHER_BRANCH ? SM_INFEASIBLE : SM_OK;
 }
 
+/* The search's callback: the ends as the arm angles the plan will read. */
+static void set_ends(void *ctx, sm_problem *work, const double *x)
+{
+    const sm_problem *pb = ctx;
+    work->theta_i = end_psi(pb, 0, x[0]);
+    work->theta_f = end_psi(pb, 1, x[1]);
+}
+
 /* The search and the plan, given the request's problem pb (on a planner
  * of repair's own) and the two intervals; 1 when res is replaced. */
-static int search_and_plan(sm_planner *pl, const sm_request *req, const sm_problem *pb, const sm_reorientation *ro,
+static int search_and_plan(sm_planner *pl, const sm_request *req, const sm_problem *pb, const sm_end_interval *ro,
                            sm_result *res, long *evaluations, char *why, size_t len)
 {
     char detail[800], names[96];
     double x[3];
     sm_cost ga_best;
-    int found = sm_repair_search_ends(pl, req, pb, &ro[0], &ro[1], x, &ga_best, evaluations);
+    int found = sm_repair_search_ends(pl, req, pb, ro, set_ends, (void *)pb, x, &ga_best, evaluations);
     if (found < 0)
         return 0;
     if (!found) {
         char a[320], b[320];
-        sm_reorientation_describe(&ro[0], "B0", "psi", "half a turn", a, sizeof a);
-        sm_reorientation_describe(&ro[1], "Bn", "psi", "half a turn", b, sizeof b);
+        sm_end_interval_describe(&ro[0], "B0", "psi", "half a turn", a, sizeof a);
+        sm_end_interval_describe(&ro[1], "Bn", "psi", "half a turn", b, sizeof b);
         snprintf(detail, sizeof detail, "self-motion: %s, %s, and no psi_initial, psi_final, a6 there is feasible "
                  "(the best has %d flagged samples); ", a, b, ga_best.violations);
         append(why, len, detail);
@@ -270,13 +281,13 @@ static int try_psi_self_motion(sm_planner *pl, const sm_request *req, sm_result 
                                char *why, size_t len)
 {
     sm_planner *own = sm_planner_create();
-    sm_reorientation *ro = calloc(2, sizeof *ro);
+    sm_end_interval ro[2];
     sm_result scratch;
     int ok = 0;
     const sm_problem *pb = NULL;
     if (own)
         sm_planner_share_deadline(own, pl);
-    if (own && ro && (pb = sm_planner_problem(own, req, &scratch)) != NULL) {
+    if (own && (pb = sm_planner_problem(own, req, &scratch)) != NULL) {
         scan_psi(pb, 0, pb->theta_i, &ro[0]);
         scan_psi(pb, pb->num_samples - 1, pb->theta_f, &ro[1]);
         if (ro[0].flags0 || ro[1].flags0) {
@@ -293,7 +304,6 @@ static int try_psi_self_motion(sm_planner *pl, const sm_request *req, sm_result 
     if (own)
         sm_planner_return_deadline(pl, own);
     sm_planner_destroy(own);
-    free(ro);
     return ok;
 }
 
