@@ -52,28 +52,33 @@ static int read_numbers(const cJSON *item, const char *path, double *out, int n,
     return 1;
 }
 
-static int read_point(const cJSON *item, const char *path, sm_vec2 *p, errbuf *e)
+/* A point: [x, y] into *p2, or (p2 NULL) [x, y, z] into *p3. */
+static int read_point(const cJSON *item, const char *path, sm_vec2 *p2, sm_vec3 *p3, errbuf *e)
 {
-    double xy[2];
-    if (!read_numbers(item, path, xy, 2, e))
+    double v[3];
+    if (!read_numbers(item, path, v, p2 ? 2 : 3, e))
         return 0;
-    p->x = xy[0];
-    p->y = xy[1];
+    if (p2)
+        *p2 = (sm_vec2){v[0], v[1]};
+    else
+        *p3 = (sm_vec3){v[0], v[1], v[2]};
     return 1;
 }
 
-static int read_points(const cJSON *item, const char *path, int max, sm_vec2 *pts, int *count,
+/* At most max points: [x, y] ones into pts2, or (pts2 NULL) [x, y, z] ones
+ * into pts3. */
+static int read_points(const cJSON *item, const char *path, int max, sm_vec2 *pts2, sm_vec3 *pts3, int *count,
                        errbuf *e)
 {
     int n = cJSON_GetArraySize(item);
     if (!cJSON_IsArray(item))
-        FAIL(e, "%s: must be an array of [x, y] points", path);
+        FAIL(e, "%s: must be an array of %s points", path, pts2 ? "[x, y]" : "[x, y, z]");
     if (n > max)
         FAIL(e, "%s: at most %d points, got %d", path, max, n);
     char sub[96];
     for (int i = 0; i < n; i++) {
         snprintf(sub, sizeof sub, "%s[%d]", path, i);
-        if (!read_point(cJSON_GetArrayItem(item, i), sub, &pts[i], e))
+        if (!read_point(cJSON_GetArrayItem(item, i), sub, pts2 ? &pts2[i] : NULL, pts2 ? NULL : &pts3[i], e))
             return 0;
     }
     *count = n;
@@ -122,7 +127,7 @@ static int read_obstacle(const cJSON *item, int i, sm_obstacle *o, errbuf *e)
         o->kind = SM_OBSTACLE_CIRCLE;
         const cJSON *c = need(item, "center", path, e), *r = c ? need(item, "radius", path, e) : NULL;
         snprintf(sub, sizeof sub, "%s.center", path);
-        if (!r || !check_keys(item, path, circle_keys, e) || !read_point(c, sub, &o->center, e))
+        if (!r || !check_keys(item, path, circle_keys, e) || !read_point(c, sub, &o->center, NULL, e))
             return 0;
         snprintf(sub, sizeof sub, "%s.radius", path);
         return read_number(r, sub, &o->radius, e);
@@ -132,38 +137,12 @@ static int read_obstacle(const cJSON *item, int i, sm_obstacle *o, errbuf *e)
         const cJSON *v = need(item, "vertices", path, e);
         snprintf(sub, sizeof sub, "%s.vertices", path);
         return v && check_keys(item, path, polygon_keys, e) &&
-               read_points(v, sub, SM_MAX_VERTICES, o->vertices, &o->num_vertices, e);
+               read_points(v, sub, SM_MAX_VERTICES, o->vertices, NULL, &o->num_vertices, e);
     }
     FAIL(e, "%s.kind: must be \"circle\" or \"polygon\"", path);
 }
 
-static int read_point3(const cJSON *item, const char *path, sm_vec3 *p, errbuf *e)
-{
-    double v[3];
-    if (!read_numbers(item, path, v, 3, e))
-        return 0;
-    *p = (sm_vec3){v[0], v[1], v[2]};
-    return 1;
-}
-
-static int read_points3(const cJSON *item, const char *path, int max, sm_vec3 *pts, int *count, errbuf *e)
-{
-    int n = cJSON_GetArraySize(item);
-    if (!cJSON_IsArray(item))
-        FAIL(e, "%s: must be an array of [x, y, z] points", path);
-    if (n > max)
-        FAIL(e, "%s: at most %d points, got %d", path, max, n);
-    char sub[96];
-    for (int i = 0; i < n; i++) {
-        snprintf(sub, sizeof sub, "%s[%d]", path, i);
-        if (!read_point3(cJSON_GetArrayItem(item, i), sub, &pts[i], e))
-            return 0;
-    }
-    *count = n;
-    return 1;
-}
-
-/* A 3-D obstacle's key, when the object has it: read_point3 into *p. */
+/* A 3-D obstacle's key, when the object has it: read_point into *p. */
 static int point3_key(const cJSON *obj, const char *key, const char *path, int required, sm_vec3 *p, errbuf *e)
 {
     char sub[96];
@@ -171,7 +150,7 @@ static int point3_key(const cJSON *obj, const char *key, const char *path, int r
     snprintf(sub, sizeof sub, "%s.%s", path, key);
     if (!item && required)
         FAIL(e, "%s: missing", sub);
-    return !item || read_point3(item, sub, p, e);
+    return !item || read_point(item, sub, NULL, p, e);
 }
 
 static int read_obstacle3(const cJSON *item, int i, sm_obstacle3 *o, errbuf *e)
@@ -204,7 +183,7 @@ static int read_obstacle3(const cJSON *item, int i, sm_obstacle3 *o, errbuf *e)
         o->kind = SM_OBSTACLE3_HULL;
         snprintf(sub, sizeof sub, "%s.vertices", path);
         return check_keys(item, path, hull_keys, e) && (it = need(item, "vertices", path, e)) &&
-               read_points3(it, sub, SM_MAX_VERTICES, o->vertices, &o->num_vertices, e);
+               read_points(it, sub, SM_MAX_VERTICES, NULL, o->vertices, &o->num_vertices, e);
     }
     FAIL(e, "%s.kind: must be \"sphere\", \"box\" or \"hull\" (a seven-joint arm's obstacles)", path);
 }
@@ -376,10 +355,11 @@ static int read_path(const field *f, const cJSON *path, const reading *r)
     int seven = req->robot != SM_ROBOT_PLANAR3R;
     if (!path && seven)
         return (it = need(r->obj, "control_points", "", e)) &&
-               read_points3(it, "control_points", SM_MAX_CONTROL_POINTS, req->srs.points, &req->srs.num_points, e);
+               read_points(it, "control_points", SM_MAX_CONTROL_POINTS, NULL, req->srs.points, &req->srs.num_points,
+                           e);
     if (!path)
         return (it = need(r->obj, "control_points", "", e)) &&
-               read_points(it, "control_points", SM_MAX_CONTROL_POINTS, req->control_points,
+               read_points(it, "control_points", SM_MAX_CONTROL_POINTS, req->control_points, NULL,
                            &req->num_control_points, e);
     if (!cJSON_IsObject(path))
         FAIL(e, "path: must be an object with a kind, \"bezier\" or \"spline\"");
@@ -389,24 +369,24 @@ static int read_path(const field *f, const cJSON *path, const reading *r)
     if (!strcmp(kind, "bezier") && seven) {
         req->path_kind = SM_PATH_BEZIER;
         return check_keys(path, "path", bezier_keys, e) && (it = need(path, "control_points", "path", e)) &&
-               read_points3(it, "path.control_points", SM_MAX_CONTROL_POINTS, req->srs.points, &req->srs.num_points,
-                            e);
+               read_points(it, "path.control_points", SM_MAX_CONTROL_POINTS, NULL, req->srs.points,
+                           &req->srs.num_points, e);
     }
     if (!strcmp(kind, "spline") && seven) {
         req->path_kind = SM_PATH_SPLINE;
         return check_keys(path, "path", spline_keys, e) && (it = need(path, "points", "path", e)) &&
-               read_points3(it, "path.points", SM_MAX_WAYPOINTS, req->srs.points, &req->srs.num_points, e);
+               read_points(it, "path.points", SM_MAX_WAYPOINTS, NULL, req->srs.points, &req->srs.num_points, e);
     }
     if (!strcmp(kind, "bezier")) {
         req->path_kind = SM_PATH_BEZIER;
         return check_keys(path, "path", bezier_keys, e) && (it = need(path, "control_points", "path", e)) &&
-               read_points(it, "path.control_points", SM_MAX_CONTROL_POINTS, req->control_points,
+               read_points(it, "path.control_points", SM_MAX_CONTROL_POINTS, req->control_points, NULL,
                            &req->num_control_points, e);
     }
     if (!strcmp(kind, "spline")) {
         req->path_kind = SM_PATH_SPLINE;
         return check_keys(path, "path", spline_keys, e) && (it = need(path, "points", "path", e)) &&
-               read_points(it, "path.points", SM_MAX_WAYPOINTS, req->waypoints, &req->num_waypoints, e);
+               read_points(it, "path.points", SM_MAX_WAYPOINTS, req->waypoints, NULL, &req->num_waypoints, e);
     }
     FAIL(e, "path.kind: must be \"bezier\" or \"spline\"");
 }
