@@ -190,6 +190,19 @@ def envelope3(ax, pairs, every=None):
     ax.set_title(_title(result0).replace("θg", "ψ"))
 
 
+def _redundancy(ax, result, samples, k, overlay, across, key, name):
+    """The redundancy, the samples' key (θg or ψ, called name), against
+    their across (t or r): black, or in an overlay plan k's colour; the
+    flagged samples dotted red."""
+    colour = PLAN_COLOURS[k % len(PLAN_COLOURS)] if overlay else "black"
+    ax.plot([s[across] for s in samples], [s[key] for s in samples], "-", color=colour, lw=1.5,
+            label=_label(result) if overlay else name)
+    bad = [s for s in samples if s["flags"]]
+    if bad:
+        ax.plot([s[across] for s in bad], [s[key] for s in bad], ".", color=FLAGGED, ms=5,
+                label="flagged samples" if k == 0 else None)
+
+
 def joints7(axes, pairs):
     """The seven joints against t with their limits as lines, ψ against r,
     and the rates with the request's limits."""
@@ -207,13 +220,7 @@ def joints7(axes, pairs):
             for j in range(7):
                 for v in (limits[0][j], limits[1][j]):
                     top.axhline(v, color=PLAN_COLOURS[j % len(PLAN_COLOURS)], ls="--", lw=0.8, alpha=0.6)
-        r, psi = [s["r"] for s in samples], [s["psi"] for s in samples]
-        middle.plot(r, psi, "-", color=PLAN_COLOURS[k % len(PLAN_COLOURS)] if overlay else "black", lw=1.5,
-                    label=_label(result) if overlay else "ψ")
-        bad = [s for s in samples if s["flags"]]
-        if bad:
-            middle.plot([s["r"] for s in bad], [s["psi"] for s in bad], ".", color=FLAGGED, ms=5,
-                        label="flagged samples" if k == 0 else None)
+        _redundancy(middle, result, samples, k, overlay, "r", "psi", "ψ")
     top.set_ylabel("joint angle (rad)")
     top.set_xlabel("t (s)")
     middle.set_ylabel("ψ, the arm angle (rad)")
@@ -399,19 +406,13 @@ def joints(axes, pairs):
         samples = all_samples(result)
         t = [s["t"] for s in samples]
         q = np.array([_q(s) for s in samples])
-        theta = [s["theta_g"] for s in samples]
         _shade_self_motion(axes, result)
         for j in range(3):
             colour = PLAN_COLOURS[k % len(PLAN_COLOURS)] if overlay else PLAN_COLOURS[j]
             style = ("-", "--", ":")[j] if overlay else "-"
             top.plot(t, q[:, j], style, color=colour, lw=1.5,
                      label=("q%d" % (j + 1)) if not overlay else (_label(result) if j == 0 else None))
-        colour = PLAN_COLOURS[k % len(PLAN_COLOURS)] if overlay else "black"
-        bottom.plot(t, theta, "-", color=colour, lw=1.5, label=_label(result) if overlay else "θg")
-        bad = [s for s in samples if s["flags"]]
-        if bad:
-            bottom.plot([s["t"] for s in bad], [s["theta_g"] for s in bad], ".", color=FLAGGED, ms=5,
-                        label="flagged samples" if k == 0 else None)
+        _redundancy(bottom, result, samples, k, overlay, "t", "theta_g", "θg")
     top.set_ylabel("joint angle (rad)")
     bottom.set_ylabel("θg (rad)")
     axes[-1].set_xlabel("t (s)")
