@@ -90,37 +90,46 @@ static sm_map_region *region_at(const sm_map *map, double a6)
     return NULL;
 }
 
-/* Whether a6, inside region r, is feasible: in the core, or at an edge
- * where the checks that stalled hold. */
-static int region_holds(const sm_problem *pb, const sm_map_region *r, double a6)
+/* Whether every edge check of that side holds at a6. */
+static int edge_holds(const sm_problem *pb, const sm_map_region *r, int side, double a6)
 {
-    if (a6 >= r->core[0] && a6 <= r->core[1])
-        return 1;
-    int side = a6 > r->core[1];
     for (int k = 0; k < r->num_edge[side]; k++)
         if (!check_holds(pb, r->edge_checks[side][k], a6))
             return 0;
     return 1;
 }
 
-int sm_map_knows(const sm_problem *pb, double a6, int *feasible)
+/* The region a6 lies in (NULL: none) and, outside its core, the side of
+ * the edge it is at (-1: in the core, where every check is proven). */
+static const sm_map_region *region_side(const sm_problem *pb, double a6, int *side)
 {
     const sm_map_region *r = pb->map ? region_at(pb->map, a6) : NULL;
+    if (r)
+        *side = a6 >= r->core[0] && a6 <= r->core[1] ? -1 : a6 > r->core[1];
+    return r;
+}
+
+/* Feasible inside a region: in the core, or at an edge where the checks
+ * that stalled hold. */
+int sm_map_knows(const sm_problem *pb, double a6, int *feasible)
+{
+    int side;
+    const sm_map_region *r = region_side(pb, a6, &side);
     if (!r)
         return 0;
-    *feasible = region_holds(pb, r, a6);
+    *feasible = side < 0 || edge_holds(pb, r, side, a6);
     return 1;
 }
 
 int sm_map_violation(const sm_problem *pb, double a6, double *violation)
 {
-    const sm_map_region *r = pb->map ? region_at(pb->map, a6) : NULL;
+    int side;
+    const sm_map_region *r = region_side(pb, a6, &side);
     if (!r)
         return 0;
     *violation = 0.0;
-    if (a6 >= r->core[0] && a6 <= r->core[1])
+    if (side < 0)
         return 1;
-    int side = a6 > r->core[1];
     for (int k = 0; k < r->num_edge[side]; k++)
         for (int e = 0; e <= pb->swept; e++)
             *violation = fmax(*violation, sm_sample_violation(pb, r->edge_checks[side][k] + e, a6));
@@ -132,13 +141,14 @@ int sm_map_violation(const sm_problem *pb, double a6, double *violation)
  * that fail flag their first samples, one each. */
 int sm_map_count(const sm_problem *pb, double a6, int *violations)
 {
-    const sm_map_region *r = pb->map ? region_at(pb->map, a6) : NULL;
+    int side;
+    const sm_map_region *r = region_side(pb, a6, &side);
     if (!r)
         return 0;
     *violations = 0;
-    if (a6 >= r->core[0] && a6 <= r->core[1])
+    if (side < 0)
         return 1;
-    int side = a6 > r->core[1], n = r->num_edge[side], flagged[2 * SM_MAP_EDGE_CHECKS], count = 0;
+    int n = r->num_edge[side], flagged[2 * SM_MAP_EDGE_CHECKS], count = 0;
     for (int k = 0; k < n; k++)
         for (int e = 0; e <= pb->swept; e++) {
             int i = r->edge_checks[side][k] + e, seen = 0;
@@ -283,15 +293,6 @@ static double keep_at_edge(sm_map_region *r, int side, const double *cover, doub
     }
     r->bounded[side] = 0;
     return cover[c];
-}
-
-/* Whether every edge check of that side holds at a6. */
-static int edge_holds(const sm_problem *pb, const sm_map_region *r, int side, double a6)
-{
-    for (int k = 0; k < r->num_edge[side]; k++)
-        if (!check_holds(pb, r->edge_checks[side][k], a6))
-            return 0;
-    return 1;
 }
 
 /* Advances every check from its cover in direction side (0: down, 1: up)
