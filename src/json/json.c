@@ -43,7 +43,7 @@ static int read_numbers(const cJSON *item, const char *path, double *out, int n,
 {
     if (!cJSON_IsArray(item) || cJSON_GetArraySize(item) != n)
         FAIL(e, "%s: must be an array of %d numbers", path, n);
-    char sub[96];
+    char sub[112]; /* the caller's path, up to 95 characters, and an index */
     for (int i = 0; i < n; i++) {
         snprintf(sub, sizeof sub, "%s[%d]", path, i);
         if (!read_number(cJSON_GetArrayItem(item, i), sub, &out[i], e))
