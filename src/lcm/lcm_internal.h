@@ -1,5 +1,5 @@
 /* What the planar arm's glue (lcm_glue.c) and the seven-joint arms'
- * (lcm_arm.c) share. */
+ * (lcm_arm.c) share; what neither owns is defined in lcm_shared.c. */
 #ifndef SM_LCM_INTERNAL_H
 #define SM_LCM_INTERNAL_H
 
