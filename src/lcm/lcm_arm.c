@@ -1,6 +1,7 @@
 /* LCM glue of the seven-joint arms: arm_path_request_t, obstacle3_set_t
- * and arm_trajectory_t to and from the core's structs, as lcm_glue.c does
- * for the planar arm's types. */
+ * and arm_trajectory_t to and from the core's structs, as lcm_planar.c does
+ * for the planar arm's types; the rest of the LCM layer reaches them
+ * through the table sm_lcm_arm_family alone (lcm_family.h). */
 #include <math.h>
 #include <pthread.h>
 #include <stdio.h>
@@ -34,7 +35,7 @@ _Static_assert(SELFMOTION_ARM_PATH_REQUEST_T_ROBOT_IIWA14 == SM_ROBOT_IIWA14 &&
 
 enum { ARM_JOINTS = 7, SAMPLE_SETS = 3 };
 
-/* ---- where the counts sit (see lcm_glue.c) ----
+/* ---- where the counts sit (see lcm_planar.c) ----
  * The request: the name, the points, then the joints (the six arrays of
  * num_joints values, one after the other: a "joint" is six doubles), then
  * nothing.  The obstacle set as the planar one.  The reply: the message,
@@ -179,7 +180,10 @@ int sm_lcm_arm_reply_fits(const void *buf, int size)
     return wire_stretch(&w, &layout.intervals, 1, &n) && wire_skip(&w, layout.reply_tail);
 }
 
-void sm_lcm_arm_prepare(void)
+/* ---- fingerprints ---- */
+
+/* sm_lcm_prepare's part for the seven-joint arms' types. */
+static void prepare(void)
 {
     measure_layout_once();
     (void)__selfmotion_arm_path_request_t_get_hash();
@@ -187,13 +191,13 @@ void sm_lcm_arm_prepare(void)
     (void)__selfmotion_arm_trajectory_t_get_hash();
 }
 
-int sm_lcm_arm_own_fingerprint(int64_t hash)
+static int own_fingerprint(int64_t hash)
 {
     return hash == __selfmotion_arm_path_request_t_get_hash() || hash == __selfmotion_obstacle3_set_t_get_hash() ||
            hash == __selfmotion_arm_trajectory_t_get_hash();
 }
 
-int64_t sm_lcm_arm_request_fingerprint(void) { return __selfmotion_arm_path_request_t_get_hash(); }
+static int64_t request_fingerprint(void) { return __selfmotion_arm_path_request_t_get_hash(); }
 
 /* ---- obstacle sets ---- */
 
@@ -231,16 +235,39 @@ static void convert_item(const void *items, int i, sm_lcm_obstacles *set)
     convert_obstacle(&m[i], i, &set->items3[i], set->error, sizeof set->error);
 }
 
+static int hold_items(sm_lcm_obstacles *set, int n)
+{
+    return (set->items3 = calloc((size_t)n, sizeof *set->items3)) != NULL;
+}
+
+static void validate_items(sm_lcm_obstacles *set)
+{
+    sm_obstacles3_validate(set->items3, set->count, set->error, sizeof set->error);
+}
+
+static const sm_lcm_obstacle_items items_kind = {
+    .family = SM_LCM_ARM,
+    .hold = hold_items,
+    .convert = convert_item,
+    .validate = validate_items,
+};
+
 sm_lcm_obstacles *sm_lcm_arm_obstacles_decode(const void *buf, int size)
 {
     selfmotion_obstacle3_set_t m;
     /* Once every count fits only the fingerprint can fail, before any allocation. */
     if (!set_counts_fit(buf, size) || selfmotion_obstacle3_set_t_decode(buf, 0, size, &m) < 0)
         return NULL;
-    sm_lcm_obstacles *set = sm_lcm_obstacles_convert(SM_LCM_ARM, m.utime, m.num_obstacles, m.obstacles,
-                                                     convert_item);
+    sm_lcm_obstacles *set = sm_lcm_obstacles_convert(&items_kind, m.utime, m.num_obstacles, m.obstacles);
     selfmotion_obstacle3_set_t_decode_cleanup(&m);
     return set;
+}
+
+/* The set's obstacles where the planner reads a seven-joint arm's. */
+static void attach_obstacles(const sm_lcm_obstacles *set, sm_request *req)
+{
+    req->srs.obstacles = set ? set->items3 : NULL;
+    req->srs.num_obstacles = set ? set->count : 0;
 }
 
 /* ---- requests ---- */
@@ -340,11 +367,6 @@ int sm_lcm_arm_path_decode(const void *buf, int size, sm_lcm_path *out)
     return 1;
 }
 
-int sm_lcm_arm_path_other_version(const void *buf, int size, sm_lcm_path *out)
-{
-    return sm_lcm_other_version(buf, size, SM_LCM_ARM, out);
-}
-
 /* The core's JSON names of a seven-joint arm's fields, as
  * arm_path_request_t spells them. */
 static const sm_lcm_field_name arm_field_names[] = {
@@ -362,11 +384,6 @@ static const sm_lcm_field_name arm_field_names[] = {
     {"path.kind", "path_kind"},
     {"ga.", ""},
 };
-
-void sm_lcm_arm_name_fields(char *msg, size_t len)
-{
-    sm_lcm_name_fields(msg, len, arm_field_names, sizeof arm_field_names / sizeof *arm_field_names);
-}
 
 /* ---- replies ---- */
 
@@ -422,8 +439,8 @@ static void reply_summary(const sm_result *res, selfmotion_arm_trajectory_t *m)
     m->repair = (int8_t)res->repair;
 }
 
-int sm_lcm_arm_encode_reply(int64_t request_id, int64_t obstacles_utime, int64_t utime, int status,
-                            const sm_result *res, double queue_seconds, sm_lcm_bytes *out)
+static int encode_reply(int64_t request_id, int64_t obstacles_utime, int64_t utime, int status,
+                        const sm_result *res, double queue_seconds, sm_lcm_bytes *out)
 {
     selfmotion_arm_trajectory_t m;
     memset(&m, 0, sizeof m);
@@ -549,3 +566,19 @@ int sm_lcm_encode_arm_obstacles(int64_t utime, const sm_obstacle3 *obstacles, in
     free(verts);
     return out->data != NULL;
 }
+
+const sm_lcm_family_ops sm_lcm_arm_family = {
+    .family = SM_LCM_ARM,
+    .request_type = "arm_path_request_t",
+    .obstacles_type = "obstacle3_set_t",
+    .request_label = "arm request", /* it may share its request_id with a planar one */
+    .prepare = prepare,
+    .own_fingerprint = own_fingerprint,
+    .request_fingerprint = request_fingerprint,
+    .decode_path = sm_lcm_arm_path_decode,
+    .decode_obstacles = sm_lcm_arm_obstacles_decode,
+    .attach_obstacles = attach_obstacles,
+    .encode_reply = encode_reply,
+    .field_names = arm_field_names,
+    .num_field_names = sizeof arm_field_names / sizeof *arm_field_names,
+};

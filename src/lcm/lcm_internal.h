@@ -1,5 +1,6 @@
-/* What the planar arm's glue (lcm_glue.c) and the seven-joint arms'
- * (lcm_arm.c) share; what neither owns is defined in lcm_shared.c. */
+/* What the planar arm's glue (lcm_planar.c) and the seven-joint arms'
+ * (lcm_arm.c) share, defined in lcm_shared.c: neither family's file names
+ * anything of the other's. */
 #ifndef SM_LCM_INTERNAL_H
 #define SM_LCM_INTERNAL_H
 
@@ -7,6 +8,8 @@
 #include <stdlib.h>
 
 #include <selfmotion/lcm.h>
+
+#include "lcm_family.h"
 
 /* An obstacle set of either family: items for the planar arm's, items3 for
  * the seven-joint arms'. */
@@ -20,17 +23,20 @@ struct sm_lcm_obstacles {
     char error[SM_MESSAGE_LEN];
 };
 
-/* A set with one reference and no items; NULL when out of memory. */
-sm_lcm_obstacles *sm_lcm_obstacles_new(sm_lcm_family family, int64_t utime);
+/* How a family's sets hold their obstacles: room for n of them in set
+ * (0 when out of memory), a message's obstacle i converted into set (or
+ * set's error written), and set's count of them validated. */
+typedef struct {
+    sm_lcm_family family;
+    int (*hold)(sm_lcm_obstacles *set, int n);
+    void (*convert)(const void *items, int i, sm_lcm_obstacles *set);
+    void (*validate)(sm_lcm_obstacles *set);
+} sm_lcm_obstacle_items;
 
-/* Converts a message's obstacle i into set's items (items3), or writes
- * set's error. */
-typedef void (*sm_lcm_convert_fn)(const void *items, int i, sm_lcm_obstacles *set);
-
-/* A set of n obstacles of family converted from the message's items, and
- * validated; NULL when out of memory. */
-sm_lcm_obstacles *sm_lcm_obstacles_convert(sm_lcm_family family, int64_t utime, int n, const void *items,
-                                           sm_lcm_convert_fn convert);
+/* A set of n obstacles converted from the message's items as kind holds
+ * them, and validated; NULL when out of memory. */
+sm_lcm_obstacles *sm_lcm_obstacles_convert(const sm_lcm_obstacle_items *kind, int64_t utime, int n,
+                                           const void *items);
 
 /* The request fields path_request_t and arm_path_request_t share, as the
  * messages hold them (the constants of both types have the same values). */
@@ -63,38 +69,21 @@ void sm_lcm_convert_run(const sm_lcm_shared_fields *m, sm_request *req, char *er
      (m)->selection_rate,  (m)->mutation_rate,   (m)->a6_min,         (m)->a6_max,                       \
      (m)->seed,            (m)->scan_resolution, (m)->feasible_intervals}
 
-/* A JSON name a core message may start a field's name with, and the LCM
- * type's name for it. */
-typedef struct {
-    const char *json, *lcm;
-} sm_lcm_field_name;
-
 /* Renames the fields a core message names as JSON spells them (names: n
  * of them) to the LCM type's names. */
 void sm_lcm_name_fields(char *msg, size_t len, const sm_lcm_field_name *names, size_t n);
 
-/* Another version's request of family (sm_lcm_path_other_version). */
-int sm_lcm_other_version(const void *buf, int size, sm_lcm_family family, sm_lcm_path *out);
+/* joint_trajectory_t.status (arm_trajectory_t's alike) of a plan's status. */
+int sm_lcm_status_of(sm_status st);
 
-/* sm_lcm_prepare's part for the seven-joint arms' types. */
-void sm_lcm_arm_prepare(void);
-
-/* The seven-joint arms' types' fingerprints. */
-int sm_lcm_arm_own_fingerprint(int64_t hash);
-int64_t sm_lcm_arm_request_fingerprint(void);
+/* A reply without a plan, of encode's type: res holds message alone. */
+int sm_lcm_encode_bare(sm_lcm_encode_reply_fn encode, int64_t request_id, int64_t obstacles_utime, int64_t utime,
+                       int status, const char *message, sm_lcm_bytes *out);
 
 /* Whether a joint_trajectory_t's (an arm_trajectory_t's) counts fit in its
  * bytes: then the generated decoder can take them. */
 int sm_lcm_planar_reply_fits(const void *buf, int size);
 int sm_lcm_arm_reply_fits(const void *buf, int size);
-
-/* The arm_trajectory_t of a plan (status: joint_trajectory_t's value) or
- * of a refusal (res holding its message alone). */
-int sm_lcm_arm_encode_reply(int64_t request_id, int64_t obstacles_utime, int64_t utime, int status,
-                            const sm_result *res, double queue_seconds, sm_lcm_bytes *out);
-
-/* A core message's JSON names as arm_path_request_t's. */
-void sm_lcm_arm_name_fields(char *msg, size_t len);
 
 /* Encodes msg of the generated type into out (no bytes when out of memory). */
 #define ENCODE_INTO(type, msg, out)                                                              \

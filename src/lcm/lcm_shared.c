@@ -55,44 +55,39 @@ sm_lcm_bytes sm_lcm_bytes_copy(const sm_lcm_bytes *b)
 
 /* ---- obstacle sets ---- */
 
-/* An obstacle set as it arrived: at most SM_MAX_OBSTACLES, each converted,
- * then the whole set validated; the first error is kept as the set's. */
-sm_lcm_obstacles *sm_lcm_obstacles_convert(sm_lcm_family family, int64_t utime, int n, const void *items,
-                                           sm_lcm_convert_fn convert)
-{
-    sm_lcm_obstacles *set = sm_lcm_obstacles_new(family, utime);
-    int arm = family == SM_LCM_ARM;
-    if (!set)
-        return NULL;
-    if (n > SM_MAX_OBSTACLES) {
-        snprintf(set->error, sizeof set->error, "obstacles: at most %d, got %d", SM_MAX_OBSTACLES, n);
-        return set;
-    }
-    int held = n <= 0 || (arm ? (set->items3 = calloc((size_t)n, sizeof *set->items3)) != NULL
-                              : (set->items = calloc((size_t)n, sizeof *set->items)) != NULL);
-    if (!held) {
-        free(set);
-        return NULL;
-    }
-    for (int i = 0; i < n && !set->error[0]; i++)
-        convert(items, i, set);
-    if (!set->error[0]) {
-        set->count = n;
-        if (arm)
-            sm_obstacles3_validate(set->items3, n, set->error, sizeof set->error);
-        else
-            sm_obstacles_validate(set->items, n, set->error, sizeof set->error);
-    }
-    return set;
-}
-
-sm_lcm_obstacles *sm_lcm_obstacles_new(sm_lcm_family family, int64_t utime)
+/* A set with one reference and no items; NULL when out of memory. */
+static sm_lcm_obstacles *obstacles_new(sm_lcm_family family, int64_t utime)
 {
     sm_lcm_obstacles *set = calloc(1, sizeof *set);
     if (set) {
         atomic_init(&set->refs, 1);
         set->family = family;
         set->utime = utime;
+    }
+    return set;
+}
+
+/* An obstacle set as it arrived: at most SM_MAX_OBSTACLES, each converted,
+ * then the whole set validated; the first error is kept as the set's. */
+sm_lcm_obstacles *sm_lcm_obstacles_convert(const sm_lcm_obstacle_items *kind, int64_t utime, int n,
+                                           const void *items)
+{
+    sm_lcm_obstacles *set = obstacles_new(kind->family, utime);
+    if (!set)
+        return NULL;
+    if (n > SM_MAX_OBSTACLES) {
+        snprintf(set->error, sizeof set->error, "obstacles: at most %d, got %d", SM_MAX_OBSTACLES, n);
+        return set;
+    }
+    if (n > 0 && !kind->hold(set, n)) {
+        free(set);
+        return NULL;
+    }
+    for (int i = 0; i < n && !set->error[0]; i++)
+        kind->convert(items, i, set);
+    if (!set->error[0]) {
+        set->count = n;
+        kind->validate(set);
     }
     return set;
 }
@@ -175,6 +170,28 @@ void sm_lcm_convert_run(const sm_lcm_shared_fields *m, sm_request *req, char *er
         snprintf(err, len, "swept_checks: unknown value %d", m->swept_checks);
     if (!err[0])
         convert_ga(m, &req->ga, err, len);
+}
+
+/* ---- replies ---- */
+
+int sm_lcm_status_of(sm_status st)
+{
+    switch (st) {
+    case SM_OK: return SM_LCM_OK;
+    case SM_INFEASIBLE: return SM_LCM_INFEASIBLE;
+    case SM_TIMEOUT: return SM_LCM_TIMEOUT;
+    case SM_INVALID: return SM_LCM_INVALID;
+    default: return SM_LCM_INTERNAL;
+    }
+}
+
+int sm_lcm_encode_bare(sm_lcm_encode_reply_fn encode, int64_t request_id, int64_t obstacles_utime, int64_t utime,
+                       int status, const char *message, sm_lcm_bytes *out)
+{
+    sm_result res;
+    memset(&res, 0, sizeof res);
+    snprintf(res.message, sizeof res.message, "%s", message);
+    return encode(request_id, obstacles_utime, utime, status, &res, 0.0, out);
 }
 
 /* ---- field names ---- */
