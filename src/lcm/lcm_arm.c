@@ -15,6 +15,7 @@
 #include "selfmotion_path_request_t.h"
 
 #include "lcm_internal.h"
+#include "reply_fields.h"
 #include "wire.h"
 
 /* The shared conversions read the arm's constants as path_request_t's. */
@@ -167,7 +168,8 @@ static int set_counts_fit(const void *buf, int size)
     return wire_nested(&w, &layout.set) && wire_skip(&w, layout.set_tail);
 }
 
-int sm_lcm_arm_reply_fits(const void *buf, int size)
+/* A reply read from a log is as untrusted as a request from the bus. */
+static int reply_fits(const void *buf, int size)
 {
     wire w = {buf, size, 0};
     int32_t n;
@@ -476,6 +478,83 @@ static int encode_reply(int64_t request_id, int64_t obstacles_utime, int64_t uti
     return status;
 }
 
+/* ---- replies read back ---- */
+
+#define ARM_SAMPLE(f, kind, n) SM_LCM_FIELD(selfmotion_arm_sample_t, f, kind, n)
+#define ARM_SAMPLE_JOINTS(f) SM_LCM_DOUBLES(selfmotion_arm_sample_t, f, num_joints)
+static const sm_lcm_field arm_sample_fields[] = {
+    ARM_SAMPLE(t, DOUBLE, 1),          ARM_SAMPLE(r, DOUBLE, 1),
+    ARM_SAMPLE(position.x, DOUBLE, 1), ARM_SAMPLE(position.y, DOUBLE, 1),
+    ARM_SAMPLE(position.z, DOUBLE, 1), ARM_SAMPLE(orientation, DOUBLE, 4),
+    ARM_SAMPLE(psi, DOUBLE, 1),        ARM_SAMPLE(position_error, DOUBLE, 1),
+    ARM_SAMPLE(flags, INT32, 1),       ARM_SAMPLE(num_joints, INT32, 1),
+    ARM_SAMPLE_JOINTS(q),              ARM_SAMPLE_JOINTS(qd),
+    ARM_SAMPLE_JOINTS(qdd),
+};
+static const sm_lcm_fields arm_samples = SM_LCM_FIELDS(selfmotion_arm_sample_t, arm_sample_fields);
+
+#define ARM(f, kind, n) SM_LCM_FIELD(selfmotion_arm_trajectory_t, f, kind, n)
+#define ARM_ARRAY(f, count, elements) SM_LCM_ARRAY(selfmotion_arm_trajectory_t, f, count, elements)
+static const sm_lcm_field arm_reply_fields[] = {
+    ARM(request_id, INT64, 1),
+    ARM(obstacles_utime, INT64, 1),
+    ARM(status, INT32, 1),
+    ARM(message, STRING, 1),
+    ARM(robot, INT8, 1),
+    ARM(flags, INT32, 1),
+    ARM(violations, INT32, 1),
+    ARM(checks, INT32, 1),
+    ARM(goal, INT8, 1),
+    ARM(a6, DOUBLE, 1),
+    ARM(objective, DOUBLE, 1),
+    ARM(psi_initial, DOUBLE, 1),
+    ARM(psi_final, DOUBLE, 1),
+    ARM(evaluations, INT64, 1),
+    ARM(deadline_reached, INT8, 1),
+    ARM(solver, INT8, 1),
+    ARM(duration, DOUBLE, 1),
+    ARM(timing, INT8, 1),
+    ARM(duration_joint, INT8, 1),
+    ARM(duration_limit, INT32, 1),
+    ARM(interval_resolution, DOUBLE, 1),
+    ARM(intervals_truncated, INT8, 1),
+    ARM(repaired, INT8, 1),
+    ARM(repair, INT8, 1),
+    ARM(num_joints, INT32, 1),
+    SM_LCM_DOUBLES(selfmotion_arm_trajectory_t, q_initial, num_joints),
+    SM_LCM_DOUBLES(selfmotion_arm_trajectory_t, q_final, num_joints),
+    ARM(num_samples, INT32, 1),
+    ARM_ARRAY(samples, num_samples, &arm_samples),
+    ARM(num_pre_samples, INT32, 1),
+    ARM_ARRAY(pre_samples, num_pre_samples, &arm_samples),
+    ARM(num_post_samples, INT32, 1),
+    ARM_ARRAY(post_samples, num_post_samples, &arm_samples),
+    ARM(num_intervals, INT32, 1),
+    ARM_ARRAY(feasible_intervals, num_intervals, &sm_lcm_interval_fields),
+};
+static const sm_lcm_fields reply_table = SM_LCM_FIELDS(selfmotion_arm_trajectory_t, arm_reply_fields);
+
+static void reply_destroy(void *reply)
+{
+    selfmotion_arm_trajectory_t_decode_cleanup(reply);
+    free(reply);
+}
+
+static void *reply_create(const void *buf, int size)
+{
+    selfmotion_arm_trajectory_t *m = NULL;
+    if (reply_fits(buf, size))
+        DECODE_NEW(selfmotion_arm_trajectory_t, buf, size, m);
+    return m;
+}
+
+static void reply_info(const void *reply, sm_lcm_reply_info *info)
+{
+    *info = SM_LCM_REPLY_INFO(*(const selfmotion_arm_trajectory_t *)reply, SM_LCM_ARM);
+}
+
+static int64_t reply_fingerprint(void) { return __selfmotion_arm_trajectory_t_get_hash(); }
+
 /* ---- the client's side ---- */
 
 int sm_lcm_encode_arm_request(int64_t request_id, int64_t utime, const char *name, const sm_request *req,
@@ -581,4 +660,10 @@ const sm_lcm_family_ops sm_lcm_arm_family = {
     .encode_reply = encode_reply,
     .field_names = arm_field_names,
     .num_field_names = sizeof arm_field_names / sizeof *arm_field_names,
+    .reply_type = "arm_trajectory_t",
+    .reply_fingerprint = reply_fingerprint,
+    .reply_create = reply_create,
+    .reply_destroy = reply_destroy,
+    .reply_info = reply_info,
+    .reply_fields = &reply_table,
 };

@@ -21,6 +21,9 @@ typedef struct {
     const char *json, *lcm;
 } sm_lcm_field_name;
 
+/* A reply type's fields, compared (reply_fields.h). */
+typedef struct sm_lcm_fields sm_lcm_fields;
+
 /* The reply of a plan (status: joint_trajectory_t's value) or of a refusal
  * (res holding its message alone), which says the request waited
  * queue_seconds; returns status, out->data NULL only when out of memory. */
@@ -52,10 +55,24 @@ typedef struct {
     /* Where the core's JSON names of fields differ from the request type's. */
     const sm_lcm_field_name *field_names;
     size_t num_field_names;
+
+    /* A reply read back (the log check): the type's name and fingerprint;
+     * the message decoded from bytes whose counts are checked first, as a
+     * request's are (create: NULL when they are not one, or out of
+     * memory), and freed (destroy); what sm_lcm_reply_info reads of it, and
+     * its fields as sm_lcm_reply_compare compares them. */
+    const char *reply_type;
+    int64_t (*reply_fingerprint)(void);
+    void *(*reply_create)(const void *buf, int size);
+    void (*reply_destroy)(void *reply);
+    void (*reply_info)(const void *reply, sm_lcm_reply_info *info);
+    const sm_lcm_fields *reply_fields;
 } sm_lcm_family_ops;
 
 /* The table of family. */
 const sm_lcm_family_ops *sm_lcm_family_of(sm_lcm_family family);
+/* The family whose reply type the bytes' fingerprint is; NULL for none. */
+const sm_lcm_family_ops *sm_lcm_reply_family(const void *buf, int size);
 
 /* 1 when the bytes are another version's request of f (see
  * sm_lcm_path_other_version): a fingerprint none of this version's types

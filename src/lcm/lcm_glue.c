@@ -22,6 +22,18 @@ enum { FAMILIES = sizeof families / sizeof *families };
 
 const sm_lcm_family_ops *sm_lcm_family_of(sm_lcm_family family) { return families[family]; }
 
+const sm_lcm_family_ops *sm_lcm_reply_family(const void *buf, int size)
+{
+    wire w = {buf, size, 0};
+    int64_t hash;
+    if (!wire_int64(&w, &hash))
+        return NULL;
+    for (int f = 0; f < FAMILIES; f++)
+        if (hash == families[f]->reply_fingerprint())
+            return families[f];
+    return NULL;
+}
+
 void sm_lcm_prepare(void)
 {
     for (int f = 0; f < FAMILIES; f++)
@@ -39,7 +51,11 @@ static int own_fingerprint(int64_t hash)
     return hash == __selfmotion_plan_progress_t_get_hash() || hash == __selfmotion_daemon_status_t_get_hash();
 }
 
-/* ---- requests of another version ---- */
+/* ---- requests of another version ----
+ * Here rather than behind each table: whether a fingerprint is one of this
+ * version's is a question about every family's types, and a family's file
+ * knows only its own (the files depend one way, the families on nothing of
+ * each other's). */
 
 int sm_lcm_other_version(const sm_lcm_family_ops *f, const void *buf, int size, sm_lcm_path *out)
 {
@@ -64,7 +80,7 @@ int sm_lcm_other_version(const sm_lcm_family_ops *f, const void *buf, int size, 
     return 1;
 }
 
-/* The public API's names for the two. */
+/* The public API's names for the two (tools and tests call them). */
 int sm_lcm_path_other_version(const void *buf, int size, sm_lcm_path *out)
 {
     return sm_lcm_other_version(families[SM_LCM_PLANAR], buf, size, out);

@@ -80,11 +80,6 @@ int sm_lcm_status_of(sm_status st);
 int sm_lcm_encode_bare(sm_lcm_encode_reply_fn encode, int64_t request_id, int64_t obstacles_utime, int64_t utime,
                        int status, const char *message, sm_lcm_bytes *out);
 
-/* Whether a joint_trajectory_t's (an arm_trajectory_t's) counts fit in its
- * bytes: then the generated decoder can take them. */
-int sm_lcm_planar_reply_fits(const void *buf, int size);
-int sm_lcm_arm_reply_fits(const void *buf, int size);
-
 /* Encodes msg of the generated type into out (no bytes when out of memory). */
 #define ENCODE_INTO(type, msg, out)                                                              \
     do {                                                                                          \
@@ -95,6 +90,19 @@ int sm_lcm_arm_reply_fits(const void *buf, int size);
             (out)->size = size_;                                                                  \
         else                                                                                      \
             sm_lcm_bytes_free(out);                                                               \
+    } while (0)
+
+/* A new message of the generated type decoded from size bytes at buf into
+ * out; NULL when they do not decode (what the decoder allocated freed: it
+ * began on zeros) or out of memory. */
+#define DECODE_NEW(type, buf, size, out)                                                         \
+    do {                                                                                          \
+        (out) = calloc(1, sizeof *(out));                                                         \
+        if ((out) && type##_decode(buf, 0, size, out) < 0) {                                      \
+            type##_decode_cleanup(out);                                                           \
+            free(out);                                                                            \
+            (out) = NULL;                                                                         \
+        }                                                                                         \
     } while (0)
 
 #endif /* SM_LCM_INTERNAL_H */

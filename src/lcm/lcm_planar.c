@@ -14,6 +14,7 @@
 #include <selfmotion/lcm.h>
 
 #include "lcm_internal.h"
+#include "reply_fields.h"
 #include "wire.h"
 
 /* Where the counts sit is measured from the generated encoders, so that
@@ -139,7 +140,7 @@ static int path_counts_fit(const void *buf, int size)
 }
 
 /* A reply read from a log is as untrusted as a request from the bus. */
-int sm_lcm_planar_reply_fits(const void *buf, int size)
+static int reply_fits(const void *buf, int size)
 {
     measure_layout_once();
     return stretches_fit(buf, size, layout.reply, REPLY_STRETCHES, layout.reply_tail);
@@ -421,6 +422,79 @@ static const sm_lcm_field_name planar_field_names[] = {
     {"ga.", ""}, /* the GA's fields are the request's own */
 };
 
+/* ---- replies read back ---- */
+
+#define SAMPLE(f, kind, n) SM_LCM_FIELD(selfmotion_trajectory_sample_t, f, kind, n)
+static const sm_lcm_field sample_fields[] = {
+    SAMPLE(t, DOUBLE, 1),          SAMPLE(r, DOUBLE, 1),       SAMPLE(position.x, DOUBLE, 1),
+    SAMPLE(position.y, DOUBLE, 1), SAMPLE(theta_g, DOUBLE, 1), SAMPLE(q, DOUBLE, 3),
+    SAMPLE(qd, DOUBLE, 3),         SAMPLE(qdd, DOUBLE, 3),     SAMPLE(position_error, DOUBLE, 1),
+    SAMPLE(flags, INT32, 1),
+};
+static const sm_lcm_fields samples = SM_LCM_FIELDS(selfmotion_trajectory_sample_t, sample_fields);
+
+/* utime, solve_seconds and queue_seconds are left out: they differ from one
+ * run to the next. */
+#define REPLY(f, kind, n) SM_LCM_FIELD(selfmotion_joint_trajectory_t, f, kind, n)
+#define REPLY_ARRAY(f, count, elements) SM_LCM_ARRAY(selfmotion_joint_trajectory_t, f, count, elements)
+static const sm_lcm_field reply_fields[] = {
+    REPLY(request_id, INT64, 1),
+    REPLY(obstacles_utime, INT64, 1),
+    REPLY(status, INT32, 1),
+    REPLY(message, STRING, 1),
+    REPLY(flags, INT32, 1),
+    REPLY(violations, INT32, 1),
+    REPLY(checks, INT32, 1),
+    REPLY(goal, INT8, 1),
+    REPLY(a6, DOUBLE, 1),
+    REPLY(objective, DOUBLE, 1),
+    REPLY(theta_g_initial, DOUBLE, 1),
+    REPLY(theta_g_final, DOUBLE, 1),
+    REPLY(q_initial, DOUBLE, 3),
+    REPLY(q_final, DOUBLE, 3),
+    REPLY(evaluations, INT64, 1),
+    REPLY(deadline_reached, INT8, 1),
+    REPLY(solver, INT8, 1),
+    REPLY(duration, DOUBLE, 1),
+    REPLY(timing, INT8, 1),
+    REPLY(duration_joint, INT8, 1),
+    REPLY(duration_limit, INT32, 1),
+    REPLY(num_samples, INT32, 1),
+    REPLY_ARRAY(samples, num_samples, &samples),
+    REPLY(repaired, INT8, 1),
+    REPLY(repair, INT8, 1),
+    REPLY(num_pre_samples, INT32, 1),
+    REPLY_ARRAY(pre_samples, num_pre_samples, &samples),
+    REPLY(num_post_samples, INT32, 1),
+    REPLY_ARRAY(post_samples, num_post_samples, &samples),
+    REPLY(interval_resolution, DOUBLE, 1),
+    REPLY(intervals_truncated, INT8, 1),
+    REPLY(num_intervals, INT32, 1),
+    REPLY_ARRAY(feasible_intervals, num_intervals, &sm_lcm_interval_fields),
+};
+static const sm_lcm_fields reply_table = SM_LCM_FIELDS(selfmotion_joint_trajectory_t, reply_fields);
+
+static void reply_destroy(void *reply)
+{
+    selfmotion_joint_trajectory_t_decode_cleanup(reply);
+    free(reply);
+}
+
+static void *reply_create(const void *buf, int size)
+{
+    selfmotion_joint_trajectory_t *m = NULL;
+    if (reply_fits(buf, size))
+        DECODE_NEW(selfmotion_joint_trajectory_t, buf, size, m);
+    return m;
+}
+
+static void reply_info(const void *reply, sm_lcm_reply_info *info)
+{
+    *info = SM_LCM_REPLY_INFO(*(const selfmotion_joint_trajectory_t *)reply, SM_LCM_PLANAR);
+}
+
+static int64_t reply_fingerprint(void) { return __selfmotion_joint_trajectory_t_get_hash(); }
+
 /* ---- the client's side ---- */
 
 int sm_lcm_encode_request(int64_t request_id, int64_t utime, const char *name, const sm_request *req,
@@ -522,4 +596,10 @@ const sm_lcm_family_ops sm_lcm_planar_family = {
     .encode_reply = encode_reply,
     .field_names = planar_field_names,
     .num_field_names = sizeof planar_field_names / sizeof *planar_field_names,
+    .reply_type = "joint_trajectory_t",
+    .reply_fingerprint = reply_fingerprint,
+    .reply_create = reply_create,
+    .reply_destroy = reply_destroy,
+    .reply_info = reply_info,
+    .reply_fields = &reply_table,
 };

@@ -1,17 +1,21 @@
-/* What the two families' glue (lcm_glue.c for the planar arm's types,
+/* What the two families' glue (lcm_planar.c for the planar arm's types,
  * lcm_arm.c for the seven-joint arms') share and neither owns: the channel
  * names, the encoded bytes, the obstacle set's reference count, the request
- * fields both request types hold, and the renaming of the core's field names
- * to a type's. */
+ * fields both request types hold, replies' status and intervals, and the
+ * renaming of the core's field names to a type's.  It names neither
+ * family's types; the shared conversions read path_request_t's constants,
+ * which lcm_arm.c asserts are arm_path_request_t's too. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "selfmotion_a6_interval_t.h"
 #include "selfmotion_path_request_t.h"
 #include <selfmotion/lcm.h>
 
 #include "lcm_internal.h"
+#include "reply_fields.h"
 #include "wire.h"
 
 void sm_lcm_channels_init(sm_lcm_channels *ch, const char *prefix)
@@ -193,6 +197,13 @@ int sm_lcm_encode_bare(sm_lcm_encode_reply_fn encode, int64_t request_id, int64_
     snprintf(res.message, sizeof res.message, "%s", message);
     return encode(request_id, obstacles_utime, utime, status, &res, 0.0, out);
 }
+
+/* Both reply types' feasible_intervals. */
+static const sm_lcm_field interval_fields[] = {
+    SM_LCM_FIELD(selfmotion_a6_interval_t, lo, DOUBLE, 1),
+    SM_LCM_FIELD(selfmotion_a6_interval_t, hi, DOUBLE, 1),
+};
+const sm_lcm_fields sm_lcm_interval_fields = SM_LCM_FIELDS(selfmotion_a6_interval_t, interval_fields);
 
 /* ---- field names ---- */
 

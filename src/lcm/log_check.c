@@ -101,7 +101,7 @@ static int keep_set(contents *c, sm_lcm_obstacles *set)
 
 static void read_obstacles(contents *c, sm_lcm_family family, const lcm_eventlog_event_t *ev)
 {
-    sm_lcm_obstacles *set = sm_replay_decode_obstacles(family, ev->data, ev->datalen);
+    sm_lcm_obstacles *set = sm_lcm_family_of(family)->decode_obstacles(ev->data, ev->datalen);
     if (!set) {
         c->decode_errors++;
         return;
@@ -113,7 +113,7 @@ static void read_obstacles(contents *c, sm_lcm_family family, const lcm_eventlog
 
 static void read_request(contents *c, sm_lcm_family family, const lcm_eventlog_event_t *ev)
 {
-    if (!sm_replay_decode_request(family, ev->data, ev->datalen, c->path)) {
+    if (!sm_lcm_family_of(family)->decode_path(ev->data, ev->datalen, c->path)) {
         c->decode_errors++;
         return;
     }
@@ -274,8 +274,8 @@ typedef struct {
  * ID (NAME): ...") is printed as '?'. */
 static void print_request(FILE *f, const entry *e)
 {
-    /* an arm request may share its request_id with a planar one */
-    fprintf(f, "%s %lld", e->family == SM_LCM_ARM ? "arm request" : "request", (long long)e->request_id);
+    /* the label tells two families' requests of one request_id apart */
+    fprintf(f, "%s %lld", sm_lcm_family_of(e->family)->request_label, (long long)e->request_id);
     if (!e->name[0])
         return;
     fputs(" (", f);
@@ -307,7 +307,7 @@ static void report_uncompared(checker *k, const entry *e)
 static sm_lcm_reply *replay(checker *k, const entry *e, const sm_lcm_obstacles *set)
 {
     sm_lcm_bytes bytes;
-    if (!sm_replay_decode_request(e->family, e->request.data, e->request.size, k->path)) /* it decoded before */
+    if (!sm_lcm_family_of(e->family)->decode_path(e->request.data, e->request.size, k->path)) /* it decoded before */
         return NULL;
     sm_lcm_answer(k->planner, k->path, set, e->timestamp, 0.0, &bytes, NULL);
     if (!bytes.data)

@@ -5,16 +5,6 @@
 
 #include "replay_internal.h"
 
-int sm_replay_decode_request(sm_lcm_family family, const void *buf, int size, sm_lcm_path *out)
-{
-    return family == SM_LCM_ARM ? sm_lcm_arm_path_decode(buf, size, out) : sm_lcm_path_decode(buf, size, out);
-}
-
-sm_lcm_obstacles *sm_replay_decode_obstacles(sm_lcm_family family, const void *buf, int size)
-{
-    return family == SM_LCM_ARM ? sm_lcm_arm_obstacles_decode(buf, size) : sm_lcm_obstacles_decode(buf, size);
-}
-
 void sm_replay_write_reply(lcm_eventlog_t *out, const char *channel, int64_t timestamp, const sm_lcm_bytes *b)
 {
     lcm_eventlog_event_t ev;
@@ -34,7 +24,7 @@ static void handle_event(const lcm_eventlog_event_t *ev, const sm_replay_channel
     static sm_lcm_path path;
     int f = sm_lcm_channel_family(ch->obstacles, ev->channel);
     if (f >= 0) {
-        sm_lcm_obstacles *set = sm_replay_decode_obstacles((sm_lcm_family)f, ev->data, ev->datalen);
+        sm_lcm_obstacles *set = sm_lcm_family_of((sm_lcm_family)f)->decode_obstacles(ev->data, ev->datalen);
         if (!set) {
             st->decode_errors++;
             return;
@@ -45,7 +35,7 @@ static void handle_event(const lcm_eventlog_event_t *ev, const sm_replay_channel
     }
     if ((f = sm_lcm_channel_family(ch->path, ev->channel)) < 0)
         return;
-    if (!sm_replay_decode_request((sm_lcm_family)f, ev->data, ev->datalen, &path)) {
+    if (!sm_lcm_family_of((sm_lcm_family)f)->decode_path(ev->data, ev->datalen, &path)) {
         st->decode_errors++;
         return;
     }

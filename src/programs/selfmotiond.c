@@ -30,6 +30,7 @@
 #include <selfmotion/lcm.h>
 #include "cache.h"
 #include "fleet.h"
+#include "lcm_family.h"
 #include "netcheck.h"
 #include "outbox.h"
 #include "queue.h"
@@ -327,12 +328,15 @@ static void publish_reply(daemon_state *d, const sm_lcm_path *path, sm_lcm_bytes
     pthread_mutex_unlock(&d->lock);
 }
 
-static void count_decode_error(daemon_state *d, const char *channel, unsigned size, const char *what)
+/* type: the type's name (and what more the log says of it), which the
+ * log gives its article. */
+static void count_decode_error(daemon_state *d, const char *channel, unsigned size, const char *type)
 {
+    const char *article = strchr("aeiou", type[0]) ? "an" : "a";
     pthread_mutex_lock(&d->lock);
     d->counters.decode_errors++;
     pthread_mutex_unlock(&d->lock);
-    logf_(LOG_WARN, "%s: %u bytes that are not %s", channel, size, what);
+    logf_(LOG_WARN, "%s: %u bytes that are not %s %s", channel, size, article, type);
 }
 
 static void reply_busy(daemon_state *d, const sm_lcm_path *path, int64_t obstacles_utime)
@@ -378,18 +382,26 @@ static int for_another(daemon_state *d, const sm_lcm_path *path)
     return 1;
 }
 
+/* The family whose channel in names is channel.  There is one: LCM hands a
+ * handler only the channels it was subscribed to, and those are the
+ * families' (the prefix is literal). */
+static const sm_lcm_family_ops *family_of(const char (*names)[256], const char *channel)
+{
+    return sm_lcm_family_of((sm_lcm_family)sm_lcm_channel_family(names, channel));
+}
+
 /* A request of either family, decoded; 0 when it is not one (handled). */
 static int decode_request(daemon_state *d, const lcm_recv_buf_t *rbuf, const char *channel, sm_lcm_path *path)
 {
     const sm_lcm_channels *ch = &d->ch;
-    int arm = sm_lcm_channel_family(ch->path, channel) == SM_LCM_ARM, size = (int)rbuf->data_size;
-    if (arm ? sm_lcm_arm_path_decode(rbuf->data, size, path) : sm_lcm_path_decode(rbuf->data, size, path))
+    const sm_lcm_family_ops *f = family_of(ch->path, channel);
+    int size = (int)rbuf->data_size;
+    if (f->decode_path(rbuf->data, size, path))
         return 1;
-    if (arm ? sm_lcm_arm_path_other_version(rbuf->data, size, path)
-            : sm_lcm_path_other_version(rbuf->data, size, path))
+    if (sm_lcm_other_version(f, rbuf->data, size, path))
         reply_other_version(d, path, channel);
     else
-        count_decode_error(d, channel, rbuf->data_size, arm ? "an arm_path_request_t" : "a path_request_t");
+        count_decode_error(d, channel, rbuf->data_size, f->request_type);
     return 0;
 }
 
@@ -437,11 +449,10 @@ static void on_obstacles(const lcm_recv_buf_t *rbuf, const char *channel, void *
 {
     daemon_state *d = user;
     const sm_lcm_channels *ch = &d->ch;
-    int arm = sm_lcm_channel_family(ch->obstacles, channel) == SM_LCM_ARM;
-    sm_lcm_obstacles *set = arm ? sm_lcm_arm_obstacles_decode(rbuf->data, (int)rbuf->data_size)
-                                : sm_lcm_obstacles_decode(rbuf->data, (int)rbuf->data_size);
+    const sm_lcm_family_ops *f = family_of(ch->obstacles, channel);
+    sm_lcm_obstacles *set = f->decode_obstacles(rbuf->data, (int)rbuf->data_size);
     if (!set) {
-        count_decode_error(d, channel, rbuf->data_size, arm ? "an obstacle3_set_t" : "an obstacle_set_t");
+        count_decode_error(d, channel, rbuf->data_size, f->obstacles_type);
         return;
     }
     const char *err = sm_lcm_obstacles_error(set);
@@ -453,9 +464,9 @@ static void on_obstacles(const lcm_recv_buf_t *rbuf, const char *channel, void *
         logf_(LOG_DEBUG, "obstacle set utime %lld: %d obstacles", (long long)sm_lcm_obstacles_utime(set),
               sm_lcm_obstacles_count(set));
     pthread_mutex_lock(&d->lock);
-    sm_lcm_obstacles *old = d->obstacles[arm];
-    d->obstacles[arm] = set;
-    d->obstacle_set[arm]++;
+    sm_lcm_obstacles *old = d->obstacles[f->family];
+    d->obstacles[f->family] = set;
+    d->obstacle_set[f->family]++;
     d->counters.obstacle_sets++;
     d->counters.invalid_obstacle_sets += err != NULL;
     pthread_mutex_unlock(&d->lock);
@@ -475,7 +486,7 @@ static void on_status(const lcm_recv_buf_t *rbuf, const char *channel, void *use
         return;
     }
     if (!sm_lcm_status_sender(rbuf->data, (int)rbuf->data_size, &from)) {
-        count_decode_error(d, channel, rbuf->data_size, "a daemon_status_t of any version");
+        count_decode_error(d, channel, rbuf->data_size, "daemon_status_t of any version");
         return;
     }
     int heard = sm_fleet_heard(&d->fleet, from.instance, from.workers, from.stopping, sm_seconds_now());
