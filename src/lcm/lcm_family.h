@@ -69,7 +69,7 @@ typedef struct {
     const sm_lcm_fields *reply_fields;
 } sm_lcm_family_ops;
 
-/* The table of family. */
+/* The table of family (NULL for none). */
 const sm_lcm_family_ops *sm_lcm_family_of(sm_lcm_family family);
 /* The family whose reply type the bytes' fingerprint is; NULL for none. */
 const sm_lcm_family_ops *sm_lcm_reply_family(const void *buf, int size);

@@ -20,7 +20,10 @@ static const sm_lcm_family_ops *const families[] = {
 };
 enum { FAMILIES = sizeof families / sizeof *families };
 
-const sm_lcm_family_ops *sm_lcm_family_of(sm_lcm_family family) { return families[family]; }
+const sm_lcm_family_ops *sm_lcm_family_of(sm_lcm_family family)
+{
+    return (int)family >= 0 && (int)family < FAMILIES ? families[family] : NULL;
+}
 
 const sm_lcm_family_ops *sm_lcm_reply_family(const void *buf, int size)
 {

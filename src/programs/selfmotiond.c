@@ -396,6 +396,8 @@ static int decode_request(daemon_state *d, const lcm_recv_buf_t *rbuf, const cha
     const sm_lcm_channels *ch = &d->ch;
     const sm_lcm_family_ops *f = family_of(ch->path, channel);
     int size = (int)rbuf->data_size;
+    if (!f)
+        return 0;
     if (f->decode_path(rbuf->data, size, path))
         return 1;
     if (sm_lcm_other_version(f, rbuf->data, size, path))
@@ -450,6 +452,8 @@ static void on_obstacles(const lcm_recv_buf_t *rbuf, const char *channel, void *
     daemon_state *d = user;
     const sm_lcm_channels *ch = &d->ch;
     const sm_lcm_family_ops *f = family_of(ch->obstacles, channel);
+    if (!f)
+        return;
     sm_lcm_obstacles *set = f->decode_obstacles(rbuf->data, (int)rbuf->data_size);
     if (!set) {
         count_decode_error(d, channel, rbuf->data_size, f->obstacles_type);
