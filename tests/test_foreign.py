@@ -90,7 +90,12 @@ class Daemon:
         self.proc = subprocess.Popen([DAEMON, "--lcm-url", self.url, "--log-level", "info"],
                                      stderr=subprocess.PIPE, text=True)
         self.client = sml.Client(self.url, undecoded=sml.Undecoded(say=lambda text: None))
-        self.wait(lambda: self.client.status is not None and self.client.status.instance, 10, "no heartbeat")
+        try:  # a loaded machine starts a daemon slowly; one that never beats is not left running
+            self.wait(lambda: self.client.status is not None and self.client.status.instance, 30, "no heartbeat")
+        except AssertionError:
+            self.proc.kill()
+            self.proc.communicate()
+            raise
 
     def wait(self, done, seconds, what):
         end = time.monotonic() + seconds
