@@ -142,11 +142,14 @@ class ClientThroughNoise(unittest.TestCase):
         for key in ("status", "a6", "objective", "evaluations", "samples"):
             self.assertTrue(same(got[key], want[key]), key)
         lines = err.splitlines()
-        # Each channel it listens on named once, however many came.
+        # Each channel it listens on named once, however many came; the
+        # status channel twice, whichever came first: its junk, and the
+        # other version's heartbeat.
         for channel in (sml.TRAJECTORY, sml.PROGRESS, sml.STATUS, sml.ARM_TRAJECTORY, sml.ARM_PROGRESS):
             named = [line for line in lines if line.startswith("selfmotion-client: %s: " % channel)]
-            self.assertEqual(len(named), 1, (channel, err))
-        self.assertTrue(any("a heartbeat of a selfmotion 0.4.0 daemon" in line for line in lines), err)
+            self.assertEqual(len(named), 2 if channel == sml.STATUS else 1, (channel, err))
+        heartbeats = [line for line in lines if "a heartbeat of a selfmotion 0.4.0 daemon" in line]
+        self.assertEqual(len(heartbeats), 1, err)
         self.assertTrue("a daemon of selfmotion 0.4.0 is on the bus" in daemon_err,
                         "the daemon did not log the other version's daemon")
 

@@ -430,16 +430,21 @@ class Undecoded:
     """Messages that did not decode, counted by channel.  The first on each
     channel is named (on stderr, by default), the rest only counted: a bus
     carrying another version's types, or junk, is told once, and whoever
-    listens goes on."""
+    listens goes on.  A heartbeat of another version's daemon is a kind of
+    its own, named the first time whatever else came on its channel: it
+    says a rolling upgrade is under way."""
 
     def __init__(self, program=None, say=None):
         self.program = program or os.path.basename(sys.argv[0] or "selfmotion")
         self.say = say or (lambda text: print(text, file=sys.stderr, flush=True))
-        self.counts = {}
+        self.counts, self.named = {}, set()
 
     def note(self, channel, message_type, data, error=None):
         self.counts[channel] = self.counts.get(channel, 0) + 1
-        if self.counts[channel] == 1:
+        heartbeat = message_type is daemon_status_t and other_version_heartbeat(data) is not None
+        kind = (channel, heartbeat)
+        if kind not in self.named:
+            self.named.add(kind)
             self.say("%s: %s; ignored, and any more like it on the channel only counted" % (
                 self.program, describe_undecoded(channel, message_type, data, error)))
 
