@@ -63,31 +63,43 @@ static void test_fk_is_the_dh_product(void **state)
     }
 }
 
-/* FK(IK(T, psi)) = T, in T's global configuration, with arm angle psi. */
+/* back is an IK's answer for the flange of frames f at arm angle psi in
+ * global configuration gc: FK(back) is that flange, back has gc's signs
+ * and the arm angle psi. */
+static void assert_ik_answer(const sm_srs *arm, mat4 f[7], sm_srs_config gc, double psi, const double back[7])
+{
+    mat4 again[7];
+    sm_srs_config got = sm_srs_config_of(back);
+    assert_true(got.gc2 == gc.gc2 && got.gc4 == gc.gc4 && got.gc6 == gc.gc6);
+    reference_fk(arm, back, again);
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 4; j++)
+            assert_true(fabs(again[6][i][j] - f[6][i][j]) < 1e-12);
+    assert_true(fabs(wrap(reference_arm_angle(arm, back) - psi)) < 1e-10);
+}
+
+/* FK(IK(T, psi)) = T, in T's global configuration, with arm angle psi: the
+ * core's IK, and the plan tests' reference_ik, which must hold of itself. */
 static void test_ik_round_trip_every_configuration(void **state)
 {
     (void)state;
     srand(22);
     for (int g = 0; g < 8; g++) {
         sm_srs_config gc = {g & 1 ? -1 : 1, g & 2 ? -1 : 1, g & 4 ? -1 : 1};
+        const int signs[3] = {gc.gc2, gc.gc4, gc.gc6};
         for (int k = 0; k < 3000; k++) {
             const sm_srs *arm = arms[k % 2];
             double q[7], back[7];
             random_configuration(gc, q);
-            mat4 f[7], again[7];
+            mat4 f[7];
             reference_fk(arm, q, f);
             sm_pose3 target = pose_of(f[6]);
             double psi = uniform(-SM_PI, SM_PI);
-            double c4 = sm_srs_ik(arm, &target, psi, gc, back);
-            assert_true(fabs(c4) <= 1.0);
-            sm_srs_config got = sm_srs_config_of(back);
-            assert_true(got.gc2 == gc.gc2 && got.gc4 == gc.gc4 && got.gc6 == gc.gc6);
-            reference_fk(arm, back, again);
-            for (int i = 0; i < 3; i++)
-                for (int j = 0; j < 4; j++)
-                    assert_true(fabs(again[6][i][j] - f[6][i][j]) < 1e-12);
-            assert_true(fabs(wrap(reference_arm_angle(arm, back) - psi)) < 1e-10);
+            assert_true(fabs(sm_srs_ik(arm, &target, psi, gc, back)) <= 1.0);
+            assert_ik_answer(arm, f, gc, psi, back);
             assert_true(fabs(wrap(sm_srs_arm_angle(arm, back) - psi)) < 1e-10);
+            assert_true(fabs(reference_ik(arm, &target, psi, signs, back)) <= 1.0);
+            assert_ik_answer(arm, f, gc, psi, back);
         }
     }
 }
@@ -237,37 +249,20 @@ static void test_orientation_path(void **state)
     }
 }
 
-/* The references the plan tests check against hold of themselves:
- * reference_ik's joints put the flange at the pose, in the signs asked
- * for, at the arm angle asked for (by reference_arm_angle); and
- * reference_orientation starts at Ri, ends at Rf, and is a geodesic (its
- * midpoint, turned by Ri^T and again, is Rf). */
-static void test_references_of_the_plan_tests(void **state)
+/* The plan tests' reference_orientation starts at Ri, ends at Rf, and is a
+ * geodesic: its midpoint, turned by Ri^T and again, is Rf. */
+static void test_reference_orientation(void **state)
 {
     (void)state;
     srand(28);
     for (int k = 0; k < 8000; k++) {
         const sm_srs *arm = arms[k % 2];
-        sm_srs_config gc = random_signs();
-        const int signs[3] = {gc.gc2, gc.gc4, gc.gc6};
-        double q[7], back[7];
-        random_configuration(gc, q);
-        mat4 f[7], again[7];
-        reference_fk(arm, q, f);
-        sm_pose3 target = pose_of(f[6]);
-        double psi = uniform(-SM_PI, SM_PI);
-        assert_true(fabs(reference_ik(arm, &target, psi, signs, back)) <= 1.0);
-        for (int j = 1; j < 7; j += 2)
-            assert_true(back[j] * signs[j / 2] > 0.0);
-        reference_fk(arm, back, again);
-        for (int i = 0; i < 3; i++)
-            for (int j = 0; j < 4; j++)
-                assert_true(fabs(again[6][i][j] - f[6][i][j]) < 1e-12);
-        assert_true(fabs(wrap(reference_arm_angle(arm, back) - psi)) < 1e-10);
-
-        sm_pose3 other = reference_flange(arm, back);
-        sm_mat3 Ri = target.R, Rf = other.R, r0 = reference_orientation(&Ri, &Rf, 0.0),
-                r1 = reference_orientation(&Ri, &Rf, 1.0), mid = reference_orientation(&Ri, &Rf, 0.5), twice;
+        double qa[7], qb[7];
+        random_configuration(random_signs(), qa);
+        random_configuration(random_signs(), qb);
+        sm_mat3 Ri = reference_flange(arm, qa).R, Rf = reference_flange(arm, qb).R;
+        sm_mat3 r0 = reference_orientation(&Ri, &Rf, 0.0), r1 = reference_orientation(&Ri, &Rf, 1.0),
+                mid = reference_orientation(&Ri, &Rf, 0.5), twice;
         mat3 a, b, m, out;
         for (int i = 0; i < 3; i++)
             for (int j = 0; j < 3; j++)
@@ -473,7 +468,7 @@ int main(void)
         cmocka_unit_test(test_fk_is_the_dh_product),
         cmocka_unit_test(test_ik_round_trip_every_configuration),
         cmocka_unit_test(test_ik_at_own_arm_angle),
-        cmocka_unit_test(test_references_of_the_plan_tests),
+        cmocka_unit_test(test_reference_orientation),
         cmocka_unit_test(test_reach),
         cmocka_unit_test(test_limit_intervals_against_bisection),
         cmocka_unit_test(test_limit_intervals_at_singular_poses),
