@@ -386,10 +386,10 @@ static void test_probe_with_rate_limits(void **state)
         }
 }
 
-/* Sets every obstacle's bit in a mask of pb->mask_words words. */
-static void set_every(const sm_problem *pb, uint64_t *mask)
+/* Sets every obstacle's bit in a mask of the problem's mask_words words. */
+static void set_every(const sm_planar_problem *planar, uint64_t *mask)
 {
-    for (int j = 0; j < pb->num_obstacles; j++)
+    for (int j = 0; j < planar->num_obstacles; j++)
         mask[j / 64] |= UINT64_C(1) << (j % 64);
 }
 
@@ -409,15 +409,16 @@ static void test_culling_is_conservative(void **state)
             sm_problem *pb = (sm_problem *)sm_planner_problem(planner, &in.req, &res);
             assert_non_null(pb);
             static sm_sample culled[SM_MAX_SAMPLES], all[SM_MAX_SAMPLES];
-            size_t w = (size_t)pb->mask_words;
+            sm_planar_problem *planar = pb->arm_state;
+            size_t w = (size_t)planar->mask_words;
             for (double a6 = -200; a6 <= 200; a6 += 0.5) {
                 sm_trajectory_evaluate(pb, a6, culled, INT32_MAX, NULL);
-                set_every(pb, pb->near_base);
+                set_every(planar, planar->near_base);
                 for (int i = 0; i < pb->num_samples; i++) {
-                    set_every(pb, pb->near_link2 + i * w);
-                    set_every(pb, pb->near_link3 + i * w);
-                    set_every(pb, pb->sweep_link2 + i * w);
-                    set_every(pb, pb->sweep_link3 + i * w);
+                    set_every(planar, planar->near_link2 + i * w);
+                    set_every(planar, planar->near_link3 + i * w);
+                    set_every(planar, planar->sweep_link2 + i * w);
+                    set_every(planar, planar->sweep_link3 + i * w);
                 }
                 sm_trajectory_evaluate(pb, a6, all, INT32_MAX, NULL);
                 for (int i = 0; i < pb->num_samples; i++)

@@ -323,27 +323,43 @@ typedef struct sm_map sm_map;
 typedef struct sm_arm_model sm_arm_model;
 typedef struct sm_srs_problem sm_srs_problem;
 
-/* Everything about a request that does not depend on a6, computed once.
- * The fields to num_samples's arrays are the planar arm's; model says which
- * arm it is, and a seven-joint arm's own part is srs. */
+/* Everything about a request that does not depend on a6, computed once:
+ * what every arm shares.  model says which arm it is; its own part of the
+ * problem (the path sampled, the obstacles, its link lengths and limit
+ * values) is arm_state, opaque outside the arm's folder. */
 typedef struct {
     const sm_arm_model *model;
-    sm_srs_problem *srs; /* NULL for the planar arm */
-    sm_arm arm;
-    int sigma; /* elbow branch of the start configuration */
-    double theta_i, theta_f;
+    void *arm_state;
+    double theta_i, theta_f; /* the redundancy's ends: θg's, or the arm angle's */
+    double q_initial[SM_MAX_JOINTS]; /* the start, whose angle labels the first sample keeps */
     double duration;
     sm_timing timing;
     /* The rate limits between samples are proven already (by the shortest
      * duration's own search), so the swept checks leave them out. */
     int rates_proven;
-    double q_initial[3];
-    double capsule_radius;
-    int has_joint_limits;
-    double joint_min[3], joint_max[3];
-    int has_velocity_limits, has_acceleration_limits;
-    double velocity_max[3], acceleration_max[3];
+    /* Which limits are checked (their values are the arm's). */
+    int has_joint_limits, has_velocity_limits, has_acceleration_limits;
     int swept; /* check the motion between samples too */
+    int num_samples;
+    double *tau, *r; /* sample i at t = tau[i] T, r = s(tau[i]) */
+    /* Where the last feasibility probe found a flagged sample (the
+     * planner's, so writable through a const problem, and so a problem is
+     * one thread's at a time, as its planner is): the next probe starts
+     * there, where a neighbouring a6 most likely fails too. */
+    int *probe_start;
+    /* The planner's deadline (writable like probe_start). */
+    sm_deadline *deadline;
+    /* What is proven about a6 so far (map.c; the planner's, writable like
+     * probe_start); NULL when the map does not apply. */
+    sm_map *map;
+} sm_problem;
+
+/* The planar arm's part of a problem (planar_problem.c). */
+typedef struct {
+    sm_arm arm;
+    int sigma; /* elbow branch of the start configuration */
+    double capsule_radius;
+    double joint_min[3], joint_max[3], velocity_max[3], acceleration_max[3];
     sm_path path;
     double dp_bound, dddp_bound, d4p_bound; /* |P'|, |P'''|, |P''''| over [0, 1] */
     /* |W|^2 of a wrist point W with |s2| >= SM_SINGULAR_S2: the band the
@@ -353,9 +369,7 @@ typedef struct {
      * absolute slack, since with l1 = l2 the inner edge is near 0, where a
      * relative one alone is below c2's rounding. */
     double ball_g_lo, ball_g_hi;
-    int num_samples;
-    double *tau, *r;    /* sample i at t = tau[i] T, r = s(tau[i]) */
-    sm_vec2 *p, *dp, *ddp; /* path and its r-derivatives at r */
+    sm_vec2 *p, *dp, *ddp; /* path and its r-derivatives at the samples' r */
     int num_obstacles;
     sm_collider *obstacles;
     /* Obstacle masks, mask_words words each (bit j of word w: obstacle 64 w
@@ -368,17 +382,9 @@ typedef struct {
     int mask_words;
     uint64_t near_base[SM_MASK_WORDS];
     uint64_t *near_link2, *near_link3, *sweep_link2, *sweep_link3;
-    /* Where the last feasibility probe found a flagged sample (the
-     * planner's, so writable through a const problem, and so a problem is
-     * one thread's at a time, as its planner is): the next probe starts
-     * there, where a neighbouring a6 most likely fails too. */
-    int *probe_start;
-    /* The planner's deadline (writable like probe_start). */
-    sm_deadline *deadline;
-    /* What is proven about a6 so far (map.c; the planner's, writable like
-     * probe_start); NULL when the map does not apply. */
-    sm_map *map;
-} sm_problem;
+} sm_planar_problem;
+
+static inline const sm_planar_problem *sm_planar(const sm_problem *pb) { return pb->arm_state; }
 
 /* ---- the arm model (arm.c) ----
  *
@@ -533,7 +539,7 @@ struct sm_srs_problem {
      * intervals passed (a joint through +-pi between checked poses): the
      * search then checks the unwrapped angles too, the intervals first. */
     int limits_unwrapped;
-    double q_initial[7], joint_min[7], joint_max[7], velocity_max[7], acceleration_max[7];
+    double joint_min[7], joint_max[7], velocity_max[7], acceleration_max[7];
     sm_mat3 R_i, R_f; /* the orientation path's ends */
     sm_path3 path;
     /* The samples' poses, then the middles of the spans between them. */
@@ -546,6 +552,8 @@ struct sm_srs_problem {
     sm_vec3 *bound_center;
     int pose_capacity, interval_capacity, obstacle_capacity;
 };
+
+static inline sm_srs_problem *sm_srs_of(const sm_problem *pb) { return pb->arm_state; }
 
 /* The seven-joint arm's part of sm_request_validate (srs_request.c): the
  * arm, path, joints, limits and obstacles; then the end poses on the path. */

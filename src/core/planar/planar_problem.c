@@ -8,8 +8,10 @@
 
 #include "sm_internal.h"
 
-/* The arrays sm_problem points into, grown as requests need. */
+/* The planar part of a problem, and the arrays it points into, grown as
+ * requests need. */
 typedef struct {
+    sm_planar_problem pl;
     void *block; /* p, dp, ddp and the four masks, in one allocation */
     int sample_capacity, mask_capacity, obstacle_capacity;
     sm_collider *obstacles;
@@ -30,7 +32,7 @@ void sm_planar_destroy(void *state)
 /* The masks' words per sample: one bit per obstacle, at least one word. */
 static int mask_words(int obstacles) { return obstacles > 64 ? (obstacles + 63) / 64 : 1; }
 
-static int reserve(planar_state *ps, sm_problem *pb, int samples, int obstacles)
+static int reserve(planar_state *ps, int samples, int obstacles)
 {
     size_t words = (size_t)mask_words(obstacles);
     if (samples > ps->sample_capacity || (int)words > ps->mask_capacity) {
@@ -38,7 +40,7 @@ static int reserve(planar_state *ps, sm_problem *pb, int samples, int obstacles)
          * the element types are 8-byte aligned */
         size_t n = (size_t)(samples > ps->sample_capacity ? samples : ps->sample_capacity);
         size_t w = words > (size_t)ps->mask_capacity ? words : (size_t)ps->mask_capacity;
-        char *block = malloc(n * (3 * sizeof *pb->p + 4 * w * sizeof *pb->near_link2));
+        char *block = malloc(n * (3 * sizeof *ps->pl.p + 4 * w * sizeof *ps->pl.near_link2));
         if (!block)
             return 0;
         free(ps->block);
@@ -53,6 +55,7 @@ static int reserve(planar_state *ps, sm_problem *pb, int samples, int obstacles)
         ps->obstacles = c;
         ps->obstacle_capacity = obstacles;
     }
+    sm_planar_problem *pb = &ps->pl;
     size_t n = (size_t)ps->sample_capacity, w = (size_t)ps->mask_capacity;
     pb->p = (sm_vec2 *)ps->block;
     pb->dp = pb->p + n;
@@ -75,10 +78,10 @@ static int within_reach(sm_vec2 from, const sm_collider *c, double reach)
 /* The obstacles within reach of the box about the path's samples: the
  * only ones any sample's mask can hold, so that obstacles far from the
  * path cost the masks nothing per sample. */
-static int near_path(const sm_problem *pb, double reach, int *near)
+static int near_path(const sm_planar_problem *pb, int num_samples, double reach, int *near)
 {
     double lo_x = INFINITY, lo_y = INFINITY, hi_x = -INFINITY, hi_y = -INFINITY;
-    for (int i = 0; i < pb->num_samples; i++) {
+    for (int i = 0; i < num_samples; i++) {
         lo_x = fmin(lo_x, pb->p[i].x), hi_x = fmax(hi_x, pb->p[i].x);
         lo_y = fmin(lo_y, pb->p[i].y), hi_y = fmax(hi_y, pb->p[i].y);
     }
@@ -95,7 +98,7 @@ static int near_path(const sm_problem *pb, double reach, int *near)
 }
 
 /* Sets in mask the obstacles of the list within reach of from. */
-static void mask_within(const sm_problem *pb, const int *list, int count, sm_vec2 from, double reach,
+static void mask_within(const sm_planar_problem *pb, const int *list, int count, sm_vec2 from, double reach,
                         uint64_t *mask)
 {
     for (int k = 0; k < count; k++) {
@@ -106,22 +109,22 @@ static void mask_within(const sm_problem *pb, const int *list, int count, sm_vec
 
 /* The a6-independent culling masks of sm_problem; a slack of 1e-9 of the
  * arm's reach keeps them conservative through rounding. */
-static void cull_obstacles(sm_problem *pb)
+static void cull_obstacles(sm_planar_problem *pb, const sm_problem *prob)
 {
     const sm_arm *a = &pb->arm;
     double slack = 1e-9 * (a->l1 + a->l2 + a->l3), r = pb->capsule_radius + slack;
-    size_t w = (size_t)pb->mask_words, n = (size_t)pb->num_samples;
+    size_t w = (size_t)pb->mask_words, n = (size_t)prob->num_samples;
     /* a span's mask is its two ends' masks widened by the travel, here
      * that of the longest span */
     double span = 0.0;
     for (size_t i = 0; i + 1 < n; i++)
-        span = fmax(span, pb->r[i + 1] - pb->r[i]);
+        span = fmax(span, prob->r[i + 1] - prob->r[i]);
     double travel = 0.5 * pb->dp_bound * span;
     sm_vec2 base = {0.0, 0.0};
     int all[SM_MAX_OBSTACLES], near[SM_MAX_OBSTACLES];
     for (int j = 0; j < pb->num_obstacles; j++)
         all[j] = j;
-    int count = near_path(pb, a->l2 + a->l3 + r + travel, near);
+    int count = near_path(pb, prob->num_samples, a->l2 + a->l3 + r + travel, near);
     memset(pb->near_base, 0, sizeof pb->near_base);
     uint64_t *masks[4] = {pb->near_link2, pb->near_link3, pb->sweep_link2, pb->sweep_link3};
     for (int k = 0; k < 4; k++)
@@ -142,7 +145,7 @@ static void cull_obstacles(sm_problem *pb)
 }
 
 /* The wrist's |W|^2 where |s2| = SM_SINGULAR_S2 on either side. */
-static void reach_band(sm_problem *pb)
+static void reach_band(sm_planar_problem *pb)
 {
     double l1 = pb->arm.l1, l2 = pb->arm.l2, c2 = sqrt(1.0 - SM_SINGULAR_S2 * SM_SINGULAR_S2);
     pb->reach_g_lo = l1 * l1 + l2 * l2 - 2.0 * l1 * l2 * c2;
@@ -152,18 +155,20 @@ static void reach_band(sm_problem *pb)
     pb->ball_g_hi = pb->reach_g_hi / SM_BALL_SLACK - eps;
 }
 
-int sm_planar_setup(sm_problem *pb, void *state, const sm_request *req)
+int sm_planar_setup(sm_problem *prob, void *state, const sm_request *req)
 {
-    if (!reserve(state, pb, req->num_samples, req->num_obstacles))
+    planar_state *ps = state;
+    if (!reserve(ps, req->num_samples, req->num_obstacles))
         return 0;
-    pb->srs = NULL;
+    sm_planar_problem *pb = &ps->pl;
+    prob->arm_state = pb;
     pb->arm.l1 = req->link_length[0];
     pb->arm.l2 = req->link_length[1];
     pb->arm.l3 = req->link_length[2];
     pb->sigma = sm_elbow_branch(req->q_initial);
-    pb->theta_i = req->q_initial[0] + req->q_initial[1] + req->q_initial[2];
-    pb->theta_f = req->q_final[0] + req->q_final[1] + req->q_final[2];
-    memcpy(pb->q_initial, req->q_initial, sizeof pb->q_initial);
+    prob->theta_i = req->q_initial[0] + req->q_initial[1] + req->q_initial[2];
+    prob->theta_f = req->q_final[0] + req->q_final[1] + req->q_final[2];
+    memcpy(prob->q_initial, req->q_initial, sizeof req->q_initial);
     pb->capsule_radius = req->link_radius + req->clearance;
     memcpy(pb->joint_min, req->joint_min, sizeof pb->joint_min);
     memcpy(pb->joint_max, req->joint_max, sizeof pb->joint_max);
@@ -173,12 +178,12 @@ int sm_planar_setup(sm_problem *pb, void *state, const sm_request *req)
     sm_path_bounds(&pb->path, &pb->dp_bound, &pb->dddp_bound, &pb->d4p_bound);
     reach_band(pb);
     for (int i = 0; i < req->num_samples; i++)
-        sm_path_eval(&pb->path, pb->r[i], &pb->p[i], &pb->dp[i], &pb->ddp[i]);
+        sm_path_eval(&pb->path, prob->r[i], &pb->p[i], &pb->dp[i], &pb->ddp[i]);
     pb->num_obstacles = req->num_obstacles;
     pb->mask_words = mask_words(req->num_obstacles);
     for (int j = 0; j < req->num_obstacles; j++)
         sm_collider_init(&pb->obstacles[j], &req->obstacles[j]);
-    cull_obstacles(pb);
+    cull_obstacles(pb, prob);
     return 1;
 }
 
@@ -193,14 +198,14 @@ sm_goal_match sm_goal_of(int sigma, const double q_end[3], const double q_final[
 
 sm_goal_match sm_planar_goal(const sm_problem *pb, const sm_request *req, const double *q_end, int *turns)
 {
-    return sm_goal_of(pb->sigma, q_end, req->q_final, turns);
+    return sm_goal_of(sm_planar(pb)->sigma, q_end, req->q_final, turns);
 }
 
 void sm_planar_forward(const sm_problem *pb, const double *q, double position[3], double orientation[4],
                        double *redundancy)
 {
     sm_vec2 pts[4];
-    sm_fk_points(&pb->arm, q, pts);
+    sm_fk_points(&sm_planar(pb)->arm, q, pts);
     position[0] = pts[3].x, position[1] = pts[3].y, position[2] = 0.0;
     orientation[0] = 1.0, orientation[1] = orientation[2] = orientation[3] = 0.0;
     *redundancy = q[0] + q[1] + q[2];

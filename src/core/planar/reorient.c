@@ -76,11 +76,12 @@ static void scan_side(const sm_problem *pb, sm_reorientation *ro, sm_unwrapper u
 
 void sm_reorientation_scan(const sm_problem *pb, sm_vec2 at, const double q[3], sm_reorientation *ro)
 {
+    const sm_planar_problem *planar = sm_planar(pb);
     double q_here[3];
     memcpy(ro->q0, q, sizeof ro->q0);
     ro->at = at;
     memset(ro->all, 0, sizeof ro->all);
-    for (int j = 0; j < pb->num_obstacles; j++)
+    for (int j = 0; j < planar->num_obstacles; j++)
         ro->all[j / 64] |= (uint64_t)1 << (j % 64);
     ro->span.theta0 = ro->span.lo = ro->span.hi = angle_sum(q);
     ro->n_lo = ro->n_hi = 1;
@@ -122,6 +123,7 @@ void sm_reorientation_labels(const sm_problem *pb, const sm_reorientation *ro, d
 int sm_reorientation_crossing(const sm_problem *pb, const sm_reorientation *ro, double q_this[3],
                            double q_other[3], double *c2)
 {
+    const sm_planar_problem *planar = sm_planar(pb);
     int lo = (ro->span.cut_lo & REACH_FLAGS) != 0, hi = (ro->span.cut_hi & REACH_FLAGS) != 0;
     if (!lo && !hi)
         return 0;
@@ -129,7 +131,7 @@ int sm_reorientation_crossing(const sm_problem *pb, const sm_reorientation *ro, 
     double end = use_hi ? ro->span.hi : ro->span.lo, inside = end + (use_hi ? -BRANCH_MARGIN : BRANCH_MARGIN);
     double theta = (inside - ro->span.theta0) * (end - ro->span.theta0) > 0.0 ? inside : ro->span.theta0;
     sm_reorientation_labels(pb, ro, theta, q_this);
-    *c2 = sm_ik(&pb->arm, ro->at, theta, -pb->sigma, q_other);
+    *c2 = sm_ik(&planar->arm, ro->at, theta, -planar->sigma, q_other);
     q_other[0] += sm_nearest_turn(q_this[0], q_other[0]);
     q_other[1] += sm_nearest_turn(q_this[1], q_other[1]);
     q_other[2] = theta - q_other[0] - q_other[1];

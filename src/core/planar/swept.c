@@ -43,6 +43,7 @@
 
 typedef struct {
     const sm_problem *pb;
+    const sm_planar_problem *planar;
     sm_theta_poly poly;
     double inv_l1, inv_l2, inv_2l1l2;
     int first_only; /* a search: the first flag found in a span will do */
@@ -87,11 +88,13 @@ static sm_vec2 sub(sm_vec2 a, sm_vec2 b) { return (sm_vec2){a.x - b.x, a.y - b.y
 
 static void motion_init(motion *m, const sm_problem *pb, double a6, int first_only)
 {
+    const sm_planar_problem *planar = sm_planar(pb);
     sm_theta_poly c = sm_theta_g_coeffs(a6, pb->theta_i, pb->theta_f);
     m->pb = pb;
+    m->planar = planar;
     m->poly = c;
-    m->inv_l1 = 1.0 / pb->arm.l1;
-    m->inv_l2 = 1.0 / pb->arm.l2;
+    m->inv_l1 = 1.0 / planar->arm.l1;
+    m->inv_l2 = 1.0 / planar->arm.l2;
     m->inv_2l1l2 = 0.5 * m->inv_l1 * m->inv_l2;
     m->first_only = first_only;
     m->ball = 0.0;
@@ -105,9 +108,10 @@ static void motion_init(motion *m, const sm_problem *pb, double a6, int first_on
 static void pose_finish(const motion *m, pose *s)
 {
     const sm_problem *pb = m->pb;
-    double l3 = pb->arm.l3;
+    const sm_planar_problem *planar = m->planar;
+    double l3 = planar->arm.l3;
     sm_vec2 w = s->ws.wrist;
-    if (pb->num_obstacles > 0 || pb->has_joint_limits || m->rates)
+    if (planar->num_obstacles > 0 || pb->has_joint_limits || m->rates)
         s->elbow = sm_elbow_point(pb, &s->ws);
     s->wrist_d = (sm_vec2){s->dp.x + l3 * s->theta_d * s->ws.st, s->dp.y - l3 * s->theta_d * s->ws.ct};
     s->g = dot(w, w);
@@ -123,9 +127,9 @@ static void sample_pose(const motion *m, int i, const sm_sample_state *st, pose 
 {
     s->rate.tau = s->tau = m->pb->tau[i];
     s->r = m->pb->r[i];
-    s->p = m->pb->p[i];
-    s->dp = m->pb->dp[i];
-    s->ddp = m->pb->ddp[i];
+    s->p = m->planar->p[i];
+    s->dp = m->planar->dp[i];
+    s->ddp = m->planar->ddp[i];
     s->ddp_norm = sqrt(dot(s->ddp, s->ddp));
     s->theta_d = st->theta_d;
     s->theta_dd = m->rates ? st->theta_dd : 0.0;
@@ -139,11 +143,12 @@ static void sample_pose(const motion *m, int i, const sm_sample_state *st, pose 
 static void pose_between(const motion *m, double tau, const pose *near, pose *s)
 {
     const sm_problem *pb = m->pb;
+    const sm_planar_problem *planar = m->planar;
     double sc[4];
     sm_time_scaling(pb->timing, tau, sc);
     s->rate.tau = s->tau = tau;
     s->r = sc[0];
-    sm_path_eval(&pb->path, s->r, &s->p, &s->dp, &s->ddp);
+    sm_path_eval(&planar->path, s->r, &s->p, &s->dp, &s->ddp);
     s->ddp_norm = sqrt(dot(s->ddp, s->ddp));
     s->ws = sm_solve_wrist(pb, s->p, sm_theta_g_eval(&m->poly, s->r, &s->theta_d, &s->theta_dd));
     if (s->ws.flags)
@@ -202,7 +207,7 @@ static void theta_bounds(const sm_theta_poly *p, double c, double rho, double th
 static void rate_sups(const motion *m, const pose *a, const pose *b, double inv_s, double w_hi, const double th[4],
                       const double p[2], double q1_d, double q12_d, double q12_dd, span_bounds *sb)
 {
-    const sm_arm *arm = &m->pb->arm;
+    const sm_arm *arm = &m->planar->arm;
     double h = b->r - a->r, q1_dd = sb->sup_q[1][0], l1 = arm->l1, l2 = arm->l2, l3 = arm->l3;
     for (int j = 0; j < 3; j++)
         sb->sup_q[0][j] = BOUND_SLACK * 0.5 * (fabs(a->rate.q_d[j]) + fabs(b->rate.q_d[j]) + sb->sup_q[1][j] * h);
@@ -227,13 +232,13 @@ static void rate_sups(const motion *m, const pose *a, const pose *b, double inv_
 /* The bounds on [a, b]; those through the Jacobian only when need_arm. */
 static void span_bounds_of(const motion *m, const pose *a, const pose *b, int need_arm, span_bounds *sb)
 {
-    const sm_problem *pb = m->pb;
-    const sm_arm *arm = &pb->arm;
+    const sm_planar_problem *planar = m->planar;
+    const sm_arm *arm = &planar->arm;
     double h = b->r - a->r, h2_8 = 0.125 * h * h;
     double th[4];
     theta_bounds(&m->poly, 0.5 * (a->r + b->r), 0.5 * h, th);
     double th_d = th[0], th_dd = th[1];
-    double p_ddd = sm_path_dddp_over(&pb->path, pb->dddp_bound, a->r, b->r);
+    double p_ddd = sm_path_dddp_over(&planar->path, planar->dddp_bound, a->r, b->r);
     double p_dd = max_of(a->ddp_norm, b->ddp_norm) + 0.5 * p_ddd * h;
     double w_dd = BOUND_SLACK * (p_dd + arm->l3 * (th_dd + th_d * th_d));
     double w_d = max_of(a->speed, b->speed) + 0.5 * w_dd * h;
@@ -246,16 +251,16 @@ static void span_bounds_of(const motion *m, const pose *a, const pose *b, int ne
     double dtheta = m->ball * max_of(fabs(sm_a6_weight(a->r)), max_of(fabs(sm_a6_weight(b->r)), a->r < 0.5 && b->r > 0.5 ? 1.0 / 64.0 : 0.0));
     double dg = 0.0, move = 0.0, margin = 0.0;
     if (dtheta > 0.0) {
-        double p_max = max_of(sqrt(dot(a->p, a->p)), sqrt(dot(b->p, b->p))) + 0.5 * pb->dp_bound * h;
+        double p_max = max_of(sqrt(dot(a->p, a->p)), sqrt(dot(b->p, b->p))) + 0.5 * planar->dp_bound * h;
         dg = SM_BALL_SLACK * 2.0 * arm->l3 * p_max * dtheta;
         move = SM_BALL_SLACK * arm->l3 * dtheta;
         margin = SM_BALL_MARGIN * (arm->l1 + arm->l2 + arm->l3);
     }
     sb->inflate[2] = max_of(dev_w, p_dd * h2_8) + move + margin;
     if (dtheta > 0.0)
-        sb->reach_ok = g_lo - dg >= pb->ball_g_lo && g_hi + dg <= pb->ball_g_hi;
+        sb->reach_ok = g_lo - dg >= planar->ball_g_lo && g_hi + dg <= planar->ball_g_hi;
     else
-        sb->reach_ok = g_lo >= pb->reach_g_lo && g_hi <= pb->reach_g_hi;
+        sb->reach_ok = g_lo >= planar->reach_g_lo && g_hi <= planar->reach_g_hi;
     if (!sb->reach_ok || !need_arm) {
         sb->inflate[0] = sb->inflate[1] = INFINITY;
         return;
@@ -271,7 +276,7 @@ static void span_bounds_of(const motion *m, const pose *a, const pose *b, int ne
     sb->sup_q[1][1] = w_hi * rhs * m->inv_l1 * m->inv_l2;
     sb->sup_q[1][2] = BOUND_SLACK * (th_dd + rhs * m->inv_l2);
     if (m->rates)
-        rate_sups(m, a, b, inv_s, w_hi, th, (const double[2]){p_ddd, sm_path_d4_over(&pb->path, pb->d4p_bound, a->r, b->r)},
+        rate_sups(m, a, b, inv_s, w_hi, th, (const double[2]){p_ddd, sm_path_d4_over(&planar->path, planar->d4p_bound, a->r, b->r)},
                   q1_d, q12_d, rhs * m->inv_l2, sb);
     double dev_e = BOUND_SLACK * l1 * (sb->sup_q[1][0] + q1_d * q1_d) * h2_8; /* E = l1 e(q1) */
     double spread = 0.0; /* the elbow moves l3 / |s2| per radian of θg */
@@ -285,10 +290,11 @@ static void span_bounds_of(const motion *m, const pose *a, const pose *b, int ne
 
 static int limits_hold(const sm_problem *pb, const pose *a, const pose *b, const span_bounds *sb)
 {
+    const sm_planar_problem *planar = sm_planar(pb);
     double h = b->r - a->r, lo, hi;
     for (int j = 0; j < 3; j++) {
         taylor_range(a->q[j], a->rate.q_d[j], b->q[j], b->rate.q_d[j], sb->sup_q[1][j], h, &lo, &hi);
-        if (lo < pb->joint_min[j] || hi > pb->joint_max[j])
+        if (lo < planar->joint_min[j] || hi > planar->joint_max[j])
             return 0;
     }
     return 1;
@@ -306,11 +312,12 @@ static unsigned pose_rate_flags(const sm_problem *pb, const pose *s)
 /* Whether the rate limits hold over the span at the problem's duration. */
 static int rates_hold(const sm_problem *pb, const pose *a, const pose *b, const span_bounds *sb)
 {
+    const sm_planar_problem *planar = sm_planar(pb);
     double vel[3], acc[3], t = pb->duration;
     sm_span_rate_bounds(pb->timing, &a->rate, &b->rate, (const double (*)[3])sb->sup_q, vel, acc);
     for (int j = 0; j < 3; j++)
-        if ((pb->has_velocity_limits && vel[j] > pb->velocity_max[j] * t) ||
-            (pb->has_acceleration_limits && acc[j] > pb->acceleration_max[j] * t * t))
+        if ((pb->has_velocity_limits && vel[j] > planar->velocity_max[j] * t) ||
+            (pb->has_acceleration_limits && acc[j] > planar->acceleration_max[j] * t * t))
             return 0;
     return 1;
 }
@@ -347,7 +354,8 @@ static int crossing(sm_vec2 a0, sm_vec2 a1, sm_vec2 b0, sm_vec2 b1, double *s, d
 static int link_sweeps(const sm_problem *pb, const pose *a, const pose *b, int k, double radius,
                        sm_sweep sw[3])
 {
-    double s, t, half = 0.5 * (k == 0 ? pb->arm.l1 : k == 1 ? pb->arm.l2 : pb->arm.l3);
+    const sm_planar_problem *planar = sm_planar(pb);
+    double s, t, half = 0.5 * (k == 0 ? planar->arm.l1 : k == 1 ? planar->arm.l2 : planar->arm.l3);
     link_ends(a, k, &sw[0].a0, &sw[0].b0);
     link_ends(b, k, &sw[0].a1, &sw[0].b1);
     sw[0].radius = radius;
@@ -366,12 +374,13 @@ static int link_sweeps(const sm_problem *pb, const pose *a, const pose *b, int k
 static void clear_missed(const sm_problem *pb, const pose *a, const pose *b, int k, double inflate,
                          uint64_t *mask)
 {
+    const sm_planar_problem *planar = sm_planar(pb);
     sm_sweep sw[3];
-    int pieces = link_sweeps(pb, a, b, k, pb->capsule_radius + inflate, sw);
-    for (int w = 0; w < pb->mask_words; w++)
+    int pieces = link_sweeps(pb, a, b, k, planar->capsule_radius + inflate, sw);
+    for (int w = 0; w < planar->mask_words; w++)
         for (uint64_t bits = mask[w]; bits; bits &= bits - 1) {
             int j = __builtin_ctzll(bits);
-            const sm_collider *o = &pb->obstacles[64 * w + j];
+            const sm_collider *o = &planar->obstacles[64 * w + j];
             if (!sm_sweep_hits(&sw[0], o) ||
                 (pieces == 3 && !sm_sweep_hits(&sw[1], o) && !sm_sweep_hits(&sw[2], o)))
                 mask[w] &= ~(1ull << j);
@@ -406,14 +415,15 @@ static int resolve(const motion *m, const pose *a, const pose *b, todo *t)
 static int pose_hits(const sm_problem *pb, const pose *s, uint64_t mask[3][SM_MASK_WORDS],
                      uint64_t hits[3][SM_MASK_WORDS], int first_only)
 {
+    const sm_planar_problem *planar = sm_planar(pb);
     sm_capsule links[3];
     int any = 0;
     sm_link_capsules(pb, s->elbow, s->ws.wrist, s->p, links);
     for (int k = 0; k < 3; k++)
-        for (int w = 0; w < pb->mask_words; w++)
+        for (int w = 0; w < planar->mask_words; w++)
             for (uint64_t bits = mask[k][w]; bits; bits &= bits - 1) {
                 int j = __builtin_ctzll(bits);
-                if (!sm_capsule_hits(&links[k], &pb->obstacles[64 * w + j]))
+                if (!sm_capsule_hits(&links[k], &planar->obstacles[64 * w + j]))
                     continue;
                 any = 1;
                 if (first_only)
@@ -486,12 +496,13 @@ static void check_span(motion *m, int i, int test_a, const pose *a, const pose *
                        uint64_t hits_a[3][SM_MASK_WORDS], uint64_t hits_b[3][SM_MASK_WORDS])
 {
     const sm_problem *pb = m->pb;
-    size_t row = (size_t)i * (size_t)pb->mask_words, bytes = sizeof(uint64_t) * (size_t)pb->mask_words;
+    const sm_planar_problem *planar = m->planar;
+    size_t row = (size_t)i * (size_t)planar->mask_words, bytes = sizeof(uint64_t) * (size_t)planar->mask_words;
     int sweep = !(a->ws.flags | b->ws.flags) && !(*fa && m->first_only);
     todo t = {sweep, sweep && pb->has_joint_limits, sweep && m->rates, {{0}}};
-    memcpy(t.pairs[0], pb->near_base, bytes);
-    memcpy(t.pairs[1], pb->sweep_link2 + row, bytes);
-    memcpy(t.pairs[2], pb->sweep_link3 + row, bytes);
+    memcpy(t.pairs[0], planar->near_base, bytes);
+    memcpy(t.pairs[1], planar->sweep_link2 + row, bytes);
+    memcpy(t.pairs[2], planar->sweep_link3 + row, bytes);
     int left = sweep && resolve(m, a, b, &t);
     /* t.pairs now holds the pairs whose hull hit (all of them unswept) */
     memset(hits_b, 0, sizeof(uint64_t) * 3 * SM_MASK_WORDS);
@@ -502,7 +513,7 @@ static void check_span(motion *m, int i, int test_a, const pose *a, const pose *
     if (!left)
         return;
     for (int k = 0; k < 3; k++)
-        for (int w = 0; w < pb->mask_words; w++)
+        for (int w = 0; w < planar->mask_words; w++)
             t.pairs[k][w] &= ~(hits_a[k][w] | hits_b[k][w]);
     if (!t.reach && !t.limits && !t.rates && !sm_mask_any(pb, t.pairs[0]) && !sm_mask_any(pb, t.pairs[1]) &&
         !sm_mask_any(pb, t.pairs[2]))
@@ -532,16 +543,17 @@ static int spread_pose_hits(const sm_problem *pb, const pose *s, const double sp
 static int prove_ball(motion *m, int i, const pose *a, const pose *b, double rho)
 {
     const sm_problem *pb = m->pb;
+    const sm_planar_problem *planar = m->planar;
     double spread_a[3] = {0.0, 0.0, 0.0}, spread_b[3] = {0.0, 0.0, 0.0};
     m->ball = rho;
     if (rho > 0.0 && (!sm_pose_spread(pb, &a->ws, a->p, fabs(sm_a6_weight(a->r)) * rho, spread_a) ||
                       !sm_pose_spread(pb, &b->ws, b->p, fabs(sm_a6_weight(b->r)) * rho, spread_b)))
         return 0;
-    size_t row = (size_t)i * (size_t)pb->mask_words, bytes = sizeof(uint64_t) * (size_t)pb->mask_words;
+    size_t row = (size_t)i * (size_t)planar->mask_words, bytes = sizeof(uint64_t) * (size_t)planar->mask_words;
     todo t = {1, 0, 0, {{0}}};
-    memcpy(t.pairs[0], pb->near_base, bytes);
-    memcpy(t.pairs[1], pb->sweep_link2 + row, bytes);
-    memcpy(t.pairs[2], pb->sweep_link3 + row, bytes);
+    memcpy(t.pairs[0], planar->near_base, bytes);
+    memcpy(t.pairs[1], planar->sweep_link2 + row, bytes);
+    memcpy(t.pairs[2], planar->sweep_link3 + row, bytes);
     if (!resolve(m, a, b, &t))
         return 1;
     /* t.pairs now holds the pairs whose hull hit */
@@ -582,21 +594,22 @@ static int planar_span_ball(const sm_problem *pb, int i, double a6, double rho)
  * reach band's edges (2 l3 |P| per radian). */
 static double end_radius(const sm_problem *pb, const pose *s, int i, double rho)
 {
-    double weight = fabs(sm_a6_weight(s->r)), l3 = pb->arm.l3;
+    const sm_planar_problem *planar = sm_planar(pb);
+    double weight = fabs(sm_a6_weight(s->r)), l3 = planar->arm.l3;
     if (weight == 0.0)
         return rho;
-    double band = min_of(s->g - pb->ball_g_lo, pb->ball_g_hi - s->g);
+    double band = min_of(s->g - planar->ball_g_lo, planar->ball_g_hi - s->g);
     rho = min_of(rho, band / (2.0 * l3 * sqrt(dot(s->p, s->p)) * weight));
-    size_t row = (size_t)i * (size_t)pb->mask_words;
-    const uint64_t *masks[3] = {pb->near_base, pb->sweep_link2 + row, pb->sweep_link3 + row};
+    size_t row = (size_t)i * (size_t)planar->mask_words;
+    const uint64_t *masks[3] = {planar->near_base, planar->sweep_link2 + row, planar->sweep_link3 + row};
     sm_capsule links[3];
     sm_link_capsules(pb, s->elbow, s->ws.wrist, s->p, links);
     for (int k = 0; k < 3; k++) {
         double per_a6 = l3 * weight / (k < 2 ? fabs(s->ws.s2) : 1.0);
         sm_vec2 mid = {0.5 * (links[k].a.x + links[k].b.x), 0.5 * (links[k].a.y + links[k].b.y)};
-        for (int w = 0; w < pb->mask_words; w++)
+        for (int w = 0; w < planar->mask_words; w++)
             for (uint64_t bits = masks[k][w]; bits; bits &= bits - 1) {
-                const sm_collider *o = &pb->obstacles[64 * w + __builtin_ctzll(bits)];
+                const sm_collider *o = &planar->obstacles[64 * w + __builtin_ctzll(bits)];
                 /* bounding circles first: most obstacles are too far to matter */
                 double reach = rho * per_a6 + links[k].half_length + links[k].radius + o->bound_radius;
                 sm_vec2 gap = sub(o->bound_center, mid);
@@ -754,12 +767,13 @@ typedef struct {
 
 static void need_at(const sm_problem *pb, const pose *s, duration_search *d)
 {
+    const sm_planar_problem *planar = sm_planar(pb);
     double sc[4], qd[3], qdd[3];
     sm_time_scaling(pb->timing, s->tau, sc);
     sm_rates_in_time(sc, 1.0, 3, s->rate.q_d, s->rate.q_dd, qd, qdd);
     for (int j = 0; j < 3; j++) {
-        double v = pb->has_velocity_limits ? fabs(qd[j]) / pb->velocity_max[j] : 0.0;
-        double a = pb->has_acceleration_limits ? sqrt(fabs(qdd[j]) / pb->acceleration_max[j]) : 0.0;
+        double v = pb->has_velocity_limits ? fabs(qd[j]) / planar->velocity_max[j] : 0.0;
+        double a = pb->has_acceleration_limits ? sqrt(fabs(qdd[j]) / planar->acceleration_max[j]) : 0.0;
         if (v > d->need)
             d->need = v, d->joint = j, d->limit = SM_FLAG_VELOCITY_LIMIT;
         if (a > d->need)
@@ -771,6 +785,7 @@ static void need_at(const sm_problem *pb, const pose *s, duration_search *d)
 static double span_need(const motion *m, const pose *a, const pose *b)
 {
     const sm_problem *pb = m->pb;
+    const sm_planar_problem *planar = m->planar;
     span_bounds sb;
     double vel[3], acc[3], need = 0.0;
     span_bounds_of(m, a, b, 1, &sb);
@@ -779,9 +794,9 @@ static double span_need(const motion *m, const pose *a, const pose *b)
     sm_span_rate_bounds(pb->timing, &a->rate, &b->rate, (const double (*)[3])sb.sup_q, vel, acc);
     for (int j = 0; j < 3; j++) {
         if (pb->has_velocity_limits)
-            need = max_of(need, vel[j] / pb->velocity_max[j]);
+            need = max_of(need, vel[j] / planar->velocity_max[j]);
         if (pb->has_acceleration_limits)
-            need = max_of(need, sqrt(acc[j] / pb->acceleration_max[j]));
+            need = max_of(need, sqrt(acc[j] / planar->acceleration_max[j]));
     }
     return need;
 }

@@ -6,7 +6,8 @@
 
 sm_wrist sm_solve_wrist(const sm_problem *pb, sm_vec2 p, double theta)
 {
-    const sm_arm *arm = &pb->arm;
+    const sm_planar_problem *planar = sm_planar(pb);
+    const sm_arm *arm = &planar->arm;
     sm_wrist ws;
     ws.theta = theta;
     ws.ct = cos(theta);
@@ -17,7 +18,7 @@ sm_wrist sm_solve_wrist(const sm_problem *pb, sm_vec2 p, double theta)
     double c2 = (d2 - arm->l1 * arm->l1 - arm->l2 * arm->l2) / (2.0 * arm->l1 * arm->l2);
     ws.flags = fabs(c2) <= 1.0 ? 0 : SM_FLAG_UNREACHABLE; /* NaN fails closed */
     ws.c2 = c2 > 1.0 ? 1.0 : c2 < -1.0 ? -1.0 : c2; /* fmin/fmax are calls here */
-    ws.s2 = pb->sigma * sqrt(1.0 - ws.c2 * ws.c2);
+    ws.s2 = planar->sigma * sqrt(1.0 - ws.c2 * ws.c2);
     if (!ws.flags && (fabs(ws.s2) < SM_SINGULAR_S2 || d2 == 0.0))
         ws.flags = SM_FLAG_SINGULAR;
     ws.k1 = arm->l1 + arm->l2 * ws.c2;
@@ -29,8 +30,9 @@ sm_wrist sm_solve_wrist(const sm_problem *pb, sm_vec2 p, double theta)
  * 2R triangle's angle at the base. */
 sm_vec2 sm_elbow_point(const sm_problem *pb, const sm_wrist *ws)
 {
+    const sm_planar_problem *planar = sm_planar(pb);
     double d2 = ws->wrist.x * ws->wrist.x + ws->wrist.y * ws->wrist.y;
-    double scale = d2 > 0.0 ? pb->arm.l1 / d2 : 0.0;
+    double scale = d2 > 0.0 ? planar->arm.l1 / d2 : 0.0;
     sm_vec2 elbow = {scale * (ws->k1 * ws->wrist.x + ws->k2 * ws->wrist.y),
                      scale * (ws->k1 * ws->wrist.y - ws->k2 * ws->wrist.x)};
     return elbow;
@@ -39,32 +41,36 @@ sm_vec2 sm_elbow_point(const sm_problem *pb, const sm_wrist *ws)
 void sm_link_capsules(const sm_problem *pb, sm_vec2 elbow, sm_vec2 wrist, sm_vec2 p,
                       sm_capsule links[3])
 {
-    double r = pb->capsule_radius;
-    links[0] = (sm_capsule){{0.0, 0.0}, elbow, r, 0.5 * pb->arm.l1};
-    links[1] = (sm_capsule){elbow, wrist, r, 0.5 * pb->arm.l2};
-    links[2] = (sm_capsule){wrist, p, r, 0.5 * pb->arm.l3};
+    const sm_planar_problem *planar = sm_planar(pb);
+    double r = planar->capsule_radius;
+    links[0] = (sm_capsule){{0.0, 0.0}, elbow, r, 0.5 * planar->arm.l1};
+    links[1] = (sm_capsule){elbow, wrist, r, 0.5 * planar->arm.l2};
+    links[2] = (sm_capsule){wrist, p, r, 0.5 * planar->arm.l3};
 }
 
 /* The obstacles link k could reach at sample i. */
 static const uint64_t *near_mask(const sm_problem *pb, int i, int link)
 {
-    size_t row = (size_t)i * (size_t)pb->mask_words;
-    return link == 0 ? pb->near_base : link == 1 ? pb->near_link2 + row : pb->near_link3 + row;
+    const sm_planar_problem *planar = sm_planar(pb);
+    size_t row = (size_t)i * (size_t)planar->mask_words;
+    return link == 0 ? planar->near_base : link == 1 ? planar->near_link2 + row : planar->near_link3 + row;
 }
 
 int sm_link_hits(const sm_problem *pb, const sm_capsule *link, const uint64_t *mask)
 {
-    for (int w = 0; w < pb->mask_words; w++)
+    const sm_planar_problem *planar = sm_planar(pb);
+    for (int w = 0; w < planar->mask_words; w++)
         for (uint64_t m = mask[w]; m; m &= m - 1)
-            if (sm_capsule_hits(link, &pb->obstacles[64 * w + __builtin_ctzll(m)]))
+            if (sm_capsule_hits(link, &planar->obstacles[64 * w + __builtin_ctzll(m)]))
                 return 1;
     return 0;
 }
 
 int sm_mask_any(const sm_problem *pb, const uint64_t *mask)
 {
+    const sm_planar_problem *planar = sm_planar(pb);
     uint64_t any = 0;
-    for (int w = 0; w < pb->mask_words; w++)
+    for (int w = 0; w < planar->mask_words; w++)
         any |= mask[w];
     return any != 0;
 }
@@ -73,13 +79,14 @@ int sm_mask_any(const sm_problem *pb, const uint64_t *mask)
  * radius, against the obstacles they could reach. */
 static unsigned spread_collision_flags(const sm_problem *pb, int i, const sm_wrist *ws, const double *spread)
 {
-    if (pb->num_obstacles == 0 || (ws->flags & SM_FLAG_UNREACHABLE))
+    const sm_planar_problem *planar = sm_planar(pb);
+    if (planar->num_obstacles == 0 || (ws->flags & SM_FLAG_UNREACHABLE))
         return 0;
     const uint64_t *near[3] = {near_mask(pb, i, 0), near_mask(pb, i, 1), near_mask(pb, i, 2)};
     if (!sm_mask_any(pb, near[0]) && !sm_mask_any(pb, near[1]) && !sm_mask_any(pb, near[2]))
         return 0;
     sm_capsule links[3];
-    sm_link_capsules(pb, sm_elbow_point(pb, ws), ws->wrist, pb->p[i], links);
+    sm_link_capsules(pb, sm_elbow_point(pb, ws), ws->wrist, planar->p[i], links);
     for (int k = 0; k < 3; k++) {
         links[k].radius += spread ? spread[k] : 0.0;
         if (sm_link_hits(pb, &links[k], near[k]))
@@ -97,18 +104,20 @@ static unsigned collision_flags(const sm_problem *pb, int i, const sm_wrist *ws)
  * is largest at one end). */
 static double inverse_s2_bound(const sm_problem *pb, double g_lo, double g_hi)
 {
-    double l1 = pb->arm.l1, l2 = pb->arm.l2, base = l1 * l1 + l2 * l2, k = 0.5 / (l1 * l2);
+    const sm_planar_problem *planar = sm_planar(pb);
+    double l1 = planar->arm.l1, l2 = planar->arm.l2, base = l1 * l1 + l2 * l2, k = 0.5 / (l1 * l2);
     double c_lo = (g_lo - base) * k, c_hi = (g_hi - base) * k, c2 = fmax(c_lo * c_lo, c_hi * c_hi);
     return c2 < 1.0 ? 1.0 / sqrt(1.0 - c2) : INFINITY;
 }
 
 int sm_pose_spread(const sm_problem *pb, const sm_wrist *ws, sm_vec2 p, double dtheta, double spread[3])
 {
-    double l3 = pb->arm.l3, g = ws->wrist.x * ws->wrist.x + ws->wrist.y * ws->wrist.y;
+    const sm_planar_problem *planar = sm_planar(pb);
+    double l3 = planar->arm.l3, g = ws->wrist.x * ws->wrist.x + ws->wrist.y * ws->wrist.y;
     double dg = SM_BALL_SLACK * 2.0 * l3 * hypot(p.x, p.y) * dtheta;
-    if (!(g - dg >= pb->ball_g_lo && g + dg <= pb->ball_g_hi))
+    if (!(g - dg >= planar->ball_g_lo && g + dg <= planar->ball_g_hi))
         return 0;
-    double move = SM_BALL_SLACK * l3 * dtheta, margin = SM_BALL_MARGIN * (pb->arm.l1 + pb->arm.l2 + l3);
+    double move = SM_BALL_SLACK * l3 * dtheta, margin = SM_BALL_MARGIN * (planar->arm.l1 + planar->arm.l2 + l3);
     spread[2] = move + margin;
     spread[0] = spread[1] = move * inverse_s2_bound(pb, g - dg, g + dg) + margin;
     return isfinite(spread[0]);
@@ -116,39 +125,41 @@ int sm_pose_spread(const sm_problem *pb, const sm_wrist *ws, sm_vec2 p, double d
 
 int sm_planar_sample_ball(const sm_problem *pb, int i, double a6, double rho)
 {
+    const sm_planar_problem *planar = sm_planar(pb);
     sm_theta_poly poly = sm_theta_g_coeffs(a6, pb->theta_i, pb->theta_f);
-    sm_wrist ws = sm_solve_wrist(pb, pb->p[i], sm_theta_g_eval(&poly, pb->r[i], NULL, NULL));
+    sm_wrist ws = sm_solve_wrist(pb, planar->p[i], sm_theta_g_eval(&poly, pb->r[i], NULL, NULL));
     double spread[3] = {0.0, 0.0, 0.0};
-    if (ws.flags || (rho > 0.0 && !sm_pose_spread(pb, &ws, pb->p[i], fabs(sm_a6_weight(pb->r[i])) * rho, spread)))
+    if (ws.flags || (rho > 0.0 && !sm_pose_spread(pb, &ws, planar->p[i], fabs(sm_a6_weight(pb->r[i])) * rho, spread)))
         return 0;
     return !spread_collision_flags(pb, i, &ws, spread);
 }
 
 double sm_planar_sample_radius(const sm_problem *pb, int i, double a6, double rho_max)
 {
+    const sm_planar_problem *planar = sm_planar(pb);
     sm_theta_poly poly = sm_theta_g_coeffs(a6, pb->theta_i, pb->theta_f);
-    sm_wrist ws = sm_solve_wrist(pb, pb->p[i], sm_theta_g_eval(&poly, pb->r[i], NULL, NULL));
-    double weight = fabs(sm_a6_weight(pb->r[i])), l3 = pb->arm.l3, rho = 2.0 * rho_max;
+    sm_wrist ws = sm_solve_wrist(pb, planar->p[i], sm_theta_g_eval(&poly, pb->r[i], NULL, NULL));
+    double weight = fabs(sm_a6_weight(pb->r[i])), l3 = planar->arm.l3, rho = 2.0 * rho_max;
     if (ws.flags)
         return 0.0;
     if (weight == 0.0) /* the ends: θg does not depend on a6 */
         return spread_collision_flags(pb, i, &ws, NULL) ? 0.0 : rho_max;
     /* half what the clearances allow (as sm_span_radius), then halvings */
     double g = ws.wrist.x * ws.wrist.x + ws.wrist.y * ws.wrist.y;
-    rho = fmin(rho, fmin(g - pb->ball_g_lo, pb->ball_g_hi - g) / (2.0 * l3 * hypot(pb->p[i].x, pb->p[i].y) * weight));
+    rho = fmin(rho, fmin(g - planar->ball_g_lo, planar->ball_g_hi - g) / (2.0 * l3 * hypot(planar->p[i].x, planar->p[i].y) * weight));
     sm_capsule links[3];
-    sm_link_capsules(pb, sm_elbow_point(pb, &ws), ws.wrist, pb->p[i], links);
+    sm_link_capsules(pb, sm_elbow_point(pb, &ws), ws.wrist, planar->p[i], links);
     for (int k = 0; k < 3; k++) {
         const uint64_t *near = near_mask(pb, i, k);
         double per_a6 = l3 * weight / (k < 2 ? fabs(ws.s2) : 1.0);
-        for (int w = 0; w < pb->mask_words; w++)
+        for (int w = 0; w < planar->mask_words; w++)
             for (uint64_t m = near[w]; m; m &= m - 1)
-                rho = fmin(rho, sm_capsule_clearance(&links[k], &pb->obstacles[64 * w + __builtin_ctzll(m)]) / per_a6);
+                rho = fmin(rho, sm_capsule_clearance(&links[k], &planar->obstacles[64 * w + __builtin_ctzll(m)]) / per_a6);
     }
     rho *= 0.5;
     for (int tries = 0; tries < 4 && rho >= SM_BOUNDARY_TOL; tries++, rho *= 0.5) {
         double spread[3];
-        if (sm_pose_spread(pb, &ws, pb->p[i], weight * rho, spread) && !spread_collision_flags(pb, i, &ws, spread))
+        if (sm_pose_spread(pb, &ws, planar->p[i], weight * rho, spread) && !spread_collision_flags(pb, i, &ws, spread))
             return rho;
     }
     return 0.0;
@@ -158,16 +169,17 @@ double sm_planar_sample_radius(const sm_problem *pb, int i, double a6, double rh
  * point of the arm may move and the sample still collide (0: it does not). */
 static double collision_depth_lower(const sm_problem *pb, int i, const sm_wrist *ws)
 {
+    const sm_planar_problem *planar = sm_planar(pb);
     double depth = 0.0;
-    if (pb->num_obstacles == 0 || (ws->flags & SM_FLAG_UNREACHABLE))
+    if (planar->num_obstacles == 0 || (ws->flags & SM_FLAG_UNREACHABLE))
         return 0.0;
     sm_capsule links[3];
-    sm_link_capsules(pb, sm_elbow_point(pb, ws), ws->wrist, pb->p[i], links);
+    sm_link_capsules(pb, sm_elbow_point(pb, ws), ws->wrist, planar->p[i], links);
     for (int k = 0; k < 3; k++) {
         const uint64_t *near = near_mask(pb, i, k);
-        for (int w = 0; w < pb->mask_words; w++)
+        for (int w = 0; w < planar->mask_words; w++)
             for (uint64_t m = near[w]; m; m &= m - 1)
-                depth = fmax(depth, sm_capsule_depth(&links[k], &pb->obstacles[64 * w + __builtin_ctzll(m)]));
+                depth = fmax(depth, sm_capsule_depth(&links[k], &planar->obstacles[64 * w + __builtin_ctzll(m)]));
     }
     return depth;
 }
@@ -178,17 +190,18 @@ static double collision_depth_lower(const sm_problem *pb, int i, const sm_wrist 
  * arm can move (l3 / |s2| per radian, |s2| bounded over the move) stays. */
 double sm_planar_sample_blocked(const sm_problem *pb, int i, double a6)
 {
+    const sm_planar_problem *planar = sm_planar(pb);
     sm_theta_poly poly = sm_theta_g_coeffs(a6, pb->theta_i, pb->theta_f);
-    sm_wrist ws = sm_solve_wrist(pb, pb->p[i], sm_theta_g_eval(&poly, pb->r[i], NULL, NULL));
-    double weight = fabs(sm_a6_weight(pb->r[i])), l3 = pb->arm.l3;
+    sm_wrist ws = sm_solve_wrist(pb, planar->p[i], sm_theta_g_eval(&poly, pb->r[i], NULL, NULL));
+    double weight = fabs(sm_a6_weight(pb->r[i])), l3 = planar->arm.l3;
     double g = ws.wrist.x * ws.wrist.x + ws.wrist.y * ws.wrist.y;
-    double per_a6 = SM_BALL_SLACK * 2.0 * l3 * hypot(pb->p[i].x, pb->p[i].y) * weight; /* |W|^2 per unit a6 */
-    double out = fmax(pb->reach_g_lo - g * SM_BALL_SLACK, g - pb->reach_g_hi * SM_BALL_SLACK);
+    double per_a6 = SM_BALL_SLACK * 2.0 * l3 * hypot(planar->p[i].x, planar->p[i].y) * weight; /* |W|^2 per unit a6 */
+    double out = fmax(planar->reach_g_lo - g * SM_BALL_SLACK, g - planar->reach_g_hi * SM_BALL_SLACK);
     if (out > 0.0)
         return per_a6 > 0.0 ? out / per_a6 : INFINITY;
     if (ws.flags) /* within rounding of the band */
         return 0.0;
-    double depth = collision_depth_lower(pb, i, &ws) - SM_BALL_MARGIN * (pb->arm.l1 + pb->arm.l2 + l3);
+    double depth = collision_depth_lower(pb, i, &ws) - SM_BALL_MARGIN * (planar->arm.l1 + planar->arm.l2 + l3);
     if (depth <= 0.0)
         return 0.0;
     if (weight == 0.0) /* the ends: θg does not depend on a6 */
@@ -230,8 +243,9 @@ void sm_unwrap_angles(const sm_problem *pb, sm_unwrapper *u, int first, const sm
 
 unsigned sm_limit_flags(const sm_problem *pb, const double q[3])
 {
+    const sm_planar_problem *planar = sm_planar(pb);
     for (int j = 0; j < 3; j++)
-        if (q[j] < pb->joint_min[j] || q[j] > pb->joint_max[j])
+        if (q[j] < planar->joint_min[j] || q[j] > planar->joint_max[j])
             return SM_FLAG_JOINT_LIMIT;
     return 0;
 }
@@ -243,7 +257,8 @@ unsigned sm_limit_flags(const sm_problem *pb, const double q[3])
 int sm_joint_derivs(const sm_problem *pb, const sm_wrist *ws, sm_vec2 elbow, sm_vec2 dp, sm_vec2 ddp,
                     double th_d, double th_dd, double q_d[3], double q_dd[3])
 {
-    double det = pb->arm.l1 * pb->arm.l2 * ws->s2, l3 = pb->arm.l3;
+    const sm_planar_problem *planar = sm_planar(pb);
+    double det = planar->arm.l1 * planar->arm.l2 * ws->s2, l3 = planar->arm.l3;
     if ((ws->flags & SM_FLAG_UNREACHABLE) || det == 0.0) {
         for (int j = 0; j < 3; j++)
             q_d[j] = q_dd[j] = NAN;
@@ -266,8 +281,9 @@ int sm_joint_derivs(const sm_problem *pb, const sm_wrist *ws, sm_vec2 elbow, sm_
 /* The sample's rates in time from its r-derivatives. */
 static void joint_rates(const sm_problem *pb, const sm_wrist *ws, int i, double th_d, double th_dd, sm_sample *s)
 {
+    const sm_planar_problem *planar = sm_planar(pb);
     double q_d[3], q_dd[3], sc[4];
-    if (!sm_joint_derivs(pb, ws, sm_elbow_point(pb, ws), pb->dp[i], pb->ddp[i], th_d, th_dd, q_d, q_dd)) {
+    if (!sm_joint_derivs(pb, ws, sm_elbow_point(pb, ws), planar->dp[i], planar->ddp[i], th_d, th_dd, q_d, q_dd)) {
         for (int j = 0; j < 3; j++)
             s->qd[j] = s->qdd[j] = NAN;
         return;
@@ -279,18 +295,19 @@ static void joint_rates(const sm_problem *pb, const sm_wrist *ws, int i, double 
 static void fill_sample(const sm_problem *pb, const sm_wrist *ws, int i, double th_d,
                         double th_dd, const double q[3], sm_sample *s)
 {
+    const sm_planar_problem *planar = sm_planar(pb);
     s->r = pb->r[i];
     s->t = pb->tau[i] * pb->duration;
-    s->x = pb->p[i].x;
-    s->y = pb->p[i].y;
+    s->x = planar->p[i].x;
+    s->y = planar->p[i].y;
     s->z = 0.0;
     s->orientation[0] = 1.0, s->orientation[1] = s->orientation[2] = s->orientation[3] = 0.0;
     s->theta_g = ws->theta;
     for (int j = 0; j < 3; j++)
         s->q[j] = q[j];
     joint_rates(pb, ws, i, th_d, th_dd, s);
-    sm_vec2 end = sm_fk(&pb->arm, q, NULL);
-    s->position_error = hypot(end.x - pb->p[i].x, end.y - pb->p[i].y);
+    sm_vec2 end = sm_fk(&planar->arm, q, NULL);
+    s->position_error = hypot(end.x - planar->p[i].x, end.y - planar->p[i].y);
 }
 
 double sm_objective(const sm_problem *pb, double a6)
@@ -301,11 +318,12 @@ double sm_objective(const sm_problem *pb, double a6)
 
 unsigned sm_rate_flags(const sm_problem *pb, const double qd[3], const double qdd[3])
 {
+    const sm_planar_problem *planar = sm_planar(pb);
     unsigned f = 0;
     for (int j = 0; j < 3; j++) { /* NaN rates belong to samples flagged already */
-        if (pb->has_velocity_limits && fabs(qd[j]) > pb->velocity_max[j])
+        if (pb->has_velocity_limits && fabs(qd[j]) > planar->velocity_max[j])
             f |= SM_FLAG_VELOCITY_LIMIT;
-        if (pb->has_acceleration_limits && fabs(qdd[j]) > pb->acceleration_max[j])
+        if (pb->has_acceleration_limits && fabs(qdd[j]) > planar->acceleration_max[j])
             f |= SM_FLAG_ACCEL_LIMIT;
     }
     return f;
@@ -314,10 +332,11 @@ unsigned sm_rate_flags(const sm_problem *pb, const double qd[3], const double qd
 void sm_sample_solve(const sm_problem *pb, const sm_theta_poly *poly, int i, sm_unwrapper *u,
                      sm_sample *fill, sm_sample_state *st)
 {
+    const sm_planar_problem *planar = sm_planar(pb);
     int rates = fill || pb->has_velocity_limits || pb->has_acceleration_limits;
     double th = sm_theta_g_eval(poly, pb->r[i], rates || pb->swept ? &st->theta_d : NULL,
                                 rates ? &st->theta_dd : NULL);
-    st->ws = sm_solve_wrist(pb, pb->p[i], th);
+    st->ws = sm_solve_wrist(pb, planar->p[i], th);
     st->flags = st->ws.flags;
     if (!rates && !pb->has_joint_limits)
         return;
@@ -397,51 +416,56 @@ int sm_planar_samples_evaluate(const sm_problem *pb, double a6, sm_sample *sampl
 
 static double collision_depth(const sm_problem *pb, int i, const sm_wrist *ws)
 {
-    if (pb->num_obstacles == 0 || (ws->flags & SM_FLAG_UNREACHABLE))
+    const sm_planar_problem *planar = sm_planar(pb);
+    if (planar->num_obstacles == 0 || (ws->flags & SM_FLAG_UNREACHABLE))
         return 0.0;
     double depth = 0.0;
     sm_capsule links[3];
-    sm_link_capsules(pb, sm_elbow_point(pb, ws), ws->wrist, pb->p[i], links);
+    sm_link_capsules(pb, sm_elbow_point(pb, ws), ws->wrist, planar->p[i], links);
     for (int k = 0; k < 3; k++) {
         const uint64_t *near = near_mask(pb, i, k);
-        for (int j = 0; j < pb->num_obstacles; j++)
+        for (int j = 0; j < planar->num_obstacles; j++)
             if (near[j / 64] >> (j % 64) & 1u)
-                depth = fmax(depth, sm_capsule_penetration(&links[k], &pb->obstacles[j]));
+                depth = fmax(depth, sm_capsule_penetration(&links[k], &planar->obstacles[j]));
     }
     return depth;
 }
 
 static double reach_miss(const sm_problem *pb, const sm_wrist *ws)
 {
+    const sm_planar_problem *planar = sm_planar(pb);
     double w = hypot(ws->wrist.x, ws->wrist.y);
-    return fmax(0.0, fmax(w - (pb->arm.l1 + pb->arm.l2), fabs(pb->arm.l1 - pb->arm.l2) - w));
+    return fmax(0.0, fmax(w - (planar->arm.l1 + planar->arm.l2), fabs(planar->arm.l1 - planar->arm.l2) - w));
 }
 
 static double limit_excess(const sm_problem *pb, const double q[3])
 {
+    const sm_planar_problem *planar = sm_planar(pb);
     double excess = 0.0;
     for (int j = 0; j < 3; j++)
-        excess = fmax(excess, fmax(pb->joint_min[j] - q[j], q[j] - pb->joint_max[j]));
+        excess = fmax(excess, fmax(planar->joint_min[j] - q[j], q[j] - planar->joint_max[j]));
     return excess;
 }
 
 /* How far past its limit the fastest joint is, as a fraction of the limit. */
 static double rate_excess(const sm_problem *pb, const sm_sample *s)
 {
+    const sm_planar_problem *planar = sm_planar(pb);
     double excess = 0.0;
     for (int j = 0; j < 3; j++) {
         if (pb->has_velocity_limits && isfinite(s->qd[j]))
-            excess = fmax(excess, fabs(s->qd[j]) / pb->velocity_max[j] - 1.0);
+            excess = fmax(excess, fabs(s->qd[j]) / planar->velocity_max[j] - 1.0);
         if (pb->has_acceleration_limits && isfinite(s->qdd[j]))
-            excess = fmax(excess, fabs(s->qdd[j]) / pb->acceleration_max[j] - 1.0);
+            excess = fmax(excess, fabs(s->qdd[j]) / planar->acceleration_max[j] - 1.0);
     }
     return excess;
 }
 
 double sm_planar_sample_violation(const sm_problem *pb, int i, double a6)
 {
+    const sm_planar_problem *planar = sm_planar(pb);
     sm_theta_poly poly = sm_theta_g_coeffs(a6, pb->theta_i, pb->theta_f);
-    sm_wrist ws = sm_solve_wrist(pb, pb->p[i], sm_theta_g_eval(&poly, pb->r[i], NULL, NULL));
+    sm_wrist ws = sm_solve_wrist(pb, planar->p[i], sm_theta_g_eval(&poly, pb->r[i], NULL, NULL));
     return fmax(reach_miss(pb, &ws), collision_depth(pb, i, &ws));
 }
 
@@ -450,9 +474,10 @@ double sm_planar_sample_violation(const sm_problem *pb, int i, double a6)
  * refinement keeps. */
 double sm_planar_violation(const sm_problem *pb, double a6)
 {
+    const sm_planar_problem *planar = sm_planar(pb);
     sm_theta_poly poly = sm_theta_g_coeffs(a6, pb->theta_i, pb->theta_f);
     int rates = pb->has_velocity_limits || pb->has_acceleration_limits;
-    double worst = 0.0, reach = pb->arm.l1 + pb->arm.l2 + pb->arm.l3;
+    double worst = 0.0, reach = planar->arm.l1 + planar->arm.l2 + planar->arm.l3;
     sm_unwrapper u;
     for (int i = 0; i < pb->num_samples; i++) {
         sm_sample_state st;

@@ -210,7 +210,7 @@ static void arm_setup(sm_problem *pb, sm_srs_problem *sp, const sm_request *req)
     for (int k = 0; k < 4; k++)
         sp->radius[k] = in->link_radius[k] + req->clearance;
     sp->reach = sp->arm.d_bs + sp->arm.d_se + sp->arm.d_ew + sp->arm.d_wf;
-    memcpy(sp->q_initial, in->q_initial, sizeof sp->q_initial);
+    memcpy(pb->q_initial, in->q_initial, sizeof in->q_initial);
     memcpy(sp->joint_min, in->joint_min, sizeof sp->joint_min);
     memcpy(sp->joint_max, in->joint_max, sizeof sp->joint_max);
     memcpy(sp->velocity_max, in->velocity_max, sizeof sp->velocity_max);
@@ -279,7 +279,7 @@ static double psi_excess(const sm_srs_problem *sp, const sm_srs_pose *ps, double
 /* A pose at psi: the flags that need no joint angle. */
 static unsigned pose_flags(const sm_problem *pb, const sm_srs_pose *ps, double psi, int collide, sm_vec3 *elbow)
 {
-    const sm_srs_problem *sp = pb->srs;
+    const sm_srs_problem *sp = sm_srs_of(pb);
     unsigned f = ps->fixed;
     double s = sin(psi), c = cos(psi), guard = SINGULAR_COS;
     *elbow = elbow_at(ps, s, c);
@@ -300,7 +300,7 @@ static unsigned pose_flags(const sm_problem *pb, const sm_srs_pose *ps, double p
 unsigned sm_srs_pose_flags(const sm_problem *pb, int i, double psi)
 {
     sm_vec3 elbow;
-    return pose_flags(pb, &pb->srs->pose[i], psi, 1, &elbow);
+    return pose_flags(pb, &sm_srs_of(pb)->pose[i], psi, 1, &elbow);
 }
 
 /* The joints of form f at psi, each carried to the turn nearest near's. */
@@ -314,7 +314,7 @@ static void joints_near(const sm_srs_problem *sp, const sm_srs_form *f, double p
 static unsigned limit_flags(const sm_problem *pb, const double q[7])
 {
     for (int j = 0; pb->has_joint_limits && j < 7; j++)
-        if (!(q[j] >= pb->srs->joint_min[j] && q[j] <= pb->srs->joint_max[j]))
+        if (!(q[j] >= sm_srs_of(pb)->joint_min[j] && q[j] <= sm_srs_of(pb)->joint_max[j]))
             return SM_FLAG_JOINT_LIMIT;
     return 0;
 }
@@ -327,7 +327,7 @@ static unsigned limit_flags(const sm_problem *pb, const double q[7])
 static void joint_derivs(const sm_problem *pb, const sm_theta_poly *poly, double r, const double q[7],
                          double q_d[7], double q_dd[7])
 {
-    const sm_srs_problem *sp = pb->srs;
+    const sm_srs_problem *sp = sm_srs_of(pb);
     double side[2][7], h = RATE_STEP;
     for (int k = 0; k < 2; k++) {
         double rk = r + (k ? h : -h);
@@ -346,9 +346,9 @@ static unsigned rate_flags(const sm_problem *pb, const double qd[7], const doubl
 {
     unsigned f = 0;
     for (int j = 0; j < 7; j++) {
-        if (pb->has_velocity_limits && fabs(qd[j]) > pb->srs->velocity_max[j])
+        if (pb->has_velocity_limits && fabs(qd[j]) > sm_srs_of(pb)->velocity_max[j])
             f |= SM_FLAG_VELOCITY_LIMIT;
-        if (pb->has_acceleration_limits && fabs(qdd[j]) > pb->srs->acceleration_max[j])
+        if (pb->has_acceleration_limits && fabs(qdd[j]) > sm_srs_of(pb)->acceleration_max[j])
             f |= SM_FLAG_ACCEL_LIMIT;
     }
     return f;
@@ -378,7 +378,7 @@ static void quaternion_of(const sm_mat3 *R, double q[4])
 static void fill_sample(const sm_problem *pb, const sm_theta_poly *poly, int i, double psi, const double q[7],
                         sm_sample *s)
 {
-    const sm_srs_problem *sp = pb->srs;
+    const sm_srs_problem *sp = sm_srs_of(pb);
     const sm_srs_pose *ps = &sp->pose[i];
     double q_d[7], q_dd[7], sc[4];
     s->t = pb->tau[i] * pb->duration;
@@ -401,7 +401,7 @@ static void fill_sample(const sm_problem *pb, const sm_theta_poly *poly, int i, 
 static unsigned sample_flags(const sm_problem *pb, const sm_theta_poly *poly, int i, const double *prev, double *q,
                              sm_sample *fill, int collide, sm_vec3 *elbow)
 {
-    const sm_srs_problem *sp = pb->srs;
+    const sm_srs_problem *sp = sm_srs_of(pb);
     double psi = sm_theta_g_eval(poly, pb->r[i], NULL, NULL);
     unsigned f = pose_flags(pb, &sp->pose[i], psi, collide, elbow);
     if (!q)
@@ -424,7 +424,7 @@ static unsigned sample_flags(const sm_problem *pb, const sm_theta_poly *poly, in
  * by twice it) and its ends' links, so those need no tests of their own. */
 static int sweeps_run(const sm_problem *pb, int i)
 {
-    const sm_srs_problem *sp = pb->srs;
+    const sm_srs_problem *sp = sm_srs_of(pb);
     return sp->num_obstacles > 0 && !((sp->pose[i].fixed | sp->pose[i + 1].fixed) & SM_FLAG_UNREACHABLE);
 }
 
@@ -432,7 +432,7 @@ static int sweeps_run(const sm_problem *pb, int i)
 static unsigned span_flags(const sm_problem *pb, const sm_theta_poly *poly, int i, sm_vec3 ea, sm_vec3 eb,
                            const double *qa)
 {
-    const sm_srs_problem *sp = pb->srs;
+    const sm_srs_problem *sp = sm_srs_of(pb);
     int n = pb->num_samples, sweeps = sweeps_run(pb, i);
     const sm_srs_pose *a = &sp->pose[i], *b = &sp->pose[i + 1], *m = &sp->pose[n + i];
     sm_vec3 em;
@@ -473,7 +473,7 @@ static unsigned probe_at(const sm_problem *pb, const sm_theta_poly *poly, int i,
 static int needs_angles(const sm_problem *pb, const sm_sample *samples)
 {
     return samples || pb->has_velocity_limits || pb->has_acceleration_limits ||
-           (pb->has_joint_limits && (!pb->srs->limits_by_intervals || pb->srs->limits_unwrapped));
+           (pb->has_joint_limits && (!sm_srs_of(pb)->limits_by_intervals || sm_srs_of(pb)->limits_unwrapped));
 }
 
 /* A feasibility probe needs no angles, so it may visit the samples in any
@@ -516,7 +516,7 @@ static int srs_evaluate(const sm_problem *pb, double a6, sm_sample *samples, int
     int collide = !swept || samples || flags;
     double q[2][7];
     sm_vec3 elbow[2];
-    unsigned all = 0, f = sample_flags(pb, &poly, 0, pb->srs->q_initial, angles ? q[0] : NULL,
+    unsigned all = 0, f = sample_flags(pb, &poly, 0, pb->q_initial, angles ? q[0] : NULL,
                                        samples ? &samples[0] : NULL, collide, &elbow[0]);
     for (int i = 0; i < n; i++) {
         int now = i & 1, next = now ^ 1;
@@ -550,7 +550,7 @@ static int srs_evaluate(const sm_problem *pb, double a6, sm_sample *samples, int
  * intervals) the limits; the map's measure at a region's edge. */
 static double pose_violation(const sm_problem *pb, const sm_srs_pose *ps, double psi)
 {
-    const sm_srs_problem *sp = pb->srs;
+    const sm_srs_problem *sp = sm_srs_of(pb);
     sm_vec3 e = elbow_at(ps, sin(psi), cos(psi));
     sm_capsule3 upper = {sp->shoulder, e, sp->radius[1]}, fore = {e, ps->wrist, sp->radius[2]};
     double worst = fmax(0.0, fabs(ps->c4) - 1.0) * sp->reach;
@@ -563,15 +563,15 @@ static double pose_violation(const sm_problem *pb, const sm_srs_pose *ps, double
 static double srs_sample_violation(const sm_problem *pb, int i, double a6)
 {
     sm_theta_poly poly = sm_theta_g_coeffs(a6, pb->theta_i, pb->theta_f);
-    return pose_violation(pb, &pb->srs->pose[i], sm_theta_g_eval(&poly, pb->r[i], NULL, NULL));
+    return pose_violation(pb, &sm_srs_of(pb)->pose[i], sm_theta_g_eval(&poly, pb->r[i], NULL, NULL));
 }
 
 static double srs_violation(const sm_problem *pb, double a6)
 {
-    const sm_srs_problem *sp = pb->srs;
+    const sm_srs_problem *sp = sm_srs_of(pb);
     sm_theta_poly poly = sm_theta_g_coeffs(a6, pb->theta_i, pb->theta_f);
     double worst = 0.0, q[7], prev[7];
-    memcpy(prev, sp->q_initial, sizeof prev);
+    memcpy(prev, pb->q_initial, sizeof prev);
     for (int i = 0; i < pb->num_samples; i++) {
         const sm_srs_pose *ps = &sp->pose[i];
         double psi = sm_theta_g_eval(&poly, pb->r[i], NULL, NULL);
@@ -633,7 +633,7 @@ static double singular_margin(const sm_srs_problem *sp, const sm_srs_pose *ps, d
  * far they can move. */
 static int pose_ball(const sm_problem *pb, const sm_srs_pose *ps, double psi, double dpsi, int collide)
 {
-    const sm_srs_problem *sp = pb->srs;
+    const sm_srs_problem *sp = sm_srs_of(pb);
     if (ps->fixed)
         return 0;
     double s = sin(psi), c = cos(psi), w = wrapped(psi);
@@ -663,14 +663,14 @@ static int srs_sample_ball(const sm_problem *pb, int i, double a6, double rho)
 {
     sm_theta_poly poly = sm_theta_g_coeffs(a6, pb->theta_i, pb->theta_f);
     double r = pb->r[i];
-    return pose_ball(pb, &pb->srs->pose[i], sm_theta_g_eval(&poly, r, NULL, NULL), swing(r, rho), 1);
+    return pose_ball(pb, &sm_srs_of(pb)->pose[i], sm_theta_g_eval(&poly, r, NULL, NULL), swing(r, rho), 1);
 }
 
 /* A span over the ball: its ends' and middle's own checks, and the sweeps
  * grown by how far the ends' links and the middle's deviation can move. */
 static int srs_span_ball(const sm_problem *pb, int i, double a6, double rho)
 {
-    const sm_srs_problem *sp = pb->srs;
+    const sm_srs_problem *sp = sm_srs_of(pb);
     int n = pb->num_samples, sweeps = sweeps_run(pb, i);
     const sm_srs_pose *a = &sp->pose[i], *b = &sp->pose[i + 1], *m = &sp->pose[n + i];
     sm_theta_poly poly = sm_theta_g_coeffs(a6, pb->theta_i, pb->theta_f);
@@ -722,7 +722,7 @@ static double interval_room(const sm_srs_problem *sp, const sm_srs_pose *ps, dou
  * guard or a limit: the start of the search for the largest ball. */
 static double pose_room(const sm_problem *pb, const sm_srs_pose *ps, double psi)
 {
-    const sm_srs_problem *sp = pb->srs;
+    const sm_srs_problem *sp = sm_srs_of(pb);
     double s = sin(psi), c = cos(psi), w = wrapped(psi), room = singular_margin(sp, ps, s, c);
     if (pb->has_joint_limits)
         room = fmin(room, interval_room(sp, ps, w));
@@ -754,12 +754,12 @@ static double srs_sample_radius(const sm_problem *pb, int i, double a6, double r
         return 0.0;
     if (phi == 0.0) /* the ends: psi does not depend on a6 */
         return rho_max;
-    return largest(pb, i, a6, fmin(rho_max, 0.5 * pose_room(pb, &pb->srs->pose[i], psi) / phi), 0);
+    return largest(pb, i, a6, fmin(rho_max, 0.5 * pose_room(pb, &sm_srs_of(pb)->pose[i], psi) / phi), 0);
 }
 
 static double srs_span_radius(const sm_problem *pb, int i, double a6, double rho_max)
 {
-    const sm_srs_problem *sp = pb->srs;
+    const sm_srs_problem *sp = sm_srs_of(pb);
     sm_theta_poly poly = sm_theta_g_coeffs(a6, pb->theta_i, pb->theta_f);
     double r[3] = {pb->r[i], 0.5 * (pb->r[i] + pb->r[i + 1]), pb->r[i + 1]}, rho = rho_max;
     const sm_srs_pose *ps[3] = {&sp->pose[i], &sp->pose[pb->num_samples + i], &sp->pose[i + 1]};
@@ -776,7 +776,7 @@ static double srs_span_radius(const sm_problem *pb, int i, double a6, double rho
  * a moving link in a sphere until it has moved by its depth. */
 static double pose_blocked(const sm_problem *pb, const sm_srs_pose *ps, double r, const sm_theta_poly *poly)
 {
-    const sm_srs_problem *sp = pb->srs;
+    const sm_srs_problem *sp = sm_srs_of(pb);
     double phi = SM_BALL_SLACK * phi_of(r), psi = sm_theta_g_eval(poly, r, NULL, NULL);
     if (ps->fixed)
         return INFINITY;
@@ -801,7 +801,7 @@ static double pose_blocked(const sm_problem *pb, const sm_srs_pose *ps, double r
  * passed at the middle alone. */
 static double srs_sample_blocked(const sm_problem *pb, int i, double a6)
 {
-    const sm_srs_problem *sp = pb->srs;
+    const sm_srs_problem *sp = sm_srs_of(pb);
     sm_theta_poly poly = sm_theta_g_coeffs(a6, pb->theta_i, pb->theta_f);
     double rho = pose_blocked(pb, &sp->pose[i], pb->r[i], &poly);
     if (pb->swept && i + 1 < pb->num_samples)
@@ -813,7 +813,7 @@ static double srs_sample_blocked(const sm_problem *pb, int i, double a6)
 static int srs_map_applies(const sm_problem *pb)
 {
     return !pb->has_velocity_limits && !pb->has_acceleration_limits &&
-           (!pb->has_joint_limits || pb->srs->limits_by_intervals);
+           (!pb->has_joint_limits || sm_srs_of(pb)->limits_by_intervals);
 }
 
 /* ---- the shortest duration ----
@@ -841,7 +841,7 @@ typedef struct {
  * plan is infeasible anyway); d, if not NULL, takes it if larger. */
 static double need_at(const sm_problem *pb, const sm_theta_poly *poly, double tau, duration_need *d)
 {
-    const sm_srs_problem *sp = pb->srs;
+    const sm_srs_problem *sp = sm_srs_of(pb);
     double sc[4], q[7], q_d[7], q_dd[7], qd[7], qdd[7], most = 0.0;
     sm_time_scaling(pb->timing, tau, sc);
     sm_pose3 flange = {sm_orientation_at(&sp->R_i, &sp->R_f, sc[0]), sm_path3_eval(&sp->path, sc[0])};
@@ -929,7 +929,7 @@ static void srs_destroy(void *state)
 
 static int srs_setup(sm_problem *pb, void *state, const sm_request *req)
 {
-    pb->srs = state;
+    pb->arm_state = state;
     return sm_srs_setup(pb, state, req);
 }
 
@@ -969,7 +969,7 @@ static void srs_goal_missed(const sm_result *res, char *buf, size_t len)
  * (the intervals first, a quick no). */
 static int srs_recheck(sm_problem *pb, double a6, const sm_result *res)
 {
-    sm_srs_problem *sp = pb->srs;
+    sm_srs_problem *sp = sm_srs_of(pb);
     if (!sp->limits_by_intervals || sp->limits_unwrapped || !(res->flags & SM_FLAG_JOINT_LIMIT) ||
         srs_evaluate(pb, a6, NULL, 0, NULL, pb->swept) != 0)
         return 0;
@@ -981,10 +981,10 @@ static void srs_forward(const sm_problem *pb, const double *q, double position[3
                         double *redundancy)
 {
     sm_srs_skeleton sk;
-    sm_srs_fk(&pb->srs->arm, q, &sk);
+    sm_srs_fk(&sm_srs_of(pb)->arm, q, &sk);
     position[0] = sk.flange.p.x, position[1] = sk.flange.p.y, position[2] = sk.flange.p.z;
     quaternion_of(&sk.flange.R, orientation);
-    *redundancy = sm_srs_arm_angle(&pb->srs->arm, q);
+    *redundancy = sm_srs_arm_angle(&sm_srs_of(pb)->arm, q);
 }
 
 const sm_arm_model SM_SRS_MODEL = {

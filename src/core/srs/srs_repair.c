@@ -123,7 +123,7 @@ static void scan_psi(const sm_problem *pb, int i, double psi0, sm_end_interval *
 /* The joints at sample i's pose at psi, each at the turn nearest near's. */
 static void joints_at(const sm_problem *pb, int i, double psi, const double near[7], double q[7])
 {
-    sm_srs_joints_at(&pb->srs->pose[i].form, psi, pb->srs->gc, q);
+    sm_srs_joints_at(&sm_srs_of(pb)->pose[i].form, psi, sm_srs_of(pb)->gc, q);
     for (int j = 0; j < 7; j++)
         q[j] += sm_nearest_turn(near[j], q[j]);
 }
@@ -132,7 +132,7 @@ static void joints_at(const sm_problem *pb, int i, double psi, const double near
  * (-pi, pi]) to psi. */
 static int turns_to(const sm_problem *pb, const double q[7], double psi)
 {
-    return (int)nearbyint((psi - sm_srs_arm_angle(&pb->srs->arm, q)) / SM_TWO_PI);
+    return (int)nearbyint((psi - sm_srs_arm_angle(&sm_srs_of(pb)->arm, q)) / SM_TWO_PI);
 }
 
 /* The arm angle a plan reads at its start (goal 0) or goal held at psi:
@@ -143,8 +143,8 @@ static double end_psi(const sm_problem *pb, int goal, double psi)
     double q[7];
     if (psi == (goal ? pb->theta_f : pb->theta_i))
         return psi;
-    joints_at(pb, goal ? pb->num_samples - 1 : 0, psi, pb->srs->q_initial, q);
-    return sm_srs_arm_angle(&pb->srs->arm, q) + SM_TWO_PI * turns_to(pb, q, psi);
+    joints_at(pb, goal ? pb->num_samples - 1 : 0, psi, pb->q_initial, q);
+    return sm_srs_arm_angle(&sm_srs_of(pb)->arm, q) + SM_TWO_PI * turns_to(pb, q, psi);
 }
 
 /* The self-motion from q_from (arm angle psi_from) to q_to (psi_to),
