@@ -252,6 +252,7 @@ static void past_deadline(const arm_entry *arm, sm_request *req) { (void)arm, re
 static void lone_gene(const arm_entry *arm, sm_request *req) { (void)arm, req->ga.population = 1; }
 static void nan_start(const arm_entry *arm, sm_request *req) { arm->q_initial(req)[0] = NAN; }
 static void start_off_the_path(const arm_entry *arm, sm_request *req) { arm->q_initial(req)[0] += 0.3; }
+static void no_such_robot(const arm_entry *arm, sm_request *req) { (void)arm, req->robot = (sm_robot)99; }
 
 static void test_bad_input_named(void **state)
 {
@@ -259,7 +260,7 @@ static void test_bad_input_named(void **state)
     static const breakage breakages[] = {
         {"num_samples", few_samples},     {"duration", no_duration}, {"timing", odd_timing},
         {"scan_resolution", no_resolution}, {"deadline_ms", past_deadline}, {"ga.population", lone_gene},
-        {"q_initial", nan_start},         {"q_initial", start_off_the_path},
+        {"q_initial", nan_start},         {"q_initial", start_off_the_path}, {"robot", no_such_robot},
     };
     for (size_t a = 0; a < NUM_ARMS; a++)
         for (size_t b = 0; b < sizeof breakages / sizeof breakages[0]; b++) {

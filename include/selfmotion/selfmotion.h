@@ -118,7 +118,7 @@ typedef enum {
 } sm_robot;
 
 const char *sm_robot_name(sm_robot robot); /* "planar3r", "iiwa14", "iiwa7", "srs" */
-int sm_robot_joints(sm_robot robot);       /* 3 or 7 */
+int sm_robot_joints(sm_robot robot);       /* 3 or 7; 0 for an unknown robot */
 
 /* The seven-joint SRS arm's part of a request (robot other than
  * SM_ROBOT_PLANAR3R).  The planar fields it stands for (links, link_radius,

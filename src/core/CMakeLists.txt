@@ -8,7 +8,7 @@ add_library(selfmotion STATIC
   solve.c
   # the planar 3R arm
   planar/kinematics.c planar/collision.c planar/trajectory.c planar/swept.c planar/planar_problem.c
-  planar/reorient.c planar/planar_repair.c
+  planar/reorient.c planar/planar_repair.c planar/planar_request.c
   # the seven-joint SRS arm
   srs/srs.c srs/rotation.c srs/collision3.c srs/srs_model.c srs/srs_request.c srs/srs_repair.c)
 target_include_directories(selfmotion PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>

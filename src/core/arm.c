@@ -6,7 +6,13 @@
 
 const sm_arm_model *sm_arm_model_of(sm_robot robot)
 {
-    return robot == SM_ROBOT_PLANAR3R ? &SM_PLANAR_MODEL : &SM_SRS_MODEL;
+    switch (robot) {
+    case SM_ROBOT_PLANAR3R: return &SM_PLANAR_MODEL;
+    case SM_ROBOT_IIWA14:
+    case SM_ROBOT_IIWA7:
+    case SM_ROBOT_SRS: return &SM_SRS_MODEL;
+    default: return NULL;
+    }
 }
 
 const char *sm_robot_name(sm_robot robot)
@@ -20,7 +26,11 @@ const char *sm_robot_name(sm_robot robot)
     }
 }
 
-int sm_robot_joints(sm_robot robot) { return sm_arm_model_of(robot)->joints; }
+int sm_robot_joints(sm_robot robot)
+{
+    const sm_arm_model *model = sm_arm_model_of(robot);
+    return model ? model->joints : 0;
+}
 
 int sm_trajectory_evaluate(const sm_problem *pb, double a6, sm_sample *samples, int give_up_after,
                            unsigned *flags)

@@ -398,6 +398,14 @@ struct sm_arm_model {
     const char *name;       /* the arm's family: "planar", "srs" */
     const char *redundancy; /* "theta_g" or "psi", as the JSON names it */
     int joints;
+    /* The arm's part of sm_request_validate: its fields (before the
+     * shared ones), and last the end poses on the path.  Each message
+     * starts with the field's name as the JSON spells it. */
+    sm_status (*validate)(const sm_request *req, char *msg, size_t len);
+    sm_status (*validate_poses)(const sm_request *req, char *msg, size_t len);
+    /* What one sample of the request costs, in planar samples without
+     * obstacles: the work bound's unit (request.c). */
+    double (*sample_work)(const sm_request *req);
     /* The arm's state across requests (one per planner), and its part of
      * the problem for one request: 0 when out of memory. */
     void *(*create)(void);
@@ -449,10 +457,16 @@ struct sm_arm_model {
     int samples_first; /* a candidate's samples are checked before its spans, even without the map */
 };
 
-/* The arm models a planner can hold at once, and the one of a robot. */
+/* The arm models a planner can hold at once, and the one of a robot (NULL
+ * for a robot there is none for). */
 #define SM_ARM_MODELS 2
 extern const sm_arm_model SM_PLANAR_MODEL, SM_SRS_MODEL;
 const sm_arm_model *sm_arm_model_of(sm_robot robot);
+
+/* The planar arm's validation (planar_request.c). */
+sm_status sm_planar_request_validate(const sm_request *req, char *msg, size_t len);
+sm_status sm_planar_poses_validate(const sm_request *req, char *msg, size_t len);
+double sm_planar_sample_work(const sm_request *req);
 
 /* The planar arm's state and set-up (planar_problem.c), its goal. */
 void *sm_planar_create(void);
@@ -559,6 +573,7 @@ static inline sm_srs_problem *sm_srs_of(const sm_problem *pb) { return pb->arm_s
  * arm, path, joints, limits and obstacles; then the end poses on the path. */
 sm_status sm_srs_request_validate(const sm_request *req, char *msg, size_t len);
 sm_status sm_srs_poses_validate(const sm_request *req, char *msg, size_t len);
+double sm_srs_sample_work(const sm_request *req);
 
 /* Sets up the seven-joint part of a validated request; 0 when out of memory. */
 int sm_srs_setup(sm_problem *prob, sm_srs_problem *srs, const sm_request *req);

@@ -1,4 +1,4 @@
-/* The seven-joint arm's part of request validation (request.c calls it):
+/* The seven-joint arm's part of request validation (its model's slots):
  * every message starts with the field's name as the JSON spells it. */
 #include <math.h>
 #include <stdio.h>
@@ -174,4 +174,11 @@ sm_status sm_srs_poses_validate(const sm_request *req, char *msg, size_t len)
 {
     sm_status st = validate_pose3(req, req->srs.q_initial, 0, "q_initial", msg, len);
     return st != SM_OK ? st : validate_pose3(req, req->srs.q_final, req->srs.num_points - 1, "q_final", msg, len);
+}
+
+/* A seven-joint sample costs some five planar ones, and each obstacle
+ * four links' tests, twice with swept checks. */
+double sm_srs_sample_work(const sm_request *req)
+{
+    return 5.0 + (req->swept_checks ? 2.0 : 1.0) * 4.0 * req->srs.num_obstacles;
 }
