@@ -304,13 +304,13 @@ static void duration_loose(sm_result *res, double lower)
 
 /* A plan whose samples pass but whose shortest duration has no proof is
  * not one a controller can run at any duration the planner can vouch for. */
-static void duration_unproven(sm_result *res)
+static void duration_unproven(const sm_arm_model *model, sm_result *res)
 {
     res->status = SM_INFEASIBLE;
     snprintf(res->message, sizeof res->message,
              "duration: no shortest duration is proven: between two samples the motion passes too near a "
-             "singular pose (|s2| below %g) or out of reach to bound its rates; %.6g s is what the samples "
-             "alone need", SM_SINGULAR_S2, res->duration);
+             "singular pose (%s below %g) or out of reach to bound its rates; %.6g s is what the samples "
+             "alone need", model->singular_measure, model->singular_guard, res->duration);
 }
 
 /* Back to the search's problem (the band reads it after finish). */
@@ -365,7 +365,7 @@ static sm_status finish(sm_planner *pl, const sm_request *req, double a6, int se
     }
     summarise(pb, req, searched, res);
     if (unproven && res->status == SM_OK)
-        duration_unproven(res);
+        duration_unproven(pb->model, res);
     else if (req->auto_duration && res->status == SM_OK && res->duration > lower * (1.0 + 1e-6) && res->duration > 1e-6)
         duration_loose(res, lower);
     return res->status;

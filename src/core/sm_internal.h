@@ -453,6 +453,10 @@ struct sm_arm_model {
      * joints, which the conformance test holds every arm to. */
     void (*forward)(const sm_problem *prob, const double *q, double position[3], double orientation[4],
                     double *redundancy);
+    /* What marks a pose singular: the measure (the planar "|s2|") and
+     * the guard it is flagged SINGULAR below, for messages. */
+    const char *singular_measure;
+    double singular_guard;
     int proves_rates;  /* the rates between samples are proven, not estimated */
     int samples_first; /* a candidate's samples are checked before its spans, even without the map */
 };

@@ -919,6 +919,8 @@ const sm_arm_model SM_PLANAR_MODEL = {
     .recheck = NULL,
     .repair = sm_planar_repair,
     .forward = sm_planar_forward,
+    .singular_measure = "|s2|",
+    .singular_guard = SM_SINGULAR_S2,
     .proves_rates = 1,
     .samples_first = 0,
 };

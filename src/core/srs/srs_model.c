@@ -1012,6 +1012,8 @@ const sm_arm_model SM_SRS_MODEL = {
     .recheck = srs_recheck,
     .repair = sm_srs_repair,
     .forward = srs_forward,
+    .singular_measure = "|q2|, |q4|, |q6| or rho / L",
+    .singular_guard = SM_SRS_SINGULAR,
     .proves_rates = 0,
     .samples_first = 1,
 };
