@@ -2,6 +2,8 @@
  * the entry points through which the solvers, the map and the final plan
  * ask an arm, so that the planar 3R arm and the seven-joint SRS arm share
  * every solver, the map, the deadline and the plan's summary. */
+#include <math.h>
+
 #include "sm_internal.h"
 
 const sm_arm_model *sm_arm_model_of(sm_robot robot)
@@ -30,6 +32,18 @@ int sm_robot_joints(sm_robot robot)
 {
     const sm_arm_model *model = sm_arm_model_of(robot);
     return model ? model->joints : 0;
+}
+
+/* The arc length of the redundancy's polynomial: every arm minimises it. */
+double sm_objective(const sm_problem *pb, double a6)
+{
+    sm_theta_poly poly = sm_theta_g_coeffs(a6, pb->theta_i, pb->theta_f);
+    return sm_theta_g_arc_length(&poly);
+}
+
+double sm_nearest_turn(double target, double angle)
+{
+    return SM_TWO_PI * nearbyint((target - angle) / SM_TWO_PI);
 }
 
 int sm_trajectory_evaluate(const sm_problem *pb, double a6, sm_sample *samples, int give_up_after,

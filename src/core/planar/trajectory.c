@@ -218,11 +218,6 @@ double sm_planar_sample_blocked(const sm_problem *pb, int i, double a6)
     return 0.0;
 }
 
-double sm_nearest_turn(double target, double angle)
-{
-    return SM_TWO_PI * nearbyint((target - angle) / SM_TWO_PI);
-}
-
 /* q2 cannot wrap within one elbow branch, so its offset is fixed at the
  * start; q3 = θg - q1 - q2 inherits θg's continuity. */
 void sm_unwrap_angles(const sm_problem *pb, sm_unwrapper *u, int first, const sm_wrist *ws,
@@ -308,12 +303,6 @@ static void fill_sample(const sm_problem *pb, const sm_wrist *ws, int i, double 
     joint_rates(pb, ws, i, th_d, th_dd, s);
     sm_vec2 end = sm_fk(&planar->arm, q, NULL);
     s->position_error = hypot(end.x - planar->p[i].x, end.y - planar->p[i].y);
-}
-
-double sm_objective(const sm_problem *pb, double a6)
-{
-    sm_theta_poly poly = sm_theta_g_coeffs(a6, pb->theta_i, pb->theta_f);
-    return sm_theta_g_arc_length(&poly);
 }
 
 unsigned sm_rate_flags(const sm_problem *pb, const double qd[3], const double qdd[3])
