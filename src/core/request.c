@@ -83,28 +83,12 @@ void sm_request_init(sm_request *req)
     req->ga.seed = 0;
 }
 
-/* The default link radii and the iiwa's joint limits in degrees
- * (docs/seven-joint.md §2, §6). */
-static const double srs_link_radius[4] = {0.10, 0.10, 0.09, 0.07};
-static const double iiwa_limit_deg[7] = {170, 120, 170, 120, 170, 120, 175};
-
 void sm_request_set_robot(sm_request *req, sm_robot robot)
 {
-    sm_srs_request *s = &req->srs;
     req->robot = robot;
-    if (robot == SM_ROBOT_PLANAR3R)
-        return;
-    const sm_srs *arm = robot == SM_ROBOT_IIWA7 ? &SM_IIWA7 : &SM_IIWA14;
-    if (robot != SM_ROBOT_SRS) {
-        s->d_bs = arm->d_bs, s->d_se = arm->d_se, s->d_ew = arm->d_ew, s->d_wf = arm->d_wf;
-        for (int j = 0; j < 7; j++) {
-            s->joint_max[j] = iiwa_limit_deg[j] * SM_PI / 180.0;
-            s->joint_min[j] = -s->joint_max[j];
-        }
-    }
-    req->has_joint_limits = robot != SM_ROBOT_SRS;
-    memcpy(s->link_radius, srs_link_radius, sizeof s->link_radius);
-    req->pose_tolerance = 1e-3;
+    const sm_arm_model *model = sm_arm_model_of(robot);
+    if (model && model->robot_defaults)
+        model->robot_defaults(req);
 }
 
 const char *sm_repair_name(sm_repair_kind kind)

@@ -406,6 +406,9 @@ struct sm_arm_model {
     /* What one sample of the request costs, in planar samples without
      * obstacles: the work bound's unit (request.c). */
     double (*sample_work)(const sm_request *req);
+    /* What sm_request_set_robot sets for the arm's robot req->robot (its
+     * dimensions, link radii, joint limits); NULL: sm_request_init's. */
+    void (*robot_defaults)(sm_request *req);
     /* The arm's state across requests (one per planner), and its part of
      * the problem for one request: 0 when out of memory. */
     void *(*create)(void);
@@ -578,6 +581,7 @@ static inline sm_srs_problem *sm_srs_of(const sm_problem *pb) { return pb->arm_s
 sm_status sm_srs_request_validate(const sm_request *req, char *msg, size_t len);
 sm_status sm_srs_poses_validate(const sm_request *req, char *msg, size_t len);
 double sm_srs_sample_work(const sm_request *req);
+void sm_srs_robot_defaults(sm_request *req);
 
 /* Sets up the seven-joint part of a validated request; 0 when out of memory. */
 int sm_srs_setup(sm_problem *prob, sm_srs_problem *srs, const sm_request *req);

@@ -901,6 +901,7 @@ const sm_arm_model SM_PLANAR_MODEL = {
     .validate = sm_planar_request_validate,
     .validate_poses = sm_planar_poses_validate,
     .sample_work = sm_planar_sample_work,
+    .robot_defaults = NULL,
     .create = sm_planar_create,
     .destroy = sm_planar_destroy,
     .setup = sm_planar_setup,

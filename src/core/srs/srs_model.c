@@ -994,6 +994,7 @@ const sm_arm_model SM_SRS_MODEL = {
     .validate = sm_srs_request_validate,
     .validate_poses = sm_srs_poses_validate,
     .sample_work = sm_srs_sample_work,
+    .robot_defaults = sm_srs_robot_defaults,
     .create = srs_create,
     .destroy = srs_destroy,
     .setup = srs_setup,

@@ -2,6 +2,7 @@
  * every message starts with the field's name as the JSON spells it. */
 #include <math.h>
 #include <stdio.h>
+#include <string.h>
 
 #include "sm_internal.h"
 #include "vec3.h"
@@ -181,4 +182,26 @@ sm_status sm_srs_poses_validate(const sm_request *req, char *msg, size_t len)
 double sm_srs_sample_work(const sm_request *req)
 {
     return 5.0 + (req->swept_checks ? 2.0 : 1.0) * 4.0 * req->srs.num_obstacles;
+}
+
+/* The default link radii and the iiwa's joint limits in degrees
+ * (docs/seven-joint.md §2, §6). */
+static const double srs_link_radius[4] = {0.10, 0.10, 0.09, 0.07};
+static const double iiwa_limit_deg[7] = {170, 120, 170, 120, 170, 120, 175};
+
+void sm_srs_robot_defaults(sm_request *req)
+{
+    sm_srs_request *s = &req->srs;
+    sm_robot robot = req->robot;
+    const sm_srs *arm = robot == SM_ROBOT_IIWA7 ? &SM_IIWA7 : &SM_IIWA14;
+    if (robot != SM_ROBOT_SRS) {
+        s->d_bs = arm->d_bs, s->d_se = arm->d_se, s->d_ew = arm->d_ew, s->d_wf = arm->d_wf;
+        for (int j = 0; j < 7; j++) {
+            s->joint_max[j] = iiwa_limit_deg[j] * SM_PI / 180.0;
+            s->joint_min[j] = -s->joint_max[j];
+        }
+    }
+    req->has_joint_limits = robot != SM_ROBOT_SRS;
+    memcpy(s->link_radius, srs_link_radius, sizeof s->link_radius);
+    req->pose_tolerance = 1e-3;
 }
