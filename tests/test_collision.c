@@ -13,7 +13,7 @@
 static int convex(const sm_vec2 *v, int n)
 {
     char why[160];
-    return sm_polygon_is_convex(v, n, why, sizeof why);
+    return sm_planar_polygon_is_convex(v, n, why, sizeof why);
 }
 
 static void test_polygon_validation(void **state)
@@ -92,7 +92,7 @@ static void check_random(sm_obstacle (*make)(void), unsigned seed)
     for (int k = 0; k < 20000; k++) {
         sm_obstacle o = make();
         char why[160];
-        if (o.kind == SM_OBSTACLE_POLYGON && !sm_polygon_is_convex(o.vertices, o.num_vertices, why, sizeof why))
+        if (o.kind == SM_OBSTACLE_POLYGON && !sm_planar_polygon_is_convex(o.vertices, o.num_vertices, why, sizeof why))
             continue;
         sm_capsule c = {{uniform(-20, 20), uniform(-20, 20)}, {0, 0}, k % 4 ? uniform(0, 5) : 0.0, 0};
         double len = uniform(0.5, 30), dir = uniform(0, SM_TWO_PI);
@@ -101,9 +101,9 @@ static void check_random(sm_obstacle (*make)(void), unsigned seed)
         if (ambiguous(&c, &o))
             continue;
         sm_collider col;
-        sm_collider_init(&col, &o);
+        sm_planar_collider_init(&col, &o);
         int expect = overlaps(c.a, c.b, c.radius, &o);
-        assert_int_equal(sm_capsule_hits(&c, &col) != 0, expect);
+        assert_int_equal(sm_planar_capsule_hits(&c, &col) != 0, expect);
         hits += expect;
         misses += !expect;
     }
@@ -129,12 +129,12 @@ static void test_thin_shapes(void **state)
     sm_obstacle sliver = {.kind = SM_OBSTACLE_POLYGON, .num_vertices = 4,
                           .vertices = {{0, -10}, {0.01, -10}, {0.01, 10}, {0, 10}}};
     sm_collider col;
-    sm_collider_init(&col, &sliver);
+    sm_planar_collider_init(&col, &sliver);
     sm_capsule across = {{-5, 0}, {5, 0}, 0.0, 5}, beside = {{0.02, -5}, {0.02, 5}, 0.0, 5};
-    assert_true(sm_capsule_hits(&across, &col));
-    assert_false(sm_capsule_hits(&beside, &col));
+    assert_true(sm_planar_capsule_hits(&across, &col));
+    assert_false(sm_planar_capsule_hits(&beside, &col));
     beside.radius = 0.015;
-    assert_true(sm_capsule_hits(&beside, &col));
+    assert_true(sm_planar_capsule_hits(&beside, &col));
 }
 
 /* A zero-radius link passing a polygon's vertex at gaps from 1e-9 to 1e-2,
@@ -150,7 +150,7 @@ static void test_grazing_a_vertex(void **state)
         if (!convex(o.vertices, o.num_vertices))
             continue;
         sm_collider col;
-        sm_collider_init(&col, &o);
+        sm_planar_collider_init(&col, &o);
         sm_vec2 v = o.vertices[rand() % o.num_vertices], m = col.bound_center;
         double out = hypot(v.x - m.x, v.y - m.y), gap = pow(10.0, -uniform(2, 9)), dir = uniform(-1.2, 1.2);
         sm_vec2 n = {(v.x - m.x) / out, (v.y - m.y) / out}, t = {-n.y, n.x};
@@ -162,7 +162,7 @@ static void test_grazing_a_vertex(void **state)
             double dist = seg_obstacle_dist(link.a, link.b, &o); /* negative: they cross */
             if (fabs(dist) < 1e-12)
                 continue; /* too close to call in doubles */
-            assert_int_equal(sm_capsule_hits(&link, &col) != 0, dist < 0.0);
+            assert_int_equal(sm_planar_capsule_hits(&link, &col) != 0, dist < 0.0);
             checked++;
         }
     }
@@ -218,8 +218,8 @@ static void test_sweeps(void **state)
         if (fabs(gap) < 1e-3 * (1.0 + len))
             continue;
         sm_collider col;
-        sm_collider_init(&col, &o);
-        assert_int_equal(sm_sweep_hits(&s, &col) != 0, gap < 0.0);
+        sm_planar_collider_init(&col, &o);
+        assert_int_equal(sm_planar_sweep_hits(&s, &col) != 0, gap < 0.0);
         hits += gap < 0.0;
         misses += gap >= 0.0;
     }

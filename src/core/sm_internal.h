@@ -244,10 +244,10 @@ typedef struct {
 } sm_collider;
 
 /* Checks that a polygon is convex and simple; writes why not. */
-int sm_polygon_is_convex(const sm_vec2 *v, int n, char *why, size_t len);
-void sm_collider_init(sm_collider *c, const sm_obstacle *shape);
+int sm_planar_polygon_is_convex(const sm_vec2 *v, int n, char *why, size_t len);
+void sm_planar_collider_init(sm_collider *c, const sm_obstacle *shape);
 /* Non-zero when the capsule and the obstacle overlap. */
-int sm_capsule_hits(const sm_capsule *link, const sm_collider *obstacle);
+int sm_planar_capsule_hits(const sm_capsule *link, const sm_collider *obstacle);
 
 /* A link over a stretch of motion: the convex hull of its segment at the
  * two ends (a0-b0 and a1-b1), inflated by radius; half_length = |b0 - a0| / 2. */
@@ -257,15 +257,15 @@ typedef struct {
 } sm_sweep;
 
 /* Non-zero when the swept hull and the obstacle overlap. */
-int sm_sweep_hits(const sm_sweep *sweep, const sm_collider *obstacle);
+int sm_planar_sweep_hits(const sm_sweep *sweep, const sm_collider *obstacle);
 /* How deep they overlap (0 when they do not), at most the prism height. */
-double sm_capsule_penetration(const sm_capsule *link, const sm_collider *obstacle);
+double sm_planar_capsule_penetration(const sm_capsule *link, const sm_collider *obstacle);
 /* A lower bound on how far every point of the link can move and the two
  * still overlap (0 when they do not). */
-double sm_capsule_depth(const sm_capsule *link, const sm_collider *obstacle);
+double sm_planar_capsule_depth(const sm_capsule *link, const sm_collider *obstacle);
 /* The gap between them, at most 0 when they overlap (a guide, not a
  * proof: libccd decides overlaps). */
-double sm_capsule_clearance(const sm_capsule *link, const sm_collider *obstacle);
+double sm_planar_capsule_clearance(const sm_capsule *link, const sm_collider *obstacle);
 
 /* ---- ga.c ---- */
 
@@ -485,7 +485,7 @@ void sm_planar_forward(const sm_problem *prob, const double *q, double position[
                        double *redundancy);
 /* How a plan ending at q_end on elbow branch sigma compares with q_final;
  * turns gets q_end - q_final in whole turns (planar_problem.c). */
-sm_goal_match sm_goal_of(int sigma, const double q_end[3], const double q_final[3], int turns[3]);
+sm_goal_match sm_planar_goal_of(int sigma, const double q_end[3], const double q_final[3], int turns[3]);
 /* The same for a seven-joint arm, which keeps its global configuration
  * (srs_model.c). */
 sm_goal_match sm_srs_goal_of(const double q_end[7], const double q_final[7], int turns[7]);
@@ -597,15 +597,15 @@ typedef struct {
     unsigned flags; /* UNREACHABLE or SINGULAR */
 } sm_wrist;
 
-sm_wrist sm_solve_wrist(const sm_problem *prob, sm_vec2 p, double theta);
-sm_vec2 sm_elbow_point(const sm_problem *prob, const sm_wrist *ws);
+sm_wrist sm_planar_solve_wrist(const sm_problem *prob, sm_vec2 p, double theta);
+sm_vec2 sm_planar_elbow_point(const sm_problem *prob, const sm_wrist *ws);
 /* The three links at a pose whose elbow is known. */
-void sm_link_capsules(const sm_problem *prob, sm_vec2 elbow, sm_vec2 wrist, sm_vec2 p,
+void sm_planar_link_capsules(const sm_problem *prob, sm_vec2 elbow, sm_vec2 wrist, sm_vec2 p,
                       sm_capsule links[3]);
 /* Whether the link hits one of the obstacles in mask (mask_words words). */
-int sm_link_hits(const sm_problem *prob, const sm_capsule *link, const uint64_t *mask);
+int sm_planar_link_hits(const sm_problem *prob, const sm_capsule *link, const uint64_t *mask);
 /* Whether mask (mask_words words) has any obstacle in it. */
-int sm_mask_any(const sm_problem *prob, const uint64_t *mask);
+int sm_planar_mask_any(const sm_problem *prob, const uint64_t *mask);
 
 /* Angles in (-pi, pi] carried onto the start configuration's own labels at
  * sample 0, then kept continuous. */
@@ -613,16 +613,16 @@ typedef struct {
     double q1_prev, q2_offset;
 } sm_unwrapper;
 
-void sm_unwrap_angles(const sm_problem *prob, sm_unwrapper *u, int first, const sm_wrist *ws,
+void sm_planar_unwrap_angles(const sm_problem *prob, sm_unwrapper *u, int first, const sm_wrist *ws,
                       double q[3]);
 /* The multiple of 2 pi that carries angle nearest to target. */
 double sm_nearest_turn(double target, double angle);
-unsigned sm_limit_flags(const sm_problem *prob, const double q[3]);
+unsigned sm_planar_limit_flags(const sm_problem *prob, const double q[3]);
 /* VELOCITY_LIMIT and ACCEL_LIMIT of rates in time against the limits. */
-unsigned sm_rate_flags(const sm_problem *prob, const double qd[3], const double qdd[3]);
+unsigned sm_planar_rate_flags(const sm_problem *prob, const double qd[3], const double qdd[3]);
 /* The joints' first and second r-derivatives at a pose, from the path's
  * (dp, ddp) and θg's (th_d, th_dd); 0 (NaN) where they are undefined. */
-int sm_joint_derivs(const sm_problem *prob, const sm_wrist *ws, sm_vec2 elbow, sm_vec2 dp, sm_vec2 ddp,
+int sm_planar_joint_derivs(const sm_problem *prob, const sm_wrist *ws, sm_vec2 elbow, sm_vec2 dp, sm_vec2 ddp,
                     double th_d, double th_dd, double q_d[3], double q_dd[3]);
 
 /* Sample i's own angles and the flags that need no collision test (reach,
@@ -635,7 +635,7 @@ typedef struct {
     unsigned flags;
 } sm_sample_state;
 
-void sm_sample_solve(const sm_problem *prob, const sm_theta_poly *poly, int i, sm_unwrapper *u,
+void sm_planar_sample_solve(const sm_problem *prob, const sm_theta_poly *poly, int i, sm_unwrapper *u,
                      sm_sample *fill, sm_sample_state *st);
 
 /* ---- balls of a6 (trajectory.c, swept.c; the map's proofs) ----
@@ -655,7 +655,7 @@ void sm_sample_solve(const sm_problem *prob, const sm_theta_poly *poly, int i, s
 /* How far each link's points can move (spread) when θg moves by up to
  * dtheta at the path point p from the pose ws; 0 when the move can leave
  * the reach band. */
-int sm_pose_spread(const sm_problem *prob, const sm_wrist *ws, sm_vec2 p, double dtheta, double spread[3]);
+int sm_planar_pose_spread(const sm_problem *prob, const sm_wrist *ws, sm_vec2 p, double dtheta, double spread[3]);
 /* Sample i (reach, singularity, collisions) over the ball. */
 int sm_sample_ball(const sm_problem *prob, int i, double a6, double rho);
 /* The largest proven ball of sample i about a6, at most rho_max, from what
@@ -679,7 +679,7 @@ int sm_samples_evaluate(const sm_problem *prob, double a6, sm_sample *samples, i
                         unsigned *flags);
 /* Whether an evaluation is a feasibility probe (only 0 or not wanted: no
  * output, give_up_after 0) that may visit the samples in another order. */
-int sm_probe_applies(const sm_problem *prob, const sm_sample *samples, int give_up_after, const unsigned *flags);
+int sm_planar_probe_applies(const sm_problem *prob, const sm_sample *samples, int give_up_after, const unsigned *flags);
 
 /* A continuous measure of how far a6 is from feasible: the largest, over
  * the samples, of how far the wrist is out of reach, how deep a link is in an
@@ -707,7 +707,7 @@ int sm_trajectory_evaluate(const sm_problem *prob, double a6, sm_sample *samples
  * need is in *duration.  *lower is what the poses found need: the proof
  * closes on it within 1e-7, unless its bounds are loose (near a singular
  * pose) or its budget runs out. */
-int sm_shortest_duration(const sm_problem *prob, double a6, double *duration, double *lower, int *joint,
+int sm_planar_shortest_duration(const sm_problem *prob, double a6, double *duration, double *lower, int *joint,
                          unsigned *limit);
 
 /* ---- map.c ---- */
@@ -879,14 +879,14 @@ typedef struct {
 
 /* Scans the interval about q, holding at; q must be on the problem's
  * elbow branch. */
-void sm_reorientation_scan(const sm_problem *prob, sm_vec2 at, const double q[3], sm_reorientation *ro);
+void sm_planar_reorientation_scan(const sm_problem *prob, sm_vec2 at, const double q[3], sm_reorientation *ro);
 /* The pose at theta inside the interval, with the labels the self-motion
  * from q0 arrives with; q0 itself at theta0. */
-void sm_reorientation_labels(const sm_problem *prob, const sm_reorientation *ro, double theta, double q[3]);
+void sm_planar_reorientation_labels(const sm_problem *prob, const sm_reorientation *ro, double theta, double q[3]);
 /* Where the branch meets the other one: the end nearest theta0 that reach
  * cuts; the pose just inside it on both branches, with matching labels, and
  * c2 there.  0 when reach cuts neither end. */
-int sm_reorientation_crossing(const sm_problem *prob, const sm_reorientation *ro, double q_this[3],
+int sm_planar_reorientation_crossing(const sm_problem *prob, const sm_reorientation *ro, double q_this[3],
                               double q_other[3], double *c2);
 
 /* ---- repair.c ---- */

@@ -67,10 +67,10 @@ static int pose_hits(const sm_arm *arm, const double q[3], const sm_obstacle *o,
     sm_collider col;
     const double len[3] = {arm->l1, arm->l2, arm->l3};
     sm_fk_points(arm, q, pts);
-    sm_collider_init(&col, o);
+    sm_planar_collider_init(&col, o);
     for (int k = 0; k < 3; k++) {
         sm_capsule c = {pts[k], pts[k + 1], margin, 0.5 * len[k]};
-        if (sm_capsule_hits(&c, &col))
+        if (sm_planar_capsule_hits(&c, &col))
             return 1;
     }
     return 0;

@@ -29,7 +29,7 @@ static sm_vec2 sub(sm_vec2 a, sm_vec2 b)
 /* Convex and simple means: no zero-length edge, every turn the same way (or
  * straight on), and the turns adding up to one full revolution, which rules
  * out star-shaped polygons whose turns all agree. */
-int sm_polygon_is_convex(const sm_vec2 *v, int n, char *why, size_t len)
+int sm_planar_polygon_is_convex(const sm_vec2 *v, int n, char *why, size_t len)
 {
     int sign = 0;
     double turning = 0.0;
@@ -68,7 +68,7 @@ int sm_polygon_is_convex(const sm_vec2 *v, int n, char *why, size_t len)
     return 1;
 }
 
-void sm_collider_init(sm_collider *c, const sm_obstacle *shape)
+void sm_planar_collider_init(sm_collider *c, const sm_obstacle *shape)
 {
     c->shape = shape;
     if (shape->kind == SM_OBSTACLE_CIRCLE) {
@@ -236,7 +236,7 @@ static int capsule_polygon_overlap(const sm_capsule *link, const sm_obstacle *o)
  * segment-to-centre distance, which is tight for long thin links and, for
  * a circle, the answer.  A polygon is decided in the plane too: on a link
  * of zero radius, a flat prism, MPR reported hits at gaps up to 2e-2. */
-int sm_capsule_hits(const sm_capsule *link, const sm_collider *obstacle)
+int sm_planar_capsule_hits(const sm_capsule *link, const sm_collider *obstacle)
 {
     sm_vec2 mid = {0.5 * (link->a.x + link->b.x), 0.5 * (link->a.y + link->b.y)};
     sm_vec2 gap = sub(obstacle->bound_center, mid);
@@ -308,7 +308,7 @@ static int hull_polygon_overlap(const sm_sweep *s, const sm_obstacle *o)
  * segment-to-centre distance.  Against the obstacle's bounding circle the
  * hull's own distance is exact: conclusive for a circle, a last cheap
  * rejection for a polygon, which hull_polygon_overlap then decides. */
-int sm_sweep_hits(const sm_sweep *sweep, const sm_collider *obstacle)
+int sm_planar_sweep_hits(const sm_sweep *sweep, const sm_collider *obstacle)
 {
     sm_vec2 da = sub(sweep->a1, sweep->a0), db = sub(sweep->b1, sweep->b0);
     double e2a = dot(da, da), e2b = dot(db, db), e = sqrt(e2a > e2b ? e2a : e2b);
@@ -330,7 +330,7 @@ int sm_sweep_hits(const sm_sweep *sweep, const sm_collider *obstacle)
  * segment is than the two radii together; for a polygon, the capsule's
  * radius less the segment's distance to it, or, where the segment enters
  * it, plus the depth of the deepest of its ends and middle. */
-double sm_capsule_depth(const sm_capsule *link, const sm_collider *obstacle)
+double sm_planar_capsule_depth(const sm_capsule *link, const sm_collider *obstacle)
 {
     const sm_obstacle *o = obstacle->shape;
     if (o->kind == SM_OBSTACLE_CIRCLE)
@@ -345,7 +345,7 @@ double sm_capsule_depth(const sm_capsule *link, const sm_collider *obstacle)
     return d2 == 0.0 ? link->radius : fmax(0.0, link->radius - sqrt(d2));
 }
 
-double sm_capsule_clearance(const sm_capsule *link, const sm_collider *obstacle)
+double sm_planar_capsule_clearance(const sm_capsule *link, const sm_collider *obstacle)
 {
     const sm_obstacle *o = obstacle->shape;
     if (o->kind == SM_OBSTACLE_CIRCLE)
@@ -362,15 +362,15 @@ double sm_capsule_clearance(const sm_capsule *link, const sm_collider *obstacle)
  * depth is at most the prism height: a measure of violation, not a
  * distance.  Where MPR misses a grazing hit the planar lower bound stands
  * in. */
-double sm_capsule_penetration(const sm_capsule *link, const sm_collider *obstacle)
+double sm_planar_capsule_penetration(const sm_capsule *link, const sm_collider *obstacle)
 {
-    if (!sm_capsule_hits(link, obstacle))
+    if (!sm_planar_capsule_hits(link, obstacle))
         return 0.0;
     ccd_t ccd;
     ccd_real_t depth;
     ccd_vec3_t dir, pos;
     init_ccd(&ccd, link, obstacle);
     if (ccdMPRPenetration(link, obstacle, &ccd, &depth, &dir, &pos) != 0)
-        return sm_capsule_depth(link, obstacle);
+        return sm_planar_capsule_depth(link, obstacle);
     return depth;
 }

@@ -182,12 +182,12 @@ int sm_planar_setup(sm_problem *prob, void *state, const sm_request *req)
     pb->num_obstacles = req->num_obstacles;
     pb->mask_words = mask_words(req->num_obstacles);
     for (int j = 0; j < req->num_obstacles; j++)
-        sm_collider_init(&pb->obstacles[j], &req->obstacles[j]);
+        sm_planar_collider_init(&pb->obstacles[j], &req->obstacles[j]);
     cull_obstacles(pb, prob);
     return 1;
 }
 
-sm_goal_match sm_goal_of(int sigma, const double q_end[3], const double q_final[3], int turns[3])
+sm_goal_match sm_planar_goal_of(int sigma, const double q_end[3], const double q_final[3], int turns[3])
 {
     for (int j = 0; j < 3; j++) /* |q| <= 1e3 after validation, so this fits */
         turns[j] = (int)nearbyint((q_end[j] - q_final[j]) / SM_TWO_PI);
@@ -198,7 +198,7 @@ sm_goal_match sm_goal_of(int sigma, const double q_end[3], const double q_final[
 
 sm_goal_match sm_planar_goal(const sm_problem *pb, const sm_request *req, const double *q_end, int *turns)
 {
-    return sm_goal_of(sm_planar(pb)->sigma, q_end, req->q_final, turns);
+    return sm_planar_goal_of(sm_planar(pb)->sigma, q_end, req->q_final, turns);
 }
 
 void sm_planar_forward(const sm_problem *pb, const double *q, double position[3], double orientation[4],

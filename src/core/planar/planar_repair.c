@@ -70,8 +70,8 @@ typedef struct {
 
 static void labels_of(planar_ends *e, const double *x)
 {
-    sm_reorientation_labels(e->pb, e->start, x[0], e->q_start);
-    sm_reorientation_labels(e->pb, e->goal, x[1], e->q_goal);
+    sm_planar_reorientation_labels(e->pb, e->start, x[0], e->q_start);
+    sm_planar_reorientation_labels(e->pb, e->goal, x[1], e->q_goal);
 }
 
 /* The search's callback: θi and θf are taken as the sums of the labels,
@@ -104,7 +104,7 @@ static void plan_repaired(sm_planner *pl, const sm_request *req, planar_ends *e,
         return;
     const double *end = out->num_post_samples ? out->post_samples[out->num_post_samples - 1].q : out->q_final;
     int turns[3];
-    out->goal = sm_goal_of(sm_elbow_branch(req->q_initial), end, req->q_final, turns);
+    out->goal = sm_planar_goal_of(sm_elbow_branch(req->q_initial), end, req->q_final, turns);
     out->status = out->violations || out->goal == SM_GOAL_OTHER_BRANCH ? SM_INFEASIBLE : SM_OK;
 }
 
@@ -183,7 +183,7 @@ static int try_labels(attempt *at, sm_result *res)
             int k3[3];
             sm_result_free(res);
             *res = t;
-            res->goal = sm_goal_of(at->sigma, res->q_final, req->q_final, k3);
+            res->goal = sm_planar_goal_of(at->sigma, res->q_final, req->q_final, k3);
             res->repaired = 1;
             res->repair = SM_REPAIR_LABELS;
             snprintf(res->message, sizeof res->message,
@@ -210,10 +210,10 @@ static const sm_reorientation *scan_ends(attempt *at)
         return at->ro;
     if (!(at->pb = sm_planner_problem(at->own, req, &scratch)) || !(at->ro = malloc(2 * sizeof *at->ro)))
         return NULL;
-    sm_reorientation_scan(at->pb, sm_path_start(req), req->q_initial, &at->ro[0]);
+    sm_planar_reorientation_scan(at->pb, sm_path_start(req), req->q_initial, &at->ro[0]);
     at->goal_on_branch = sm_elbow_branch(req->q_final) == at->sigma;
     if (at->goal_on_branch)
-        sm_reorientation_scan(at->pb, sm_path_end(req), req->q_final, &at->ro[1]);
+        sm_planar_reorientation_scan(at->pb, sm_path_end(req), req->q_final, &at->ro[1]);
     return at->ro;
 }
 
@@ -318,8 +318,9 @@ static int try_other_branch(attempt *at, sm_result *res)
     sm_result plan;
     if (!ro)
         return 0;
-    if (ro[0].span.flags0 || !sm_reorientation_crossing(pb, &ro[0], q_in, q_alt_i, &c2_in) ||
-        (goal_switch && (ro[1].span.flags0 || !sm_reorientation_crossing(pb, &ro[1], q_out, q_alt_f, &c2_out)))) {
+    if (ro[0].span.flags0 || !sm_planar_reorientation_crossing(pb, &ro[0], q_in, q_alt_i, &c2_in) ||
+        (goal_switch &&
+         (ro[1].span.flags0 || !sm_planar_reorientation_crossing(pb, &ro[1], q_out, q_alt_f, &c2_out)))) {
         note_why(at, "other branch: reach cuts neither end of the reorientation at B0 or at Bn, "
                      "so the elbow cannot pass straight or folded there; ");
         return 0;
@@ -340,7 +341,7 @@ static int try_other_branch(attempt *at, sm_result *res)
     }
     int turns[3];
     const double *end = plan.num_post_samples ? plan.post_samples[plan.num_post_samples - 1].q : plan.q_final;
-    plan.goal = sm_goal_of(at->sigma, end, req->q_final, turns);
+    plan.goal = sm_planar_goal_of(at->sigma, end, req->q_final, turns);
     plan.status = SM_INFEASIBLE;
     plan.repaired = 0;
     plan.repair = SM_REPAIR_OTHER_BRANCH;

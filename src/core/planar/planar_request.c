@@ -36,7 +36,7 @@ static sm_status validate_obstacle(const sm_obstacle *o, int i, char *msg, size_
     for (int k = 0; k < o->num_vertices; k++)
         if (!point_within(o->vertices[k]))
             FAIL("obstacles[%d].vertices[%d]: must be finite, at most %g in size", i, k, SM_MAX_LENGTH);
-    if (!sm_polygon_is_convex(o->vertices, o->num_vertices, why, sizeof why))
+    if (!sm_planar_polygon_is_convex(o->vertices, o->num_vertices, why, sizeof why))
         FAIL("obstacles[%d].vertices: %s", i, why);
     return SM_OK;
 }
@@ -171,6 +171,8 @@ double sm_planar_sample_work(const sm_request *req)
     double per_sample = 1.0;
     for (int j = 0; j < req->num_obstacles; j++)
         per_sample += (req->swept_checks ? 2.0 : 1.0) *
-                      (1.0 + (req->obstacles[j].kind == SM_OBSTACLE_POLYGON ? req->obstacles[j].num_vertices / 8.0 : 0.0));
+                      (1.0 + (req->obstacles[j].kind == SM_OBSTACLE_POLYGON
+                                  ? req->obstacles[j].num_vertices / 8.0
+                                  : 0.0));
     return per_sample;
 }

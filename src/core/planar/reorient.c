@@ -18,15 +18,15 @@ static double angle_sum(const double q[3]) { return q[0] + q[1] + q[2]; }
 static unsigned pose_flags(const sm_problem *pb, const sm_reorientation *ro, double theta, sm_unwrapper *u,
                            double q[3])
 {
-    sm_wrist ws = sm_solve_wrist(pb, ro->at, theta);
+    sm_wrist ws = sm_planar_solve_wrist(pb, ro->at, theta);
     if (ws.flags)
         return ws.flags;
-    sm_unwrap_angles(pb, u, 0, &ws, q);
-    unsigned f = pb->has_joint_limits ? sm_limit_flags(pb, q) : 0u;
+    sm_planar_unwrap_angles(pb, u, 0, &ws, q);
+    unsigned f = pb->has_joint_limits ? sm_planar_limit_flags(pb, q) : 0u;
     sm_capsule links[3];
-    sm_link_capsules(pb, sm_elbow_point(pb, &ws), ws.wrist, ro->at, links);
+    sm_planar_link_capsules(pb, sm_planar_elbow_point(pb, &ws), ws.wrist, ro->at, links);
     for (int k = 0; k < 3 && !(f & SM_FLAG_COLLISION); k++)
-        if (sm_link_hits(pb, &links[k], ro->all))
+        if (sm_planar_link_hits(pb, &links[k], ro->all))
             f |= SM_FLAG_COLLISION;
     return f;
 }
@@ -74,7 +74,7 @@ static void scan_side(const sm_problem *pb, sm_reorientation *ro, sm_unwrapper u
     }
 }
 
-void sm_reorientation_scan(const sm_problem *pb, sm_vec2 at, const double q[3], sm_reorientation *ro)
+void sm_planar_reorientation_scan(const sm_problem *pb, sm_vec2 at, const double q[3], sm_reorientation *ro)
 {
     const sm_planar_problem *planar = sm_planar(pb);
     double q_here[3];
@@ -86,7 +86,7 @@ void sm_reorientation_scan(const sm_problem *pb, sm_vec2 at, const double q[3], 
     ro->span.theta0 = ro->span.lo = ro->span.hi = angle_sum(q);
     ro->n_lo = ro->n_hi = 1;
     ro->q1_lo[0] = ro->q1_hi[0] = q[0];
-    sm_wrist ws = sm_solve_wrist(pb, at, ro->span.theta0);
+    sm_wrist ws = sm_planar_solve_wrist(pb, at, ro->span.theta0);
     sm_unwrapper u = {q[0], sm_nearest_turn(q[1], atan2(ws.s2, ws.c2))};
     ro->q2_offset = u.q2_offset;
     ro->span.flags0 = ro->span.cut_lo = ro->span.cut_hi = pose_flags(pb, ro, ro->span.theta0, &u, q_here);
@@ -96,7 +96,7 @@ void sm_reorientation_scan(const sm_problem *pb, sm_vec2 at, const double q[3], 
     scan_side(pb, ro, u, -1);
 }
 
-void sm_reorientation_labels(const sm_problem *pb, const sm_reorientation *ro, double theta, double q[3])
+void sm_planar_reorientation_labels(const sm_problem *pb, const sm_reorientation *ro, double theta, double q[3])
 {
     if (theta == ro->span.theta0) {
         memcpy(q, ro->q0, sizeof ro->q0);
@@ -110,8 +110,8 @@ void sm_reorientation_labels(const sm_problem *pb, const sm_reorientation *ro, d
     double q1 = k >= 0 ? ro->q1_hi[k < ro->n_hi ? k : ro->n_hi - 1]
                        : ro->q1_lo[-k < ro->n_lo ? -k : ro->n_lo - 1];
     sm_unwrapper u = {q1, ro->q2_offset};
-    sm_wrist ws = sm_solve_wrist(pb, ro->at, theta);
-    sm_unwrap_angles(pb, &u, 0, &ws, q);
+    sm_wrist ws = sm_planar_solve_wrist(pb, ro->at, theta);
+    sm_planar_unwrap_angles(pb, &u, 0, &ws, q);
 }
 
 #define REACH_FLAGS (SM_FLAG_UNREACHABLE | SM_FLAG_SINGULAR)
@@ -120,7 +120,7 @@ void sm_reorientation_labels(const sm_problem *pb, const sm_reorientation *ro, d
 /* Where the configuration's branch meets the other one: the end of its
  * reorientation nearest theta0 that reach cuts; the pose just inside it on
  * both branches, with matching labels.  0 when reach cuts neither end. */
-int sm_reorientation_crossing(const sm_problem *pb, const sm_reorientation *ro, double q_this[3],
+int sm_planar_reorientation_crossing(const sm_problem *pb, const sm_reorientation *ro, double q_this[3],
                            double q_other[3], double *c2)
 {
     const sm_planar_problem *planar = sm_planar(pb);
@@ -130,7 +130,7 @@ int sm_reorientation_crossing(const sm_problem *pb, const sm_reorientation *ro, 
     int use_hi = hi && (!lo || ro->span.hi - ro->span.theta0 <= ro->span.theta0 - ro->span.lo);
     double end = use_hi ? ro->span.hi : ro->span.lo, inside = end + (use_hi ? -BRANCH_MARGIN : BRANCH_MARGIN);
     double theta = (inside - ro->span.theta0) * (end - ro->span.theta0) > 0.0 ? inside : ro->span.theta0;
-    sm_reorientation_labels(pb, ro, theta, q_this);
+    sm_planar_reorientation_labels(pb, ro, theta, q_this);
     *c2 = sm_ik(&planar->arm, ro->at, theta, -planar->sigma, q_other);
     q_other[0] += sm_nearest_turn(q_this[0], q_other[0]);
     q_other[1] += sm_nearest_turn(q_this[1], q_other[1]);

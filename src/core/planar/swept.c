@@ -112,14 +112,14 @@ static void pose_finish(const motion *m, pose *s)
     double l3 = planar->arm.l3;
     sm_vec2 w = s->ws.wrist;
     if (planar->num_obstacles > 0 || pb->has_joint_limits || m->rates)
-        s->elbow = sm_elbow_point(pb, &s->ws);
+        s->elbow = sm_planar_elbow_point(pb, &s->ws);
     s->wrist_d = (sm_vec2){s->dp.x + l3 * s->theta_d * s->ws.st, s->dp.y - l3 * s->theta_d * s->ws.ct};
     s->g = dot(w, w);
     s->g_d = 2.0 * dot(w, s->wrist_d);
     s->dist = sqrt(s->g);
     s->speed = sqrt(dot(s->wrist_d, s->wrist_d));
     if ((pb->has_joint_limits || m->rates) && !s->ws.flags)
-        sm_joint_derivs(pb, &s->ws, s->elbow, s->dp, s->ddp, s->theta_d, m->rates ? s->theta_dd : 0.0,
+        sm_planar_joint_derivs(pb, &s->ws, s->elbow, s->dp, s->ddp, s->theta_d, m->rates ? s->theta_dd : 0.0,
                         s->rate.q_d, s->rate.q_dd);
 }
 
@@ -150,7 +150,7 @@ static void pose_between(const motion *m, double tau, const pose *near, pose *s)
     s->r = sc[0];
     sm_path_eval(&planar->path, s->r, &s->p, &s->dp, &s->ddp);
     s->ddp_norm = sqrt(dot(s->ddp, s->ddp));
-    s->ws = sm_solve_wrist(pb, s->p, sm_theta_g_eval(&m->poly, s->r, &s->theta_d, &s->theta_dd));
+    s->ws = sm_planar_solve_wrist(pb, s->p, sm_theta_g_eval(&m->poly, s->r, &s->theta_d, &s->theta_dd));
     if (s->ws.flags)
         return;
     if (pb->has_joint_limits && near) { /* the duration's search needs no angles */
@@ -247,7 +247,7 @@ static void span_bounds_of(const motion *m, const pose *a, const pose *b, int ne
     taylor_range(a->g, a->g_d, b->g, b->g_d, BOUND_SLACK * 2.0 * (w_d * w_d + d_max * w_dd), h, &g_lo, &g_hi);
     double dev_w = w_dd * h2_8;
     /* A ball's motions differ from this one by dθ in θg at each r at most:
-     * |W|^2 by 2 l3 |P| dθ and the last link's points by l3 dθ (sm_pose_spread) */
+     * |W|^2 by 2 l3 |P| dθ and the last link's points by l3 dθ (sm_planar_pose_spread) */
     double dtheta = m->ball * max_of(fabs(sm_a6_weight(a->r)), max_of(fabs(sm_a6_weight(b->r)), a->r < 0.5 && b->r > 0.5 ? 1.0 / 64.0 : 0.0));
     double dg = 0.0, move = 0.0, margin = 0.0;
     if (dtheta > 0.0) {
@@ -306,7 +306,7 @@ static unsigned pose_rate_flags(const sm_problem *pb, const pose *s)
     double sc[4], qd[3], qdd[3];
     sm_time_scaling(pb->timing, s->tau, sc);
     sm_rates_in_time(sc, pb->duration, 3, s->rate.q_d, s->rate.q_dd, qd, qdd);
-    return sm_rate_flags(pb, qd, qdd);
+    return sm_planar_rate_flags(pb, qd, qdd);
 }
 
 /* Whether the rate limits hold over the span at the problem's duration. */
@@ -381,8 +381,8 @@ static void clear_missed(const sm_problem *pb, const pose *a, const pose *b, int
         for (uint64_t bits = mask[w]; bits; bits &= bits - 1) {
             int j = __builtin_ctzll(bits);
             const sm_collider *o = &planar->obstacles[64 * w + j];
-            if (!sm_sweep_hits(&sw[0], o) ||
-                (pieces == 3 && !sm_sweep_hits(&sw[1], o) && !sm_sweep_hits(&sw[2], o)))
+            if (!sm_planar_sweep_hits(&sw[0], o) ||
+                (pieces == 3 && !sm_planar_sweep_hits(&sw[1], o) && !sm_planar_sweep_hits(&sw[2], o)))
                 mask[w] &= ~(1ull << j);
         }
 }
@@ -392,7 +392,7 @@ static int resolve(const motion *m, const pose *a, const pose *b, todo *t)
 {
     const sm_problem *pb = m->pb;
     span_bounds sb;
-    int need_arm = t->limits || t->rates || sm_mask_any(pb, t->pairs[0]) || sm_mask_any(pb, t->pairs[1]);
+    int need_arm = t->limits || t->rates || sm_planar_mask_any(pb, t->pairs[0]) || sm_planar_mask_any(pb, t->pairs[1]);
     span_bounds_of(m, a, b, need_arm, &sb);
     if (sb.reach_ok) {
         t->reach = 0;
@@ -403,9 +403,9 @@ static int resolve(const motion *m, const pose *a, const pose *b, todo *t)
     }
     int left = t->reach || t->limits || t->rates;
     for (int k = 0; k < 3; k++) {
-        if (isfinite(sb.inflate[k]) && sm_mask_any(pb, t->pairs[k]))
+        if (isfinite(sb.inflate[k]) && sm_planar_mask_any(pb, t->pairs[k]))
             clear_missed(pb, a, b, k, sb.inflate[k], t->pairs[k]);
-        left |= sm_mask_any(pb, t->pairs[k]);
+        left |= sm_planar_mask_any(pb, t->pairs[k]);
     }
     return left;
 }
@@ -418,12 +418,12 @@ static int pose_hits(const sm_problem *pb, const pose *s, uint64_t mask[3][SM_MA
     const sm_planar_problem *planar = sm_planar(pb);
     sm_capsule links[3];
     int any = 0;
-    sm_link_capsules(pb, s->elbow, s->ws.wrist, s->p, links);
+    sm_planar_link_capsules(pb, s->elbow, s->ws.wrist, s->p, links);
     for (int k = 0; k < 3; k++)
         for (int w = 0; w < planar->mask_words; w++)
             for (uint64_t bits = mask[k][w]; bits; bits &= bits - 1) {
                 int j = __builtin_ctzll(bits);
-                if (!sm_capsule_hits(&links[k], &planar->obstacles[64 * w + j]))
+                if (!sm_planar_capsule_hits(&links[k], &planar->obstacles[64 * w + j]))
                     continue;
                 any = 1;
                 if (first_only)
@@ -442,7 +442,7 @@ static unsigned unproven(const sm_problem *pb, const todo *t)
         f |= (pb->has_velocity_limits ? SM_FLAG_VELOCITY_LIMIT : 0u) |
              (pb->has_acceleration_limits ? SM_FLAG_ACCEL_LIMIT : 0u);
     for (int k = 0; k < 3; k++)
-        if (sm_mask_any(pb, t->pairs[k]))
+        if (sm_planar_mask_any(pb, t->pairs[k]))
             f |= SM_FLAG_SWEPT_COLLISION;
     return f;
 }
@@ -458,7 +458,7 @@ static unsigned split(motion *m, const pose *a, const pose *b, todo t, int depth
     if (mid.ws.flags)
         return mid.ws.flags; /* the motion leaves the reach band: nothing further holds */
     unsigned found = 0;
-    if (t.limits && sm_limit_flags(pb, mid.q)) {
+    if (t.limits && sm_planar_limit_flags(pb, mid.q)) {
         found |= SM_FLAG_JOINT_LIMIT;
         t.limits = 0;
     }
@@ -515,8 +515,9 @@ static void check_span(motion *m, int i, int test_a, const pose *a, const pose *
     for (int k = 0; k < 3; k++)
         for (int w = 0; w < planar->mask_words; w++)
             t.pairs[k][w] &= ~(hits_a[k][w] | hits_b[k][w]);
-    if (!t.reach && !t.limits && !t.rates && !sm_mask_any(pb, t.pairs[0]) && !sm_mask_any(pb, t.pairs[1]) &&
-        !sm_mask_any(pb, t.pairs[2]))
+    if (!t.reach && !t.limits && !t.rates && !sm_planar_mask_any(pb, t.pairs[0]) &&
+        !sm_planar_mask_any(pb, t.pairs[1]) &&
+        !sm_planar_mask_any(pb, t.pairs[2]))
         return;
     m->budget = SPLIT_BUDGET;
     *fa |= split(m, a, b, t, 0);
@@ -527,10 +528,10 @@ static int spread_pose_hits(const sm_problem *pb, const pose *s, const double sp
                             uint64_t mask[3][SM_MASK_WORDS])
 {
     sm_capsule links[3];
-    sm_link_capsules(pb, s->elbow, s->ws.wrist, s->p, links);
+    sm_planar_link_capsules(pb, s->elbow, s->ws.wrist, s->p, links);
     for (int k = 0; k < 3; k++) {
         links[k].radius += spread[k];
-        if (sm_link_hits(pb, &links[k], mask[k]))
+        if (sm_planar_link_hits(pb, &links[k], mask[k]))
             return 1;
     }
     return 0;
@@ -546,8 +547,8 @@ static int prove_ball(motion *m, int i, const pose *a, const pose *b, double rho
     const sm_planar_problem *planar = m->planar;
     double spread_a[3] = {0.0, 0.0, 0.0}, spread_b[3] = {0.0, 0.0, 0.0};
     m->ball = rho;
-    if (rho > 0.0 && (!sm_pose_spread(pb, &a->ws, a->p, fabs(sm_a6_weight(a->r)) * rho, spread_a) ||
-                      !sm_pose_spread(pb, &b->ws, b->p, fabs(sm_a6_weight(b->r)) * rho, spread_b)))
+    if (rho > 0.0 && (!sm_planar_pose_spread(pb, &a->ws, a->p, fabs(sm_a6_weight(a->r)) * rho, spread_a) ||
+                      !sm_planar_pose_spread(pb, &b->ws, b->p, fabs(sm_a6_weight(b->r)) * rho, spread_b)))
         return 0;
     size_t row = (size_t)i * (size_t)planar->mask_words, bytes = sizeof(uint64_t) * (size_t)planar->mask_words;
     todo t = {1, 0, 0, {{0}}};
@@ -573,7 +574,7 @@ static int span_ends(motion *m, const sm_problem *pb, int i, double a6, pose *a,
     sm_unwrapper u; /* labels unused: the map runs without joint limits */
     motion_init(m, pb, a6, 1);
     for (int k = 0; k < 2; k++) {
-        sm_sample_solve(pb, &m->poly, i + k, &u, NULL, &st);
+        sm_planar_sample_solve(pb, &m->poly, i + k, &u, NULL, &st);
         if (st.flags)
             return 0;
         sample_pose(m, i + k, &st, k ? b : a);
@@ -603,7 +604,7 @@ static double end_radius(const sm_problem *pb, const pose *s, int i, double rho)
     size_t row = (size_t)i * (size_t)planar->mask_words;
     const uint64_t *masks[3] = {planar->near_base, planar->sweep_link2 + row, planar->sweep_link3 + row};
     sm_capsule links[3];
-    sm_link_capsules(pb, s->elbow, s->ws.wrist, s->p, links);
+    sm_planar_link_capsules(pb, s->elbow, s->ws.wrist, s->p, links);
     for (int k = 0; k < 3; k++) {
         double per_a6 = l3 * weight / (k < 2 ? fabs(s->ws.s2) : 1.0);
         sm_vec2 mid = {0.5 * (links[k].a.x + links[k].b.x), 0.5 * (links[k].a.y + links[k].b.y)};
@@ -614,7 +615,7 @@ static double end_radius(const sm_problem *pb, const pose *s, int i, double rho)
                 double reach = rho * per_a6 + links[k].half_length + links[k].radius + o->bound_radius;
                 sm_vec2 gap = sub(o->bound_center, mid);
                 if (dot(gap, gap) < reach * reach)
-                    rho = min_of(rho, sm_capsule_clearance(&links[k], o) / per_a6);
+                    rho = min_of(rho, sm_planar_capsule_clearance(&links[k], o) / per_a6);
             }
     }
     return rho;
@@ -649,7 +650,7 @@ static int probe_run(motion *m, int first, int last)
     for (int i = first; i <= last; i++) {
         int cur = i & 1, prev = !cur;
         sm_sample_state st;
-        sm_sample_solve(pb, &m->poly, i, &u, NULL, &st);
+        sm_planar_sample_solve(pb, &m->poly, i, &u, NULL, &st);
         sample_pose(m, i, &st, &ends[cur]);
         own[cur] = st.flags;
         if (i == first)
@@ -682,7 +683,7 @@ static int swept_evaluate(const sm_problem *pb, double a6, sm_sample *samples, i
 {
     if (!samples && !flags && sm_deadline_passed(pb->deadline))
         return pb->num_samples; /* the deadline's pessimistic answer */
-    if (sm_probe_applies(pb, samples, give_up_after, flags))
+    if (sm_planar_probe_applies(pb, samples, give_up_after, flags))
         return swept_probe(pb, a6);
     motion m;
     motion_init(&m, pb, a6, samples == NULL);
@@ -695,7 +696,7 @@ static int swept_evaluate(const sm_problem *pb, double a6, sm_sample *samples, i
     for (int i = 0; i < n && !done; i++) {
         int cur = i & 1, prev = !cur;
         sm_sample_state st;
-        sm_sample_solve(pb, &m.poly, i, &u, samples ? &samples[i] : NULL, &st);
+        sm_planar_sample_solve(pb, &m.poly, i, &u, samples ? &samples[i] : NULL, &st);
         sample_pose(&m, i, &st, &ends[cur]);
         own[cur] = st.flags;
         if (i == 0)
@@ -847,7 +848,8 @@ static int consider(duration_search *d, const motion *m, const pose *a, const po
     return heap_push(d, (duration_span){a->tau, b->tau, need, depth});
 }
 
-int sm_shortest_duration(const sm_problem *pb, double a6, double *duration, double *lower, int *joint, unsigned *limit)
+int sm_planar_shortest_duration(const sm_problem *pb, double a6, double *duration, double *lower, int *joint,
+                                unsigned *limit)
 {
     motion m;
     motion_init(&m, pb, a6, 0);
@@ -914,7 +916,7 @@ const sm_arm_model SM_PLANAR_MODEL = {
     .span_radius = planar_span_radius,
     .sample_blocked = sm_planar_sample_blocked,
     .map_applies = planar_map_applies,
-    .shortest_duration = sm_shortest_duration,
+    .shortest_duration = sm_planar_shortest_duration,
     .goal = sm_planar_goal,
     .goal_missed = sm_planar_goal_missed,
     .recheck = NULL,

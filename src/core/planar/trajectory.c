@@ -4,7 +4,7 @@
 
 #include "sm_internal.h"
 
-sm_wrist sm_solve_wrist(const sm_problem *pb, sm_vec2 p, double theta)
+sm_wrist sm_planar_solve_wrist(const sm_problem *pb, sm_vec2 p, double theta)
 {
     const sm_planar_problem *planar = sm_planar(pb);
     const sm_arm *arm = &planar->arm;
@@ -28,7 +28,7 @@ sm_wrist sm_solve_wrist(const sm_problem *pb, sm_vec2 p, double theta)
 
 /* The elbow is l1 (c1, s1), with (c1, s1) the wrist direction turned by the
  * 2R triangle's angle at the base. */
-sm_vec2 sm_elbow_point(const sm_problem *pb, const sm_wrist *ws)
+sm_vec2 sm_planar_elbow_point(const sm_problem *pb, const sm_wrist *ws)
 {
     const sm_planar_problem *planar = sm_planar(pb);
     double d2 = ws->wrist.x * ws->wrist.x + ws->wrist.y * ws->wrist.y;
@@ -38,7 +38,7 @@ sm_vec2 sm_elbow_point(const sm_problem *pb, const sm_wrist *ws)
     return elbow;
 }
 
-void sm_link_capsules(const sm_problem *pb, sm_vec2 elbow, sm_vec2 wrist, sm_vec2 p,
+void sm_planar_link_capsules(const sm_problem *pb, sm_vec2 elbow, sm_vec2 wrist, sm_vec2 p,
                       sm_capsule links[3])
 {
     const sm_planar_problem *planar = sm_planar(pb);
@@ -56,17 +56,17 @@ static const uint64_t *near_mask(const sm_problem *pb, int i, int link)
     return link == 0 ? planar->near_base : link == 1 ? planar->near_link2 + row : planar->near_link3 + row;
 }
 
-int sm_link_hits(const sm_problem *pb, const sm_capsule *link, const uint64_t *mask)
+int sm_planar_link_hits(const sm_problem *pb, const sm_capsule *link, const uint64_t *mask)
 {
     const sm_planar_problem *planar = sm_planar(pb);
     for (int w = 0; w < planar->mask_words; w++)
         for (uint64_t m = mask[w]; m; m &= m - 1)
-            if (sm_capsule_hits(link, &planar->obstacles[64 * w + __builtin_ctzll(m)]))
+            if (sm_planar_capsule_hits(link, &planar->obstacles[64 * w + __builtin_ctzll(m)]))
                 return 1;
     return 0;
 }
 
-int sm_mask_any(const sm_problem *pb, const uint64_t *mask)
+int sm_planar_mask_any(const sm_problem *pb, const uint64_t *mask)
 {
     const sm_planar_problem *planar = sm_planar(pb);
     uint64_t any = 0;
@@ -83,13 +83,13 @@ static unsigned spread_collision_flags(const sm_problem *pb, int i, const sm_wri
     if (planar->num_obstacles == 0 || (ws->flags & SM_FLAG_UNREACHABLE))
         return 0;
     const uint64_t *near[3] = {near_mask(pb, i, 0), near_mask(pb, i, 1), near_mask(pb, i, 2)};
-    if (!sm_mask_any(pb, near[0]) && !sm_mask_any(pb, near[1]) && !sm_mask_any(pb, near[2]))
+    if (!sm_planar_mask_any(pb, near[0]) && !sm_planar_mask_any(pb, near[1]) && !sm_planar_mask_any(pb, near[2]))
         return 0;
     sm_capsule links[3];
-    sm_link_capsules(pb, sm_elbow_point(pb, ws), ws->wrist, planar->p[i], links);
+    sm_planar_link_capsules(pb, sm_planar_elbow_point(pb, ws), ws->wrist, planar->p[i], links);
     for (int k = 0; k < 3; k++) {
         links[k].radius += spread ? spread[k] : 0.0;
-        if (sm_link_hits(pb, &links[k], near[k]))
+        if (sm_planar_link_hits(pb, &links[k], near[k]))
             return SM_FLAG_COLLISION;
     }
     return 0;
@@ -110,7 +110,7 @@ static double inverse_s2_bound(const sm_problem *pb, double g_lo, double g_hi)
     return c2 < 1.0 ? 1.0 / sqrt(1.0 - c2) : INFINITY;
 }
 
-int sm_pose_spread(const sm_problem *pb, const sm_wrist *ws, sm_vec2 p, double dtheta, double spread[3])
+int sm_planar_pose_spread(const sm_problem *pb, const sm_wrist *ws, sm_vec2 p, double dtheta, double spread[3])
 {
     const sm_planar_problem *planar = sm_planar(pb);
     double l3 = planar->arm.l3, g = ws->wrist.x * ws->wrist.x + ws->wrist.y * ws->wrist.y;
@@ -127,9 +127,10 @@ int sm_planar_sample_ball(const sm_problem *pb, int i, double a6, double rho)
 {
     const sm_planar_problem *planar = sm_planar(pb);
     sm_theta_poly poly = sm_theta_g_coeffs(a6, pb->theta_i, pb->theta_f);
-    sm_wrist ws = sm_solve_wrist(pb, planar->p[i], sm_theta_g_eval(&poly, pb->r[i], NULL, NULL));
+    sm_wrist ws = sm_planar_solve_wrist(pb, planar->p[i], sm_theta_g_eval(&poly, pb->r[i], NULL, NULL));
     double spread[3] = {0.0, 0.0, 0.0};
-    if (ws.flags || (rho > 0.0 && !sm_pose_spread(pb, &ws, planar->p[i], fabs(sm_a6_weight(pb->r[i])) * rho, spread)))
+    if (ws.flags ||
+        (rho > 0.0 && !sm_planar_pose_spread(pb, &ws, planar->p[i], fabs(sm_a6_weight(pb->r[i])) * rho, spread)))
         return 0;
     return !spread_collision_flags(pb, i, &ws, spread);
 }
@@ -138,7 +139,7 @@ double sm_planar_sample_radius(const sm_problem *pb, int i, double a6, double rh
 {
     const sm_planar_problem *planar = sm_planar(pb);
     sm_theta_poly poly = sm_theta_g_coeffs(a6, pb->theta_i, pb->theta_f);
-    sm_wrist ws = sm_solve_wrist(pb, planar->p[i], sm_theta_g_eval(&poly, pb->r[i], NULL, NULL));
+    sm_wrist ws = sm_planar_solve_wrist(pb, planar->p[i], sm_theta_g_eval(&poly, pb->r[i], NULL, NULL));
     double weight = fabs(sm_a6_weight(pb->r[i])), l3 = planar->arm.l3, rho = 2.0 * rho_max;
     if (ws.flags)
         return 0.0;
@@ -148,18 +149,19 @@ double sm_planar_sample_radius(const sm_problem *pb, int i, double a6, double rh
     double g = ws.wrist.x * ws.wrist.x + ws.wrist.y * ws.wrist.y;
     rho = fmin(rho, fmin(g - planar->ball_g_lo, planar->ball_g_hi - g) / (2.0 * l3 * hypot(planar->p[i].x, planar->p[i].y) * weight));
     sm_capsule links[3];
-    sm_link_capsules(pb, sm_elbow_point(pb, &ws), ws.wrist, planar->p[i], links);
+    sm_planar_link_capsules(pb, sm_planar_elbow_point(pb, &ws), ws.wrist, planar->p[i], links);
     for (int k = 0; k < 3; k++) {
         const uint64_t *near = near_mask(pb, i, k);
         double per_a6 = l3 * weight / (k < 2 ? fabs(ws.s2) : 1.0);
         for (int w = 0; w < planar->mask_words; w++)
             for (uint64_t m = near[w]; m; m &= m - 1)
-                rho = fmin(rho, sm_capsule_clearance(&links[k], &planar->obstacles[64 * w + __builtin_ctzll(m)]) / per_a6);
+                rho = fmin(rho, sm_planar_capsule_clearance(&links[k], &planar->obstacles[64 * w + __builtin_ctzll(m)]) / per_a6);
     }
     rho *= 0.5;
     for (int tries = 0; tries < 4 && rho >= SM_BOUNDARY_TOL; tries++, rho *= 0.5) {
         double spread[3];
-        if (sm_pose_spread(pb, &ws, planar->p[i], weight * rho, spread) && !spread_collision_flags(pb, i, &ws, spread))
+        if (sm_planar_pose_spread(pb, &ws, planar->p[i], weight * rho, spread) &&
+            !spread_collision_flags(pb, i, &ws, spread))
             return rho;
     }
     return 0.0;
@@ -174,12 +176,12 @@ static double collision_depth_lower(const sm_problem *pb, int i, const sm_wrist 
     if (planar->num_obstacles == 0 || (ws->flags & SM_FLAG_UNREACHABLE))
         return 0.0;
     sm_capsule links[3];
-    sm_link_capsules(pb, sm_elbow_point(pb, ws), ws->wrist, planar->p[i], links);
+    sm_planar_link_capsules(pb, sm_planar_elbow_point(pb, ws), ws->wrist, planar->p[i], links);
     for (int k = 0; k < 3; k++) {
         const uint64_t *near = near_mask(pb, i, k);
         for (int w = 0; w < planar->mask_words; w++)
             for (uint64_t m = near[w]; m; m &= m - 1)
-                depth = fmax(depth, sm_capsule_depth(&links[k], &planar->obstacles[64 * w + __builtin_ctzll(m)]));
+                depth = fmax(depth, sm_planar_capsule_depth(&links[k], &planar->obstacles[64 * w + __builtin_ctzll(m)]));
     }
     return depth;
 }
@@ -192,7 +194,7 @@ double sm_planar_sample_blocked(const sm_problem *pb, int i, double a6)
 {
     const sm_planar_problem *planar = sm_planar(pb);
     sm_theta_poly poly = sm_theta_g_coeffs(a6, pb->theta_i, pb->theta_f);
-    sm_wrist ws = sm_solve_wrist(pb, planar->p[i], sm_theta_g_eval(&poly, pb->r[i], NULL, NULL));
+    sm_wrist ws = sm_planar_solve_wrist(pb, planar->p[i], sm_theta_g_eval(&poly, pb->r[i], NULL, NULL));
     double weight = fabs(sm_a6_weight(pb->r[i])), l3 = planar->arm.l3;
     double g = ws.wrist.x * ws.wrist.x + ws.wrist.y * ws.wrist.y;
     double per_a6 = SM_BALL_SLACK * 2.0 * l3 * hypot(planar->p[i].x, planar->p[i].y) * weight; /* |W|^2 per unit a6 */
@@ -220,7 +222,7 @@ double sm_planar_sample_blocked(const sm_problem *pb, int i, double a6)
 
 /* q2 cannot wrap within one elbow branch, so its offset is fixed at the
  * start; q3 = θg - q1 - q2 inherits θg's continuity. */
-void sm_unwrap_angles(const sm_problem *pb, sm_unwrapper *u, int first, const sm_wrist *ws,
+void sm_planar_unwrap_angles(const sm_problem *pb, sm_unwrapper *u, int first, const sm_wrist *ws,
                       double q[3])
 {
     double q1 = atan2(ws->k1 * ws->wrist.y - ws->k2 * ws->wrist.x,
@@ -236,7 +238,7 @@ void sm_unwrap_angles(const sm_problem *pb, sm_unwrapper *u, int first, const sm
     u->q1_prev = q[0];
 }
 
-unsigned sm_limit_flags(const sm_problem *pb, const double q[3])
+unsigned sm_planar_limit_flags(const sm_problem *pb, const double q[3])
 {
     const sm_planar_problem *planar = sm_planar(pb);
     for (int j = 0; j < 3; j++)
@@ -249,7 +251,7 @@ unsigned sm_limit_flags(const sm_problem *pb, const double q[3])
  * determinant is l1 l2 s2: W' = q1' W⊥ + q2' (W - E)⊥, and W'' the same in
  * q'' plus q1'^2 E + q12'^2 (W - E), with W's derivatives from those of P
  * and θg.  Returns 0 (q_d, q_dd NaN) where s2 is 0 or the pose unreachable. */
-int sm_joint_derivs(const sm_problem *pb, const sm_wrist *ws, sm_vec2 elbow, sm_vec2 dp, sm_vec2 ddp,
+int sm_planar_joint_derivs(const sm_problem *pb, const sm_wrist *ws, sm_vec2 elbow, sm_vec2 dp, sm_vec2 ddp,
                     double th_d, double th_dd, double q_d[3], double q_dd[3])
 {
     const sm_planar_problem *planar = sm_planar(pb);
@@ -278,7 +280,8 @@ static void joint_rates(const sm_problem *pb, const sm_wrist *ws, int i, double 
 {
     const sm_planar_problem *planar = sm_planar(pb);
     double q_d[3], q_dd[3], sc[4];
-    if (!sm_joint_derivs(pb, ws, sm_elbow_point(pb, ws), planar->dp[i], planar->ddp[i], th_d, th_dd, q_d, q_dd)) {
+    sm_vec2 elbow = sm_planar_elbow_point(pb, ws);
+    if (!sm_planar_joint_derivs(pb, ws, elbow, planar->dp[i], planar->ddp[i], th_d, th_dd, q_d, q_dd)) {
         for (int j = 0; j < 3; j++)
             s->qd[j] = s->qdd[j] = NAN;
         return;
@@ -305,7 +308,7 @@ static void fill_sample(const sm_problem *pb, const sm_wrist *ws, int i, double 
     s->position_error = hypot(end.x - planar->p[i].x, end.y - planar->p[i].y);
 }
 
-unsigned sm_rate_flags(const sm_problem *pb, const double qd[3], const double qdd[3])
+unsigned sm_planar_rate_flags(const sm_problem *pb, const double qd[3], const double qdd[3])
 {
     const sm_planar_problem *planar = sm_planar(pb);
     unsigned f = 0;
@@ -318,20 +321,20 @@ unsigned sm_rate_flags(const sm_problem *pb, const double qd[3], const double qd
     return f;
 }
 
-void sm_sample_solve(const sm_problem *pb, const sm_theta_poly *poly, int i, sm_unwrapper *u,
+void sm_planar_sample_solve(const sm_problem *pb, const sm_theta_poly *poly, int i, sm_unwrapper *u,
                      sm_sample *fill, sm_sample_state *st)
 {
     const sm_planar_problem *planar = sm_planar(pb);
     int rates = fill || pb->has_velocity_limits || pb->has_acceleration_limits;
     double th = sm_theta_g_eval(poly, pb->r[i], rates || pb->swept ? &st->theta_d : NULL,
                                 rates ? &st->theta_dd : NULL);
-    st->ws = sm_solve_wrist(pb, planar->p[i], th);
+    st->ws = sm_planar_solve_wrist(pb, planar->p[i], th);
     st->flags = st->ws.flags;
     if (!rates && !pb->has_joint_limits)
         return;
-    sm_unwrap_angles(pb, u, i == 0, &st->ws, st->q);
+    sm_planar_unwrap_angles(pb, u, i == 0, &st->ws, st->q);
     if (pb->has_joint_limits)
-        st->flags |= sm_limit_flags(pb, st->q);
+        st->flags |= sm_planar_limit_flags(pb, st->q);
     if (!rates)
         return;
     sm_sample scratch, *s = fill ? fill : &scratch;
@@ -339,7 +342,7 @@ void sm_sample_solve(const sm_problem *pb, const sm_theta_poly *poly, int i, sm_
         fill_sample(pb, &st->ws, i, st->theta_d, st->theta_dd, st->q, fill);
     else
         joint_rates(pb, &st->ws, i, st->theta_d, st->theta_dd, &scratch);
-    st->flags |= sm_rate_flags(pb, s->qd, s->qdd);
+    st->flags |= sm_planar_rate_flags(pb, s->qd, s->qdd);
 }
 
 /* A feasibility probe needs only whether any sample is flagged, and where
@@ -357,7 +360,7 @@ static int sample_probe(const sm_problem *pb, double a6)
     for (int k = 0; k < n; k++) {
         int i = start + k < n ? start + k : start + k - n;
         sm_sample_state st;
-        sm_sample_solve(pb, &poly, i, &u, NULL, &st);
+        sm_planar_sample_solve(pb, &poly, i, &u, NULL, &st);
         if (st.flags | collision_flags(pb, i, &st.ws)) {
             *pb->probe_start = i;
             return 1;
@@ -366,7 +369,7 @@ static int sample_probe(const sm_problem *pb, double a6)
     return 0;
 }
 
-int sm_probe_applies(const sm_problem *pb, const sm_sample *samples, int give_up_after, const unsigned *flags)
+int sm_planar_probe_applies(const sm_problem *pb, const sm_sample *samples, int give_up_after, const unsigned *flags)
 {
     return give_up_after == 0 && !samples && !flags && !pb->has_joint_limits && !pb->has_velocity_limits &&
            !pb->has_acceleration_limits && pb->probe_start;
@@ -377,7 +380,7 @@ int sm_planar_samples_evaluate(const sm_problem *pb, double a6, sm_sample *sampl
 {
     if (!samples && !flags && sm_deadline_passed(pb->deadline))
         return pb->num_samples; /* the deadline's pessimistic answer */
-    if (sm_probe_applies(pb, samples, give_up_after, flags))
+    if (sm_planar_probe_applies(pb, samples, give_up_after, flags))
         return sample_probe(pb, a6);
     sm_theta_poly poly = sm_theta_g_coeffs(a6, pb->theta_i, pb->theta_f);
     int violations = 0;
@@ -385,7 +388,7 @@ int sm_planar_samples_evaluate(const sm_problem *pb, double a6, sm_sample *sampl
     sm_unwrapper u;
     for (int i = 0; i < pb->num_samples; i++) {
         sm_sample_state st;
-        sm_sample_solve(pb, &poly, i, &u, samples ? &samples[i] : NULL, &st);
+        sm_planar_sample_solve(pb, &poly, i, &u, samples ? &samples[i] : NULL, &st);
         unsigned f = st.flags | collision_flags(pb, i, &st.ws);
         if (samples)
             samples[i].flags = f;
@@ -410,12 +413,12 @@ static double collision_depth(const sm_problem *pb, int i, const sm_wrist *ws)
         return 0.0;
     double depth = 0.0;
     sm_capsule links[3];
-    sm_link_capsules(pb, sm_elbow_point(pb, ws), ws->wrist, planar->p[i], links);
+    sm_planar_link_capsules(pb, sm_planar_elbow_point(pb, ws), ws->wrist, planar->p[i], links);
     for (int k = 0; k < 3; k++) {
         const uint64_t *near = near_mask(pb, i, k);
         for (int j = 0; j < planar->num_obstacles; j++)
             if (near[j / 64] >> (j % 64) & 1u)
-                depth = fmax(depth, sm_capsule_penetration(&links[k], &planar->obstacles[j]));
+                depth = fmax(depth, sm_planar_capsule_penetration(&links[k], &planar->obstacles[j]));
     }
     return depth;
 }
@@ -454,7 +457,7 @@ double sm_planar_sample_violation(const sm_problem *pb, int i, double a6)
 {
     const sm_planar_problem *planar = sm_planar(pb);
     sm_theta_poly poly = sm_theta_g_coeffs(a6, pb->theta_i, pb->theta_f);
-    sm_wrist ws = sm_solve_wrist(pb, planar->p[i], sm_theta_g_eval(&poly, pb->r[i], NULL, NULL));
+    sm_wrist ws = sm_planar_solve_wrist(pb, planar->p[i], sm_theta_g_eval(&poly, pb->r[i], NULL, NULL));
     return fmax(reach_miss(pb, &ws), collision_depth(pb, i, &ws));
 }
 
@@ -471,7 +474,7 @@ double sm_planar_violation(const sm_problem *pb, double a6)
     for (int i = 0; i < pb->num_samples; i++) {
         sm_sample_state st;
         sm_sample scratch;
-        sm_sample_solve(pb, &poly, i, &u, rates ? &scratch : NULL, &st);
+        sm_planar_sample_solve(pb, &poly, i, &u, rates ? &scratch : NULL, &st);
         worst = fmax(worst, reach_miss(pb, &st.ws));
         worst = fmax(worst, collision_depth(pb, i, &st.ws));
         if (pb->has_joint_limits)
