@@ -185,6 +185,7 @@ class BadRequests(unittest.TestCase):
         res = json.loads(out)
         self.assertEqual((rc, res["status"]), (1, "infeasible"))
         self.assertTrue(res["message"].startswith("duration: no shortest duration is proven"), res["message"])
+        self.assertIn("singular pose (|s2| below 1e-06)", res["message"])  # the arm's own guard
 
     def test_repair(self):
         r = case("paper-II-bad2")

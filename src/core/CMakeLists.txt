@@ -1,7 +1,8 @@
 # The planning core: no JSON, no LCM.  Its public header is
-# include/selfmotion/selfmotion.h; sm_internal.h is private to it, and
-# selfmotion::internal hands it to the tests and tools that probe the core's
-# building blocks, and to nothing else.
+# include/selfmotion/selfmotion.h.  Its private headers are one per owning
+# module (arm.h, map.h, planar/planar.h, ...); sm_internal.h gathers them
+# for the tests and tools that probe the core's building blocks, which
+# selfmotion::internal hands them to, and to nothing else.
 add_library(selfmotion STATIC
   deadline.c bezier.c path.c theta.c timing.c rng.c ga.c arm.c map.c exact.c refine.c repair.c repair_search.c request.c
   planner.c

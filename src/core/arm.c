@@ -4,7 +4,11 @@
  * every solver, the map, the deadline and the plan's summary. */
 #include <math.h>
 
-#include "sm_internal.h"
+#include "arm.h"
+#include "core.h"
+#include "planar/planar.h"
+#include "srs/srs_model.h"
+#include "theta.h"
 
 const sm_arm_model *sm_arm_model_of(sm_robot robot)
 {

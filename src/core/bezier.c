@@ -1,5 +1,5 @@
 /* Bézier paths: position and derivatives by de Casteljau's algorithm. */
-#include "sm_internal.h"
+#include "theta.h"
 
 static sm_vec2 lerp(sm_vec2 a, sm_vec2 b, double r)
 {

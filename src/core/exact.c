@@ -12,7 +12,11 @@
  * of evaluations, and the resolution is the caller's to set. */
 #include <math.h>
 
-#include "sm_internal.h"
+#include "arm.h"
+#include "deadline.h"
+#include "exact.h"
+#include "map.h"
+#include "theta.h"
 
 /* Both sides walk outward together, always the one whose next point has
  * the lower objective.  Since the objective grows outward on each side, a

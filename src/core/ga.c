@@ -14,7 +14,10 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "sm_internal.h"
+#include "arm.h"
+#include "deadline.h"
+#include "ga.h"
+#include "rng.h"
 
 #define MAX_STEP_EXP 30
 #define STALL_GENERATIONS 10

@@ -22,17 +22,18 @@
  * stretch narrower than the resolution can be missed.  exact needs no
  * region: the boundary it finds is bisected on the check that flags it.
  *
- * The proofs are the arm's (sm_arm_model), and so is when they hold: for
- * the planar arm not with joint or rate limits, which act on unwrapped
- * angles and derivatives, not on (r, θg) alone; for the seven-joint arm
- * with its limits as arm-angle intervals, but not with rate limits.  Where
- * the map is off every candidate is evaluated in full.
+ * The proofs are the arm's (sm_arm_model), and so is when they hold (its
+ * map_applies): limits that act on unwrapped angles or on derivatives,
+ * not on (r, redundancy) alone, are beyond them.  Where the map is off
+ * every candidate is evaluated in full.
  */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "sm_internal.h"
+#include "arm.h"
+#include "map.h"
+#include "theta.h"
 
 /* How far beyond a region's end, as a share of the a6 range, the checks
  * that did not stall there are proven too. */

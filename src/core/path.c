@@ -10,7 +10,9 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "sm_internal.h"
+#include "core.h"
+#include "path.h"
+#include "theta.h"
 
 static sm_vec2 sub(sm_vec2 a, sm_vec2 b) { return (sm_vec2){a.x - b.x, a.y - b.y}; }
 static sm_vec2 scale(sm_vec2 a, double s) { return (sm_vec2){a.x * s, a.y * s}; }

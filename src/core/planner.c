@@ -6,7 +6,15 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "sm_internal.h"
+#include "arm.h"
+#include "core.h"
+#include "deadline.h"
+#include "exact.h"
+#include "ga.h"
+#include "map.h"
+#include "planner.h"
+#include "refine.h"
+#include "timing.h"
 
 struct sm_planner {
     sm_problem prob;

@@ -15,7 +15,12 @@
 
 #include <nlopt.h>
 
-#include "sm_internal.h"
+#include "arm.h"
+#include "deadline.h"
+#include "ga.h"
+#include "map.h"
+#include "refine.h"
+#include "theta.h"
 
 /* Only an evaluation budget: a wall-clock limit (nlopt_set_maxtime) would
  * make the answer depend on the machine's load, and the same request and

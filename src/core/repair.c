@@ -7,7 +7,9 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "sm_internal.h"
+#include "arm.h"
+#include "planner.h"
+#include "repair.h"
 
 sm_status sm_repair_solve(sm_planner *pl, const sm_request *req, sm_result *res)
 {

@@ -10,7 +10,16 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "sm_internal.h"
+#include "arm.h"
+#include "core.h"
+#include "deadline.h"
+#include "ga.h"
+#include "map.h"
+#include "planner.h"
+#include "refine.h"
+#include "repair.h"
+#include "rng.h"
+#include "theta.h"
 
 #define SNAP_SLACK 1e-9    /* an end that need not move is not moved */
 #define REFINE_MAXEVAL 300 /* COBYLA over three genes, per start: more than a6 alone needs */

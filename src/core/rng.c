@@ -1,6 +1,6 @@
 /* The GA's random numbers: xoshiro256** seeded through splitmix64.  Integer
  * arithmetic only, so a seed gives the same stream on every machine. */
-#include "sm_internal.h"
+#include "rng.h"
 
 static uint64_t splitmix64(uint64_t *state)
 {

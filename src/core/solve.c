@@ -2,7 +2,9 @@
  * the deadline.  The plain
  * planner (planner.c) never calls repair, and repair (repair.c) calls only
  * the plain planner, so the layers run one way. */
-#include "sm_internal.h"
+#include "arm.h"
+#include "planner.h"
+#include "repair.h"
 
 sm_status sm_planner_solve(sm_planner *pl, const sm_request *req, sm_result *res)
 {

@@ -1,7 +1,7 @@
 /* The θg polynomial and its arc-length objective. */
 #include <math.h>
 
-#include "sm_internal.h"
+#include "theta.h"
 
 /* a1 = a2 = 0 and the conditions θ'(1) = θ''(1) = 0, θ(1) = θf fix a3..a5
  * once a6 is chosen (docs/method.md §4). */

@@ -12,7 +12,8 @@
 #include <math.h>
 #include <string.h>
 
-#include "sm_internal.h"
+#include "core.h"
+#include "timing.h"
 
 const char *sm_timing_name(sm_timing timing) { return timing == SM_TIMING_LINEAR ? "linear" : "rest_to_rest"; }
 

@@ -14,7 +14,8 @@
 
 #include <ccd/ccd.h>
 
-#include "sm_internal.h"
+#include "collision.h"
+#include "core.h"
 
 #define PRISM_HALF_HEIGHT 1.0
 

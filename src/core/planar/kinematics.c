@@ -1,7 +1,7 @@
 /* Forward and closed-form inverse kinematics of the planar 3R arm. */
 #include <math.h>
 
-#include "sm_internal.h"
+#include "core.h"
 
 void sm_fk_points(const sm_arm *arm, const double q[3], sm_vec2 pts[4])
 {

@@ -6,7 +6,11 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "sm_internal.h"
+#include "arm.h"
+#include "collision.h"
+#include "core.h"
+#include "path.h"
+#include "planar.h"
 
 /* The planar part of a problem, and the arrays it points into, grown as
  * requests need. */

@@ -26,7 +26,13 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "sm_internal.h"
+#include "arm.h"
+#include "core.h"
+#include "ga.h"
+#include "planar.h"
+#include "planner.h"
+#include "reorient.h"
+#include "repair.h"
 
 static double angle_sum(const double q[3]) { return q[0] + q[1] + q[2]; }
 

@@ -4,7 +4,11 @@
 #include <math.h>
 #include <stdio.h>
 
-#include "sm_internal.h"
+#include "arm.h"
+#include "collision.h"
+#include "core.h"
+#include "path.h"
+#include "planar.h"
 
 #define FAIL(...) return snprintf(msg, len, __VA_ARGS__), SM_INVALID
 

@@ -7,7 +7,10 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "sm_internal.h"
+#include "arm.h"
+#include "collision.h"
+#include "planar.h"
+#include "reorient.h"
 
 #define ANGLE_TOL 1e-9 /* an interval's ends are bisected to this */
 

@@ -29,7 +29,15 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "sm_internal.h"
+#include "arm.h"
+#include "collision.h"
+#include "core.h"
+#include "deadline.h"
+#include "map.h"
+#include "path.h"
+#include "planar.h"
+#include "theta.h"
+#include "timing.h"
 
 #define SPLIT_DEPTH 30
 #define SPLIT_BUDGET 512
@@ -120,7 +128,7 @@ static void pose_finish(const motion *m, pose *s)
     s->speed = sqrt(dot(s->wrist_d, s->wrist_d));
     if ((pb->has_joint_limits || m->rates) && !s->ws.flags)
         sm_planar_joint_derivs(pb, &s->ws, s->elbow, s->dp, s->ddp, s->theta_d, m->rates ? s->theta_dd : 0.0,
-                        s->rate.q_d, s->rate.q_dd);
+                               s->rate.q_d, s->rate.q_dd);
 }
 
 static void sample_pose(const motion *m, int i, const sm_sample_state *st, pose *s)

@@ -2,7 +2,13 @@
  * joint trajectory with rates in time. */
 #include <math.h>
 
-#include "sm_internal.h"
+#include "arm.h"
+#include "collision.h"
+#include "deadline.h"
+#include "map.h"
+#include "planar.h"
+#include "theta.h"
+#include "timing.h"
 
 sm_wrist sm_planar_solve_wrist(const sm_problem *pb, sm_vec2 p, double theta)
 {
@@ -39,7 +45,7 @@ sm_vec2 sm_planar_elbow_point(const sm_problem *pb, const sm_wrist *ws)
 }
 
 void sm_planar_link_capsules(const sm_problem *pb, sm_vec2 elbow, sm_vec2 wrist, sm_vec2 p,
-                      sm_capsule links[3])
+                             sm_capsule links[3])
 {
     const sm_planar_problem *planar = sm_planar(pb);
     double r = planar->capsule_radius;
@@ -223,7 +229,7 @@ double sm_planar_sample_blocked(const sm_problem *pb, int i, double a6)
 /* q2 cannot wrap within one elbow branch, so its offset is fixed at the
  * start; q3 = θg - q1 - q2 inherits θg's continuity. */
 void sm_planar_unwrap_angles(const sm_problem *pb, sm_unwrapper *u, int first, const sm_wrist *ws,
-                      double q[3])
+                             double q[3])
 {
     double q1 = atan2(ws->k1 * ws->wrist.y - ws->k2 * ws->wrist.x,
                       ws->k1 * ws->wrist.x + ws->k2 * ws->wrist.y);
@@ -252,7 +258,7 @@ unsigned sm_planar_limit_flags(const sm_problem *pb, const double q[3])
  * q'' plus q1'^2 E + q12'^2 (W - E), with W's derivatives from those of P
  * and θg.  Returns 0 (q_d, q_dd NaN) where s2 is 0 or the pose unreachable. */
 int sm_planar_joint_derivs(const sm_problem *pb, const sm_wrist *ws, sm_vec2 elbow, sm_vec2 dp, sm_vec2 ddp,
-                    double th_d, double th_dd, double q_d[3], double q_dd[3])
+                           double th_d, double th_dd, double q_d[3], double q_dd[3])
 {
     const sm_planar_problem *planar = sm_planar(pb);
     double det = planar->arm.l1 * planar->arm.l2 * ws->s2, l3 = planar->arm.l3;
@@ -322,7 +328,7 @@ unsigned sm_planar_rate_flags(const sm_problem *pb, const double qd[3], const do
 }
 
 void sm_planar_sample_solve(const sm_problem *pb, const sm_theta_poly *poly, int i, sm_unwrapper *u,
-                     sm_sample *fill, sm_sample_state *st)
+                            sm_sample *fill, sm_sample_state *st)
 {
     const sm_planar_problem *planar = sm_planar(pb);
     int rates = fill || pb->has_velocity_limits || pb->has_acceleration_limits;

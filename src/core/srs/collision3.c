@@ -10,6 +10,8 @@
 #include <ccd/ccd.h>
 #include <ccd/vec3.h>
 
+#include "collision3.h"
+#include "srs.h"
 #include "vec3.h"
 
 static sm_vec3 from_ccd(const ccd_vec3_t *v) { return sm_v3(ccdVec3X(v), ccdVec3Y(v), ccdVec3Z(v)); }

@@ -2,7 +2,7 @@
  * matrices, and the flange's orientation path (docs/seven-joint.md §5). */
 #include <math.h>
 
-#include "sm_internal.h"
+#include "srs.h"
 #include "vec3.h"
 
 /* Exp of the rotation vector w: Rodrigues, with the series near 0. */

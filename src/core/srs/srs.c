@@ -6,7 +6,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "sm_internal.h"
+#include "core.h"
+#include "srs.h"
 #include "vec3.h"
 
 const sm_srs SM_IIWA14 = {0.360, 0.420, 0.400, 0.126};

@@ -23,7 +23,16 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "sm_internal.h"
+#include "arm.h"
+#include "collision3.h"
+#include "core.h"
+#include "deadline.h"
+#include "map.h"
+#include "path.h"
+#include "srs.h"
+#include "srs_model.h"
+#include "theta.h"
+#include "timing.h"
 #include "vec3.h"
 
 /* cos(SM_SRS_SINGULAR): |q2| or |q6| below the guard is cos q2 or cos q6 above it. */

@@ -21,7 +21,13 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "sm_internal.h"
+#include "arm.h"
+#include "core.h"
+#include "ga.h"
+#include "planner.h"
+#include "repair.h"
+#include "srs.h"
+#include "srs_model.h"
 
 static void append(char *buf, size_t len, const char *text)
 {

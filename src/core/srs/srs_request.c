@@ -4,7 +4,11 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "sm_internal.h"
+#include "arm.h"
+#include "core.h"
+#include "path.h"
+#include "srs.h"
+#include "srs_model.h"
 #include "vec3.h"
 
 #define FAIL(...) return snprintf(msg, len, __VA_ARGS__), SM_INVALID

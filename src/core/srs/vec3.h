@@ -3,7 +3,7 @@
 #ifndef SM_VEC3_H
 #define SM_VEC3_H
 
-#include "sm_internal.h"
+#include <selfmotion/selfmotion.h>
 
 static inline sm_vec3 sm_v3(double x, double y, double z) { return (sm_vec3){x, y, z}; }
 static inline sm_vec3 sm_v3_add(sm_vec3 a, sm_vec3 b) { return sm_v3(a.x + b.x, a.y + b.y, a.z + b.z); }
