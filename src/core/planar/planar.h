@@ -82,6 +82,8 @@ int sm_planar_sample_ball(const sm_problem *prob, int i, double a6, double rho);
 double sm_planar_sample_radius(const sm_problem *prob, int i, double a6, double rho_max);
 double sm_planar_sample_blocked(const sm_problem *prob, int i, double a6);
 
+/* One a6 at the samples (trajectory.c). */
+
 /* The part of a sample the flags need: no atan2, since the elbow point
  * follows from c1 = cos q1, s1 = sin q1 directly (docs/method.md §2). */
 typedef struct {
@@ -140,11 +142,11 @@ int sm_planar_pose_spread(const sm_problem *prob, const sm_wrist *ws, sm_vec2 p,
  * output, give_up_after 0) that may visit the samples in another order. */
 int sm_planar_probe_applies(const sm_problem *prob, const sm_sample *samples, int give_up_after, const unsigned *flags);
 
-/* The shortest duration under the problem's rate limits for a6, proven for
- * the whole motion (returns 1), with the joint and limit (SM_FLAG_*) that
- * bind; 0 when the motion is unreachable somewhere or passes too near a
- * singular pose for its rates to be bounded, and then only the samples'
- * need is in *duration.  *lower is what the poses found need: the proof
+/* The shortest duration under the problem's rate limits for a6 (swept.c),
+ * proven for the whole motion (returns 1), with the joint and limit
+ * (SM_FLAG_*) that bind; 0 when the motion is unreachable somewhere or
+ * passes too near a singular pose for its rates to be bounded, and then
+ * only the samples' need is in *duration.  *lower is what the poses found need: the proof
  * closes on it within 1e-7, unless its bounds are loose (near a singular
  * pose) or its budget runs out. */
 int sm_planar_shortest_duration(const sm_problem *prob, double a6, double *duration, double *lower, int *joint,
