@@ -468,9 +468,12 @@ static void make_long(sm_request *req, int generations)
     }
 }
 
-/* SIGTERM while a plan runs: its reply still comes, then exit 0. */
-/* With a drain long enough for it (a cut one is test_supervised.py's, and
- * under valgrind this plan takes longer than the default 5 s) and no cap. */
+/* SIGTERM while a plan runs: its reply still comes, then exit 0.
+ * With a drain long enough for it (a cut one is test_supervised.py's, and
+ * under valgrind this plan takes longer than the default 5 s) and no cap.
+ * The plan takes 1.3 s natively and a few minutes under valgrind on a busy
+ * machine, so the wait for its reply is generous: only a failure waits it
+ * out. */
 static void test_sigterm_finishes_in_flight(void **state)
 {
     (void)state;
@@ -484,7 +487,7 @@ static void test_sigterm_finishes_in_flight(void **state)
     int64_t id = 42;
     assert_true(pump_until(s, is_in_flight, &id, 10.0)); /* its progress shows it planning */
     kill(s->pid, SIGTERM);
-    const selfmotion_joint_trajectory_t *m = wait_reply(s, 42, 30.0);
+    const selfmotion_joint_trajectory_t *m = wait_reply(s, 42, 120.0);
     assert_non_null(m);
     assert_int_equal(m->status, SELFMOTION_JOINT_TRAJECTORY_T_STATUS_OK);
     assert_int_equal(m->evaluations > 20000, 1);
