@@ -11,7 +11,7 @@ add_library(selfmotion STATIC
   planar/kinematics.c planar/collision.c planar/trajectory.c planar/swept.c planar/planar_problem.c
   planar/reorient.c planar/planar_repair.c planar/planar_request.c
   # the seven-joint SRS arm
-  srs/srs.c srs/rotation.c srs/collision3.c srs/srs_model.c srs/srs_request.c srs/srs_repair.c)
+  srs/srs.c srs/rotation.c srs/collision3.c srs/srs_problem.c srs/srs_obstacles.c srs/srs_evaluate.c srs/srs_balls.c srs/srs_duration.c srs/srs_request.c srs/srs_repair.c)
 target_include_directories(selfmotion PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}> PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(selfmotion PRIVATE ccd NLopt::nlopt PUBLIC m)

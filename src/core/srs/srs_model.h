@@ -1,6 +1,8 @@
 /* The seven-joint arm behind the arm interface: its part of the problem,
- * the poses of the path and their arm-angle intervals (srs_model.c,
- * srs_request.c, srs_repair.c). */
+ * the poses of the path and their arm-angle intervals (srs_problem.c),
+ * one candidate (srs_evaluate.c), the map's proofs (srs_balls.c), the
+ * shortest duration (srs_duration.c), validation (srs_request.c) and the
+ * repairs (srs_repair.c). */
 #ifndef SM_SRS_MODEL_H
 #define SM_SRS_MODEL_H
 
@@ -11,19 +13,21 @@
 #include "core.h"
 #include "path.h"
 #include "srs.h"
+#include "theta.h"
+#include "vec3.h"
 
-/* The seven-joint arm's model (its table: srs_model.c). */
+/* The seven-joint arm's model (its table: srs_problem.c). */
 extern const sm_arm_model SM_SRS_MODEL;
 
 typedef struct sm_srs_problem sm_srs_problem;
 
-/* The same for a seven-joint arm, which keeps its global configuration
- * (srs_model.c). */
+/* How a plan ending at q_end meets q_final, turns its whole turns from
+ * it, for an arm that keeps its global configuration (srs_problem.c). */
 sm_goal_match sm_srs_goal_of(const double q_end[7], const double q_final[7], int turns[7]);
 
 /* The flags of sample i's pose held at arm angle psi: reach, the singular
  * set, the joint limits (where they are psi intervals) and collisions
- * (srs_model.c). */
+ * (srs_evaluate.c). */
 unsigned sm_srs_pose_flags(const sm_problem *prob, int i, double psi);
 /* The guard on |q2|, |q4|, |q6| and rho / L: SINGULAR below it
  * (docs/seven-joint.md §6). */
@@ -85,6 +89,55 @@ void sm_srs_robot_defaults(sm_request *req);
 /* Sets up the seven-joint part of a validated request; 0 when out of memory. */
 int sm_srs_setup(sm_problem *prob, sm_srs_problem *srs, const sm_request *req);
 void sm_srs_problem_free(sm_srs_problem *srs);
+
+/* cos(SM_SRS_SINGULAR): |q2| or |q6| below the guard is cos q2 or cos q6 above it. */
+#define SM_SRS_SINGULAR_COS 0.99999950000004167
+
+static inline sm_vec3 sm_srs_elbow_at(const sm_srs_pose *ps, double s, double c)
+{
+    return sm_v3_add(sm_v3_add(sm_v3_scale(ps->elbow[0], s), sm_v3_scale(ps->elbow[1], c)), ps->elbow[2]);
+}
+
+/* psi in [-pi, pi] (remainder is a slow call, and psi mostly is already). */
+static inline double sm_srs_wrapped(double psi)
+{
+    return psi >= -SM_PI && psi <= SM_PI ? psi : remainder(psi, SM_TWO_PI);
+}
+
+/* The problem's obstacles against a link (srs_obstacles.c): whether it hits
+ * one, how deep it is in them, and whether the hull of its capsules from
+ * and to, both grown, hits one. */
+int sm_srs_link_hits(const sm_srs_problem *sp, const sm_capsule3 *c);
+double sm_srs_link_depth(const sm_srs_problem *sp, const sm_capsule3 *c);
+int sm_srs_sweep_hits(const sm_srs_problem *sp, sm_capsule3 from, sm_capsule3 to, double grown);
+
+/* One candidate (srs_evaluate.c): the model's evaluate and violation
+ * slots; whether psi at pose ps is within the joint limits' intervals,
+ * and how far from them; whether span i's sweeps are tested (its middle
+ * pose clear on its own); the joints' r-derivatives at r; a rotation's
+ * unit quaternion (w, x, y, z). */
+int sm_srs_evaluate(const sm_problem *pb, double a6, sm_sample *samples, int give_up_after, unsigned *flags,
+                    int swept);
+double sm_srs_violation(const sm_problem *pb, double a6);
+double sm_srs_sample_violation(const sm_problem *pb, int i, double a6);
+int sm_srs_psi_allowed(const sm_srs_problem *sp, const sm_srs_pose *ps, double psi);
+double sm_srs_psi_excess(const sm_srs_problem *sp, const sm_srs_pose *ps, double psi);
+int sm_srs_sweeps_run(const sm_problem *pb, int i);
+void sm_srs_joint_derivs(const sm_problem *pb, const sm_theta_poly *poly, double r, const double q[7],
+                         double q_d[7], double q_dd[7]);
+void sm_srs_quaternion_of(const sm_mat3 *R, double q[4]);
+
+/* The map's proofs (srs_balls.c), the model's slots. */
+int sm_srs_sample_ball(const sm_problem *pb, int i, double a6, double rho);
+int sm_srs_span_ball(const sm_problem *pb, int i, double a6, double rho);
+double sm_srs_sample_radius(const sm_problem *pb, int i, double a6, double rho_max);
+double sm_srs_span_radius(const sm_problem *pb, int i, double a6, double rho_max);
+double sm_srs_sample_blocked(const sm_problem *pb, int i, double a6);
+int sm_srs_map_applies(const sm_problem *pb);
+
+/* The shortest duration (srs_duration.c), the model's slot. */
+int sm_srs_shortest_duration(const sm_problem *pb, double a6, double *duration, double *lower, int *joint,
+                             unsigned *limit);
 
 /* The seven-joint arm's repairs (srs_repair.c), its model's repair slot. */
 int sm_srs_repair(sm_planner *planner, const sm_request *req, sm_result *res, long *evaluations, char *why,

@@ -9,6 +9,7 @@ static inline sm_vec3 sm_v3(double x, double y, double z) { return (sm_vec3){x, 
 static inline sm_vec3 sm_v3_add(sm_vec3 a, sm_vec3 b) { return sm_v3(a.x + b.x, a.y + b.y, a.z + b.z); }
 static inline sm_vec3 sm_v3_sub(sm_vec3 a, sm_vec3 b) { return sm_v3(a.x - b.x, a.y - b.y, a.z - b.z); }
 static inline sm_vec3 sm_v3_scale(sm_vec3 a, double s) { return sm_v3(a.x * s, a.y * s, a.z * s); }
+static inline sm_vec3 sm_v3_midpoint(sm_vec3 a, sm_vec3 b) { return sm_v3_scale(sm_v3_add(a, b), 0.5); }
 static inline double sm_v3_dot(sm_vec3 a, sm_vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
 
 static inline sm_vec3 sm_v3_cross(sm_vec3 a, sm_vec3 b)
