@@ -162,10 +162,10 @@ static void reach_band(sm_planar_problem *pb)
 int sm_planar_setup(sm_problem *prob, void *state, const sm_request *req)
 {
     planar_state *ps = state;
+    sm_planar_problem *pb = &ps->pl;
+    prob->arm_state = pb; /* first: a failed set-up leaves no other arm's state */
     if (!reserve(ps, req->num_samples, req->num_obstacles))
         return 0;
-    sm_planar_problem *pb = &ps->pl;
-    prob->arm_state = pb;
     pb->arm.l1 = req->link_length[0];
     pb->arm.l2 = req->link_length[1];
     pb->arm.l3 = req->link_length[2];

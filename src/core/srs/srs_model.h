@@ -77,7 +77,9 @@ struct sm_srs_problem {
     int pose_capacity, interval_capacity, obstacle_capacity;
 };
 
-static inline sm_srs_problem *sm_srs_of(const sm_problem *pb) { return pb->arm_state; }
+static inline const sm_srs_problem *sm_srs_of(const sm_problem *pb) { return pb->arm_state; }
+/* The same, to write: the recheck's, which sets limits_unwrapped. */
+static inline sm_srs_problem *sm_srs_state(sm_problem *pb) { return pb->arm_state; }
 
 /* The seven-joint arm's part of sm_request_validate (srs_request.c): the
  * arm, path, joints, limits and obstacles; then the end poses on the path. */

@@ -242,7 +242,7 @@ static void srs_goal_missed(const sm_result *res, char *buf, size_t len)
  * (the intervals first, a quick no). */
 static int srs_recheck(sm_problem *pb, double a6, const sm_result *res)
 {
-    sm_srs_problem *sp = sm_srs_of(pb);
+    sm_srs_problem *sp = sm_srs_state(pb);
     if (!sp->limits_by_intervals || sp->limits_unwrapped || !(res->flags & SM_FLAG_JOINT_LIMIT) ||
         sm_srs_evaluate(pb, a6, NULL, 0, NULL, pb->swept) != 0)
         return 0;
