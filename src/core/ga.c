@@ -14,7 +14,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "arm.h"
 #include "deadline.h"
 #include "ga.h"
 #include "rng.h"

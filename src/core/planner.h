@@ -6,7 +6,6 @@
 #include <selfmotion/selfmotion.h>
 
 #include "arm.h"
-#include "map.h"
 
 /* The deadline (deadline.h) across one solve and a repair's own planners. */
 /* A repair's own planner keeps its caller's deadline (share), and gives
@@ -27,8 +26,8 @@ sm_status sm_planner_solve_plain(sm_planner *planner, const sm_request *req, sm_
 /* Validates req and sets up the planner's problem for it (NULL, with
  * res->message, when invalid): for tools that probe a6 directly. */
 const sm_problem *sm_planner_problem(sm_planner *planner, const sm_request *req, sm_result *res);
-/* The redundancy's ends (a seven-joint arm's arm angle, taken in (-pi, pi]
- * from q_initial and q_final) get these whole turns added in every later
+/* The redundancy's ends (as the arm takes them from q_initial and
+ * q_final) get these whole turns added in every later
  * plan of the planner (repair's relabelling and self-motions) until set
  * back to 0. */
 void sm_planner_set_end_turns(sm_planner *planner, int at_start, int at_goal);

@@ -2,7 +2,6 @@
  * the deadline.  The plain
  * planner (planner.c) never calls repair, and repair (repair.c) calls only
  * the plain planner, so the layers run one way. */
-#include "arm.h"
 #include "planner.h"
 #include "repair.h"
 

@@ -11,7 +11,6 @@
 
 #include "arm.h"
 #include "collision.h"
-#include "core.h"
 #include "path.h"
 #include "theta.h"
 

@@ -4,7 +4,6 @@
 #include <math.h>
 #include <stdio.h>
 
-#include "arm.h"
 #include "collision.h"
 #include "core.h"
 #include "path.h"

@@ -2,6 +2,7 @@
 #ifndef SM_PLANAR_REORIENT_H
 #define SM_PLANAR_REORIENT_H
 
+#include "core.h"
 #include "planar.h"
 #include "repair.h"
 

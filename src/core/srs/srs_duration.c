@@ -20,7 +20,6 @@
 #include "srs_model.h"
 #include "theta.h"
 #include "timing.h"
-#include "vec3.h"
 
 #define DURATION_GRID 2048
 #define DURATION_PEAKS 64

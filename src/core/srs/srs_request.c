@@ -4,7 +4,6 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "arm.h"
 #include "core.h"
 #include "path.h"
 #include "srs.h"

@@ -5,6 +5,8 @@
 
 #include <selfmotion/selfmotion.h>
 
+#include "srs.h"
+
 static inline sm_vec3 sm_v3(double x, double y, double z) { return (sm_vec3){x, y, z}; }
 static inline sm_vec3 sm_v3_add(sm_vec3 a, sm_vec3 b) { return sm_v3(a.x + b.x, a.y + b.y, a.z + b.z); }
 static inline sm_vec3 sm_v3_sub(sm_vec3 a, sm_vec3 b) { return sm_v3(a.x - b.x, a.y - b.y, a.z - b.z); }
