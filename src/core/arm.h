@@ -58,8 +58,8 @@ struct sm_arm_model {
      * starts with the field's name as the JSON spells it. */
     sm_status (*validate)(const sm_request *req, char *msg, size_t len);
     sm_status (*validate_poses)(const sm_request *req, char *msg, size_t len);
-    /* What one sample of the request costs, in planar samples without
-     * obstacles: the work bound's unit (request.c). */
+    /* What one sample of the request costs, in the work bound's units
+     * (request.c: some 40 ns each). */
     double (*sample_work)(const sm_request *req);
     /* What sm_request_set_robot sets for the arm's robot req->robot (its
      * dimensions, link radii, joint limits); NULL: sm_request_init's. */
@@ -111,8 +111,8 @@ struct sm_arm_model {
      * joints, which the conformance test holds every arm to. */
     void (*forward)(const sm_problem *prob, const double *q, double position[3], double orientation[4],
                     double *redundancy);
-    /* What marks a pose singular: the measure (the planar "|s2|") and
-     * the guard it is flagged SINGULAR below, for messages. */
+    /* What marks a pose singular, for messages: the measure (such as
+     * "|s2|") and the guard it is flagged SINGULAR below. */
     const char *singular_measure;
     double singular_guard;
     int proves_rates;  /* the rates between samples are proven, not estimated */
@@ -132,7 +132,7 @@ const sm_arm_model *sm_arm_model_of(sm_robot robot);
 
 /* Relative slack on the bounds a ball proof derives, and the absolute
  * margin (times the arm's reach) by which its capsules grow: above the
- * rounding of the planar tests, so that a proven ball never contains an a6
+ * rounding of the arms' own tests, so that a proven ball never contains an a6
  * whose own per-candidate test flags the check. */
 #define SM_BALL_SLACK (1.0 + 1e-9)
 #define SM_BALL_MARGIN 1e-10
@@ -143,7 +143,7 @@ int sm_sample_ball(const sm_problem *prob, int i, double a6, double rho);
  * its clearances allow, halving; 0 when none (as sm_span_radius). */
 double sm_sample_radius(const sm_problem *prob, int i, double a6, double rho_max);
 /* A radius within which sample i is flagged for every a6 (0: none proven;
- * INFINITY at the ends, where θg does not depend on a6). */
+ * INFINITY at the ends, where the redundancy does not depend on a6). */
 double sm_sample_blocked(const sm_problem *prob, int i, double a6);
 /* The motion from sample i to i + 1, both ends included, over the ball. */
 int sm_span_ball(const sm_problem *prob, int i, double a6, double rho);

@@ -7,7 +7,7 @@
 
 #include <selfmotion/selfmotion.h>
 
-/* Validation's bounds (request.c, srs_request.c): magnitudes past these
+/* Validation's bounds (request.c and each arm's validation): magnitudes past these
  * overflow somewhere (squared lengths, sums of angles) long before they
  * mean anything for an arm. */
 #define SM_MAX_LENGTH 1e6

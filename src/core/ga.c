@@ -1,5 +1,5 @@
 /* The paper's real-coded GA with hypermutation, over one gene (a6) or a few
- * (the repair's start and goal orientations with a6).
+ * (the repair's redundancy at the two ends with a6).
  *
  * Each generation keeps the best selection_rate share of the population,
  * refills the rest with blend-crossover children of rank-weighted parents,

@@ -1,8 +1,8 @@
 /* The map: what is proven about a6 for one request, built as the solvers ask.
  *
- * θg depends on a6 linearly (θg = b(r) + a6 w(r)), so a check proven at one
- * a6 with its bounds widened by how far θg moves within rho holds for every
- * a6 of that ball (sm_sample_ball, sm_span_ball).  A check is a sample, or
+ * The redundancy depends on a6 linearly (b(r) + a6 w(r)), so a check
+ * proven at one a6 with its bounds widened by how far it moves within rho
+ * holds for every a6 of that ball (sm_sample_ball, sm_span_ball).  A check is a sample, or
  * with swept checks the motion from one sample to the next, both included.
  *
  * A region is an interval of a6 on which every check is covered by balls
@@ -38,7 +38,7 @@
 /* How far beyond a region's end, as a share of the a6 range, the checks
  * that did not stall there are proven too. */
 #define SHADOW 0.0025
-/* The first ball a check tries moves θg by this much (radians). */
+/* The first ball a check tries moves the redundancy by this much (radians). */
 #define FIRST_SWING 0.25
 
 int sm_map_check_count(const sm_problem *pb)

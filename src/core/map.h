@@ -45,7 +45,7 @@ struct sm_map {
 /* Checks the map proves: spans with swept checks, else samples. */
 int sm_map_check_count(const sm_problem *prob);
 /* Empties the map for a problem over [lo, hi]; 0 when the map does not
- * apply (joint or rate limits). */
+ * apply (the arm's map_applies). */
 int sm_map_reset(sm_map *map, const sm_problem *prob, double lo, double hi, double resolution);
 /* Whether a6 lies in a region; *feasible then says whether it is. */
 int sm_map_knows(const sm_problem *prob, double a6, int *feasible);

@@ -10,8 +10,8 @@
 
 /* What every arm's repairs share (repair_search.c). */
 
-/* The interval [lo, hi] about theta0 that an end's redundancy (θg, or the
- * arm angle) can turn through while the arm holds the path's end point. */
+/* The interval [lo, hi] about theta0 that an end's redundancy can turn
+ * through while the arm holds the path's end point. */
 typedef struct {
     double theta0, lo, hi;
     unsigned flags0;         /* non-zero: the configuration itself is flagged */

@@ -72,7 +72,7 @@ void sm_planar_forward(const sm_problem *prob, const double *q, double position[
  * turns gets q_end - q_final in whole turns (planar_problem.c). */
 sm_goal_match sm_planar_goal_of(int sigma, const double q_end[3], const double q_final[3], int turns[3]);
 
-/* The planar arm's evaluations (trajectory.c, swept.c), behind its model. */
+/* The planar arm's evaluations (trajectory.c), behind its model. */
 int sm_planar_samples_evaluate(const sm_problem *prob, double a6, sm_sample *samples, int give_up_after,
                                unsigned *flags);
 double sm_planar_violation(const sm_problem *prob, double a6);
