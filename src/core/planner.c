@@ -367,7 +367,10 @@ static sm_status finish(sm_planner *pl, const sm_request *req, double a6, int se
     res->theta_g_final = pb->theta_f;
     memcpy(res->q_initial, res->samples[0].q, sizeof res->q_initial);
     memcpy(res->q_final, res->samples[pb->num_samples - 1].q, sizeof res->q_final);
-    if (!isfinite(res->a6) || !isfinite(res->objective) || !isfinite(res->q_final[0] + res->q_final[1] + res->q_final[2])) {
+    double q_sum = 0.0; /* non-finite when any joint is */
+    for (int j = 0; j < res->num_joints; j++)
+        q_sum += res->q_final[j];
+    if (!isfinite(res->a6) || !isfinite(res->objective) || !isfinite(q_sum)) {
         snprintf(res->message, sizeof res->message, "the plan has non-finite values (a6 = %g)", res->a6);
         return res->status = SM_INTERNAL;
     }
