@@ -237,11 +237,6 @@ static void convert_item(const void *items, int i, sm_lcm_obstacles *set)
     convert_obstacle(&m[i], i, &set->items3[i], set->error, sizeof set->error);
 }
 
-static int hold_items(sm_lcm_obstacles *set, int n)
-{
-    return (set->items3 = calloc((size_t)n, sizeof *set->items3)) != NULL;
-}
-
 static void validate_items(sm_lcm_obstacles *set)
 {
     sm_obstacles3_validate(set->items3, set->count, set->error, sizeof set->error);
@@ -249,7 +244,7 @@ static void validate_items(sm_lcm_obstacles *set)
 
 static const sm_lcm_obstacle_items items_kind = {
     .family = SM_LCM_ARM,
-    .hold = hold_items,
+    .item_size = sizeof(sm_obstacle3),
     .convert = convert_item,
     .validate = validate_items,
 };

@@ -12,23 +12,27 @@
 #include "lcm_family.h"
 
 /* An obstacle set of either family: items for the planar arm's, items3 for
- * the seven-joint arms'. */
+ * the seven-joint arms' (each family's table reads only its own), held
+ * in one allocation. */
 struct sm_lcm_obstacles {
     atomic_int refs;
     sm_lcm_family family;
     int64_t utime;
     int count;
-    sm_obstacle *items;
-    sm_obstacle3 *items3;
+    union {
+        sm_obstacle *items;
+        sm_obstacle3 *items3;
+        void *held;
+    };
     char error[SM_MESSAGE_LEN];
 };
 
-/* How a family's sets hold their obstacles: room for n of them in set
- * (0 when out of memory), a message's obstacle i converted into set (or
- * set's error written), and set's count of them validated. */
+/* How a family's sets hold their obstacles: the size of one, a message's
+ * obstacle i converted into set (or set's error written), and set's count
+ * of them validated. */
 typedef struct {
     sm_lcm_family family;
-    int (*hold)(sm_lcm_obstacles *set, int n);
+    size_t item_size;
     void (*convert)(const void *items, int i, sm_lcm_obstacles *set);
     void (*validate)(sm_lcm_obstacles *set);
 } sm_lcm_obstacle_items;

@@ -210,11 +210,6 @@ static void convert_item(const void *items, int i, sm_lcm_obstacles *set)
     convert_obstacle(&m[i], i, &set->items[i], set->error, sizeof set->error);
 }
 
-static int hold_items(sm_lcm_obstacles *set, int n)
-{
-    return (set->items = calloc((size_t)n, sizeof *set->items)) != NULL;
-}
-
 static void validate_items(sm_lcm_obstacles *set)
 {
     sm_obstacles_validate(set->items, set->count, set->error, sizeof set->error);
@@ -222,7 +217,7 @@ static void validate_items(sm_lcm_obstacles *set)
 
 static const sm_lcm_obstacle_items items_kind = {
     .family = SM_LCM_PLANAR,
-    .hold = hold_items,
+    .item_size = sizeof(sm_obstacle),
     .convert = convert_item,
     .validate = validate_items,
 };

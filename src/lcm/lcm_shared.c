@@ -83,7 +83,7 @@ sm_lcm_obstacles *sm_lcm_obstacles_convert(const sm_lcm_obstacle_items *kind, in
         snprintf(set->error, sizeof set->error, "obstacles: at most %d, got %d", SM_MAX_OBSTACLES, n);
         return set;
     }
-    if (n > 0 && !kind->hold(set, n)) {
+    if (n > 0 && !(set->held = calloc((size_t)n, kind->item_size))) {
         free(set);
         return NULL;
     }
@@ -116,8 +116,7 @@ sm_lcm_obstacles *sm_lcm_obstacles_retain(sm_lcm_obstacles *set)
 void sm_lcm_obstacles_release(sm_lcm_obstacles *set)
 {
     if (set && atomic_fetch_sub(&set->refs, 1) == 1) {
-        free(set->items);
-        free(set->items3);
+        free(set->held);
         free(set);
     }
 }
